@@ -1,0 +1,44 @@
+#pragma once
+// Runs the enabled detectors, fuses them (Clarke ch. 8: I = sum w_k E_k,
+// threshold) and extracts per-column floor contacts.
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sightline/geometry/contact.hpp"
+#include "sightline/perception/detector.hpp"
+
+namespace sightline {
+
+struct SegmentationResult {
+  std::vector<std::pair<std::string, Evidence>> evidence;  // per enabled detector, in order
+  cv::Mat1f intensity;     // fused obstacle intensity I in [0,1]
+  cv::Mat1b obstacleMask;  // 255 obstacle, 0 floor; above the horizon = obstacle
+  std::vector<FloorContact> contacts;  // one per column (hit or max range)
+  std::vector<std::pair<std::string, double>> timings_ms;  // stage name -> ms
+};
+
+class ObstacleSegmenter {
+ public:
+  ObstacleSegmenter();
+  ~ObstacleSegmenter();
+  // `frame.image` must have the ground model's size.
+  void process(const Frame& frame, const AnalyticGroundModel& ground, const ParamValues& params,
+               SegmentationResult& out);
+  void reset();  // forget the previous frame and any learned model
+  std::vector<std::string> detectorNames() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Parameters of perception (detectors, fusion, contacts).
+std::vector<ParamSpec> perceptionParams();
+
+// Per column, the lowest obstacle pixel that lies on the floor within max range.
+std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const AnalyticGroundModel& ground,
+                                          double maxRange_m);
+
+}  // namespace sightline

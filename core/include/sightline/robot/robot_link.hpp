@@ -1,0 +1,38 @@
+#pragma once
+// What the rest of Sightline sees of a robot: send a velocity, read odometry
+// and health. Implementations: the simulator directly (sim::DirectSimLink),
+// and protocol codecs over transports (ARCOS, line protocol, rosbridge).
+// Thread-safe: any thread may call any method.
+#include <optional>
+#include <string>
+
+#include "sightline/common/types.hpp"
+
+namespace sightline {
+
+enum class LinkState { Disconnected, Connecting, Connected, Lost };
+const char* toString(LinkState s);
+
+struct RobotStatus {
+  LinkState state = LinkState::Disconnected;
+  std::string robotName;       // e.g. "MobileSim", "sightline-sim"
+  std::string error;           // last error, human readable
+  double lastPacketAge_s = -1; // seconds since the last packet from the robot (-1 = never)
+  double battery_v = 0;
+  bool motorsEnabled = false;
+  bool stalled = false;
+  bool bumped = false;
+  int collisions = 0;          // simulator only
+};
+
+class RobotLink {
+ public:
+  virtual ~RobotLink() = default;
+  virtual bool connect(std::string& error) = 0;
+  virtual void disconnect() = 0;
+  virtual void sendVelocity(const Twist& cmd) = 0;
+  virtual std::optional<Odometry> latestOdometry() const = 0;
+  virtual RobotStatus status() const = 0;
+};
+
+}  // namespace sightline

@@ -1,0 +1,33 @@
+#pragma once
+// Ray-casting renderer: the robot's camera view of the world (with the
+// camera's distortion) plus per-pixel ground truth. Ground truth is for
+// evaluation only — perception, mapping and control never read it.
+#include <cstdint>
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "sightline/sim/world.hpp"
+
+namespace sightline::sim {
+
+struct RenderOutput {
+  cv::Mat3b image;     // BGR
+  cv::Mat1b label;     // 0 floor, 255 obstacle (anything not floor, incl. nothing hit)
+  cv::Mat1f depth_m;   // z-depth along the optical axis, 0 where nothing is hit
+  cv::Mat1w objectId;  // 0 floor / nothing, 1.. objects in world order (walls, boxes, cylinders, balls)
+};
+
+class Renderer {
+ public:
+  Renderer(const World& world, const CameraModel& camera);
+  ~Renderer();
+  // `robotPose` is the true pose; `noiseSeed` selects the sensor-noise sample.
+  void render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t noiseSeed = 0) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sightline::sim

@@ -1,0 +1,39 @@
+#pragma once
+// A running simulated world: robot physics plus rendering from its camera.
+// Thread-safe: physics, rendering and link servers may run on different threads.
+#include <memory>
+#include <mutex>
+
+#include "sightline/sim/renderer.hpp"
+#include "sightline/sim/sim_robot.hpp"
+
+namespace sightline::sim {
+
+class Simulation {
+ public:
+  explicit Simulation(Scenario scenario, std::uint64_t seed = 1);
+  const Scenario& scenario() const { return scenario_; }
+  const CameraModel& camera() const { return scenario_.camera; }
+
+  void setCommand(const Twist& cmd);
+  void step(double dt_s);
+  // Renders the view from the current true pose. The returned frame carries the
+  // odometry pose (what a real robot would report), never the true pose.
+  Frame renderFrame(RenderOutput* groundTruth = nullptr);
+
+  Pose2D truePose() const;
+  Odometry odometry() const;  // noisy odometry pose, measured velocity, sim time
+  int collisions() const;
+  bool inCollision() const;
+  double time_s() const;
+  void resetOdometry();
+
+ private:
+  Scenario scenario_;
+  mutable std::mutex m_;
+  SimRobot robot_;
+  Renderer renderer_;
+  std::uint64_t frameSeq_ = 0;
+};
+
+}  // namespace sightline::sim

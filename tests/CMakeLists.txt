@@ -1,0 +1,42 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(SIGHTLINE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(SIGHTLINE_REAL_DATA_DIR ${CMAKE_SOURCE_DIR}/../shared/data/real)
+
+# One test program per core module: tests/unit/<module>/*.cpp
+function(sightline_unit_tests module)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${module} ${srcs})
+  target_link_libraries(test_${module} PRIVATE sightline::${module} ${ARGN} GTest::gtest GTest::gtest_main
+                        sightline_warnings)
+  target_compile_definitions(test_${module} PRIVATE
+    SIGHTLINE_TEST_DATA_DIR="${SIGHTLINE_TEST_DATA_DIR}"
+    SIGHTLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(test_${module} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(m common geometry perception mapping control robot sim pipeline)
+  sightline_unit_tests(${m})
+endforeach()
+
+# core must not include Qt (DESIGN.md): a test that fails on any Qt include.
+add_test(NAME core.noQtIncludes
+         COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_SOURCE_DIR}/core -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_qt.cmake)
+set_tests_properties(core.noQtIncludes PROPERTIES LABELS unit)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
+  add_subdirectory(e2e)
+endif()
+if(SIGHTLINE_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
+  add_subdirectory(gui)
+endif()
+if(SIGHTLINE_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(SIGHTLINE_BUILD_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()

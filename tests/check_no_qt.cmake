@@ -1,0 +1,13 @@
+# Fails if any file under DIR includes a Qt header (<Q...> or <Qt...>).
+file(GLOB_RECURSE files ${DIR}/*.hpp ${DIR}/*.cpp ${DIR}/*.h)
+set(bad "")
+foreach(f ${files})
+  file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](Q[A-Za-z]+|Qt[A-Za-z]*/)")
+  if(lines)
+    list(APPEND bad "${f}: ${lines}")
+  endif()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "core includes Qt headers:\n${bad}")
+endif()
+message(STATUS "core is Qt-free (${CMAKE_MATCH_COUNT} checked)")
