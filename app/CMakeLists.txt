@@ -1,1 +1,15 @@
+find_package(CLI11 CONFIG REQUIRED)
 
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(sightline-cli ${cli_srcs})
+target_link_libraries(sightline-cli PRIVATE sightline::core CLI11::CLI11 sightline_warnings)
+target_compile_definitions(sightline-cli PRIVATE SIGHTLINE_VERSION="${PROJECT_VERSION}")
+install(TARGETS sightline-cli RUNTIME DESTINATION bin)
+
+if(SIGHTLINE_BUILD_GUI)
+  file(GLOB gui_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
+  add_executable(sightline ${gui_srcs})
+  target_link_libraries(sightline PRIVATE sightline::widgets sightline_warnings)
+  target_compile_definitions(sightline PRIVATE SIGHTLINE_VERSION="${PROJECT_VERSION}")
+  install(TARGETS sightline RUNTIME DESTINATION bin)
+endif()
