@@ -1,0 +1,49 @@
+#pragma once
+// Fixed-rate control loop (default 20 Hz), independent of the frame rate:
+// arbitration, safety and sending. Owns the Arbiter; all methods thread-safe.
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "sightline/control/arbiter.hpp"
+#include "sightline/pipeline/frame_result.hpp"
+#include "sightline/robot/robot_link.hpp"
+
+namespace sightline {
+
+class ControlLoop {
+ public:
+  explicit ControlLoop(double rate_hz = 20.0);
+  ~ControlLoop();  // stops (sending one zero command) and joins
+  void setLink(std::shared_ptr<RobotLink> link);  // nullptr = no robot
+  std::shared_ptr<RobotLink> link() const;
+  void start();
+  void stop();
+
+  void setMode(DriveMode m);
+  DriveMode mode() const;
+  void operatorCommand(const Twist& t);  // stamped now
+  void engageEstop();
+  void releaseEstop();
+  bool estopped() const;
+  void setLimits(const Arbiter::Limits& l);
+  // Feed each FrameResult: its planner command and brake scale, stamped with the frame time.
+  void perceptionResult(const FrameResult& r);
+
+  ArbiterOutput lastOutput() const;
+  // One tick by hand (tests): arbitrate at `now_s` and send.
+  ArbiterOutput tick(double now_s);
+
+ private:
+  void run();
+  double period_s_;
+  mutable std::mutex m_;
+  Arbiter arbiter_;
+  std::shared_ptr<RobotLink> link_;
+  ArbiterOutput last_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace sightline
