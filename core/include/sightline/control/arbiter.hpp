@@ -17,12 +17,14 @@ struct ArbiterOutput {
   std::string reason;  // "manual", "autonomous", "e-stop", "operator input stale", ...
 };
 
+struct ArbiterLimits {
+  double maxV_mps = 0.5, maxW_radps = 1.5;
+  double operatorStale_s = 0.5, perceptionStale_s = 0.5;
+};
+
 class Arbiter {
  public:
-  struct Limits {
-    double maxV_mps = 0.5, maxW_radps = 1.5;
-    double operatorStale_s = 0.5, perceptionStale_s = 0.5;
-  };
+  using Limits = ArbiterLimits;
   explicit Arbiter(Limits limits = {});
   void setLimits(const Limits& l) { limits_ = l; }
   const Limits& limits() const { return limits_; }

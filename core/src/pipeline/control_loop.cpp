@@ -1,0 +1,98 @@
+#include "sightline/pipeline/control_loop.hpp"
+
+#include <chrono>
+
+namespace sightline {
+
+ControlLoop::ControlLoop(double rate_hz) : period_s_(1.0 / std::max(1.0, rate_hz)) {}
+ControlLoop::~ControlLoop() { stop(); }
+
+void ControlLoop::setLink(std::shared_ptr<RobotLink> link) {
+  std::lock_guard lk(m_);
+  link_ = std::move(link);
+  arbiter_.forgetCommands();  // a new robot never inherits an old command
+}
+std::shared_ptr<RobotLink> ControlLoop::link() const {
+  std::lock_guard lk(m_);
+  return link_;
+}
+
+void ControlLoop::start() {
+  if (thread_.joinable()) return;
+  stop_ = false;
+  thread_ = std::thread([this] { run(); });
+}
+
+void ControlLoop::stop() {
+  if (!thread_.joinable()) return;
+  stop_ = true;
+  thread_.join();
+  std::shared_ptr<RobotLink> l = link();
+  if (l) l->sendVelocity({});
+}
+
+void ControlLoop::run() {
+  auto next = std::chrono::steady_clock::now();
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(period_s_));
+  while (!stop_) {
+    tick(monotonicSeconds());
+    next += period;
+    const auto now = std::chrono::steady_clock::now();
+    if (next < now) next = now;  // never try to catch up with a burst
+    std::this_thread::sleep_until(next);
+  }
+}
+
+ArbiterOutput ControlLoop::tick(double now_s) {
+  std::shared_ptr<RobotLink> l;
+  ArbiterOutput out;
+  {
+    std::lock_guard lk(m_);
+    out = arbiter_.update(now_s);
+    last_ = out;
+    l = link_;
+  }
+  if (l) l->sendVelocity(out.command);
+  return out;
+}
+
+void ControlLoop::setMode(DriveMode m) {
+  std::lock_guard lk(m_);
+  arbiter_.setMode(m);
+}
+DriveMode ControlLoop::mode() const {
+  std::lock_guard lk(m_);
+  return arbiter_.mode();
+}
+void ControlLoop::operatorCommand(const Twist& t) {
+  std::lock_guard lk(m_);
+  arbiter_.operatorCommand(t, monotonicSeconds());
+}
+void ControlLoop::engageEstop() {
+  std::lock_guard lk(m_);
+  arbiter_.engageEstop();
+}
+void ControlLoop::releaseEstop() {
+  std::lock_guard lk(m_);
+  arbiter_.releaseEstop();
+}
+bool ControlLoop::estopped() const {
+  std::lock_guard lk(m_);
+  return arbiter_.estopped();
+}
+void ControlLoop::setLimits(const Arbiter::Limits& l) {
+  std::lock_guard lk(m_);
+  arbiter_.setLimits(l);
+}
+void ControlLoop::perceptionResult(const FrameResult& r) {
+  std::lock_guard lk(m_);
+  // Stamped with the frame's capture time so a stalled pipeline goes stale.
+  arbiter_.perceptionCommand(r.plannerCommand, r.brakeScale, r.frame.t_s);
+}
+ArbiterOutput ControlLoop::lastOutput() const {
+  std::lock_guard lk(m_);
+  return last_;
+}
+
+}  // namespace sightline

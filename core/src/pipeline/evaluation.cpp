@@ -1,0 +1,182 @@
+#include "sightline/pipeline/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "sightline/perception/segmenter.hpp"
+#include "sightline/pipeline/frame_source.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sightline {
+namespace {
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const size_t k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * (v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+}  // namespace
+
+void EvalCounts::add(const EvalCounts& o) {
+  floorInter += o.floorInter;
+  floorUnion += o.floorUnion;
+  gtObstacle += o.gtObstacle;
+  obstacleCalledFloor += o.obstacleCalledFloor;
+  gtFloor += o.gtFloor;
+  floorCalledObstacle += o.floorCalledObstacle;
+  rangeAbs_m.insert(rangeAbs_m.end(), o.rangeAbs_m.begin(), o.rangeAbs_m.end());
+  rangeRel.insert(rangeRel.end(), o.rangeRel.begin(), o.rangeRel.end());
+  gtContacts += o.gtContacts;
+  matchedContacts += o.matchedContacts;
+  frames += o.frames;
+}
+
+EvalSummary summarize(const EvalCounts& c) {
+  EvalSummary s;
+  s.frames = c.frames;
+  s.floorIoU = c.floorUnion ? double(c.floorInter) / c.floorUnion : NAN;
+  s.obstacleCalledFloorRate = c.gtObstacle ? double(c.obstacleCalledFloor) / c.gtObstacle : NAN;
+  s.floorCalledObstacleRate = c.gtFloor ? double(c.floorCalledObstacle) / c.gtFloor : NAN;
+  s.contacts = static_cast<long long>(c.rangeAbs_m.size());
+  s.contactRecall = c.gtContacts ? double(c.matchedContacts) / c.gtContacts : NAN;
+  s.medianAbs_m = quantile(c.rangeAbs_m, 0.5);
+  s.p90Abs_m = quantile(c.rangeAbs_m, 0.9);
+  s.medianRel = quantile(c.rangeRel, 0.5);
+  s.p90Rel = quantile(c.rangeRel, 0.9);
+  return s;
+}
+
+EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vector<double>& predRanges,
+                         const AnalyticGroundModel& g, const EvalOptions& opt) {
+  EvalCounts c;
+  c.frames = 1;
+  const double r2 = opt.maskMaxRange_m * opt.maskMaxRange_m;
+  for (int v = 0; v < gt.rows; ++v) {
+    const uchar* pp = pred.ptr<uchar>(v);
+    const uchar* gp = gt.ptr<uchar>(v);
+    for (int u = 0; u < gt.cols; ++u) {
+      if (!g.seesFloor(u, v)) continue;
+      const FloorPoint f = g.floorAtPixel(u, v);
+      if (f.x_m * f.x_m + f.y_m * f.y_m > r2) continue;
+      const bool pf = pp[u] < 128, gf = gp[u] < 128;
+      c.floorInter += pf && gf;
+      c.floorUnion += pf || gf;
+      if (!gf) {
+        ++c.gtObstacle;
+        c.obstacleCalledFloor += pf;
+      } else {
+        ++c.gtFloor;
+        c.floorCalledObstacle += !pf;
+      }
+    }
+  }
+  const cv::Mat1b gtMask = gt;
+  const auto truth = extractContacts(gtMask, g, opt.contactMaxRange_m);
+  for (const auto& t : truth) {
+    if (!t.hit) continue;
+    ++c.gtContacts;
+    if (t.column < 0 || t.column >= static_cast<int>(predRanges.size())) continue;
+    const double p = predRanges[t.column];
+    if (!std::isfinite(p)) continue;
+    ++c.matchedContacts;
+    const double tr = t.range_m();
+    c.rangeAbs_m.push_back(std::abs(p - tr));
+    c.rangeRel.push_back(std::abs(p - tr) / std::max(tr, 1e-6));
+  }
+  return c;
+}
+
+EvalSummary evaluateFolders(const std::string& predDir, const std::string& gtDir, const EvalOptions& opt,
+                            std::string& error, std::string*) {
+  error.clear();
+  const auto cam = readCameraFile(gtDir + "/camera.yaml");
+  if (!cam.camera) {
+    error = cam.error;
+    return {};
+  }
+  AnalyticGroundModel g(*cam.camera);
+  // contacts.csv: frame,image,column,row,x_m,y_m,range_m,bearing_rad
+  std::map<std::string, std::vector<double>> ranges;
+  {
+    std::ifstream in(predDir + "/contacts.csv");
+    if (!in) {
+      error = "cannot open '" + predDir + "/contacts.csv'";
+      return {};
+    }
+    std::string line;
+    std::getline(in, line);
+    if (line.rfind("frame,image,column,row,x_m,y_m,range_m,bearing_rad", 0) != 0) {
+      error = "'" + predDir + "/contacts.csv' does not start with the contacts header";
+      return {};
+    }
+    int lineNo = 1;
+    while (std::getline(in, line)) {
+      ++lineNo;
+      if (line.empty()) continue;
+      std::stringstream ss(line);
+      std::string cell[8];
+      int n = 0;
+      while (n < 8 && std::getline(ss, cell[n], ',')) ++n;
+      try {
+        if (n < 8) throw std::invalid_argument("short");
+        const int col = std::stoi(cell[2]);
+        const double r = std::stod(cell[6]);
+        auto& v = ranges[cell[1]];
+        if (v.empty()) v.assign(g.width(), NAN);
+        if (col >= 0 && col < g.width()) v[col] = r;
+      } catch (const std::exception&) {
+        error = predDir + "/contacts.csv line " + std::to_string(lineNo) + " is malformed";
+        return {};
+      }
+    }
+  }
+  EvalCounts total;
+  const auto gtFiles = listImageFiles(gtDir + "/gt_masks");
+  if (gtFiles.empty()) {
+    error = "no ground-truth masks in '" + gtDir + "/gt_masks'";
+    return {};
+  }
+  for (const auto& gf : gtFiles) {
+    const std::string stem = fs::path(gf).stem().string();
+    const std::string pf = predDir + "/masks/" + stem + ".png";
+    cv::Mat gt = cv::imread(gf, cv::IMREAD_GRAYSCALE);
+    cv::Mat pred = cv::imread(pf, cv::IMREAD_GRAYSCALE);
+    if (gt.empty() || pred.empty()) {
+      error = "missing or unreadable mask for frame '" + stem + "' (" + (gt.empty() ? gf : pf) + ")";
+      return {};
+    }
+    if (gt.size() != pred.size() || gt.cols != g.width() || gt.rows != g.height()) {
+      error = "mask size mismatch for frame '" + stem + "'";
+      return {};
+    }
+    auto it = ranges.find(stem);
+    const std::vector<double> none(g.width(), NAN);
+    total.add(evaluateFrame(pred, gt, it == ranges.end() ? none : it->second, g, opt));
+  }
+  return summarize(total);
+}
+
+std::string summaryToJson(const EvalSummary& s) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j{{"frames", s.frames},
+                   {"floor_iou", num(s.floorIoU)},
+                   {"obstacle_called_floor_rate", num(s.obstacleCalledFloorRate)},
+                   {"floor_called_obstacle_rate", num(s.floorCalledObstacleRate)},
+                   {"contacts", s.contacts},
+                   {"contact_recall", num(s.contactRecall)},
+                   {"range_abs_median_m", num(s.medianAbs_m)},
+                   {"range_abs_p90_m", num(s.p90Abs_m)},
+                   {"range_rel_median", num(s.medianRel)},
+                   {"range_rel_p90", num(s.p90Rel)}};
+  return j.dump(2);
+}
+
+}  // namespace sightline

@@ -1,0 +1,228 @@
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "sightline/pipeline/frame_source.hpp"
+#include "sightline/sim/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sightline {
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+cv::Mat toBgr(const cv::Mat& in) {
+  if (in.empty()) return in;
+  cv::Mat out;
+  if (in.channels() == 1) cv::cvtColor(in, out, cv::COLOR_GRAY2BGR);
+  else if (in.channels() == 4) cv::cvtColor(in, out, cv::COLOR_BGRA2BGR);
+  else out = in;
+  if (out.depth() != CV_8U) {
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(out.reshape(1), &lo, &hi);
+    out.convertTo(out, CV_8U, hi > 255 ? 255.0 / hi : 1.0);
+  }
+  return out;
+}
+
+class ImageFolderSource final : public FrameSource {
+ public:
+  ImageFolderSource(std::string dir, std::vector<std::string> files) : dir_(std::move(dir)), files_(std::move(files)) {}
+  std::optional<Frame> next(std::string& error) override {
+    while (i_ < files_.size()) {
+      const std::string path = files_[i_++];
+      cv::Mat img = toBgr(cv::imread(path, cv::IMREAD_UNCHANGED));
+      if (img.empty()) {
+        error = "cannot read image '" + path + "' (skipped)";
+        skipped_.push_back(path);
+        continue;
+      }
+      Frame f;
+      f.image = img;
+      f.seq = seq_++;
+      f.t_s = monotonicSeconds();  // every source stamps frames on the steady clock
+      f.name = fs::path(path).stem().string();
+      return f;
+    }
+    return std::nullopt;
+  }
+  std::string description() const override { return "image folder " + dir_; }
+  bool isLive() const override { return false; }
+  long long frameCount() const override { return static_cast<long long>(files_.size()); }
+
+ private:
+  std::string dir_;
+  std::vector<std::string> files_;
+  std::vector<std::string> skipped_;
+  size_t i_ = 0;
+  std::uint64_t seq_ = 0;
+};
+
+class CaptureSource final : public FrameSource {
+ public:
+  CaptureSource(std::unique_ptr<cv::VideoCapture> cap, std::string desc, bool live, std::string stem)
+      : cap_(std::move(cap)), desc_(std::move(desc)), live_(live), stem_(std::move(stem)) {}
+  std::optional<Frame> next(std::string& error) override {
+    cv::Mat img;
+    if (!cap_->read(img) || img.empty()) {
+      if (live_) error = "camera stopped delivering frames: " + desc_;
+      return std::nullopt;
+    }
+    Frame f;
+    f.image = toBgr(img);
+    f.seq = seq_++;
+    f.t_s = monotonicSeconds();
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%06llu", static_cast<unsigned long long>(f.seq));
+    f.name = live_ ? std::string(buf) : stem_ + "_" + buf;
+    return f;
+  }
+  std::string description() const override { return desc_; }
+  bool isLive() const override { return live_; }
+  long long frameCount() const override {
+    if (live_) return -1;
+    const double n = cap_->get(cv::CAP_PROP_FRAME_COUNT);
+    return n > 0 ? static_cast<long long>(n) : -1;
+  }
+
+ private:
+  std::unique_ptr<cv::VideoCapture> cap_;
+  std::string desc_;
+  bool live_;
+  std::string stem_;
+  std::uint64_t seq_ = 0;
+};
+
+class SimulatorSource final : public FrameSource {
+ public:
+  SimulatorSource(std::shared_ptr<sim::Simulation> s, double fps, bool step)
+      : sim_(std::move(s)), period_(1.0 / std::max(1.0, fps)), step_(step) {}
+  std::optional<Frame> next(std::string&) override {
+    const double now = monotonicSeconds();
+    if (nextAt_ == 0) nextAt_ = now;
+    if (nextAt_ > now) std::this_thread::sleep_for(std::chrono::duration<double>(nextAt_ - now));
+    if (step_) {
+      const double t = monotonicSeconds();
+      double dt = lastStep_ == 0 ? 0 : std::min(t - lastStep_, 0.25);
+      lastStep_ = t;
+      while (dt > 1e-6) {  // sub-steps keep collisions honest at low frame rates
+        const double h = std::min(dt, 0.01);
+        sim_->step(h);
+        dt -= h;
+      }
+    }
+    nextAt_ = std::max(nextAt_ + period_, monotonicSeconds() - period_);
+    Frame f = sim_->renderFrame();
+    f.t_s = monotonicSeconds();  // one clock for every live source
+    return f;
+  }
+  std::string description() const override { return "simulator: " + sim_->scenario().name; }
+  bool isLive() const override { return true; }
+  std::optional<CameraModel> camera() const override { return sim_->camera(); }
+
+ private:
+  std::shared_ptr<sim::Simulation> sim_;
+  double period_;
+  bool step_;
+  double nextAt_ = 0, lastStep_ = 0;
+};
+
+const char* kImageExt[] = {".png", ".jpg", ".jpeg", ".bmp", ".ppm", ".pgm", ".tif", ".tiff"};
+
+}  // namespace
+
+std::vector<std::string> listImageFiles(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file(ec)) continue;
+    const std::string ext = lower(e.path().extension().string());
+    for (const char* x : kImageExt)
+      if (ext == x) out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::unique_ptr<FrameSource> openImageFolder(const std::string& dir, std::string& error) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    error = "'" + dir + "' is not a folder";
+    return nullptr;
+  }
+  auto files = listImageFiles(dir);
+  if (files.empty()) {
+    error = "folder '" + dir + "' holds no image files (png, jpg, bmp, ppm, pgm, tif)";
+    return nullptr;
+  }
+  return std::make_unique<ImageFolderSource>(dir, std::move(files));
+}
+
+std::unique_ptr<FrameSource> openVideoFile(const std::string& path, std::string& error) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    error = "video file '" + path + "' does not exist";
+    return nullptr;
+  }
+  auto cap = std::make_unique<cv::VideoCapture>();
+  try {
+    cap->open(path, cv::CAP_FFMPEG);
+    if (!cap->isOpened()) cap->open(path);
+  } catch (const cv::Exception& e) {
+    error = "cannot open video '" + path + "': " + e.what();
+    return nullptr;
+  }
+  if (!cap->isOpened()) {
+    error = "cannot open video '" + path + "' (unknown format or codec)";
+    return nullptr;
+  }
+  return std::make_unique<CaptureSource>(std::move(cap), "video " + path, false, fs::path(path).stem().string());
+}
+
+std::unique_ptr<FrameSource> openCamera(const std::string& indexOrDevice, std::string& error) {
+  auto cap = std::make_unique<cv::VideoCapture>();
+  const bool isIndex = !indexOrDevice.empty() && std::all_of(indexOrDevice.begin(), indexOrDevice.end(), ::isdigit);
+  try {
+    if (isIndex) cap->open(std::stoi(indexOrDevice), cv::CAP_V4L2);
+    else cap->open(indexOrDevice, cv::CAP_V4L2);
+  } catch (const std::exception& e) {
+    error = "cannot open camera '" + indexOrDevice + "': " + e.what();
+    return nullptr;
+  }
+  if (!cap->isOpened()) {
+    error = "cannot open camera '" + indexOrDevice + "' (no such V4L2 device, or busy)";
+    return nullptr;
+  }
+  return std::make_unique<CaptureSource>(std::move(cap), "camera " + indexOrDevice, true, "camera");
+}
+
+std::unique_ptr<FrameSource> openSimulator(std::shared_ptr<sim::Simulation> s, double fps, bool stepPhysics) {
+  return std::make_unique<SimulatorSource>(std::move(s), fps, stepPhysics);
+}
+
+std::unique_ptr<FrameSource> openFrameSource(const std::string& spec, std::string& error) {
+  if (spec.rfind("sim:", 0) == 0) {
+    auto sc = sim::loadScenario(spec.substr(4), error);
+    if (!sc) return nullptr;
+    return openSimulator(std::make_shared<sim::Simulation>(*sc), 30.0, true);
+  }
+  if (spec.rfind("camera:", 0) == 0) return openCamera(spec.substr(7), error);
+  if (spec.rfind("/dev/video", 0) == 0) return openCamera(spec, error);
+  std::error_code ec;
+  if (fs::is_directory(spec, ec)) return openImageFolder(spec, error);
+  if (fs::exists(spec, ec)) return openVideoFile(spec, error);
+  error = "no such source '" + spec + "' (expected sim:NAME, camera:N, /dev/videoN, a folder or a video file)";
+  return nullptr;
+}
+
+}  // namespace sightline

@@ -1,0 +1,214 @@
+#include "sightline/pipeline/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "sightline/control/arbiter.hpp"
+#include "sightline/pipeline/assist.hpp"
+
+namespace sightline {
+
+const ParamTable& builtinParamTable() {
+  static const ParamTable table = [] {
+    ParamTable t;
+    t.add(perceptionParams());
+    t.add(mappingParams());
+    t.add(controlParams());
+    t.add(assistParams());
+    return t;
+  }();
+  return table;
+}
+
+struct Pipeline::Impl {
+  CameraModel camera;
+  std::unique_ptr<AnalyticGroundModel> ground;
+  ObstacleSegmenter segmenter;
+};
+
+Pipeline::Pipeline(const CameraModel& camera) : impl_(std::make_unique<Impl>()) { setCamera(camera); }
+Pipeline::~Pipeline() = default;
+
+void Pipeline::setCamera(const CameraModel& camera) {
+  impl_->camera = camera;
+  impl_->ground = std::make_unique<AnalyticGroundModel>(camera);
+  impl_->segmenter.reset();
+}
+const CameraModel& Pipeline::camera() const { return impl_->camera; }
+const AnalyticGroundModel& Pipeline::ground() const { return *impl_->ground; }
+void Pipeline::reset() { impl_->segmenter.reset(); }
+
+FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, std::string* error) {
+  using clock = std::chrono::steady_clock;
+  const auto ms = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
+  if (frame.image.empty() || frame.image.type() != CV_8UC3 || frame.image.cols != impl_->camera.width ||
+      frame.image.rows != impl_->camera.height) {
+    if (error) {
+      *error = "frame " + (frame.name.empty() ? std::to_string(frame.seq) : frame.name) + " is " +
+               std::to_string(frame.image.cols) + "x" + std::to_string(frame.image.rows) +
+               " but the camera model is " + std::to_string(impl_->camera.width) + "x" +
+               std::to_string(impl_->camera.height);
+    }
+    return nullptr;
+  }
+  auto r = std::make_shared<FrameResult>();
+  const auto t0 = clock::now();
+  r->frame = frame;
+  r->params = params;
+  impl_->segmenter.process(frame, *impl_->ground, params, r->seg);
+  const auto t1 = clock::now();
+  r->grid = OccupancyGrid(params.get("map.size_m"), params.get("map.resolution_m"));
+  r->grid.integrate(r->seg.contacts);
+  const auto t2 = clock::now();
+  r->force = ForceField::resultant(r->seg.intensity, *impl_->ground, params);
+  r->plannerCommand = forceToCommand(r->force, params);
+  r->brakeScale = assistBrakeScale(r->seg.contacts, params);
+  const auto t3 = clock::now();
+  r->timings_ms = r->seg.timings_ms;
+  r->timings_ms.emplace_back("map", ms(t1, t2));
+  r->timings_ms.emplace_back("control", ms(t2, t3));
+  r->timings_ms.emplace_back("total", ms(t0, t3));
+  r->processedAt_s = monotonicSeconds();
+  return r;
+}
+
+// ---------------------------------------------------------------- capture
+
+CaptureThread::CaptureThread(std::unique_ptr<FrameSource> source) : source_(std::move(source)) {}
+CaptureThread::~CaptureThread() { stop(); }
+
+void CaptureThread::start() {
+  if (thread_.joinable()) return;
+  stop_ = false;
+  finished_ = false;
+  thread_ = std::thread([this] {
+    while (!stop_) {
+      std::string err;
+      auto f = source_->next(err);
+      if (!err.empty()) {
+        std::lock_guard lk(m_);
+        error_ = err;
+      }
+      if (!f) {
+        // Image folders report unreadable files and go on; other sources end.
+        if (!err.empty() && source_->frameCount() >= 0 && err.find("(skipped)") != std::string::npos) continue;
+        break;
+      }
+      slot_.put(std::move(*f));
+    }
+    finished_ = true;
+    slot_.close();
+  });
+}
+
+void CaptureThread::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+std::string CaptureThread::error() const {
+  std::lock_guard lk(m_);
+  return error_;
+}
+
+// ---------------------------------------------------------------- worker
+
+PipelineWorker::PipelineWorker(const CameraModel& camera, ParamValues params)
+    : pipeline_(std::make_unique<Pipeline>(camera)), params_(std::move(params)) {}
+PipelineWorker::~PipelineWorker() { stop(); }
+
+void PipelineWorker::start(CaptureThread* capture) {
+  stop();
+  capture_ = capture;
+  stop_ = false;
+  thread_ = std::thread([this] { run(); });
+}
+
+void PipelineWorker::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void PipelineWorker::setParams(const ParamValues& params) {
+  std::lock_guard lk(m_);
+  params_ = params;
+}
+ParamValues PipelineWorker::params() const {
+  std::lock_guard lk(m_);
+  return params_;
+}
+void PipelineWorker::setCamera(const CameraModel& camera) {
+  std::lock_guard lk(m_);
+  pendingCamera_ = camera;
+}
+void PipelineWorker::requestReset() {
+  std::lock_guard lk(m_);
+  pendingReset_ = true;
+}
+void PipelineWorker::setOnResult(std::function<void(FrameResultPtr)> cb) {
+  std::lock_guard lk(m_);
+  onResult_ = std::move(cb);
+}
+FrameResultPtr PipelineWorker::latest() const {
+  std::lock_guard lk(m_);
+  return latest_;
+}
+std::string PipelineWorker::lastError() const {
+  std::lock_guard lk(m_);
+  return lastError_;
+}
+
+void PipelineWorker::run() {
+  while (!stop_) {
+    auto frame = capture_->slot().take(std::chrono::milliseconds(50));
+    if (!frame) {
+      if (capture_->finished()) {
+        // Drain: a finished source may still have one frame waiting.
+        frame = capture_->slot().tryTake();
+        if (!frame) break;
+      } else {
+        continue;
+      }
+    }
+    ParamValues snapshot;
+    {
+      std::lock_guard lk(m_);
+      if (pendingCamera_) {
+        pipeline_->setCamera(*pendingCamera_);
+        pendingCamera_.reset();
+      }
+      if (pendingReset_) {
+        pipeline_->reset();
+        pendingReset_ = false;
+      }
+      snapshot = params_;
+    }
+    std::string err;
+    std::shared_ptr<const FrameResult> result;
+    try {
+      auto r = pipeline_->process(*frame, snapshot, &err);
+      if (r) {
+        auto mut = std::const_pointer_cast<FrameResult>(r);
+        mut->sourceDropped = capture_->slot().dropped();
+        result = r;
+      }
+    } catch (const std::exception& e) {
+      err = std::string("pipeline error: ") + e.what();
+    }
+    std::function<void(FrameResultPtr)> cb;
+    {
+      std::lock_guard lk(m_);
+      if (!err.empty()) lastError_ = err;
+      if (result) latest_ = result;
+      cb = onResult_;
+    }
+    if (result) {
+      ++processed_;
+      if (cb) cb(result);
+    }
+  }
+}
+
+}  // namespace sightline
