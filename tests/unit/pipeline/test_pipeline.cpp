@@ -1,0 +1,222 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+#include <thread>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sightline/pipeline/assist.hpp"
+#include "sightline/pipeline/control_loop.hpp"
+#include "sightline/pipeline/evaluation.hpp"
+#include "sightline/pipeline/pipeline.hpp"
+
+namespace fs = std::filesystem;
+using namespace sightline;
+
+namespace {
+CameraModel testCamera() { return CameraModel::withFov(320, 240, 70, Mount{0.2, 25, 0, 0, 0, 0}); }
+
+// A grey floor with a red block standing on it, whose base is at floor x = 1 m.
+cv::Mat floorWithBlock(const AnalyticGroundModel& g, double blockX_m) {
+  cv::Mat img(g.height(), g.width(), CV_8UC3, cv::Scalar(120, 125, 130));
+  cv::RNG rng(3);
+  cv::Mat noise(img.size(), CV_8UC3);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 3);
+  img += noise;
+  const auto base = g.floorToPixel(blockX_m, 0.0);
+  const int row = static_cast<int>(std::lround(base->y()));
+  cv::rectangle(img, cv::Point(g.width() / 2 - 30, 0), cv::Point(g.width() / 2 + 30, row), cv::Scalar(30, 30, 200),
+                cv::FILLED);
+  return img;
+}
+
+struct RecordingLink : RobotLink {
+  bool connect(std::string&) override { return true; }
+  void disconnect() override {}
+  void sendVelocity(const Twist& t) override {
+    std::lock_guard lk(m);
+    sent.push_back(t);
+  }
+  std::optional<Odometry> latestOdometry() const override { return std::nullopt; }
+  RobotStatus status() const override { return {}; }
+  std::mutex m;
+  std::vector<Twist> sent;
+};
+}  // namespace
+
+TEST(ParamTable, builtin_keysUnique_defaultsValid_everySpecDocumented) {
+  const ParamTable& t = builtinParamTable();
+  ASSERT_GT(t.specs().size(), 10u);
+  std::set<std::string> keys;
+  for (const auto& s : t.specs()) {
+    EXPECT_TRUE(keys.insert(s.key).second) << s.key;
+    EXPECT_FALSE(s.label.empty()) << s.key;
+    EXPECT_FALSE(s.help.empty()) << s.key;
+    EXPECT_FALSE(s.group.empty()) << s.key;
+    EXPECT_NE(s.key.find('.'), std::string::npos) << s.key;
+    if (s.type == ParamType::Choice) {
+      EXPECT_LT(s.def, s.choices.size()) << s.key;
+    } else {
+      EXPECT_LE(s.min, s.def) << s.key;
+      EXPECT_LE(s.def, s.max) << s.key;
+    }
+  }
+  ParamValues v(&t);  // defaults pass their own validation
+  for (const auto& s : t.specs()) EXPECT_EQ(v.set(s.key, v.get(s.key)), "") << s.key;
+}
+
+TEST(Pipeline, blockOnFloor_givesContactsAtItsBase) {
+  const CameraModel cam = testCamera();
+  Pipeline p(cam);
+  ParamValues params(&builtinParamTable());
+  Frame f;
+  f.image = floorWithBlock(p.ground(), 1.0);
+  std::string err;
+  auto r = p.process(f, params, &err);
+  ASSERT_TRUE(r) << err;
+  EXPECT_EQ(r->seg.obstacleMask.size(), f.image.size());
+  int hits = 0;
+  for (const auto& c : r->seg.contacts) {
+    if (!c.hit || std::abs(c.column - cam.width / 2) > 20) continue;
+    ++hits;
+    EXPECT_NEAR(c.range_m(), 1.0, 0.1) << "column " << c.column;
+  }
+  EXPECT_GT(hits, 30);
+  EXPECT_GT(r->timing("total"), 0.0);
+  // The block ahead is closer than the default slow-down distance: assisted mode brakes.
+  EXPECT_LT(r->brakeScale, 1.0);
+}
+
+TEST(Pipeline, wrongFrameSize_isRefusedWithMessage) {
+  Pipeline p(testCamera());
+  ParamValues params(&builtinParamTable());
+  Frame f;
+  f.image = cv::Mat(100, 100, CV_8UC3, cv::Scalar::all(0));
+  std::string err;
+  EXPECT_FALSE(p.process(f, params, &err));
+  EXPECT_NE(err.find("320x240"), std::string::npos) << err;
+}
+
+TEST(FrameSource, imageFolder_sortedByName_skipsUnreadable) {
+  const fs::path dir = fs::temp_directory_path() / "sightline_folder_src";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  cv::Mat a(10, 12, CV_8UC3, cv::Scalar(1, 2, 3)), b(10, 12, CV_8UC1, cv::Scalar(7));
+  cv::imwrite((dir / "b.png").string(), a);
+  cv::imwrite((dir / "a.png").string(), b);
+  { std::ofstream((dir / "c.png").string()) << "garbage"; }
+  { std::ofstream((dir / "notes.txt").string()) << "ignored"; }
+  std::string err;
+  auto src = openImageFolder(dir.string(), err);
+  ASSERT_TRUE(src) << err;
+  EXPECT_EQ(src->frameCount(), 3);
+  auto f1 = src->next(err);
+  ASSERT_TRUE(f1);
+  EXPECT_EQ(f1->name, "a");
+  EXPECT_EQ(f1->image.type(), CV_8UC3);  // grey converted to BGR
+  auto f2 = src->next(err);
+  ASSERT_TRUE(f2);
+  EXPECT_EQ(f2->name, "b");
+  EXPECT_GT(f2->seq, f1->seq);
+  err.clear();
+  EXPECT_FALSE(src->next(err));
+  EXPECT_NE(err.find("c.png"), std::string::npos) << err;
+  EXPECT_FALSE(openImageFolder((dir / "nope").string(), err));
+  EXPECT_NE(err.find("not a folder"), std::string::npos);
+  EXPECT_FALSE(openFrameSource("bogus-source", err));
+  fs::remove_all(dir);
+}
+
+TEST(PipelineWorker, processesNewestFrames_andAppliesParamsBetweenFrames) {
+  const CameraModel cam = testCamera();
+  const fs::path dir = fs::temp_directory_path() / "sightline_worker_src";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  AnalyticGroundModel g(cam);
+  for (int i = 0; i < 5; ++i) cv::imwrite((dir / (std::to_string(i) + ".png")).string(), floorWithBlock(g, 1.0));
+  std::string err;
+  auto src = openImageFolder(dir.string(), err);
+  ASSERT_TRUE(src);
+  CaptureThread capture(std::move(src));
+  ParamValues params(&builtinParamTable());
+  PipelineWorker worker(cam, params);
+  std::atomic<int> results{0};
+  worker.setOnResult([&](FrameResultPtr r) {
+    if (r) ++results;
+  });
+  worker.start(&capture);
+  capture.start();
+  for (int i = 0; i < 200 && !capture.finished(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  worker.stop();
+  // Latest-wins: every frame is either processed or counted as dropped.
+  EXPECT_GE(results.load(), 1);
+  EXPECT_EQ(results.load() + static_cast<int>(capture.slot().dropped()), 5);
+  ASSERT_TRUE(worker.latest());
+  EXPECT_EQ(worker.latest()->params, params);
+  fs::remove_all(dir);
+}
+
+TEST(ControlLoop, estopLatches_andManualCommandIsSent) {
+  auto link = std::make_shared<RecordingLink>();
+  ControlLoop loop;
+  loop.setLink(link);
+  loop.setMode(DriveMode::Manual);
+  loop.operatorCommand({0.2, 0.1});
+  auto out = loop.tick(monotonicSeconds());
+  EXPECT_NEAR(out.command.v_mps, 0.2, 1e-9);
+  loop.engageEstop();
+  out = loop.tick(monotonicSeconds());
+  EXPECT_EQ(out.command, Twist{});
+  loop.operatorCommand({0.3, 0});
+  EXPECT_EQ(loop.tick(monotonicSeconds()).command, Twist{});  // still latched
+  loop.releaseEstop();
+  loop.operatorCommand({0.3, 0});
+  EXPECT_NEAR(loop.tick(monotonicSeconds()).command.v_mps, 0.3, 1e-9);
+  // Stale operator input stops the robot.
+  EXPECT_EQ(loop.tick(monotonicSeconds() + 5.0).command, Twist{});
+  std::lock_guard lk(link->m);
+  EXPECT_EQ(link->sent.size(), 5u);
+}
+
+TEST(Assist, brakeScale_rampsBetweenStopAndSlowDistance) {
+  ParamValues p(&builtinParamTable());
+  ASSERT_EQ(p.set("assist.stop_distance_m", 0.4), "");
+  ASSERT_EQ(p.set("assist.slow_distance_m", 1.2), "");
+  FloorContact c;
+  c.hit = true;
+  c.point = {0.8, 0.0};
+  EXPECT_NEAR(assistBrakeScale({c}, p), 0.5, 1e-9);
+  c.point = {0.3, 0.0};
+  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 0.0);
+  c.point = {0.3, 1.0};  // beside the path: no braking
+  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 1.0);
+  c.point = {0.3, 0.0};
+  c.hit = false;  // a max-range ray is not an obstacle
+  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 1.0);
+}
+
+TEST(Evaluation, perfectPrediction_scoresOne_andMissedObstacleIsCounted) {
+  const CameraModel cam = testCamera();
+  AnalyticGroundModel g(cam);
+  cv::Mat gt(cam.height, cam.width, CV_8U, cv::Scalar(0));
+  for (int u = 0; u < cam.width; ++u)
+    for (int v = 0; v < g.horizonRow()[u] && v < cam.height; ++v) gt.at<uchar>(v, u) = 255;
+  const int row = static_cast<int>(g.floorToPixel(1.0, 0)->y());
+  cv::rectangle(gt, cv::Point(140, 0), cv::Point(180, row), cv::Scalar(255), cv::FILLED);
+  std::vector<double> ranges(cam.width, NAN);
+  for (int u = 140; u <= 180; ++u) ranges[u] = g.floorAtPixel(u, row).range_m();
+  auto s = summarize(evaluateFrame(gt, gt, ranges, g, {}));
+  EXPECT_DOUBLE_EQ(s.floorIoU, 1.0);
+  EXPECT_DOUBLE_EQ(s.obstacleCalledFloorRate, 0.0);
+  EXPECT_NEAR(s.medianRel, 0.0, 1e-9);
+  EXPECT_GT(s.contacts, 30);
+  // Predict all floor below the horizon: the block's pixels are "obstacle called floor".
+  cv::Mat allFloor = gt.clone();
+  cv::rectangle(allFloor, cv::Point(140, 0), cv::Point(180, row), cv::Scalar(0), cv::FILLED);
+  s = summarize(evaluateFrame(allFloor, gt, ranges, g, {}));
+  EXPECT_GT(s.obstacleCalledFloorRate, 0.5);
+  EXPECT_LT(s.floorIoU, 1.0);
+}
