@@ -26,6 +26,10 @@ class ForceField {
 // lateral component, stop and rotate on the spot when too close.
 Twist forceToCommand(const ForceResult& force, const ParamValues& params);
 
+// Assisted-mode brake: 1 with nothing near, falling linearly to 0 at the stop
+// distance (force.slow_distance_m .. force.stop_distance_m).
+double brakeScale(const ForceResult& force, const ParamValues& params);
+
 std::vector<ParamSpec> controlParams();
 
 }  // namespace sightline

@@ -40,5 +40,13 @@ std::vector<ParamSpec> perceptionParams();
 // Per column, the lowest obstacle pixel that lies on the floor within max range.
 std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const AnalyticGroundModel& ground,
                                           double maxRange_m);
+// As above, but a contact needs a run of at least `minRun_px` obstacle pixels up
+// the column (a run that reaches the horizon counts whatever its length).
+std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const AnalyticGroundModel& ground,
+                                          double maxRange_m, int minRun_px);
+// Per column, the row of the lowest obstacle run (>= minRun_px) below the
+// horizon, or -1 if the column is free up to its horizon.
+std::vector<int> contactRowsPerColumn(const cv::Mat1b& obstacleMask, const AnalyticGroundModel& ground,
+                                      int minRun_px);
 
 }  // namespace sightline

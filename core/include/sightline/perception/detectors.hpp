@@ -1,0 +1,99 @@
+#pragma once
+// The concrete single-frame (and two-frame) obstacle detectors. Each reads its
+// parameters ("<name>.<param>") from DetectorInput::params on every frame, so a
+// slider change applies to the next frame; each keeps its buffers between
+// frames so that steady-state processing does not allocate.
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "sightline/perception/detector.hpp"
+
+namespace sightline {
+
+// Floor colour model of Clarke (seed 003, ch. 5): mean m and variance v per
+// colour component, in Clarke's units (each component in [0,1]), either one
+// value per component ("single") or one per pixel ("per-pixel", the 2-D model
+// of ch. 5.1).
+struct ColourFloorModel {
+  enum class Space { RGB, HS };
+  Space space = Space::RGB;
+  // Single model: one mean / variance per component (B,G,R or H,S; unused third = 0).
+  cv::Vec3f mean{0, 0, 0}, variance{0, 0, 0};
+  // Per-pixel model (empty if single): CV_32FC3 maps; `learned` 255 where the
+  // pixel has its own statistics (elsewhere the single model is used).
+  cv::Mat meanMap, varianceMap;
+  cv::Mat1b learned;
+  bool valid = false;
+
+  // Learn a per-pixel (and the single) model from images of floor only, e.g.
+  // Clarke's floor data set; `region` (8U, 255 = use) limits which pixels are
+  // floor in every image (empty = all). Returns an error message or "".
+  std::string learnFromImages(const std::vector<cv::Mat>& bgrImages, const cv::Mat1b& region, Space s);
+  // cv::FileStorage YAML/JSON; error message or "".
+  std::string save(const std::string& path) const;
+  std::string load(const std::string& path);
+};
+
+// Converts a BGR 8UC3 image to the model's component space as CV_32FC3 in
+// [0,1] (RGB: B,G,R; HS: H/180 (circular), S/255, 0).
+void toModelSpace(const cv::Mat& bgr, ColourFloorModel::Space s, cv::Mat& out32f3);
+
+// Clarke ch. 5, eq. 5.1: D = sum_i (p_i - m_i)^2 / (2 v_i^2 + 1), learned at run
+// time from a safe region (bottom band or a trapezoid in front of the robot)
+// with an adaptation rate; a safe region that the current model mostly calls
+// obstacle (something fills it) does not update the model.
+//
+// Evidence from D (documented choice, not in the thesis): a linear ramp
+// centred on the threshold t of half-width r*t — 0 for D <= t(1-r), 1 for
+// D >= t(1+r), 0.5 at D = t — so that thresholding the evidence at 0.5
+// reproduces Clarke's hard threshold, and r = 0 is exactly that threshold.
+class ColourDetector final : public Detector {
+ public:
+  std::string name() const override { return "colour"; }
+  void detect(const DetectorInput& in, Evidence& out) override;
+  void reset() override;
+  static std::vector<ParamSpec> params();
+
+  const ColourFloorModel& model() const { return model_; }
+  // A model learned offline (learnFromImages / load): used as the starting
+  // model; with colour.adapt_rate = 0 it is never changed at run time.
+  void setModel(const ColourFloorModel& m) { model_ = m; prior_ = m; }
+  // The safe region used for learning at run time for an image of this size.
+  static cv::Mat1b safeRegion(const cv::Size& size, const ParamValues& p, const cv::Mat* floorVisible);
+
+ private:
+  ColourFloorModel model_, prior_;
+  cv::Mat space_, region_, work_;
+  cv::Size regionSize_;
+  std::vector<double> regionKey_;
+  cv::Rect regionBox_;
+};
+
+// Clarke ch. 6: N passes of a 3x3 Gaussian blur, Canny, then per column the
+// lowest edge pixel and everything above it is obstacle (evidence 1).
+class EdgeDetector final : public Detector {
+ public:
+  std::string name() const override { return "edge"; }
+  void detect(const DetectorInput& in, Evidence& out) override;
+  static std::vector<ParamSpec> params();
+  const cv::Mat1b& edges() const { return edges_; }  // the Canny output of the last frame
+
+ private:
+  cv::Mat blurA_, blurB_;
+  cv::Mat1b edges_, filled_;
+};
+
+// Clarke ch. 7: |grey_t - grey_{t-1}| > threshold -> evidence 1; 0 for the first frame.
+class TemporalDetector final : public Detector {
+ public:
+  std::string name() const override { return "temporal"; }
+  void detect(const DetectorInput& in, Evidence& out) override;
+  static std::vector<ParamSpec> params();
+
+ private:
+  cv::Mat1b diff_;
+};
+
+}  // namespace sightline

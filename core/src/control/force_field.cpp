@@ -1,0 +1,125 @@
+// Clarke (seed 003) ch. 8: virtual force field from the obstacle intensity
+// image and the drive law built on it.
+#include "sightline/control/force_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sightline {
+namespace {
+
+// Per-pixel force weights for one camera: w = -(cos th, sin th) / d^3 divided
+// by the number of floor pixels, and the pixel's floor range (inf where none).
+struct ForceTables {
+  CameraModel camera;
+  double minDistance = -1;
+  cv::Mat1f wx, wy, range;
+  bool valid = false;
+};
+
+const ForceTables& tablesFor(const AnalyticGroundModel& ground, double minDistance) {
+  thread_local ForceTables t;
+  if (t.valid && t.minDistance == minDistance && t.camera == ground.camera()) return t;
+  const int W = ground.width(), H = ground.height();
+  t.wx.create(H, W);
+  t.wy.create(H, W);
+  t.range.create(H, W);
+  size_t floorPixels = 0;
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) floorPixels += ground.seesFloor(u, v);
+  // Dividing by the floor pixel count makes the force independent of the image
+  // resolution (a documented choice; Clarke sums over the 424x240 image).
+  const double norm = floorPixels ? 1.0 / static_cast<double>(floorPixels) : 0.0;
+  for (int v = 0; v < H; ++v) {
+    float* wx = t.wx.ptr<float>(v);
+    float* wy = t.wy.ptr<float>(v);
+    float* r = t.range.ptr<float>(v);
+    for (int u = 0; u < W; ++u) {
+      if (!ground.seesFloor(u, v)) {
+        wx[u] = wy[u] = 0;
+        r[u] = std::numeric_limits<float>::infinity();
+        continue;
+      }
+      const FloorPoint p = ground.floorAtPixel(u, v);
+      const double d = std::max(p.range_m(), minDistance);  // eq. 8.2 distance map, clamped away from 0
+      const double th = p.bearing_rad();                    // eq. 8.3 angle map
+      const double mag = norm / (d * d * d);                // I / d^3 per unit intensity
+      wx[u] = static_cast<float>(-std::cos(th) * mag);      // repulsive: away from the pixel
+      wy[u] = static_cast<float>(-std::sin(th) * mag);
+      r[u] = static_cast<float>(p.range_m());
+    }
+  }
+  t.camera = ground.camera();
+  t.minDistance = minDistance;
+  t.valid = true;
+  return t;
+}
+
+}  // namespace
+
+double ForceResult::magnitude() const { return std::hypot(fx, fy); }
+
+ForceResult ForceField::resultant(const cv::Mat1f& intensity, const AnalyticGroundModel& ground,
+                                  const ParamValues& params) {
+  ForceResult f;
+  if (intensity.empty() || intensity.cols != ground.width() || intensity.rows != ground.height()) return f;
+  const ForceTables& t = tablesFor(ground, params.get("force.min_distance_m"));
+  f.fx = intensity.dot(t.wx);
+  f.fy = intensity.dot(t.wy);
+  const float thr = static_cast<float>(params.get("force.intensity_threshold"));
+  float nearest = std::numeric_limits<float>::infinity();
+  for (int v = 0; v < intensity.rows; ++v) {
+    const float* i = intensity.ptr<float>(v);
+    const float* r = t.range.ptr<float>(v);
+    for (int u = 0; u < intensity.cols; ++u) nearest = std::min(nearest, i[u] >= thr ? r[u] : nearest);
+  }
+  f.nearestObstacle_m = std::isfinite(nearest) ? nearest : 0.0;
+  return f;
+}
+
+Twist forceToCommand(const ForceResult& force, const ParamValues& p) {
+  Twist t;
+  const double stop = p.get("force.stop_distance_m");
+  if (force.nearestObstacle_m > 0 && force.nearestObstacle_m < stop) {
+    // Too close: stop and rotate on the spot toward the side the force pushes to.
+    t.v_mps = 0;
+    t.w_radps = (force.fy >= 0 ? 1.0 : -1.0) * p.get("force.rotate_speed_radps");
+    return t;
+  }
+  const double maxW = p.get("force.max_turn_radps");
+  t.v_mps = p.get("force.cruise_speed_mps");
+  t.w_radps = std::clamp(p.get("force.steer_gain") * force.fy, -maxW, maxW);
+  return t;
+}
+
+double brakeScale(const ForceResult& force, const ParamValues& p) {
+  if (!(force.nearestObstacle_m > 0)) return 1.0;
+  const double stop = p.get("force.stop_distance_m"), slow = p.get("force.slow_distance_m");
+  if (slow <= stop) return force.nearestObstacle_m < stop ? 0.0 : 1.0;
+  return std::clamp((force.nearestObstacle_m - stop) / (slow - stop), 0.0, 1.0);
+}
+
+std::vector<ParamSpec> controlParams() {
+  const std::string g = "Force field (Clarke ch. 8)";
+  return {
+      {"force.min_distance_m", "Minimum distance", "m", ParamType::Double, 0.05, 0.005, 1.0, 0.005,
+       "Floor distances are clamped to at least this before I / d^3, so near pixels cannot blow up.", g, {}},
+      {"force.intensity_threshold", "Obstacle intensity", "", ParamType::Double, 0.5, 0.01, 1.0, 0.01,
+       "Pixels at or above this intensity count for the nearest-obstacle distance.", g, {}},
+      {"force.cruise_speed_mps", "Cruise speed", "m/s", ParamType::Double, 0.15, 0.0, 1.0, 0.01,
+       "Clarke's robot always tries to drive ahead at a fixed speed.", g, {}},
+      {"force.steer_gain", "Steering gain", "rad/s per unit", ParamType::Double, 0.5, 0.0, 10.0, 0.05,
+       "Turn rate per unit of the force's lateral component (force in 1/m^3 per floor pixel).", g, {}},
+      {"force.max_turn_radps", "Maximum turn rate", "rad/s", ParamType::Double, 1.0, 0.0, 5.0, 0.05,
+       "Steering is clamped to this turn rate.", g, {}},
+      {"force.stop_distance_m", "Stop distance", "m", ParamType::Double, 0.2, 0.0, 2.0, 0.01,
+       "Closer than this to an obstacle the robot stops and rotates on the spot.", g, {}},
+      {"force.rotate_speed_radps", "Rotate speed", "rad/s", ParamType::Double, 0.6, 0.0, 5.0, 0.05,
+       "Turn rate while rotating on the spot.", g, {}},
+      {"force.slow_distance_m", "Brake from", "m", ParamType::Double, 0.6, 0.0, 5.0, 0.05,
+       "Assisted mode: forward speed scales from 1 at this distance down to 0 at the stop distance.", g, {}},
+  };
+}
+
+}  // namespace sightline

@@ -1,0 +1,78 @@
+#include "sightline/mapping/occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sightline {
+
+OccupancyGrid::OccupancyGrid(double size_m, double resolution_m) : size_(size_m), res_(resolution_m) {
+  if (!(size_m > 0) || !(resolution_m > 0) || size_m / resolution_m > 10000)
+    throw std::invalid_argument("occupancy grid: size and resolution must be positive (at most 10000 cells a side)");
+  const int n = std::max(1, static_cast<int>(std::lround(size_m / resolution_m)));
+  size_ = n * resolution_m;
+  cells_.create(n, n);
+  clear();
+}
+
+bool OccupancyGrid::cellOf(double x_m, double y_m, int& row, int& col) const {
+  if (cells_.empty()) return false;
+  const double half = size_ / 2;
+  const double r = std::floor((half - x_m) / res_), c = std::floor((half - y_m) / res_);
+  if (!(r >= 0 && r < cells_.rows && c >= 0 && c < cells_.cols)) return false;
+  row = static_cast<int>(r);
+  col = static_cast<int>(c);
+  return true;
+}
+
+void OccupancyGrid::cellCentre(int row, int col, double& x_m, double& y_m) const {
+  x_m = size_ / 2 - (row + 0.5) * res_;
+  y_m = size_ / 2 - (col + 0.5) * res_;
+}
+
+OccupancyGrid::Cell OccupancyGrid::at(double x_m, double y_m) const {
+  int r, c;
+  if (!cellOf(x_m, y_m, r, c)) return Unknown;
+  return static_cast<Cell>(cells_(r, c));
+}
+
+void OccupancyGrid::clear() {
+  if (!cells_.empty()) cells_.setTo(Unknown);
+}
+
+void OccupancyGrid::integrate(const std::vector<FloorContact>& contacts) {
+  if (cells_.empty()) return;
+  // Free space first, then obstacles, so that a ray of one column passing
+  // through the contact cell of its neighbour cannot erase that obstacle.
+  for (const auto& c : contacts) {
+    const double dx = c.point.x_m - c.nearest.x_m, dy = c.point.y_m - c.nearest.y_m;
+    const double len = std::hypot(dx, dy);
+    // Sample the segment at a quarter cell: every cell it crosses is marked.
+    const int steps = std::max(1, static_cast<int>(std::ceil(len / (0.25 * res_))));
+    int endRow = -1, endCol = -1;
+    if (c.hit) cellOf(c.point.x_m, c.point.y_m, endRow, endCol);
+    for (int i = 0; i <= steps; ++i) {
+      const double t = static_cast<double>(i) / steps;
+      int r, col;
+      if (!cellOf(c.nearest.x_m + t * dx, c.nearest.y_m + t * dy, r, col)) continue;
+      if (r == endRow && col == endCol) continue;  // the contact cell itself is not free
+      cells_(r, col) = Free;  // new evidence of free space replaces what was there
+    }
+  }
+  for (const auto& c : contacts) {
+    int r, col;
+    if (c.hit && cellOf(c.point.x_m, c.point.y_m, r, col)) cells_(r, col) = Occupied;
+  }
+}
+
+std::vector<ParamSpec> mappingParams() {
+  const std::string g = "Local map";
+  return {
+      {"map.size_m", "Map size", "m", ParamType::Double, 6.0, 1.0, 40.0, 0.5,
+       "Side of the square robot-centred bird's-eye grid.", g, {}},
+      {"map.resolution_m", "Cell size", "m", ParamType::Double, 0.02, 0.005, 0.5, 0.005,
+       "Side of one grid cell.", g, {}},
+  };
+}
+
+}  // namespace sightline

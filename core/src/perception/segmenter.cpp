@@ -1,0 +1,318 @@
+// Runs the enabled detectors, fuses them (Clarke, seed 003, ch. 8, eq. 8.1)
+// and extracts the per-column floor contacts.
+#include "sightline/perception/segmenter.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sightline/perception/detectors.hpp"
+
+namespace sightline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+struct ObstacleSegmenter::Impl {
+  ColourDetector colour;
+  EdgeDetector edge;
+  TemporalDetector temporal;
+  // name, detector, enable key, weight key
+  struct Slot {
+    Detector* det;
+    std::string enableKey, weightKey;
+  };
+  std::vector<Slot> slots;
+
+  cv::Mat1b gray, previousGray;
+  Frame previous;
+  bool havePrevious = false;
+  cv::Mat bgr;  // converted input when the frame is not BGR
+  // Per camera: where pixels see the floor.
+  CameraModel camera;
+  bool haveCamera = false;
+  cv::Mat1b floorVisible, notFloor;
+  std::vector<int> contactRows;  // scratch for column-median fusion
+
+  Impl() {
+    slots = {{&colour, "colour.enabled", "fusion.w_colour"},
+             {&edge, "edge.enabled", "fusion.w_edge"},
+             {&temporal, "temporal.enabled", "fusion.w_temporal"}};
+  }
+
+  void updateFloorMasks(const AnalyticGroundModel& ground) {
+    if (haveCamera && camera == ground.camera() && floorVisible.cols == ground.width() &&
+        floorVisible.rows == ground.height())
+      return;
+    camera = ground.camera();
+    haveCamera = true;
+    floorVisible.create(ground.height(), ground.width());
+    for (int v = 0; v < ground.height(); ++v) {
+      uchar* f = floorVisible.ptr<uchar>(v);
+      for (int u = 0; u < ground.width(); ++u) f[u] = ground.seesFloor(u, v) ? 255 : 0;
+    }
+    cv::bitwise_not(floorVisible, notFloor);
+    // A new camera invalidates what was learned about the image.
+    colour.reset();
+    havePrevious = false;
+  }
+};
+
+ObstacleSegmenter::ObstacleSegmenter() : impl_(std::make_unique<Impl>()) {}
+ObstacleSegmenter::~ObstacleSegmenter() = default;
+
+std::vector<std::string> ObstacleSegmenter::detectorNames() const {
+  std::vector<std::string> n;
+  for (const auto& s : impl_->slots) n.push_back(s.det->name());
+  return n;
+}
+
+void ObstacleSegmenter::reset() {
+  for (auto& s : impl_->slots) s.det->reset();
+  impl_->havePrevious = false;
+}
+
+void ObstacleSegmenter::process(const Frame& frame, const AnalyticGroundModel& ground, const ParamValues& params,
+                                SegmentationResult& out) {
+  Impl& m = *impl_;
+  if (frame.image.empty()) throw std::invalid_argument("segmenter: empty frame");
+  if (frame.image.cols != ground.width() || frame.image.rows != ground.height())
+    throw std::invalid_argument("segmenter: frame is " + std::to_string(frame.image.cols) + "x" +
+                                std::to_string(frame.image.rows) + " but the camera model is " +
+                                std::to_string(ground.width()) + "x" + std::to_string(ground.height()));
+  if (frame.image.depth() != CV_8U) throw std::invalid_argument("segmenter: frame is not 8-bit");
+  out.timings_ms.clear();
+
+  auto t0 = Clock::now();
+  // Bring the frame to BGR (cameras and files may give grey or BGRA).
+  const Frame* cur = &frame;
+  Frame converted;
+  if (frame.image.channels() != 3) {
+    const int code = frame.image.channels() == 1 ? cv::COLOR_GRAY2BGR : cv::COLOR_BGRA2BGR;
+    cv::cvtColor(frame.image, m.bgr, code);
+    converted = frame;
+    converted.image = m.bgr;
+    cur = &converted;
+  }
+  // Grey as in Li et al. eq. 1 (0.299 R + 0.587 G + 0.114 B), which is OpenCV's.
+  cv::cvtColor(cur->image, m.gray, cv::COLOR_BGR2GRAY);
+  m.updateFloorMasks(ground);
+  out.timings_ms.emplace_back("grey", msSince(t0));
+
+  DetectorInput in;
+  in.frame = cur;
+  in.gray = &m.gray;
+  in.previous = m.havePrevious ? &m.previous : nullptr;
+  in.previousGray = m.havePrevious ? &m.previousGray : nullptr;
+  in.ground = &ground;
+  in.floorVisible = &m.floorVisible;
+  in.params = &params;
+
+  // Detectors; `out.evidence` keeps its buffers between frames when reused.
+  size_t n = 0;
+  std::vector<double> weights;
+  for (auto& s : m.slots) {
+    if (!params.getBool(s.enableKey)) continue;
+    t0 = Clock::now();
+    if (out.evidence.size() <= n) out.evidence.emplace_back();
+    out.evidence[n].first = s.det->name();
+    s.det->detect(in, out.evidence[n].second);
+    weights.push_back(params.get(s.weightKey));
+    out.timings_ms.emplace_back(s.det->name(), msSince(t0));
+    ++n;
+  }
+  out.evidence.resize(n);
+
+  t0 = Clock::now();
+  const double threshold = params.get("fusion.threshold");
+  const int minRun = params.getInt("contacts.min_run_px");
+  const double maxRange = params.get("contacts.max_range_m");
+  out.intensity.create(m.gray.size());
+  if (params.getInt("fusion.mode") == 0) {
+    // Eq. 8.1, I = sum_k w_k E_k, divided by the sum of the enabled weights when
+    // normalising so that I stays in [0,1] whichever detectors are enabled.
+    double wsum = 0;
+    for (double w : weights) wsum += w;
+    const double norm = (params.getBool("fusion.normalise") && wsum > 0) ? 1.0 / wsum : 1.0;
+    if (n == 0) out.intensity.setTo(0);
+    for (size_t k = 0; k < n; ++k) {
+      if (k == 0) out.evidence[0].second.map.convertTo(out.intensity, CV_32F, weights[0] * norm);
+      else cv::scaleAdd(out.evidence[k].second.map, weights[k] * norm, out.intensity, out.intensity);
+    }
+    if (norm == 1.0 && n > 1) cv::min(out.intensity, 1.0, out.intensity);
+    cv::compare(out.intensity, threshold, out.obstacleMask, cv::CMP_GE);
+  } else {
+    // Column-wise median of the detectors' contact rows (Lorigo et al.): each
+    // detector's evidence thresholded gives a contact row per column; the
+    // median row over the detectors is the fused contact, obstacle above it.
+    const int W = m.gray.cols, H = m.gray.rows;
+    std::vector<std::vector<int>> rows(n);
+    cv::Mat1b det;
+    for (size_t k = 0; k < n; ++k) {
+      cv::compare(out.evidence[k].second.map, threshold, det, cv::CMP_GE);
+      cv::bitwise_or(det, m.notFloor, det);
+      rows[k] = contactRowsPerColumn(det, ground, minRun);
+    }
+    out.obstacleMask.create(H, W);
+    out.obstacleMask.setTo(0);
+    out.intensity.setTo(0);
+    std::vector<int> r(n);
+    for (int u = 0; u < W; ++u) {
+      if (n == 0) break;
+      for (size_t k = 0; k < n; ++k) r[k] = rows[k][u];  // -1 = none up to the horizon
+      std::sort(r.begin(), r.end());
+      // Median of the rows; "none" (-1) sorts first and counts as the farthest;
+      // of two middle rows the nearer (larger) one, to err on the safe side.
+      const int med = (n % 2 == 1) ? r[n / 2] : std::max(r[n / 2 - 1], r[n / 2]);
+      if (med >= 0) {
+        out.obstacleMask(cv::Rect(u, 0, 1, med + 1)).setTo(255);
+        out.intensity(cv::Rect(u, 0, 1, med + 1)).setTo(1.0f);
+      }
+    }
+  }
+  cv::bitwise_or(out.obstacleMask, m.notFloor, out.obstacleMask);
+  out.timings_ms.emplace_back("fusion", msSince(t0));
+
+  t0 = Clock::now();
+  out.contacts = extractContacts(out.obstacleMask, ground, maxRange, minRun);
+  out.timings_ms.emplace_back("contacts", msSince(t0));
+
+  // Keep this frame for the time derivative (swap: no copy, no allocation).
+  std::swap(m.previousGray, m.gray);
+  m.previous.t_s = cur->t_s;
+  m.previous.seq = cur->seq;
+  m.previous.odomPose = cur->odomPose;
+  m.previous.image = cur->image;  // shares the caller's buffer; detectors read only
+  m.havePrevious = true;
+}
+
+std::vector<int> contactRowsPerColumn(const cv::Mat1b& mask, const AnalyticGroundModel& ground, int minRun_px) {
+  const int W = mask.cols, H = mask.rows;
+  const std::vector<int>& horizon = ground.horizonRow();
+  minRun_px = std::max(1, minRun_px);
+  std::vector<int> contact(W, -1), run(W, 0), start(W, -1);
+  std::vector<char> done(W, 0);
+  int open = 0, top = H;
+  for (int u = 0; u < W; ++u) {
+    if (horizon[u] >= H) done[u] = 1;  // the column never sees the floor
+    else {
+      ++open;
+      top = std::min(top, horizon[u]);
+    }
+  }
+  // Row-major, bottom-up: the lowest run of >= minRun obstacle pixels per column.
+  for (int v = H - 1; v >= top && open > 0; --v) {
+    const uchar* mk = mask.ptr<uchar>(v);
+    for (int u = 0; u < W; ++u) {
+      if (done[u]) continue;
+      if (v < horizon[u]) {
+        // Reached the horizon: a run touching it continues into what is not floor.
+        if (run[u] > 0) contact[u] = start[u];
+        done[u] = 1;
+        --open;
+        continue;
+      }
+      if (mk[u]) {
+        if (run[u]++ == 0) start[u] = v;
+        if (run[u] >= minRun_px) {
+          contact[u] = start[u];
+          done[u] = 1;
+          --open;
+        }
+      } else {
+        run[u] = 0;
+      }
+    }
+  }
+  for (int u = 0; u < W; ++u)
+    if (!done[u] && run[u] > 0) contact[u] = start[u];  // the run reaches the top of the image
+  return contact;
+}
+
+std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const AnalyticGroundModel& ground,
+                                          double maxRange_m) {
+  return extractContacts(obstacleMask, ground, maxRange_m, 1);
+}
+
+std::vector<FloorContact> extractContacts(const cv::Mat1b& mask, const AnalyticGroundModel& ground,
+                                          double maxRange_m, int minRun_px) {
+  std::vector<FloorContact> contacts;
+  if (mask.empty() || mask.cols != ground.width() || mask.rows != ground.height()) return contacts;
+  const int W = mask.cols, H = mask.rows;
+  const std::vector<int> rows = contactRowsPerColumn(mask, ground, minRun_px);
+  const std::vector<int>& horizon = ground.horizonRow();
+  contacts.reserve(W);
+  for (int u = 0; u < W; ++u) {
+    if (horizon[u] >= H) continue;
+    FloorContact c;
+    c.column = u;
+    c.nearest = ground.floorAtPixel(u, H - 1);
+    if (c.nearest.range_m() > maxRange_m) continue;  // nothing of this column lies within range
+    if (rows[u] >= 0) {
+      const FloorPoint p = ground.floorAtPixel(u, rows[u]);
+      if (p.range_m() <= maxRange_m) {
+        c.row = rows[u];
+        c.point = p;
+        c.hit = true;
+        contacts.push_back(c);
+        continue;
+      }
+    }
+    // Free up to the maximum range: the highest row still within it (range
+    // grows toward the horizon), binary search.
+    int lo = H - 1, hi = horizon[u];  // range(lo) <= max; find the smallest row with range <= max
+    while (hi < lo) {
+      const int mid = (lo + hi) / 2;
+      if (ground.floorAtPixel(u, mid).range_m() <= maxRange_m) lo = mid;
+      else hi = mid + 1;
+    }
+    const FloorPoint p = ground.floorAtPixel(u, lo);
+    const double b = p.bearing_rad();
+    c.row = lo;
+    c.point = {maxRange_m * std::cos(b), maxRange_m * std::sin(b)};
+    c.hit = false;
+    contacts.push_back(c);
+  }
+  return contacts;
+}
+
+std::vector<ParamSpec> perceptionParams() {
+  std::vector<ParamSpec> s;
+  for (auto&& v : {ColourDetector::params(), EdgeDetector::params(), TemporalDetector::params()})
+    s.insert(s.end(), v.begin(), v.end());
+  const std::string g = "Fusion (Clarke ch. 8)";
+  s.push_back({"fusion.mode", "Fusion", "", ParamType::Choice, 0, 0, 1, 1,
+               "Weighted sum of the evidence maps and a threshold (Clarke eq. 8.1), or the column-wise median "
+               "of each detector's contact row (Lorigo et al.).",
+               g, {"weighted_sum", "column_median"}});
+  s.push_back({"fusion.w_colour", "Weight colour", "", ParamType::Double, 0.6, 0, 1, 0.05,
+               "alpha in I = alpha C + beta E + gamma D (eq. 8.1).", g, {}});
+  s.push_back({"fusion.w_edge", "Weight edge", "", ParamType::Double, 0.3, 0, 1, 0.05,
+               "beta in I = alpha C + beta E + gamma D (eq. 8.1).", g, {}});
+  s.push_back({"fusion.w_temporal", "Weight time derivative", "", ParamType::Double, 0.1, 0, 1, 0.05,
+               "gamma in I = alpha C + beta E + gamma D (eq. 8.1).", g, {}});
+  s.push_back({"fusion.normalise", "Normalise weights", "", ParamType::Bool, 1, 0, 1, 1,
+               "Divide I by the sum of the enabled detectors' weights, so I stays in [0,1].", g, {}});
+  s.push_back({"fusion.threshold", "Obstacle threshold", "", ParamType::Double, 0.5, 0.01, 1.0, 0.01,
+               "A pixel with fused intensity I at or above this is obstacle (also each detector's cut-off in "
+               "column-median fusion).",
+               g, {}});
+  s.push_back({"fusion.view", "Shown evidence", "", ParamType::Choice, 0, 0, 3, 1,
+               "What the segmentation pane shows: the fused mask or one detector's evidence.", g,
+               {"fused", "colour", "edge", "temporal"}});
+  const std::string gc = "Floor contacts";
+  s.push_back({"contacts.max_range_m", "Maximum range", "m", ParamType::Double, 3.0, 0.1, 20.0, 0.1,
+               "Contacts farther than this are reported as free rays ending at this range.", gc, {}});
+  s.push_back({"contacts.min_run_px", "Minimum obstacle run", "px", ParamType::Int, 3, 1, 50, 1,
+               "A contact needs this many obstacle pixels in a row up the column (ignores specks).", gc, {}});
+  return s;
+}
+
+}  // namespace sightline

@@ -1,0 +1,44 @@
+#pragma once
+// Synthetic frames whose answer is known: a uniform (slightly noisy) floor and
+// coloured blocks drawn with cv::rectangle.
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sightline/common/params.hpp"
+#include "sightline/geometry/ground_model.hpp"
+#include "sightline/perception/segmenter.hpp"
+
+namespace sightline::test {
+
+inline CameraModel testCamera(int w = 320, int h = 240, double pitch_deg = 30.0) {
+  Mount m;
+  m.height_m = 0.2;
+  m.pitch_deg = pitch_deg;
+  return CameraModel::withFov(w, h, 60.0, m);
+}
+
+inline cv::Mat floorImage(int w = 320, int h = 240, cv::Scalar bgr = {110, 120, 130}, double noise = 2.0,
+                          int seed = 1) {
+  cv::Mat img(h, w, CV_8UC3, bgr);
+  if (noise > 0) {
+    cv::Mat n(h, w, CV_16SC3);
+    cv::RNG rng(seed);
+    rng.fill(n, cv::RNG::NORMAL, 0, noise);
+    cv::Mat s;
+    img.convertTo(s, CV_16SC3);
+    s += n;
+    s.convertTo(img, CV_8UC3);
+  }
+  return img;
+}
+
+struct PerceptionParams {
+  ParamTable table{perceptionParams()};
+  ParamValues values{&table};
+  void set(const std::string& k, double v) {
+    const std::string e = values.set(k, v);
+    if (!e.empty()) throw std::runtime_error(e);
+  }
+};
+
+}  // namespace sightline::test
