@@ -3,6 +3,7 @@
 // and health. Implementations: the simulator directly (sim::DirectSimLink),
 // and protocol codecs over transports (ARCOS, line protocol, rosbridge).
 // Thread-safe: any thread may call any method.
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -23,6 +24,17 @@ struct RobotStatus {
   bool stalled = false;
   bool bumped = false;
   int collisions = 0;          // simulator only
+  // Added with the link layer (issue 3):
+  std::string robotClass, robotSubclass;  // from the ARCOS SYNC2 reply
+  bool estopped = false;
+  bool odometryStale = true;   // no odometry within the lost timeout: velocity is reported as zero
+  // Incremented each time the link becomes Connected (first connect and every
+  // reconnection). A change means "forget commands": nothing moves until the
+  // operator or the autonomous mode commands again (see Arbiter::forgetCommands).
+  std::uint64_t connectEpoch = 0;
+  int reconnects = 0;          // successful reconnections after a loss
+  std::string detail;          // protocol phase, e.g. "arcos ready"
+  std::string link;            // the link URI / description
 };
 
 class RobotLink {
@@ -33,6 +45,8 @@ class RobotLink {
   virtual void sendVelocity(const Twist& cmd) = 0;
   virtual std::optional<Odometry> latestOdometry() const = 0;
   virtual RobotStatus status() const = 0;
+  // Stop at maximum deceleration (ARCOS ESTOP); the default sends zero velocity.
+  virtual void estop() { sendVelocity(Twist{}); }
 };
 
 }  // namespace sightline

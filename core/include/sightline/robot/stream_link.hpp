@@ -1,0 +1,72 @@
+#pragma once
+// A RobotLink made of a protocol session over a transport, with link health:
+// "lost" after `lostTimeout_s` without a packet, reconnection by itself with
+// backoff, zero velocity held while lost, and nothing moving after a
+// reconnection until commanded again.
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "sightline/robot/protocol_session.hpp"
+#include "sightline/robot/robot_link.hpp"
+#include "sightline/robot/transport.hpp"
+
+namespace sightline::robot {
+
+struct LinkOptions {
+  double lostTimeout_s = 0.5;     // no packet for this long → Lost
+  double connectTimeout_s = 5.0;  // connect(): transport open + handshake
+  double tick_s = 0.02;           // session tick period (keep-alive, polling)
+  double reconnectMin_s = 0.1, reconnectMax_s = 2.0;  // backoff between reopen attempts
+  bool autoReconnect = true;
+  double closeGrace_s = 0.1;      // between beginClose and finishClose (ARCOS: ENABLE 0, ~100 ms, CLOSE)
+};
+
+class StreamRobotLink : public RobotLink {
+ public:
+  StreamRobotLink(std::unique_ptr<Transport> transport, std::unique_ptr<ProtocolSession> session,
+                  LinkOptions options = {});
+  ~StreamRobotLink() override;
+
+  bool connect(std::string& error) override;
+  void disconnect() override;
+  void sendVelocity(const Twist& cmd) override;
+  void estop() override;
+  // Timestamped (steady clock). When stale (older than the lost timeout) the
+  // pose is the last known one and the velocity is zero.
+  std::optional<Odometry> latestOdometry() const override;
+  RobotStatus status() const override;
+
+  const LinkOptions& options() const { return opt_; }
+
+ private:
+  void run();
+  void flush();
+  bool reopen(double now, std::string& error);
+
+  std::unique_ptr<Transport> transport_;
+  std::unique_ptr<ProtocolSession> session_;
+  LinkOptions opt_;
+
+  mutable std::mutex m_;      // session_, state fields
+  std::mutex writeM_;         // keeps packets in order across threads
+  std::condition_variable cv_;
+  std::thread worker_;
+  bool stop_ = false;
+  std::atomic<bool> dropped_{false};  // set by the transport's I/O thread
+  std::string dropReason_;
+
+  LinkState state_ = LinkState::Disconnected;
+  std::string error_;
+  std::uint64_t epoch_ = 0;
+  int reconnects_ = 0;
+  bool everConnected_ = false;
+  bool failed_ = false;  // gave up (autoReconnect off)
+  bool transportOpen_ = false;
+  double nextAttempt_ = 0, backoff_ = 0, attemptStart_ = 0;
+};
+
+}  // namespace sightline::robot

@@ -1,0 +1,205 @@
+#include "sightline/robot/arcos_client.hpp"
+
+#include <cmath>
+
+namespace sightline::robot {
+
+using namespace arcos;
+
+const char* toString(ArcosClientSession::Phase p) {
+  switch (p) {
+    case ArcosClientSession::Phase::Idle: return "idle";
+    case ArcosClientSession::Phase::Sync0: return "sync0";
+    case ArcosClientSession::Phase::Sync1: return "sync1";
+    case ArcosClientSession::Phase::Sync2: return "sync2";
+    case ArcosClientSession::Phase::Opening: return "opening";
+    case ArcosClientSession::Phase::Ready: return "ready";
+    case ArcosClientSession::Phase::Closing: return "closing";
+  }
+  return "?";
+}
+
+ArcosClientSession::ArcosClientSession(ArcosClientConfig cfg) : cfg_(cfg) {}
+
+void ArcosClientSession::send(Bytes b, double now_s) {
+  out_.push_back(std::move(b));
+  lastSent_ = now_s;
+}
+
+void ArcosClientSession::start(double now_s) {
+  rx_.reset();
+  integ_.reset();
+  sip_.reset();
+  odom_.reset();
+  out_.clear();
+  info_ = {};
+  cmd_ = {};
+  sentMotion_ = false;
+  lastPacket_ = -1;
+  restarts_ = 0;
+  phase_ = Phase::Sync0;
+  phaseStart_ = now_s;
+  send(encodeCommand(SYNC0), now_s);
+}
+
+void ArcosClientSession::restartSync(double now_s) {
+  ++restarts_;
+  rx_.reset();
+  phase_ = Phase::Sync0;
+  phaseStart_ = now_s;
+  send(encodeCommand(SYNC0), now_s);
+}
+
+void ArcosClientSession::onBytes(const std::uint8_t* p, std::size_t n, double now_s) {
+  std::vector<Packet> pk;
+  rx_.feed(p, n, pk);
+  for (const auto& k : pk) onPacket(k, now_s);
+}
+
+void ArcosClientSession::onPacket(const Packet& p, double now_s) {
+  const bool isSip = p.type == kSipStopped || p.type == kSipMoving;
+  switch (phase_) {
+    case Phase::Idle:
+    case Phase::Closing: return;
+    case Phase::Sync0:
+    case Phase::Sync1:
+    case Phase::Sync2: {
+      if (isSip) {
+        // Still open from an earlier client: close it and start over.
+        send(encodeCommand(CLOSE), now_s);
+        restartSync(now_s);
+        return;
+      }
+      const std::uint8_t expect = phase_ == Phase::Sync0 ? SYNC0 : phase_ == Phase::Sync1 ? SYNC1 : SYNC2;
+      if (p.type != expect) {  // out of order reply
+        restartSync(now_s);
+        return;
+      }
+      lastPacket_ = now_s;
+      if (phase_ == Phase::Sync0) {
+        phase_ = Phase::Sync1;
+        phaseStart_ = now_s;
+        send(encodeCommand(SYNC1), now_s);
+      } else if (phase_ == Phase::Sync1) {
+        phase_ = Phase::Sync2;
+        phaseStart_ = now_s;
+        send(encodeCommand(SYNC2), now_s);
+      } else {
+        info_ = parseSync2(p).value_or(SyncInfo{"?", "", ""});
+        factors_ = factorsForSubclass(info_.subclass);
+        phase_ = Phase::Opening;
+        phaseStart_ = now_s;
+        send(encodeCommand(OPEN), now_s);
+        send(encodeInt(ENABLE, 1), now_s);
+        if (cfg_.maxAccel_mmps2 > 0) {
+          send(encodeInt(SETA, cfg_.maxAccel_mmps2), now_s);
+          send(encodeInt(SETA, -cfg_.maxAccel_mmps2), now_s);
+        }
+        if (cfg_.maxVel_mmps > 0) send(encodeInt(SETV, cfg_.maxVel_mmps), now_s);
+        if (cfg_.maxRotVel_degps > 0) send(encodeInt(SETRV, cfg_.maxRotVel_degps), now_s);
+      }
+      return;
+    }
+    case Phase::Opening:
+    case Phase::Ready: {
+      if (!isSip) {
+        if (p.type == SYNC0 || p.type == SYNC1 || p.type == SYNC2) return;  // late sync echoes
+        lastPacket_ = now_s;  // config and other packets still show the robot is alive
+        return;
+      }
+      const auto sip = decodeSip(p);
+      if (!sip) return;
+      lastPacket_ = now_s;
+      sip_ = sip;
+      odom_ = integ_.update(*sip, factors_, now_s);
+      if (phase_ == Phase::Opening) phase_ = Phase::Ready;
+      return;
+    }
+  }
+}
+
+void ArcosClientSession::sendMotion(double now_s) {
+  if (cfg_.useVel2) {
+    // Wheel speeds from (v, w): w = (r - l)/2 * DiffConvFactor (ARIA).
+    const double v = cmd_.v_mps * 1000.0, half = cmd_.w_radps / factors_.diff;
+    const double div = factors_.vel2Divisor * factors_.vel;
+    send(encodeVel2(static_cast<int>(std::lround((v + half) / div)), static_cast<int>(std::lround((v - half) / div))),
+         now_s);
+  } else {
+    send(encodeInt(VEL, static_cast<int>(std::lround(cmd_.v_mps * 1000.0))), now_s);
+    send(encodeInt(RVEL, static_cast<int>(std::lround(cmd_.w_radps * 180.0 / M_PI))), now_s);
+  }
+  sentMotion_ = true;
+}
+
+void ArcosClientSession::setCommand(const Twist& cmd, double now_s) {
+  if (phase_ != Phase::Ready && phase_ != Phase::Opening) return;
+  if (!std::isfinite(cmd.v_mps) || !std::isfinite(cmd.w_radps)) return;
+  const bool changed = !(cmd == cmd_) || !sentMotion_;
+  cmd_ = cmd;
+  if (changed) sendMotion(now_s);
+}
+
+void ArcosClientSession::estop(double now_s) {
+  cmd_ = {};
+  if (phase_ == Phase::Ready || phase_ == Phase::Opening) send(encodeCommand(ESTOP), now_s);
+}
+
+void ArcosClientSession::tick(double now_s) {
+  switch (phase_) {
+    case Phase::Sync0:
+    case Phase::Sync1:
+    case Phase::Sync2:
+      if (now_s - phaseStart_ > cfg_.syncTimeout_s) restartSync(now_s);
+      return;
+    case Phase::Opening:
+    case Phase::Ready:
+      if (now_s - lastSent_ >= cfg_.keepAlive_s) {
+        // ARIA repeats the motion command while moving and sends PULSE otherwise.
+        if (cmd_.v_mps != 0 || cmd_.w_radps != 0)
+          sendMotion(now_s);
+        else
+          send(encodeCommand(PULSE), now_s);
+      }
+      return;
+    default: return;
+  }
+}
+
+void ArcosClientSession::beginClose(double now_s) {
+  if (phase_ == Phase::Idle || phase_ == Phase::Closing) return;
+  if (phase_ == Phase::Ready || phase_ == Phase::Opening) {
+    cmd_ = {};
+    sendMotion(now_s);
+    send(encodeInt(ENABLE, 0), now_s);
+  }
+  phase_ = Phase::Closing;
+}
+
+void ArcosClientSession::finishClose(double now_s) {
+  if (phase_ != Phase::Closing) return;
+  send(encodeCommand(CLOSE), now_s);
+  phase_ = Phase::Idle;
+}
+
+std::vector<Bytes> ArcosClientSession::takeOutgoing() {
+  std::vector<Bytes> o;
+  o.swap(out_);
+  return o;
+}
+
+void ArcosClientSession::fillStatus(RobotStatus& s) const {
+  s.robotName = info_.name;
+  s.robotClass = info_.robotClass;
+  s.robotSubclass = info_.subclass;
+  if (sip_) {
+    s.battery_v = sip_->battery_dV / 10.0;
+    s.motorsEnabled = sip_->motorsOn();
+    s.stalled = sip_->leftStall() || sip_->rightStall();
+    s.bumped = sip_->frontBumped() || sip_->rearBumped();
+    s.estopped = sip_->estopped();
+  }
+  s.detail = std::string("arcos ") + toString(phase_);
+}
+
+}  // namespace sightline::robot
