@@ -31,6 +31,8 @@ class SimRobot {
   int collisions_ = 0;
   double t_ = 0;
   std::mt19937_64 rng_;
+  double biasV_ = 0, biasW_ = 0;  // per-run odometry scale errors (wheel calibration)
+  void advance(double dt_s);
 };
 
 // True if a disc of `radius` at (x, y) overlaps any obstacle of the world.

@@ -34,6 +34,7 @@ class Simulation {
   SimRobot robot_;
   Renderer renderer_;
   std::uint64_t frameSeq_ = 0;
+  std::uint64_t seed_ = 1;  // selects the sensor-noise sequence of the frames
 };
 
 }  // namespace sightline::sim

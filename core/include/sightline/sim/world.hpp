@@ -13,7 +13,8 @@
 
 namespace sightline::sim {
 
-enum class FloorTexture { Plain, Tiles, Carpet, Checker };
+// Pattern: a patterned carpet (diamond lattice and dots over carpet noise).
+enum class FloorTexture { Plain, Tiles, Carpet, Checker, Pattern };
 
 struct Floor {
   FloorTexture texture = FloorTexture::Tiles;
@@ -49,6 +50,7 @@ struct Lighting {
   double ambient = 0.45, diffuse = 0.55;
   double brightness = 1.0;     // global gain (dim light < 1)
   bool shadows = true;         // soft contact shadows / cast shadows on the floor
+  double softness_m = 0.03;    // penumbra width of cast shadows on the floor
 };
 
 struct World {
@@ -82,5 +84,15 @@ std::optional<Scenario> builtinScenario(const std::string& name);
 std::optional<Scenario> loadScenario(const std::string& nameOrPath, std::string& error);
 std::optional<Scenario> parseScenarioJson(const std::string& text, std::string& error);
 std::string scenarioToJson(const Scenario& s);
+
+// The camera of the built-in scenarios: 640x480, 70 deg horizontal FOV, k1 = -0.05,
+// 0.20 m above the floor, pitched down 22 deg, 0.08 m ahead of the robot centre.
+CameraModel defaultSimCamera();
+// Clarke's ranging experiment (seed 003 sec. 9.1): five orange balls at bearings
+// -60, -30, 0, 30, 60 deg, each `distance_m` (horizontally) from the camera's optical
+// centre to the ball centre, seen by a wide-angle low camera. loadScenario also
+// accepts "ranging:<distance_m>", e.g. "ranging:0.25".
+Scenario rangingScenario(double distance_m);
+const char* floorTextureName(FloorTexture t);
 
 }  // namespace sightline::sim

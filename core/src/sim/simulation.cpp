@@ -1,0 +1,75 @@
+#include "sightline/sim/simulation.hpp"
+
+namespace sightline::sim {
+
+Simulation::Simulation(Scenario scenario, std::uint64_t seed)
+    : scenario_(std::move(scenario)),
+      robot_(scenario_.world, scenario_.robot, scenario_.start, seed),
+      renderer_(scenario_.world, scenario_.camera),
+      seed_(seed) {}
+
+void Simulation::setCommand(const Twist& cmd) {
+  std::lock_guard<std::mutex> lock(m_);
+  robot_.setCommand(cmd);
+}
+
+void Simulation::step(double dt_s) {
+  std::lock_guard<std::mutex> lock(m_);
+  robot_.step(dt_s);
+}
+
+Frame Simulation::renderFrame(RenderOutput* groundTruth) {
+  Pose2D pose, odom;
+  double t = 0;
+  std::uint64_t seq = 0;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    pose = robot_.truePose();
+    odom = robot_.odomPose();
+    t = robot_.time_s();
+    seq = frameSeq_++;
+  }
+  // Rendering reads only immutable state, so it runs outside the lock and
+  // physics keeps stepping meanwhile.
+  RenderOutput local;
+  RenderOutput& out = groundTruth ? *groundTruth : local;
+  renderer_.render(pose, out, seed_ * 1000003ull + seq);
+  Frame f;
+  f.image = groundTruth ? out.image.clone() : out.image;
+  f.t_s = t;
+  f.seq = seq;
+  f.odomPose = odom;
+  return f;
+}
+
+Pose2D Simulation::truePose() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return robot_.truePose();
+}
+
+Odometry Simulation::odometry() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return {robot_.time_s(), robot_.odomPose(), robot_.velocity()};
+}
+
+int Simulation::collisions() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return robot_.collisions();
+}
+
+bool Simulation::inCollision() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return robot_.inCollision();
+}
+
+double Simulation::time_s() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return robot_.time_s();
+}
+
+void Simulation::resetOdometry() {
+  std::lock_guard<std::mutex> lock(m_);
+  robot_.resetOdometry();
+}
+
+}  // namespace sightline::sim
