@@ -1,0 +1,80 @@
+#pragma once
+// Arranges the four panes, the parameter and connection docks, the toolbar and
+// the status bar around one Session. Logic lives in the panes and in core.
+#include <QMainWindow>
+#include <QPointer>
+
+#include "sightline/control/arbiter.hpp"
+#include "sightline/pipeline/frame_result.hpp"
+
+class QAction;
+class QActionGroup;
+class QTimer;
+
+namespace sightline::gui {
+
+class Session;
+class CameraPane;
+class SegmentationPane;
+class ForcePane;
+class OccupancyView;
+class ParamPanel;
+class ConnectionPanel;
+class StatusPanel;
+class TeleopKeys;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(Session& session, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  CameraPane* cameraPane() const { return camera_; }
+  SegmentationPane* segmentationPane() const { return seg_; }
+  ForcePane* forcePane() const { return force_; }
+  OccupancyView* occupancyView() const { return occupancy_; }
+  ParamPanel* paramPanel() const { return params_; }
+  ConnectionPanel* connectionPanel() const { return connection_; }
+  StatusPanel* statusPanel() const { return status_; }
+  TeleopKeys* teleop() const { return teleop_; }
+  QList<QWidget*> panes() const;
+  std::uint64_t shownCount() const { return shown_; }
+
+  void setScreenshotFolder(const QString& dir) { shotDir_ = dir; }
+  QString screenshotFolder() const { return shotDir_; }
+
+ public slots:
+  void showResult(const sightline::FrameResultPtr& r);
+  void setMode(sightline::DriveMode m);
+  void toggleEstop();
+  // Save to `path`, or to a timed name in the screenshot folder if empty.
+  // Return the path written, or empty (the reason goes to the status bar).
+  QString saveWindowScreenshot(const QString& path = {});
+  QString savePaneScreenshot(QWidget* pane, const QString& path = {});
+  QString savePaneUnderCursor();
+
+ signals:
+  void resultShown(quint64 seq);
+  void screenshotSaved(const QString& path);
+
+ private:
+  void buildToolbar();
+  void refreshStatus();
+  QString paneName(QWidget* pane) const;
+  Session& session_;
+  CameraPane* camera_;
+  SegmentationPane* seg_;
+  ForcePane* force_;
+  OccupancyView* occupancy_;
+  ParamPanel* params_;
+  ConnectionPanel* connection_;
+  StatusPanel* status_;
+  TeleopKeys* teleop_;
+  QActionGroup* modes_ = nullptr;
+  QAction* estopAction_ = nullptr;
+  QTimer* statusTimer_;
+  QString shotDir_;
+  std::uint64_t shown_ = 0;
+};
+
+}  // namespace sightline::gui

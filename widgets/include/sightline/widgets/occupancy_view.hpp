@@ -1,0 +1,52 @@
+#pragma once
+// Pane 4: the robot-centred bird's-eye occupancy grid drawn with VTK — the grid
+// as a coloured image plane, range rings, the robot footprint and the contacts.
+#include <QWidget>
+
+#include <vtkSmartPointer.h>
+
+#include "sightline/pipeline/frame_result.hpp"
+
+class QVTKOpenGLNativeWidget;
+class vtkGenericOpenGLRenderWindow;
+class vtkRenderer;
+class vtkImageData;
+class vtkImageActor;
+class vtkPolyData;
+class vtkActor;
+class vtkRegularPolygonSource;
+
+namespace sightline::gui {
+
+class OccupancyView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit OccupancyView(QWidget* parent = nullptr);
+  ~OccupancyView() override;
+  void setRobotRadius(double r_m);
+  void setRangeScale(double far_m) { far_m_ = far_m; }
+  void showResult(const FrameResultPtr& r);
+  int renderedFrames() const { return rendered_; }
+  QVTKOpenGLNativeWidget* vtkWidget() const { return vtk_; }
+  QSize sizeHint() const override { return {480, 360}; }
+  QSize minimumSizeHint() const override { return {200, 150}; }
+
+ private:
+  void updateGrid(const OccupancyGrid& g);
+  void updateContacts(const FrameResult& r);
+  void updateRings(double size_m);
+  QVTKOpenGLNativeWidget* vtk_;
+  vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
+  vtkSmartPointer<vtkRenderer> renderer_;
+  vtkSmartPointer<vtkImageData> gridImage_;
+  vtkSmartPointer<vtkImageActor> gridActor_;
+  vtkSmartPointer<vtkPolyData> contacts_;
+  vtkSmartPointer<vtkActor> contactsActor_;
+  vtkSmartPointer<vtkPolyData> rings_;
+  vtkSmartPointer<vtkRegularPolygonSource> footprint_;
+  double far_m_ = 3.0;
+  double gridSize_m_ = -1, gridRes_m_ = -1;
+  int rendered_ = 0;
+};
+
+}  // namespace sightline::gui

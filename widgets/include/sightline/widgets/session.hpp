@@ -1,0 +1,66 @@
+#pragma once
+// One running Sightline: frame source (simulator by default), capture thread,
+// pipeline worker, control loop and robot link, wired together. The GUI reads
+// results through `receiver()` and sends commands through `control()`.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <QObject>
+
+#include "sightline/pipeline/control_loop.hpp"
+#include "sightline/pipeline/pipeline.hpp"
+
+namespace sightline::sim {
+class Simulation;
+}
+
+namespace sightline::gui {
+
+class ResultReceiver;
+
+struct SessionOptions {
+  std::string scenario;    // built-in name or JSON file; "" = the first built-in scenario
+  std::string source;      // frame source spec instead of the simulator ("" = simulator)
+  std::string cameraFile;  // camera YAML ("" = the source's own camera or a default)
+  std::string preset;      // JSON preset ("" = defaults)
+  std::vector<std::string> assignments;  // "key=value" overrides applied after the preset
+  double fps = 30.0;       // simulator frame rate
+  int guiPeriod_ms = 33;   // coalescing period of results shown
+};
+
+class Session : public QObject {
+  Q_OBJECT
+ public:
+  // Builds everything (does not start threads). nullptr and `error` on bad options.
+  static std::unique_ptr<Session> create(const SessionOptions& opt, std::string& error);
+  ~Session() override;  // stops and joins all threads
+
+  void start();
+  void stop();
+
+  const CameraModel& camera() const { return camera_; }
+  const ParamTable& paramTable() const { return builtinParamTable(); }
+  const ParamValues& initialParams() const { return initialParams_; }
+  PipelineWorker& worker() { return *worker_; }
+  ControlLoop& control() { return control_; }
+  ResultReceiver& receiver() { return *receiver_; }
+  std::shared_ptr<RobotLink> link() const { return control_.link(); }
+  sim::Simulation* simulation() const { return sim_.get(); }  // nullptr if not simulating
+  double robotRadius_m() const;
+  std::string sourceDescription() const;
+  std::string captureError() const;
+
+ private:
+  Session() = default;
+  std::shared_ptr<sim::Simulation> sim_;
+  CameraModel camera_;
+  ParamValues initialParams_;
+  std::unique_ptr<CaptureThread> capture_;
+  std::unique_ptr<PipelineWorker> worker_;
+  ControlLoop control_;
+  ResultReceiver* receiver_ = nullptr;
+  bool started_ = false;
+};
+
+}  // namespace sightline::gui

@@ -1,0 +1,41 @@
+#pragma once
+// Keyboard driving: arrows / WASD press-and-hold become operator commands sent
+// at the control rate while held (and one zero on release); space toggles the
+// e-stop. Installed as an application-wide event filter, but it leaves keys to
+// text and number entry widgets that have focus (except the e-stop key).
+#include <set>
+
+#include <QObject>
+#include <QTimer>
+
+#include "sightline/common/types.hpp"
+
+namespace sightline::gui {
+
+class TeleopKeys : public QObject {
+  Q_OBJECT
+ public:
+  explicit TeleopKeys(QObject* parent = nullptr);
+  void setSpeeds(double v_mps, double w_radps);
+  void setRate(double hz);
+  Twist currentCommand() const;  // from the keys held now
+  bool anyHeld() const { return !held_.empty(); }
+
+  // Key handling, callable directly (tests) or through the event filter.
+  bool handleKey(int key, bool pressed, bool autoRepeat);
+
+ signals:
+  void operatorCommand(const sightline::Twist& t);
+  void estopToggleRequested();
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ private:
+  void tick();
+  std::set<int> held_;
+  QTimer timer_;
+  double v_ = 0.3, w_ = 1.0;
+};
+
+}  // namespace sightline::gui

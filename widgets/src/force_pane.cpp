@@ -1,0 +1,197 @@
+#include "sightline/widgets/force_pane.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QPainter>
+#include <QPainterPath>
+
+namespace sightline::gui {
+
+namespace {
+constexpr int kBins = 72;
+constexpr double kViewRange_m = 2.5;  // metres from the robot to the top edge of the plot
+constexpr int kTitle = 20;
+
+// Path of a constant (v, w) for `t_s` seconds from the origin, in the robot frame.
+std::vector<QPointF> arcPath(const Twist& c, double t_s) {
+  std::vector<QPointF> pts;
+  double x = 0, y = 0, th = 0;
+  const int n = 40;
+  const double dt = t_s / n;
+  pts.emplace_back(0, 0);
+  for (int i = 0; i < n; ++i) {
+    x += c.v_mps * std::cos(th) * dt;
+    y += c.v_mps * std::sin(th) * dt;
+    th += c.w_radps * dt;
+    pts.emplace_back(x, y);
+  }
+  return pts;
+}
+}  // namespace
+
+ForcePane::ForcePane(QWidget* parent) : QWidget(parent) {
+  setObjectName("force");
+  setMinimumSize(minimumSizeHint());
+}
+ForcePane::~ForcePane() = default;
+
+void ForcePane::setCamera(const CameraModel& camera) {
+  ground_ = std::make_unique<AnalyticGroundModel>(camera);
+  // Bearing span of the floor the camera sees (corners of the bottom row and the horizon).
+  double lo = 0, hi = 0;
+  for (int u : {0, camera.width - 1})
+    for (int v = camera.height - 1; v >= 0; v -= 8)
+      if (ground_->seesFloor(u, v)) {
+        const double b = ground_->floorAtPixel(u, v).bearing_rad();
+        lo = std::min(lo, b);
+        hi = std::max(hi, b);
+      }
+  binMin_rad_ = lo < 0 ? lo : -0.6;
+  binMax_rad_ = hi > 0 ? hi : 0.6;
+  bins_.assign(kBins, 0.0);
+}
+
+void ForcePane::accumulate(const FrameResult& r) {
+  bins_.assign(kBins, 0.0);
+  const cv::Mat1f& I = r.seg.intensity;
+  if (!ground_ || I.empty() || I.cols != ground_->width() || I.rows != ground_->height()) return;
+  const double span = binMax_rad_ - binMin_rad_;
+  // Clarke ch. 8: each floor pixel pushes with its intensity over the cube of its distance.
+  for (int v = 0; v < I.rows; ++v) {
+    const float* row = I.ptr<float>(v);
+    for (int u = 0; u < I.cols; ++u) {
+      if (row[u] <= 0.02f || !ground_->seesFloor(u, v)) continue;
+      const FloorPoint fp = ground_->floorAtPixel(u, v);
+      const double d = std::max(0.1, fp.range_m());
+      const int b = std::clamp(static_cast<int>((fp.bearing_rad() - binMin_rad_) / span * kBins), 0, kBins - 1);
+      bins_[static_cast<size_t>(b)] += row[u] / (d * d * d);
+    }
+  }
+}
+
+void ForcePane::showResult(const FrameResultPtr& r) {
+  if (!r) return;
+  result_ = r;
+  accumulate(*r);
+  update();
+}
+
+void ForcePane::setSentCommand(const Twist& cmd, const QString& reason) {
+  sent_ = cmd;
+  sentReason_ = reason;
+  update();
+}
+
+void ForcePane::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), QColor(24, 26, 30));
+  p.fillRect(QRect(0, 0, width(), kTitle), QColor(44, 48, 56));
+  QFont bold = font();
+  bold.setBold(true);
+  p.setFont(bold);
+  p.setPen(QColor(230, 232, 236));
+  p.drawText(QRect(8, 0, width() - 16, kTitle), Qt::AlignVCenter | Qt::AlignLeft, tr("Force field"));
+  p.setFont(font());
+
+  // Robot frame -> widget: forward is up, left is left; robot near the bottom centre.
+  const QRectF area(0, kTitle, width(), height() - kTitle);
+  const double scale = (area.height() - 30) / kViewRange_m;  // px per metre
+  const QPointF origin(area.center().x(), area.bottom() - 20);
+  auto toW = [&](double x_m, double y_m) { return QPointF(origin.x() - y_m * scale, origin.y() - x_m * scale); };
+
+  // Range rings every 0.5 m.
+  p.setPen(QPen(QColor(70, 75, 85), 1));
+  p.setBrush(Qt::NoBrush);
+  for (double r = 0.5; r <= kViewRange_m + 1e-9; r += 0.5) {
+    p.drawEllipse(origin, r * scale, r * scale);
+    p.drawText(toW(r, 0) + QPointF(3, -2), QString::number(r, 'g', 2) + " m");
+  }
+  // Field of view edges.
+  p.setPen(QPen(QColor(90, 95, 105), 1, Qt::DotLine));
+  for (double b : {binMin_rad_, binMax_rad_})
+    p.drawLine(origin, toW(kViewRange_m * std::cos(b), kViewRange_m * std::sin(b)));
+
+  // Per-bearing force spokes, log-compressed so that far weak forces stay visible.
+  const double maxF = bins_.empty() ? 0 : *std::max_element(bins_.begin(), bins_.end());
+  if (maxF > 0) {
+    const double span = binMax_rad_ - binMin_rad_;
+    for (size_t i = 0; i < bins_.size(); ++i) {
+      if (bins_[i] <= 0) continue;
+      const double t = std::log1p(9 * bins_[i] / maxF) / std::log(10.0);  // 0..1
+      const double b = binMin_rad_ + (i + 0.5) * span / bins_.size();
+      const double len = 0.25 + t * (kViewRange_m - 0.35);
+      p.setPen(QPen(QColor::fromHsvF(0.08 * (1 - t), 0.85, 0.5 + 0.5 * t), 3, Qt::SolidLine, Qt::RoundCap));
+      // Spoke from the robot toward the obstacle bearing; length says how hard it pushes back.
+      p.drawLine(toW(0.2 * std::cos(b), 0.2 * std::sin(b)), toW(len * std::cos(b), len * std::sin(b)));
+    }
+  }
+
+  // Robot footprint.
+  p.setPen(QPen(QColor(220, 220, 230), 1.5));
+  p.setBrush(QColor(60, 64, 74));
+  p.drawEllipse(origin, 0.12 * scale, 0.12 * scale);
+  p.drawLine(origin, toW(0.12, 0));
+
+  auto drawPath = [&](const Twist& c, const QColor& col, Qt::PenStyle st) {
+    const auto pts = arcPath(c, 2.0);
+    QPainterPath path;
+    path.moveTo(toW(pts[0].x(), pts[0].y()));
+    for (size_t i = 1; i < pts.size(); ++i) path.lineTo(toW(pts[i].x(), pts[i].y()));
+    p.setPen(QPen(col, 2.5, st, Qt::RoundCap));
+    p.setBrush(Qt::NoBrush);
+    p.drawPath(path);
+  };
+  if (result_) {
+    drawPath(result_->plannerCommand, QColor(90, 170, 255), Qt::SolidLine);
+    drawPath(sent_, QColor(255, 255, 255), Qt::DashLine);
+    // Resultant force arrow (repulsive, robot frame), log-scaled length.
+    const double fx = result_->force.fx, fy = result_->force.fy;
+    const double mag = std::hypot(fx, fy);
+    if (mag > 1e-9) {
+      const double len = std::min(1.5, 0.2 + 0.25 * std::log1p(mag));
+      const QPointF tip = toW(len * fx / mag, len * fy / mag);
+      p.setPen(QPen(QColor(255, 80, 200), 3.5, Qt::SolidLine, Qt::RoundCap));
+      p.drawLine(origin, tip);
+      const double a = std::atan2(tip.y() - origin.y(), tip.x() - origin.x());
+      QPolygonF head;
+      head << tip << tip - QPointF(12 * std::cos(a - 0.4), 12 * std::sin(a - 0.4))
+           << tip - QPointF(12 * std::cos(a + 0.4), 12 * std::sin(a + 0.4));
+      p.setBrush(QColor(255, 80, 200));
+      p.drawPolygon(head);
+    }
+  }
+
+  // Legend and figures.
+  p.setPen(QColor(215, 218, 225));
+  const int lh = fontMetrics().height();
+  QStringList lines;
+  if (result_) {
+    lines << tr("|F| %1   nearest %2")
+                 .arg(result_->force.magnitude(), 0, 'g', 3)
+                 .arg(result_->force.nearestObstacle_m > 0 ? QString::number(result_->force.nearestObstacle_m, 'f', 2) + " m"
+                                                           : tr("none"));
+    lines << tr("planner v %1 m/s  ω %2 rad/s  brake %3")
+                 .arg(result_->plannerCommand.v_mps, 0, 'f', 2)
+                 .arg(result_->plannerCommand.w_radps, 0, 'f', 2)
+                 .arg(result_->brakeScale, 0, 'f', 2);
+  }
+  lines << tr("sent v %1 m/s  ω %2 rad/s  (%3)").arg(sent_.v_mps, 0, 'f', 2).arg(sent_.w_radps, 0, 'f', 2).arg(sentReason_);
+  for (int i = 0; i < lines.size(); ++i) p.drawText(QPointF(8, kTitle + 4 + lh * (i + 1)), lines[i]);
+  const int lx = width() - 150;
+  int ly = kTitle + 4 + lh;
+  auto key = [&](const QColor& c, Qt::PenStyle st, const QString& text) {
+    p.setPen(QPen(c, 2.5, st));
+    p.drawLine(QPointF(lx, ly - lh / 3.0), QPointF(lx + 22, ly - lh / 3.0));
+    p.setPen(QColor(215, 218, 225));
+    p.drawText(QPointF(lx + 28, ly), text);
+    ly += lh;
+  };
+  key(QColor(255, 80, 200), Qt::SolidLine, tr("resultant force"));
+  key(QColor(255, 150, 40), Qt::SolidLine, tr("force per bearing"));
+  key(QColor(90, 170, 255), Qt::SolidLine, tr("planner path 2 s"));
+  key(QColor(255, 255, 255), Qt::DashLine, tr("sent path 2 s"));
+}
+
+}  // namespace sightline::gui

@@ -1,0 +1,263 @@
+#include "sightline/widgets/main_window.hpp"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QContextMenuEvent>
+#include <QCursor>
+#include <QDateTime>
+#include <QDir>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QMenu>
+#include <QSplitter>
+#include <QStatusBar>
+#include <QTimer>
+#include <QToolBar>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include "sightline/sim/simulation.hpp"
+#include "sightline/widgets/camera_pane.hpp"
+#include "sightline/widgets/connection_panel.hpp"
+#include "sightline/widgets/force_pane.hpp"
+#include "sightline/widgets/occupancy_view.hpp"
+#include "sightline/widgets/param_panel.hpp"
+#include "sightline/widgets/result_receiver.hpp"
+#include "sightline/widgets/screenshot.hpp"
+#include "sightline/widgets/segmentation_pane.hpp"
+#include "sightline/widgets/session.hpp"
+#include "sightline/widgets/status_panel.hpp"
+#include "sightline/widgets/teleop_keys.hpp"
+
+namespace sightline::gui {
+
+MainWindow::MainWindow(Session& session, QWidget* parent)
+    : QMainWindow(parent), session_(session), shotDir_(defaultScreenshotFolder()) {
+  setWindowTitle(tr("Sightline — %1").arg(QString::fromStdString(session.sourceDescription())));
+  setObjectName("mainWindow");
+
+  camera_ = new CameraPane;
+  seg_ = new SegmentationPane;
+  force_ = new ForcePane;
+  occupancy_ = new OccupancyView;
+  camera_->setCamera(session.camera());
+  force_->setCamera(session.camera());
+  occupancy_->setRobotRadius(session.robotRadius_m());
+
+  auto* top = new QSplitter(Qt::Horizontal);
+  top->addWidget(camera_);
+  top->addWidget(seg_);
+  auto* bottom = new QSplitter(Qt::Horizontal);
+  bottom->addWidget(force_);
+  bottom->addWidget(occupancy_);
+  auto* rows = new QSplitter(Qt::Vertical);
+  rows->addWidget(top);
+  rows->addWidget(bottom);
+  for (auto* sp : {top, bottom, rows}) sp->setChildrenCollapsible(false);
+  setCentralWidget(rows);
+
+  params_ = new ParamPanel(session.paramTable(), session.initialParams());
+  auto* pdock = new QDockWidget(tr("Parameters"), this);
+  pdock->setObjectName("parametersDock");
+  pdock->setWidget(params_);
+  pdock->setMinimumWidth(330);
+  addDockWidget(Qt::RightDockWidgetArea, pdock);
+  connection_ = new ConnectionPanel;
+  auto* cdock = new QDockWidget(tr("Robot connection"), this);
+  cdock->setObjectName("connectionDock");
+  cdock->setWidget(connection_);
+  addDockWidget(Qt::RightDockWidgetArea, cdock);
+  tabifyDockWidget(pdock, cdock);
+  pdock->raise();
+
+  status_ = new StatusPanel(statusBar());
+  teleop_ = new TeleopKeys(this);
+  qApp->installEventFilter(teleop_);
+  buildToolbar();
+
+  // Pane context menus: save one pane as PNG.
+  for (QWidget* p : panes()) {
+    p->setContextMenuPolicy(Qt::CustomContextMenu);
+    connect(p, &QWidget::customContextMenuRequested, this, [this, p](const QPoint& at) {
+      QMenu menu;
+      menu.addAction(tr("Save %1 pane as PNG").arg(paneName(p)), this, [this, p] { savePaneScreenshot(p); });
+      menu.exec(p->mapToGlobal(at));
+    });
+  }
+  occupancy_->vtkWidget()->setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(occupancy_->vtkWidget(), &QWidget::customContextMenuRequested, this, [this](const QPoint& at) {
+    QMenu menu;
+    menu.addAction(tr("Save occupancy pane as PNG"), this, [this] { savePaneScreenshot(occupancy_); });
+    menu.exec(occupancy_->vtkWidget()->mapToGlobal(at));
+  });
+
+  connect(&session.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
+  connect(params_, &ParamPanel::paramsChanged, this, [this](const ParamValues& v) { session_.worker().setParams(v); });
+  connect(params_, &ParamPanel::statusMessage, status_, [this](const QString& m) { status_->showMessage(m); });
+  connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
+  connect(teleop_, &TeleopKeys::estopToggleRequested, this, &MainWindow::toggleEstop);
+  connect(connection_, &ConnectionPanel::connectRequested, this, [this](const ConnectionRequest& r) {
+    // The link factory for real robots arrives with the link layer (issue 3).
+    status_->showMessage(tr("connecting to %1 is not available yet in this build").arg(r.uri()));
+  });
+
+  statusTimer_ = new QTimer(this);
+  statusTimer_->setInterval(100);
+  connect(statusTimer_, &QTimer::timeout, this, &MainWindow::refreshStatus);
+  statusTimer_->start();
+  setMode(session.control().mode());
+  refreshStatus();
+  resize(1560, 940);
+}
+
+MainWindow::~MainWindow() { qApp->removeEventFilter(teleop_); }
+
+QList<QWidget*> MainWindow::panes() const { return {camera_, seg_, force_, occupancy_}; }
+
+QString MainWindow::paneName(QWidget* pane) const { return pane ? pane->objectName() : QString(); }
+
+void MainWindow::buildToolbar() {
+  auto* tb = addToolBar(tr("Drive"));
+  tb->setObjectName("driveToolbar");
+  tb->setMovable(false);
+  tb->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  modes_ = new QActionGroup(this);
+  modes_->setExclusive(true);
+  const std::pair<DriveMode, QString> defs[] = {
+      {DriveMode::Manual, tr("&1 Manual")}, {DriveMode::Assisted, tr("&2 Assisted")}, {DriveMode::Autonomous, tr("&3 Autonomous")}};
+  int i = 1;
+  for (const auto& [m, text] : defs) {
+    auto* a = new QAction(text, this);
+    a->setCheckable(true);
+    a->setShortcut(QKeySequence(QString::number(i++)));
+    a->setData(static_cast<int>(m));
+    a->setToolTip(m == DriveMode::Manual     ? tr("Operator drives (arrows / WASD)")
+                  : m == DriveMode::Assisted ? tr("Operator steers, perception brakes before obstacles")
+                                             : tr("The force-field planner drives"));
+    modes_->addAction(a);
+    tb->addAction(a);
+    connect(a, &QAction::triggered, this, [this, m = m] { setMode(m); });
+  }
+  tb->addSeparator();
+  estopAction_ = new QAction(tr("E-STOP (space)"), this);
+  estopAction_->setCheckable(true);
+  estopAction_->setObjectName("estopAction");
+  estopAction_->setToolTip(tr("Emergency stop: latches until released (space toggles)"));
+  tb->addAction(estopAction_);
+  connect(estopAction_, &QAction::triggered, this, [this](bool) { toggleEstop(); });
+  if (auto* w = tb->widgetForAction(estopAction_)) w->setObjectName("estopButton");
+  tb->addSeparator();
+  auto* shot = new QAction(tr("Screenshot (F12)"), this);
+  shot->setShortcut(QKeySequence(Qt::Key_F12));
+  shot->setToolTip(tr("Save the whole window as PNG into the screenshot folder"));
+  connect(shot, &QAction::triggered, this, [this] { saveWindowScreenshot(); });
+  tb->addAction(shot);
+  auto* paneShot = new QAction(tr("Pane under cursor (Shift+F12)"), this);
+  paneShot->setShortcut(QKeySequence(QStringLiteral("Shift+F12")));
+  connect(paneShot, &QAction::triggered, this, &MainWindow::savePaneUnderCursor);
+  addAction(paneShot);  // shortcut only, the toolbar stays short
+  auto* folder = new QAction(tr("Folder…"), this);
+  folder->setToolTip(tr("Choose the screenshot folder"));
+  connect(folder, &QAction::triggered, this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, tr("Screenshot folder"), shotDir_);
+    if (!d.isEmpty()) {
+      shotDir_ = d;
+      status_->showMessage(tr("screenshots go to %1").arg(d));
+    }
+  });
+  tb->addAction(folder);
+  for (QAction* a : tb->actions())
+    if (auto* w = tb->widgetForAction(a)) w->setFocusPolicy(Qt::NoFocus);
+}
+
+void MainWindow::showResult(const FrameResultPtr& r) {
+  if (!r) return;
+  camera_->showResult(r);
+  seg_->showResult(r);
+  force_->showResult(r);
+  occupancy_->showResult(r);
+  status_->showResult(*r);
+  ++shown_;
+  emit resultShown(r->frame.seq);
+}
+
+void MainWindow::setMode(DriveMode m) {
+  session_.control().setMode(m);
+  for (QAction* a : modes_->actions()) a->setChecked(a->data().toInt() == static_cast<int>(m));
+  status_->setMode(m);
+}
+
+void MainWindow::toggleEstop() {
+  ControlLoop& c = session_.control();
+  if (c.estopped()) c.releaseEstop();
+  else {
+    c.engageEstop();
+    if (auto l = c.link()) l->estop();
+  }
+  refreshStatus();
+}
+
+void MainWindow::refreshStatus() {
+  ControlLoop& c = session_.control();
+  const bool on = c.estopped();
+  estopAction_->setChecked(on);
+  estopAction_->setText(on ? tr("E-STOP ENGAGED — space releases") : tr("E-STOP (space)"));
+  if (auto* tb = findChild<QToolBar*>("driveToolbar"))
+    if (auto* w = tb->widgetForAction(estopAction_))
+      w->setStyleSheet(on ? "QToolButton{background:#c62828;color:white;font-weight:bold;padding:3px 10px;}"
+                          : "QToolButton{color:#c62828;font-weight:bold;padding:3px 10px;}");
+  camera_->setEstop(on);
+  status_->setEstop(on);
+  const ArbiterOutput out = c.lastOutput();
+  force_->setSentCommand(out.command, QString::fromStdString(out.reason));
+  if (auto l = c.link()) {
+    const RobotStatus s = l->status();
+    status_->setLink(s);
+    connection_->showStatus(s);
+  } else {
+    RobotStatus none;
+    none.error = "no robot: the frames come from " + session_.sourceDescription();
+    status_->setLink(none);
+  }
+  status_->setCollisions(session_.simulation() ? session_.simulation()->collisions() : -1);
+  const std::string err = session_.captureError();
+  if (!err.empty() && statusBar()->currentMessage().isEmpty()) status_->showMessage(QString::fromStdString(err), 0);
+}
+
+QString MainWindow::saveWindowScreenshot(const QString& path) {
+  const QString p = path.isEmpty() ? QDir(shotDir_).filePath(screenshotFileName(QDateTime::currentDateTime())) : path;
+  const QString err = saveWidgetPng(this, p);
+  if (!err.isEmpty()) {
+    status_->showMessage(tr("screenshot not saved: %1").arg(err));
+    return {};
+  }
+  status_->showMessage(tr("screenshot saved: %1").arg(p));
+  emit screenshotSaved(p);
+  return p;
+}
+
+QString MainWindow::savePaneScreenshot(QWidget* pane, const QString& path) {
+  if (!pane || !panes().contains(pane)) {
+    status_->showMessage(tr("no pane to capture"));
+    return {};
+  }
+  const QString p =
+      path.isEmpty() ? QDir(shotDir_).filePath(screenshotFileName(QDateTime::currentDateTime(), paneName(pane))) : path;
+  const QString err = saveWidgetPng(pane, p);
+  if (!err.isEmpty()) {
+    status_->showMessage(tr("pane screenshot not saved: %1").arg(err));
+    return {};
+  }
+  status_->showMessage(tr("pane saved: %1").arg(p));
+  emit screenshotSaved(p);
+  return p;
+}
+
+QString MainWindow::savePaneUnderCursor() {
+  for (QWidget* p : panes())
+    if (p->rect().contains(p->mapFromGlobal(QCursor::pos()))) return savePaneScreenshot(p);
+  status_->showMessage(tr("move the mouse over a pane, then press Shift+F12"));
+  return {};
+}
+
+}  // namespace sightline::gui

@@ -1,0 +1,209 @@
+#include "sightline/widgets/occupancy_view.hpp"
+
+#include <cmath>
+
+#include <QLabel>
+#include <QVBoxLayout>
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageActor.h>
+#include <vtkImageData.h>
+#include <vtkImageMapper3D.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRegularPolygonSource.h>
+#include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "sightline/widgets/image_convert.hpp"
+
+// View coordinates: VTK X = -y (robot's right is screen right), VTK Y = x (forward is up).
+namespace sightline::gui {
+
+OccupancyView::OccupancyView(QWidget* parent) : QWidget(parent) {
+  setObjectName("occupancy");
+  auto* lay = new QVBoxLayout(this);
+  lay->setContentsMargins(0, 0, 0, 0);
+  lay->setSpacing(0);
+  auto* title = new QLabel(tr("Bird's-eye occupancy"), this);
+  title->setStyleSheet("QLabel{background:#2c3038;color:#e6e8ec;font-weight:bold;padding-left:8px;}");
+  title->setFixedHeight(20);
+  lay->addWidget(title);
+  vtk_ = new QVTKOpenGLNativeWidget(this);
+  vtk_->setFocusPolicy(Qt::NoFocus);
+  lay->addWidget(vtk_, 1);
+
+  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  vtk_->setRenderWindow(window_);
+  renderer_ = vtkSmartPointer<vtkRenderer>::New();
+  renderer_->SetBackground(0.094, 0.102, 0.118);
+  window_->AddRenderer(renderer_);
+
+  gridImage_ = vtkSmartPointer<vtkImageData>::New();
+  gridActor_ = vtkSmartPointer<vtkImageActor>::New();
+  gridActor_->GetMapper()->SetInputData(gridImage_);
+  gridActor_->InterpolateOff();
+  gridActor_->VisibilityOff();
+  renderer_->AddActor(gridActor_);
+
+  rings_ = vtkSmartPointer<vtkPolyData>::New();
+  auto ringMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  ringMapper->SetInputData(rings_);
+  auto ringActor = vtkSmartPointer<vtkActor>::New();
+  ringActor->SetMapper(ringMapper);
+  ringActor->GetProperty()->SetColor(0.35, 0.55, 0.75);
+  ringActor->GetProperty()->SetOpacity(0.6);
+  ringActor->SetPosition(0, 0, 0.01);
+  renderer_->AddActor(ringActor);
+
+  footprint_ = vtkSmartPointer<vtkRegularPolygonSource>::New();
+  footprint_->SetNumberOfSides(40);
+  footprint_->SetRadius(0.12);
+  footprint_->SetCenter(0, 0, 0.02);
+  auto fpMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  fpMapper->SetInputConnection(footprint_->GetOutputPort());
+  auto fpActor = vtkSmartPointer<vtkActor>::New();
+  fpActor->SetMapper(fpMapper);
+  fpActor->GetProperty()->SetColor(0.25, 0.55, 1.0);
+  fpActor->GetProperty()->SetOpacity(0.85);
+  renderer_->AddActor(fpActor);
+  // Heading tick of the footprint.
+  auto heading = vtkSmartPointer<vtkPolyData>::New();
+  {
+    auto pts = vtkSmartPointer<vtkPoints>::New();
+    pts->InsertNextPoint(0, 0, 0.03);
+    pts->InsertNextPoint(0, 0.2, 0.03);
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    const vtkIdType ids[2] = {0, 1};
+    lines->InsertNextCell(2, ids);
+    heading->SetPoints(pts);
+    heading->SetLines(lines);
+  }
+  auto hMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  hMapper->SetInputData(heading);
+  auto hActor = vtkSmartPointer<vtkActor>::New();
+  hActor->SetMapper(hMapper);
+  hActor->GetProperty()->SetColor(1, 1, 1);
+  hActor->GetProperty()->SetLineWidth(3);
+  renderer_->AddActor(hActor);
+
+  contacts_ = vtkSmartPointer<vtkPolyData>::New();
+  auto cMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  cMapper->SetInputData(contacts_);
+  cMapper->SetScalarModeToUsePointData();
+  contactsActor_ = vtkSmartPointer<vtkActor>::New();
+  contactsActor_->SetMapper(cMapper);
+  contactsActor_->GetProperty()->SetPointSize(5);
+  contactsActor_->GetProperty()->SetRenderPointsAsSpheres(true);
+  renderer_->AddActor(contactsActor_);
+
+  vtkCamera* cam = renderer_->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetPosition(0, 1.0, 10);
+  cam->SetFocalPoint(0, 1.0, 0);
+  cam->SetViewUp(0, 1, 0);
+  cam->SetParallelScale(1.6);
+  updateRings(4.0);
+}
+
+OccupancyView::~OccupancyView() = default;
+
+void OccupancyView::setRobotRadius(double r_m) {
+  if (r_m > 0) footprint_->SetRadius(r_m);
+}
+
+void OccupancyView::updateRings(double size_m) {
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  const int n = 96;
+  for (double r = 0.5; r <= size_m / 2 + 1e-9; r += 0.5) {
+    const vtkIdType first = pts->GetNumberOfPoints();
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * i / n;
+      pts->InsertNextPoint(r * std::cos(a), r * std::sin(a), 0);
+    }
+    lines->InsertNextCell(n + 1);
+    for (int i = 0; i <= n; ++i) lines->InsertCellPoint(first + (i % n));
+  }
+  rings_->SetPoints(pts);
+  rings_->SetLines(lines);
+  rings_->Modified();
+}
+
+void OccupancyView::updateGrid(const OccupancyGrid& g) {
+  const cv::Mat1b& cells = g.cells();
+  if (cells.empty()) {
+    gridActor_->VisibilityOff();
+    return;
+  }
+  const int n = cells.rows;
+  if (g.size_m() != gridSize_m_ || g.resolution_m() != gridRes_m_ || gridImage_->GetDimensions()[0] != cells.cols) {
+    gridSize_m_ = g.size_m();
+    gridRes_m_ = g.resolution_m();
+    gridImage_->SetDimensions(cells.cols, n, 1);
+    gridImage_->SetSpacing(g.resolution_m(), g.resolution_m(), 1);
+    // Cell (row 0, col 0) is the far-left corner; VTK's (0,0) is bottom-left.
+    gridImage_->SetOrigin(-g.size_m() / 2 + g.resolution_m() / 2, -g.size_m() / 2 + g.resolution_m() / 2, 0);
+    gridImage_->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+    updateRings(g.size_m());
+    vtkCamera* cam = renderer_->GetActiveCamera();
+    const double fwd = g.size_m() / 4;  // show more of what is ahead than behind
+    cam->SetPosition(0, fwd, 10);
+    cam->SetFocalPoint(0, fwd, 0);
+    cam->SetParallelScale(g.size_m() / 4 + 0.3);
+  }
+  auto* dst = static_cast<unsigned char*>(gridImage_->GetScalarPointer());
+  for (int j = 0; j < n; ++j) {
+    const uchar* src = cells.ptr<uchar>(n - 1 - j);
+    for (int i = 0; i < cells.cols; ++i, dst += 3) {
+      const uchar c = src[i];
+      if (c <= OccupancyGrid::Free + 40) {  // free: light floor colour
+        dst[0] = 196; dst[1] = 206; dst[2] = 200;
+      } else if (c >= OccupancyGrid::Occupied - 40) {  // occupied: strong red
+        dst[0] = 210; dst[1] = 50; dst[2] = 50;
+      } else {  // unknown: dark grey
+        dst[0] = 52; dst[1] = 56; dst[2] = 64;
+      }
+    }
+  }
+  gridImage_->Modified();
+  gridActor_->VisibilityOn();
+}
+
+void OccupancyView::updateContacts(const FrameResult& r) {
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  auto verts = vtkSmartPointer<vtkCellArray>::New();
+  auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  colours->SetNumberOfComponents(3);
+  colours->SetName("colour");
+  for (const auto& c : r.seg.contacts) {
+    if (!c.hit) continue;
+    const vtkIdType id = pts->InsertNextPoint(-c.point.y_m, c.point.x_m, 0.04);
+    verts->InsertNextCell(1, &id);
+    const QColor q = rangeColour(c.range_m(), far_m_);
+    const unsigned char rgb[3] = {static_cast<unsigned char>(q.red()), static_cast<unsigned char>(q.green()),
+                                  static_cast<unsigned char>(q.blue())};
+    colours->InsertNextTypedTuple(rgb);
+  }
+  contacts_->SetPoints(pts);
+  contacts_->SetVerts(verts);
+  contacts_->GetPointData()->SetScalars(colours);
+  contacts_->Modified();
+}
+
+void OccupancyView::showResult(const FrameResultPtr& r) {
+  if (!r) return;
+  updateGrid(r->grid);
+  updateContacts(*r);
+  vtk_->renderWindow()->Render();
+  vtk_->update();
+  ++rendered_;
+}
+
+}  // namespace sightline::gui

@@ -1,0 +1,101 @@
+#include "sightline/widgets/teleop_keys.hpp"
+
+#include <QAbstractSpinBox>
+#include <QApplication>
+#include <QKeyEvent>
+#include <QLineEdit>
+#include <QTextEdit>
+
+namespace sightline::gui {
+
+namespace {
+enum Dir { Fwd, Back, Left, Right, None };
+Dir dirOf(int key) {
+  switch (key) {
+    case Qt::Key_Up: case Qt::Key_W: return Fwd;
+    case Qt::Key_Down: case Qt::Key_S: return Back;
+    case Qt::Key_Left: case Qt::Key_A: return Left;
+    case Qt::Key_Right: case Qt::Key_D: return Right;
+    default: return None;
+  }
+}
+bool isTextEntry(QObject* o) {
+  return qobject_cast<QLineEdit*>(o) || qobject_cast<QAbstractSpinBox*>(o) || qobject_cast<QTextEdit*>(o);
+}
+}  // namespace
+
+TeleopKeys::TeleopKeys(QObject* parent) : QObject(parent) {
+  qRegisterMetaType<sightline::Twist>("sightline::Twist");
+  setRate(20.0);
+  connect(&timer_, &QTimer::timeout, this, &TeleopKeys::tick);
+}
+
+void TeleopKeys::setSpeeds(double v_mps, double w_radps) {
+  v_ = v_mps;
+  w_ = w_radps;
+}
+
+void TeleopKeys::setRate(double hz) { timer_.setInterval(static_cast<int>(1000.0 / std::max(1.0, hz))); }
+
+Twist TeleopKeys::currentCommand() const {
+  int f = 0, t = 0;
+  for (int k : held_) {
+    switch (dirOf(k)) {
+      case Fwd: f = std::min(f + 1, 1); break;
+      case Back: f = std::max(f - 1, -1); break;
+      case Left: t = std::min(t + 1, 1); break;
+      case Right: t = std::max(t - 1, -1); break;
+      case None: break;
+    }
+  }
+  return {v_ * f, w_ * t};
+}
+
+bool TeleopKeys::handleKey(int key, bool pressed, bool autoRepeat) {
+  if (key == Qt::Key_Space) {
+    if (pressed && !autoRepeat) emit estopToggleRequested();
+    return true;
+  }
+  if (dirOf(key) == None) return false;
+  if (autoRepeat) return true;  // holding is tracked by press/release, not repeats
+  const bool was = anyHeld();
+  if (pressed) held_.insert(key);
+  else held_.erase(key);
+  if (anyHeld()) {
+    emit operatorCommand(currentCommand());
+    if (!timer_.isActive()) timer_.start();
+  } else if (was) {
+    timer_.stop();
+    emit operatorCommand(Twist{});  // stop at once on release, don't wait for staleness
+  }
+  return true;
+}
+
+void TeleopKeys::tick() {
+  if (!anyHeld()) {
+    timer_.stop();
+    return;
+  }
+  // Focus left the application: forget held keys (their releases will never come).
+  if (!QApplication::activeWindow() && !QApplication::platformName().contains("offscreen") &&
+      !QApplication::platformName().contains("minimal")) {
+    held_.clear();
+    timer_.stop();
+    emit operatorCommand(Twist{});
+    return;
+  }
+  emit operatorCommand(currentCommand());
+}
+
+bool TeleopKeys::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() != QEvent::KeyPress && event->type() != QEvent::KeyRelease) return false;
+  if (!watched->isWidgetType()) return false;
+  auto* ke = static_cast<QKeyEvent*>(event);
+  if (ke->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) return false;
+  const bool estopKey = ke->key() == Qt::Key_Space;
+  if (isTextEntry(QApplication::focusWidget()) && !(estopKey && !qobject_cast<QLineEdit*>(QApplication::focusWidget())))
+    return false;
+  return handleKey(ke->key(), event->type() == QEvent::KeyPress, ke->isAutoRepeat());
+}
+
+}  // namespace sightline::gui
