@@ -1,6 +1,7 @@
 // Clarke (seed 003) ch. 5: floor colour model and likeness measure, eq. 5.1.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -227,6 +228,7 @@ std::string ColourFloorModel::save(const std::string& path) const {
 
 std::string ColourFloorModel::load(const std::string& path) {
   ColourFloorModel m;
+  if (!std::ifstream(path).good()) return "cannot read floor model '" + path + "'";
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) return "cannot read floor model '" + path + "'";

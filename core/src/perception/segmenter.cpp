@@ -24,6 +24,8 @@ struct ObstacleSegmenter::Impl {
   ColourDetector colour;
   EdgeDetector edge;
   TemporalDetector temporal;
+  HistogramDetector histogram;
+  LiDetector li;
   // name, detector, enable key, weight key
   struct Slot {
     Detector* det;
@@ -44,7 +46,9 @@ struct ObstacleSegmenter::Impl {
   Impl() {
     slots = {{&colour, "colour.enabled", "fusion.w_colour"},
              {&edge, "edge.enabled", "fusion.w_edge"},
-             {&temporal, "temporal.enabled", "fusion.w_temporal"}};
+             {&temporal, "temporal.enabled", "fusion.w_temporal"},
+             {&histogram, "histogram.enabled", "fusion.w_histogram"},
+             {&li, "li.enabled", "fusion.w_li"}};
   }
 
   void updateFloorMasks(const AnalyticGroundModel& ground) {
@@ -61,6 +65,7 @@ struct ObstacleSegmenter::Impl {
     cv::bitwise_not(floorVisible, notFloor);
     // A new camera invalidates what was learned about the image.
     colour.reset();
+    histogram.reset();
     havePrevious = false;
   }
 };
@@ -130,6 +135,31 @@ void ObstacleSegmenter::process(const Frame& frame, const AnalyticGroundModel& g
   }
   out.evidence.resize(n);
 
+  // Li et al.'s obstacle boxes and wall lines, with their floor points.
+  out.boxes.clear();
+  out.lines.clear();
+  if (params.getBool("li.enabled")) {
+    for (const auto& b : m.li.boxes()) {
+      ObstacleBox ob;
+      ob.box = b.box;
+      ob.bottomMid = b.bottomMid;
+      ob.onFloor = ground.seesFloor(b.bottomMid.x, b.bottomMid.y);
+      if (ob.onFloor) ob.floor = ground.floorAtPixel(b.bottomMid.x, b.bottomMid.y);
+      out.boxes.push_back(ob);
+    }
+    for (const auto& l : m.li.lines()) {
+      WallLine wl;
+      wl.a = {l[0], l[1]};
+      wl.b = {l[2], l[3]};
+      wl.onFloor = ground.seesFloor(l[0], l[1]) && ground.seesFloor(l[2], l[3]);
+      if (wl.onFloor) {
+        wl.floorA = ground.floorAtPixel(l[0], l[1]);
+        wl.floorB = ground.floorAtPixel(l[2], l[3]);
+      }
+      out.lines.push_back(wl);
+    }
+  }
+
   t0 = Clock::now();
   const double threshold = params.get("fusion.threshold");
   const int minRun = params.getInt("contacts.min_run_px");
@@ -198,41 +228,40 @@ std::vector<int> contactRowsPerColumn(const cv::Mat1b& mask, const AnalyticGroun
   const std::vector<int>& horizon = ground.horizonRow();
   minRun_px = std::max(1, minRun_px);
   std::vector<int> contact(W, -1), run(W, 0), start(W, -1);
-  std::vector<char> done(W, 0);
-  int open = 0, top = H;
-  for (int u = 0; u < W; ++u) {
-    if (horizon[u] >= H) done[u] = 1;  // the column never sees the floor
-    else {
-      ++open;
+  std::vector<int> open;  // columns still looking for their contact
+  open.reserve(W);
+  int top = H;
+  for (int u = 0; u < W; ++u)
+    if (horizon[u] < H) {  // else the column never sees the floor
+      open.push_back(u);
       top = std::min(top, horizon[u]);
     }
-  }
-  // Row-major, bottom-up: the lowest run of >= minRun obstacle pixels per column.
-  for (int v = H - 1; v >= top && open > 0; --v) {
+  // Row-major, bottom-up: the lowest run of >= minRun obstacle pixels per
+  // column; finished columns drop out of the list so free space costs little.
+  for (int v = H - 1; v >= top && !open.empty(); --v) {
     const uchar* mk = mask.ptr<uchar>(v);
-    for (int u = 0; u < W; ++u) {
-      if (done[u]) continue;
+    size_t keep = 0;
+    for (const int u : open) {
       if (v < horizon[u]) {
         // Reached the horizon: a run touching it continues into what is not floor.
         if (run[u] > 0) contact[u] = start[u];
-        done[u] = 1;
-        --open;
         continue;
       }
       if (mk[u]) {
         if (run[u]++ == 0) start[u] = v;
         if (run[u] >= minRun_px) {
           contact[u] = start[u];
-          done[u] = 1;
-          --open;
+          continue;
         }
       } else {
         run[u] = 0;
       }
+      open[keep++] = u;
     }
+    open.resize(keep);
   }
-  for (int u = 0; u < W; ++u)
-    if (!done[u] && run[u] > 0) contact[u] = start[u];  // the run reaches the top of the image
+  for (const int u : open)
+    if (run[u] > 0) contact[u] = start[u];  // the run reaches the top of the image
   return contact;
 }
 
@@ -283,9 +312,18 @@ std::vector<FloorContact> extractContacts(const cv::Mat1b& mask, const AnalyticG
   return contacts;
 }
 
+const cv::Mat* shownEvidence(const SegmentationResult& r, const ParamValues& params) {
+  const std::string v = params.getChoice("fusion.view");
+  if (v == "fused" || v.empty()) return r.obstacleMask.empty() ? nullptr : &r.obstacleMask;
+  for (const auto& [name, e] : r.evidence)
+    if (name == v) return &e.map;
+  return nullptr;
+}
+
 std::vector<ParamSpec> perceptionParams() {
   std::vector<ParamSpec> s;
-  for (auto&& v : {ColourDetector::params(), EdgeDetector::params(), TemporalDetector::params()})
+  for (auto&& v : {ColourDetector::params(), EdgeDetector::params(), TemporalDetector::params(),
+                   HistogramDetector::params(), LiDetector::params()})
     s.insert(s.end(), v.begin(), v.end());
   const std::string g = "Fusion (Clarke ch. 8)";
   s.push_back({"fusion.mode", "Fusion", "", ParamType::Choice, 0, 0, 1, 1,
@@ -298,15 +336,19 @@ std::vector<ParamSpec> perceptionParams() {
                "beta in I = alpha C + beta E + gamma D (eq. 8.1).", g, {}});
   s.push_back({"fusion.w_temporal", "Weight time derivative", "", ParamType::Double, 0.1, 0, 1, 0.05,
                "gamma in I = alpha C + beta E + gamma D (eq. 8.1).", g, {}});
+  s.push_back({"fusion.w_histogram", "Weight histogram", "", ParamType::Double, 0.5, 0, 1, 0.05,
+               "Weight of the reference-area histogram detector when enabled.", g, {}});
+  s.push_back({"fusion.w_li", "Weight Li et al.", "", ParamType::Double, 0.5, 0, 1, 0.05,
+               "Weight of the Li et al. box detector when enabled.", g, {}});
   s.push_back({"fusion.normalise", "Normalise weights", "", ParamType::Bool, 1, 0, 1, 1,
                "Divide I by the sum of the enabled detectors' weights, so I stays in [0,1].", g, {}});
   s.push_back({"fusion.threshold", "Obstacle threshold", "", ParamType::Double, 0.5, 0.01, 1.0, 0.01,
                "A pixel with fused intensity I at or above this is obstacle (also each detector's cut-off in "
                "column-median fusion).",
                g, {}});
-  s.push_back({"fusion.view", "Shown evidence", "", ParamType::Choice, 0, 0, 3, 1,
-               "What the segmentation pane shows: the fused mask or one detector's evidence.", g,
-               {"fused", "colour", "edge", "temporal"}});
+  s.push_back({"fusion.view", "Shown evidence", "", ParamType::Choice, 0, 0, 5, 1,
+               "What the segmentation pane shows: the fused mask or one detector's evidence (see shownEvidence).",
+               g, {"fused", "colour", "edge", "temporal", "histogram", "li"}});
   const std::string gc = "Floor contacts";
   s.push_back({"contacts.max_range_m", "Maximum range", "m", ParamType::Double, 3.0, 0.1, 20.0, 0.1,
                "Contacts farther than this are reported as free rays ending at this range.", gc, {}});

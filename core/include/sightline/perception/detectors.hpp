@@ -96,4 +96,47 @@ class TemporalDetector final : public Detector {
   cv::Mat1b diff_;
 };
 
+// Reference-area colour histograms (Ulrich & Nourbakhsh 2000; Lorigo et al.
+// 1997, as cited by the seeds): hue and value histograms of the safe region
+// (the colour detector's region parameters); a pixel whose hue bin (when it is
+// saturated enough for hue to mean something) or value bin holds less than a
+// threshold fraction of the reference pixels is obstacle.
+class HistogramDetector final : public Detector {
+ public:
+  std::string name() const override { return "histogram"; }
+  void detect(const DetectorInput& in, Evidence& out) override;
+  void reset() override { valid_ = false; }
+  static std::vector<ParamSpec> params();
+
+ private:
+  std::vector<double> hue_, val_;  // normalised histograms
+  bool valid_ = false;
+  cv::Mat hsv_;
+};
+
+// Li et al. (seed 001 §II, §V): grey (eq. 1), binarisation (eq. 2, t = 128),
+// median filter, Canny, morphological closing, connected-component labelling;
+// each component's bounding box inside the visual domain (the lower 3/5 of the
+// image) is an obstacle (evidence 1 inside the box). Hough lines on the edges
+// are reported as wall-line diagnostics.
+class LiDetector final : public Detector {
+ public:
+  struct Box {
+    cv::Rect box;
+    cv::Point bottomMid;
+  };
+  std::string name() const override { return "li"; }
+  void detect(const DetectorInput& in, Evidence& out) override;
+  static std::vector<ParamSpec> params();
+  const std::vector<Box>& boxes() const { return boxes_; }
+  const std::vector<cv::Vec4i>& lines() const { return lines_; }
+  const cv::Mat1b& edges() const { return edges_; }
+
+ private:
+  cv::Mat1b bin_, med_, edges_, closed_;
+  cv::Mat labels_, stats_, centroids_;
+  std::vector<Box> boxes_;
+  std::vector<cv::Vec4i> lines_;
+};
+
 }  // namespace sightline

@@ -11,12 +11,31 @@
 
 namespace sightline {
 
+// Li et al. (seed 001 §II, §V): an obstacle's bounding box; the bottom
+// mid-point is the obstacle's image coordinate.
+struct ObstacleBox {
+  cv::Rect box;
+  cv::Point bottomMid;
+  bool onFloor = false;  // bottomMid sees the floor
+  FloorPoint floor;      // floor point of bottomMid (if onFloor)
+};
+
+// A Hough line (Li et al. §II.5, wall edges) in the image and, where both ends
+// see the floor, on the floor in the robot frame.
+struct WallLine {
+  cv::Point a, b;
+  bool onFloor = false;
+  FloorPoint floorA, floorB;
+};
+
 struct SegmentationResult {
   std::vector<std::pair<std::string, Evidence>> evidence;  // per enabled detector, in order
   cv::Mat1f intensity;     // fused obstacle intensity I in [0,1]
   cv::Mat1b obstacleMask;  // 255 obstacle, 0 floor; above the horizon = obstacle
   std::vector<FloorContact> contacts;  // one per column (hit or max range)
   std::vector<std::pair<std::string, double>> timings_ms;  // stage name -> ms
+  std::vector<ObstacleBox> boxes;  // from the "li" detector when enabled
+  std::vector<WallLine> lines;     // Hough wall lines from the "li" detector when enabled
 };
 
 class ObstacleSegmenter {
@@ -33,6 +52,11 @@ class ObstacleSegmenter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// What the segmentation pane shows for "fusion.view": the fused obstacle mask
+// (8U) or the chosen detector's evidence (32F); nullptr if that detector is
+// not enabled.
+const cv::Mat* shownEvidence(const SegmentationResult& r, const ParamValues& params);
 
 // Parameters of perception (detectors, fusion, contacts).
 std::vector<ParamSpec> perceptionParams();

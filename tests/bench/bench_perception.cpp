@@ -1,0 +1,146 @@
+// Speed of each perception detector and of the default fused pipeline
+// (colour + edge + time derivative + fusion + contacts) at 320x240 and
+// 640x480, on one core (cv::setNumThreads(1)). Target (issue 4): the fused
+// pipeline at most 3 ms per 640x480 frame, median.
+//   build-*/tests/bench/bench_perception --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sightline/control/force_field.hpp"
+#include "sightline/perception/detectors.hpp"
+#include "sightline/perception/segmenter.hpp"
+
+using namespace sightline;
+
+namespace {
+
+CameraModel camera(int w, int h) {
+  Mount m;
+  m.height_m = 0.15;
+  m.pitch_deg = 20;
+  return CameraModel::withFov(w, h, 60.0, m);
+}
+
+// A textured floor with two blocks; the second frame is shifted a little so
+// that the time derivative has work to do.
+std::vector<cv::Mat> scene(int w, int h) {
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < 2; ++k) {
+    cv::Mat img(h, w, CV_8UC3, cv::Scalar(110, 120, 130));
+    cv::Mat noise(h, w, CV_8UC3);
+    cv::RNG rng(7 + k);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 12);
+    img += noise;
+    const int dx = k * w / 80;
+    cv::rectangle(img, cv::Rect(w / 5 + dx, h / 3, w / 5, h / 4), cv::Scalar(40, 40, 190), cv::FILLED);
+    cv::rectangle(img, cv::Rect(3 * w / 5 + dx, h / 4, w / 8, h / 3), cv::Scalar(30, 30, 30), cv::FILLED);
+    frames.push_back(img);
+  }
+  return frames;
+}
+
+struct Setup {
+  ParamTable table;
+  ParamValues values;
+  AnalyticGroundModel ground;
+  std::vector<cv::Mat> frames;
+  std::vector<cv::Mat1b> grays;
+  cv::Mat1b floorVisible;
+  explicit Setup(int w)
+      : table([] {
+          ParamTable t(perceptionParams());
+          t.add(controlParams());
+          return t;
+        }()),
+        values(&table), ground(camera(w, w * 3 / 4)), frames(scene(w, w * 3 / 4)) {
+    cv::setNumThreads(1);
+    for (auto& f : frames) {
+      cv::Mat1b g;
+      cv::cvtColor(f, g, cv::COLOR_BGR2GRAY);
+      grays.push_back(g);
+    }
+    floorVisible.create(ground.height(), ground.width());
+    for (int v = 0; v < ground.height(); ++v)
+      for (int u = 0; u < ground.width(); ++u) floorVisible(v, u) = ground.seesFloor(u, v) ? 255 : 0;
+  }
+};
+
+template <class D>
+void runDetector(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  D det;
+  Evidence e;
+  Frame frames[2];
+  size_t i = 0;
+  for (auto _ : state) {
+    const size_t k = i % 2, j = (i + 1) % 2;
+    frames[k].image = s.frames[k];
+    DetectorInput in;
+    in.frame = &frames[k];
+    in.gray = &s.grays[k];
+    in.previous = &frames[j];
+    in.previousGray = &s.grays[j];
+    in.ground = &s.ground;
+    in.floorVisible = &s.floorVisible;
+    in.params = &s.values;
+    det.detect(in, e);
+    benchmark::DoNotOptimize(e.map.data);
+    ++i;
+  }
+}
+
+void BM_Colour(benchmark::State& st) { runDetector<ColourDetector>(st); }
+void BM_Edge(benchmark::State& st) { runDetector<EdgeDetector>(st); }
+void BM_Temporal(benchmark::State& st) { runDetector<TemporalDetector>(st); }
+
+void BM_FusedPipeline(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  ObstacleSegmenter seg;
+  SegmentationResult r;
+  Frame f;
+  size_t i = 0;
+  for (auto _ : state) {
+    f.image = s.frames[i % 2];
+    f.t_s = 0.05 * static_cast<double>(i);
+    seg.process(f, s.ground, s.values, r);
+    benchmark::DoNotOptimize(r.contacts.data());
+    ++i;
+  }
+}
+
+void BM_Contacts(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  ObstacleSegmenter seg;
+  SegmentationResult r;
+  Frame f;
+  f.image = s.frames[0];
+  seg.process(f, s.ground, s.values, r);
+  for (auto _ : state) {
+    auto c = extractContacts(r.obstacleMask, s.ground, 3.0, 3);
+    benchmark::DoNotOptimize(c.data());
+  }
+}
+
+void BM_ForceField(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  ObstacleSegmenter seg;
+  SegmentationResult r;
+  Frame f;
+  f.image = s.frames[0];
+  seg.process(f, s.ground, s.values, r);
+  for (auto _ : state) {
+    const ForceResult fr = ForceField::resultant(r.intensity, s.ground, s.values);
+    benchmark::DoNotOptimize(fr.fx);
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_Colour)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Edge)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Temporal)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Contacts)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ForceField)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FusedPipeline)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
