@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -227,41 +229,37 @@ std::vector<int> contactRowsPerColumn(const cv::Mat1b& mask, const AnalyticGroun
   const int W = mask.cols, H = mask.rows;
   const std::vector<int>& horizon = ground.horizonRow();
   minRun_px = std::max(1, minRun_px);
-  std::vector<int> contact(W, -1), run(W, 0), start(W, -1);
-  std::vector<int> open;  // columns still looking for their contact
-  open.reserve(W);
-  int top = H;
-  for (int u = 0; u < W; ++u)
-    if (horizon[u] < H) {  // else the column never sees the floor
-      open.push_back(u);
-      top = std::min(top, horizon[u]);
-    }
-  // Row-major, bottom-up: the lowest run of >= minRun obstacle pixels per
-  // column; finished columns drop out of the list so free space costs little.
-  for (int v = H - 1; v >= top && !open.empty(); --v) {
-    const uchar* mk = mask.ptr<uchar>(v);
-    size_t keep = 0;
-    for (const int u : open) {
-      if (v < horizon[u]) {
-        // Reached the horizon: a run touching it continues into what is not floor.
-        if (run[u] > 0) contact[u] = start[u];
-        continue;
-      }
-      if (mk[u]) {
-        if (run[u]++ == 0) start[u] = v;
-        if (run[u] >= minRun_px) {
-          contact[u] = start[u];
+  std::vector<int> contact(W, -1);
+  // Columns become contiguous rows of the transposed mask, so the bottom-up
+  // scan of a free column skips eight zero bytes at a time.
+  thread_local cv::Mat1b t;
+  cv::transpose(mask, t);
+  for (int u = 0; u < W; ++u) {
+    const int stop = horizon[u];  // rows below it see the floor
+    if (stop >= H) continue;      // the column never sees the floor
+    const uchar* col = t.ptr<uchar>(u);
+    int v = H - 1, run = 0, start = -1;
+    while (v >= stop) {
+      if (run == 0 && v - 7 >= stop) {
+        std::uint64_t word;
+        std::memcpy(&word, col + v - 7, 8);
+        if (word == 0) {
+          v -= 8;
           continue;
         }
-      } else {
-        run[u] = 0;
       }
-      open[keep++] = u;
+      if (col[v]) {
+        if (run++ == 0) start = v;
+        if (run >= minRun_px) break;
+      } else {
+        run = 0;
+      }
+      --v;
     }
-    open.resize(keep);
+    // A run that reaches the horizon continues into what is not floor, so it
+    // counts whatever its length.
+    if (run > 0) contact[u] = start;
   }
-  for (const int u : open)
-    if (run[u] > 0) contact[u] = start[u];  // the run reaches the top of the image
   return contact;
 }
 
