@@ -127,6 +127,27 @@ struct LocalPrim {
   float bx, by, bz, br;  // bounding sphere relative to the camera
 };
 
+// Gaussian samples for the sensor noise, made once per process by Box-Muller from
+// a fixed-seed generator: the same table on every machine.
+const std::vector<std::int8_t>& gaussianNoiseTable() {
+  static const std::vector<std::int8_t> table = [] {
+    std::vector<std::int8_t> t(1u << 20);
+    std::uint64_t st = 0x5157;
+    auto toInt8 = [](double x) { return static_cast<std::int8_t>(std::clamp(std::lround(x), -127L, 127L)); };
+    for (size_t k = 0; k < t.size(); k += 2) {
+      st = splitmix64(st);
+      const double u1 = (static_cast<double>(st >> 11) + 1.0) / 9007199254740993.0;
+      st = splitmix64(st);
+      const double u2 = static_cast<double>(st >> 11) / 9007199254740992.0;
+      const double r = kNoiseTableSigma * std::sqrt(-2.0 * std::log(u1));
+      t[k] = toInt8(r * std::cos(2 * M_PI * u2));
+      t[k + 1] = toInt8(r * std::sin(2 * M_PI * u2));
+    }
+    return t;
+  }();
+  return table;
+}
+
 struct TileCone {
   float ax, ay, az, cosH, sinH, maxFloorH;
 };
@@ -145,9 +166,11 @@ struct Renderer::Impl {
   // Floor light map (ambient with contact darkening + diffuse with soft shadows).
   cv::Mat1f light;
   double lx0 = 0, ly0 = 0, cell = 0.01;
+  float flx0 = 0, fly0 = 0, invCell = 100;  // float copies for the per-pixel lookup
   float lightDefault = 1;
+  float invScale = 1;  // 1 / floor.scale_m
   cv::Vec3f skyTop, skyBottom;
-  std::vector<std::int8_t> noiseTable;  // fixed Gaussian samples, sd kNoiseTableSigma
+  const std::vector<std::int8_t>* noiseTable = nullptr;  // fixed Gaussian samples, sd kNoiseTableSigma
 
   void buildRays();
   void buildPrims();
@@ -170,7 +193,9 @@ void Renderer::Impl::buildRays() {
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
-      const Eigen::Vector3d r = cam.rayInRobot({static_cast<double>(u), static_cast<double>(v)});
+      // Same as CameraModel::rayInRobot, with the rotation computed once.
+      const Eigen::Vector2d xn = cam.undistortPixel({static_cast<double>(u), static_cast<double>(v)});
+      const Eigen::Vector3d r = (R * Eigen::Vector3d(xn.x(), xn.y(), 1.0)).normalized();
       ray3[i] = r.cast<float>();
       const double hl = std::max(std::hypot(r.x(), r.y()), 1e-6);
       ux[i] = static_cast<float>(r.x() / hl);
@@ -409,6 +434,7 @@ void Renderer::Impl::buildLightMap() {
   const double sigma = std::max(L.softness_m, 0.0) / cell;
   if (sigma > 0.3) cv::GaussianBlur(shadow, shadow, cv::Size(0, 0), sigma);
   cv::GaussianBlur(ambient, ambient, cv::Size(0, 0), 1.0);
+  flx0 = static_cast<float>(lx0), fly0 = static_cast<float>(ly0), invCell = static_cast<float>(1.0 / cell);
   light.create(gh, gw);
   const float amb = static_cast<float>(L.ambient), dif = static_cast<float>(L.diffuse * nl);
   const float gain = static_cast<float>(L.brightness);
@@ -418,7 +444,7 @@ void Renderer::Impl::buildLightMap() {
 
 float Renderer::Impl::floorLight(float x, float y) const {
   if (light.empty()) return lightDefault;
-  const float gx = static_cast<float>((x - lx0) / cell), gy = static_cast<float>((y - ly0) / cell);
+  const float gx = (x - flx0) * invCell, gy = (y - fly0) * invCell;
   if (!(gx >= 0 && gy >= 0 && gx < light.cols - 1 && gy < light.rows - 1)) return lightDefault;
   const int i = static_cast<int>(gx), j = static_cast<int>(gy);
   const float tx = gx - i, ty = gy - j;
@@ -430,7 +456,7 @@ float Renderer::Impl::floorLight(float x, float y) const {
 
 cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
   const Floor& f = world.floor;
-  const float sc = static_cast<float>(f.scale_m);
+  const float sc = static_cast<float>(f.scale_m), isc = invScale;
   switch (f.texture) {
     case FloorTexture::Plain: {
       // Faint large-scale mottling so that a plain floor is not perfectly uniform.
@@ -438,7 +464,7 @@ cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
       return f.colour * (1.0f + 0.06f * m);
     }
     case FloorTexture::Tiles: {
-      const float u = x / sc, v = y / sc, wu = w / sc;
+      const float u = x * isc, v = y * isc, wu = w * isc;
       const float g = 0.035f;
       const float gx = filteredPulse(u + 0.5f * g, g, wu), gy = filteredPulse(v + 0.5f * g, g, wu);
       const float grout = 1 - (1 - gx) * (1 - gy);
@@ -449,22 +475,24 @@ cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
       return mix(f.colour * (var + speck), f.colour2, grout);
     }
     case FloorTexture::Checker: {
-      const float u = x / sc, v = y / sc, wu = w / sc;
+      const float u = x * isc, v = y * isc, wu = w * isc;
       const float a = filteredPulse(u, 0.5f, wu), b = filteredPulse(v, 0.5f, wu);
       return mix(f.colour, f.colour2, a * (1 - b) + (1 - a) * b);
     }
     case FloorTexture::Carpet:
     case FloorTexture::Pattern: {
       const float csc = f.texture == FloorTexture::Carpet ? sc : 0.06f;
+      const float icsc = f.texture == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
       // Octaves that the pixel footprint averages away are skipped.
       float n = 0;
-      if (const float f1 = fade(w, csc); f1 > 0) n += 0.45f * (valueNoise(x / csc, y / csc, 1) - 0.5f) * f1;
-      if (const float f2 = fade(w, csc / 4); f2 > 0) n += 0.30f * (valueNoise(x * 4 / csc, y * 4 / csc, 2) - 0.5f) * f2;
+      if (const float f1 = fade(w, csc); f1 > 0) n += 0.45f * (valueNoise(x * icsc, y * icsc, 1) - 0.5f) * f1;
+      if (const float f2 = fade(w, csc * 0.25f); f2 > 0)
+        n += 0.30f * (valueNoise(x * 4 * icsc, y * 4 * icsc, 2) - 0.5f) * f2;
       if (const float f3 = fade(w, 1.f / 600.f); f3 > 0) n += 0.55f * (valueNoise(x * 600.f, y * 600.f, 5) - 0.5f) * f3;
       if (f.texture == FloorTexture::Carpet) return mix(f.colour, f.colour2, std::clamp(0.5f + 1.6f * n, 0.f, 1.f));
       const cv::Vec3f base = f.colour * (1.0f + 0.5f * n);
       // Diamond lattice lines and a dot in each diamond.
-      const float a = (x + y) / sc, b = (x - y) / sc, wu = w / sc;
+      const float a = (x + y) * isc, b = (x - y) * isc, wu = w * isc;
       const float g = 0.06f;
       const float la = filteredPulse(a + 0.5f * g, g, wu), lb = filteredPulse(b + 0.5f * g, g, wu);
       const float fa = a - ffloor(a) - 0.5f, fb = b - ffloor(b) - 0.5f;
@@ -481,21 +509,11 @@ cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
 Renderer::Renderer(const World& world, const CameraModel& camera) : impl_(std::make_unique<Impl>()) {
   impl_->world = world;
   impl_->cam = camera;
+  impl_->invScale = static_cast<float>(1.0 / std::max(world.floor.scale_m, 1e-6));
   impl_->buildRays();
   impl_->buildPrims();
   impl_->buildLightMap();
-  // Box-Muller from a fixed-seed generator: the same table on every machine.
-  impl_->noiseTable.resize(1u << 20);
-  std::uint64_t st = 0x5157;
-  for (size_t k = 0; k < impl_->noiseTable.size(); k += 2) {
-    st = splitmix64(st);
-    const double u1 = (static_cast<double>(st >> 11) + 1.0) / 9007199254740993.0;
-    st = splitmix64(st);
-    const double u2 = static_cast<double>(st >> 11) / 9007199254740992.0;
-    const double r = kNoiseTableSigma * std::sqrt(-2.0 * std::log(u1));
-    impl_->noiseTable[k] = static_cast<std::int8_t>(std::clamp(std::lround(r * std::cos(2 * M_PI * u2)), -127L, 127L));
-    impl_->noiseTable[k + 1] = static_cast<std::int8_t>(std::clamp(std::lround(r * std::sin(2 * M_PI * u2)), -127L, 127L));
-  }
+  impl_->noiseTable = &gaussianNoiseTable();
   const float b = static_cast<float>(world.light.brightness);
   impl_->skyTop = cv::Vec3f(0.36f, 0.34f, 0.33f) * b;
   impl_->skyBottom = cv::Vec3f(0.26f, 0.25f, 0.25f) * b;
@@ -610,7 +628,7 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
       const std::int8_t* rowNoise[kTile];
       for (int v = ty * kTile; v < v1; ++v)
         rowNoise[v - ty * kTile] =
-            m.noiseTable.data() + (splitmix64(seedMix ^ static_cast<std::uint64_t>(v)) % (m.noiseTable.size() - 3 * W));
+            m.noiseTable->data() + (splitmix64(seedMix ^ static_cast<std::uint64_t>(v)) % (m.noiseTable->size() - 3 * W));
       for (int v = ty * kTile; v < v1; ++v) {
         cv::Vec3b* img = out.image[v];
         std::uint8_t* lab = out.label[v];

@@ -1,0 +1,60 @@
+// Simulator speed. The renderer must reach 30 frames/s at 640x480 on one core,
+// i.e. at most 33 ms of CPU per frame; single-threaded by construction.
+//   build-*/tests/bench/bench_sim --benchmark_filter=BM_Render640x480
+#include <benchmark/benchmark.h>
+
+#include "sightline/sim/renderer.hpp"
+#include "sightline/sim/simulation.hpp"
+#include "sightline/sim/world.hpp"
+
+using namespace sightline;
+using namespace sightline::sim;
+
+namespace {
+
+void renderScenario(benchmark::State& state, const std::string& name) {
+  const Scenario s = *builtinScenario(name);
+  Renderer renderer(s.world, s.camera);
+  RenderOutput out;
+  std::uint64_t seed = 0;
+  Pose2D pose = s.start;
+  for (auto _ : state) {
+    // Small pose changes so that successive frames differ, as when driving.
+    pose.theta_rad = s.start.theta_rad + 0.05 * static_cast<double>(seed % 5);
+    renderer.render(pose, out, ++seed);
+    benchmark::DoNotOptimize(out.image.data);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetItemsProcessed(state.iterations() * s.camera.width * s.camera.height);
+}
+
+// One benchmark per built-in scenario: BM_Render640x480/corridor, ...
+const bool registered = [] {
+  for (const auto& name : builtinScenarioNames())
+    benchmark::RegisterBenchmark(("BM_Render640x480/" + name).c_str(),
+                                 [name](benchmark::State& st) { renderScenario(st, name); })
+        ->Unit(benchmark::kMillisecond);
+  return true;
+}();
+
+void BM_RendererConstruct(benchmark::State& state) {
+  const Scenario s = *builtinScenario("corridor");
+  for (auto _ : state) {
+    Renderer r(s.world, s.camera);
+    benchmark::DoNotOptimize(&r);
+  }
+}
+BENCHMARK(BM_RendererConstruct)->Unit(benchmark::kMillisecond);
+
+void BM_SimRobotStep(benchmark::State& state) {
+  const Scenario s = *builtinScenario("office");
+  SimRobot robot(s.world, s.robot, s.start);
+  robot.setCommand({0.2, 0.3});
+  for (auto _ : state) {
+    robot.step(0.01);
+    benchmark::DoNotOptimize(robot.truePose());
+  }
+}
+BENCHMARK(BM_SimRobotStep);
+
+}  // namespace
