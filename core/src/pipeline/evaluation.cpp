@@ -55,15 +55,17 @@ EvalSummary summarize(const EvalCounts& c) {
 }
 
 EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vector<double>& predRanges,
-                         const AnalyticGroundModel& g, const EvalOptions& opt) {
+                         const AnalyticGroundModel& g, const EvalOptions& opt, const cv::Mat& scored) {
   EvalCounts c;
   c.frames = 1;
   const double r2 = opt.maskMaxRange_m * opt.maskMaxRange_m;
   for (int v = 0; v < gt.rows; ++v) {
     const uchar* pp = pred.ptr<uchar>(v);
     const uchar* gp = gt.ptr<uchar>(v);
+    const uchar* sp = scored.empty() ? nullptr : scored.ptr<uchar>(v);
     for (int u = 0; u < gt.cols; ++u) {
       if (!g.seesFloor(u, v)) continue;
+      if (sp && !sp[u]) continue;
       const FloorPoint f = g.floorAtPixel(u, v);
       if (f.x_m * f.x_m + f.y_m * f.y_m > r2) continue;
       const bool pf = pp[u] < 128, gf = gp[u] < 128;

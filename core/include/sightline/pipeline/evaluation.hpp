@@ -39,9 +39,12 @@ struct EvalSummary {
 EvalSummary summarize(const EvalCounts& c);
 
 // One frame. `pred`, `gt`: 8U, 255 obstacle, 0 floor. `predRanges`: per column
-// the predicted contact range (NaN = none).
+// the predicted contact range (NaN = none). `scored` (optional, 8U): only
+// pixels where it is non-zero count in the mask scores (e.g. where a
+// depth-derived label exists); contacts are always taken from `gt`.
 EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vector<double>& predRanges_m,
-                         const AnalyticGroundModel& ground, const EvalOptions& opt);
+                         const AnalyticGroundModel& ground, const EvalOptions& opt,
+                         const cv::Mat& scored = cv::Mat());
 
 // Folders as written by `render` (gt: gt_masks/, camera.yaml) and `process`
 // (pred: masks/, contacts.csv). Frames are matched by file stem.

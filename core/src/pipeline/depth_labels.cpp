@@ -1,0 +1,261 @@
+#include "sightline/pipeline/depth_labels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+
+namespace sightline {
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kMinDepth_m = 0.1, kMaxDepth_m = 12.0;
+
+double validOrZero(double m) { return (m > kMinDepth_m && m < kMaxDepth_m && std::isfinite(m)) ? m : 0.0; }
+
+// Least-squares plane through points (eigenvector of the smallest eigenvalue
+// of the scatter matrix).
+Plane planeThrough(const std::vector<Eigen::Vector3d>& pts) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) c += p;
+  c /= static_cast<double>(pts.size());
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) s += (p - c) * (p - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s);
+  Plane pl;
+  pl.n = es.eigenvectors().col(0).normalized();
+  pl.d = -pl.n.dot(c);
+  return pl;
+}
+
+void orientTowardOrigin(Plane& p) {
+  if (p.d < 0) {
+    p.n = -p.n;
+    p.d = -p.d;
+  }
+}
+}  // namespace
+
+double decodeDepthValue(std::uint16_t raw, DepthEncoding enc) {
+  if (raw == 0) return 0.0;
+  switch (enc) {
+    case DepthEncoding::TumPng: return validOrZero(raw / 5000.0);
+    case DepthEncoding::SunRotated: {
+      const std::uint16_t mm = static_cast<std::uint16_t>((raw >> 3) | (raw << 13));
+      return validOrZero(mm / 1000.0);
+    }
+    case DepthEncoding::NyuDisparity: {
+      // NYU's raw dumps are little-endian inside a (big-endian) PGM: swap back.
+      const std::uint16_t d = static_cast<std::uint16_t>((raw >> 8) | (raw << 8));
+      if (d >= 1092) return 0.0;  // 2047 = no reading; the model diverges at 1092.5
+      return validOrZero(351.3 / (1092.5 - d));
+    }
+  }
+  return 0.0;
+}
+
+cv::Mat1f decodeDepth(const cv::Mat& raw16, DepthEncoding enc) {
+  cv::Mat1f out(raw16.size(), 0.0f);
+  if (raw16.type() != CV_16UC1) return cv::Mat1f();
+  for (int v = 0; v < raw16.rows; ++v) {
+    const auto* r = raw16.ptr<std::uint16_t>(v);
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < raw16.cols; ++u) o[u] = static_cast<float>(decodeDepthValue(r[u], enc));
+  }
+  return out;
+}
+
+cv::Mat readPgm16(const std::string& path, std::string& error) {
+  error.clear();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = "cannot open '" + path + "'";
+    return {};
+  }
+  // Header: "P5" <ws> width <ws> height <ws> maxval <one ws>, '#' comments allowed.
+  auto token = [&](std::string& t) {
+    t.clear();
+    int c;
+    while ((c = in.get()) != EOF) {
+      if (c == '#') {
+        while ((c = in.get()) != EOF && c != '\n') {
+        }
+        continue;
+      }
+      if (std::isspace(c)) {
+        if (!t.empty()) return true;
+        continue;
+      }
+      t.push_back(static_cast<char>(c));
+      if (t.size() > 16) return false;
+    }
+    return !t.empty();
+  };
+  std::string magic, ws, hs, ms;
+  if (!token(magic) || magic != "P5") {
+    error = "'" + path + "' is not a binary PGM (P5)";
+    return {};
+  }
+  if (!token(ws) || !token(hs) || !token(ms)) {
+    error = "'" + path + "' has a truncated PGM header";
+    return {};
+  }
+  int w = 0, h = 0, maxval = 0;
+  try {
+    w = std::stoi(ws);
+    h = std::stoi(hs);
+    maxval = std::stoi(ms);
+  } catch (const std::exception&) {
+    error = "'" + path + "' has a malformed PGM header";
+    return {};
+  }
+  if (w <= 0 || h <= 0 || w > 20000 || h > 20000 || maxval <= 255 || maxval > 65535) {
+    error = "'" + path + "' is not a 16-bit PGM of a sensible size (" + ws + "x" + hs + ", maxval " + ms + ")";
+    return {};
+  }
+  std::vector<unsigned char> bytes(static_cast<size_t>(w) * h * 2);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (in.gcount() != static_cast<std::streamsize>(bytes.size())) {
+    error = "'" + path + "' is shorter than its header says";
+    return {};
+  }
+  cv::Mat out(h, w, CV_16UC1);
+  for (int v = 0; v < h; ++v) {
+    auto* o = out.ptr<std::uint16_t>(v);
+    const unsigned char* b = bytes.data() + static_cast<size_t>(v) * w * 2;
+    for (int u = 0; u < w; ++u) o[u] = static_cast<std::uint16_t>((b[2 * u] << 8) | b[2 * u + 1]);  // big-endian
+  }
+  return out;
+}
+
+PlaneFitResult fitPlaneRansac(const std::vector<Eigen::Vector3d>& pts, const PlaneFitOptions& opt) {
+  PlaneFitResult r;
+  if (pts.size() < 3) {
+    r.error = "fewer than 3 points to fit a plane";
+    return r;
+  }
+  std::mt19937_64 rng(opt.seed);
+  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  const double cosMax = opt.maxTilt_deg > 0 ? std::cos(opt.maxTilt_deg * kDeg) : -2.0;
+  const Eigen::Vector3d expect = opt.expectedNormal.normalized();
+  int best = 0;
+  Plane bestPlane;
+  for (int it = 0; it < opt.iterations; ++it) {
+    const Eigen::Vector3d& a = pts[pick(rng)];
+    const Eigen::Vector3d& b = pts[pick(rng)];
+    const Eigen::Vector3d& c = pts[pick(rng)];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    const double len = n.norm();
+    if (len < 1e-9) continue;
+    Plane p;
+    p.n = n / len;
+    p.d = -p.n.dot(a);
+    orientTowardOrigin(p);
+    if (std::abs(p.n.dot(expect)) < cosMax) continue;
+    int count = 0;
+    for (const auto& q : pts) count += std::abs(p.distance(q)) < opt.inlierDistance_m;
+    if (count > best) {
+      best = count;
+      bestPlane = p;
+    }
+  }
+  if (best < 3) {
+    r.error = "no plane with the expected orientation found";
+    return r;
+  }
+  // Refine: least squares on the inliers, twice (the inlier set moves a little).
+  Plane p = bestPlane;
+  std::vector<Eigen::Vector3d> in;
+  for (int pass = 0; pass < 2; ++pass) {
+    in.clear();
+    for (const auto& q : pts)
+      if (std::abs(p.distance(q)) < opt.inlierDistance_m) in.push_back(q);
+    if (in.size() < 3) break;
+    p = planeThrough(in);
+    orientTowardOrigin(p);
+  }
+  double ss = 0;
+  int n = 0;
+  for (const auto& q : pts) {
+    const double e = p.distance(q);
+    if (std::abs(e) < opt.inlierDistance_m) {
+      ss += e * e;
+      ++n;
+    }
+  }
+  r.ok = n >= 3;
+  r.plane = p;
+  r.inliers = n;
+  r.rms_m = n ? std::sqrt(ss / n) : 0;
+  if (!r.ok) r.error = "the refined plane lost its inliers";
+  return r;
+}
+
+Mount mountFromFloorPlane(const Plane& floor) {
+  // The up vector in the camera frame of a mount with pitch t and roll f is
+  // (-sin f cos t, -cos f cos t, -sin t) (from CameraModel::robotFromCamera:
+  // R = Ry(t) Rx(f) B, up_cam = R^T z); invert it.
+  const Eigen::Vector3d up = floor.n.normalized();
+  Mount m;
+  m.height_m = floor.d;
+  m.pitch_deg = std::asin(std::clamp(-up.z(), -1.0, 1.0)) / kDeg;
+  m.roll_deg = std::atan2(-up.x(), -up.y()) / kDeg;
+  m.yaw_deg = 0;
+  m.x_m = m.y_m = 0;
+  return m;
+}
+
+DepthLabels deriveFloorLabels(const cv::Mat1f& depth, const DepthLabelOptions& opt) {
+  DepthLabels out;
+  if (depth.empty()) {
+    out.error = "empty depth image";
+    return out;
+  }
+  const int W = depth.cols, H = depth.rows;
+  auto backProject = [&](int u, int v, float z) {
+    return Eigen::Vector3d((u - opt.cx) / opt.fx * z, (v - opt.cy) / opt.fy * z, z);
+  };
+  std::vector<Eigen::Vector3d> pts;
+  const int v0 = std::clamp(static_cast<int>(H * (1.0 - opt.lowerFraction)), 0, H - 1);
+  const int step = std::max(1, opt.sampleStep_px);
+  for (int v = v0; v < H; v += step)
+    for (int u = 0; u < W; u += step) {
+      const float z = depth(v, u);
+      if (z > 0) pts.push_back(backProject(u, v, z));
+    }
+  if (pts.size() < 50) {
+    out.error = "too few valid depth pixels in the lower image (" + std::to_string(pts.size()) + ")";
+    return out;
+  }
+  const PlaneFitResult fit = fitPlaneRansac(pts, opt.fit);
+  if (!fit.ok) {
+    out.error = "floor plane fit failed: " + fit.error;
+    return out;
+  }
+  out.plane = fit.plane;
+  out.inliers = fit.inliers;
+  out.rms_m = fit.rms_m;
+  out.label.create(H, W);
+  out.valid.create(H, W);
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const float z = depth(v, u);
+      const bool ok = z > 0;
+      out.valid(v, u) = ok ? 255 : 0;
+      out.label(v, u) = (ok && std::abs(fit.plane.distance(backProject(u, v, z))) < opt.floorBand_m) ? 0 : 255;
+    }
+  out.camera.name = "depth_derived";
+  out.camera.width = W;
+  out.camera.height = H;
+  out.camera.fx = opt.fx;
+  out.camera.fy = opt.fy;
+  out.camera.cx = opt.cx;
+  out.camera.cy = opt.cy;
+  out.camera.dist = {0, 0, 0, 0, 0};
+  out.camera.mount = mountFromFloorPlane(fit.plane);
+  out.ok = true;
+  return out;
+}
+
+}  // namespace sightline
