@@ -37,7 +37,9 @@ int main(int argc, char** argv) {
   const QCommandLineOption shotDir("screenshot-dir", "Folder for F12 / Shift+F12 screenshots.", "DIR");
   const QCommandLineOption quitAfter("quit-after-s", "Quit after N seconds.", "N");
   const QCommandLineOption mode("mode", "Start in drive mode manual|assisted|autonomous.", "MODE", "manual");
-  cli.addOptions({scenario, source, camera, preset, set, shot, shotFrames, shotDir, quitAfter, mode});
+  const QCommandLineOption simLink("sim-link", "How the simulated robot is driven: arcos (the ARCOS client over "
+                                               "loopback, default) or direct (in-process).", "arcos|direct", "arcos");
+  cli.addOptions({scenario, source, camera, preset, set, shot, shotFrames, shotDir, quitAfter, mode, simLink});
   cli.process(app);
 
   sightline::gui::SessionOptions opt;
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
   opt.source = cli.value(source).toStdString();
   opt.cameraFile = cli.value(camera).toStdString();
   opt.preset = cli.value(preset).toStdString();
+  opt.simLink = cli.value(simLink).toStdString();
   for (const QString& a : cli.values(set)) opt.assignments.push_back(a.toStdString());
   bool ok = true;
   const int frames = cli.value(shotFrames).toInt(&ok);

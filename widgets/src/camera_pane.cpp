@@ -10,6 +10,8 @@ namespace sightline::gui {
 
 CameraPane::CameraPane(QWidget* parent) : ImagePane(tr("Camera"), parent) {
   setObjectName("camera");
+  // Takes the keyboard focus so driving keys are not eaten by a parameter spin box.
+  setFocusPolicy(Qt::StrongFocus);
 }
 
 void CameraPane::setCamera(const CameraModel& camera) {

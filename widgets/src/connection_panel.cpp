@@ -19,10 +19,11 @@ QString ConnectionRequest::uri() const {
 
 ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   setObjectName("connection");
+  qRegisterMetaType<sightline::gui::ConnectionRequest>("sightline::gui::ConnectionRequest");
   auto* lay = new QVBoxLayout(this);
   auto* form = new QFormLayout;
   protocol_ = new QComboBox(this);
-  protocol_->addItem(tr("Simulator (in-process)"), "simulator");
+  protocol_->addItem(tr("Simulator (this session)"), "simulator");
   protocol_->addItem(tr("ARCOS (Pioneer, MobileSim)"), "arcos");
   protocol_->addItem(tr("Line protocol (ros_arduino_bridge)"), "line");
   protocol_->addItem(tr("rosbridge v2 (ROS)"), "rosbridge");

@@ -16,6 +16,7 @@
 #include <QToolBar>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include "sightline/robot/serial_transport.hpp"
 #include "sightline/sim/simulation.hpp"
 #include "sightline/widgets/camera_pane.hpp"
 #include "sightline/widgets/connection_panel.hpp"
@@ -96,9 +97,22 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   connect(params_, &ParamPanel::statusMessage, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
   connect(teleop_, &TeleopKeys::estopToggleRequested, this, &MainWindow::toggleEstop);
+  connection_->setPortLister([] {
+    std::vector<SerialPortEntry> out;
+    for (const auto& p : robot::listSerialPorts())
+      out.push_back({QString::fromStdString(p.name), QString::fromStdString(p.description),
+                     QString::fromStdString(p.vidPid())});
+    return out;
+  });
   connect(connection_, &ConnectionPanel::connectRequested, this, [this](const ConnectionRequest& r) {
-    // The link factory for real robots arrives with the link layer (issue 3).
-    status_->showMessage(tr("connecting to %1 is not available yet in this build").arg(r.uri()));
+    status_->showMessage(tr("connecting to %1 …").arg(r.protocol == "simulator" ? tr("the simulator") : r.uri()), 0);
+    session_.connectRobot(r.uri().toStdString(), r.protocol.toStdString());
+  });
+  connect(connection_, &ConnectionPanel::disconnectRequested, this, [this] { session_.disconnectRobot(); });
+  connect(&session_, &Session::linkChanged, this, [this](const QString& err) {
+    if (err.isEmpty()) status_->showMessage(tr("robot link: %1").arg(QString::fromStdString(session_.linkDescription())));
+    else status_->showMessage(tr("robot link failed: %1").arg(err), 15000);
+    refreshStatus();
   });
 
   statusTimer_ = new QTimer(this);
@@ -108,6 +122,7 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   setMode(session.control().mode());
   refreshStatus();
   resize(1560, 940);
+  camera_->setFocus();
 }
 
 MainWindow::~MainWindow() { qApp->removeEventFilter(teleop_); }
@@ -212,12 +227,13 @@ void MainWindow::refreshStatus() {
   force_->setSentCommand(out.command, QString::fromStdString(out.reason));
   if (auto l = c.link()) {
     const RobotStatus s = l->status();
-    status_->setLink(s);
+    status_->setLink(s, QString::fromStdString(session_.linkDescription()));
     connection_->showStatus(s);
   } else {
     RobotStatus none;
-    none.error = "no robot: the frames come from " + session_.sourceDescription();
-    status_->setLink(none);
+    none.error = "no robot connected";
+    status_->setLink(none, tr("none"));
+    connection_->showStatus(none);
   }
   status_->setCollisions(session_.simulation() ? session_.simulation()->collisions() : -1);
   const std::string err = session_.captureError();

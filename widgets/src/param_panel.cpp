@@ -44,6 +44,7 @@ int decimalsFor(double step) {
 
 ParamPanel::ParamPanel(const ParamTable& table, const ParamValues& initial, QWidget* parent)
     : QWidget(parent), table_(table), values_(initial) {
+  qRegisterMetaType<sightline::ParamValues>("sightline::ParamValues");
   setObjectName("parameters");
   if (values_.table() != &table_) values_ = ParamValues(&table_);
   build();

@@ -4,47 +4,11 @@
 #include "sightline/sim/world.hpp"
 #include "sightline/widgets/result_receiver.hpp"
 
-#if __has_include("sightline/sim/direct_link.hpp")
+#include "sightline/robot/link_factory.hpp"
+#include "sightline/sim/arcos_server.hpp"
 #include "sightline/sim/direct_link.hpp"
-#define SIGHTLINE_HAVE_DIRECT_LINK 1
-#endif
 
 namespace sightline::gui {
-
-namespace {
-#ifndef SIGHTLINE_HAVE_DIRECT_LINK
-// Stand-in until sim::DirectSimLink lands: forwards velocity to the simulation.
-class InProcessSimLink final : public RobotLink {
- public:
-  explicit InProcessSimLink(std::shared_ptr<sim::Simulation> s) : sim_(std::move(s)) {}
-  bool connect(std::string&) override { return true; }
-  void disconnect() override { sim_->setCommand({}); }
-  void sendVelocity(const Twist& cmd) override { sim_->setCommand(cmd); }
-  std::optional<Odometry> latestOdometry() const override { return sim_->odometry(); }
-  RobotStatus status() const override {
-    RobotStatus s;
-    s.state = LinkState::Connected;
-    s.robotName = "sightline-sim (in-process)";
-    s.lastPacketAge_s = 0;
-    s.motorsEnabled = true;
-    s.collisions = sim_->collisions();
-    s.odometryStale = false;
-    return s;
-  }
-
- private:
-  std::shared_ptr<sim::Simulation> sim_;
-};
-#endif
-
-std::shared_ptr<RobotLink> makeSimLink(const std::shared_ptr<sim::Simulation>& s) {
-#ifdef SIGHTLINE_HAVE_DIRECT_LINK
-  return std::make_shared<sim::DirectSimLink>(s);
-#else
-  return std::make_shared<InProcessSimLink>(s);
-#endif
-}
-}  // namespace
 
 std::unique_ptr<Session> Session::create(const SessionOptions& opt, std::string& error) {
   std::unique_ptr<Session> s(new Session());
@@ -65,7 +29,14 @@ std::unique_ptr<Session> Session::create(const SessionOptions& opt, std::string&
       return nullptr;
     }
     s->sim_ = std::make_shared<sim::Simulation>(*sc);
-    source = openSimulator(s->sim_, opt.fps, true);
+    if (opt.simLink != "arcos" && opt.simLink != "direct") {
+      error = "simulator link must be arcos or direct, not '" + opt.simLink + "'";
+      return nullptr;
+    }
+    s->simLinkKind_ = opt.simLink;
+    s->arcosPort_ = opt.arcosPort;
+    // With the ARCOS server, the server steps the physics; in-process, the frame source does.
+    source = openSimulator(s->sim_, opt.fps, opt.simLink == "direct");
   } else {
     source = openFrameSource(opt.source, error);
     if (!source) {
@@ -108,18 +79,85 @@ std::unique_ptr<Session> Session::create(const SessionOptions& opt, std::string&
     self->receiver_->offer(std::move(r));
   });
   if (s->sim_) {
-    auto link = makeSimLink(s->sim_);
-    std::string err;
-    if (!link->connect(err)) {
-      error = "simulated robot link: " + err;
-      return nullptr;
-    }
+    auto link = s->makeSimulatorLink(error);
+    if (!link) return nullptr;
     s->control_.setLink(link);
   }
   return s;
 }
 
-Session::~Session() { stop(); }
+std::shared_ptr<RobotLink> Session::makeSimulatorLink(std::string& error) {
+  if (simLinkKind_ == "arcos") {
+    if (!server_) {
+      sim::ArcosServerConfig cfg;
+      cfg.port = static_cast<std::uint16_t>(arcosPort_);
+      server_ = std::make_unique<sim::ArcosSimServer>(sim_, cfg);
+      if (!server_->start(error)) {
+        error = "simulator ARCOS server: " + error;
+        server_.reset();
+        return nullptr;
+      }
+    }
+    std::shared_ptr<RobotLink> link =
+        robot::makeRobotLink(server_->uri(), robot::Protocol::Arcos, {}, {}, error);
+    if (!link || !link->connect(error)) {
+      error = "ARCOS link to the simulator (" + server_->uri() + "): " + error;
+      return nullptr;
+    }
+    linkDescription_ = "loopback ARCOS " + server_->uri();
+    return link;
+  }
+  auto link = std::make_shared<sim::DirectSimLink>(sim_);
+  if (!link->connect(error)) return nullptr;
+  linkDescription_ = "in-process simulator";
+  return link;
+}
+
+void Session::joinConnect() {
+  if (connectThread_.joinable()) connectThread_.join();
+}
+
+void Session::connectRobot(const std::string& uri, const std::string& protocol) {
+  joinConnect();
+  connectThread_ = std::thread([this, uri, protocol] {
+    std::string error;
+    std::shared_ptr<RobotLink> link;
+    std::string desc;
+    if (protocol == "simulator") {
+      if (!sim_) error = "there is no simulator in this session (the frames come from " + sourceDescription() + ")";
+      else link = makeSimulatorLink(error);
+      desc = linkDescription_;
+    } else if (auto p = robot::parseProtocol(protocol)) {
+      link = robot::makeRobotLink(uri, *p, {}, {}, error);
+      if (link && !link->connect(error)) link.reset();
+      desc = protocol + " " + uri;
+    } else {
+      error = "unknown protocol '" + protocol + "' (arcos, line, rosbridge)";
+    }
+    if (link) {
+      if (auto old = control_.link(); old && old != link) old->disconnect();
+      control_.setLink(link);
+      linkDescription_ = desc;
+    }
+    QMetaObject::invokeMethod(this, [this, error] { emit linkChanged(QString::fromStdString(error)); },
+                              Qt::QueuedConnection);
+  });
+}
+
+void Session::disconnectRobot() {
+  joinConnect();
+  if (auto l = control_.link()) l->disconnect();
+  control_.setLink(nullptr);
+  linkDescription_ = "none";
+  emit linkChanged({});
+}
+
+Session::~Session() {
+  joinConnect();
+  stop();
+  if (auto l = control_.link()) l->disconnect();
+  if (server_) server_->stop();
+}
 
 void Session::start() {
   if (started_) return;
@@ -135,7 +173,6 @@ void Session::stop() {
   control_.stop();  // sends a zero command
   worker_->stop();
   capture_->stop();
-  if (auto l = control_.link()) l->disconnect();
 }
 
 double Session::robotRadius_m() const { return sim_ ? sim_->scenario().robot.radius_m : 0.12; }

@@ -47,7 +47,8 @@ void StatusPanel::setEstop(bool on) {
   estop_l_->setStyleSheet(on ? "QLabel{background:#c62828;color:white;font-weight:bold;}" : "");
 }
 
-void StatusPanel::setLink(const RobotStatus& s) {
+void StatusPanel::setLink(const RobotStatus& s, const QString& description) {
+  link_l_->setToolTip(tr("Robot link: %1").arg(description.isEmpty() ? tr("none") : description));
   QString t = tr("link: %1").arg(QString::fromUtf8(toString(s.state)));
   if (s.state == LinkState::Connected && s.lastPacketAge_s >= 0) t += tr(" (%1 ms)").arg(s.lastPacketAge_s * 1e3, 0, 'f', 0);
   if (s.battery_v > 0) t += tr(" %1 V").arg(s.battery_v, 0, 'f', 1);

@@ -67,3 +67,5 @@ class ConnectionPanel : public QWidget {
 };
 
 }  // namespace sightline::gui
+
+Q_DECLARE_METATYPE(sightline::gui::ConnectionRequest)

@@ -9,6 +9,7 @@
 #include <QWidget>
 
 #include "sightline/common/params.hpp"
+#include "sightline/widgets/metatypes.hpp"
 
 namespace sightline::gui {
 

@@ -7,12 +7,14 @@
 #include <vector>
 
 #include <QObject>
+#include <thread>
 
 #include "sightline/pipeline/control_loop.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 
 namespace sightline::sim {
 class Simulation;
+class ArcosSimServer;
 }
 
 namespace sightline::gui {
@@ -27,6 +29,11 @@ struct SessionOptions {
   std::vector<std::string> assignments;  // "key=value" overrides applied after the preset
   double fps = 30.0;       // simulator frame rate
   int guiPeriod_ms = 33;   // coalescing period of results shown
+  // How the GUI drives the simulated robot: "arcos" = through the real ARCOS
+  // client over loopback to the simulator's ARCOS server (the path a real robot
+  // takes, issue 3); "direct" = in-process, no network.
+  std::string simLink = "arcos";
+  int arcosPort = 0;       // 0 = any free loopback port
 };
 
 class Session : public QObject {
@@ -50,10 +57,27 @@ class Session : public QObject {
   double robotRadius_m() const;
   std::string sourceDescription() const;
   std::string captureError() const;
+  // "loopback ARCOS tcp://127.0.0.1:N", "in-process simulator", "none".
+  std::string linkDescription() const { return linkDescription_; }
+
+  // Replace the robot link in the background (connect may take seconds);
+  // emits linkChanged with an empty error on success. protocol: arcos|line|rosbridge,
+  // or "simulator" for the session's own simulated robot.
+  void connectRobot(const std::string& uri, const std::string& protocol);
+  void disconnectRobot();
+
+ signals:
+  void linkChanged(const QString& error);
 
  private:
   Session() = default;
+  std::shared_ptr<RobotLink> makeSimulatorLink(std::string& error);
+  void joinConnect();
   std::shared_ptr<sim::Simulation> sim_;
+  std::unique_ptr<sim::ArcosSimServer> server_;
+  std::string simLinkKind_, linkDescription_ = "none";
+  int arcosPort_ = 0;
+  std::thread connectThread_;
   CameraModel camera_;
   ParamValues initialParams_;
   std::unique_ptr<CaptureThread> capture_;

@@ -22,7 +22,7 @@ class StatusPanel : public QObject {
   void showResult(const FrameResult& r);
   void setMode(DriveMode m);
   void setEstop(bool on);
-  void setLink(const RobotStatus& s);
+  void setLink(const RobotStatus& s, const QString& description = {});
   void setCollisions(int n);  // < 0 hides (not a simulator)
   double frameRate_hz() const { return fps_; }
   QString stageText() const;

@@ -9,6 +9,7 @@
 #include <QTimer>
 
 #include "sightline/common/types.hpp"
+#include "sightline/widgets/metatypes.hpp"
 
 namespace sightline::gui {
 

@@ -1,0 +1,29 @@
+# GUI tests (QtTest). Widgets without VTK run on the offscreen platform; the
+# main window (VTK/OpenGL) runs under xvfb-run so no DISPLAY is needed.
+find_package(Qt5 5.15 REQUIRED COMPONENTS Test Widgets)
+find_program(XVFB_RUN xvfb-run)
+
+function(sightline_gui_test name)
+  add_executable(${name} ${name}.cpp)
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE sightline::widgets Qt5::Test sightline_warnings)
+  target_compile_definitions(${name} PRIVATE SIGHTLINE_TEST_DATA_DIR="${SIGHTLINE_TEST_DATA_DIR}")
+endfunction()
+
+sightline_gui_test(test_gui_widgets)
+add_test(NAME gui.widgets COMMAND test_gui_widgets)
+set_tests_properties(gui.widgets PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+
+sightline_gui_test(test_gui_mainwindow)
+if(XVFB_RUN)
+  add_test(NAME gui.mainWindow COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_mainwindow>)
+  # The real executable: --screenshot writes a PNG of the window and quits.
+  add_test(NAME gui.screenshotCommand
+           COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DEXE=$<TARGET_FILE:sightline>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/screenshot-test.png -P ${CMAKE_CURRENT_SOURCE_DIR}/run_screenshot.cmake)
+  set_tests_properties(gui.screenshotCommand PROPERTIES LABELS gui TIMEOUT 180)
+else()
+  add_test(NAME gui.mainWindow COMMAND test_gui_mainwindow)
+  set_tests_properties(gui.mainWindow PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+set_tests_properties(gui.mainWindow PROPERTIES LABELS gui TIMEOUT 180)

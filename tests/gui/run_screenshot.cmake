@@ -1,0 +1,21 @@
+# Runs `sightline --screenshot OUT` under xvfb-run and checks that a non-empty PNG was written.
+file(REMOVE ${OUT})
+execute_process(COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" ${EXE} --screenshot ${OUT} --screenshot-frames 10
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 150)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "sightline --screenshot failed (${rc}): ${out} ${err}")
+endif()
+if(NOT EXISTS ${OUT})
+  message(FATAL_ERROR "no screenshot written to ${OUT}")
+endif()
+file(SIZE ${OUT} size)
+file(READ ${OUT} magic LIMIT 8 HEX)
+if(size LESS 10000 OR NOT magic STREQUAL "89504e470d0a1a0a")
+  message(FATAL_ERROR "screenshot ${OUT} is not a plausible PNG (${size} bytes, magic ${magic})")
+endif()
+# A bad option must fail with a message, not crash.
+execute_process(COMMAND ${XVFB_RUN} -a ${EXE} --scenario no-such-scenario --quit-after-s 5
+                RESULT_VARIABLE rc2 ERROR_VARIABLE err2 TIMEOUT 60)
+if(rc2 EQUAL 0 OR NOT err2 MATCHES "no-such-scenario")
+  message(FATAL_ERROR "a bad --scenario should fail naming it (rc ${rc2}): ${err2}")
+endif()

@@ -1,0 +1,145 @@
+// QtTest of the whole window under Xvfb: frames from the simulator (driven over
+// the loopback ARCOS link, the GUI's default) are shown, keys drive the control
+// loop, slider changes reach the pipeline, and screenshots are written.
+#include <QApplication>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QVTKOpenGLNativeWidget.h>
+#include <QtTest>
+
+#include "sightline/sim/simulation.hpp"
+#include "sightline/widgets/app_setup.hpp"
+#include "sightline/widgets/camera_pane.hpp"
+#include "sightline/widgets/main_window.hpp"
+#include "sightline/widgets/occupancy_view.hpp"
+#include "sightline/widgets/param_panel.hpp"
+#include "sightline/widgets/segmentation_pane.hpp"
+#include "sightline/widgets/session.hpp"
+
+using namespace sightline;
+using namespace sightline::gui;
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+  std::unique_ptr<Session> session_;
+  std::unique_ptr<MainWindow> window_;
+
+ private slots:
+  void initTestCase() {
+    std::string err;
+    SessionOptions opt;  // default scenario, loopback ARCOS link
+    session_ = Session::create(opt, err);
+    QVERIFY2(session_, err.c_str());
+    window_ = std::make_unique<MainWindow>(*session_);
+    window_->resize(1400, 900);
+    window_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+    // Shortcuts (mode keys 1/2/3) need an active window; Xvfb has no window manager to activate it.
+    QApplication::setActiveWindow(window_.get());
+    QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+    session_->start();
+  }
+  void cleanupTestCase() {
+    window_.reset();
+    session_.reset();
+  }
+
+  void window_showsFramesFromTheSimulator() {
+    QSignalSpy shown(window_.get(), &MainWindow::resultShown);
+    QTRY_VERIFY_WITH_TIMEOUT(shown.count() >= 5, 30000);
+    // Coalesced: never more results shown than produced.
+    QVERIFY(window_->shownCount() <= session_->worker().processedCount());
+    QVERIFY(!window_->cameraPane()->image().isNull());
+    QCOMPARE(window_->cameraPane()->image().width(), session_->camera().width);
+    QVERIFY(window_->occupancyView()->renderedFrames() >= 5);
+    QVERIFY(window_->segmentationPane()->viewIds().size() >= 3);  // mask, intensity, >= 1 detector
+    QCOMPARE(QString::fromStdString(session_->link()->status().robotName).isEmpty(), false);
+    QVERIFY(session_->link()->status().state == LinkState::Connected);
+  }
+
+  void spaceKey_engagesThenReleasesEstop() {
+    QVERIFY(!session_->control().estopped());
+    QTest::keyClick(window_.get(), Qt::Key_Space);
+    QVERIFY(session_->control().estopped());
+    QVERIFY(window_->cameraPane()->estopShown() || (QTest::qWait(200), window_->cameraPane()->estopShown()));
+    QTRY_VERIFY_WITH_TIMEOUT(session_->control().lastOutput().command == Twist{}, 1000);
+    QTest::keyClick(window_.get(), Qt::Key_Space);
+    QVERIFY(!session_->control().estopped());
+  }
+
+  void modeKeys_switchTheControlLoop() {
+    QTest::keyClick(window_.get(), Qt::Key_3);
+    QVERIFY(session_->control().mode() == DriveMode::Autonomous);
+    QTest::keyClick(window_.get(), Qt::Key_2);
+    QVERIFY(session_->control().mode() == DriveMode::Assisted);
+    QTest::keyClick(window_.get(), Qt::Key_1);
+    QVERIFY(session_->control().mode() == DriveMode::Manual);
+  }
+
+  void holdingUp_drivesTheSimulatedRobotForward() {
+    sim::Simulation* sim = session_->simulation();
+    QVERIFY(sim);
+    const Pose2D before = sim->truePose();
+    QTest::keyPress(window_.get(), Qt::Key_Up);
+    QTRY_VERIFY_WITH_TIMEOUT(session_->control().lastOutput().command.v_mps > 0, 2000);
+    QTest::qWait(800);
+    QTest::keyRelease(window_.get(), Qt::Key_Up);
+    const Pose2D after = sim->truePose();
+    const double moved = std::hypot(after.x_m - before.x_m, after.y_m - before.y_m);
+    QVERIFY2(moved > 0.02 || sim->collisions() > 0, qPrintable(QString("moved %1 m").arg(moved)));
+    QTRY_VERIFY_WITH_TIMEOUT(session_->control().lastOutput().command == Twist{}, 2000);
+  }
+
+  void movingASlider_reachesThePipeline() {
+    const ParamTable& t = session_->paramTable();
+    const ParamSpec* spec = nullptr;
+    for (const auto& s : t.specs())
+      if (s.type == ParamType::Double && s.max > s.min) { spec = &s; break; }
+    QVERIFY(spec);
+    auto* slider = qobject_cast<QSlider*>(window_->paramPanel()->controlFor(spec->key));
+    QVERIFY(slider);
+    slider->setValue(slider->maximum());
+    QCOMPARE(session_->worker().params().get(spec->key), spec->max);
+    // A frame processed after the change carries the new value.
+    QSignalSpy shown(window_.get(), &MainWindow::resultShown);
+    QTRY_VERIFY_WITH_TIMEOUT(session_->worker().latest() && session_->worker().latest()->params.get(spec->key) == spec->max,
+                             10000);
+    slider->setValue(slider->minimum());
+  }
+
+  void screenshots_areWrittenWithTheWindowAndPaneSize() {
+    QTemporaryDir dir;
+    window_->setScreenshotFolder(dir.path());
+    const QString win = window_->saveWindowScreenshot();
+    QVERIFY(!win.isEmpty());
+    QVERIFY(QFileInfo(win).fileName().startsWith("sightline-"));
+    QImage img(win);
+    QCOMPARE(img.size(), window_->size() * window_->devicePixelRatioF());
+    for (QWidget* pane : window_->panes()) {
+      const QString p = window_->savePaneScreenshot(pane);
+      QVERIFY2(!p.isEmpty(), qPrintable(pane->objectName()));
+      QVERIFY(p.endsWith("-" + pane->objectName() + ".png"));
+      const QImage pi(p);
+      QCOMPARE(pi.size(), pane->size() * window_->devicePixelRatioF());
+    }
+    // The VTK pane is really drawn (not a blank grab): more than one colour in it.
+    const QImage occ(window_->savePaneScreenshot(window_->occupancyView(), dir.filePath("occ.png")));
+    QSet<QRgb> colours;
+    for (int y = 30; y < occ.height(); y += 7)
+      for (int x = 0; x < occ.width(); x += 7) colours.insert(occ.pixel(x, y));
+    QVERIFY2(colours.size() > 3, qPrintable(QString("%1 colours").arg(colours.size())));
+    // An unwritable folder is reported, not a crash.
+    QVERIFY(window_->saveWindowScreenshot("/nonexistent-folder-xyz/x.png").isEmpty());
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  setupApplication(app);
+  MainWindowTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+#include "test_gui_mainwindow.moc"

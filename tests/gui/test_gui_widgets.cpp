@@ -1,0 +1,212 @@
+// QtTest of the widgets that need no OpenGL: the generated parameter panel,
+// keyboard driving, the connection panel, screenshot naming.
+#include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "sightline/pipeline/pipeline.hpp"
+#include "sightline/widgets/connection_panel.hpp"
+#include "sightline/widgets/param_panel.hpp"
+#include "sightline/widgets/screenshot.hpp"
+#include "sightline/widgets/teleop_keys.hpp"
+
+using namespace sightline;
+using namespace sightline::gui;
+
+
+class WidgetsTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() {
+    qRegisterMetaType<sightline::ParamValues>("sightline::ParamValues");
+    qRegisterMetaType<sightline::Twist>("sightline::Twist");
+  }
+
+  void paramPanel_hasOneControlOfTheRightKindPerSpec() {
+    const ParamTable& t = builtinParamTable();
+    QVERIFY(!t.specs().empty());
+    ParamPanel panel(t, ParamValues(&t));
+    QCOMPARE(panel.controlCount(), static_cast<int>(t.specs().size()));
+    for (const ParamSpec& s : t.specs()) {
+      QWidget* c = panel.controlFor(s.key);
+      QVERIFY2(c, s.key.c_str());
+      switch (s.type) {
+        case ParamType::Bool: QVERIFY2(qobject_cast<QCheckBox*>(c), s.key.c_str()); break;
+        case ParamType::Choice:
+          QVERIFY2(qobject_cast<QComboBox*>(c), s.key.c_str());
+          QCOMPARE(qobject_cast<QComboBox*>(c)->count(), static_cast<int>(s.choices.size()));
+          break;
+        default: QVERIFY2(qobject_cast<QSlider*>(c), s.key.c_str());
+      }
+      QVERIFY2(!c->toolTip().isEmpty(), s.key.c_str());
+    }
+  }
+
+  void paramPanel_movingASlider_emitsTheNewValue() {
+    const ParamTable& t = builtinParamTable();
+    ParamPanel panel(t, ParamValues(&t));
+    const ParamSpec* spec = nullptr;
+    for (const auto& s : t.specs())
+      if (s.type == ParamType::Double && s.max > s.min) { spec = &s; break; }
+    QVERIFY(spec);
+    auto* slider = qobject_cast<QSlider*>(panel.controlFor(spec->key));
+    QSignalSpy spy(&panel, &ParamPanel::paramsChanged);
+    const int target = slider->value() == slider->maximum() ? slider->minimum() : slider->maximum();
+    slider->setValue(target);
+    QCOMPARE(spy.count(), 1);
+    const auto v = spy.takeFirst().at(0).value<ParamValues>();
+    const double expect = target == slider->maximum() ? spec->max : spec->min;
+    QCOMPARE(v.get(spec->key), expect);
+    QCOMPARE(panel.values().get(spec->key), expect);
+    // Every other key keeps its default.
+    for (const auto& s : t.specs())
+      if (s.key != spec->key) QCOMPARE(v.get(s.key), s.def);
+  }
+
+  void paramPanel_toggleAndChoice_emitValues() {
+    const ParamTable& t = builtinParamTable();
+    ParamPanel panel(t, ParamValues(&t));
+    QSignalSpy spy(&panel, &ParamPanel::paramsChanged);
+    for (const auto& s : t.specs()) {
+      if (s.type == ParamType::Bool) {
+        auto* cb = qobject_cast<QCheckBox*>(panel.controlFor(s.key));
+        cb->setChecked(!cb->isChecked());
+        QCOMPARE(panel.values().getBool(s.key), cb->isChecked());
+      } else if (s.type == ParamType::Choice && s.choices.size() > 1) {
+        auto* combo = qobject_cast<QComboBox*>(panel.controlFor(s.key));
+        const int next = (combo->currentIndex() + 1) % combo->count();
+        combo->setCurrentIndex(next);
+        QCOMPARE(panel.values().getInt(s.key), next);
+      }
+    }
+    QVERIFY(spy.count() > 0);
+  }
+
+  void paramPanel_badPreset_isRefusedWithAMessage_andValuesStay() {
+    const ParamTable& t = builtinParamTable();
+    ParamPanel panel(t, ParamValues(&t));
+    QTemporaryDir dir;
+    const QString bad = dir.filePath("bad.json");
+    QFile f(bad);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("{ this is not json");
+    f.close();
+    const ParamValues before = panel.values();
+    QSignalSpy msgs(&panel, &ParamPanel::statusMessage);
+    QSignalSpy changes(&panel, &ParamPanel::paramsChanged);
+    QVERIFY(!panel.loadPresetFile(bad).isEmpty());
+    QVERIFY(!panel.loadPresetFile(dir.filePath("missing.json")).isEmpty());
+    QCOMPARE(msgs.count(), 2);
+    QCOMPARE(changes.count(), 0);
+    QVERIFY(panel.values() == before);
+  }
+
+  void paramPanel_presetRoundTrip_restoresControls() {
+    const ParamTable& t = builtinParamTable();
+    ParamPanel panel(t, ParamValues(&t));
+    const ParamSpec* spec = nullptr;
+    for (const auto& s : t.specs())
+      if (s.type == ParamType::Double && s.max > s.min) { spec = &s; break; }
+    auto* slider = qobject_cast<QSlider*>(panel.controlFor(spec->key));
+    slider->setValue(slider->maximum());
+    QTemporaryDir dir;
+    const QString path = dir.filePath("p.json");
+    QVERIFY(panel.savePresetFile(path).isEmpty());
+    panel.resetToDefaults();
+    QCOMPARE(panel.values().get(spec->key), spec->def);
+    QVERIFY(panel.loadPresetFile(path).isEmpty());
+    QCOMPARE(panel.values().get(spec->key), spec->max);
+    QCOMPARE(slider->value(), slider->maximum());
+  }
+
+  void teleop_holdUp_sendsForwardAtTheRate_releaseSendsZero() {
+    TeleopKeys keys;
+    keys.setSpeeds(0.4, 1.2);
+    keys.setRate(50);
+    QSignalSpy spy(&keys, &TeleopKeys::operatorCommand);
+    QVERIFY(keys.handleKey(Qt::Key_Up, true, false));
+    QCOMPARE(spy.count(), 1);
+    QCOMPARE(spy.at(0).at(0).value<Twist>().v_mps, 0.4);
+    QTRY_VERIFY_WITH_TIMEOUT(spy.count() >= 4, 2000);  // repeated while held
+    QVERIFY(keys.handleKey(Qt::Key_A, true, false));   // plus left turn
+    QVERIFY(spy.last().at(0).value<Twist>() == (Twist{0.4, 1.2}));
+    keys.handleKey(Qt::Key_Up, false, false);
+    keys.handleKey(Qt::Key_A, false, false);
+    QVERIFY(spy.last().at(0).value<Twist>() == Twist{});
+    const int n = spy.count();
+    QTest::qWait(100);
+    QCOMPARE(spy.count(), n);  // nothing more once released
+  }
+
+  void teleop_autoRepeat_isIgnored_andSpaceTogglesEstop() {
+    TeleopKeys keys;
+    QSignalSpy cmds(&keys, &TeleopKeys::operatorCommand);
+    QSignalSpy estop(&keys, &TeleopKeys::estopToggleRequested);
+    keys.handleKey(Qt::Key_S, true, true);  // a repeat without a press does nothing
+    QCOMPARE(cmds.count(), 0);
+    keys.handleKey(Qt::Key_Space, true, false);
+    keys.handleKey(Qt::Key_Space, true, true);
+    QCOMPARE(estop.count(), 1);
+    QVERIFY(!keys.handleKey(Qt::Key_X, true, false));  // not ours
+  }
+
+  void connectionPanel_buildsTheUriOfEachTransport() {
+    ConnectionPanel panel;
+    panel.setPortLister([] { return std::vector<SerialPortEntry>{{"/dev/ttyUSB7", "test adapter", "0403:6001"}}; });
+    ConnectionRequest r;
+    r.protocol = "arcos";
+    r.transport = "serial";
+    r.serialPort = "/dev/ttyUSB7";
+    r.baud = 38400;
+    panel.setRequest(r);
+    QCOMPARE(panel.request().uri(), QString("serial:/dev/ttyUSB7?baud=38400"));
+    r.transport = "tcp";
+    r.host = "127.0.0.1";
+    r.port = 8101;
+    panel.setRequest(r);
+    QCOMPARE(panel.request().uri(), QString("tcp://127.0.0.1:8101"));
+    QSignalSpy spy(&panel, &ConnectionPanel::connectRequested);
+    for (auto* b : panel.findChildren<QPushButton*>())
+      if (b->text() == "Connect") b->click();
+    QCOMPARE(spy.count(), 1);
+    QCOMPARE(spy.at(0).at(0).value<ConnectionRequest>().uri(), QString("tcp://127.0.0.1:8101"));
+  }
+
+  void connectionPanel_showsLostState() {
+    ConnectionPanel panel;
+    RobotStatus s;
+    s.state = LinkState::Lost;
+    s.error = "no packet for 500 ms";
+    panel.showStatus(s);
+    QVERIFY(panel.shownStatus().state == LinkState::Lost);
+    bool found = false;
+    for (auto* l : panel.findChildren<QLabel*>()) found |= l->text().contains("no packet for 500 ms");
+    QVERIFY(found);
+  }
+
+  void screenshotFileName_carriesTheTimeAndPane() {
+    const QDateTime t(QDate(2024, 1, 31), QTime(14, 25, 1));
+    QCOMPARE(screenshotFileName(t), QString("sightline-20240131-142501.png"));
+    QCOMPARE(screenshotFileName(t, "camera"), QString("sightline-20240131-142501-camera.png"));
+  }
+
+  void saveWidgetPng_missingFolder_isAnError() {
+    QWidget w;
+    w.resize(50, 40);
+    QVERIFY(!saveWidgetPng(&w, "/nonexistent-folder-xyz/a.png").isEmpty());
+    QTemporaryDir dir;
+    const QString p = dir.filePath("w.png");
+    QVERIFY(saveWidgetPng(&w, p).isEmpty());
+    QImage img(p);
+    QCOMPARE(img.size(), QSize(50, 40));
+  }
+};
+
+QTEST_MAIN(WidgetsTest)
+#include "test_gui_widgets.moc"
