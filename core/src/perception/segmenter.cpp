@@ -209,6 +209,12 @@ void ObstacleSegmenter::process(const Frame& frame, const AnalyticGroundModel& g
       }
     }
   }
+  // Opening removes obstacle structures thinner than the kernel (tile grout,
+  // specks) that would otherwise become contacts on a patterned floor.
+  const int open = params.getInt("fusion.open_px");
+  if (open > 1)
+    cv::morphologyEx(out.obstacleMask, out.obstacleMask, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_RECT, {open, open}));
   cv::bitwise_or(out.obstacleMask, m.notFloor, out.obstacleMask);
   out.timings_ms.emplace_back("fusion", msSince(t0));
 
@@ -343,6 +349,10 @@ std::vector<ParamSpec> perceptionParams() {
   s.push_back({"fusion.threshold", "Obstacle threshold", "", ParamType::Double, 0.5, 0.01, 1.0, 0.01,
                "A pixel with fused intensity I at or above this is obstacle (also each detector's cut-off in "
                "column-median fusion).",
+               g, {}});
+  s.push_back({"fusion.open_px", "Remove thin structures", "px", ParamType::Int, 1, 1, 31, 1,
+               "Morphological opening of the obstacle mask with a square of this side (1 = off); removes "
+               "grout lines and specks thinner than it.",
                g, {}});
   s.push_back({"fusion.view", "Shown evidence", "", ParamType::Choice, 0, 0, 5, 1,
                "What the segmentation pane shows: the fused mask or one detector's evidence (see shownEvidence).",

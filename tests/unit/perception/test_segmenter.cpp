@@ -210,3 +210,21 @@ TEST(ObstacleSegmenter, columnMedianFusion_loneDetectorIsOutvoted_twoAgreeingWin
   EXPECT_TRUE(two.hit);
   EXPECT_EQ(two.row, 179);
 }
+
+TEST(ObstacleSegmenter, openingRemovesThinGroutLineButKeepsBlock) {
+  PerceptionParams p;
+  p.set("edge.enabled", 0);
+  p.set("temporal.enabled", 0);
+  AnalyticGroundModel ground(testCamera());
+  cv::Mat img = floorImage();
+  cv::rectangle(img, cv::Rect(60, 0, 3, 240), cv::Scalar(20, 20, 20), cv::FILLED);  // a grout line, 3 px
+  cv::rectangle(img, cv::Rect(200, 60, 40, 70), cv::Scalar(30, 30, 200), cv::FILLED);
+  ObstacleSegmenter seg;
+  SegmentationResult r;
+  seg.process(frameOf(img), ground, p.values, r);
+  EXPECT_EQ(contactAt(r.contacts, 61)->row, 239);  // without opening the line is a contact at the bottom
+  p.set("fusion.open_px", 5);
+  seg.process(frameOf(img), ground, p.values, r);
+  EXPECT_FALSE(contactAt(r.contacts, 61)->hit);
+  EXPECT_EQ(contactAt(r.contacts, 220)->row, 129);
+}
