@@ -48,33 +48,66 @@ bool isHardCase(const std::string& s) {
 std::string hardCaseNote(const std::string& s) {
   if (s == "shadows")
     return "Low, strong light casts long dark shadows on a plain floor. A shadow is a change of brightness, not of "
-           "material: the RGB floor model sees it as a colour outside the floor's variance (Clarke fig. 9.5a), and "
-           "a crisp shadow boundary is an edge as strong as an object's base, so both single-frame cues can call "
-           "shadowed floor obstacle (false alarms, floor called obstacle).";
+           "material: the RGB floor model calls it obstacle (Clarke fig. 9.5a) — the large *floor called obstacle* "
+           "of the colour detector and of every fusion it dominates. The edge detector is not fooled by the soft "
+           "inner part of a shadow, but a dark box standing in its own shadow has a weak base edge after eight "
+           "blur passes, so its lowest edge is found up on the box or at the shadow's crisp far boundary, and much "
+           "of the obstacle is called floor.";
   if (s == "camouflage")
-    return "Two of the three obstacles have the floor's colour. Colour alone cannot see them (Clarke fig. 9.5d, the "
-           "wooden board); only their outlines (edges, shading of their faces) separate them from the floor, so "
-           "this is where the obstacle-called-floor rate of the colour detector is expected to be worst.";
+    return "Two obstacles share the floor's albedo. In this renderer their faces are still shaded differently "
+           "from the lit floor (a vertical face receives less of the overhead light), so the colour model separates "
+           "them — a real camouflaged object with matching brightness would defeat it, as the wooden board did in "
+           "Clarke fig. 9.5d. The edge detector is the one that fails here: the floor-coloured base gives no edge "
+           "(its contact shadow is soft), so only the box's vertical sides produce edges and the middle columns "
+           "are called floor.";
   if (s == "carpet")
     return "A strongly patterned carpet: every lattice line and dot is an edge, so the lowest-edge-per-column rule "
-           "stops at the pattern close to the robot (everything above it becomes obstacle), and a single "
-           "mean/variance colour model has a large variance that lets obstacles of similar hue through.";
+           "stops at the pattern right in front of the robot and calls the whole view obstacle (the edge "
+           "detector's floor IoU collapses, and the column-median fusion follows it). The colour model learned "
+           "from the bottom band holds both carpet colours and still calls parts of the lattice obstacle; the "
+           "histogram of the reference area represents the two-colour floor best.";
   if (s == "table-legs")
-    return "Thin black legs: few pixels wide, with a strong contrast. Edges find them well (Clarke fig. 9.6a); the "
-           "colour model finds them too, but the contact run of a thin leg far away is a handful of pixels, and the "
-           "space between the legs must stay floor.";
+    return "Thin black legs with strong contrast: every method that sees contrast finds them (Clarke fig. 9.6a); "
+           "the differences are in the contact range of legs far away, where a leg is a few pixels wide.";
   if (s == "cable")
-    return "A 1 cm high dark cable across the path. It is a thin line on the floor: with min-run contacts and "
-           "blurred edges it may be missed or, once detected, everything above it in the column becomes "
-           "obstacle for the edge detector (which is what a robot should do: it cannot drive over it safely).";
+    return "A 1 cm high dark cable across the path. It is dark against a light floor, so colour and histogram "
+           "find it exactly; the edge detector also finds it but fills everything above it (it cannot know the "
+           "cable is low — which is the safe answer for a robot that cannot drive over it).";
   if (s == "wall-close")
     return "A low wall 13 cm in front of the camera fills the bottom band that the run-time colour model learns "
-           "from. A model taught by the wall calls the wall floor; the guard (keep the old model when most of the "
-           "safe region looks like obstacle) only helps if a floor model was learned before, which on the first "
-           "frame it was not. Edges close to the camera are soft, and the wall's top edge is the lowest edge.";
+           "from, from the very first frame. The model is taught by the wall and calls the wall floor (the guard "
+           "that keeps the old model when the safe region looks like obstacle needs an old model; there is "
+           "none) — everything fails, and this is the most dangerous case in the report. A model learned offline "
+           "from floor images (`sightline-cli learn-floor`, colour.adapt_rate = 0) is the remedy the issue asks "
+           "for; it is not what the defaults do.";
   if (s == "dim")
-    return "The corridor at 35 % brightness with more sensor noise: the relative noise is larger, so the colour "
-           "variance grows and Canny's fixed thresholds see fewer true edges and more noise edges.";
+    return "The corridor at 35 % brightness with more noise: the obstacles' colours move toward the floor's in "
+           "absolute terms, so the colour model, whose threshold is on absolute differences, calls more obstacle "
+           "pixels floor; Canny with fixed thresholds sees the noise and grout, so the edge detector floods.";
+  return "";
+}
+
+// What each detector is, in one sentence of mechanism, for the per-detector summary.
+std::string detectorNote(const std::string& d) {
+  if (d == "colour")
+    return "Clarke ch. 5: floor colour statistics learned from the bottom band at run time. Fails where the floor "
+           "changes appearance without an obstacle (shadows, grout, patterned carpet) and where the safe region is "
+           "not floor (wall-close).";
+  if (d == "edge")
+    return "Clarke ch. 6: lowest Canny edge per column, everything above it obstacle. Fails on any textured floor "
+           "(grout, carpet, noise in dim light: it stops at the first floor edge) and on obstacles whose base has "
+           "no contrast (camouflage, a box in its own shadow).";
+  if (d == "temporal")
+    return "Clarke ch. 7: frame difference. It sees only what moves in the image, so it misses most of every "
+           "obstacle (its high floor IoU is that of a detector that says \"floor\" almost everywhere); useful only "
+           "as a small weight in a fusion.";
+  if (d == "histogram")
+    return "Reference-area colour histogram (Ulrich & Nourbakhsh): robust to multi-coloured floors (carpet), but it "
+           "inherits the safe-region assumption (wall-close) and calls shadows obstacle like the colour model.";
+  if (d == "li")
+    return "Li et al. image processing (seed 001): binarised at a fixed t = 128, so it finds only obstacles on the "
+           "other side of 128 from the floor within the lower 3/5 of the image, and reports whole boxes; on most of "
+           "these scenes it reports little or nothing (high obstacle-called-floor).";
   return "";
 }
 
@@ -146,7 +179,7 @@ std::vector<ScoreRow> totals(const std::vector<ScoreRow>& rows, const std::vecto
 const ScoreRow* bestSingle(const std::vector<ScoreRow>& rows) {
   const ScoreRow* best = nullptr;
   for (const auto& r : rows)
-    if (r.single && std::isfinite(r.summary.floorIoU) && (!best || r.summary.floorIoU > best->summary.floorIoU))
+    if (r.single && std::isfinite(meanIoU(r.counts)) && (!best || meanIoU(r.counts) > meanIoU(best->counts)))
       best = &r;
   return best;
 }
@@ -160,6 +193,7 @@ std::string headlineRow(const std::string& data, const ScoreRow* r, const std::s
   if (!r) return "";
   std::ostringstream o;
   o << "| " << data << " | " << tag << r->config << " | " << fmt("%.3f", r->summary.floorIoU) << " | "
+    << fmt("%.3f", obstacleIoU(r->counts)) << " | "
     << fmt("%.1f %%", 100 * r->summary.obstacleCalledFloorRate) << " | " << fmt("%.1f cm", 100 * r->summary.medianAbs_m)
     << " | " << fmt("%.1f %%", 100 * r->summary.medianRel) << " | " << fmt("%.1f cm", 100 * r->summary.p90Abs_m)
     << " |\n";
@@ -171,9 +205,10 @@ std::string rankingSentence(const std::vector<ScoreRow>& rows) {
   const ScoreRow *bestIoU = nullptr, *worstIoU = nullptr, *safest = nullptr, *leastSafe = nullptr;
   for (const auto& r : rows) {
     const auto& s = r.summary;
-    if (std::isfinite(s.floorIoU)) {
-      if (!bestIoU || s.floorIoU > bestIoU->summary.floorIoU) bestIoU = &r;
-      if (!worstIoU || s.floorIoU < worstIoU->summary.floorIoU) worstIoU = &r;
+    const double m = meanIoU(r.counts);
+    if (std::isfinite(m)) {
+      if (!bestIoU || m > meanIoU(bestIoU->counts)) bestIoU = &r;
+      if (!worstIoU || m < meanIoU(worstIoU->counts)) worstIoU = &r;
     }
     if (std::isfinite(s.obstacleCalledFloorRate)) {
       if (!safest || s.obstacleCalledFloorRate < safest->summary.obstacleCalledFloorRate) safest = &r;
@@ -182,8 +217,8 @@ std::string rankingSentence(const std::vector<ScoreRow>& rows) {
   }
   std::ostringstream o;
   if (bestIoU && worstIoU)
-    o << "Best floor IoU: **" << bestIoU->config << "** (" << fmt("%.3f", bestIoU->summary.floorIoU) << "), worst: **"
-      << worstIoU->config << "** (" << fmt("%.3f", worstIoU->summary.floorIoU) << "). ";
+    o << "Best mean IoU (floor, obstacle): **" << bestIoU->config << "** (" << fmt("%.3f", meanIoU(bestIoU->counts))
+      << "), worst: **" << worstIoU->config << "** (" << fmt("%.3f", meanIoU(worstIoU->counts)) << "). ";
   if (safest && leastSafe)
     o << "Fewest obstacle pixels called floor: **" << safest->config << "** ("
       << fmt("%.1f %%", 100 * safest->summary.obstacleCalledFloorRate) << "), most: **" << leastSafe->config << "** ("
@@ -467,8 +502,8 @@ ReportResult generateReport(const ReportOptions& opt) {
   md << "\n";
 
   md << "## Headline\n\n"
-     << "| data | detector | floor IoU ≤3 m | obstacle called floor | median range error | median rel. error | p90 "
-        "range error |\n|---|---|---:|---:|---:|---:|---:|\n";
+     << "| data | detector | floor IoU ≤3 m | obstacle IoU | obstacle called floor | median range error | median rel. error | p90 "
+        "range error |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
   md << headlineRow("simulator, all " + std::to_string(scenarios.size()) + " scenarios", byName(res.simTotal, "fused (default)"), "");
   md << headlineRow("simulator, all " + std::to_string(scenarios.size()) + " scenarios", bestSingle(res.simTotal),
                     "best single: ");
@@ -482,10 +517,45 @@ ReportResult generateReport(const ReportOptions& opt) {
       md << (m ? ", " : "") << res.ranging.methods[m] << " " << fmt("%.1f %%", 100 * res.ranging.overallMeanRelError(m));
     md << " (thesis: colour 23 %, edge 16 %).\n";
   }
-  md << "\n\"Best single\" is the single detector with the highest pooled floor IoU.\n\n";
+  md << "\n\"Best single\" is the single detector with the highest pooled mean of floor IoU and obstacle IoU. "
+        "(Floor IoU alone would crown a detector that calls almost everything floor: the time derivative has a high "
+        "floor IoU because it reports only what moves, and misses most obstacles.)\n\n";
 
   md << "### All configurations, pooled over the simulator scenarios\n\n" << formatScoreTable(res.simTotal, false)
      << "\n";
+
+  // Where each configuration fails: its worst scenarios by each kind of error.
+  md << "## Where each detector fails\n\n";
+  for (const auto& c : configs) {
+    const ScoreRow *miss = nullptr, *alarm = nullptr;
+    for (const auto& r : res.sim) {
+      if (r.config != c.name) continue;
+      const auto& su = r.summary;
+      if (std::isfinite(su.obstacleCalledFloorRate) &&
+          (!miss || su.obstacleCalledFloorRate > miss->summary.obstacleCalledFloorRate))
+        miss = &r;
+      if (std::isfinite(su.floorCalledObstacleRate) &&
+          (!alarm || su.floorCalledObstacleRate > alarm->summary.floorCalledObstacleRate))
+        alarm = &r;
+    }
+    const ScoreRow* tot = byName(res.simTotal, c.name);
+    md << "- **" << c.name << "**";
+    if (tot) md << " (pooled mean IoU " << fmt("%.3f", meanIoU(tot->counts)) << ")";
+    md << ". ";
+    const std::string note = detectorNote(c.name);
+    if (!note.empty()) md << note << " ";
+    if (miss)
+      md << "Most obstacle pixels called floor: *" << miss->dataset << "* ("
+         << fmt("%.1f %%", 100 * miss->summary.obstacleCalledFloorRate) << ")";
+    if (alarm)
+      md << "; most floor called obstacle: *" << alarm->dataset << "* ("
+         << fmt("%.1f %%", 100 * alarm->summary.floorCalledObstacleRate) << ")";
+    md << ".\n";
+  }
+  md << "\nRange errors: a median range error of a metre or more (corridor, carpet, dim for some detectors) is "
+        "never a ranging error — the ground model is exact in the simulator (see the ground-truth row of the ranging "
+        "experiment) — but a false contact: a floor feature (grout line, carpet lattice, shadow edge) called "
+        "obstacle in front of the true obstacle, so the contact is much nearer than the truth.\n\n";
 
   md << "## Simulator scenarios\n\n";
   for (const auto& name : scenarios) {
@@ -557,10 +627,10 @@ ReportResult generateReport(const ReportOptions& opt) {
        << rr.framesPerPosition
        << " frames with independent sensor noise (Clarke averaged three photos). The error is |perceived − "
           "actual| / actual, averaged over the balls that were detected. The **ground-truth mask** row runs the same "
-          "contact extraction on the renderer's label: its error is the part that no detector can remove — the "
-          "lowest visible point of a ball lies in front of its centre and its floor projection is nearer still, so "
-          "measuring to the centre biases every method short, more so at short range (Clarke names the same "
-          "cause).\n\n";
+          "contact extraction on the renderer's label: its error is the part that no detector can remove: the "
+          "bottom of a ball's silhouette projects onto the floor a little in front of its centre, so measuring to "
+          "the centre (as Clarke did) biases every method short — by a few millimetres at 100–150 mm, nothing "
+          "beyond 300 mm.\n\n";
     if (!rangingFigure.empty())
       md << "![Perceived vs actual distance and mean error per distance](" << rangingFigure << ")\n\n";
     md << "| actual (mm) |";
@@ -579,7 +649,14 @@ ReportResult generateReport(const ReportOptions& opt) {
     }
     md << "| **mean** |";
     for (size_t mi = 0; mi < rr.methods.size(); ++mi) md << " **" << fmt("%.1f %%", 100 * rr.overallMeanRelError(mi)) << "** |";
-    md << "\n\nThesis (real i-Rat, lookup-table ranging): colour 23 %, edge 16 % average error.\n\n"
+    md << "\n\nThesis (real i-Rat, lookup-table ranging): colour 23 %, edge 16 % average error. The simulator "
+          "removes two of Clarke's error sources — the sparse, low-pass-filtered lookup table (here the ground "
+          "model is exact) and a camera whose height and tilt drift — so errors here are smaller than his "
+          "wherever the detector finds the ball's base; what remains is the detector's. In these runs the edge "
+          "detector reads long (perceived > actual): after eight blur passes the ball's lower outline blends into "
+          "the carpet and its soft contact shadow, so the lowest surviving edge lies up on the ball — the failure "
+          "Clarke describes at 100 mm (the top edge of the ball taken as the nearest obstacle), here at every "
+          "distance, worst at 150–250 mm where the ball is largest in the image.\n\n"
        << "Perceived distance per ball (mm; – = not detected):\n\n";
     for (size_t mi = 0; mi < rr.methods.size(); ++mi) {
       md << "<details><summary>" << rr.methods[mi] << "</summary>\n\n| actual (mm) |";

@@ -18,17 +18,30 @@ std::string num(double v, const char* fmt) {
 }
 }  // namespace
 
+double obstacleIoU(const EvalCounts& c) {
+  // Obstacle union = true obstacles + floor called obstacle; intersection =
+  // true obstacles not called floor.
+  const long long uni = c.gtObstacle + c.floorCalledObstacle;
+  return uni ? double(c.gtObstacle - c.obstacleCalledFloor) / uni : NAN;
+}
+
+double meanIoU(const EvalCounts& c) {
+  const double f = c.floorUnion ? double(c.floorInter) / c.floorUnion : NAN, o = obstacleIoU(c);
+  return (f + o) / 2;
+}
+
 std::string formatScoreTable(const std::vector<ScoreRow>& rows, bool withDataset) {
   std::ostringstream o;
   if (withDataset) o << "| data ";
-  o << "| detector | floor IoU ≤3 m | obstacle called floor | floor called obstacle | contacts (recall) | range "
+  o << "| detector | floor IoU ≤3 m | obstacle IoU | obstacle called floor | floor called obstacle | contacts (recall) | range "
        "err median | p90 | rel. median | rel. p90 | ms/frame |\n";
   if (withDataset) o << "|---";
-  o << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  o << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : rows) {
     const EvalSummary& s = r.summary;
     if (withDataset) o << "| " << r.dataset << " ";
-    o << "| " << r.config << " | " << num(s.floorIoU, "%.3f") << " | " << num(100 * s.obstacleCalledFloorRate, "%.1f %%")
+    o << "| " << r.config << " | " << num(s.floorIoU, "%.3f") << " | " << num(obstacleIoU(r.counts), "%.3f") << " | "
+      << num(100 * s.obstacleCalledFloorRate, "%.1f %%")
       << " | " << num(100 * s.floorCalledObstacleRate, "%.1f %%") << " | " << s.contacts << " ("
       << num(s.contactRecall, "%.2f") << ") | " << num(100 * s.medianAbs_m, "%.1f cm") << " | "
       << num(100 * s.p90Abs_m, "%.1f cm") << " | " << num(100 * s.medianRel, "%.1f %%") << " | "

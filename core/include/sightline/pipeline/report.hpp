@@ -38,6 +38,12 @@ struct ScoreRow {
   double medianTotal_ms = 0;  // pipeline time per frame (shared machine; see the benchmarks for speed)
 };
 
+// IoU of the obstacle class over the scored pixels (the complement of the
+// floor IoU's view: it is not fooled by a detector that calls everything floor).
+double obstacleIoU(const EvalCounts& c);
+// Mean of the floor and obstacle IoU: how "best single detector" is chosen.
+double meanIoU(const EvalCounts& c);
+
 // Markdown table of rows (one row per entry); NaN prints as "–".
 std::string formatScoreTable(const std::vector<ScoreRow>& rows, bool withDataset);
 

@@ -1,0 +1,191 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "sightline/geometry/ground_model.hpp"
+#include "sightline/pipeline/depth_labels.hpp"
+
+using namespace sightline;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Points on the plane n.p + d = 0 (unit n) scattered over a patch, plus noise.
+std::vector<Eigen::Vector3d> planePoints(const Eigen::Vector3d& n, double d, int count, double noise_m,
+                                         std::mt19937& rng) {
+  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+  std::uniform_real_distribution<double> span(-2.0, 2.0);
+  std::normal_distribution<double> e(0.0, noise_m);
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < count; ++i) p.push_back(-d * n + span(rng) * u + span(rng) * v + e(rng) * n);
+  return p;
+}
+
+}  // namespace
+
+TEST(PlaneFit, knownPlaneWithOutliers_isRecovered) {
+  std::mt19937 rng(7);
+  const Eigen::Vector3d n = Eigen::Vector3d(0.05, -0.9, -0.35).normalized();
+  const double d = 0.8;
+  auto pts = planePoints(n, d, 600, 0.004, rng);
+  // 40 % outliers: a box-shaped cloud above the plane.
+  std::uniform_real_distribution<double> box(-1.5, 1.5);
+  for (int i = 0; i < 400; ++i) pts.push_back(Eigen::Vector3d(box(rng), box(rng) - 0.2, 2.0 + box(rng)));
+  PlaneFitOptions opt;
+  opt.inlierDistance_m = 0.02;
+  const PlaneFitResult r = fitPlaneRansac(pts, opt);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_GT(r.plane.n.dot(n), 0.9995);  // within ~1.8 deg
+  EXPECT_NEAR(r.plane.d, d, 0.01);
+  EXPECT_GE(r.inliers, 590);
+  EXPECT_LE(r.inliers, 600 + 40);  // few outliers happen to lie in the band
+  EXPECT_LT(r.rms_m, 0.008);
+}
+
+TEST(PlaneFit, wallDominatesButFloorOrientationRequired_floorChosen) {
+  std::mt19937 rng(3);
+  const Eigen::Vector3d floorN(0, -1, 0), wallN(0, 0, -1);
+  auto pts = planePoints(floorN, 0.5, 300, 0.003, rng);
+  auto wall = planePoints(wallN, 2.0, 700, 0.003, rng);  // more points on a wall 2 m ahead
+  pts.insert(pts.end(), wall.begin(), wall.end());
+  PlaneFitOptions opt;
+  opt.maxTilt_deg = 40;
+  const PlaneFitResult r = fitPlaneRansac(pts, opt);
+  ASSERT_TRUE(r.ok);
+  EXPECT_GT(r.plane.n.dot(floorN), 0.999);
+  EXPECT_NEAR(r.plane.d, 0.5, 0.01);
+}
+
+TEST(PlaneFit, tooFewPoints_isRefusedWithMessage) {
+  const PlaneFitResult r = fitPlaneRansac({{0, 0, 1}, {1, 0, 1}}, PlaneFitOptions{});
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.error.empty());
+}
+
+TEST(DepthDecode, tumValues_areFifthsOfMillimetres) {
+  cv::Mat raw(1, 3, CV_16UC1);
+  raw.at<std::uint16_t>(0, 0) = 5000;
+  raw.at<std::uint16_t>(0, 1) = 12345;
+  raw.at<std::uint16_t>(0, 2) = 0;
+  const cv::Mat1f m = decodeDepth(raw, DepthEncoding::TumPng);
+  EXPECT_FLOAT_EQ(m(0, 0), 1.0f);
+  EXPECT_NEAR(m(0, 1), 2.469, 1e-4);
+  EXPECT_EQ(m(0, 2), 0.0f);
+}
+
+TEST(DepthDecode, sunValues_areRotatedRightByThree) {
+  // 1234 mm stored rotated left by 3 bits.
+  const std::uint16_t mm = 1234;
+  const std::uint16_t stored = static_cast<std::uint16_t>((mm << 3) | (mm >> 13));
+  EXPECT_NEAR(decodeDepthValue(stored, DepthEncoding::SunRotated), 1.234, 1e-9);
+  // A value with high bits set survives the rotation (mm = 0x2001 = 8193).
+  const std::uint16_t mm2 = 0x2001;
+  const std::uint16_t stored2 = static_cast<std::uint16_t>((mm2 << 3) | (mm2 >> 13));
+  EXPECT_NEAR(decodeDepthValue(stored2, DepthEncoding::SunRotated), 8.193, 1e-9);
+}
+
+TEST(DepthDecode, nyuDisparity_isByteSwappedThenInverted) {
+  auto swapped = [](std::uint16_t v) { return static_cast<std::uint16_t>((v >> 8) | (v << 8)); };
+  EXPECT_NEAR(decodeDepthValue(swapped(900), DepthEncoding::NyuDisparity), 351.3 / 192.5, 1e-9);
+  EXPECT_EQ(decodeDepthValue(swapped(2047), DepthEncoding::NyuDisparity), 0.0);  // no reading
+  EXPECT_EQ(decodeDepthValue(900, DepthEncoding::NyuDisparity), 0.0);  // unswapped 900 = 0x8403: invalid
+}
+
+TEST(DepthDecode, wrongType_givesEmpty) {
+  const cv::Mat raw(2, 2, CV_8UC1, cv::Scalar(3));
+  EXPECT_TRUE(decodeDepth(raw, DepthEncoding::TumPng).empty());
+}
+
+TEST(Pgm16, bigEndianSamples_readInHostOrder_andBadFilesRefused) {
+  const fs::path dir = fs::temp_directory_path() / "sightline_test_pgm";
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "ok.pgm", std::ios::binary);
+    f << "P5\n# comment\n3 1\n65535\n";
+    const unsigned char b[] = {0x01, 0x02, 0xff, 0x00, 0x00, 0x07};
+    f.write(reinterpret_cast<const char*>(b), sizeof b);
+    std::ofstream t(dir / "short.pgm", std::ios::binary);
+    t << "P5 3 1 65535\n" << "ab";
+    std::ofstream g(dir / "p2.pgm");
+    g << "P2 3 1 255\n1 2 3\n";
+  }
+  std::string err;
+  const cv::Mat m = readPgm16((dir / "ok.pgm").string(), err);
+  ASSERT_TRUE(err.empty()) << err;
+  ASSERT_EQ(m.cols, 3);
+  EXPECT_EQ(m.at<std::uint16_t>(0, 0), 0x0102);
+  EXPECT_EQ(m.at<std::uint16_t>(0, 1), 0xff00);
+  EXPECT_EQ(m.at<std::uint16_t>(0, 2), 0x0007);
+  EXPECT_TRUE(readPgm16((dir / "short.pgm").string(), err).empty());
+  EXPECT_NE(err.find("shorter"), std::string::npos);
+  EXPECT_TRUE(readPgm16((dir / "p2.pgm").string(), err).empty());
+  EXPECT_NE(err.find("P5"), std::string::npos);
+  EXPECT_TRUE(readPgm16((dir / "missing.pgm").string(), err).empty());
+  EXPECT_FALSE(err.empty());
+  fs::remove_all(dir);
+}
+
+// A depth image rendered from a known mount: floor everywhere plus a box; the
+// labels and the recovered mount must match.
+TEST(DepthLabels, syntheticFloorAndBox_mountAndLabelsRecovered) {
+  CameraModel cam;
+  cam.width = 160;
+  cam.height = 120;
+  cam.fx = cam.fy = 131.25;  // 525 / 4
+  cam.cx = 79.5;
+  cam.cy = 59.5;
+  cam.mount = Mount{0.9, 18.0, 2.0, 0, 0, 0};
+  const Eigen::Matrix3d R = cam.robotFromCamera();
+  const Eigen::Vector3d c = cam.positionInRobot();
+  cv::Mat1f depth(cam.height, cam.width, 0.0f);
+  cv::Mat1b truth(cam.height, cam.width, uchar(255));
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      const Eigen::Vector3d rc((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);  // z = 1 in the camera
+      const Eigen::Vector3d rr = R * rc;
+      if (u > 100 && u < 130 && v > 60) {
+        depth(v, u) = 0.8f;  // a box face 0.8 m ahead (well above the floor band in these pixels)
+        continue;
+      }
+      if (rr.z() >= -1e-6) continue;  // above the horizon: no depth
+      const double t = -c.z() / rr.z();  // z-depth, since rc.z = 1
+      if (t > 8.0) continue;
+      depth(v, u) = static_cast<float>(t);
+      truth(v, u) = 0;
+    }
+  DepthLabelOptions opt;
+  opt.fx = opt.fy = cam.fx;
+  opt.cx = cam.cx;
+  opt.cy = cam.cy;
+  opt.sampleStep_px = 2;
+  const DepthLabels l = deriveFloorLabels(depth, opt);
+  ASSERT_TRUE(l.ok) << l.error;
+  EXPECT_NEAR(l.camera.mount.height_m, 0.9, 0.005);
+  EXPECT_NEAR(l.camera.mount.pitch_deg, 18.0, 0.2);
+  EXPECT_NEAR(l.camera.mount.roll_deg, 2.0, 0.2);
+  int wrong = 0;
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u)
+      if (l.valid(v, u)) wrong += (l.label(v, u) != truth(v, u));
+  EXPECT_LT(wrong, 5);
+  EXPECT_EQ(l.label(110, 115), 255);  // on the box
+  EXPECT_EQ(l.valid(0, 0), 0);        // sky: no depth, not scored
+  // The recovered mount makes the ground model agree with the depth: the floor
+  // point seen at a pixel is at the depth-implied distance.
+  const AnalyticGroundModel g(l.camera);
+  const auto fp = g.pixelToFloor(40, 110);
+  ASSERT_TRUE(fp.has_value());
+  const float z = depth(110, 40);
+  const Eigen::Vector3d pc((40 - cam.cx) / cam.fx * z, (110 - cam.cy) / cam.fy * z, z);
+  const Eigen::Vector3d pr = R * pc + c;
+  EXPECT_NEAR(fp->range_m(), std::hypot(pr.x(), pr.y()), 0.02);
+}
+
+TEST(DepthLabels, noDepth_isRefusedWithMessage) {
+  const DepthLabels l = deriveFloorLabels(cv::Mat1f(120, 160, 0.0f), DepthLabelOptions{});
+  EXPECT_FALSE(l.ok);
+  EXPECT_NE(l.error.find("too few"), std::string::npos);
+}

@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "sightline/pipeline/pipeline.hpp"
+#include "sightline/pipeline/report.hpp"
+
+using namespace sightline;
+namespace fs = std::filesystem;
+
+TEST(ReportConfigs, eachSingleConfig_enablesExactlyItsDetector) {
+  const ParamTable& t = builtinParamTable();
+  const auto configs = detectorConfigs(t);
+  int singles = 0;
+  bool haveFused = false;
+  for (const auto& c : configs) {
+    if (c.name == "fused (default)") {
+      haveFused = true;
+      EXPECT_TRUE(c.params == ParamValues(&t));
+    }
+    if (!c.single) continue;
+    ++singles;
+    int enabled = 0;
+    for (const auto& s : t.specs()) {
+      const auto dot = s.key.rfind(".enabled");
+      if (dot == std::string::npos || dot + 8 != s.key.size() || !t.find("fusion.w_" + s.key.substr(0, dot))) continue;
+      if (c.params.getBool(s.key)) {
+        ++enabled;
+        EXPECT_EQ(s.key, c.name + ".enabled");
+      }
+    }
+    EXPECT_EQ(enabled, 1) << c.name;
+    EXPECT_GT(c.params.get("fusion.w_" + c.name), 0.0) << c.name;
+  }
+  EXPECT_GE(singles, 2);  // at least Clarke's colour and edge
+  EXPECT_TRUE(haveFused);
+}
+
+TEST(ReportTable, nanPrintsDash_andRowsAppearInOrder) {
+  ScoreRow a;
+  a.config = "colour";
+  a.summary.floorIoU = 0.91234;
+  a.summary.obstacleCalledFloorRate = 0.05;
+  a.summary.medianAbs_m = NAN;
+  ScoreRow b = a;
+  b.config = "edge";
+  const std::string t = formatScoreTable({a, b}, false);
+  EXPECT_NE(t.find("| colour | 0.912 | – | 5.0 %"), std::string::npos) << t;  // no counts: obstacle IoU NaN
+  EXPECT_NE(t.find("–"), std::string::npos);
+  EXPECT_LT(t.find("colour"), t.find("edge"));
+  // Header, separator, two rows.
+  EXPECT_EQ(std::count(t.begin(), t.end(), '\n'), 4);
+}
+
+TEST(ReportGeneration, oneScenarioOneFrame_writesMarkdownAndFigures) {
+  const fs::path dir = fs::temp_directory_path() / "sightline_test_report";
+  fs::remove_all(dir);
+  ReportOptions opt;
+  opt.outDir = dir.string();
+  opt.frames = 1;
+  opt.scenarios = {"arena"};
+  opt.rangingDistances_m = {0.30};
+  opt.rangingFrames = 1;
+  opt.command = "sightline-cli report --out X --frames 1";
+  int calls = 0;
+  opt.progress = [&](const std::string&, int, int) { ++calls; };
+  const ReportResult r = generateReport(opt);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_GT(calls, 0);
+  std::ifstream in(dir / "evaluation.md");
+  ASSERT_TRUE(in.good());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string md = ss.str();
+  EXPECT_NE(md.find("sightline-cli report --out X --frames 1"), std::string::npos);
+  EXPECT_NE(md.find("### arena"), std::string::npos);
+  EXPECT_NE(md.find("## Headline"), std::string::npos);
+  EXPECT_NE(md.find("fused (default)"), std::string::npos);
+  EXPECT_NE(md.find("Not evaluated in this run"), std::string::npos);  // no real data given
+  EXPECT_NE(md.find("eval/ranging.png"), std::string::npos);
+  // The scores are in range and the figures can be read back.
+  ASSERT_FALSE(r.sim.empty());
+  for (const auto& row : r.sim) {
+    EXPECT_GE(row.summary.floorIoU, 0.0);
+    EXPECT_LE(row.summary.floorIoU, 1.0);
+  }
+  for (const auto& f : r.figures) EXPECT_FALSE(cv::imread(f).empty()) << f;
+  EXPECT_TRUE(fs::exists(dir / "eval" / "compare_arena.png"));
+  fs::remove_all(dir);
+}
+
+TEST(ReportGeneration, unknownScenario_isAnErrorNamingIt) {
+  const fs::path dir = fs::temp_directory_path() / "sightline_test_report_bad";
+  ReportOptions opt;
+  opt.outDir = dir.string();
+  opt.frames = 1;
+  opt.scenarios = {"no-such-scenario"};
+  opt.ranging = false;
+  const ReportResult r = generateReport(opt);
+  EXPECT_NE(r.error.find("no-such-scenario"), std::string::npos);
+  fs::remove_all(dir);
+}
