@@ -393,7 +393,7 @@ void Renderer::Impl::buildLightMap() {
     X0 = std::min(X0, a), Y0 = std::min(Y0, b), X1 = std::max(X1, c), Y1 = std::max(Y1, d);
   }
   cell = 0.01;
-  while ((X1 - X0) * (Y1 - Y0) / (cell * cell) > 6e6) cell *= 1.5;
+  while ((X1 - X0) * (Y1 - Y0) / (cell * cell) > 2e6) cell *= 1.25;  // bounded memory for large worlds
   const int gw = static_cast<int>(std::ceil((X1 - X0) / cell)) + 1, gh = static_cast<int>(std::ceil((Y1 - Y0) / cell)) + 1;
   lx0 = X0, ly0 = Y0;
   cv::Mat1f shadow(gh, gw, 0.f), ambient(gh, gw, 1.f);
@@ -745,7 +745,11 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
             const float lam = std::max(0.f, nx * toLx + ny * toLy + nz * toLz);
             // Contact darkening at the base of an object.
             const float ao = face == 2 ? 1.f : 1.f - 0.35f * std::exp(-z * 30.f);
-            c = l.colour * (gain * (amb * ao + dif * lam));
+            // Faint surface grain (paint, cardboard) so that surfaces are not perfectly flat.
+            const float hx = rx * best, hy = ry * best;
+            const float wx = fcamX + fct * hx - fst * hy, wy = fcamY + fst * hx + fct * hy;
+            const float grain = 1.0f + 0.06f * (valueNoise(wx * 25.f + wy * 13.f, z * 25.f + (wy - wx) * 8.f, 9) - 0.5f);
+            c = l.colour * (gain * (amb * ao + dif * lam) * grain);
             lab[u] = 255;
             dep[u] = best * m.kd[i];
             oid[u] = l.id;
