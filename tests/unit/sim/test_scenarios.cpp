@@ -162,3 +162,19 @@ TEST(Scenarios, ranging_placesFiveBallsAtTheDistanceAndBearings_allInView) {
   EXPECT_FALSE(loadScenario("ranging:abc", err).has_value());
   EXPECT_TRUE(contains(err, "ranging:<distance_m>")) << err;
 }
+
+TEST(Scenarios, rangingWideCamera_raysRoundTripThroughProjection_evenInTheCorners) {
+  // The ranging camera is very wide (130 deg); the renderer's rays come from the
+  // iterative undistortion, so check that it still inverts the projection.
+  const CameraModel cam = rangingScenario(0.3).camera;
+  for (const auto& px : {Eigen::Vector2d(2, cam.height - 3), Eigen::Vector2d(cam.width - 3, cam.height - 3),
+                         Eigen::Vector2d(cam.cx, cam.height - 1), Eigen::Vector2d(40, cam.cy + 60)}) {
+    const Eigen::Vector3d r = cam.rayInRobot(px);
+    ASSERT_LT(r.z(), 0);
+    const Eigen::Vector3d floor = cam.positionInRobot() + r * (cam.mount.height_m / -r.z());
+    const auto back = cam.projectRobot(floor);
+    ASSERT_TRUE(back.has_value());
+    EXPECT_NEAR(back->x(), px.x(), 0.5);
+    EXPECT_NEAR(back->y(), px.y(), 0.5);
+  }
+}
