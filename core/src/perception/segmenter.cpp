@@ -44,6 +44,9 @@ struct ObstacleSegmenter::Impl {
   bool haveCamera = false;
   cv::Mat1b floorVisible, notFloor;
   std::vector<int> contactRows;  // scratch for column-median fusion
+  // Per camera and height: where a raised floor point appears (flat-run filter).
+  std::vector<float> raisedRow;
+  double raisedHeight = -1;
 
   Impl() {
     slots = {{&colour, "colour.enabled", "fusion.w_colour"},
@@ -65,6 +68,7 @@ struct ObstacleSegmenter::Impl {
       for (int u = 0; u < ground.width(); ++u) f[u] = ground.seesFloor(u, v) ? 255 : 0;
     }
     cv::bitwise_not(floorVisible, notFloor);
+    raisedHeight = -1;
     // A new camera invalidates what was learned about the image.
     colour.reset();
     histogram.reset();
@@ -215,6 +219,14 @@ void ObstacleSegmenter::process(const Frame& frame, const AnalyticGroundModel& g
   if (open > 1)
     cv::morphologyEx(out.obstacleMask, out.obstacleMask, cv::MORPH_OPEN,
                      cv::getStructuringElement(cv::MORPH_RECT, {open, open}));
+  const double minHeight = params.get("fusion.min_height_m");
+  if (minHeight > 0) {
+    if (m.raisedHeight != minHeight) {
+      m.raisedRow = raisedRowTable(ground, minHeight);
+      m.raisedHeight = minHeight;
+    }
+    removeFlatRuns(out.obstacleMask, ground, m.raisedRow);
+  }
   cv::bitwise_or(out.obstacleMask, m.notFloor, out.obstacleMask);
   out.timings_ms.emplace_back("fusion", msSince(t0));
 
@@ -229,6 +241,54 @@ void ObstacleSegmenter::process(const Frame& frame, const AnalyticGroundModel& g
   m.previous.odomPose = cur->odomPose;
   m.previous.image = cur->image;  // shares the caller's buffer; detectors read only
   m.havePrevious = true;
+}
+
+std::vector<float> raisedRowTable(const AnalyticGroundModel& ground, double height_m) {
+  const int W = ground.width(), H = ground.height();
+  std::vector<float> t(static_cast<size_t>(W) * H, NAN);
+  const CameraModel& cam = ground.camera();
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      if (!ground.seesFloor(u, v)) continue;
+      const FloorPoint f = ground.floorAtPixel(u, v);
+      const auto px = cam.projectRobot({f.x_m, f.y_m, height_m});
+      // Points above the camera's height never appear lower than the horizon: -inf means "any run is too short".
+      t[static_cast<size_t>(v) * W + u] = px ? static_cast<float>(px->y()) : -INFINITY;
+    }
+  return t;
+}
+
+int removeFlatRuns(cv::Mat1b& mask, const AnalyticGroundModel& ground, const std::vector<float>& raisedRow) {
+  const int W = mask.cols, H = mask.rows;
+  if (W != ground.width() || H != ground.height() || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
+  const std::vector<int>& horizon = ground.horizonRow();
+  thread_local cv::Mat1b t;
+  cv::transpose(mask, t);
+  int cleared = 0;
+  for (int u = 0; u < W; ++u) {
+    const int stop = horizon[u];
+    if (stop >= H) continue;
+    uchar* col = t.ptr<uchar>(u);
+    int v = H - 1;
+    while (v >= stop) {
+      if (!col[v]) {
+        --v;
+        continue;
+      }
+      const int bottom = v;
+      while (v >= stop && col[v]) --v;
+      if (v < stop) break;  // the run reaches the horizon: it continues into what is not floor
+      const int top = v + 1;
+      const float need = raisedRow[static_cast<size_t>(bottom) * W + u];
+      // The run must rise at least to where the raised point appears.
+      if (std::isnan(need) || static_cast<float>(top) > need + 0.5f) {
+        std::memset(col + top, 0, static_cast<size_t>(bottom - top + 1));
+        cleared += bottom - top + 1;
+      }
+    }
+  }
+  if (cleared) cv::transpose(t, mask);
+  return cleared;
 }
 
 std::vector<int> contactRowsPerColumn(const cv::Mat1b& mask, const AnalyticGroundModel& ground, int minRun_px) {
@@ -357,6 +417,11 @@ std::vector<ParamSpec> perceptionParams() {
   s.push_back({"fusion.view", "Shown evidence", "", ParamType::Choice, 0, 0, 5, 1,
                "What the segmentation pane shows: the fused mask or one detector's evidence (see shownEvidence).",
                g, {"fused", "colour", "edge", "temporal", "histogram", "li"}});
+  s.push_back({"fusion.min_height_m", "Minimum obstacle height", "m", ParamType::Double, 0.01, 0.0, 0.2, 0.001,
+               "Obstacles stand up from the floor: a run of obstacle pixels up a column that is shorter than an "
+               "object of this height standing at its base would be is flat (tile grout, tape, a shadow's edge) "
+               "and is called floor. 0 = off.",
+               g, {}});
   const std::string gc = "Floor contacts";
   s.push_back({"contacts.max_range_m", "Maximum range", "m", ParamType::Double, 3.0, 0.1, 20.0, 0.1,
                "Contacts farther than this are reported as free rays ending at this range.", gc, {}});

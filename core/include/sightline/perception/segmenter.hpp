@@ -58,6 +58,17 @@ class ObstacleSegmenter {
 // not enabled.
 const cv::Mat* shownEvidence(const SegmentationResult& r, const ParamValues& params);
 
+// Obstacles stand up from the floor; floor markings (tile grout, tape, the
+// edge of a shadow) lie flat in it. For each column, a run of obstacle pixels
+// that starts at floor row b and ends below the row where a point `minHeight_m`
+// above b's floor point would appear is flat: it is cleared. Runs that reach
+// the horizon are kept. `raisedRow` caches that row per pixel (see
+// raisedRowTable). Returns the number of pixels cleared.
+int removeFlatRuns(cv::Mat1b& mask, const AnalyticGroundModel& ground, const std::vector<float>& raisedRow);
+// Per pixel (row-major), the image row of the point `height_m` above the
+// pixel's floor point; NaN where the pixel does not see the floor.
+std::vector<float> raisedRowTable(const AnalyticGroundModel& ground, double height_m);
+
 // Parameters of perception (detectors, fusion, contacts).
 std::vector<ParamSpec> perceptionParams();
 

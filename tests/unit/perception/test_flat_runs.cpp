@@ -1,0 +1,70 @@
+#include <gtest/gtest.h>
+
+#include "sightline/perception/segmenter.hpp"
+
+using namespace sightline;
+
+namespace {
+CameraModel cam() { return CameraModel::withFov(320, 240, 70, Mount{0.2, 25, 0, 0, 0, 0}); }
+int rowOf(const AnalyticGroundModel& g, double x_m, double z_m = 0) {
+  return static_cast<int>(std::lround(g.camera().projectRobot({x_m, 0.0, z_m})->y()));
+}
+}  // namespace
+
+TEST(FlatRuns, floorStripIsCleared_standingBlockIsKept) {
+  AnalyticGroundModel g(cam());
+  const auto table = raisedRowTable(g, 0.01);
+  cv::Mat1b mask(g.height(), g.width(), uchar(0));
+  // A 1 cm wide strip lying on the floor 0.8 m ahead (like tile grout), in columns 0..99.
+  const int stripNear = rowOf(g, 0.80), stripFar = rowOf(g, 0.81);
+  mask(cv::Rect(0, stripFar, 100, stripNear - stripFar + 1)).setTo(255);
+  // A 5 cm tall box face standing at 0.8 m, in columns 200..259.
+  const int boxTop = rowOf(g, 0.80, 0.05);
+  mask(cv::Rect(200, boxTop, 60, stripNear - boxTop + 1)).setTo(255);
+  const int cleared = removeFlatRuns(mask, g, table);
+  EXPECT_GT(cleared, 0);
+  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(0, 0, 100, g.height()))), 0);
+  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(200, boxTop, 60, stripNear - boxTop + 1))), 60 * (stripNear - boxTop + 1));
+}
+
+TEST(FlatRuns, runReachingTheHorizonIsKept_evenIfShort) {
+  AnalyticGroundModel g(cam());
+  const auto table = raisedRowTable(g, 0.05);
+  cv::Mat1b mask(g.height(), g.width(), uchar(0));
+  const int h = g.horizonRow()[160];
+  ASSERT_LT(h, g.height());
+  mask(cv::Rect(150, h, 20, 3)).setTo(255);  // three rows just below the horizon
+  removeFlatRuns(mask, g, table);
+  EXPECT_EQ(cv::countNonZero(mask), 60);
+}
+
+TEST(FlatRuns, segmenterParameter_removesGroutButKeepsObstacle) {
+  AnalyticGroundModel g(cam());
+  ObstacleSegmenter seg;
+  ParamTable t(perceptionParams());
+  ParamValues p(&t);
+  ASSERT_EQ(p.set("temporal.enabled", 0), "");
+  ASSERT_EQ(p.set("contacts.min_run_px", 1), "");
+  Frame f;
+  f.image = cv::Mat(g.height(), g.width(), CV_8UC3, cv::Scalar(170, 170, 170));
+  // Dark grout line across the floor at 1.0 m (4 cm wide), a red box standing at 1.5 m.
+  const int gNear = rowOf(g, 1.0), gFar = rowOf(g, 1.04);
+  f.image(cv::Rect(0, gFar, g.width(), gNear - gFar + 1)).setTo(cv::Scalar(90, 90, 90));
+  const int bBase = rowOf(g, 1.5), bTop = rowOf(g, 1.5, 0.2);
+  f.image(cv::Rect(140, bTop, 40, bBase - bTop + 1)).setTo(cv::Scalar(20, 20, 200));
+  SegmentationResult off, on;
+  ASSERT_EQ(p.set("fusion.min_height_m", 0.0), "");
+  seg.process(f, g, p, off);
+  ObstacleSegmenter seg2;
+  ASSERT_EQ(p.set("fusion.min_height_m", 0.03), "");
+  seg2.process(f, g, p, on);
+  auto rangeAt = [](const SegmentationResult& r, int col) {
+    for (const auto& c : r.contacts)
+      if (c.column == col && c.hit) return c.range_m();
+    return -1.0;
+  };
+  // Without the filter the grout line is the nearest "obstacle"; with it, the box is.
+  EXPECT_NEAR(rangeAt(off, 160), 1.0, 0.05);
+  EXPECT_NEAR(rangeAt(on, 160), 1.5, 0.05);
+  EXPECT_LT(rangeAt(on, 40), 0);  // no obstacle at all in a column with only grout
+}
