@@ -7,7 +7,8 @@ function(sightline_gui_test name)
   add_executable(${name} ${name}.cpp)
   set_target_properties(${name} PROPERTIES AUTOMOC ON)
   target_link_libraries(${name} PRIVATE sightline::widgets Qt5::Test sightline_warnings)
-  target_compile_definitions(${name} PRIVATE SIGHTLINE_TEST_DATA_DIR="${SIGHTLINE_TEST_DATA_DIR}")
+  target_compile_definitions(${name} PRIVATE SIGHTLINE_TEST_DATA_DIR="${SIGHTLINE_TEST_DATA_DIR}"
+                             SIGHTLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 
 sightline_gui_test(test_gui_widgets)

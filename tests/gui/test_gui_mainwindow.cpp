@@ -36,9 +36,6 @@ class MainWindowTest : public QObject {
     window_->resize(1400, 900);
     window_->show();
     QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-    // Shortcuts (mode keys 1/2/3) need an active window; Xvfb has no window manager to activate it.
-    QApplication::setActiveWindow(window_.get());
-    QVERIFY(QTest::qWaitForWindowActive(window_.get()));
     session_->start();
   }
   void cleanupTestCase() {
@@ -81,14 +78,14 @@ class MainWindowTest : public QObject {
   void holdingUp_drivesTheSimulatedRobotForward() {
     sim::Simulation* sim = session_->simulation();
     QVERIFY(sim);
-    const Pose2D before = sim->truePose();
     QTest::keyPress(window_.get(), Qt::Key_Up);
-    QTRY_VERIFY_WITH_TIMEOUT(session_->control().lastOutput().command.v_mps > 0, 2000);
-    QTest::qWait(800);
+    QTRY_VERIFY2_WITH_TIMEOUT(session_->control().lastOutput().command.v_mps > 0,
+                              qPrintable(QString::fromStdString("arbiter: " + session_->control().lastOutput().reason)),
+                              2000);
+    // The command travels over the loopback ARCOS link: the simulated robot's measured speed rises.
+    QTRY_VERIFY2_WITH_TIMEOUT(sim->odometry().twist.v_mps > 0.05 || sim->inCollision(),
+                              qPrintable(QString("v %1 m/s").arg(sim->odometry().twist.v_mps)), 3000);
     QTest::keyRelease(window_.get(), Qt::Key_Up);
-    const Pose2D after = sim->truePose();
-    const double moved = std::hypot(after.x_m - before.x_m, after.y_m - before.y_m);
-    QVERIFY2(moved > 0.02 || sim->collisions() > 0, qPrintable(QString("moved %1 m").arg(moved)));
     QTRY_VERIFY_WITH_TIMEOUT(session_->control().lastOutput().command == Twist{}, 2000);
   }
 

@@ -125,6 +125,16 @@ class WidgetsTest : public QObject {
     QCOMPARE(slider->value(), slider->maximum());
   }
 
+  void defaultPreset_shipped_loadsAndEqualsTheTableDefaults() {
+    const ParamTable& t = builtinParamTable();
+    ParamValues v(&t);
+    const std::string path = std::string(SIGHTLINE_SOURCE_DIR) + "/resources/presets/default.json";
+    if (qEnvironmentVariableIsSet("SIGHTLINE_REGENERATE_DEFAULT_PRESET")) QVERIFY(v.savePreset(path).empty());
+    const std::string err = v.loadPreset(path);
+    QVERIFY2(err.empty(), err.c_str());
+    QVERIFY2(v == ParamValues(&t), "resources/presets/default.json differs from the parameter table's defaults");
+  }
+
   void teleop_holdUp_sendsForwardAtTheRate_releaseSendsZero() {
     TeleopKeys keys;
     keys.setSpeeds(0.4, 1.2);
@@ -154,6 +164,20 @@ class WidgetsTest : public QObject {
     keys.handleKey(Qt::Key_Space, true, true);
     QCOMPARE(estop.count(), 1);
     QVERIFY(!keys.handleKey(Qt::Key_X, true, false));  // not ours
+  }
+
+  void teleop_digitKeys_requestModes() {
+    qRegisterMetaType<sightline::DriveMode>("sightline::DriveMode");
+    TeleopKeys keys;
+    QSignalSpy spy(&keys, &TeleopKeys::modeRequested);
+    keys.handleKey(Qt::Key_3, true, false);
+    keys.handleKey(Qt::Key_2, true, false);
+    keys.handleKey(Qt::Key_1, true, false);
+    keys.handleKey(Qt::Key_1, true, true);  // repeat ignored
+    QCOMPARE(spy.count(), 3);
+    QVERIFY(spy.at(0).at(0).value<DriveMode>() == DriveMode::Autonomous);
+    QVERIFY(spy.at(1).at(0).value<DriveMode>() == DriveMode::Assisted);
+    QVERIFY(spy.at(2).at(0).value<DriveMode>() == DriveMode::Manual);
   }
 
   void connectionPanel_buildsTheUriOfEachTransport() {

@@ -97,8 +97,9 @@ void ForcePane::paintEvent(QPaintEvent*) {
 
   // Robot frame -> widget: forward is up, left is left; robot near the bottom centre.
   const QRectF area(0, kTitle, width(), height() - kTitle);
-  const double scale = (area.height() - 30) / kViewRange_m;  // px per metre
-  const QPointF origin(area.center().x(), area.bottom() - 20);
+  // Leave room behind the robot: a repulsive resultant from obstacles ahead points backwards.
+  const double scale = (area.height() - 10) / (kViewRange_m + 0.6);  // px per metre
+  const QPointF origin(area.center().x(), area.bottom() - 0.55 * scale);
   auto toW = [&](double x_m, double y_m) { return QPointF(origin.x() - y_m * scale, origin.y() - x_m * scale); };
 
   // Range rings every 0.5 m.
@@ -122,7 +123,9 @@ void ForcePane::paintEvent(QPaintEvent*) {
       const double t = std::log1p(9 * bins_[i] / maxF) / std::log(10.0);  // 0..1
       const double b = binMin_rad_ + (i + 0.5) * span / bins_.size();
       const double len = 0.25 + t * (kViewRange_m - 0.35);
-      p.setPen(QPen(QColor::fromHsvF(0.08 * (1 - t), 0.85, 0.5 + 0.5 * t), 3, Qt::SolidLine, Qt::RoundCap));
+      QColor col = QColor::fromHsvF(0.08 * (1 - t), 0.85, 0.5 + 0.5 * t);
+      col.setAlpha(150);
+      p.setPen(QPen(col, 2, Qt::SolidLine, Qt::RoundCap));
       // Spoke from the robot toward the obstacle bearing; length says how hard it pushes back.
       p.drawLine(toW(0.2 * std::cos(b), 0.2 * std::sin(b)), toW(len * std::cos(b), len * std::sin(b)));
     }

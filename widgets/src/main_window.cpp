@@ -97,6 +97,7 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   connect(params_, &ParamPanel::statusMessage, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
   connect(teleop_, &TeleopKeys::estopToggleRequested, this, &MainWindow::toggleEstop);
+  connect(teleop_, &TeleopKeys::modeRequested, this, &MainWindow::setMode);
   connection_->setPortLister([] {
     std::vector<SerialPortEntry> out;
     for (const auto& p : robot::listSerialPorts())
@@ -145,6 +146,7 @@ void MainWindow::buildToolbar() {
     auto* a = new QAction(text, this);
     a->setCheckable(true);
     a->setShortcut(QKeySequence(QString::number(i++)));
+    a->setShortcutContext(Qt::WidgetShortcut);  // the key itself is handled by TeleopKeys; this shows it in menus
     a->setData(static_cast<int>(m));
     a->setToolTip(m == DriveMode::Manual     ? tr("Operator drives (arrows / WASD)")
                   : m == DriveMode::Assisted ? tr("Operator steers, perception brakes before obstacles")

@@ -168,7 +168,7 @@ void OccupancyView::updateGrid(const OccupancyGrid& g) {
       } else if (c >= OccupancyGrid::Occupied - 40) {  // occupied: strong red
         dst[0] = 210; dst[1] = 50; dst[2] = 50;
       } else {  // unknown: dark grey
-        dst[0] = 52; dst[1] = 56; dst[2] = 64;
+        dst[0] = 66; dst[1] = 70; dst[2] = 80;
       }
     }
   }

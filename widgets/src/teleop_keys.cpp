@@ -26,6 +26,7 @@ bool isTextEntry(QObject* o) {
 
 TeleopKeys::TeleopKeys(QObject* parent) : QObject(parent) {
   qRegisterMetaType<sightline::Twist>("sightline::Twist");
+  qRegisterMetaType<sightline::DriveMode>("sightline::DriveMode");
   setRate(20.0);
   connect(&timer_, &QTimer::timeout, this, &TeleopKeys::tick);
 }
@@ -52,6 +53,13 @@ Twist TeleopKeys::currentCommand() const {
 }
 
 bool TeleopKeys::handleKey(int key, bool pressed, bool autoRepeat) {
+  // Handled here rather than as QAction shortcuts so they work whichever widget
+  // has focus and without the window manager making the window active.
+  if (key == Qt::Key_1 || key == Qt::Key_2 || key == Qt::Key_3) {
+    if (pressed && !autoRepeat)
+      emit modeRequested(key == Qt::Key_1 ? DriveMode::Manual : key == Qt::Key_2 ? DriveMode::Assisted : DriveMode::Autonomous);
+    return true;
+  }
   if (key == Qt::Key_Space) {
     if (pressed && !autoRepeat) emit estopToggleRequested();
     return true;

@@ -4,6 +4,8 @@
 
 #include "sightline/common/params.hpp"
 #include "sightline/common/types.hpp"
+#include "sightline/control/arbiter.hpp"
 
 Q_DECLARE_METATYPE(sightline::ParamValues)
 Q_DECLARE_METATYPE(sightline::Twist)
+Q_DECLARE_METATYPE(sightline::DriveMode)

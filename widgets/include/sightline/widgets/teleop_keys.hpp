@@ -1,7 +1,7 @@
 #pragma once
 // Keyboard driving: arrows / WASD press-and-hold become operator commands sent
 // at the control rate while held (and one zero on release); space toggles the
-// e-stop. Installed as an application-wide event filter, but it leaves keys to
+// e-stop; 1/2/3 ask for manual / assisted / autonomous. Installed as an application-wide event filter, but it leaves keys to
 // text and number entry widgets that have focus (except the e-stop key).
 #include <set>
 
@@ -9,6 +9,7 @@
 #include <QTimer>
 
 #include "sightline/common/types.hpp"
+#include "sightline/control/arbiter.hpp"
 #include "sightline/widgets/metatypes.hpp"
 
 namespace sightline::gui {
@@ -28,6 +29,7 @@ class TeleopKeys : public QObject {
  signals:
   void operatorCommand(const sightline::Twist& t);
   void estopToggleRequested();
+  void modeRequested(sightline::DriveMode m);
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
