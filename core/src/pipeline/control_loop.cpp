@@ -8,8 +8,11 @@ ControlLoop::ControlLoop(double rate_hz) : period_s_(1.0 / std::max(1.0, rate_hz
 ControlLoop::~ControlLoop() { stop(); }
 
 void ControlLoop::setLink(std::shared_ptr<RobotLink> link) {
+  // The connection the link has now is the baseline; later epochs are reconnections.
+  const std::uint64_t epoch = link ? link->status().connectEpoch : 0;
   std::lock_guard lk(m_);
   link_ = std::move(link);
+  lastEpoch_ = epoch;
   arbiter_.forgetCommands();  // a new robot never inherits an old command
 }
 std::shared_ptr<RobotLink> ControlLoop::link() const {
@@ -49,9 +52,23 @@ ArbiterOutput ControlLoop::tick(double now_s) {
   ArbiterOutput out;
   {
     std::lock_guard lk(m_);
-    out = arbiter_.update(now_s);
-    last_ = out;
     l = link_;
+  }
+  // Status outside our lock: a link may block briefly on its own.
+  const RobotStatus st = l ? l->status() : RobotStatus{};
+  {
+    std::lock_guard lk(m_);
+    if (l && st.connectEpoch != lastEpoch_) {
+      // (Re)connected: no stale command is replayed; nothing moves until commanded again.
+      arbiter_.forgetCommands();
+      lastEpoch_ = st.connectEpoch;
+    }
+    out = arbiter_.update(now_s);
+    if (l && st.state != LinkState::Connected && out.command != Twist{}) {
+      out.command = {};
+      out.reason = std::string("link ") + toString(st.state);
+    }
+    last_ = out;
   }
   if (l) l->sendVelocity(out.command);
   return out;

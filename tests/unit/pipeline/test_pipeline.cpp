@@ -41,8 +41,18 @@ struct RecordingLink : RobotLink {
     sent.push_back(t);
   }
   std::optional<Odometry> latestOdometry() const override { return std::nullopt; }
-  RobotStatus status() const override { return {}; }
-  std::mutex m;
+  RobotStatus status() const override {
+    std::lock_guard lk(m);
+    return st;
+  }
+  RobotStatus st = connectedStatus();
+  static RobotStatus connectedStatus() {
+    RobotStatus s;
+    s.state = LinkState::Connected;
+    s.connectEpoch = 1;
+    return s;
+  }
+  mutable std::mutex m;
   std::vector<Twist> sent;
 };
 }  // namespace
@@ -180,6 +190,31 @@ TEST(ControlLoop, estopLatches_andManualCommandIsSent) {
   EXPECT_EQ(loop.tick(monotonicSeconds() + 5.0).command, Twist{});
   std::lock_guard lk(link->m);
   EXPECT_EQ(link->sent.size(), 5u);
+}
+
+TEST(ControlLoop, linkLost_holdsZero_andReconnectionForgetsTheCommand) {
+  auto link = std::make_shared<RecordingLink>();
+  ControlLoop loop;
+  loop.setLink(link);
+  loop.operatorCommand({0.25, 0});
+  EXPECT_NEAR(loop.tick(monotonicSeconds()).command.v_mps, 0.25, 1e-9);
+  {
+    std::lock_guard lk(link->m);
+    link->st.state = LinkState::Lost;
+  }
+  loop.operatorCommand({0.25, 0});
+  auto out = loop.tick(monotonicSeconds());
+  EXPECT_EQ(out.command, Twist{});
+  EXPECT_NE(out.reason.find("lost"), std::string::npos) << out.reason;
+  {
+    std::lock_guard lk(link->m);
+    link->st.state = LinkState::Connected;
+    link->st.connectEpoch = 2;  // reconnected
+  }
+  // The command given before the reconnection is not replayed.
+  EXPECT_EQ(loop.tick(monotonicSeconds()).command, Twist{});
+  loop.operatorCommand({0.1, 0});
+  EXPECT_NEAR(loop.tick(monotonicSeconds()).command.v_mps, 0.1, 1e-9);
 }
 
 TEST(Assist, brakeScale_rampsBetweenStopAndSlowDistance) {

@@ -42,6 +42,7 @@ class ControlLoop {
   Arbiter arbiter_;
   std::shared_ptr<RobotLink> link_;
   ArbiterOutput last_;
+  std::uint64_t lastEpoch_ = 0;
   std::thread thread_;
   std::atomic<bool> stop_{false};
 };
