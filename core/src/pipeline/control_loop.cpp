@@ -13,6 +13,7 @@ void ControlLoop::setLink(std::shared_ptr<RobotLink> link) {
   std::lock_guard lk(m_);
   link_ = std::move(link);
   lastEpoch_ = epoch;
+  odometry_.clear();  // another robot's odometry frame
   arbiter_.forgetCommands();  // a new robot never inherits an old command
 }
 std::shared_ptr<RobotLink> ControlLoop::link() const {
@@ -56,6 +57,9 @@ ArbiterOutput ControlLoop::tick(double now_s) {
   }
   // Status outside our lock: a link may block briefly on its own.
   const RobotStatus st = l ? l->status() : RobotStatus{};
+  if (l && !st.odometryStale) {
+    if (auto o = l->latestOdometry()) odometry_.push(*o);  // older or repeated samples are ignored
+  }
   {
     std::lock_guard lk(m_);
     if (l && st.connectEpoch != lastEpoch_) {
@@ -107,6 +111,8 @@ void ControlLoop::perceptionResult(const FrameResult& r) {
   // Stamped with the frame's capture time so a stalled pipeline goes stale.
   arbiter_.perceptionCommand(r.plannerCommand, r.brakeScale, r.frame.t_s);
 }
+std::optional<Odometry> ControlLoop::odometryAt(double t_s) const { return odometry_.at(t_s); }
+
 ArbiterOutput ControlLoop::lastOutput() const {
   std::lock_guard lk(m_);
   return last_;

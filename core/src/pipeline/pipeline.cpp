@@ -151,6 +151,10 @@ void PipelineWorker::setOnResult(std::function<void(FrameResultPtr)> cb) {
   std::lock_guard lk(m_);
   onResult_ = std::move(cb);
 }
+void PipelineWorker::setOdometryLookup(std::function<std::optional<Pose2D>(double)> lookup) {
+  std::lock_guard lk(m_);
+  odometryLookup_ = std::move(lookup);
+}
 FrameResultPtr PipelineWorker::latest() const {
   std::lock_guard lk(m_);
   return latest_;
@@ -184,6 +188,7 @@ void PipelineWorker::run() {
         pendingReset_ = false;
       }
       snapshot = params_;
+      if (!frame->odomPose && odometryLookup_) frame->odomPose = odometryLookup_(frame->t_s);
     }
     std::string err;
     std::shared_ptr<const FrameResult> result;

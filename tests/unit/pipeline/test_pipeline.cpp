@@ -40,7 +40,11 @@ struct RecordingLink : RobotLink {
     std::lock_guard lk(m);
     sent.push_back(t);
   }
-  std::optional<Odometry> latestOdometry() const override { return std::nullopt; }
+  std::optional<Odometry> latestOdometry() const override {
+    std::lock_guard lk(m);
+    return odom;
+  }
+  std::optional<Odometry> odom;
   RobotStatus status() const override {
     std::lock_guard lk(m);
     return st;
@@ -215,6 +219,25 @@ TEST(ControlLoop, linkLost_holdsZero_andReconnectionForgetsTheCommand) {
   EXPECT_EQ(loop.tick(monotonicSeconds()).command, Twist{});
   loop.operatorCommand({0.1, 0});
   EXPECT_NEAR(loop.tick(monotonicSeconds()).command.v_mps, 0.1, 1e-9);
+}
+
+TEST(ControlLoop, linkOdometry_isInterpolatedToFrameTimes) {
+  auto link = std::make_shared<RecordingLink>();
+  ControlLoop loop;
+  loop.setLink(link);
+  const double t0 = monotonicSeconds();
+  for (int i = 0; i <= 2; ++i) {
+    {
+      std::lock_guard lk(link->m);
+      link->st.odometryStale = false;
+      link->odom = Odometry{t0 + 0.1 * i, {0.02 * i, 0, 0}, {0.2, 0}};
+    }
+    loop.tick(t0 + 0.1 * i);
+  }
+  const auto mid = loop.odometryAt(t0 + 0.15);
+  ASSERT_TRUE(mid);
+  EXPECT_NEAR(mid->pose.x_m, 0.03, 1e-9);
+  EXPECT_FALSE(loop.odometryAt(t0 + 5.0));  // far beyond the last sample: unknown, not extrapolated
 }
 
 TEST(Assist, brakeScale_rampsBetweenStopAndSlowDistance) {

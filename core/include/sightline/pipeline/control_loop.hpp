@@ -8,6 +8,7 @@
 
 #include "sightline/control/arbiter.hpp"
 #include "sightline/pipeline/frame_result.hpp"
+#include "sightline/robot/odometry_buffer.hpp"
 #include "sightline/robot/robot_link.hpp"
 
 namespace sightline {
@@ -32,6 +33,9 @@ class ControlLoop {
   void perceptionResult(const FrameResult& r);
 
   ArbiterOutput lastOutput() const;
+  // The link's odometry, sampled every tick, interpolated to `t_s` (a frame's
+  // capture time); nullopt when there is none near that time.
+  std::optional<Odometry> odometryAt(double t_s) const;
   // One tick by hand (tests): arbitrate at `now_s` and send.
   ArbiterOutput tick(double now_s);
 
@@ -43,6 +47,7 @@ class ControlLoop {
   std::shared_ptr<RobotLink> link_;
   ArbiterOutput last_;
   std::uint64_t lastEpoch_ = 0;
+  robot::OdometryBuffer odometry_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
 };

@@ -70,6 +70,9 @@ class PipelineWorker {
   void setCamera(const CameraModel& camera);  // applied between frames
   void requestReset();                        // applied between frames
   void setOnResult(std::function<void(FrameResultPtr)> cb);
+  // Odometry for frames whose source does not carry it (cameras, video): the
+  // pose at the frame's capture time, e.g. ControlLoop::odometryAt.
+  void setOdometryLookup(std::function<std::optional<Pose2D>(double t_s)> lookup);
   FrameResultPtr latest() const;
   std::uint64_t processedCount() const { return processed_; }
   std::string lastError() const;
@@ -83,6 +86,7 @@ class PipelineWorker {
   std::optional<CameraModel> pendingCamera_;
   bool pendingReset_ = false;
   std::function<void(FrameResultPtr)> onResult_;
+  std::function<std::optional<Pose2D>(double)> odometryLookup_;
   FrameResultPtr latest_;
   std::string lastError_;
   std::thread thread_;
