@@ -72,6 +72,23 @@ std::vector<ParamSpec> mappingParams() {
        "Side of the square robot-centred bird's-eye grid.", g, {}},
       {"map.resolution_m", "Cell size", "m", ParamType::Double, 0.02, 0.005, 0.5, 0.005,
        "Side of one grid cell.", g, {}},
+      {"map.accumulate", "Accumulate over odometry", "", ParamType::Bool, 1, 0, 1, 1,
+       "Keep evidence between frames, placed by each frame's odometry pose; off (or without odometry) "
+       "the map shows the current frame only.", g, {}},
+      {"map.hit_logodds", "Hit log-odds", "", ParamType::Double, 0.85, 0.01, 5.0, 0.05,
+       "Added to a cell holding a floor contact in a frame.", g, {}},
+      {"map.miss_logodds", "Miss log-odds", "", ParamType::Double, 0.4, 0.01, 5.0, 0.05,
+       "Subtracted from a cell a ray crosses freely in a frame.", g, {}},
+      {"map.clamp_logodds", "Log-odds limit", "", ParamType::Double, 3.5, 0.1, 20.0, 0.1,
+       "A cell's log-odds stays within plus/minus this, so that a change in the scene is seen again "
+       "after a few frames.", g, {}},
+      {"map.decay_per_s", "Evidence decay", "1/s", ParamType::Double, 0.2, 0.0, 10.0, 0.05,
+       "Old evidence fades toward unknown: log-odds are multiplied by exp(-decay * elapsed seconds). "
+       "0 keeps it for ever.", g, {}},
+      {"map.occupied_logodds", "Occupied threshold", "", ParamType::Double, 0.5, 0.01, 10.0, 0.05,
+       "A cell with log-odds at or above this is shown occupied.", g, {}},
+      {"map.free_logodds", "Free threshold", "", ParamType::Double, 0.3, 0.01, 10.0, 0.05,
+       "A cell with log-odds at or below minus this is shown free.", g, {}},
   };
 }
 

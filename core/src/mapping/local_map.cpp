@@ -1,0 +1,242 @@
+#include "sightline/mapping/local_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+namespace sightline {
+
+LocalMapSettings LocalMapSettings::fromParams(const ParamValues& p) {
+  LocalMapSettings s;
+  s.accumulate = p.getBool("map.accumulate");
+  s.size_m = p.get("map.size_m");
+  s.resolution_m = p.get("map.resolution_m");
+  s.hit_logodds = p.get("map.hit_logodds");
+  s.miss_logodds = p.get("map.miss_logodds");
+  s.clamp_logodds = p.get("map.clamp_logodds");
+  s.decay_per_s = p.get("map.decay_per_s");
+  s.occupied_logodds = p.get("map.occupied_logodds");
+  s.free_logodds = p.get("map.free_logodds");
+  return s;
+}
+
+namespace {
+bool finitePose(const Pose2D& p) {
+  return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad);
+}
+}  // namespace
+
+void LocalMap::reset() {
+  logOdds_.release();
+  marks_.release();
+  touched_.clear();
+  lastT_s_.reset();
+  accumulating_ = false;
+  frameGrid_ = OccupancyGrid();
+  viewCells_ = 0;
+}
+
+bool LocalMap::ensureGrid(const LocalMapSettings& s, double x_m, double y_m) {
+  const int n = std::max(1, static_cast<int>(std::lround(s.size_m / s.resolution_m)));
+  // The view turns with the robot, so the internal grid must hold the view's
+  // circumscribed square (side n·√2) wherever the robot is within the margin
+  // of the anchor. Even side, so that cell edges fall on multiples of the
+  // resolution in the odometry frame.
+  const int marginCells = std::max(4, n / 8);
+  int m = static_cast<int>(std::ceil(n * std::sqrt(2.0))) + 2 * marginCells + 4;
+  m += m % 2;
+  if (static_cast<long long>(m) * m > kMaxInternalCells) return false;
+  if (!logOdds_.empty() && logOdds_.rows == m && viewCells_ == n && gridRes_m_ == s.resolution_m) return true;
+  logOdds_.create(m, m);
+  logOdds_.setTo(0);
+  marks_.create(m, m);
+  marks_.setTo(0);
+  touched_.clear();
+  touched_.reserve(static_cast<std::size_t>(m) * 4);
+  viewCells_ = n;
+  gridRes_m_ = s.resolution_m;
+  margin_m_ = marginCells * s.resolution_m;
+  anchorX_ = std::round(x_m / s.resolution_m) * s.resolution_m;
+  anchorY_ = std::round(y_m / s.resolution_m) * s.resolution_m;
+  ox_ = anchorX_ - (m / 2) * s.resolution_m;
+  oy_ = anchorY_ - (m / 2) * s.resolution_m;
+  lastT_s_.reset();
+  return true;
+}
+
+void LocalMap::recentre(double x_m, double y_m) {
+  const double res = s_.resolution_m;
+  const int m = logOdds_.rows;
+  const double ax = std::round(x_m / res) * res, ay = std::round(y_m / res) * res;
+  const long long di = std::llround((ax - anchorX_) / res), dj = std::llround((ay - anchorY_) / res);
+  cv::Mat1f next(m, m, 0.0f);
+  if (std::llabs(di) < m && std::llabs(dj) < m) {
+    // Old cell (j, i) becomes new cell (j - dj, i - di).
+    const int w = m - static_cast<int>(std::llabs(di)), h = m - static_cast<int>(std::llabs(dj));
+    const cv::Rect src(static_cast<int>(std::max(0LL, di)), static_cast<int>(std::max(0LL, dj)), w, h);
+    const cv::Rect dst(static_cast<int>(std::max(0LL, -di)), static_cast<int>(std::max(0LL, -dj)), w, h);
+    logOdds_(src).copyTo(next(dst));
+  }
+  logOdds_ = next;
+  anchorX_ = ax;
+  anchorY_ = ay;
+  ox_ = ax - (m / 2) * res;
+  oy_ = ay - (m / 2) * res;
+}
+
+bool LocalMap::odomCell(double x_m, double y_m, int& row, int& col) const {
+  if (logOdds_.empty()) return false;
+  const double u = std::floor((x_m - ox_) / s_.resolution_m), v = std::floor((y_m - oy_) / s_.resolution_m);
+  if (!(u >= 0 && u < logOdds_.cols && v >= 0 && v < logOdds_.rows)) return false;
+  row = static_cast<int>(v);
+  col = static_cast<int>(u);
+  return true;
+}
+
+void LocalMap::mark(int row, int col, std::uint8_t what) {
+  const int m = marks_.cols;
+  if (row < 0 || col < 0 || row >= m || col >= m) return;
+  std::uint8_t& k = marks_(row, col);
+  if (k == 0) touched_.push_back(row * m + col);
+  k = std::max(k, what);  // occupied wins over free within one frame
+}
+
+void LocalMap::traceFree(double x0, double y0, double x1, double y1) {
+  const double res = s_.resolution_m;
+  const double m = logOdds_.cols;
+  double u0 = (x0 - ox_) / res, v0 = (y0 - oy_) / res, u1 = (x1 - ox_) / res, v1 = (y1 - oy_) / res;
+  // Clip to the grid (Liang–Barsky) so that a far contact costs no more than the grid.
+  double du = u1 - u0, dv = v1 - v0, t0 = 0, t1 = 1;
+  const double p[4] = {-du, du, -dv, dv}, q[4] = {u0, m - u0, v0, m - v0};
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0) {
+      if (q[k] < 0) return;
+      continue;
+    }
+    const double t = q[k] / p[k];
+    if (p[k] < 0) t0 = std::max(t0, t);
+    else t1 = std::min(t1, t);
+  }
+  if (t0 > t1) return;
+  const double a = u0, b = v0;
+  u0 = a + t0 * du;
+  v0 = b + t0 * dv;
+  u1 = a + t1 * du;
+  v1 = b + t1 * dv;
+  du = u1 - u0;
+  dv = v1 - v0;
+  // Amanatides–Woo traversal: every cell the segment crosses, once.
+  const int last = logOdds_.cols - 1;
+  int i = std::clamp(static_cast<int>(std::floor(u0)), 0, last), j = std::clamp(static_cast<int>(std::floor(v0)), 0, last);
+  const int ie = std::clamp(static_cast<int>(std::floor(u1)), 0, last), je = std::clamp(static_cast<int>(std::floor(v1)), 0, last);
+  const int steps = std::abs(ie - i) + std::abs(je - j);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const int si = du > 0 ? 1 : -1, sj = dv > 0 ? 1 : -1;
+  const double tdu = du != 0 ? 1.0 / std::abs(du) : inf, tdv = dv != 0 ? 1.0 / std::abs(dv) : inf;
+  double tmu = du > 0 ? (i + 1 - u0) * tdu : du < 0 ? (u0 - i) * tdu : inf;
+  double tmv = dv > 0 ? (j + 1 - v0) * tdv : dv < 0 ? (v0 - j) * tdv : inf;
+  for (int k = 0; k <= steps; ++k) {
+    mark(j, i, 1);
+    if (tmu < tmv) {
+      tmu += tdu;
+      i += si;
+    } else {
+      tmv += tdv;
+      j += sj;
+    }
+  }
+}
+
+void LocalMap::update(const std::vector<FloorContact>& contacts, const std::optional<Pose2D>& odomPose, double t_s,
+                      const LocalMapSettings& s) {
+  if (!s.accumulate && !logOdds_.empty()) reset();  // switching accumulation back on starts from a clean map
+  s_ = s;
+  accumulating_ = s.accumulate && odomPose && finitePose(*odomPose) && ensureGrid(s, odomPose->x_m, odomPose->y_m);
+  if (!accumulating_) {
+    frameGrid_ = OccupancyGrid(s.size_m, s.resolution_m);
+    frameGrid_.integrate(contacts);
+    return;
+  }
+  pose_ = *odomPose;
+
+  // Old evidence fades toward unknown (log-odds 0) with the time elapsed.
+  if (lastT_s_ && std::isfinite(t_s) && t_s > *lastT_s_ && s.decay_per_s > 0) {
+    const double keep = std::exp(-s.decay_per_s * (t_s - *lastT_s_));
+    logOdds_ *= keep;
+  }
+  if (std::isfinite(t_s)) lastT_s_ = t_s;
+
+  if (std::abs(pose_.x_m - anchorX_) > margin_m_ || std::abs(pose_.y_m - anchorY_) > margin_m_)
+    recentre(pose_.x_m, pose_.y_m);
+
+  // This frame's observation per cell (free along each ray, occupied at each
+  // contact), then one log-odds step per observed cell.
+  const double c = std::cos(pose_.theta_rad), sn = std::sin(pose_.theta_rad);
+  const auto toOdom = [&](const FloorPoint& p, double& x, double& y) {
+    x = pose_.x_m + c * p.x_m - sn * p.y_m;
+    y = pose_.y_m + sn * p.x_m + c * p.y_m;
+    return std::isfinite(x) && std::isfinite(y);
+  };
+  for (const auto& k : contacts) {
+    double x0, y0, x1, y1;
+    if (toOdom(k.nearest, x0, y0) && toOdom(k.point, x1, y1)) traceFree(x0, y0, x1, y1);
+  }
+  for (const auto& k : contacts) {
+    double x, y;
+    int row, col;
+    if (k.hit && toOdom(k.point, x, y) && odomCell(x, y, row, col)) mark(row, col, 2);
+  }
+  const float hit = static_cast<float>(s.hit_logodds), miss = static_cast<float>(s.miss_logodds);
+  const float lim = static_cast<float>(s.clamp_logodds);
+  float* l = logOdds_.ptr<float>();
+  std::uint8_t* mk = marks_.ptr<std::uint8_t>();
+  for (const int idx : touched_) {
+    l[idx] = std::clamp(l[idx] + (mk[idx] == 2 ? hit : -miss), -lim, lim);
+    mk[idx] = 0;
+  }
+  touched_.clear();
+}
+
+OccupancyGrid LocalMap::toOccupancyGrid() const {
+  if (!accumulating_) {
+    if (frameGrid_.cells().empty()) return OccupancyGrid(s_.size_m, s_.resolution_m);
+    OccupancyGrid g(frameGrid_.size_m(), frameGrid_.resolution_m());
+    frameGrid_.cells().copyTo(g.cells());
+    return g;
+  }
+  OccupancyGrid g(s_.size_m, s_.resolution_m);
+  const int n = g.cellsPerSide();
+  const double res = s_.resolution_m, a = g.size_m() / 2 - 0.5 * res;
+  const double c = std::cos(pose_.theta_rad), sn = std::sin(pose_.theta_rad);
+  // View cell (row r, col c) has its centre at robot (a - r·res, a - c·res);
+  // this affine map sends it to the internal grid in pixel units (integer =
+  // cell centre, as cv::warpAffine's nearest-neighbour lookup rounds).
+  const cv::Matx23d toInternal(sn, -c, (pose_.x_m - ox_) / res + (c - sn) * a / res - 0.5,  //
+                               -c, -sn, (pose_.y_m - oy_) / res + (sn + c) * a / res - 0.5);
+  cv::Mat1f view;
+  cv::warpAffine(logOdds_, view, toInternal, cv::Size(n, n), cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
+                 cv::BORDER_CONSTANT, cv::Scalar(0));
+  const float occ = static_cast<float>(s_.occupied_logodds), fr = static_cast<float>(-s_.free_logodds);
+  for (int r = 0; r < n; ++r) {
+    const float* src = view.ptr<float>(r);
+    unsigned char* dst = g.cells().ptr<unsigned char>(r);
+    for (int k = 0; k < n; ++k)
+      dst[k] = src[k] >= occ ? OccupancyGrid::Occupied : src[k] <= fr ? OccupancyGrid::Free : OccupancyGrid::Unknown;
+  }
+  return g;
+}
+
+double LocalMap::logOddsAtOdom(double x_m, double y_m) const {
+  int r, c;
+  if (!odomCell(x_m, y_m, r, c)) return 0;
+  return logOdds_(r, c);
+}
+
+double LocalMap::logOddsAtRobot(double x_m, double y_m) const {
+  const double c = std::cos(pose_.theta_rad), sn = std::sin(pose_.theta_rad);
+  return logOddsAtOdom(pose_.x_m + c * x_m - sn * y_m, pose_.y_m + sn * x_m + c * y_m);
+}
+
+}  // namespace sightline
