@@ -12,6 +12,7 @@
 
 #include "cli_util.hpp"
 #include "command.hpp"
+#include "sightline/perception/detectors.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 
 namespace sightline::cli {
@@ -25,13 +26,15 @@ double median(std::vector<double> v) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Detect obstacles in every frame of a folder or video: masks, floor contacts, timings", "process"};
-  std::string cameraFile, input, out, preset;
+  std::string cameraFile, input, out, preset, floorModelFile;
   std::vector<std::string> sets;
   app.add_option("--camera", cameraFile, "camera file (ROS camera_info YAML with a mount: map)")->required();
   app.add_option("--input", input, "image folder (sorted by name) or video file")->required();
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--preset", preset, "parameter preset (JSON)");
   app.add_option("--set", sets, "override a parameter: key=value (repeatable)");
+  app.add_option("--floor-model", floorModelFile,
+                 "starting colour floor model (from learn-floor); colour.adapt_rate = 0 keeps it fixed");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -48,6 +51,11 @@ int run(int argc, char** argv) {
     const std::string err = params.applyAssignment(s);
     if (!err.empty()) return fail("process", "--set " + s + ": " + err);
   }
+  ColourFloorModel floorModel;
+  if (!floorModelFile.empty()) {
+    const std::string err = floorModel.load(floorModelFile);
+    if (!err.empty()) return fail("process", err);
+  }
   std::string err;
   std::error_code ec;
   std::unique_ptr<FrameSource> src = std::filesystem::is_directory(input, ec) ? openImageFolder(input, err)
@@ -60,6 +68,7 @@ int run(int argc, char** argv) {
   csv << "frame,image,column,row,x_m,y_m,range_m,bearing_rad\n";
 
   Pipeline pipeline(*cam.camera);
+  if (floorModel.valid) pipeline.setFloorModel(floorModel);
   std::map<std::string, std::vector<double>> stageMs;
   std::vector<std::string> stageOrder;
   Progress progress("process", src->frameCount());

@@ -124,7 +124,159 @@ ColourFloorModel::Space spaceOf(const ParamValues& p) {
   return p.getInt("colour.space") == 1 ? ColourFloorModel::Space::HS : ColourFloorModel::Space::RGB;
 }
 
+// Eq. 5.1 as one table per component of the 8-bit image (BGR, or HSV for HS):
+// D = lut[0][c0] + lut[1][c1] + lut[2][c2].
+void fillLut(float lut[3][256], const cv::Vec3f& mean, const cv::Vec3f& var, ColourFloorModel::Space s) {
+  for (int k = 0; k < 3; ++k) {
+    const float w = 1.0f / (2.0f * var[k] * var[k] + 1.0f);
+    for (int i = 0; i < 256; ++i) {
+      float d;
+      if (s == ColourFloorModel::Space::RGB) d = i / 255.0f - mean[k];
+      else if (k == 0) d = i < 180 ? hueDelta(i / 180.0f, mean[0]) : 0.0f;
+      else if (k == 1) d = i / 255.0f - mean[1];
+      else d = 0.0f;
+      lut[k][i] = d * d * w;
+    }
+  }
+}
+
+// Eq. 5.1 for one model-space pixel against one mean / variance.
+inline float likeness(const cv::Vec3f& q, const cv::Vec3f& m, const cv::Vec3f& v, ColourFloorModel::Space s) {
+  const bool hs = s == ColourFloorModel::Space::HS;
+  float D = 0;
+  for (int k = 0; k < (hs ? 2 : 3); ++k) {
+    const float d = (k == 0 && hs) ? hueDelta(q[0], m[0]) : q[k] - m[k];
+    D += d * d / (2.0f * v[k] * v[k] + 1.0f);
+  }
+  return D;
+}
+
+// Moves `cur` toward `target` by `a`, the short way round for hue (HS component 0).
+void blendTowards(cv::Vec3f& cur, const cv::Vec3f& target, float a, bool hueFirst) {
+  for (int k = 0; k < 3; ++k) {
+    float dm = target[k] - cur[k];
+    if (k == 0 && hueFirst) {
+      if (dm > 0.5f) dm -= 1.0f;
+      if (dm < -0.5f) dm += 1.0f;
+    }
+    cur[k] += a * dm;
+    if (k == 0 && hueFirst) cur[0] -= std::floor(cur[0]);
+  }
+}
+
+// The modes used for D: those at or above the minimum weight (at least the largest).
+int activeModes(const std::vector<ColourFloorModel::Mode>& modes, double minWeight,
+                const ColourFloorModel::Mode* out[4]) {
+  int n = 0;
+  size_t best = 0;
+  for (size_t j = 0; j < modes.size(); ++j) {
+    if (modes[j].weight > modes[best].weight) best = j;
+    if (modes[j].weight >= minWeight && n < 4) out[n++] = &modes[j];
+  }
+  if (n == 0 && !modes.empty()) out[n++] = &modes[best];
+  return n;
+}
+
+// Up to about `maxSamples` pixels of the region (inside `box`) of an 8-bit BGR
+// (RGB) or HSV (HS) image, as model-space values in an N x 1 CV_32FC3 matrix.
+void subsampleRegion(const cv::Mat& img8, const cv::Mat1b& region, const cv::Rect& box, ColourFloorModel::Space s,
+                     int regionCount, int maxSamples, cv::Mat& samples) {
+  const bool hs = s == ColourFloorModel::Space::HS;
+  const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(regionCount) / maxSamples))));
+  samples.create(std::max(1, regionCount / (step * step) + box.width + box.height + 1), 1, CV_32FC3);
+  int n = 0;
+  for (int v = box.y; v < box.y + box.height; v += step) {
+    const uchar* p = img8.ptr<uchar>(v);
+    const uchar* r = region.ptr<uchar>(v);
+    for (int u = box.x; u < box.x + box.width && n < samples.rows; u += step) {
+      if (!r[u]) continue;
+      const uchar* q = p + 3 * u;
+      samples.at<cv::Vec3f>(n++) = hs ? cv::Vec3f(q[0] / 180.0f, q[1] / 255.0f, 0.0f)
+                                      : cv::Vec3f(q[0] / 255.0f, q[1] / 255.0f, q[2] / 255.0f);
+    }
+  }
+  samples = samples.rowRange(0, n);
+}
+
+// One step of online k-means (hard assignment by eq. 5.1) toward the samples:
+// each mode's mean, variance and weight move by `a` toward those of the
+// samples nearest to it.
+void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& samples, ColourFloorModel::Space s, float a) {
+  if (modes.empty() || samples.rows == 0) return;
+  cv::Mat1b member(samples.rows, 1);
+  std::vector<int> label(samples.rows);
+  for (int i = 0; i < samples.rows; ++i) {
+    const cv::Vec3f& q = samples.at<cv::Vec3f>(i);
+    float best = 1e30f;
+    for (size_t j = 0; j < modes.size(); ++j) {
+      const float D = likeness(q, modes[j].mean, modes[j].variance, s);
+      if (D < best) {
+        best = D;
+        label[i] = static_cast<int>(j);
+      }
+    }
+  }
+  for (size_t j = 0; j < modes.size(); ++j) {
+    for (int i = 0; i < samples.rows; ++i) member(i) = label[i] == static_cast<int>(j) ? 255 : 0;
+    cv::Vec3f m, v;
+    int count = 0;
+    regionStats(samples, member, s, m, v, count);
+    const float w = static_cast<float>(count) / samples.rows;
+    modes[j].weight += a * (w - modes[j].weight);
+    if (count == 0) continue;
+    blendTowards(modes[j].mean, m, a, s == ColourFloorModel::Space::HS);
+    for (int k = 0; k < 3; ++k) modes[j].variance[k] += a * (v[k] - modes[j].variance[k]);
+  }
+}
+
 }  // namespace
+
+std::vector<ColourFloorModel::Mode> learnColourModes(const cv::Mat& samplesIn, ColourFloorModel::Space s, int k,
+                                                     double minWeight) {
+  std::vector<ColourFloorModel::Mode> modes;
+  const cv::Mat samples = samplesIn.reshape(3, static_cast<int>(samplesIn.total()));
+  const int n = samples.rows;
+  if (n == 0 || k < 1) return modes;
+  k = std::min(k, n);
+  const bool hs = s == ColourFloorModel::Space::HS;
+  // Feature space: the components themselves; hue as a point on a circle of
+  // circumference 1, so that distances along it are hue differences.
+  cv::Mat1f data(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const cv::Vec3f& q = samples.at<cv::Vec3f>(i);
+    if (hs) {
+      data(i, 0) = std::cos(kTwoPi * q[0]) / kTwoPi;
+      data(i, 1) = std::sin(kTwoPi * q[0]) / kTwoPi;
+      data(i, 2) = q[1];
+    } else {
+      data(i, 0) = q[0];
+      data(i, 1) = q[1];
+      data(i, 2) = q[2];
+    }
+  }
+  cv::Mat labels, centres;
+  // cv::kmeans draws from cv::theRNG(): a fixed seed makes the result
+  // repeatable; the caller's generator state is restored afterwards.
+  cv::RNG& rng = cv::theRNG();
+  const uint64 saved = rng.state;
+  rng.state = 0x5167'6874'6c69'6e65ULL;
+  cv::kmeans(data, k, labels, cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 20, 1e-5), 2,
+             cv::KMEANS_PP_CENTERS, centres);
+  rng.state = saved;
+  cv::Mat1b member(n, 1);
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < n; ++i) member(i) = labels.at<int>(i) == j ? 255 : 0;
+    ColourFloorModel::Mode m;
+    int count = 0;
+    regionStats(samples, member, s, m.mean, m.variance, count);
+    if (count == 0) continue;
+    m.weight = static_cast<float>(count) / n;
+    modes.push_back(m);
+  }
+  std::sort(modes.begin(), modes.end(), [](const auto& a, const auto& b) { return a.weight > b.weight; });
+  while (modes.size() > 1 && modes.back().weight < minWeight) modes.pop_back();
+  return modes;
+}
 
 void toModelSpace(const cv::Mat& bgr, ColourFloorModel::Space s, cv::Mat& out) {
   if (s == ColourFloorModel::Space::RGB) {
@@ -142,8 +294,9 @@ void toModelSpace(const cv::Mat& bgr, ColourFloorModel::Space s, cv::Mat& out) {
 }
 
 std::string ColourFloorModel::learnFromImages(const std::vector<cv::Mat>& images, const cv::Mat1b& regionIn,
-                                              Space s) {
+                                              Space s, int k, double minModeWeight) {
   if (images.empty()) return "no floor images given";
+  if (k < 1 || k > 4) return "the number of colour modes must be 1 to 4";
   const cv::Size size = images.front().size();
   for (size_t i = 0; i < images.size(); ++i) {
     if (images[i].type() != CV_8UC3) return "floor image " + std::to_string(i) + " is not an 8-bit colour image";
@@ -205,6 +358,26 @@ std::string ColourFloorModel::learnFromImages(const std::vector<cv::Mat>& images
   int count = 0;
   regionStats(stacked, stackedRegion, s, mean, variance, count);
   if (count == 0) return "the floor region is empty";
+  // Pixels outside the floor region saw something else: the single model there.
+  cv::Mat1b outside;
+  cv::bitwise_not(region, outside);
+  meanMap.setTo(cv::Scalar(mean[0], mean[1], mean[2]), outside);
+  varianceMap.setTo(cv::Scalar(variance[0], variance[1], variance[2]), outside);
+  modes.clear();
+  modesK = k;
+  if (k > 1) {
+    // k-means on a subsample (about 20000 of the region pixels of all images).
+    const int step = std::max(1, count / 20000);
+    cv::Mat samples(count / step + 1, 1, CV_32FC3);
+    int n = 0, seen = 0;
+    for (int v = 0; v < stacked.rows; ++v) {
+      const cv::Vec3f* p = stacked.ptr<cv::Vec3f>(v);
+      const uchar* r = stackedRegion.ptr<uchar>(v);
+      for (int u = 0; u < stacked.cols; ++u)
+        if (r[u] && seen++ % step == 0 && n < samples.rows) samples.at<cv::Vec3f>(n++) = p[u];
+    }
+    modes = learnColourModes(samples.rowRange(0, n), s, k, minModeWeight);
+  }
   learned = region.clone();
   space = s;
   valid = true;
@@ -218,6 +391,18 @@ std::string ColourFloorModel::save(const std::string& path) const {
     fs << "format" << "sightline-floor-model" << "version" << 1;
     fs << "space" << (space == Space::HS ? "hs" : "rgb");
     fs << "mean" << cv::Mat(mean).reshape(1, 1) << "variance" << cv::Mat(variance).reshape(1, 1);
+    fs << "modes_k" << modesK;
+    if (!modes.empty()) {
+      cv::Mat1f mm(static_cast<int>(modes.size()), 7);  // weight, mean[3], variance[3] per row
+      for (size_t j = 0; j < modes.size(); ++j) {
+        mm(static_cast<int>(j), 0) = modes[j].weight;
+        for (int k = 0; k < 3; ++k) {
+          mm(static_cast<int>(j), 1 + k) = modes[j].mean[k];
+          mm(static_cast<int>(j), 4 + k) = modes[j].variance[k];
+        }
+      }
+      fs << "modes" << mm;
+    }
     fs << "per_pixel" << !meanMap.empty();
     if (!meanMap.empty()) fs << "mean_map" << meanMap << "variance_map" << varianceMap << "learned" << learned;
   } catch (const cv::Exception& e) {
@@ -246,6 +431,28 @@ std::string ColourFloorModel::load(const std::string& path) {
     for (int k = 0; k < 3; ++k) {
       m.mean[k] = mean.at<float>(k);
       m.variance[k] = var.at<float>(k);
+    }
+    if (!fs["modes_k"].empty()) {
+      fs["modes_k"] >> m.modesK;
+      if (m.modesK < 1 || m.modesK > 4) return "floor model '" + path + "': field 'modes_k' must be 1 to 4";
+    }
+    if (!fs["modes"].empty()) {
+      cv::Mat mm;
+      fs["modes"] >> mm;
+      if (mm.cols != 7 || mm.rows < 1 || mm.rows > m.modesK || mm.channels() != 1)
+        return "floor model '" + path + "': field 'modes' must be 1 to modes_k rows of 7 numbers";
+      mm.convertTo(mm, CV_32F);
+      for (int j = 0; j < mm.rows; ++j) {
+        ColourFloorModel::Mode md;
+        md.weight = mm.at<float>(j, 0);
+        for (int k = 0; k < 3; ++k) {
+          md.mean[k] = mm.at<float>(j, 1 + k);
+          md.variance[k] = mm.at<float>(j, 4 + k);
+        }
+        if (!std::isfinite(md.weight) || md.weight < 0 || md.weight > 1)
+          return "floor model '" + path + "': a mode's weight is not in [0,1]";
+        m.modes.push_back(md);
+      }
     }
     int perPixel = 0;
     fs["per_pixel"] >> perPixel;
@@ -301,6 +508,13 @@ std::vector<ParamSpec> ColourDetector::params() {
                "If more than this fraction of the safe region is called obstacle, an obstacle fills it: the old "
                "model is kept (1 = never keep).",
                g, {}});
+  s.push_back({"colour.modes", "Colour modes", "", ParamType::Int, 1, 1, 4, 1,
+               "Number of floor colours (k-means modes of the safe region, e.g. 2 for tiles and grout); D is "
+               "the smallest eq. 5.1 over the modes. 1 = Clarke's single mean/variance. Single model only.",
+               g, {}});
+  s.push_back({"colour.mode_min_weight", "Minimum mode share", "of region", ParamType::Double, 0.05, 0.0, 0.5, 0.01,
+               "Modes holding less than this share of the safe region's pixels are dropped (noise, specks).", g,
+               {}});
   return s;
 }
 
@@ -365,11 +579,19 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     if (perPixel) regionStats(space_, region, s, regionMean, regionVar, regionCount);
     else regionStats8(src8, region, regionBox_, s, regionMean, regionVar, regionCount);
   }
+  const int wantModes = perPixel ? 1 : p.getInt("colour.modes");
+  const double minModeWeight = p.get("colour.mode_min_weight");
   if (!model_.valid && regionCount > 0) {
+    model_ = ColourFloorModel{};
     model_.space = s;
     model_.mean = regionMean;
     model_.variance = regionVar;
     model_.valid = true;
+    if (wantModes > 1) {
+      subsampleRegion(src8, region, regionBox_, s, regionCount, 3000, samples_);
+      model_.modes = learnColourModes(samples_, s, wantModes, minModeWeight);
+      model_.modesK = wantModes;
+    }
   }
   if (perPixel && model_.valid && model_.meanMap.empty()) {
     model_.meanMap.create(bgr.size(), CV_32FC3);
@@ -392,26 +614,35 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   if (!perPixel) {
     // Single model: D is a sum of one table lookup per component.
     float lut[3][256];
-    for (int k = 0; k < 3; ++k) {
-      const float w = 1.0f / (2.0f * model_.variance[k] * model_.variance[k] + 1.0f);
-      for (int i = 0; i < 256; ++i) {
-        float d;
-        if (s == ColourFloorModel::Space::RGB) d = i / 255.0f - model_.mean[k];
-        else if (k == 0) d = i < 180 ? hueDelta(i / 180.0f, model_.mean[0]) : 0.0f;
-        else if (k == 1) d = i / 255.0f - model_.mean[1];
-        else d = 0.0f;
-        lut[k][i] = d * d * w;
-      }
-    }
+    fillLut(lut, model_.mean, model_.variance, s);
     const cv::Mat& src = src8;
-    for (int v = 0; v < src.rows; ++v) {
-      const uchar* q = src.ptr<uchar>(v);
-      float* e = out.map.ptr<float>(v);
-      for (int u = 0; u < src.cols; ++u, q += 3) {
-        const float D = lut[0][q[0]] + lut[1][q[1]] + lut[2][q[2]];
-        e[u] = detail::ramp(D, lo, inv);
+    // Multi-modal: one table triple per mode, D = min over the modes.
+    const ColourFloorModel::Mode* active[4];
+    const int nm = wantModes > 1 && model_.modesK == wantModes ? activeModes(model_.modes, minModeWeight, active) : 0;
+    if (nm <= 1) {
+      if (nm == 1) fillLut(lut, active[0]->mean, active[0]->variance, s);
+      for (int v = 0; v < src.rows; ++v) {
+        const uchar* q = src.ptr<uchar>(v);
+        float* e = out.map.ptr<float>(v);
+        for (int u = 0; u < src.cols; ++u, q += 3) {
+          const float D = lut[0][q[0]] + lut[1][q[1]] + lut[2][q[2]];
+          e[u] = detail::ramp(D, lo, inv);
+        }
+      }
+    } else {
+      float luts[4][3][256];
+      for (int j = 0; j < nm; ++j) fillLut(luts[j], active[j]->mean, active[j]->variance, s);
+      for (int v = 0; v < src.rows; ++v) {
+        const uchar* q = src.ptr<uchar>(v);
+        float* e = out.map.ptr<float>(v);
+        for (int u = 0; u < src.cols; ++u, q += 3) {
+          float D = luts[0][0][q[0]] + luts[0][1][q[1]] + luts[0][2][q[2]];
+          for (int j = 1; j < nm; ++j) D = std::min(D, luts[j][0][q[0]] + luts[j][1][q[1]] + luts[j][2][q[2]]);
+          e[u] = detail::ramp(D, lo, inv);
+        }
       }
     }
+    out.diagnostics["modes"] = nm;
   } else {
     const int nk = s == ColourFloorModel::Space::HS ? 2 : 3;
     for (int v = 0; v < space_.rows; ++v) {
@@ -441,6 +672,16 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const bool keep = regionObstacle > p.get("colour.guard_fraction");
   if (rate > 0 && regionCount > 0 && !keep) {
     const float a = static_cast<float>(rate);
+    if (wantModes > 1) {
+      subsampleRegion(src8, region, regionBox_, s, regionCount, 3000, samples_);
+      if (model_.modesK != wantModes || model_.modes.empty()) {
+        // Asked for another number of modes: learn them afresh from this region.
+        model_.modes = learnColourModes(samples_, s, wantModes, minModeWeight);
+        model_.modesK = wantModes;
+      } else {
+        adaptModes(model_.modes, samples_, s, a);
+      }
+    }
     for (int k = 0; k < 3; ++k) {
       float dm = regionMean[k] - model_.mean[k];
       if (k == 0 && s == ColourFloorModel::Space::HS) {  // move along the short way round the hue circle

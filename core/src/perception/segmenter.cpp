@@ -90,6 +90,8 @@ void ObstacleSegmenter::reset() {
   impl_->havePrevious = false;
 }
 
+void ObstacleSegmenter::setFloorModel(const ColourFloorModel& model) { impl_->colour.setModel(model); }
+
 void ObstacleSegmenter::process(const Frame& frame, const AnalyticGroundModel& ground, const ParamValues& params,
                                 SegmentationResult& out) {
   Impl& m = *impl_;

@@ -4,6 +4,8 @@
 #include <chrono>
 
 #include "sightline/control/arbiter.hpp"
+#include "sightline/mapping/local_map.hpp"
+#include "sightline/perception/detectors.hpp"
 #include "sightline/pipeline/assist.hpp"
 
 namespace sightline {
@@ -24,6 +26,7 @@ struct Pipeline::Impl {
   CameraModel camera;
   std::unique_ptr<AnalyticGroundModel> ground;
   ObstacleSegmenter segmenter;
+  LocalMap localMap;  // evidence kept between frames by odometry
 };
 
 Pipeline::Pipeline(const CameraModel& camera) : impl_(std::make_unique<Impl>()) { setCamera(camera); }
@@ -33,10 +36,15 @@ void Pipeline::setCamera(const CameraModel& camera) {
   impl_->camera = camera;
   impl_->ground = std::make_unique<AnalyticGroundModel>(camera);
   impl_->segmenter.reset();
+  impl_->localMap.reset();
 }
 const CameraModel& Pipeline::camera() const { return impl_->camera; }
 const AnalyticGroundModel& Pipeline::ground() const { return *impl_->ground; }
-void Pipeline::reset() { impl_->segmenter.reset(); }
+void Pipeline::reset() {
+  impl_->segmenter.reset();
+  impl_->localMap.reset();
+}
+void Pipeline::setFloorModel(const ColourFloorModel& model) { impl_->segmenter.setFloorModel(model); }
 
 FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, std::string* error) {
   using clock = std::chrono::steady_clock;
@@ -59,8 +67,8 @@ FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, 
   r->params = params;
   impl_->segmenter.process(frame, *impl_->ground, params, r->seg);
   const auto t1 = clock::now();
-  r->grid = OccupancyGrid(params.get("map.size_m"), params.get("map.resolution_m"));
-  r->grid.integrate(r->seg.contacts);
+  impl_->localMap.update(r->seg.contacts, frame.odomPose, frame.t_s, LocalMapSettings::fromParams(params));
+  r->grid = impl_->localMap.toOccupancyGrid();
   const auto t2 = clock::now();
   r->force = ForceField::resultant(r->seg.intensity, *impl_->ground, params);
   r->plannerCommand = forceToCommand(r->force, params);
@@ -147,6 +155,11 @@ void PipelineWorker::requestReset() {
   std::lock_guard lk(m_);
   pendingReset_ = true;
 }
+void PipelineWorker::setFloorModel(const ColourFloorModel& model) {
+  auto copy = std::make_shared<const ColourFloorModel>(model);
+  std::lock_guard lk(m_);
+  pendingFloorModel_ = std::move(copy);
+}
 void PipelineWorker::setOnResult(std::function<void(FrameResultPtr)> cb) {
   std::lock_guard lk(m_);
   onResult_ = std::move(cb);
@@ -186,6 +199,10 @@ void PipelineWorker::run() {
       if (pendingReset_) {
         pipeline_->reset();
         pendingReset_ = false;
+      }
+      if (pendingFloorModel_) {
+        pipeline_->setFloorModel(*pendingFloorModel_);
+        pendingFloorModel_.reset();
       }
       snapshot = params_;
       if (!frame->odomPose && odometryLookup_) frame->odomPose = odometryLookup_(frame->t_s);

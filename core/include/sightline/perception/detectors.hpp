@@ -25,12 +25,28 @@ struct ColourFloorModel {
   // pixel has its own statistics (elsewhere the single model is used).
   cv::Mat meanMap, varianceMap;
   cv::Mat1b learned;
+  // Multi-modal single model (an extension of Clarke's, for two-tone floors
+  // such as tiles and grout): k-means modes of the floor colour, each with its
+  // own mean / variance and weight (share of the floor pixels); D is the
+  // minimum of eq. 5.1 over the modes. Empty = the one mean / variance above.
+  // `modesK` is the k they were learned with (modes below the minimum weight
+  // are dropped, so modes.size() <= modesK).
+  struct Mode {
+    cv::Vec3f mean{0, 0, 0}, variance{0, 0, 0};
+    float weight = 0;
+  };
+  std::vector<Mode> modes;
+  int modesK = 1;
   bool valid = false;
 
   // Learn a per-pixel (and the single) model from images of floor only, e.g.
   // Clarke's floor data set; `region` (8U, 255 = use) limits which pixels are
-  // floor in every image (empty = all). Returns an error message or "".
-  std::string learnFromImages(const std::vector<cv::Mat>& bgrImages, const cv::Mat1b& region, Space s);
+  // floor in every image (empty = all). With k > 1 also the k colour modes
+  // (k-means; modes below `minModeWeight` of the pixels are dropped). Pixels
+  // outside the region get the single model in the per-pixel maps. Returns an
+  // error message or "".
+  std::string learnFromImages(const std::vector<cv::Mat>& bgrImages, const cv::Mat1b& region, Space s, int k = 1,
+                              double minModeWeight = 0.05);
   // cv::FileStorage YAML/JSON; error message or "".
   std::string save(const std::string& path) const;
   std::string load(const std::string& path);
@@ -39,6 +55,13 @@ struct ColourFloorModel {
 // Converts a BGR 8UC3 image to the model's component space as CV_32FC3 in
 // [0,1] (RGB: B,G,R; HS: H/180 (circular), S/255, 0).
 void toModelSpace(const cv::Mat& bgr, ColourFloorModel::Space s, cv::Mat& out32f3);
+
+// k colour modes of the model-space samples (CV_32FC3, one row or column of
+// pixels) by k-means (deterministic seed), each with the mean / variance of its
+// members and its weight; modes with weight below `minWeight` are dropped.
+// Hue (HS) is clustered on the circle. Sorted by weight, largest first.
+std::vector<ColourFloorModel::Mode> learnColourModes(const cv::Mat& samples32f3, ColourFloorModel::Space s, int k,
+                                                     double minWeight);
 
 // Clarke ch. 5, eq. 5.1: D = sum_i (p_i - m_i)^2 / (2 v_i^2 + 1), learned at run
 // time from a safe region (bottom band or a trapezoid in front of the robot)
@@ -65,7 +88,7 @@ class ColourDetector final : public Detector {
 
  private:
   ColourFloorModel model_, prior_;
-  cv::Mat space_, region_, work_;
+  cv::Mat space_, region_, work_, samples_;
   cv::Size regionSize_;
   std::vector<double> regionKey_;
   cv::Rect regionBox_;

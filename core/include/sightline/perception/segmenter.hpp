@@ -11,6 +11,8 @@
 
 namespace sightline {
 
+struct ColourFloorModel;
+
 // Li et al. (seed 001 §II, §V): an obstacle's bounding box; the bottom
 // mid-point is the obstacle's image coordinate.
 struct ObstacleBox {
@@ -46,6 +48,9 @@ class ObstacleSegmenter {
   void process(const Frame& frame, const AnalyticGroundModel& ground, const ParamValues& params,
                SegmentationResult& out);
   void reset();  // forget the previous frame and any learned model
+  // The colour detector's starting model (learned offline, e.g. by
+  // `sightline-cli learn-floor`); reset() returns to it.
+  void setFloorModel(const ColourFloorModel& model);
   std::vector<std::string> detectorNames() const;
 
  private:

@@ -14,6 +14,8 @@
 
 namespace sightline {
 
+struct ColourFloorModel;
+
 // Every tunable of Sightline, from all modules: the single table behind the
 // GUI's sliders, presets and `--set`.
 const ParamTable& builtinParamTable();
@@ -29,6 +31,8 @@ class Pipeline {
   // The frame must have the camera's size (an error message otherwise).
   FrameResultPtr process(const Frame& frame, const ParamValues& params, std::string* error = nullptr);
   void reset();
+  // The colour detector's starting model (see ObstacleSegmenter::setFloorModel).
+  void setFloorModel(const ColourFloorModel& model);
 
  private:
   struct Impl;
@@ -69,6 +73,7 @@ class PipelineWorker {
   ParamValues params() const;
   void setCamera(const CameraModel& camera);  // applied between frames
   void requestReset();                        // applied between frames
+  void setFloorModel(const ColourFloorModel& model);  // applied between frames
   void setOnResult(std::function<void(FrameResultPtr)> cb);
   // Odometry for frames whose source does not carry it (cameras, video): the
   // pose at the frame's capture time, e.g. ControlLoop::odometryAt.
@@ -85,6 +90,7 @@ class PipelineWorker {
   ParamValues params_;
   std::optional<CameraModel> pendingCamera_;
   bool pendingReset_ = false;
+  std::shared_ptr<const ColourFloorModel> pendingFloorModel_;
   std::function<void(FrameResultPtr)> onResult_;
   std::function<std::optional<Pose2D>(double)> odometryLookup_;
   FrameResultPtr latest_;
