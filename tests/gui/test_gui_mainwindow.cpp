@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QTabWidget>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
@@ -12,6 +13,8 @@
 #include "sightline/sim/simulation.hpp"
 #include "sightline/widgets/app_setup.hpp"
 #include "sightline/widgets/camera_pane.hpp"
+#include "sightline/widgets/comparison_figure.hpp"
+#include "sightline/widgets/comparison_pane.hpp"
 #include "sightline/widgets/main_window.hpp"
 #include "sightline/widgets/occupancy_view.hpp"
 #include "sightline/widgets/param_panel.hpp"
@@ -104,6 +107,45 @@ class MainWindowTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(session_->worker().latest() && session_->worker().latest()->params.get(spec->key) == spec->max,
                              10000);
     slider->setValue(slider->minimum());
+  }
+
+  void comparisonExport_writesOneFigureWithATilePerEnabledDetector() {
+    QTemporaryDir dir;
+    window_->setScreenshotFolder(dir.path());
+    QSignalSpy saved(window_.get(), &MainWindow::screenshotSaved);
+    const QString p = window_->saveComparisonFigure();
+    QVERIFY(!p.isEmpty());
+    QVERIFY(QFileInfo(p).fileName().startsWith("sightline-") && p.endsWith("-comparison.png"));
+    QCOMPARE(saved.count(), 1);
+    QCOMPARE(QDir(dir.path()).entryList({"*.png"}).size(), 1);
+    const FrameResultPtr r = window_->comparisonPane()->result();
+    QVERIFY(r);
+    int enabled = 0;
+    for (const QString& d : allDetectorIds(*r)) enabled += detectorEnabled(*r, d) ? 1 : 0;
+    QVERIFY(enabled >= 1);
+    const QSize frame(r->frame.image.cols, r->frame.image.rows);
+    QCOMPARE(QImage(p).size(), comparisonLayout(enabled + 2, frame, frame.width()).figure);
+    // The comparison tab renders the same figure on screen.
+    window_->segmentationTabs()->setCurrentWidget(window_->comparisonPane());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->comparisonPane()->image().isNull(), 5000);
+    QCOMPARE(window_->comparisonPane()->tileCount(), enabled + 2);
+    window_->segmentationTabs()->setCurrentIndex(0);
+    QVERIFY(window_->saveComparisonFigure("/nonexistent-folder-xyz/c.png").isEmpty());
+  }
+
+  void occupancyView_drawsOnlyWallLinesThatLieOnTheFloor() {
+    auto r = std::make_shared<FrameResult>(*session_->worker().latest());
+    WallLine onFloor;
+    onFloor.onFloor = true;
+    onFloor.floorA = {1.0, 0.5};
+    onFloor.floorB = {1.5, -0.5};
+    WallLine above;  // an end above the horizon: not on the floor
+    r->seg.lines = {onFloor, above};
+    window_->occupancyView()->showResult(r);
+    QCOMPARE(window_->occupancyView()->wallLinesShown(), 1);
+    r->seg.lines.clear();
+    window_->occupancyView()->showResult(r);
+    QCOMPARE(window_->occupancyView()->wallLinesShown(), 0);
   }
 
   void screenshots_areWrittenWithTheWindowAndPaneSize() {

@@ -1,5 +1,6 @@
 // QtTest of the widgets that need no OpenGL: the generated parameter panel,
-// keyboard driving, the connection panel, screenshot naming.
+// keyboard driving, the connection panel, screenshot naming, the segmentation
+// selector, the camera pane's Li overlay and the method comparison figure.
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -11,13 +12,50 @@
 #include <QtTest>
 
 #include "sightline/pipeline/pipeline.hpp"
+#include "sightline/widgets/camera_pane.hpp"
+#include "sightline/widgets/comparison_figure.hpp"
+#include "sightline/widgets/comparison_pane.hpp"
 #include "sightline/widgets/connection_panel.hpp"
+#include "sightline/widgets/image_convert.hpp"
 #include "sightline/widgets/param_panel.hpp"
 #include "sightline/widgets/screenshot.hpp"
+#include "sightline/widgets/segmentation_pane.hpp"
 #include "sightline/widgets/teleop_keys.hpp"
 
 using namespace sightline;
 using namespace sightline::gui;
+
+namespace {
+
+const QStringList kDetectors{"colour", "edge", "temporal", "histogram", "li"};
+
+// A synthetic result at 160x120 with the given detectors enabled; detector k of
+// the enabled list has constant evidence (k+1)/(n+1), so each tile can be told apart.
+FrameResultPtr makeResult(const QStringList& enabled, const std::string& view = "fused") {
+  auto r = std::make_shared<FrameResult>();
+  r->params = ParamValues(&builtinParamTable());
+  for (const auto& d : kDetectors) r->params.set(d.toStdString() + ".enabled", enabled.contains(d) ? 1 : 0);
+  r->params.setFromString("fusion.view", view);
+  r->frame.image = cv::Mat3b(120, 160, cv::Vec3b(90, 100, 110));
+  r->frame.seq = 7;
+  for (int k = 0; k < enabled.size(); ++k) {
+    Evidence e;
+    e.map = cv::Mat1f(120, 160, static_cast<float>(k + 1) / (enabled.size() + 1));
+    r->seg.evidence.emplace_back(enabled[k].toStdString(), e);
+  }
+  r->seg.obstacleMask = cv::Mat1b(120, 160, uchar(0));
+  r->seg.obstacleMask.rowRange(0, 40).setTo(255);
+  return r;
+}
+
+// The colour of the widget pixel over image point (x, y) of an ImagePane (image coordinates, not pixel centres).
+QColor paneColourAt(ImagePane& pane, const QImage& grab, double x, double y) {
+  const QRectF ir = pane.imageRect();
+  const QPointF w(ir.left() + x * ir.width() / pane.image().width(), ir.top() + y * ir.height() / pane.image().height());
+  return grab.pixelColor(static_cast<int>(w.x()), static_cast<int>(w.y()));
+}
+
+}  // namespace
 
 
 class WidgetsTest : public QObject {
@@ -218,6 +256,126 @@ class WidgetsTest : public QObject {
     const QDateTime t(QDate(2024, 1, 31), QTime(14, 25, 1));
     QCOMPARE(screenshotFileName(t), QString("sightline-20240131-142501.png"));
     QCOMPARE(screenshotFileName(t, "camera"), QString("sightline-20240131-142501-camera.png"));
+  }
+
+  void segmentationSelector_listsEveryDetector_andSaysWhenOneIsOff() {
+    SegmentationPane pane;
+    pane.resize(400, 320);
+    pane.showResult(makeResult({"colour", "edge"}));
+    const QStringList ids = pane.viewIds();
+    QVERIFY(ids.contains(SegmentationPane::kMask));  // the fused mask
+    QVERIFY(ids.contains(SegmentationPane::kIntensity));
+    for (const auto& d : kDetectors) QVERIFY2(ids.contains(d), qPrintable(d));
+    QVERIFY(pane.viewLabel("histogram").contains("off"));
+    QVERIFY(!pane.viewLabel("colour").contains("off"));
+    QVERIFY(pane.setView("colour"));
+    QVERIFY(!pane.showingDisabledNotice());
+    QVERIFY(!pane.image().isNull());
+    QVERIFY(pane.setView("li"));  // not enabled: a notice, not the colour image left over
+    QVERIFY(pane.showingDisabledNotice());
+    QVERIFY(pane.image().isNull());
+    QVERIFY(!pane.grab().isNull());  // paints the notice
+    // Li turned on: the same view now shows its evidence.
+    pane.showResult(makeResult({"colour", "edge", "li"}));
+    QCOMPARE(pane.currentView(), QString("li"));
+    QVERIFY(!pane.showingDisabledNotice());
+    QVERIFY(!pane.image().isNull());
+    QVERIFY(!pane.setView("nonsense"));
+  }
+
+  void segmentationSelector_followsTheFusionViewParameter() {
+    SegmentationPane pane;
+    pane.showResult(makeResult({"colour", "temporal"}, "fused"));
+    QCOMPARE(pane.currentView(), QString(SegmentationPane::kMask));
+    pane.showResult(makeResult({"colour", "temporal"}, "temporal"));
+    QCOMPARE(pane.currentView(), QString("temporal"));
+    pane.setView(SegmentationPane::kIntensity);  // chosen in the pane: kept while the parameter stays
+    pane.showResult(makeResult({"colour", "temporal"}, "temporal"));
+    QCOMPARE(pane.currentView(), QString(SegmentationPane::kIntensity));
+  }
+
+  void cameraPane_liBoxesAndLines_drawWithEmptyAndNonEmptyLists() {
+    CameraPane pane;
+    pane.resize(420, 340);
+    auto plain = makeResult({"colour"});
+    pane.showResult(plain);
+    const QImage before = pane.grab().toImage();
+    QVERIFY(!before.isNull());
+    auto r = std::const_pointer_cast<FrameResult>(makeResult({"li"}));
+    ObstacleBox b;
+    b.box = cv::Rect(20, 20, 40, 50);
+    b.bottomMid = {40, 70};
+    b.onFloor = true;
+    b.floor = {0.8, 0.1};
+    ObstacleBox outside;  // entirely outside the image, and a degenerate one: skipped, no crash
+    outside.box = cv::Rect(-500, 900, 30, 30);
+    ObstacleBox empty;
+    r->seg.boxes = {b, outside, empty};
+    WallLine wall;
+    wall.a = {5, 100};
+    wall.b = {155, 100};
+    wall.onFloor = true;
+    WallLine wild;  // far outside the image
+    wild.a = {-100000, -5};
+    wild.b = {100000, 100000};
+    r->seg.lines = {wall, wild};
+    pane.showResult(r);
+    const QImage after = pane.grab().toImage();
+    const QColor onLine = paneColourAt(pane, after, 100, 100);
+    QVERIFY2(onLine.red() > 200 && onLine.blue() > 150 && onLine.green() < 140, qPrintable(onLine.name()));
+    const QColor onBoxEdge = paneColourAt(pane, after, 20, 45);
+    QVERIFY2(onBoxEdge.red() > 200 && onBoxEdge.green() > 150 && onBoxEdge.blue() < 120, qPrintable(onBoxEdge.name()));
+    QCOMPARE(paneColourAt(pane, before, 100, 100), QColor(110, 100, 90));  // nothing drawn there without Li
+  }
+
+  void comparisonFigure_hasOneTilePerEnabledDetector_plusInputAndFused_data() {
+    QTest::addColumn<QStringList>("enabled");
+    QTest::newRow("one") << QStringList{"edge"};
+    QTest::newRow("default three") << QStringList{"colour", "edge", "temporal"};
+    QTest::newRow("all five") << kDetectors;
+  }
+  void comparisonFigure_hasOneTilePerEnabledDetector_plusInputAndFused() {
+    QFETCH(QStringList, enabled);
+    const auto r = makeResult(enabled);
+    const auto tiles = comparisonTiles(*r);
+    const int n = enabled.size();
+    QCOMPARE(static_cast<int>(tiles.size()), n + 2);
+    QVERIFY(tiles.front().label.startsWith("input"));
+    QVERIFY(tiles.back().label.startsWith("fused"));
+    // Exported as one PNG at full resolution; its size is that of N + 2 tiles of 160x120.
+    QTemporaryDir dir;
+    const QString path = dir.filePath(screenshotFileName(QDateTime::currentDateTime(), "comparison"));
+    QVERIFY(renderComparisonFigure(*r).save(path, "PNG"));
+    const QImage png(path);
+    const ComparisonLayout L = comparisonLayout(n + 2, QSize(160, 120), 160);
+    QCOMPARE(png.size(), L.figure);
+    QCOMPARE(L.columns * L.rows >= n + 2, true);
+    QCOMPARE(L.columns * (L.rows - 1) < n + 2, true);  // no empty row
+    QVERIFY(png.width() >= L.columns * 160 && png.height() >= L.rows * 120);
+    // Each tile holds its own picture: the input's colour, detector k's constant evidence, the mask tint.
+    QCOMPARE(png.pixelColor(L.images[0].center()), QColor(110, 100, 90));
+    for (int k = 0; k < n; ++k) {
+      const QColor want = evidenceColour(static_cast<double>(k + 1) / (n + 1));
+      const QColor got = png.pixelColor(L.images[k + 1].center());
+      QVERIFY2(std::abs(got.red() - want.red()) <= 3 && std::abs(got.green() - want.green()) <= 3 &&
+                   std::abs(got.blue() - want.blue()) <= 3,
+               qPrintable(QString("tile %1: %2 vs %3").arg(k + 1).arg(got.name(), want.name())));
+    }
+    const QColor top = png.pixelColor(L.images[n + 1].topLeft() + QPoint(80, 10));  // obstacle rows: red
+    const QColor bottom = png.pixelColor(L.images[n + 1].bottomLeft() + QPoint(80, -10));  // floor: green
+    QVERIFY(top.red() > top.green() && bottom.green() > bottom.red());
+  }
+
+  void comparisonFigure_noFrame_isNull_andPaneCountsTiles() {
+    FrameResult empty;
+    QVERIFY(renderComparisonFigure(empty).isNull());
+    QVERIFY(comparisonLayout(0, QSize(160, 120), 100).images.empty());
+    ComparisonPane pane;
+    pane.resize(600, 400);
+    pane.show();
+    pane.showResult(makeResult({"colour", "edge", "temporal", "histogram"}));
+    QCOMPARE(pane.tileCount(), 6);
+    QVERIFY(!pane.image().isNull());
   }
 
   void saveWidgetPng_missingFolder_isAnError() {

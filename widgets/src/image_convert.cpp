@@ -63,4 +63,18 @@ QColor rangeColour(double range_m, double far_m) {
   return QColor::fromHsvF(t * 120.0 / 360.0, 0.9, 1.0);
 }
 
+QImage maskOverlayQImage(const cv::Mat& bgr, const cv::Mat1b& mask) {
+  QImage base = matToQImage(bgr).convertToFormat(QImage::Format_RGB32);
+  if (base.isNull() || mask.empty() || mask.cols != base.width() || mask.rows != base.height()) return base;
+  for (int r = 0; r < mask.rows; ++r) {
+    auto* px = reinterpret_cast<QRgb*>(base.scanLine(r));
+    const uchar* m = mask.ptr<uchar>(r);
+    for (int c = 0; c < mask.cols; ++c) {
+      const int g = qGray(px[c]) / 2;
+      px[c] = m[c] ? qRgb(std::min(255, 150 + g), g / 2, g / 2) : qRgb(g / 2, std::min(255, 90 + g), g / 2 + 20);
+    }
+  }
+  return base;
+}
+
 }  // namespace sightline::gui

@@ -9,9 +9,11 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QMenu>
 #include <QSplitter>
 #include <QStatusBar>
+#include <QTabWidget>
 #include <QTimer>
 #include <QToolBar>
 #include <QVTKOpenGLNativeWidget.h>
@@ -19,6 +21,8 @@
 #include "sightline/robot/serial_transport.hpp"
 #include "sightline/sim/simulation.hpp"
 #include "sightline/widgets/camera_pane.hpp"
+#include "sightline/widgets/comparison_figure.hpp"
+#include "sightline/widgets/comparison_pane.hpp"
 #include "sightline/widgets/connection_panel.hpp"
 #include "sightline/widgets/force_pane.hpp"
 #include "sightline/widgets/occupancy_view.hpp"
@@ -39,6 +43,7 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
 
   camera_ = new CameraPane;
   seg_ = new SegmentationPane;
+  comparison_ = new ComparisonPane;
   force_ = new ForcePane;
   occupancy_ = new OccupancyView;
   camera_->setCamera(session.camera());
@@ -47,7 +52,14 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
 
   auto* top = new QSplitter(Qt::Horizontal);
   top->addWidget(camera_);
-  top->addWidget(seg_);
+  segTabs_ = new QTabWidget;
+  segTabs_->setObjectName("segmentationTabs");
+  segTabs_->setDocumentMode(true);
+  segTabs_->setFocusPolicy(Qt::NoFocus);
+  segTabs_->addTab(seg_, tr("Segmentation"));
+  segTabs_->addTab(comparison_, tr("Comparison"));
+  segTabs_->setTabToolTip(1, tr("All enabled detectors on the current frame side by side (Ctrl+F12 exports it)"));
+  top->addWidget(segTabs_);
   auto* bottom = new QSplitter(Qt::Horizontal);
   bottom->addWidget(force_);
   bottom->addWidget(occupancy_);
@@ -93,6 +105,14 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   });
 
   connect(&session.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
+  connect(comparison_, &ComparisonPane::exportRequested, this, [this] { saveComparisonFigure(); });
+  // The pane's selector and the "fusion.view" parameter name the same thing: keep them together.
+  connect(seg_, &SegmentationPane::viewChanged, this, [this](const QString& id) {
+    const QString choice = id == SegmentationPane::kMask ? QStringLiteral("fused") : id;
+    ParamValues v = params_->values();
+    if (!v.table() || !v.table()->find("fusion.view") || v.getChoice("fusion.view") == choice.toStdString()) return;
+    if (v.setFromString("fusion.view", choice.toStdString()).empty()) params_->setValues(v);
+  });
   connect(params_, &ParamPanel::paramsChanged, this, [this](const ParamValues& v) { session_.worker().setParams(v); });
   connect(params_, &ParamPanel::statusMessage, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
@@ -173,6 +193,13 @@ void MainWindow::buildToolbar() {
   paneShot->setShortcut(QKeySequence(QStringLiteral("Shift+F12")));
   connect(paneShot, &QAction::triggered, this, &MainWindow::savePaneUnderCursor);
   addAction(paneShot);  // shortcut only, the toolbar stays short
+  auto* cmp = new QAction(tr("Comparison figure (Ctrl+F12)"), this);
+  cmp->setObjectName("comparisonAction");
+  cmp->setShortcut(QKeySequence(QStringLiteral("Ctrl+F12")));
+  cmp->setToolTip(tr("Save the method comparison of the current frame (input, each enabled detector, fused mask) "
+                     "as one PNG into the screenshot folder"));
+  connect(cmp, &QAction::triggered, this, [this] { saveComparisonFigure(); });
+  tb->addAction(cmp);
   auto* folder = new QAction(tr("Folder…"), this);
   folder->setToolTip(tr("Choose the screenshot folder"));
   connect(folder, &QAction::triggered, this, [this] {
@@ -190,7 +217,9 @@ void MainWindow::buildToolbar() {
 void MainWindow::showResult(const FrameResultPtr& r) {
   if (!r) return;
   camera_->showResult(r);
+  latest_ = r;
   seg_->showResult(r);
+  comparison_->showResult(r);
   force_->showResult(r);
   occupancy_->showResult(r);
   status_->showResult(*r);
@@ -267,6 +296,28 @@ QString MainWindow::savePaneScreenshot(QWidget* pane, const QString& path) {
     return {};
   }
   status_->showMessage(tr("pane saved: %1").arg(p));
+  emit screenshotSaved(p);
+  return p;
+}
+
+QString MainWindow::saveComparisonFigure(const QString& path) {
+  const QImage fig = latest_ ? renderComparisonFigure(*latest_) : QImage();
+  if (fig.isNull()) {
+    status_->showMessage(tr("comparison not saved: no frame yet"));
+    return {};
+  }
+  const QString p =
+      path.isEmpty() ? QDir(shotDir_).filePath(screenshotFileName(QDateTime::currentDateTime(), "comparison")) : path;
+  const QFileInfo fi(p);
+  if (!fi.absoluteDir().exists()) {
+    status_->showMessage(tr("comparison not saved: folder does not exist: %1").arg(fi.absolutePath()));
+    return {};
+  }
+  if (!fig.save(p, "PNG")) {
+    status_->showMessage(tr("comparison not saved: could not write %1").arg(p));
+    return {};
+  }
+  status_->showMessage(tr("comparison saved: %1").arg(p));
   emit screenshotSaved(p);
   return p;
 }

@@ -103,6 +103,16 @@ OccupancyView::OccupancyView(QWidget* parent) : QWidget(parent) {
   contactsActor_->GetProperty()->SetRenderPointsAsSpheres(true);
   renderer_->AddActor(contactsActor_);
 
+  // Li et al.'s Hough wall lines on the floor (seed 001 §II.5), magenta like on the camera pane.
+  walls_ = vtkSmartPointer<vtkPolyData>::New();
+  auto wMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  wMapper->SetInputData(walls_);
+  auto wActor = vtkSmartPointer<vtkActor>::New();
+  wActor->SetMapper(wMapper);
+  wActor->GetProperty()->SetColor(1.0, 0.24, 0.86);
+  wActor->GetProperty()->SetLineWidth(3);
+  renderer_->AddActor(wActor);
+
   vtkCamera* cam = renderer_->GetActiveCamera();
   cam->ParallelProjectionOn();
   cam->SetPosition(0, 1.0, 10);
@@ -197,10 +207,27 @@ void OccupancyView::updateContacts(const FrameResult& r) {
   contacts_->Modified();
 }
 
+void OccupancyView::updateWalls(const FrameResult& r) {
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  wallCount_ = 0;
+  for (const WallLine& l : r.seg.lines) {
+    if (!l.onFloor || !std::isfinite(l.floorA.x_m + l.floorA.y_m + l.floorB.x_m + l.floorB.y_m)) continue;
+    const vtkIdType ids[2] = {pts->InsertNextPoint(-l.floorA.y_m, l.floorA.x_m, 0.035),
+                              pts->InsertNextPoint(-l.floorB.y_m, l.floorB.x_m, 0.035)};
+    lines->InsertNextCell(2, ids);
+    ++wallCount_;
+  }
+  walls_->SetPoints(pts);
+  walls_->SetLines(lines);
+  walls_->Modified();
+}
+
 void OccupancyView::showResult(const FrameResultPtr& r) {
   if (!r) return;
   updateGrid(r->grid);
   updateContacts(*r);
+  updateWalls(*r);
   vtk_->renderWindow()->Render();
   vtk_->update();
   ++rendered_;

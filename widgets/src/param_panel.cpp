@@ -80,7 +80,8 @@ void ParamPanel::build() {
     const std::string g = s.group.empty() ? std::string("General") : s.group;
     auto it = groups.find(g);
     if (it == groups.end()) {
-      auto* box = new QGroupBox(QString::fromStdString(g), inner);
+      // '&' would be taken as a mnemonic marker ("Ulrich & Nourbakhsh").
+      auto* box = new QGroupBox(QString::fromStdString(g).replace('&', QStringLiteral("&&")), inner);
       auto* form = new QFormLayout(box);
       form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
       form->setContentsMargins(6, 4, 6, 4);

@@ -3,6 +3,7 @@
 #include <QComboBox>
 #include <QPainter>
 
+#include "sightline/widgets/comparison_figure.hpp"
 #include "sightline/widgets/image_convert.hpp"
 
 namespace sightline::gui {
@@ -42,13 +43,28 @@ void SegmentationPane::resizeEvent(QResizeEvent* e) {
   selector_->setGeometry(width() - w - 2, 0, w, kTitleHeight);
 }
 
-void SegmentationPane::syncSelector(const QStringList& detectors) {
-  if (detectors == detectors_) return;
-  detectors_ = detectors;
+QString SegmentationPane::viewLabel(const QString& id) const {
+  const int i = selector_->findData(id);
+  return i < 0 ? QString() : selector_->itemText(i);
+}
+
+void SegmentationPane::syncSelector(const FrameResult& r) {
+  QStringList detectors = allDetectorIds(r), enabled;
+  for (const auto& d : detectors)
+    if (detectorEnabled(r, d)) enabled << d;
+  if (detectors == detectors_ && enabled == enabled_) return;
   const QString keep = currentView();
   const QSignalBlocker block(selector_);
-  while (selector_->count() > 2) selector_->removeItem(2);
-  for (const auto& d : detectors) selector_->addItem(tr("Evidence: %1").arg(d), d);
+  if (detectors != detectors_) {
+    while (selector_->count() > 2) selector_->removeItem(2);
+    for (const auto& d : detectors) selector_->addItem(QString(), d);
+  }
+  detectors_ = detectors;
+  enabled_ = enabled;
+  for (int i = 2; i < selector_->count(); ++i) {
+    const QString d = selector_->itemData(i).toString();
+    selector_->setItemText(i, enabled.contains(d) ? tr("Evidence: %1").arg(d) : tr("Evidence: %1 (off)").arg(d));
+  }
   const int i = selector_->findData(keep);
   selector_->setCurrentIndex(i >= 0 ? i : 0);
 }
@@ -56,42 +72,40 @@ void SegmentationPane::syncSelector(const QStringList& detectors) {
 void SegmentationPane::showResult(const FrameResultPtr& r) {
   if (!r) return;
   result_ = r;
-  QStringList names;
-  for (const auto& [name, ev] : r->seg.evidence) names << QString::fromStdString(name);
-  syncSelector(names);
+  syncSelector(*r);
+  // Follow "fusion.view" when it is changed (in the parameter panel or a preset).
+  if (const ParamTable* t = r->params.table(); t && t->find("fusion.view")) {
+    const std::string v = r->params.getChoice("fusion.view");
+    if (v != lastParamView_) {
+      if (!lastParamView_.empty()) setView(v == "fused" ? QString(kMask) : QString::fromStdString(v));
+      lastParamView_ = v;
+    }
+  }
   rebuild();
 }
 
 void SegmentationPane::rebuild() {
   if (!result_) return;
   const QString view = currentView();
+  disabledNotice_ = false;
   if (view == kIntensity) {
     setImage(evidenceToQImage(result_->seg.intensity));
     return;
   }
   if (view != kMask) {
     for (const auto& [name, ev] : result_->seg.evidence)
-      if (QString::fromStdString(name) == view) {
+      if (QString::fromStdString(name) == view && !ev.map.empty()) {
         setImage(evidenceToQImage(ev.map));
         return;
       }
-  }
-  // Mask view: the camera image, dimmed, obstacle tinted red and floor tinted green.
-  QImage base = matToQImage(result_->frame.image).convertToFormat(QImage::Format_RGB32);
-  const cv::Mat1b& mask = result_->seg.obstacleMask;
-  if (base.isNull() || mask.empty() || mask.cols != base.width() || mask.rows != base.height()) {
-    setImage(base);
+    // Not run on this frame: say so rather than keep a stale picture.
+    disabledNotice_ = true;
+    setPlaceholder(tr("The \"%1\" detector is not enabled.\nTurn on \"%1.enabled\" in Parameters to see its evidence.")
+                       .arg(view));
+    setImage(QImage());
     return;
   }
-  for (int r = 0; r < mask.rows; ++r) {
-    auto* px = reinterpret_cast<QRgb*>(base.scanLine(r));
-    const uchar* m = mask.ptr<uchar>(r);
-    for (int c = 0; c < mask.cols; ++c) {
-      const int g = qGray(px[c]) / 2;
-      px[c] = m[c] ? qRgb(std::min(255, 150 + g), g / 2, g / 2) : qRgb(g / 2, std::min(255, 90 + g), g / 2 + 20);
-    }
-  }
-  setImage(base);
+  setImage(maskOverlayQImage(result_->frame.image, result_->seg.obstacleMask));
 }
 
 void SegmentationPane::paintDecorations(QPainter& p) {

@@ -1,6 +1,7 @@
 #pragma once
 // Pane 1: the live camera image with overlays — floor contacts as dots coloured
-// by range, range labels, and the horizon of the floor.
+// by range, range labels, the horizon of the floor, and Li et al.'s obstacle
+// boxes and Hough wall lines (seed 001) when the "li" detector runs.
 #include <memory>
 #include <vector>
 
@@ -30,6 +31,8 @@ class CameraPane : public ImagePane {
   void paintDecorations(QPainter& p) override;
 
  private:
+  void paintLiOverlay(QPainter& p, const SegmentationResult& seg);
+  void paintEstopAndInfo(QPainter& p);
   FrameResultPtr result_;
   std::vector<int> horizon_;
   double far_m_ = 3.0;

@@ -22,4 +22,8 @@ QColor rangeColour(double range_m, double far_m);
 // The evidence colour scale at t in [0,1] (used by legends too).
 QColor evidenceColour(double t);
 
+// The camera image dimmed, obstacle pixels (mask != 0) tinted red and floor
+// tinted green. If the mask is empty or of another size, the plain image.
+QImage maskOverlayQImage(const cv::Mat& bgr, const cv::Mat1b& mask);
+
 }  // namespace sightline::gui

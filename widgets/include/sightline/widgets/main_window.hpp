@@ -9,6 +9,7 @@
 
 class QAction;
 class QActionGroup;
+class QTabWidget;
 class QTimer;
 
 namespace sightline::gui {
@@ -16,6 +17,7 @@ namespace sightline::gui {
 class Session;
 class CameraPane;
 class SegmentationPane;
+class ComparisonPane;
 class ForcePane;
 class OccupancyView;
 class ParamPanel;
@@ -31,6 +33,9 @@ class MainWindow : public QMainWindow {
 
   CameraPane* cameraPane() const { return camera_; }
   SegmentationPane* segmentationPane() const { return seg_; }
+  ComparisonPane* comparisonPane() const { return comparison_; }
+  // The tabs "Segmentation" | "Comparison" that share the top-right place.
+  QTabWidget* segmentationTabs() const { return segTabs_; }
   ForcePane* forcePane() const { return force_; }
   OccupancyView* occupancyView() const { return occupancy_; }
   ParamPanel* paramPanel() const { return params_; }
@@ -52,6 +57,9 @@ class MainWindow : public QMainWindow {
   QString saveWindowScreenshot(const QString& path = {});
   QString savePaneScreenshot(QWidget* pane, const QString& path = {});
   QString savePaneUnderCursor();
+  // The method comparison of the latest frame (input, each enabled detector,
+  // fused mask) at full resolution as one PNG; timed "-comparison" name if empty.
+  QString saveComparisonFigure(const QString& path = {});
 
  signals:
   void resultShown(quint64 seq);
@@ -64,6 +72,8 @@ class MainWindow : public QMainWindow {
   Session& session_;
   CameraPane* camera_;
   SegmentationPane* seg_;
+  ComparisonPane* comparison_;
+  QTabWidget* segTabs_;
   ForcePane* force_;
   OccupancyView* occupancy_;
   ParamPanel* params_;
@@ -74,6 +84,7 @@ class MainWindow : public QMainWindow {
   QAction* estopAction_ = nullptr;
   QTimer* statusTimer_;
   QString shotDir_;
+  FrameResultPtr latest_;
   std::uint64_t shown_ = 0;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Pane 4: the robot-centred bird's-eye occupancy grid drawn with VTK — the grid
-// as a coloured image plane, range rings, the robot footprint and the contacts.
+// as a coloured image plane, range rings, the robot footprint, the contacts
+// and Li et al.'s wall lines on the floor.
 #include <QWidget>
 
 #include <vtkSmartPointer.h>
@@ -27,6 +28,8 @@ class OccupancyView : public QWidget {
   void setRangeScale(double far_m) { far_m_ = far_m; }
   void showResult(const FrameResultPtr& r);
   int renderedFrames() const { return rendered_; }
+  // Wall lines (Li et al.) drawn on the floor in the last frame: those with both ends on the floor.
+  int wallLinesShown() const { return wallCount_; }
   QVTKOpenGLNativeWidget* vtkWidget() const { return vtk_; }
   QSize sizeHint() const override { return {480, 360}; }
   QSize minimumSizeHint() const override { return {200, 150}; }
@@ -34,6 +37,7 @@ class OccupancyView : public QWidget {
  private:
   void updateGrid(const OccupancyGrid& g);
   void updateContacts(const FrameResult& r);
+  void updateWalls(const FrameResult& r);
   void updateRings(double size_m);
   QVTKOpenGLNativeWidget* vtk_;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
@@ -43,10 +47,12 @@ class OccupancyView : public QWidget {
   vtkSmartPointer<vtkPolyData> contacts_;
   vtkSmartPointer<vtkActor> contactsActor_;
   vtkSmartPointer<vtkPolyData> rings_;
+  vtkSmartPointer<vtkPolyData> walls_;
   vtkSmartPointer<vtkRegularPolygonSource> footprint_;
   double far_m_ = 3.0;
   double gridSize_m_ = -1, gridRes_m_ = -1;
   int rendered_ = 0;
+  int wallCount_ = 0;
 };
 
 }  // namespace sightline::gui

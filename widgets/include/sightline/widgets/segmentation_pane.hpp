@@ -1,6 +1,10 @@
 #pragma once
 // Pane 2: segmentation — the fused obstacle mask over the camera image, the
-// fused intensity, or one detector's evidence, chosen with a selector.
+// fused intensity, or one detector's evidence, chosen with a selector that lists
+// every detector; a detector that is not enabled is said to be off, not shown stale.
+// The selector follows the "fusion.view" parameter when it changes.
+#include <string>
+
 #include <QStringList>
 
 #include "sightline/pipeline/frame_result.hpp"
@@ -18,8 +22,14 @@ class SegmentationPane : public ImagePane {
 
   explicit SegmentationPane(QWidget* parent = nullptr);
   void showResult(const FrameResultPtr& r);
-  // "mask", "intensity" or a detector name ("colour", "edge", ...).
+  // "mask" (the fused mask), "intensity", then every detector the pipeline
+  // knows ("colour", "edge", "temporal", "histogram", "li"), enabled or not.
   QStringList viewIds() const;
+  // The text of the selector entry for `id` (says "off" for a detector that is not enabled).
+  QString viewLabel(const QString& id) const;
+  // True when the current view is a detector that did not run on the shown frame
+  // (the pane then says so instead of showing an image).
+  bool showingDisabledNotice() const { return disabledNotice_; }
   QString currentView() const;
   bool setView(const QString& id);  // false if there is no such view
 
@@ -32,10 +42,12 @@ class SegmentationPane : public ImagePane {
 
  private:
   void rebuild();
-  void syncSelector(const QStringList& detectors);
+  void syncSelector(const FrameResult& r);
   QComboBox* selector_;
   FrameResultPtr result_;
-  QStringList detectors_;
+  QStringList detectors_, enabled_;
+  std::string lastParamView_;  // "fusion.view" of the previous frame, to follow changes made in the panel
+  bool disabledNotice_ = false;
 };
 
 }  // namespace sightline::gui
