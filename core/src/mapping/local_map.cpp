@@ -137,8 +137,17 @@ void LocalMap::traceFree(double x0, double y0, double x1, double y1) {
   const double tdu = du != 0 ? 1.0 / std::abs(du) : inf, tdv = dv != 0 ? 1.0 / std::abs(dv) : inf;
   double tmu = du > 0 ? (i + 1 - u0) * tdu : du < 0 ? (u0 - i) * tdu : inf;
   double tmv = dv > 0 ? (j + 1 - v0) * tdv : dv < 0 ? (v0 - j) * tdv : inf;
+  const unsigned side = static_cast<unsigned>(marks_.cols);
+  std::uint8_t* mk = marks_.ptr<std::uint8_t>();
   for (int k = 0; k <= steps; ++k) {
-    mark(j, i, 1);
+    // Inline mark(j, i, 1): this loop is where the map spends its time.
+    if (static_cast<unsigned>(i) < side && static_cast<unsigned>(j) < side) {
+      const int idx = j * marks_.cols + i;
+      if (mk[idx] == 0) {
+        mk[idx] = 1;
+        touched_.push_back(idx);
+      }
+    }
     if (tmu < tmv) {
       tmu += tdu;
       i += si;
@@ -179,9 +188,23 @@ void LocalMap::update(const std::vector<FloorContact>& contacts, const std::opti
     y = pose_.y_m + sn * p.x_m + c * p.y_m;
     return std::isfinite(x) && std::isfinite(y);
   };
+  // Neighbouring image columns often give rays that start and end in the same
+  // cells (at 640 columns and 60° they are 5 mm apart at 3 m); they cross the
+  // same cells, so only the first of such a run is traced.
+  long long prevStart = -1, prevEnd = -1;
+  const auto cellKey = [&](double x, double y) {
+    const double u = std::floor((x - ox_) / s.resolution_m), v = std::floor((y - oy_) / s.resolution_m);
+    return std::abs(u) < 1e9 && std::abs(v) < 1e9 ? static_cast<long long>(v) * 4000000000LL + static_cast<long long>(u)
+                                                  : -2LL;
+  };
   for (const auto& k : contacts) {
     double x0, y0, x1, y1;
-    if (toOdom(k.nearest, x0, y0) && toOdom(k.point, x1, y1)) traceFree(x0, y0, x1, y1);
+    if (!toOdom(k.nearest, x0, y0) || !toOdom(k.point, x1, y1)) continue;
+    const long long a = cellKey(x0, y0), b = cellKey(x1, y1);
+    if (a == prevStart && b == prevEnd && a != -2LL && b != -2LL) continue;
+    prevStart = a;
+    prevEnd = b;
+    traceFree(x0, y0, x1, y1);
   }
   for (const auto& k : contacts) {
     double x, y;
@@ -218,13 +241,10 @@ OccupancyGrid LocalMap::toOccupancyGrid() const {
   cv::Mat1f view;
   cv::warpAffine(logOdds_, view, toInternal, cv::Size(n, n), cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
                  cv::BORDER_CONSTANT, cv::Scalar(0));
-  const float occ = static_cast<float>(s_.occupied_logodds), fr = static_cast<float>(-s_.free_logodds);
-  for (int r = 0; r < n; ++r) {
-    const float* src = view.ptr<float>(r);
-    unsigned char* dst = g.cells().ptr<unsigned char>(r);
-    for (int k = 0; k < n; ++k)
-      dst[k] = src[k] >= occ ? OccupancyGrid::Occupied : src[k] <= fr ? OccupancyGrid::Free : OccupancyGrid::Unknown;
-  }
+  // OpenCV's vectorised comparisons: a per-cell loop with branches costs more than the warp.
+  g.cells().setTo(OccupancyGrid::Unknown);
+  g.cells().setTo(OccupancyGrid::Occupied, view >= s_.occupied_logodds);
+  g.cells().setTo(OccupancyGrid::Free, view <= -s_.free_logodds);
   return g;
 }
 
