@@ -200,14 +200,18 @@ void subsampleRegion(const cv::Mat& img8, const cv::Mat1b& region, const cv::Rec
 
 // One step of online k-means (hard assignment by eq. 5.1) toward the samples:
 // each mode's mean, variance and weight move by `a` toward those of the
-// samples nearest to it.
-void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& samples, ColourFloorModel::Space s, float a) {
+// samples nearest to it. Samples farther than `maxD` from every mode (called
+// obstacle outright) teach no mode, so that an obstacle entering part of the
+// safe region cannot drag the smaller modes toward itself.
+void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& samples, ColourFloorModel::Space s, float a,
+                float maxD) {
   if (modes.empty() || samples.rows == 0) return;
   cv::Mat1b member(samples.rows, 1);
   std::vector<int> label(samples.rows);
   for (int i = 0; i < samples.rows; ++i) {
     const cv::Vec3f& q = samples.at<cv::Vec3f>(i);
-    float best = 1e30f;
+    float best = maxD;
+    label[i] = -1;
     for (size_t j = 0; j < modes.size(); ++j) {
       const float D = likeness(q, modes[j].mean, modes[j].variance, s);
       if (D < best) {
@@ -216,12 +220,14 @@ void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& sampl
       }
     }
   }
+  const int inliers = static_cast<int>(std::count_if(label.begin(), label.end(), [](int l) { return l >= 0; }));
+  if (inliers == 0) return;
   for (size_t j = 0; j < modes.size(); ++j) {
     for (int i = 0; i < samples.rows; ++i) member(i) = label[i] == static_cast<int>(j) ? 255 : 0;
     cv::Vec3f m, v;
     int count = 0;
     regionStats(samples, member, s, m, v, count);
-    const float w = static_cast<float>(count) / samples.rows;
+    const float w = static_cast<float>(count) / inliers;
     modes[j].weight += a * (w - modes[j].weight);
     if (count == 0) continue;
     blendTowards(modes[j].mean, m, a, s == ColourFloorModel::Space::HS);
@@ -679,7 +685,7 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
         model_.modes = learnColourModes(samples_, s, wantModes, minModeWeight);
         model_.modesK = wantModes;
       } else {
-        adaptModes(model_.modes, samples_, s, a);
+        adaptModes(model_.modes, samples_, s, a, static_cast<float>(t * (1 + r)));
       }
     }
     for (int k = 0; k < 3; ++k) {
