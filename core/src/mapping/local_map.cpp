@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "ray_trace.hpp"
+
 namespace sightline {
 
 LocalMapSettings LocalMapSettings::fromParams(const ParamValues& p) {
@@ -23,8 +25,9 @@ LocalMapSettings LocalMapSettings::fromParams(const ParamValues& p) {
 }
 
 namespace {
-bool finitePose(const Pose2D& p) {
-  return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad);
+// Odometry beyond a thousand kilometres is a glitch, not a place to map.
+bool usablePose(const Pose2D& p) {
+  return std::abs(p.x_m) < 1e6 && std::abs(p.y_m) < 1e6 && std::isfinite(p.theta_rad);
 }
 }  // namespace
 
@@ -47,7 +50,10 @@ bool LocalMap::ensureGrid(const LocalMapSettings& s, double x_m, double y_m) {
   const int marginCells = std::max(4, n / 8);
   int m = static_cast<int>(std::ceil(n * std::sqrt(2.0))) + 2 * marginCells + 4;
   m += m % 2;
-  if (static_cast<long long>(m) * m > kMaxInternalCells) return false;
+  if (static_cast<long long>(m) * m > kMaxInternalCells) {
+    reset();  // too large to keep in memory: the caller falls back to the per-frame grid
+    return false;
+  }
   if (!logOdds_.empty() && logOdds_.rows == m && viewCells_ == n && gridRes_m_ == s.resolution_m) return true;
   logOdds_.create(m, m);
   logOdds_.setTo(0);
@@ -105,64 +111,23 @@ void LocalMap::mark(int row, int col, std::uint8_t what) {
 
 void LocalMap::traceFree(double x0, double y0, double x1, double y1) {
   const double res = s_.resolution_m;
-  const double m = logOdds_.cols;
-  double u0 = (x0 - ox_) / res, v0 = (y0 - oy_) / res, u1 = (x1 - ox_) / res, v1 = (y1 - oy_) / res;
-  // Clip to the grid (Liang–Barsky) so that a far contact costs no more than the grid.
-  double du = u1 - u0, dv = v1 - v0, t0 = 0, t1 = 1;
-  const double p[4] = {-du, du, -dv, dv}, q[4] = {u0, m - u0, v0, m - v0};
-  for (int k = 0; k < 4; ++k) {
-    if (p[k] == 0) {
-      if (q[k] < 0) return;
-      continue;
-    }
-    const double t = q[k] / p[k];
-    if (p[k] < 0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
-  }
-  if (t0 > t1) return;
-  const double a = u0, b = v0;
-  u0 = a + t0 * du;
-  v0 = b + t0 * dv;
-  u1 = a + t1 * du;
-  v1 = b + t1 * dv;
-  du = u1 - u0;
-  dv = v1 - v0;
-  // Amanatides–Woo traversal: every cell the segment crosses, once.
-  const int last = logOdds_.cols - 1;
-  int i = std::clamp(static_cast<int>(std::floor(u0)), 0, last), j = std::clamp(static_cast<int>(std::floor(v0)), 0, last);
-  const int ie = std::clamp(static_cast<int>(std::floor(u1)), 0, last), je = std::clamp(static_cast<int>(std::floor(v1)), 0, last);
-  const int steps = std::abs(ie - i) + std::abs(je - j);
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  const int si = du > 0 ? 1 : -1, sj = dv > 0 ? 1 : -1;
-  const double tdu = du != 0 ? 1.0 / std::abs(du) : inf, tdv = dv != 0 ? 1.0 / std::abs(dv) : inf;
-  double tmu = du > 0 ? (i + 1 - u0) * tdu : du < 0 ? (u0 - i) * tdu : inf;
-  double tmv = dv > 0 ? (j + 1 - v0) * tdv : dv < 0 ? (v0 - j) * tdv : inf;
-  const unsigned side = static_cast<unsigned>(marks_.cols);
+  const int side = marks_.cols;
   std::uint8_t* mk = marks_.ptr<std::uint8_t>();
-  for (int k = 0; k <= steps; ++k) {
-    // Inline mark(j, i, 1): this loop is where the map spends its time.
-    if (static_cast<unsigned>(i) < side && static_cast<unsigned>(j) < side) {
-      const int idx = j * marks_.cols + i;
-      if (mk[idx] == 0) {
-        mk[idx] = 1;
-        touched_.push_back(idx);
-      }
+  // Inline marking (not mark()): this is where the map spends its time.
+  detail::traceCells((x0 - ox_) / res, (y0 - oy_) / res, (x1 - ox_) / res, (y1 - oy_) / res, side, [&](int i, int j) {
+    const int idx = j * side + i;
+    if (mk[idx] == 0) {
+      mk[idx] = 1;
+      touched_.push_back(idx);
     }
-    if (tmu < tmv) {
-      tmu += tdu;
-      i += si;
-    } else {
-      tmv += tdv;
-      j += sj;
-    }
-  }
+  });
 }
 
 void LocalMap::update(const std::vector<FloorContact>& contacts, const std::optional<Pose2D>& odomPose, double t_s,
                       const LocalMapSettings& s) {
   if (!s.accumulate && !logOdds_.empty()) reset();  // switching accumulation back on starts from a clean map
   s_ = s;
-  accumulating_ = s.accumulate && odomPose && finitePose(*odomPose) && ensureGrid(s, odomPose->x_m, odomPose->y_m);
+  accumulating_ = s.accumulate && odomPose && usablePose(*odomPose) && ensureGrid(s, odomPose->x_m, odomPose->y_m);
   if (!accumulating_) {
     frameGrid_ = OccupancyGrid(s.size_m, s.resolution_m);
     frameGrid_.integrate(contacts);

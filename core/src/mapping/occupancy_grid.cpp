@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ray_trace.hpp"
+
 namespace sightline {
 
 OccupancyGrid::OccupancyGrid(double size_m, double resolution_m) : size_(size_m), res_(resolution_m) {
@@ -44,20 +46,23 @@ void OccupancyGrid::integrate(const std::vector<FloorContact>& contacts) {
   if (cells_.empty()) return;
   // Free space first, then obstacles, so that a ray of one column passing
   // through the contact cell of its neighbour cannot erase that obstacle.
+  // Neighbouring image columns often give rays that start and end in the same
+  // cells; the first of such a run marks what the others would.
+  int prev[5] = {-1, -1, -1, -1, -1};  // start row, col, end row, col, hit
   for (const auto& c : contacts) {
-    const double dx = c.point.x_m - c.nearest.x_m, dy = c.point.y_m - c.nearest.y_m;
-    const double len = std::hypot(dx, dy);
-    // Sample the segment at a quarter cell: every cell it crosses is marked.
-    const int steps = std::max(1, static_cast<int>(std::ceil(len / (0.25 * res_))));
+    int key[5] = {-1, -1, -1, -1, c.hit ? 1 : 0};
+    const bool inside = cellOf(c.nearest.x_m, c.nearest.y_m, key[0], key[1]) && cellOf(c.point.x_m, c.point.y_m, key[2], key[3]);
+    if (inside && std::equal(key, key + 5, prev)) continue;
+    std::copy(key, key + 5, prev);
     int endRow = -1, endCol = -1;
     if (c.hit) cellOf(c.point.x_m, c.point.y_m, endRow, endCol);
-    for (int i = 0; i <= steps; ++i) {
-      const double t = static_cast<double>(i) / steps;
-      int r, col;
-      if (!cellOf(c.nearest.x_m + t * dx, c.nearest.y_m + t * dy, r, col)) continue;
-      if (r == endRow && col == endCol) continue;  // the contact cell itself is not free
-      cells_(r, col) = Free;  // new evidence of free space replaces what was there
-    }
+    // Grid units: column from the left (+y) edge, row from the far (+x) edge.
+    const double half = size_ / 2;
+    detail::traceCells((half - c.nearest.y_m) / res_, (half - c.nearest.x_m) / res_, (half - c.point.y_m) / res_,
+                       (half - c.point.x_m) / res_, cells_.cols, [&](int col, int r) {
+                         if (r == endRow && col == endCol) return;  // the contact cell itself is not free
+                         cells_(r, col) = Free;  // new evidence of free space replaces what was there
+                       });
   }
   for (const auto& c : contacts) {
     int r, col;

@@ -201,6 +201,8 @@ TEST(LocalMap, badInput_isIgnoredOrFallsBack_neverCrashes) {
   map.update({ray(0.225, 0.025, 1.025, 0.025, true)}, Pose2D{nan, 0, 0}, 0.0, s);
   EXPECT_FALSE(map.accumulating());
   EXPECT_EQ(map.toOccupancyGrid().at(1.025, 0.025), OccupancyGrid::Occupied);
+  map.update({ray(0.225, 0.025, 1.025, 0.025, true)}, Pose2D{1e30, 0, 0}, 0.05, s);  // an odometry glitch
+  EXPECT_FALSE(map.accumulating());
   // A contact that is not finite is skipped; one a kilometre away only clears what lies inside the map.
   map.update({ray(0.2, 0, nan, 0, true), ray(0.225, 0.025, 1000.0, 0.025, false)}, Pose2D{0, 0, 0}, 0.1, s);
   EXPECT_TRUE(map.accumulating());

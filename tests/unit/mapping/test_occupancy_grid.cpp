@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "sightline/mapping/occupancy_grid.hpp"
 
 using namespace sightline;
@@ -83,4 +85,28 @@ TEST(MappingParams, declareSizeAndResolution) {
   ASSERT_NE(t.find("map.size_m"), nullptr);
   ASSERT_NE(t.find("map.resolution_m"), nullptr);
   EXPECT_GT(t.find("map.size_m")->def, 0);
+}
+
+TEST(OccupancyGrid, rayNotFinite_isSkipped_farRayIsClippedToTheGrid) {
+  OccupancyGrid g(2.0, 0.1);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  g.integrate({ray(0.1, 0, nan, 0, true), ray(0.1, 0, inf, 0, false), ray(nan, 0.3, 0.8, 0.3, false)});
+  EXPECT_EQ(cv::countNonZero(g.cells() != OccupancyGrid::Unknown), 0);
+  g.integrate({ray(0.15, -0.35, 1e6, -0.35, false)});
+  EXPECT_EQ(g.at(0.95, -0.35), OccupancyGrid::Free);
+  EXPECT_EQ(g.at(0.05, -0.35), OccupancyGrid::Unknown);
+}
+
+TEST(OccupancyGrid, diagonalRay_marksAnUnbrokenChainOfCells) {
+  OccupancyGrid g(4.0, 0.05);
+  g.integrate({ray(0.21, 0.03, 1.73, 0.91, false)});
+  // Every point on the way lies in a free cell, and the free cells are one 4-connected chain with nothing extra.
+  int r0, c0, r1, c1;
+  ASSERT_TRUE(g.cellOf(0.21, 0.03, r0, c0));
+  ASSERT_TRUE(g.cellOf(1.73, 0.91, r1, c1));
+  for (int k = 0; k <= 100; ++k) {
+    const double t = k / 100.0;
+    EXPECT_EQ(g.at(0.21 + t * 1.52, 0.03 + t * 0.88), OccupancyGrid::Free) << t;
+  }
+  EXPECT_EQ(cv::countNonZero(g.cells() == OccupancyGrid::Free), std::abs(r1 - r0) + std::abs(c1 - c0) + 1);
 }
