@@ -34,12 +34,14 @@ int main(int argc, char** argv) {
   const QCommandLineOption shot("screenshot", "Run, save a window screenshot to PATH after the frames given by "
                                               "--screenshot-frames, and quit.", "PATH");
   const QCommandLineOption shotFrames("screenshot-frames", "Frames to show before --screenshot (default 40).", "N", "40");
+  const QCommandLineOption shotCmp("screenshot-comparison", "With --screenshot: also save the method comparison figure "
+                                                            "(input, each enabled detector, fused mask) to PATH.", "PATH");
   const QCommandLineOption shotDir("screenshot-dir", "Folder for F12 / Shift+F12 screenshots.", "DIR");
   const QCommandLineOption quitAfter("quit-after-s", "Quit after N seconds.", "N");
   const QCommandLineOption mode("mode", "Start in drive mode manual|assisted|autonomous.", "MODE", "manual");
   const QCommandLineOption simLink("sim-link", "How the simulated robot is driven: arcos (the ARCOS client over "
                                                "loopback, default) or direct (in-process).", "arcos|direct", "arcos");
-  cli.addOptions({scenario, source, camera, preset, set, shot, shotFrames, shotDir, quitAfter, mode, simLink});
+  cli.addOptions({scenario, source, camera, preset, set, shot, shotFrames, shotCmp, shotDir, quitAfter, mode, simLink});
   cli.process(app);
 
   sightline::gui::SessionOptions opt;
@@ -57,6 +59,8 @@ int main(int argc, char** argv) {
     quitS = cli.value(quitAfter).toDouble(&ok);
     if (!ok || quitS <= 0) return std::fprintf(stderr, "sightline: --quit-after-s needs a positive number\n"), 2;
   }
+  if (cli.isSet(shotCmp) && !cli.isSet(shot))
+    return std::fprintf(stderr, "sightline: --screenshot-comparison needs --screenshot\n"), 2;
   const auto startMode = sightline::gui::parseDriveMode(cli.value(mode));
   if (!startMode) return std::fprintf(stderr, "sightline: --mode must be manual, assisted or autonomous\n"), 2;
 
@@ -71,7 +75,7 @@ int main(int argc, char** argv) {
   session->start();
 
   int rc = 0;
-  if (cli.isSet(shot)) sightline::gui::screenshotAfterFrames(window, cli.value(shot), frames, rc);
+  if (cli.isSet(shot)) sightline::gui::screenshotAfterFrames(window, cli.value(shot), frames, rc, cli.value(shotCmp));
   if (quitS > 0) QTimer::singleShot(static_cast<int>(quitS * 1000), &app, &QApplication::quit);
   const int appRc = app.exec();
   session->stop();

@@ -45,9 +45,10 @@ std::optional<DriveMode> parseDriveMode(const QString& text) {
   return std::nullopt;
 }
 
-void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, int& rc) {
+void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, int& rc,
+                           const QString& comparisonPath) {
   auto done = std::make_shared<bool>(false);
-  QObject::connect(&window, &MainWindow::resultShown, &window, [&window, path, frames, &rc, done](quint64) {
+  QObject::connect(&window, &MainWindow::resultShown, &window, [&window, path, frames, &rc, done, comparisonPath](quint64) {
     if (*done || window.shownCount() < static_cast<std::uint64_t>(frames)) return;
     *done = true;
     if (window.saveWindowScreenshot(path).isEmpty()) {
@@ -55,6 +56,14 @@ void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, 
       rc = 1;
     } else {
       std::printf("%s\n", qPrintable(path));
+    }
+    if (!comparisonPath.isEmpty()) {
+      if (window.saveComparisonFigure(comparisonPath).isEmpty()) {
+        std::fprintf(stderr, "sightline: could not save the comparison figure to %s\n", qPrintable(comparisonPath));
+        rc = 1;
+      } else {
+        std::printf("%s\n", qPrintable(comparisonPath));
+      }
     }
     QTimer::singleShot(0, qApp, &QApplication::quit);
   });

@@ -57,7 +57,7 @@ void CameraPane::paintOverlay(QPainter& p) {
     p.setBrush(rangeColour(c.range_m(), far_m_));
     p.drawEllipse(QPointF(c.column + 0.5, c.row + 0.5), 2.2, 2.2);
   }
-  paintLiOverlay(p, result_->seg);
+  std::vector<QRectF> placed = paintLiOverlay(p, result_->seg);  // range labels keep clear of Li's
   // Range labels: at most one every ~1/8 of the width, at the nearest hit of that
   // band; a label that would overlap one already placed moves up once, else is dropped.
   const int band = std::max(1, image().width() / 8);
@@ -66,10 +66,17 @@ void CameraPane::paintOverlay(QPainter& p) {
   f.setBold(true);
   p.setFont(f);
   const QFontMetricsF fm(f);
-  std::vector<QRectF> placed;
+  std::vector<double> placedRange(placed.size(), -1.0);
   auto overlaps = [&placed](const QRectF& r) {
     for (const auto& q : placed)
       if (q.intersects(r)) return true;
+    return false;
+  };
+  // The same range already labelled close by (one obstacle spanning two bands): say it once.
+  auto repeats = [&](const QRectF& r, double range) {
+    for (size_t i = 0; i < placed.size(); ++i)
+      if (std::abs(placedRange[i] - range) < 0.005 && std::abs(placed[i].center().x() - r.center().x()) < 2 * r.width())
+        return true;
     return false;
   };
   // Nearest bands first, so the labels that matter most win the space.
@@ -86,6 +93,7 @@ void CameraPane::paintOverlay(QPainter& p) {
     const double tw = fm.horizontalAdvance(txt);
     QPointF at(std::clamp(c->column - tw / 2, 2.0, image().width() - tw - 2.0), std::max(fm.ascent() + 2, c->row - 6.0));
     QRectF box = QRectF(at.x(), at.y() - fm.ascent(), tw, fm.height()).adjusted(-3, -1, 3, 1);
+    if (repeats(box, c->range_m())) continue;
     if (overlaps(box)) {
       const double up = box.height() + 2;
       box.translate(0, -up);
@@ -93,6 +101,7 @@ void CameraPane::paintOverlay(QPainter& p) {
       if (box.top() < 0 || overlaps(box)) continue;
     }
     placed.push_back(box);
+    placedRange.push_back(c->range_m());
     p.setBrush(QColor(0, 0, 0, 170));
     p.drawRoundedRect(box, 3, 3);
     p.setPen(rangeColour(c->range_m(), far_m_));
@@ -101,7 +110,8 @@ void CameraPane::paintOverlay(QPainter& p) {
   }
 }
 
-void CameraPane::paintLiOverlay(QPainter& p, const SegmentationResult& seg) {
+std::vector<QRectF> CameraPane::paintLiOverlay(QPainter& p, const SegmentationResult& seg) {
+  std::vector<QRectF> labels;
   const QRectF bounds(0, 0, image().width(), image().height());
   // Hough wall lines (Li et al. §II.5): magenta, solid where both ends see the floor.
   for (const WallLine& l : seg.lines) {
@@ -129,19 +139,21 @@ void CameraPane::paintLiOverlay(QPainter& p, const SegmentationResult& seg) {
       const QString txt = tr("Li %1 m").arg(b.floor.range_m(), 0, 'f', 2);
       const QPointF at(r.left() + 2, std::max(fm.ascent(), r.top() - 3));
       p.setBrush(QColor(0, 0, 0, 150));
-      p.drawRect(QRectF(at.x() - 1, at.y() - fm.ascent(), fm.horizontalAdvance(txt) + 2, fm.height()));
+      labels.emplace_back(at.x() - 1, at.y() - fm.ascent(), fm.horizontalAdvance(txt) + 2, fm.height());
+      p.drawRect(labels.back());
       p.setPen(c);
       p.drawText(at, txt);
       p.setPen(Qt::NoPen);
     }
   }
+  return labels;
 }
 
 void CameraPane::paintDecorations(QPainter& p) {
   if (result_ && (!result_->seg.boxes.empty() || !result_->seg.lines.empty())) {
-    // Legend of the Li overlay, bottom left of the image.
+    // Legend of the Li overlay, top left of the image (above the horizon, away from the range labels).
     const QRectF ir = imageRect();
-    const QRectF box(ir.left() + 6, ir.bottom() - 24, 250, 18);
+    const QRectF box(ir.left() + 6, ir.top() + 6, 250, 18);
     p.setPen(Qt::NoPen);
     p.setBrush(QColor(0, 0, 0, 160));
     p.drawRoundedRect(box, 3, 3);

@@ -122,8 +122,8 @@ QImage renderComparisonFigure(const FrameResult& r, int tileWidth) {
   p.drawText(QRect(kComparisonMargin, ly - 4, 145, 20), Qt::AlignVCenter | Qt::AlignLeft, QObject::tr("evidence  floor 0"));
   for (int i = 0; i < bar.width(); ++i)
     p.fillRect(QRect(bar.left() + i, bar.top(), 1, bar.height()), evidenceColour(static_cast<double>(i) / bar.width()));
-  p.drawText(QRect(bar.right() + 8, ly - 4, 200, 20), Qt::AlignVCenter | Qt::AlignLeft,
-             QObject::tr("1 obstacle     mask: red obstacle, green floor"));
+  p.drawText(QRect(bar.right() + 8, ly - 4, L.figure.width() - bar.right() - 16, 20), Qt::AlignVCenter | Qt::AlignLeft,
+             QObject::tr("1 obstacle        fused mask: red obstacle, green floor"));
   return fig;
 }
 

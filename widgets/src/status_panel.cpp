@@ -33,9 +33,17 @@ void StatusPanel::showResult(const FrameResult& r) {
   if (times_.size() >= 2 && times_.back() > times_.front())
     fps_ = (times_.size() - 1) / (times_.back() - times_.front());
   fps_l_->setText(tr("%1 fps").arg(fps_, 0, 'f', 1));
-  QStringList parts;
-  for (const auto& [name, ms] : r.timings_ms) parts << QStringLiteral("%1 %2").arg(QString::fromStdString(name)).arg(ms, 0, 'f', 1);
+  // The label names the stages that take time (>= 0.5 ms) so it fits the status bar
+  // with every detector on; the tooltip lists all of them.
+  QStringList parts, all;
+  for (const auto& [name, ms] : r.timings_ms) {
+    const QString item = QStringLiteral("%1 %2").arg(QString::fromStdString(name)).arg(ms, 0, 'f', 1);
+    all << item;
+    if (ms >= 0.5 || name == "total") parts << item;
+  }
   stages_l_->setText(parts.isEmpty() ? tr("no timings") : parts.join(" · ") + " ms");
+  stages_l_->setMinimumWidth(stages_l_->sizeHint().width());  // else the status bar clips it
+  stages_l_->setToolTip(all.isEmpty() ? QString() : tr("per-stage time: %1 ms").arg(all.join(" · ")));
 }
 
 QString StatusPanel::stageText() const { return stages_l_->text(); }

@@ -20,7 +20,10 @@ void setupApplication(QApplication& app);
 std::optional<DriveMode> parseDriveMode(const QString& text);
 
 // After `frames` results were shown, save a window screenshot to `path` and quit
-// the application; `rc` becomes non-zero if saving failed or no frame came within 60 s.
-void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, int& rc);
+// the application (and, if `comparisonPath` is not empty, the method comparison
+// figure of that frame there); `rc` becomes non-zero if saving failed or no frame
+// came within 60 s.
+void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, int& rc,
+                           const QString& comparisonPath = {});
 
 }  // namespace sightline::gui

@@ -5,6 +5,8 @@
 #include <memory>
 #include <vector>
 
+#include <QRectF>
+
 #include "sightline/geometry/camera_model.hpp"
 #include "sightline/pipeline/frame_result.hpp"
 #include "sightline/widgets/image_pane.hpp"
@@ -31,7 +33,8 @@ class CameraPane : public ImagePane {
   void paintDecorations(QPainter& p) override;
 
  private:
-  void paintLiOverlay(QPainter& p, const SegmentationResult& seg);
+  // Draws boxes and lines; returns the label rectangles it drew (image pixels).
+  std::vector<QRectF> paintLiOverlay(QPainter& p, const SegmentationResult& seg);
   void paintEstopAndInfo(QPainter& p);
   FrameResultPtr result_;
   std::vector<int> horizon_;
