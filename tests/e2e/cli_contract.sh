@@ -25,7 +25,6 @@ expect_error "camera_name" process --camera "$WORK/bad.yaml" --input "$WORK" --o
 "$CLI" render --scenario corridor --frames 2 --out "$WORK/r" >/dev/null || fail "render"
 expect_error "unknown parameter" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" --out "$WORK/p" --set nope.key=1
 expect_error "outside" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" --out "$WORK/p" --set edge.blur_passes=1000
-expect_error "no image files" process --camera "$WORK/r/camera.yaml" --input "$WORK/p_empty_missing_dir_is_created" --out "$WORK/p" 2>/dev/null || true
 mkdir -p "$WORK/empty"
 expect_error "no image files" process --camera "$WORK/r/camera.yaml" --input "$WORK/empty" --out "$WORK/p"
 echo '{ broken' > "$WORK/bad_preset.json"

@@ -64,7 +64,9 @@ TEST_P(RenderProcessEval, defaults_meetAccuracyFloor) {
   EXPECT_EQ(j["frames"], 6);
   ASSERT_FALSE(j["floor_iou"].is_null());
   EXPECT_GT(j["floor_iou"].get<double>(), 0.80);
-  if (j["contacts"].get<long long>() > 20) EXPECT_LT(j["range_rel_median"].get<double>(), 0.15);
+  if (j["contacts"].get<long long>() > 20) {
+    EXPECT_LT(j["range_rel_median"].get<double>(), 0.15);
+  }
   fs::remove_all(work);
 }
 

@@ -47,6 +47,8 @@ struct ObstacleSegmenter::Impl {
   // Per camera and height: where a raised floor point appears (flat-run filter).
   std::vector<float> raisedRow;
   double raisedHeight = -1;
+  std::vector<float> minWidthPx;
+  double minWidth = -1;
 
   Impl() {
     slots = {{&colour, "colour.enabled", "fusion.w_colour"},
@@ -69,6 +71,7 @@ struct ObstacleSegmenter::Impl {
     }
     cv::bitwise_not(floorVisible, notFloor);
     raisedHeight = -1;
+    minWidth = -1;
     // A new camera invalidates what was learned about the image.
     colour.reset();
     histogram.reset();
@@ -229,6 +232,14 @@ void ObstacleSegmenter::process(const Frame& frame, const AnalyticGroundModel& g
     }
     removeFlatRuns(out.obstacleMask, ground, m.raisedRow);
   }
+  const double minWidth = params.get("fusion.min_width_m");
+  if (minWidth > 0) {
+    if (m.minWidth != minWidth) {
+      m.minWidthPx = minWidthTable(ground, minWidth);
+      m.minWidth = minWidth;
+    }
+    removeNarrowRuns(out.obstacleMask, m.minWidthPx);
+  }
   cv::bitwise_or(out.obstacleMask, m.notFloor, out.obstacleMask);
   out.timings_ms.emplace_back("fusion", msSince(t0));
 
@@ -243,6 +254,48 @@ void ObstacleSegmenter::process(const Frame& frame, const AnalyticGroundModel& g
   m.previous.odomPose = cur->odomPose;
   m.previous.image = cur->image;  // shares the caller's buffer; detectors read only
   m.havePrevious = true;
+}
+
+std::vector<float> minWidthTable(const AnalyticGroundModel& ground, double width_m) {
+  const int W = ground.width(), H = ground.height();
+  std::vector<float> t(H, 0.0f);
+  const CameraModel& cam = ground.camera();
+  const int u = W / 2;
+  for (int v = 0; v < H; ++v) {
+    if (!ground.seesFloor(u, v)) continue;
+    const FloorPoint f = ground.floorAtPixel(u, v);
+    // Offset the floor point sideways (perpendicular to its bearing) by the width.
+    const double b = f.bearing_rad();
+    const auto a = cam.projectRobot({f.x_m, f.y_m, 0.0});
+    const auto c = cam.projectRobot({f.x_m - width_m * std::sin(b), f.y_m + width_m * std::cos(b), 0.0});
+    if (a && c) t[v] = static_cast<float>(std::hypot(c->x() - a->x(), c->y() - a->y()));
+  }
+  return t;
+}
+
+int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx) {
+  if (static_cast<int>(minWidthPx.size()) != mask.rows) return 0;
+  int cleared = 0;
+  for (int v = 0; v < mask.rows; ++v) {
+    const float need = minWidthPx[v];
+    if (need <= 1.0f) continue;  // a one-pixel obstacle is still an obstacle
+    uchar* row = mask.ptr<uchar>(v);
+    int u = 0;
+    while (u < mask.cols) {
+      if (!row[u]) {
+        ++u;
+        continue;
+      }
+      const int start = u;
+      while (u < mask.cols && row[u]) ++u;
+      // Runs touching the image border may continue outside it: keep them.
+      if (start > 0 && u < mask.cols && static_cast<float>(u - start) < need) {
+        std::memset(row + start, 0, static_cast<size_t>(u - start));
+        cleared += u - start;
+      }
+    }
+  }
+  return cleared;
 }
 
 std::vector<float> raisedRowTable(const AnalyticGroundModel& ground, double height_m) {
@@ -423,6 +476,11 @@ std::vector<ParamSpec> perceptionParams() {
                "Obstacles stand up from the floor: a run of obstacle pixels up a column that is shorter than an "
                "object of this height standing at its base would be is flat (tile grout, tape, a shadow's edge) "
                "and is called floor. 0 = off.",
+               g, {}});
+  s.push_back({"fusion.min_width_m", "Minimum obstacle width", "m", ParamType::Double, 0.015, 0.0, 0.2, 0.001,
+               "Obstacles have width: a run of obstacle pixels along an image row narrower than an object of this "
+               "width at that row's floor distance (a grout line running toward the horizon) is called floor. "
+               "0 = off.",
                g, {}});
   const std::string gc = "Floor contacts";
   s.push_back({"contacts.max_range_m", "Maximum range", "m", ParamType::Double, 3.0, 0.1, 20.0, 0.1,

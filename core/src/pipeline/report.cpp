@@ -305,7 +305,9 @@ ReportResult generateReport(const ReportOptions& opt) {
   }
   auto writeFigure = [&](const std::string& name, const cv::Mat& img) {
     const std::string path = figDir + "/" + name;
-    if (!cv::imwrite(path, img)) {
+    // Photographic comparison figures as JPEG keep the committed report small; plots stay PNG.
+    const std::vector<int> flags = {cv::IMWRITE_JPEG_QUALITY, 88};
+    if (!cv::imwrite(path, img, flags)) {
       res.warnings.push_back("cannot write figure '" + path + "'");
       return std::string();
     }
@@ -371,7 +373,7 @@ ReportResult generateReport(const ReportOptions& opt) {
       progress("simulator: " + name, ++step, simSteps);
     }
     tiles.emplace_back("ground truth", maskOverlay(frames[figFrame].frame.image, frames[figFrame].label, unscored));
-    simFigures[name] = writeFigure("compare_" + name + ".png", tileFigure(tiles, 4));
+    simFigures[name] = writeFigure("compare_" + name + ".jpg", tileFigure(tiles, 4));
   }
   res.simTotal = totals(res.sim, configs, "all scenarios");
 
@@ -453,7 +455,7 @@ ReportResult generateReport(const ReportOptions& opt) {
           tiles.emplace_back(c.name, maskOverlay(colour, r->seg.obstacleMask, unscored));
         }
         tiles.emplace_back("depth-derived labels", maskOverlay(colour, labels.label, unscored));
-        realFigures[rf.name] = writeFigure("real_" + rf.name + ".png", tileFigure(tiles, 4));
+        realFigures[rf.name] = writeFigure("real_" + rf.name + ".jpg", tileFigure(tiles, 4));
       }
       res.realTotal = totals(res.real, configs, "real frames");
     }

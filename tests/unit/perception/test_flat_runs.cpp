@@ -68,3 +68,22 @@ TEST(FlatRuns, segmenterParameter_removesGroutButKeepsObstacle) {
   EXPECT_NEAR(rangeAt(on, 160), 1.5, 0.05);
   EXPECT_LT(rangeAt(on, 40), 0);  // no obstacle at all in a column with only grout
 }
+
+TEST(NarrowRuns, lineTowardHorizonIsCleared_wideObstacleAndBorderRunsKept) {
+  AnalyticGroundModel g(cam());
+  const auto need = minWidthTable(g, 0.02);
+  const int v = g.height() - 20;  // a row near the bottom: about 0.4 m away
+  ASSERT_GT(need[v], 3.0f);
+  cv::Mat1b mask(g.height(), g.width(), uchar(0));
+  mask(cv::Rect(100, v, 2, 1)).setTo(255);                                        // 2 px: a grout line
+  mask(cv::Rect(200, v, static_cast<int>(need[v]) + 4, 1)).setTo(255);           // wider than 2 cm
+  mask(cv::Rect(0, v, 2, 1)).setTo(255);                                          // touches the image border
+  const int cleared = removeNarrowRuns(mask, need);
+  EXPECT_EQ(cleared, 2);
+  EXPECT_EQ(mask(v, 100), 0);
+  EXPECT_EQ(mask(v, 201), 255);
+  EXPECT_EQ(mask(v, 0), 255);
+  // The farther the row, the fewer pixels the same width spans.
+  const int far = g.horizonRow()[g.width() / 2] + 5;
+  EXPECT_LT(need[far], need[v]);
+}

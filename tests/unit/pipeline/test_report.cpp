@@ -90,7 +90,7 @@ TEST(ReportGeneration, oneScenarioOneFrame_writesMarkdownAndFigures) {
     EXPECT_LE(row.summary.floorIoU, 1.0);
   }
   for (const auto& f : r.figures) EXPECT_FALSE(cv::imread(f).empty()) << f;
-  EXPECT_TRUE(fs::exists(dir / "eval" / "compare_arena.png"));
+  EXPECT_TRUE(fs::exists(dir / "eval" / "compare_arena.jpg"));
   fs::remove_all(dir);
 }
 

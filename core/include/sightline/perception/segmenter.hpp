@@ -70,6 +70,15 @@ const cv::Mat* shownEvidence(const SegmentationResult& r, const ParamValues& par
 // the horizon are kept. `raisedRow` caches that row per pixel (see
 // raisedRowTable). Returns the number of pixels cleared.
 int removeFlatRuns(cv::Mat1b& mask, const AnalyticGroundModel& ground, const std::vector<float>& raisedRow);
+// Obstacles have width: per image row, a run of obstacle pixels narrower than
+// an object of `minWidth_m` at that row's floor distance (pixels per metre
+// from `pxPerMetre`, one value per row) is cleared — a grout line running
+// toward the horizon is tall in its column but a few pixels wide. Returns the
+// number of pixels cleared.
+int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx);
+// Per row, the horizontal pixel width of `width_m` at the floor distance of the
+// row's centre pixel; 0 where the row does not see the floor.
+std::vector<float> minWidthTable(const AnalyticGroundModel& ground, double width_m);
 // Per pixel (row-major), the image row of the point `height_m` above the
 // pixel's floor point; NaN where the pixel does not see the floor.
 std::vector<float> raisedRowTable(const AnalyticGroundModel& ground, double height_m);
