@@ -1,6 +1,7 @@
 #include "sightline/robot/arcos_client.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace sightline::robot {
 
@@ -37,6 +38,10 @@ void ArcosClientSession::start(double now_s) {
   sentMotion_ = false;
   lastPacket_ = -1;
   restarts_ = 0;
+  config_.reset();
+  baud_ = cfg_.initialBaud;  // a new connection opens the port at the initial speed again
+  baudStep_ = BaudStep::None;
+  baudRequest_.reset();
   phase_ = Phase::Sync0;
   phaseStart_ = now_s;
   send(encodeCommand(SYNC0), now_s);
@@ -97,14 +102,20 @@ void ArcosClientSession::onPacket(const Packet& p, double now_s) {
         }
         if (cfg_.maxVel_mmps > 0) send(encodeInt(SETV, cfg_.maxVel_mmps), now_s);
         if (cfg_.maxRotVel_degps > 0) send(encodeInt(SETRV, cfg_.maxRotVel_degps), now_s);
+        // After the limits, so the config packet reports them as the robot applied them.
+        if (cfg_.requestConfig) send(encodeInt(CONFIG, 1), now_s);
       }
       return;
     }
     case Phase::Opening:
     case Phase::Ready: {
+      // Heard at the new speed. The guard skips a packet that was already on its
+      // way at the old speed when the port switched.
+      if (baudStep_ == BaudStep::Switching && now_s >= baudSwitchedAt_ + 0.02) baudStep_ = BaudStep::Done;
       if (!isSip) {
         if (p.type == SYNC0 || p.type == SYNC1 || p.type == SYNC2) return;  // late sync echoes
         lastPacket_ = now_s;  // config and other packets still show the robot is alive
+        if (auto c = decodeConfig(p)) config_ = std::move(c);
         return;
       }
       const auto sip = decodeSip(p);
@@ -112,7 +123,18 @@ void ArcosClientSession::onPacket(const Packet& p, double now_s) {
       lastPacket_ = now_s;
       sip_ = sip;
       odom_ = integ_.update(*sip, factors_, now_s);
-      if (phase_ == Phase::Opening) phase_ = Phase::Ready;
+      if (phase_ != Phase::Opening) return;
+      // Serial speed-up once the robot is open and streaming (PROTOCOLS.md §1 step 5):
+      // HOSTBAUD, switch the port, PULSE, revert if nothing arrives at the new speed.
+      const auto code = hostBaudCode(cfg_.hostBaud);
+      if (baudStep_ == BaudStep::None && cfg_.initialBaud > 0 && code && cfg_.hostBaud != baud_) {
+        send(encodeInt(HOSTBAUD, *code), now_s);
+        baudRequest_ = cfg_.hostBaud;
+        baudStep_ = BaudStep::Requested;
+        return;
+      }
+      if (baudStep_ == BaudStep::None || baudStep_ == BaudStep::Done || baudStep_ == BaudStep::Failed)
+        phase_ = Phase::Ready;
       return;
     }
   }
@@ -154,6 +176,13 @@ void ArcosClientSession::tick(double now_s) {
       return;
     case Phase::Opening:
     case Phase::Ready:
+      if (baudStep_ == BaudStep::Switching && now_s > baudDeadline_) {
+        // Nothing at the new speed: go back to the initial one (the robot
+        // keeps its speed if it never switched).
+        baudRequest_ = cfg_.initialBaud;
+        baudStep_ = BaudStep::Reverting;
+        return;
+      }
       if (now_s - lastSent_ >= cfg_.keepAlive_s) {
         // ARIA repeats the motion command while moving and sends PULSE otherwise.
         if (cmd_.v_mps != 0 || cmd_.w_radps != 0)
@@ -188,6 +217,25 @@ std::vector<Bytes> ArcosClientSession::takeOutgoing() {
   return o;
 }
 
+std::optional<int> ArcosClientSession::takeBaudRequest() { return std::exchange(baudRequest_, std::nullopt); }
+
+void ArcosClientSession::onBaudChanged(int baud, bool ok, double now_s) {
+  if (baudStep_ != BaudStep::Requested && baudStep_ != BaudStep::Reverting) return;
+  const bool reverting = baudStep_ == BaudStep::Reverting;
+  if (ok) {
+    baud_ = baud;
+    rx_.reset();  // bytes around the switch are garbage
+  }
+  if (reverting || !ok) {
+    baudStep_ = BaudStep::Failed;
+  } else {
+    baudStep_ = BaudStep::Switching;
+    baudSwitchedAt_ = now_s;
+    baudDeadline_ = now_s + cfg_.baudSwitchTimeout_s;
+  }
+  send(encodeCommand(PULSE), now_s);
+}
+
 void ArcosClientSession::fillStatus(RobotStatus& s) const {
   s.robotName = info_.name;
   s.robotClass = info_.robotClass;
@@ -199,7 +247,10 @@ void ArcosClientSession::fillStatus(RobotStatus& s) const {
     s.bumped = sip_->frontBumped() || sip_->rearBumped();
     s.estopped = sip_->estopped();
   }
+  if (config_) s.watchdog_ms = config_->watchdog_ms;
+  s.serialBaud = baud_;
   s.detail = std::string("arcos ") + toString(phase_);
+  if (baudStep_ == BaudStep::Failed) s.detail += " (serial speed-up to " + std::to_string(cfg_.hostBaud) + " failed)";
 }
 
 }  // namespace sightline::robot

@@ -197,6 +197,128 @@ Packet encodeSip(const Sip& s) {
   return p;
 }
 
+std::optional<int> hostBaudCode(int baud) {
+  switch (baud) {
+    case 9600: return 0;
+    case 19200: return 1;
+    case 38400: return 2;
+    case 57600: return 3;
+    case 115200: return 4;
+    default: return std::nullopt;
+  }
+}
+
+int baudOfHostBaudCode(int code) {
+  static constexpr int kBauds[] = {9600, 19200, 38400, 57600, 115200};
+  return code >= 0 && code < 5 ? kBauds[code] : 0;
+}
+
+namespace {
+// Sequential reader over a packet's data; any read past the end sets `bad`.
+struct Reader {
+  const Bytes& d;
+  std::size_t o = 0;
+  bool bad = false;
+  bool has(std::size_t n) const { return !bad && o + n <= d.size(); }
+  int u8() {
+    if (!has(1)) return bad = true, 0;
+    return d[o++];
+  }
+  int u16() {
+    if (!has(2)) return bad = true, 0;
+    const int v = d[o] | (d[o + 1] << 8);
+    o += 2;
+    return v;
+  }
+  std::string str() {
+    std::string s;
+    while (o < d.size() && d[o] != 0) s.push_back(static_cast<char>(d[o++]));
+    if (o >= d.size()) return bad = true, s;  // no terminating NUL
+    ++o;
+    return s;
+  }
+};
+void putStr(Bytes& d, const std::string& s) {
+  d.insert(d.end(), s.begin(), s.end());
+  d.push_back(0);
+}
+}  // namespace
+
+std::optional<RobotConfig> decodeConfig(const Packet& p) {
+  if (p.type != kConfigPacket) return std::nullopt;
+  Reader r{p.data};
+  RobotConfig c;
+  c.type = r.str();
+  c.subtype = r.str();
+  c.serial = r.str();
+  r.u8();  // "4mots"
+  c.rotVelTop_degps = r.u16();
+  c.transVelTop_mmps = r.u16();
+  c.rotAccelTop_degps2 = r.u16();
+  c.transAccelTop_mmps2 = r.u16();
+  c.pwmMax = r.u16();
+  c.name = r.str();
+  c.sipCycle_ms = r.u8();
+  c.hostBaudCode = r.u8();
+  c.aux1BaudCode = r.u8();
+  c.hasGripper = r.u16() != 0;
+  c.frontSonar = r.u16() != 0;
+  c.rearSonar = r.u8() != 0;
+  c.lowBattery_dV = r.u16();
+  c.revCount = r.u16();
+  c.watchdog_ms = r.u16();
+  if (r.bad) return std::nullopt;
+  // Optional tail: normalMPacs, stallVal, stallCount, joyVel, joyRotVel, then the current limits.
+  if (!r.has(1 + 2 * 4 + 2 * 4)) return c;
+  r.u8();
+  for (int i = 0; i < 4; ++i) r.u16();
+  c.rotVelMax_degps = r.u16();
+  c.transVelMax_mmps = r.u16();
+  c.rotAccel_degps2 = r.u16();
+  c.rotDecel_degps2 = r.u16();
+  if (!r.has(2 * 5)) return c;
+  for (int i = 0; i < 3; ++i) r.u16();  // rotation PID
+  c.transAccel_mmps2 = r.u16();
+  c.transDecel_mmps2 = r.u16();
+  return c;
+}
+
+Packet encodeConfig(const RobotConfig& c) {
+  Packet p{kConfigPacket, {}};
+  auto& d = p.data;
+  auto w16 = [&](int v) { put16(d, static_cast<std::uint16_t>(std::clamp(v, 0, 0xFFFF))); };
+  auto w8 = [&](int v) { d.push_back(static_cast<std::uint8_t>(std::clamp(v, 0, 0xFF))); };
+  putStr(d, c.type);
+  putStr(d, c.subtype);
+  putStr(d, c.serial);
+  w8(0);
+  w16(c.rotVelTop_degps);
+  w16(c.transVelTop_mmps);
+  w16(c.rotAccelTop_degps2);
+  w16(c.transAccelTop_mmps2);
+  w16(c.pwmMax);
+  putStr(d, c.name);
+  w8(c.sipCycle_ms);
+  w8(c.hostBaudCode);
+  w8(c.aux1BaudCode);
+  w16(c.hasGripper);
+  w16(c.frontSonar);
+  w8(c.rearSonar);
+  w16(c.lowBattery_dV);
+  w16(c.revCount);
+  w16(c.watchdog_ms);
+  w8(1);  // normalMPacs
+  for (int i = 0; i < 4; ++i) w16(0);  // stallVal, stallCount, joyVel, joyRotVel
+  w16(c.rotVelMax_degps);
+  w16(c.transVelMax_mmps);
+  w16(c.rotAccel_degps2);
+  w16(c.rotDecel_degps2);
+  for (int i = 0; i < 3; ++i) w16(0);  // rotation PID
+  w16(c.transAccel_mmps2);
+  w16(c.transDecel_mmps2);
+  return p;
+}
+
 int wrapDelta15(std::uint16_t now, std::uint16_t last) {
   int d = (static_cast<int>(now & 0x7FFF) - static_cast<int>(last & 0x7FFF)) & 0x7FFF;
   if (d >= 0x4000) d -= 0x8000;  // sign-extend the 15-bit difference

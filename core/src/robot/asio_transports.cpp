@@ -363,9 +363,12 @@ bool WebSocketTransport::open(std::string& error) {
   c.onDrop = [this](const std::string& why) {
     if (stateChanged_) stateChanged_(TransportState::Closed, why);
   };
-  c.start();
+  // Bytes that came with the handshake reply go first: posted before start()
+  // runs the I/O thread, so no later read can overtake them (a server that
+  // sends at once after the handshake would otherwise corrupt the frame stream).
   if (!leftover.empty())
     asio::post(*c.io, [this, leftover] { impl_->core.onData(leftover.data(), leftover.size()); });
+  c.start();
   return true;
 }
 

@@ -34,9 +34,26 @@ std::unique_ptr<StreamRobotLink> makeRobotLink(const std::string& uriText, Proto
         error = "ARCOS runs over serial, tcp or udp, not " + uriText;
         return nullptr;
       }
-      session = std::make_unique<ArcosClientSession>(cfg.arcos);
+    {
+      ArcosClientConfig ac = cfg.arcos;
       defaultBaud = 9600;  // ARCOS starts at 9600 (PROTOCOLS.md §1)
+      if (uri->scheme == LinkScheme::Serial) {
+        // The URI's baud is the HOSTBAUD target: open at 9600, then switch.
+        if (uri->baud != 0 && !arcos::hostBaudCode(uri->baud)) {
+          error = "ARCOS serial speeds are 9600, 19200, 38400, 57600 or 115200, not " + std::to_string(uri->baud) +
+                  " (in " + uriText + ")";
+          return nullptr;
+        }
+        ac.initialBaud = 9600;
+        ac.hostBaud = uri->baud != 0 ? uri->baud : 0;
+        LinkUri opening = *uri;
+        opening.baud = 9600;
+        return std::make_unique<StreamRobotLink>(makeTransport(opening, 9600),
+                                                 std::make_unique<ArcosClientSession>(ac), options);
+      }
+      session = std::make_unique<ArcosClientSession>(ac);
       break;
+    }
     case Protocol::Line:
       if (framed) {
         error = "the line protocol runs over serial or tcp, not " + uriText;

@@ -60,6 +60,15 @@ class LibSerialPortDevice : public SerialDevice {
     return r < 0 ? -1 : static_cast<int>(r);
   }
   std::string backendName() const override { return "libserialport"; }
+  bool setBaud(int baud, std::string& error) override {
+    // Drain: what was written leaves at the old speed; flush input: bytes that
+    // arrived at the old speed must not pass for an answer at the new one.
+    if (sp_drain(p_) != SP_OK || sp_set_baudrate(p_, baud) != SP_OK || sp_flush(p_, SP_BUF_INPUT) != SP_OK) {
+      error = "cannot switch to " + std::to_string(baud) + " baud";
+      return false;
+    }
+    return true;
+  }
 
  private:
   sp_port* p_;
@@ -114,6 +123,22 @@ class TermiosDevice : public SerialDevice {
     return static_cast<int>(done);
   }
   std::string backendName() const override { return "termios"; }
+  bool setBaud(int baud, std::string& error) override {
+    const speed_t sp = toSpeed(baud);
+    termios t{};
+    if (sp == B0) {
+      error = "unsupported baud rate " + std::to_string(baud);
+      return false;
+    }
+    // TCSADRAIN: the bytes already written (e.g. HOSTBAUD) leave at the old speed;
+    // input that arrived at the old speed is discarded.
+    if (::tcgetattr(fd_, &t) != 0 || ::cfsetispeed(&t, sp) != 0 || ::cfsetospeed(&t, sp) != 0 ||
+        ::tcsetattr(fd_, TCSADRAIN, &t) != 0 || ::tcflush(fd_, TCIFLUSH) != 0) {
+      error = "cannot switch to " + std::to_string(baud) + " baud: " + std::strerror(errno);
+      return false;
+    }
+    return true;
+  }
 
  private:
   int fd_;
@@ -191,6 +216,7 @@ struct SerialTransport::Impl {
   std::mutex writeM;     // one writer at a time; also guards `dev` against close
   TransportState st = TransportState::Closed;
   std::string err;
+  int currentBaud = 0;  // of the open device (after setBaudRate)
 };
 
 SerialTransport::SerialTransport(std::string device, int baud, SerialDeviceFactory factory)
@@ -216,6 +242,7 @@ bool SerialTransport::open(std::string& error) {
   {
     std::lock_guard wl(d.writeM);
     d.dev = std::move(dev);
+    d.currentBaud = d.baud;
   }
   {
     std::lock_guard lk(d.m);
@@ -278,6 +305,23 @@ bool SerialTransport::write(const std::uint8_t* data, std::size_t n) {
   }
   // 9 bytes at 9600 baud take ~10 ms; bound the wait so a stuck port cannot block callers.
   return d.dev->write(data, n, 200) == static_cast<int>(n);
+}
+
+bool SerialTransport::setBaudRate(int baud, std::string& error) {
+  auto& d = *impl_;
+  std::lock_guard wl(d.writeM);  // no write interleaves with the switch
+  if (!d.dev) {
+    error = d.device + " is not open";
+    return false;
+  }
+  if (!d.dev->setBaud(baud, error)) return false;
+  d.currentBaud = baud;
+  return true;
+}
+
+int SerialTransport::currentBaud() const {
+  std::lock_guard wl(impl_->writeM);
+  return impl_->dev ? impl_->currentBaud : 0;
 }
 
 TransportState SerialTransport::state() const {

@@ -34,12 +34,23 @@ StreamRobotLink::~StreamRobotLink() { disconnect(); }
 
 void StreamRobotLink::flush() {
   std::lock_guard wl(writeM_);
-  std::vector<Bytes> out;
-  {
+  for (int round = 0; round < 4; ++round) {
+    std::vector<Bytes> out;
+    std::optional<int> baud;
+    {
+      std::lock_guard lk(m_);
+      out = session_->takeOutgoing();
+      baud = session_->takeBaudRequest();
+    }
+    for (const auto& b : out) transport_->write(b);
+    if (!baud) return;
+    // Everything queued before the request has been written at the old speed.
+    std::string err;
+    const bool ok = transport_->setBaudRate(*baud, err);
     std::lock_guard lk(m_);
-    out = session_->takeOutgoing();
+    session_->onBaudChanged(*baud, ok, monotonicSeconds());
+    if (!ok) error_ = "serial speed change to " + std::to_string(*baud) + " failed: " + err;
   }
-  for (const auto& b : out) transport_->write(b);
 }
 
 bool StreamRobotLink::reopen(double now, std::string& error) {

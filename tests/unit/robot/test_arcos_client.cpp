@@ -53,10 +53,12 @@ TEST(ArcosClient, syncSequence_thenOpenEnableAndReady) {
   EXPECT_EQ(p[0].type, SYNC2);
   reply(s, makeSync2Reply({"MobileSim", "Pioneer", "p3dx"}), 0.03);
   p = sent(s);
-  ASSERT_EQ(p.size(), 2u);
+  ASSERT_EQ(p.size(), 3u);
   EXPECT_EQ(p[0].type, OPEN);
   EXPECT_EQ(p[1].type, ENABLE);
   EXPECT_EQ(decodeIntArg(p[1]), 1);
+  EXPECT_EQ(p[2].type, CONFIG);  // config packet requested after OPEN (PROTOCOLS.md §1 step 3)
+  EXPECT_EQ(decodeIntArg(p[2]), 1);
   EXPECT_FALSE(s.ready());
   reply(s, sip(), 0.1);
   EXPECT_TRUE(s.ready());
@@ -179,7 +181,7 @@ TEST(ArcosClient, limitsAreSentAfterSync) {
   const auto p = sent(s);
   std::vector<int> types;
   for (const auto& k : p) types.push_back(k.type);
-  EXPECT_EQ(types, (std::vector<int>{OPEN, ENABLE, SETA, SETA, SETV, SETRV}));
+  EXPECT_EQ(types, (std::vector<int>{OPEN, ENABLE, SETA, SETA, SETV, SETRV, CONFIG}));
   EXPECT_EQ(decodeIntArg(p[2]), 1000);
   EXPECT_EQ(decodeIntArg(p[3]), -1000);
 }

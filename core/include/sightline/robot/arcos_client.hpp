@@ -14,6 +14,13 @@ struct ArcosClientConfig {
   int maxVel_mmps = 0;          // SETV; 0 = default
   int maxRotVel_degps = 0;      // SETRV; 0 = default
   bool useVel2 = false;         // wheel speeds via VEL2 instead of VEL + RVEL
+  bool requestConfig = true;    // CONFIG 1 after OPEN → 0x20 config packet (watchdog time, limits)
+  // Serial only (set by makeRobotLink from a serial URI): the speed the port is
+  // opened at (ARCOS starts at 9600) and the speed to switch to with HOSTBAUD
+  // once the robot is open; 0 = no serial link / no switch.
+  int initialBaud = 0;
+  int hostBaud = 0;
+  double baudSwitchTimeout_s = 0.9;  // no packet at the new speed within this → revert
 };
 
 class ArcosClientSession : public ProtocolSession {
@@ -34,12 +41,21 @@ class ArcosClientSession : public ProtocolSession {
   double lastPacket_s() const override { return lastPacket_; }
   std::optional<Odometry> odometry() const override { return odom_; }
   void fillStatus(RobotStatus& s) const override;
+  std::optional<int> takeBaudRequest() override;
+  void onBaudChanged(int baud, bool ok, double now_s) override;
 
   Phase phase() const { return phase_; }
   const arcos::SyncInfo& robotInfo() const { return info_; }
   const std::optional<arcos::Sip>& lastSip() const { return sip_; }
   int syncRestarts() const { return restarts_; }
   const arcos::PacketReceiver& receiver() const { return rx_; }
+  const std::optional<arcos::RobotConfig>& robotConfig() const { return config_; }
+  int currentBaud() const { return baud_; }
+  // Serial speed-up: None (not asked), Requested (HOSTBAUD queued, port not yet
+  // switched), Switching (waiting for a packet at the new speed), Reverting,
+  // Done (at the final speed), Failed (reverted to the initial speed).
+  enum class BaudStep { None, Requested, Switching, Reverting, Done, Failed };
+  BaudStep baudStep() const { return baudStep_; }
 
  private:
   void send(Bytes b, double now_s);
@@ -60,6 +76,11 @@ class ArcosClientSession : public ProtocolSession {
   bool sentMotion_ = false;
   double phaseStart_ = 0, lastSent_ = -1e9, lastPacket_ = -1;
   int restarts_ = 0;
+  std::optional<arcos::RobotConfig> config_;
+  int baud_ = 0;
+  BaudStep baudStep_ = BaudStep::None;
+  std::optional<int> baudRequest_;
+  double baudDeadline_ = 0, baudSwitchedAt_ = 0;
 };
 
 const char* toString(ArcosClientSession::Phase p);

@@ -16,7 +16,7 @@ namespace sightline::robot::arcos {
 enum Command : std::uint8_t {
   PULSE = 0, SYNC0 = 0, OPEN = 1, SYNC1 = 1, CLOSE = 2, SYNC2 = 2, ENABLE = 4, SETA = 5, SETV = 6,
   SETO = 7, SETRV = 10, VEL = 11, HEAD = 12, DHEAD = 13, CONFIG = 18, RVEL = 21, SETRA = 23,
-  SONAR = 28, STOP = 29, VEL2 = 32, BUMPSTALL = 44, ESTOP = 55,
+  SONAR = 28, STOP = 29, VEL2 = 32, BUMPSTALL = 44, HOSTBAUD = 50, ESTOP = 55,
 };
 constexpr std::uint8_t kArgPositive = 0x3B, kArgNegative = 0x1B, kArgString = 0x2B;
 constexpr std::uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPacket = 0x20;
@@ -98,6 +98,31 @@ struct Sip {
 };
 std::optional<Sip> decodeSip(const Packet& p);
 Packet encodeSip(const Sip& s);
+
+// HOSTBAUD codes: 0=9600, 1=19200, 2=38400, 3=57600, 4=115200 (PROTOCOLS.md §1).
+std::optional<int> hostBaudCode(int baud);
+int baudOfHostBaudCode(int code);  // 0 for an unknown code
+
+// The 0x20 config packet, answer to CONFIG (18) with argument 1. PROTOCOLS.md
+// states that it carries the robot's watchdog time (u16, ms); the field order
+// is ARIA's ArRobotConfigPacketReader: three NUL-terminated strings (type,
+// subtype, serial), a byte, the "top" limits, the name, SIP cycle, host baud,
+// ... watchdog, then the current ("max") limits. Fields after the watchdog are
+// optional (older firmware sends fewer): -1 when absent.
+struct RobotConfig {
+  std::string type, subtype, serial, name;
+  int rotVelTop_degps = 0, transVelTop_mmps = 0, rotAccelTop_degps2 = 0, transAccelTop_mmps2 = 0, pwmMax = 0;
+  int sipCycle_ms = 100, hostBaudCode = 0, aux1BaudCode = 0;
+  bool hasGripper = false, frontSonar = false, rearSonar = false;
+  int lowBattery_dV = 0, revCount = 0;
+  int watchdog_ms = 0;
+  // Current settings (after SETV / SETRV / SETA / SETRA); -1 = not in the packet.
+  int rotVelMax_degps = -1, transVelMax_mmps = -1, rotAccel_degps2 = -1, rotDecel_degps2 = -1;
+  int transAccel_mmps2 = -1, transDecel_mmps2 = -1;
+};
+// nullopt if the packet is not 0x20 or ends before the watchdog field.
+std::optional<RobotConfig> decodeConfig(const Packet& p);
+Packet encodeConfig(const RobotConfig& c);
 
 // Integrates SIP positions with the 15-bit wraparound into a running pose.
 class SipOdometry {

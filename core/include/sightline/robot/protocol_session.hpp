@@ -35,6 +35,12 @@ class ProtocolSession {
   virtual double lastPacket_s() const = 0;   // time of the last valid packet, -1 never
   virtual std::optional<Odometry> odometry() const = 0;
   virtual void fillStatus(RobotStatus& s) const = 0;
+
+  // A serial speed change the session asks for (ARCOS HOSTBAUD). The link
+  // applies it to the transport after writing everything queued before it,
+  // then reports the outcome with onBaudChanged.
+  virtual std::optional<int> takeBaudRequest() { return std::nullopt; }
+  virtual void onBaudChanged(int /*baud*/, bool /*ok*/, double /*now_s*/) {}
 };
 
 }  // namespace sightline::robot

@@ -35,6 +35,8 @@ struct RobotStatus {
   int reconnects = 0;          // successful reconnections after a loss
   std::string detail;          // protocol phase, e.g. "arcos ready"
   std::string link;            // the link URI / description
+  int watchdog_ms = -1;        // the robot's watchdog time from its config packet (-1 = not reported)
+  int serialBaud = 0;          // current serial speed after any HOSTBAUD switch (0 = not serial)
 };
 
 class RobotLink {

@@ -33,6 +33,11 @@ class SerialDevice {
   // Bytes written, < 0 on error.
   virtual int write(const std::uint8_t* buf, std::size_t n, int timeout_ms) = 0;
   virtual std::string backendName() const = 0;  // "libserialport" / "termios"
+  // Waits until written bytes have left, then switches the speed.
+  virtual bool setBaud(int /*baud*/, std::string& error) {
+    error = "this serial device cannot change its speed";
+    return false;
+  }
 };
 using SerialDeviceFactory =
     std::function<std::unique_ptr<SerialDevice>(const std::string& device, int baud, std::string& error)>;
@@ -50,6 +55,8 @@ class SerialTransport : public Transport {
   TransportState state() const override;
   std::string lastError() const override;
   std::string describe() const override;
+  bool setBaudRate(int baud, std::string& error) override;  // the open port only; a reopen uses `baud` again
+  int currentBaud() const;
   std::string backendName() const;  // of the open device
 
  private:

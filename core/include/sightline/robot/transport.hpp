@@ -42,6 +42,12 @@ class Transport {
   virtual std::string lastError() const = 0;
   virtual std::string describe() const = 0;  // "tcp://127.0.0.1:8101"
   virtual bool messageFramed() const { return false; }
+  // Changes the line speed of an open serial port after the bytes already
+  // written have left at the old speed. Other transports refuse.
+  virtual bool setBaudRate(int /*baud*/, std::string& error) {
+    error = "not a serial transport";
+    return false;
+  }
 
  protected:
   ReceiveFn receive_;
