@@ -33,6 +33,8 @@ void ArcosServerSession::onPacket(const Packet& p, double now_s) {
         enabled_ = true;  // like MobileSim; ENABLE 0 turns them off
         estop_ = false;
         v_mps_ = w_radps_ = 0;
+        limits_ = Limits{};  // a new connection starts from the firmware defaults
+        profile_ = {};
         resetOdom_ = true;  // odometry starts from 0 on every connection
         return;
       }
@@ -81,13 +83,23 @@ void ArcosServerSession::onPacket(const Packet& p, double now_s) {
     case SETRV:
       if (arg && *arg > 0) limits_.maxW_radps = *arg * M_PI / 180.0;
       break;
+    case SETA:
+      if (arg && *arg > 0) limits_.accel_mps2 = *arg / 1000.0;
+      if (arg && *arg < 0) limits_.decel_mps2 = -*arg / 1000.0;
+      break;
+    case SETRA:
+      if (arg && *arg != 0) limits_.rotAccel_radps2 = std::abs(*arg) * M_PI / 180.0;
+      break;
+    case CONFIG:
+      if (arg.value_or(0) == 1) reply(encodeConfig(config()));
+      break;
     case STOP: v_mps_ = w_radps_ = 0; break;
     case ESTOP:
       v_mps_ = w_radps_ = 0;
       estop_ = true;
       break;
     case SETO: resetOdom_ = true; break;
-    default: break;  // SETA, SONAR, CONFIG, ...: accepted, no effect in the simulator
+    default: break;  // SONAR, HOSTBAUD (no serial line here), ...: accepted, no effect
   }
 }
 
@@ -99,6 +111,51 @@ Twist ArcosServerSession::command(double now_s) const {
   if (phase_ != Phase::Open || !enabled_ || estop_ || watchdogExpired(now_s)) return {};
   return {std::clamp(v_mps_, -limits_.maxV_mps, limits_.maxV_mps),
           std::clamp(w_radps_, -limits_.maxW_radps, limits_.maxW_radps)};
+}
+
+Twist ArcosServerSession::profiledCommand(double now_s) {
+  const Twist target = command(now_s);
+  const double dt = lastProfile_ < 0 ? 0.0 : std::clamp(now_s - lastProfile_, 0.0, 0.1);
+  lastProfile_ = now_s;
+  if (target.v_mps == 0 && target.w_radps == 0 && (!enabled_ || estop_ || watchdogExpired(now_s) || !open())) {
+    profile_ = {};
+    return profile_;
+  }
+  // Speeding up (same sign, larger magnitude) uses the acceleration, anything
+  // else the deceleration (falling back to the acceleration when only that is set).
+  auto ramp = [dt](double cur, double to, double acc, double dec) {
+    const bool faster = std::abs(to) > std::abs(cur) && cur * to >= 0;
+    const double rate = faster ? acc : (dec > 0 ? dec : acc);
+    if (rate <= 0) return to;
+    const double step = rate * dt;
+    return cur + std::clamp(to - cur, -step, step);
+  };
+  profile_.v_mps = ramp(profile_.v_mps, target.v_mps, limits_.accel_mps2, limits_.decel_mps2);
+  profile_.w_radps = ramp(profile_.w_radps, target.w_radps, limits_.rotAccel_radps2, limits_.rotAccel_radps2);
+  return profile_;
+}
+
+RobotConfig ArcosServerSession::config() const {
+  RobotConfig c;
+  c.type = cfg_.robotClass;
+  c.subtype = cfg_.subclass;
+  c.serial = "sim";
+  c.name = cfg_.name;
+  c.transVelTop_mmps = 2200;  // ARCOS maxima (PROTOCOLS.md §1)
+  c.rotVelTop_degps = 500;
+  c.transAccelTop_mmps2 = 2000;
+  c.rotAccelTop_degps2 = 500;
+  c.pwmMax = 1000;
+  c.sipCycle_ms = static_cast<int>(std::lround(cfg_.sipPeriod_s * 1000));
+  c.frontSonar = false;
+  c.lowBattery_dV = 110;
+  c.watchdog_ms = static_cast<int>(std::lround(cfg_.watchdog_s * 1000));
+  c.transVelMax_mmps = static_cast<int>(std::lround(limits_.maxV_mps * 1000));
+  c.rotVelMax_degps = static_cast<int>(std::lround(limits_.maxW_radps * 180 / M_PI));
+  c.transAccel_mmps2 = static_cast<int>(std::lround(limits_.accel_mps2 * 1000));
+  c.transDecel_mmps2 = static_cast<int>(std::lround(limits_.decel_mps2 * 1000));
+  c.rotAccel_degps2 = c.rotDecel_degps2 = static_cast<int>(std::lround(limits_.rotAccel_radps2 * 180 / M_PI));
+  return c;
 }
 
 robot::Bytes ArcosServerSession::makeSip(const Odometry& odom, bool colliding) {

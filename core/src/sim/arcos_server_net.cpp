@@ -132,7 +132,7 @@ struct ArcosSimServer::Impl {
     const double t = now();
     Twist cmd;
     if (session) {
-      cmd = session->command(t);
+      cmd = session->profiledCommand(t);  // SETV/SETRV clamp, SETA/SETRA ramp
       if (session->watchdogExpired(t) && wasMoving) {
         std::lock_guard lk(m);
         ++watchdogStops;

@@ -30,6 +30,8 @@ class ArcosServerSession {
   enum class Phase { Sync0, Sync1, Sync2, Synced, Open };
   struct Limits {
     double maxV_mps = 2.2, maxW_radps = 500.0 * M_PI / 180.0;  // ARCOS maxima (PROTOCOLS.md)
+    // SETA (+ accel, − decel) and SETRA; 0 = no profile (the physics' own limit applies).
+    double accel_mps2 = 0, decel_mps2 = 0, rotAccel_radps2 = 0;
   };
   explicit ArcosServerSession(const ArcosServerConfig& cfg);
 
@@ -45,6 +47,13 @@ class ArcosServerSession {
   // the last packet is younger than the watchdog.
   Twist command(double now_s) const;
   bool watchdogExpired(double now_s) const;
+  // command() ramped at the SETA / SETRA rates, as the firmware's velocity
+  // profile does; advances the profile to `now_s`. Stops (ESTOP, watchdog,
+  // motors off, disconnect) are immediate.
+  Twist profiledCommand(double now_s);
+  const Limits& limits() const { return limits_; }
+  // The 0x20 packet answering CONFIG 1: identity, watchdog time, current limits.
+  robot::arcos::RobotConfig config() const;
   bool estopped() const { return estop_; }
   bool motorsEnabled() const { return enabled_; }
   bool wantsOdometryReset() { return std::exchange(resetOdom_, false); }
@@ -63,6 +72,8 @@ class ArcosServerSession {
   double v_mps_ = 0, w_radps_ = 0;
   bool enabled_ = false, estop_ = false, resetOdom_ = false;
   double lastPacket_ = -1;
+  Twist profile_;
+  double lastProfile_ = -1;
 };
 
 class ArcosSimServer {
