@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "sightline/pipeline/assist.hpp"
 #include "sightline/pipeline/control_loop.hpp"
@@ -142,6 +143,33 @@ TEST(FrameSource, imageFolder_sortedByName_skipsUnreadable) {
   EXPECT_NE(err.find("not a folder"), std::string::npos);
   EXPECT_FALSE(openFrameSource("bogus-source", err));
   fs::remove_all(dir);
+}
+
+TEST(FrameSource, videoFile_readsEveryFrameInOrder_missingFileIsRefused) {
+  const fs::path path = fs::temp_directory_path() / "sightline_video_src.avi";
+  {
+    cv::VideoWriter w(path.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(64, 48));
+    if (!w.isOpened()) GTEST_SKIP() << "OpenCV has no video writer backend here";
+    for (int i = 0; i < 4; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(40 * i + 20)));
+  }
+  std::string err;
+  auto src = openFrameSource(path.string(), err);
+  ASSERT_TRUE(src) << err;
+  EXPECT_FALSE(src->isLive());
+  int n = 0;
+  double lastMean = -1;
+  while (auto f = src->next(err)) {
+    EXPECT_EQ(f->image.size(), cv::Size(64, 48));
+    EXPECT_EQ(f->seq, static_cast<std::uint64_t>(n));
+    const double m = cv::mean(f->image)[0];
+    EXPECT_GT(m, lastMean);  // frames come back in the order written
+    lastMean = m;
+    ++n;
+  }
+  EXPECT_EQ(n, 4);
+  fs::remove(path);
+  EXPECT_FALSE(openVideoFile(path.string(), err));
+  EXPECT_NE(err.find("does not exist"), std::string::npos) << err;
 }
 
 TEST(PipelineWorker, processesNewestFrames_andAppliesParamsBetweenFrames) {
