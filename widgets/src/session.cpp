@@ -78,6 +78,12 @@ std::unique_ptr<Session> Session::create(const SessionOptions& opt, std::string&
     self->control_.perceptionResult(*r);
     self->receiver_->offer(std::move(r));
   });
+  // Frames from cameras and videos carry no pose: take the link's odometry at
+  // each frame's capture time (the simulator's frames bring their own).
+  s->worker_->setOdometryLookup([self](double t_s) -> std::optional<Pose2D> {
+    if (auto o = self->control_.odometryAt(t_s)) return o->pose;
+    return std::nullopt;
+  });
   if (s->sim_) {
     auto link = s->makeSimulatorLink(error);
     if (!link) return nullptr;
