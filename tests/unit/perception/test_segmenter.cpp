@@ -215,6 +215,7 @@ TEST(ObstacleSegmenter, openingRemovesThinGroutLineButKeepsBlock) {
   PerceptionParams p;
   p.set("edge.enabled", 0);
   p.set("temporal.enabled", 0);
+  p.set("fusion.min_width_m", 0);  // the narrow-run filter would also remove the line; test the opening alone
   AnalyticGroundModel ground(testCamera());
   cv::Mat img = floorImage();
   cv::rectangle(img, cv::Rect(60, 0, 3, 240), cv::Scalar(20, 20, 20), cv::FILLED);  // a grout line, 3 px
