@@ -29,6 +29,15 @@ TeleopKeys::TeleopKeys(QObject* parent) : QObject(parent) {
   qRegisterMetaType<sightline::DriveMode>("sightline::DriveMode");
   setRate(20.0);
   connect(&timer_, &QTimer::timeout, this, &TeleopKeys::tick);
+  // Focus leaving the application means the releases of held keys will never
+  // arrive: forget them and stop. (Reacting to the transition, not polling the
+  // active window, keeps this right without a window manager, e.g. under Xvfb.)
+  connect(qApp, &QGuiApplication::applicationStateChanged, this, [this](Qt::ApplicationState st) {
+    if (st == Qt::ApplicationActive || !anyHeld()) return;
+    held_.clear();
+    timer_.stop();
+    emit operatorCommand(Twist{});
+  });
 }
 
 void TeleopKeys::setSpeeds(double v_mps, double w_radps) {
@@ -82,14 +91,6 @@ bool TeleopKeys::handleKey(int key, bool pressed, bool autoRepeat) {
 void TeleopKeys::tick() {
   if (!anyHeld()) {
     timer_.stop();
-    return;
-  }
-  // Focus left the application: forget held keys (their releases will never come).
-  if (!QApplication::activeWindow() && !QApplication::platformName().contains("offscreen") &&
-      !QApplication::platformName().contains("minimal")) {
-    held_.clear();
-    timer_.stop();
-    emit operatorCommand(Twist{});
     return;
   }
   emit operatorCommand(currentCommand());
