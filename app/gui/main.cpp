@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
                                             "of images or a video file.", "SPEC");
   const QCommandLineOption camera("camera", "Camera file (ROS camera_info YAML with mount).", "FILE");
   const QCommandLineOption preset("preset", "Parameter preset (JSON).", "FILE");
+  const QCommandLineOption floorModel("floor-model", "Colour floor model to start from (sightline-cli learn-floor).",
+                                      "FILE");
   const QCommandLineOption set("set", "Override one parameter (repeatable).", "KEY=VALUE");
   const QCommandLineOption shot("screenshot", "Run, save a window screenshot to PATH after the frames given by "
                                               "--screenshot-frames, and quit.", "PATH");
@@ -41,7 +43,7 @@ int main(int argc, char** argv) {
   const QCommandLineOption mode("mode", "Start in drive mode manual|assisted|autonomous.", "MODE", "manual");
   const QCommandLineOption simLink("sim-link", "How the simulated robot is driven: arcos (the ARCOS client over "
                                                "loopback, default) or direct (in-process).", "arcos|direct", "arcos");
-  cli.addOptions({scenario, source, camera, preset, set, shot, shotFrames, shotCmp, shotDir, quitAfter, mode, simLink});
+  cli.addOptions({scenario, source, camera, preset, floorModel, set, shot, shotFrames, shotCmp, shotDir, quitAfter, mode, simLink});
   cli.process(app);
 
   sightline::gui::SessionOptions opt;
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
   opt.source = cli.value(source).toStdString();
   opt.cameraFile = cli.value(camera).toStdString();
   opt.preset = cli.value(preset).toStdString();
+  opt.floorModel = cli.value(floorModel).toStdString();
   opt.simLink = cli.value(simLink).toStdString();
   for (const QString& a : cli.values(set)) opt.assignments.push_back(a.toStdString());
   bool ok = true;

@@ -19,3 +19,10 @@ execute_process(COMMAND ${XVFB_RUN} -a ${EXE} --scenario no-such-scenario --quit
 if(rc2 EQUAL 0 OR NOT err2 MATCHES "no-such-scenario")
   message(FATAL_ERROR "a bad --scenario should fail naming it (rc ${rc2}): ${err2}")
 endif()
+# An unreadable floor model is refused with its name, not ignored.
+file(WRITE ${OUT}.bad-model.yml "not a floor model\n")
+execute_process(COMMAND ${XVFB_RUN} -a ${EXE} --floor-model ${OUT}.bad-model.yml --quit-after-s 5
+                RESULT_VARIABLE rc3 ERROR_VARIABLE err3 TIMEOUT 60)
+if(rc3 EQUAL 0 OR NOT err3 MATCHES "floor model")
+  message(FATAL_ERROR "a bad --floor-model should fail naming it (rc ${rc3}): ${err3}")
+endif()

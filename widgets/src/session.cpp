@@ -1,5 +1,7 @@
 #include "sightline/widgets/session.hpp"
 
+#include "sightline/perception/detectors.hpp"
+
 #include "sightline/sim/simulation.hpp"
 #include "sightline/sim/world.hpp"
 #include "sightline/widgets/result_receiver.hpp"
@@ -71,6 +73,15 @@ std::unique_ptr<Session> Session::create(const SessionOptions& opt, std::string&
   }
   s->capture_ = std::make_unique<CaptureThread>(std::move(source));
   s->worker_ = std::make_unique<PipelineWorker>(s->camera_, s->initialParams_);
+  if (!opt.floorModel.empty()) {
+    ColourFloorModel model;
+    const std::string err = model.load(opt.floorModel);
+    if (!err.empty()) {
+      error = err;
+      return nullptr;
+    }
+    s->worker_->setFloorModel(model);
+  }
   s->receiver_ = new ResultReceiver(opt.guiPeriod_ms, s.get());
   Session* self = s.get();
   s->worker_->setOnResult([self](FrameResultPtr r) {

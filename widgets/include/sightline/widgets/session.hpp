@@ -26,6 +26,7 @@ struct SessionOptions {
   std::string source;      // frame source spec instead of the simulator ("" = simulator)
   std::string cameraFile;  // camera YAML ("" = the source's own camera or a default)
   std::string preset;      // JSON preset ("" = defaults)
+  std::string floorModel;  // colour floor model from `sightline-cli learn-floor` ("" = learn at run time)
   std::vector<std::string> assignments;  // "key=value" overrides applied after the preset
   double fps = 30.0;       // simulator frame rate
   int guiPeriod_ms = 33;   // coalescing period of results shown
