@@ -73,8 +73,8 @@ int run(int argc, char** argv) {
       ++skipped;
     }
     if (!frame) {
-      if (ferr.find("(skipped)") != std::string::npos) continue;
-      break;
+      if (src->finished()) break;
+      continue;  // an unreadable input was skipped (warned above)
     }
     progress.update(++index);
     if ((index - 1) % step != 0 || static_cast<long long>(images.size()) >= maxImages) continue;

@@ -81,8 +81,8 @@ int run(int argc, char** argv) {
       ++skipped;
     }
     if (!frame) {
-      if (ferr.find("(skipped)") != std::string::npos) continue;
-      break;
+      if (src->finished()) break;
+      continue;  // an unreadable input was skipped (warned above)
     }
     std::string perr;
     auto r = pipeline.process(*frame, params, &perr);

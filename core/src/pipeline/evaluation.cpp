@@ -97,7 +97,7 @@ EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vect
 }
 
 EvalSummary evaluateFolders(const std::string& predDir, const std::string& gtDir, const EvalOptions& opt,
-                            std::string& error, std::string*) {
+                            std::string& error) {
   error.clear();
   const auto cam = readCameraFile(gtDir + "/camera.yaml");
   if (!cam.camera) {

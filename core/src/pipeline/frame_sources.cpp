@@ -39,13 +39,13 @@ class ImageFolderSource final : public FrameSource {
  public:
   ImageFolderSource(std::string dir, std::vector<std::string> files) : dir_(std::move(dir)), files_(std::move(files)) {}
   std::optional<Frame> next(std::string& error) override {
-    while (i_ < files_.size()) {
+    if (i_ < files_.size()) {
       const std::string path = files_[i_++];
       cv::Mat img = toBgr(cv::imread(path, cv::IMREAD_UNCHANGED));
       if (img.empty()) {
+        // One message per unreadable file; the caller goes on with the next.
         error = "cannot read image '" + path + "' (skipped)";
-        skipped_.push_back(path);
-        continue;
+        return std::nullopt;
       }
       Frame f;
       f.image = img;
@@ -56,6 +56,7 @@ class ImageFolderSource final : public FrameSource {
     }
     return std::nullopt;
   }
+  bool finished() const override { return i_ >= files_.size(); }
   std::string description() const override { return "image folder " + dir_; }
   bool isLive() const override { return false; }
   long long frameCount() const override { return static_cast<long long>(files_.size()); }
@@ -63,7 +64,6 @@ class ImageFolderSource final : public FrameSource {
  private:
   std::string dir_;
   std::vector<std::string> files_;
-  std::vector<std::string> skipped_;
   size_t i_ = 0;
   std::uint64_t seq_ = 0;
 };
@@ -76,6 +76,7 @@ class CaptureSource final : public FrameSource {
     cv::Mat img;
     if (!cap_->read(img) || img.empty()) {
       if (live_) error = "camera stopped delivering frames: " + desc_;
+      ended_ = true;
       return std::nullopt;
     }
     Frame f;
@@ -87,6 +88,7 @@ class CaptureSource final : public FrameSource {
     f.name = live_ ? std::string(buf) : stem_ + "_" + buf;
     return f;
   }
+  bool finished() const override { return ended_; }
   std::string description() const override { return desc_; }
   bool isLive() const override { return live_; }
   long long frameCount() const override {
@@ -101,6 +103,7 @@ class CaptureSource final : public FrameSource {
   bool live_;
   std::string stem_;
   std::uint64_t seq_ = 0;
+  bool ended_ = false;
 };
 
 class SimulatorSource final : public FrameSource {
@@ -126,6 +129,7 @@ class SimulatorSource final : public FrameSource {
     f.t_s = monotonicSeconds();  // one clock for every live source
     return f;
   }
+  bool finished() const override { return false; }
   std::string description() const override { return "simulator: " + sim_->scenario().name; }
   bool isLive() const override { return true; }
   std::optional<CameraModel> camera() const override { return sim_->camera(); }

@@ -100,9 +100,8 @@ void CaptureThread::start() {
         error_ = err;
       }
       if (!f) {
-        // Image folders report unreadable files and go on; other sources end.
-        if (!err.empty() && source_->frameCount() >= 0 && err.find("(skipped)") != std::string::npos) continue;
-        break;
+        if (source_->finished()) break;
+        continue;  // an unreadable input was skipped
       }
       slot_.put(std::move(*f));
     }

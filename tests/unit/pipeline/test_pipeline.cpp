@@ -128,6 +128,7 @@ TEST(FrameSource, imageFolder_sortedByName_skipsUnreadable) {
   auto src = openImageFolder(dir.string(), err);
   ASSERT_TRUE(src) << err;
   EXPECT_EQ(src->frameCount(), 3);
+  EXPECT_FALSE(src->finished());
   auto f1 = src->next(err);
   ASSERT_TRUE(f1);
   EXPECT_EQ(f1->name, "a");
@@ -139,6 +140,7 @@ TEST(FrameSource, imageFolder_sortedByName_skipsUnreadable) {
   err.clear();
   EXPECT_FALSE(src->next(err));
   EXPECT_NE(err.find("c.png"), std::string::npos) << err;
+  EXPECT_TRUE(src->finished());
   EXPECT_FALSE(openImageFolder((dir / "nope").string(), err));
   EXPECT_NE(err.find("not a folder"), std::string::npos);
   EXPECT_FALSE(openFrameSource("bogus-source", err));

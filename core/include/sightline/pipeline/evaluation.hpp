@@ -49,7 +49,7 @@ EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vect
 // Folders as written by `render` (gt: gt_masks/, camera.yaml) and `process`
 // (pred: masks/, contacts.csv). Frames are matched by file stem.
 EvalSummary evaluateFolders(const std::string& predDir, const std::string& gtDir, const EvalOptions& opt,
-                            std::string& error, std::string* camera = nullptr);
+                            std::string& error);
 
 std::string summaryToJson(const EvalSummary& s);
 

@@ -17,10 +17,15 @@ class Simulation;
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
-  // Blocks until the next frame. nullopt at the end of a finite source, or on
-  // error (then `error` says why). Timestamps are steady-clock seconds
-  // (monotonicSeconds) for live sources; seq counts frames produced.
+  // Blocks until the next frame. nullopt with `error` set when an input could
+  // not be read; if finished() is then still false the source goes on (an
+  // unreadable file of a folder is skipped) and the caller may call next()
+  // again, otherwise the source has ended. Timestamps are steady-clock seconds
+  // (monotonicSeconds); seq counts frames produced.
   virtual std::optional<Frame> next(std::string& error) = 0;
+  // True once the source can give no more frames (end of a folder or video, a
+  // camera that failed).
+  virtual bool finished() const = 0;
   virtual std::string description() const = 0;
   virtual bool isLive() const = 0;  // camera / simulator (pace themselves) vs files
   // Number of frames if known (folder, video), else -1.
