@@ -12,6 +12,40 @@
 
 namespace sightline {
 
+namespace {
+std::vector<const ParamKeyBase*>& keyRegistry() {
+  static std::vector<const ParamKeyBase*> keys;
+  return keys;
+}
+const char* typeName(ParamType t) {
+  switch (t) {
+    case ParamType::Bool: return "bool";
+    case ParamType::Int: return "int";
+    case ParamType::Double: return "double";
+    case ParamType::Choice: return "choice";
+  }
+  return "?";
+}
+}  // namespace
+
+ParamKeyBase::ParamKeyBase(const char* key, ParamType type) : key_(key), type_(type) {
+  keyRegistry().push_back(this);
+}
+
+const std::vector<const ParamKeyBase*>& declaredParamKeys() { return keyRegistry(); }
+
+std::vector<std::string> checkDeclaredParamKeys(const ParamTable& table) {
+  std::vector<std::string> errors;
+  for (const ParamKeyBase* k : keyRegistry()) {
+    const ParamSpec* s = table.find(k->key());
+    if (!s) errors.push_back(std::string("parameter key '") + k->key() + "' is not in the table");
+    else if (s->type != k->type())
+      errors.push_back(std::string("parameter key '") + k->key() + "' is read as " + typeName(k->type()) +
+                       " but declared " + typeName(s->type));
+  }
+  return errors;
+}
+
 ParamTable::ParamTable(std::vector<ParamSpec> specs) { add(specs); }
 
 void ParamTable::add(const std::vector<ParamSpec>& specs) {

@@ -88,3 +88,43 @@ TEST(LatestSlot, newerValueReplacesOlder_andCountsDrop) {
   EXPECT_EQ(slot.tryTake(), 3);
   EXPECT_FALSE(slot.tryTake().has_value());
 }
+
+namespace {
+const DoubleParam kTestThreshold{"colour.threshold"};
+const IntParam kTestBlur{"edge.blur_passes"};
+const BoolParam kTestEdge{"edge.enabled"};
+const ChoiceParam kTestSpace{"colour.space"};
+}  // namespace
+
+TEST(ParamKeys, typedAccess_readsTheNamedValue) {
+  const ParamTable t = table();
+  ParamValues v(&t);
+  ASSERT_TRUE(v.set("colour.threshold", 2.5).empty());
+  ASSERT_TRUE(v.setFromString("colour.space", "hs").empty());
+  EXPECT_DOUBLE_EQ(v.get(kTestThreshold), 2.5);
+  EXPECT_EQ(v.get(kTestBlur), 8);
+  EXPECT_TRUE(v.get(kTestEdge));
+  EXPECT_EQ(v.get(kTestSpace), "hs");
+  EXPECT_EQ(v.index(kTestSpace), 1);
+}
+
+TEST(ParamKeys, check_reportsMissingAndMistypedKeys) {
+  const ParamTable good = table();
+  // This test's own keys all resolve against its table...
+  std::vector<std::string> errs;
+  for (const auto& e : checkDeclaredParamKeys(good))
+    if (e.find("colour.threshold") != std::string::npos || e.find("edge.") != std::string::npos ||
+        e.find("colour.space") != std::string::npos)
+      errs.push_back(e);
+  EXPECT_TRUE(errs.empty()) << errs.front();
+  // ...and a table without them, or with another type, is reported key by key.
+  const ParamTable other({{"colour.threshold", "t", "", ParamType::Int, 1, 0, 10, 1, "", "g"}});
+  const auto bad = checkDeclaredParamKeys(other);
+  auto mentions = [&](const std::string& s) {
+    for (const auto& e : bad)
+      if (e.find(s) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(mentions("'colour.threshold' is read as double but declared int"));
+  EXPECT_TRUE(mentions("'edge.blur_passes' is not in the table"));
+}

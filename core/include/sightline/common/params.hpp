@@ -40,6 +40,38 @@ class ParamTable {
   std::map<std::string, std::string> renames_;
 };
 
+// A typed reference to a parameter, declared once at namespace scope next to
+// the code that reads it (`const DoubleParam kThreshold{"fusion.threshold"};`).
+// Every key registers itself, and a test checks each one against the built-in
+// table (exists, right type), so a typo in a key fails a test, not a frame.
+class ParamKeyBase {
+ public:
+  ParamKeyBase(const char* key, ParamType type);
+  ParamKeyBase(const ParamKeyBase&) = delete;
+  ParamKeyBase& operator=(const ParamKeyBase&) = delete;
+  const char* key() const { return key_; }
+  ParamType type() const { return type_; }
+
+ private:
+  const char* key_;
+  ParamType type_;
+};
+template <ParamType T>
+class ParamKey final : public ParamKeyBase {
+ public:
+  explicit ParamKey(const char* key) : ParamKeyBase(key, T) {}
+};
+using DoubleParam = ParamKey<ParamType::Double>;
+using IntParam = ParamKey<ParamType::Int>;
+using BoolParam = ParamKey<ParamType::Bool>;
+using ChoiceParam = ParamKey<ParamType::Choice>;
+
+// Every ParamKey constructed so far (namespace-scope keys of the linked code).
+const std::vector<const ParamKeyBase*>& declaredParamKeys();
+// One message per declared key that `table` lacks or declares with another
+// type; empty when all resolve.
+std::vector<std::string> checkDeclaredParamKeys(const ParamTable& table);
+
 // A snapshot of values for a table. Copyable; the pipeline takes a copy per frame.
 class ParamValues {
  public:
@@ -51,6 +83,12 @@ class ParamValues {
   int getInt(const std::string& key) const { return static_cast<int>(get(key)); }
   bool getBool(const std::string& key) const { return get(key) != 0.0; }
   std::string getChoice(const std::string& key) const;
+  // Typed access through declared keys.
+  double get(const DoubleParam& k) const { return get(std::string(k.key())); }
+  int get(const IntParam& k) const { return getInt(k.key()); }
+  bool get(const BoolParam& k) const { return getBool(k.key()); }
+  std::string get(const ChoiceParam& k) const { return getChoice(k.key()); }
+  int index(const ChoiceParam& k) const { return getInt(k.key()); }
 
   // Validate then apply. Returns an error message naming the key, or empty
   // string on success; on error the previous value stays.
