@@ -1,0 +1,190 @@
+#include "sightline/perception/two_frame/region_disparity_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+namespace sightline {
+
+using namespace two_frame;
+
+std::vector<ParamSpec> RegionDisparityDetector::params() {
+  const std::string g = "Region disparity (seed 002 sec. III)";
+  std::vector<ParamSpec> s{
+      {"region_disparity.enabled", "Region disparity", "", ParamType::Bool, 1, 0, 1, 1,
+       "Seed 002: colour regions classified as floor or obstacle by the mean disparity of their border pixels "
+       "from the odometry floor homography.",
+       g, {}},
+      {"region_disparity.colour_threshold", "Region colour threshold E", "levels", ParamType::Double, 20, 1, 100, 1,
+       "E of seed 002 eq. 11: neighbouring regions merge when each mean colour differs by less than this "
+       "(seed: 10 to 30).",
+       g, {}},
+      {"region_disparity.disparity_threshold_px", "Disparity threshold D", "px", ParamType::Double, 2.0, 0.1, 20,
+       0.1, "D of seed 002 eq. 4: a region whose mean border disparity exceeds this is an obstacle (camera pixels).",
+       g, {}},
+      {"region_disparity.search_px", "Epipolar search range", "px", ParamType::Int, 16, 2, 64, 1,
+       "Block matching searches this far each way along the epipolar line (camera pixels).", g, {}},
+      {"region_disparity.samples_per_region", "Border samples per region", "", ParamType::Int, 48, 4, 1000, 4,
+       "At most this many border pixels of a region are matched (evenly spaced along the border).", g, {}},
+      {"region_disparity.min_matches", "Minimum matches", "", ParamType::Int, 3, 1, 100, 1,
+       "A region with fewer reliable border matches is unknown.", g, {}},
+      {"region_disparity.uniqueness", "Uniqueness ratio", "", ParamType::Double, 0.9, 0.5, 1, 0.01,
+       "A match counts only if its cost is below this fraction of the best cost at other disparities "
+       "(seed 002 sec. III-D: uniqueness constraint).",
+       g, {}},
+      {"region_disparity.unknown_evidence", "Unknown region evidence", "", ParamType::Double, 0.5, 0, 1, 0.05,
+       "Evidence given to regions that could not be classified.", g, {}},
+      {"region_disparity.scale", "Working scale", "", ParamType::Double, 0.5, 0.25, 1, 0.25,
+       "Segmentation and matching run at this fraction of the camera's size (seed 002 used 320x240).", g, {}},
+  };
+  for (auto& p : pairParamSpecs("region_disparity", g)) s.push_back(p);
+  for (auto& p : refineParamSpecs("region_disparity", g, Refinement::Planar)) s.push_back(p);
+  return s;
+}
+
+bool RegionDisparityDetector::matchBorderPixel(int u, int v, const cv::Vec2f& dir, const MatchParams& mp,
+                                               float& disp) const {
+  // Seed 002 sec. III-D: MAD(dx, dy) = 1/25 sum_B w |pi(u,v) - pi'(u+dx, v+dy)|,
+  // w = 2 on border pixels of pi, 1 elsewhere; (dx, dy) along the epipolar line.
+  const cv::Mat& cur = pair_.currentGray();
+  int a[25], wgt[25];
+  for (int j = -2, k = 0; j <= 2; ++j) {
+    const uchar* cr = cur.ptr<uchar>(v + j);
+    const uchar* br = seg_.border.ptr<uchar>(v + j);
+    for (int i = -2; i <= 2; ++i, ++k) {
+      a[k] = cr[u + i];
+      wgt[k] = br[u + i] ? 2 : 1;
+    }
+  }
+  const int n = 2 * mp.search + 1;
+  float* cost = const_cast<float*>(costs_.data());
+  const int wcols = warped_.cols, wrows = warped_.rows;
+  int best = -1;
+  for (int si = 0; si < n; ++si) {
+    const int s = si - mp.search;
+    const int du = static_cast<int>(std::lround(s * dir[0])), dv = static_cast<int>(std::lround(s * dir[1]));
+    const int uu = u + du, vv = v + dv;
+    if (uu < 2 || vv < 2 || uu >= wcols - 2 || vv >= wrows - 2) {
+      cost[si] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    int sum = 0;
+    for (int j = -2, k = 0; j <= 2; ++j) {
+      const uchar* wr = warped_.ptr<uchar>(vv + j) + uu;
+      for (int i = -2; i <= 2; ++i, ++k) sum += wgt[k] * std::abs(a[k] - wr[i]);
+    }
+    cost[si] = static_cast<float>(sum) / 25.0f;
+    if (best < 0 || cost[si] < cost[best]) best = si;
+  }
+  if (best < 0 || cost[best] > mp.maxCost) return false;
+  float second = std::numeric_limits<float>::infinity();
+  for (int si = 0; si < n; ++si)
+    if (std::abs(si - best) > 1) second = std::min(second, cost[si]);
+  if (std::isfinite(second) && !(cost[best] < mp.uniqueness * second)) return false;  // not unique
+  float sub = static_cast<float>(best - mp.search);
+  if (best > 0 && best + 1 < n && std::isfinite(cost[best - 1]) && std::isfinite(cost[best + 1])) {
+    const float c0 = cost[best - 1], c1 = cost[best], c2 = cost[best + 1];
+    const float den = c0 - 2 * c1 + c2;
+    if (den > 1e-6f) sub += 0.5f * (c0 - c2) / den;  // parabola through the three costs
+  }
+  disp = std::abs(sub);
+  return true;
+}
+
+void RegionDisparityDetector::classify(const ParamValues& p, int minMatches, double d_px_full) {
+  // Seed 002 eq. 4: mean over the region's border pixels of ||x'' - H x'|| vs D.
+  const double s = pair_.maps().scale();
+  const float unknown = static_cast<float>(p.get("region_disparity.unknown_evidence"));
+  class_.assign(static_cast<size_t>(seg_.count), RegionClass::Unknown);
+  meanDisp_.assign(static_cast<size_t>(seg_.count), std::numeric_limits<float>::quiet_NaN());
+  for (int r = 0; r < seg_.count; ++r) {
+    const size_t k = static_cast<size_t>(r);
+    if (matched_[k] < minMatches) continue;
+    const float mean = sumDisp_[k] / static_cast<float>(matched_[k]) / static_cast<float>(s);
+    meanDisp_[k] = mean;
+    class_[k] = mean > d_px_full ? RegionClass::Obstacle : RegionClass::Floor;
+  }
+  sumDisp_.resize(static_cast<size_t>(seg_.count));  // reuse as the per-region evidence value
+  for (int r = 0; r < seg_.count; ++r) {
+    const RegionClass c = class_[static_cast<size_t>(r)];
+    sumDisp_[static_cast<size_t>(r)] = c == RegionClass::Obstacle ? 1.0f : c == RegionClass::Floor ? 0.0f : unknown;
+  }
+}
+
+void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
+  const ParamValues& p = *in.params;
+  out.diagnostics.clear();
+  const cv::Size full = in.frame ? in.frame->image.size() : cv::Size();
+  last_ = pair_.prepare(in, PairParams::read(p, "region_disparity"), RefineParams::read(p, "region_disparity"),
+                        p.get("region_disparity.scale"), true);
+  last_.addDiagnostics(out.diagnostics);
+  out.map.create(full);
+  if (last_.status != PairStatus::Ok) {
+    out.map.setTo(0);  // neutral: never a false obstacle without a pair
+    seg_.count = 0;
+    class_.clear();
+    pair_.commit();
+    return;
+  }
+  const double scale = pair_.maps().scale();
+  segmenter_.segment(pair_.currentImage(), p.get("region_disparity.colour_threshold"), seg_);
+  const BufferedFrame& ref = pair_.reference(last_);
+  cv::warpPerspective(ref.gray, warped_, cv::Mat(last_.H), pair_.currentGray().size(), cv::INTER_LINEAR,
+                      cv::BORDER_REPLICATE);
+  pair_.validRegion(in.ground->camera(), last_.H, valid_);
+
+  MatchParams mp;
+  mp.search = std::max(1, static_cast<int>(std::lround(p.getInt("region_disparity.search_px") * scale)));
+  mp.uniqueness = static_cast<float>(p.get("region_disparity.uniqueness"));
+  costs_.resize(static_cast<size_t>(2 * mp.search + 1));
+  const int samples = p.getInt("region_disparity.samples_per_region");
+  const size_t nreg = static_cast<size_t>(seg_.count);
+  step_.resize(nreg);
+  for (size_t r = 0; r < nreg; ++r) step_[r] = std::max(1, (seg_.borderCount[r] + samples - 1) / samples);
+  seen_.assign(nreg, 0);
+  matched_.assign(nreg, 0);
+  sumDisp_.assign(nreg, 0.0f);
+  int attempts = 0, matches = 0;
+  const int w = seg_.labels.cols, h = seg_.labels.rows;
+  for (int v = 2; v < h - 2; ++v) {
+    const uchar* b = seg_.border.ptr<uchar>(v);
+    const uchar* ok = valid_.ptr<uchar>(v);
+    const int* lab = seg_.labels.ptr<int>(v);
+    for (int u = 2; u < w - 2; ++u) {
+      if (!b[u] || !ok[u]) continue;
+      const size_t l = static_cast<size_t>(lab[u]);
+      if (seen_[l]++ % step_[l] != 0) continue;
+      ++attempts;
+      float d = 0;
+      if (matchBorderPixel(u, v, epipolarDirection(last_.epipole, u, v), mp, d)) {
+        ++matches;
+        ++matched_[l];
+        sumDisp_[l] += d;
+      }
+    }
+  }
+  classify(p, p.getInt("region_disparity.min_matches"), p.get("region_disparity.disparity_threshold_px"));
+  evidenceWork_.create(h, w);
+  int nObs = 0, nFloor = 0;
+  for (int r = 0; r < seg_.count; ++r) {
+    nObs += class_[static_cast<size_t>(r)] == RegionClass::Obstacle;
+    nFloor += class_[static_cast<size_t>(r)] == RegionClass::Floor;
+  }
+  for (int v = 0; v < h; ++v) {
+    const int* lab = seg_.labels.ptr<int>(v);
+    float* e = evidenceWork_.ptr<float>(v);
+    for (int u = 0; u < w; ++u) e[u] = sumDisp_[static_cast<size_t>(lab[u])];
+  }
+  pair_.maps().toCamera(evidenceWork_, out.map, cv::INTER_NEAREST);
+  out.diagnostics["regions"] = seg_.count;
+  out.diagnostics["obstacle_regions"] = nObs;
+  out.diagnostics["floor_regions"] = nFloor;
+  out.diagnostics["unknown_regions"] = seg_.count - nObs - nFloor;
+  out.diagnostics["border_samples"] = attempts;
+  out.diagnostics["border_matches"] = matches;
+  pair_.commit();
+}
+
+}  // namespace sightline

@@ -1,0 +1,98 @@
+#include "sightline/perception/two_frame/region_segmentation.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace sightline::two_frame {
+
+int RegionSegmenter::find(int i) {
+  while (parent_[static_cast<size_t>(i)] != i) {
+    const size_t k = static_cast<size_t>(i);
+    parent_[k] = parent_[static_cast<size_t>(parent_[k])];  // path halving
+    i = parent_[k];
+  }
+  return i;
+}
+
+void RegionSegmenter::segment(const cv::Mat& bgr, double E, Segmentation& out) {
+  if (bgr.type() != CV_8UC3) throw std::invalid_argument("RegionSegmenter::segment: needs an 8-bit BGR image");
+  const int w = bgr.cols, h = bgr.rows;
+  const size_t n = static_cast<size_t>(w) * static_cast<size_t>(h);
+  parent_.resize(n);
+  n_.assign(n, 1);
+  sum_.resize(3 * n);
+  const float e = static_cast<float>(E);
+  // First scan (seed 002 sec. III-C steps 1-3): each pixel is a region; merge
+  // it with the region of its left and upper neighbour when eq. 11 holds.
+  auto tryMerge = [&](int a, int b) {
+    int ra = find(a), rb = find(b);
+    if (ra == rb) return;
+    const float* sa = &sum_[3 * static_cast<size_t>(ra)];
+    const float* sb = &sum_[3 * static_cast<size_t>(rb)];
+    const float ia = 1.0f / static_cast<float>(n_[static_cast<size_t>(ra)]);
+    const float ib = 1.0f / static_cast<float>(n_[static_cast<size_t>(rb)]);
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(sa[c] * ia - sb[c] * ib) >= e) return;  // eq. 11 fails
+    if (n_[static_cast<size_t>(ra)] < n_[static_cast<size_t>(rb)]) std::swap(ra, rb);
+    parent_[static_cast<size_t>(rb)] = ra;
+    n_[static_cast<size_t>(ra)] += n_[static_cast<size_t>(rb)];
+    float* d = &sum_[3 * static_cast<size_t>(ra)];
+    const float* s = &sum_[3 * static_cast<size_t>(rb)];
+    d[0] += s[0];
+    d[1] += s[1];
+    d[2] += s[2];
+  };
+  for (int v = 0; v < h; ++v) {
+    const uchar* row = bgr.ptr<uchar>(v);
+    for (int u = 0; u < w; ++u) {
+      const int i = v * w + u;
+      parent_[static_cast<size_t>(i)] = i;
+      float* s = &sum_[3 * static_cast<size_t>(i)];
+      s[0] = row[3 * u];
+      s[1] = row[3 * u + 1];
+      s[2] = row[3 * u + 2];
+      if (u > 0) tryMerge(i - 1, i);
+      if (v > 0) tryMerge(i - w, i);
+    }
+  }
+  // Second scan (step 4): compact labels, region means, border pixels.
+  out.labels.create(h, w);
+  out.border.create(h, w);
+  compact_.assign(n, -1);
+  out.meanBgr.clear();
+  out.area.clear();
+  out.borderCount.clear();
+  int count = 0;
+  for (int v = 0; v < h; ++v) {
+    int* lab = out.labels.ptr<int>(v);
+    for (int u = 0; u < w; ++u) {
+      const int r = find(v * w + u);
+      int& c = compact_[static_cast<size_t>(r)];
+      if (c < 0) {
+        c = count++;
+        const float inv = 1.0f / static_cast<float>(n_[static_cast<size_t>(r)]);
+        const float* s = &sum_[3 * static_cast<size_t>(r)];
+        out.meanBgr.emplace_back(s[0] * inv, s[1] * inv, s[2] * inv);
+        out.area.push_back(n_[static_cast<size_t>(r)]);
+        out.borderCount.push_back(0);
+      }
+      lab[u] = c;
+    }
+  }
+  out.count = count;
+  for (int v = 0; v < h; ++v) {
+    const int* lab = out.labels.ptr<int>(v);
+    const int* up = v > 0 ? out.labels.ptr<int>(v - 1) : nullptr;
+    const int* dn = v + 1 < h ? out.labels.ptr<int>(v + 1) : nullptr;
+    uchar* b = out.border.ptr<uchar>(v);
+    for (int u = 0; u < w; ++u) {
+      const int l = lab[u];
+      const bool edge = (u > 0 && lab[u - 1] != l) || (u + 1 < w && lab[u + 1] != l) || (up && up[u] != l) ||
+                        (dn && dn[u] != l);
+      b[u] = edge ? 255 : 0;
+      if (edge) ++out.borderCount[static_cast<size_t>(l)];
+    }
+  }
+}
+
+}  // namespace sightline::two_frame
