@@ -54,28 +54,45 @@ struct Scene {
   std::vector<BoxObj> boxes;
 };
 
-// Renders BGR and a label mask (255 = obstacle pixel) from robot pose `pose`.
-inline void render(const Scene& sc, const CameraModel& cam, const Pose2D& pose, cv::Mat3b& img, cv::Mat1b& label,
-                   double noise = 1.5, int seed = 1) {
+// Robot-frame rays of every pixel, computed once per camera (the iterative
+// undistortion is the expensive part of rendering).
+inline const std::vector<Eigen::Vector3d>& raysOf(const CameraModel& cam) {
+  static CameraModel cached;
+  static std::vector<Eigen::Vector3d> rays;
+  if (rays.empty() || !(cached == cam)) {
+    cached = cam;
+    rays.resize(static_cast<size_t>(cam.width) * static_cast<size_t>(cam.height));
+    for (int v = 0; v < cam.height; ++v)
+      for (int u = 0; u < cam.width; ++u)
+        rays[static_cast<size_t>(v * cam.width + u)] = cam.rayInRobot({static_cast<double>(u), static_cast<double>(v)});
+  }
+  return rays;
+}
+
+constexpr uchar kLabelFloor = 0, kLabelBackground = 100, kLabelBox = 255;
+
+// Point-sampled BGR (float) and label image (kLabel*) from robot pose `pose`.
+inline void renderSamples(const Scene& sc, const CameraModel& cam, const Pose2D& pose, cv::Mat3f& img,
+                          cv::Mat1b& label) {
   img.create(cam.height, cam.width);
   label.create(cam.height, cam.width);
+  const auto& rays = raysOf(cam);
   const Eigen::Vector3d c = cam.positionInRobot();
   const double cs = std::cos(pose.theta_rad), sn = std::sin(pose.theta_rad);
   const Eigen::Vector3d o(pose.x_m + cs * c.x() - sn * c.y(), pose.y_m + sn * c.x() + cs * c.y(), c.z());
-  cv::RNG rng(static_cast<uint64_t>(seed));
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
-      const Eigen::Vector3d rr = cam.rayInRobot({static_cast<double>(u), static_cast<double>(v)});
+      const Eigen::Vector3d& rr = rays[static_cast<size_t>(v * cam.width + u)];
       const Eigen::Vector3d d(cs * rr.x() - sn * rr.y(), sn * rr.x() + cs * rr.y(), rr.z());
       double tBest = 1e9;
       cv::Vec3d col(200, 200, 200);  // background (far wall)
-      bool obstacle = true;
+      uchar lab = kLabelBackground;
       if (d.z() < -1e-9) {
         const double t = -o.z() / d.z();
         if (t < tBest && t < 30) {
           tBest = t;
           col = sc.floor.at(o.x() + t * d.x(), o.y() + t * d.y());
-          obstacle = false;
+          lab = kLabelFloor;
         }
       }
       for (const auto& b : sc.boxes) {
@@ -96,17 +113,41 @@ inline void render(const Scene& sc, const CameraModel& cam, const Pose2D& pose, 
         }
         if (miss || t0 <= 0 || t0 >= tBest) continue;
         tBest = t0;
-        obstacle = true;
+        lab = kLabelBox;
         const Eigen::Vector3d p = o + t0 * d;
         const double shade = axis == 2 ? 1.0 : axis == 0 ? 0.92 : 0.85;
         // A floor-like box wears the floor texture (its faces map to floor coordinates).
         col = b.floorLike ? sc.floor.at(p.x() + (axis == 0 ? p.z() : 0), p.y() + (axis == 1 ? p.z() : 0))
                           : b.colour * shade;
       }
-      for (int k = 0; k < 3; ++k)
-        img(v, u)[k] = cv::saturate_cast<uchar>(col[k] + (noise > 0 ? rng.gaussian(noise) : 0.0));
-      label(v, u) = obstacle ? 255 : 0;
+      img(v, u) = cv::Vec3f(static_cast<float>(col[0]), static_cast<float>(col[1]), static_cast<float>(col[2]));
+      label(v, u) = lab;
     }
+}
+
+// A camera image: 2x2 supersampled (a real sensor integrates over the pixel;
+// point sampling aliases thin grout lines), plus Gaussian sensor noise.
+inline void render(const Scene& sc, const CameraModel& cam, const Pose2D& pose, cv::Mat3b& img, cv::Mat1b& label,
+                   double noise = 1.5, int seed = 1) {
+  CameraModel hi = cam;
+  hi.width *= 2;
+  hi.height *= 2;
+  hi.fx *= 2;
+  hi.fy *= 2;
+  hi.cx = 2 * cam.cx + 0.5;
+  hi.cy = 2 * cam.cy + 0.5;
+  cv::Mat3f samples, small;
+  cv::Mat1b labHi;
+  renderSamples(sc, hi, pose, samples, labHi);
+  cv::resize(samples, small, cv::Size(cam.width, cam.height), 0, 0, cv::INTER_AREA);
+  cv::resize(labHi, label, cv::Size(cam.width, cam.height), 0, 0, cv::INTER_NEAREST);
+  if (noise > 0) {
+    cv::Mat3f n(small.size());
+    cv::RNG rng(static_cast<uint64_t>(seed));
+    rng.fill(n, cv::RNG::NORMAL, 0, noise);
+    small += n;
+  }
+  small.convertTo(img, CV_8UC3);
 }
 
 inline CameraModel camera(int w = 320, int h = 240, bool distortion = true) {

@@ -25,7 +25,8 @@ std::vector<ParamSpec> RegionDisparityDetector::params() {
        0.1, "D of seed 002 eq. 4: a region whose mean border disparity exceeds this is an obstacle (camera pixels).",
        g, {}},
       {"region_disparity.search_px", "Epipolar search range", "px", ParamType::Int, 16, 2, 64, 1,
-       "Block matching searches this far each way along the epipolar line (camera pixels).", g, {}},
+       "Block matching searches this far along the epipolar line, in the direction points above the floor are "
+       "displaced (camera pixels).", g, {}},
       {"region_disparity.samples_per_region", "Border samples per region", "", ParamType::Int, 48, 4, 1000, 4,
        "At most this many border pixels of a region are matched (evenly spaced along the border).", g, {}},
       {"region_disparity.min_matches", "Minimum matches", "", ParamType::Int, 3, 1, 100, 1,
@@ -34,10 +35,23 @@ std::vector<ParamSpec> RegionDisparityDetector::params() {
        "A match counts only if its cost is below this fraction of the best cost at other disparities "
        "(seed 002 sec. III-D: uniqueness constraint).",
        g, {}},
+      {"region_disparity.uniqueness_margin", "Uniqueness margin", "levels", ParamType::Double, 3, 0, 50, 0.5,
+       "...and by at least this many grey levels (weighted MAD); rejects matches along edges parallel to the "
+       "epipolar line.",
+       g, {}},
+      {"region_disparity.cell_px", "Classification cell", "px", ParamType::Int, 32, 0, 512, 8,
+       "Regions are classified separately in each cell of this size (working pixels) where the cell holds enough "
+       "of the region's border matches, so that one region spanning floor and obstacle is split; 0 = whole "
+       "regions as in seed 002.",
+       g, {}},
+      {"region_disparity.cell_min_matches", "Matches per cell", "", ParamType::Int, 8, 1, 200, 1,
+       "A region's part in one cell is classified on its own only with at least this many matches.", g, {}},
       {"region_disparity.unknown_evidence", "Unknown region evidence", "", ParamType::Double, 0.5, 0, 1, 0.05,
        "Evidence given to regions that could not be classified.", g, {}},
-      {"region_disparity.scale", "Working scale", "", ParamType::Double, 0.5, 0.25, 1, 0.25,
-       "Segmentation and matching run at this fraction of the camera's size (seed 002 used 320x240).", g, {}},
+      {"region_disparity.working_width_px", "Working width", "px", ParamType::Int, 320, 80, 1920, 16,
+       "Images wider than this are processed at this width (undistortion and scaling in one remap; seed 002 "
+       "worked at 320x240).",
+       g, {}},
   };
   for (auto& p : pairParamSpecs("region_disparity", g)) s.push_back(p);
   for (auto& p : refineParamSpecs("region_disparity", g, Refinement::Planar)) s.push_back(p);
@@ -58,12 +72,16 @@ bool RegionDisparityDetector::matchBorderPixel(int u, int v, const cv::Vec2f& di
       wgt[k] = br[u + i] ? 2 : 1;
     }
   }
-  const int n = 2 * mp.search + 1;
+  // Points above the floor appear in the warped reference displaced from the
+  // pixel along +dir (x_c = H x_r + gamma e with gamma > 0 on the camera's side
+  // of the floor plane), so the search covers [-back, search] steps along dir:
+  // one-sided, which halves the room for mismatches on periodic texture.
+  const int n = mp.search + mp.back + 1;
   float* cost = const_cast<float*>(costs_.data());
   const int wcols = warped_.cols, wrows = warped_.rows;
   int best = -1;
   for (int si = 0; si < n; ++si) {
-    const int s = si - mp.search;
+    const int s = si - mp.back;
     const int du = static_cast<int>(std::lround(s * dir[0])), dv = static_cast<int>(std::lround(s * dir[1]));
     const int uu = u + du, vv = v + dv;
     if (uu < 2 || vv < 2 || uu >= wcols - 2 || vv >= wrows - 2) {
@@ -82,35 +100,69 @@ bool RegionDisparityDetector::matchBorderPixel(int u, int v, const cv::Vec2f& di
   float second = std::numeric_limits<float>::infinity();
   for (int si = 0; si < n; ++si)
     if (std::abs(si - best) > 1) second = std::min(second, cost[si]);
-  if (std::isfinite(second) && !(cost[best] < mp.uniqueness * second)) return false;  // not unique
-  float sub = static_cast<float>(best - mp.search);
+  // Uniqueness (seed 002 sec. III-D): the best cost must stand out from every
+  // cost at least two steps away, by a ratio and by an absolute margin; a
+  // flat cost curve (an edge along the epipolar line: the aperture problem) fails.
+  if (!std::isfinite(second) || !(cost[best] < mp.uniqueness * second) || second - cost[best] < mp.margin)
+    return false;
+  float sub = static_cast<float>(best - mp.back);
   if (best > 0 && best + 1 < n && std::isfinite(cost[best - 1]) && std::isfinite(cost[best + 1])) {
     const float c0 = cost[best - 1], c1 = cost[best], c2 = cost[best + 1];
     const float den = c0 - 2 * c1 + c2;
     if (den > 1e-6f) sub += 0.5f * (c0 - c2) / den;  // parabola through the three costs
   }
-  disp = std::abs(sub);
+  disp = sub;  // signed: floor noise averages out in the region mean
   return true;
 }
 
 void RegionDisparityDetector::classify(const ParamValues& p, int minMatches, double d_px_full) {
   // Seed 002 eq. 4: mean over the region's border pixels of ||x'' - H x'|| vs D.
-  const double s = pair_.maps().scale();
+  const float s = static_cast<float>(pair_.maps().scale());
   const float unknown = static_cast<float>(p.get("region_disparity.unknown_evidence"));
-  class_.assign(static_cast<size_t>(seg_.count), RegionClass::Unknown);
-  meanDisp_.assign(static_cast<size_t>(seg_.count), std::numeric_limits<float>::quiet_NaN());
-  for (int r = 0; r < seg_.count; ++r) {
-    const size_t k = static_cast<size_t>(r);
+  const auto value = [&](RegionClass c) {
+    return c == RegionClass::Obstacle ? 1.0f : c == RegionClass::Floor ? 0.0f : unknown;
+  };
+  const size_t nreg = static_cast<size_t>(seg_.count);
+  const int cellMin = p.getInt("region_disparity.cell_min_matches");
+  class_.assign(nreg, RegionClass::Unknown);
+  meanDisp_.assign(nreg, std::numeric_limits<float>::quiet_NaN());
+  for (size_t k = 0; k < nreg; ++k) {
     if (matched_[k] < minMatches) continue;
-    const float mean = sumDisp_[k] / static_cast<float>(matched_[k]) / static_cast<float>(s);
+    const float mean = sumDisp_[k] / static_cast<float>(matched_[k]) / s;
     meanDisp_[k] = mean;
     class_[k] = mean > d_px_full ? RegionClass::Obstacle : RegionClass::Floor;
   }
-  sumDisp_.resize(static_cast<size_t>(seg_.count));  // reuse as the per-region evidence value
-  for (int r = 0; r < seg_.count; ++r) {
-    const RegionClass c = class_[static_cast<size_t>(r)];
-    sumDisp_[static_cast<size_t>(r)] = c == RegionClass::Obstacle ? 1.0f : c == RegionClass::Floor ? 0.0f : unknown;
+  // Per region and cell: its own class where the cell holds enough matches of
+  // the region's border, else the region's.
+  cellValue_.resize(cellSum_.size());
+  for (size_t k = 0; k < nreg; ++k)
+    for (size_t c = 0; c < ncells_; ++c) {
+      const size_t i = k * ncells_ + c;
+      RegionClass rc = class_[k];
+      if (cellMatched_[i] >= std::max(minMatches, cellMin))
+        rc = cellSum_[i] / static_cast<float>(cellMatched_[i]) / s > d_px_full ? RegionClass::Obstacle
+                                                                                : RegionClass::Floor;
+      cellValue_[i] = value(rc);
+    }
+}
+
+void RegionDisparityDetector::setupCells(int w, int h, int cellPx) {
+  // Regions are classified per cell of the image (an extension of seed 002):
+  // one region can span floor and obstacle (a grout network running up a box
+  // painted like the floor), and the mean of eq. 4 over the whole region would
+  // then decide for both.
+  const size_t nreg = static_cast<size_t>(seg_.count);
+  cellPx_ = cellPx;
+  if (cellPx <= 0) {
+    ncx_ = 1;
+    ncells_ = 1;
+  } else {
+    ncx_ = (w + cellPx - 1) / cellPx;
+    ncells_ = static_cast<size_t>(ncx_) * static_cast<size_t>((h + cellPx - 1) / cellPx);
+    if (nreg * ncells_ > 4000000) ncells_ = 1, ncx_ = 1, cellPx_ = 0;  // pathological segmentations
   }
+  cellSum_.assign(nreg * ncells_, 0.0f);
+  cellMatched_.assign(nreg * ncells_, 0);
 }
 
 void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
@@ -118,7 +170,7 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
   out.diagnostics.clear();
   const cv::Size full = in.frame ? in.frame->image.size() : cv::Size();
   last_ = pair_.prepare(in, PairParams::read(p, "region_disparity"), RefineParams::read(p, "region_disparity"),
-                        p.get("region_disparity.scale"), true);
+                        workingScale(full.width, p.getInt("region_disparity.working_width_px")), true);
   last_.addDiagnostics(out.diagnostics);
   out.map.create(full);
   if (last_.status != PairStatus::Ok) {
@@ -138,16 +190,23 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
   MatchParams mp;
   mp.search = std::max(1, static_cast<int>(std::lround(p.getInt("region_disparity.search_px") * scale)));
   mp.uniqueness = static_cast<float>(p.get("region_disparity.uniqueness"));
-  costs_.resize(static_cast<size_t>(2 * mp.search + 1));
+  mp.margin = static_cast<float>(p.get("region_disparity.uniqueness_margin"));
+  costs_.resize(static_cast<size_t>(mp.search + mp.back + 1));
   const int samples = p.getInt("region_disparity.samples_per_region");
   const size_t nreg = static_cast<size_t>(seg_.count);
+  const int w = seg_.labels.cols, h = seg_.labels.rows;
+  setupCells(w, h, p.getInt("region_disparity.cell_px"));
+  const double cellArea = cellPx_ > 0 ? static_cast<double>(cellPx_) * cellPx_ : static_cast<double>(w) * h;
   step_.resize(nreg);
-  for (size_t r = 0; r < nreg; ++r) step_[r] = std::max(1, (seg_.borderCount[r] + samples - 1) / samples);
+  for (size_t r = 0; r < nreg; ++r) {
+    // `samples` per region, and as many again per cell the region covers.
+    const int want = samples * std::max(1, static_cast<int>(seg_.area[r] / cellArea));
+    step_[r] = std::max(1, (seg_.borderCount[r] + want - 1) / want);
+  }
   seen_.assign(nreg, 0);
   matched_.assign(nreg, 0);
   sumDisp_.assign(nreg, 0.0f);
   int attempts = 0, matches = 0;
-  const int w = seg_.labels.cols, h = seg_.labels.rows;
   for (int v = 2; v < h - 2; ++v) {
     const uchar* b = seg_.border.ptr<uchar>(v);
     const uchar* ok = valid_.ptr<uchar>(v);
@@ -162,6 +221,9 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
         ++matches;
         ++matched_[l];
         sumDisp_[l] += d;
+        const size_t cell = cellPx_ > 0 ? static_cast<size_t>((v / cellPx_) * ncx_ + u / cellPx_) : 0;
+        ++cellMatched_[l * ncells_ + cell];
+        cellSum_[l * ncells_ + cell] += d;
       }
     }
   }
@@ -175,7 +237,11 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
   for (int v = 0; v < h; ++v) {
     const int* lab = seg_.labels.ptr<int>(v);
     float* e = evidenceWork_.ptr<float>(v);
-    for (int u = 0; u < w; ++u) e[u] = sumDisp_[static_cast<size_t>(lab[u])];
+    const size_t rowCell = cellPx_ > 0 ? static_cast<size_t>((v / cellPx_) * ncx_) : 0;
+    for (int u = 0; u < w; ++u) {
+      const size_t cell = cellPx_ > 0 ? rowCell + static_cast<size_t>(u / cellPx_) : 0;
+      e[u] = cellValue_[static_cast<size_t>(lab[u]) * ncells_ + cell];
+    }
   }
   pair_.maps().toCamera(evidenceWork_, out.map, cv::INTER_NEAREST);
   out.diagnostics["regions"] = seg_.count;

@@ -23,8 +23,10 @@ std::vector<ParamSpec> WarpSubtractDetector::params() {
        "Box blur of both images before the difference (1 = none): tolerates sub-pixel misregistration on "
        "textured floors.",
        g, {}},
-      {"warp_subtract.scale", "Working scale", "", ParamType::Double, 0.5, 0.25, 1, 0.25,
-       "The images are compared at this fraction of the camera's size.", g, {}},
+      {"warp_subtract.working_width_px", "Working width", "px", ParamType::Int, 320, 80, 1920, 16,
+       "Images wider than this are processed at this width (undistortion and scaling in one remap; seed 002 "
+       "worked at 320x240).",
+       g, {}},
   };
   for (auto& p : pairParamSpecs("warp_subtract", g)) s.push_back(p);
   for (auto& p : refineParamSpecs("warp_subtract", g, Refinement::Off)) s.push_back(p);
@@ -37,7 +39,7 @@ void WarpSubtractDetector::detect(const DetectorInput& in, Evidence& out) {
   const cv::Size full = in.frame ? in.frame->image.size() : cv::Size();
   const bool colour = p.getBool("warp_subtract.colour");
   last_ = pair_.prepare(in, PairParams::read(p, "warp_subtract"), RefineParams::read(p, "warp_subtract"),
-                        p.get("warp_subtract.scale"), colour);
+                        workingScale(full.width, p.getInt("warp_subtract.working_width_px")), colour);
   last_.addDiagnostics(out.diagnostics);
   out.map.create(full);
   if (last_.status != PairStatus::Ok) {

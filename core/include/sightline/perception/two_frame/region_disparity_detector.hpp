@@ -33,15 +33,20 @@ class RegionDisparityDetector final : public Detector {
   const std::vector<RegionClass>& classes() const { return class_; }
   const std::vector<float>& meanDisparity_px() const { return meanDisp_; }  // full-resolution px, NaN if none
   const two_frame::PairResult& lastPair() const { return last_; }
+  const two_frame::TwoFramePair& pair() const { return pair_; }
+  const cv::Mat& warpedReference() const { return warped_; }  // grey reference warped by H, working pixels
 
  private:
   struct MatchParams {
-    int search = 8;           // working px each side
+    int search = 8;           // working px along +dir
+    int back = 2;             // working px along -dir (noise, H error)
     float uniqueness = 0.9f;  // best < uniqueness * second best
     float maxCost = 40.0f;    // grey levels
+    float margin = 3.0f;      // grey levels
   };
   bool matchBorderPixel(int u, int v, const cv::Vec2f& dir, const MatchParams& mp, float& disp) const;
   void classify(const ParamValues& p, int minMatches, double d_px_full);
+  void setupCells(int w, int h, int cellPx);
 
   two_frame::TwoFramePair pair_;
   two_frame::PairResult last_;
@@ -54,6 +59,10 @@ class RegionDisparityDetector final : public Detector {
   std::vector<float> meanDisp_, sumDisp_;
   std::vector<int> matched_, seen_, step_;
   std::vector<float> costs_;
+  int cellPx_ = 0, ncx_ = 1;
+  size_t ncells_ = 1;
+  std::vector<float> cellSum_, cellValue_;
+  std::vector<int> cellMatched_;
 };
 
 }  // namespace sightline

@@ -22,6 +22,11 @@
 
 namespace sightline::two_frame {
 
+// Working scale for a camera `width` px wide processed at most `workingWidth` px wide.
+inline double workingScale(int width, int workingWidth) {
+  return width <= workingWidth || width <= 0 ? 1.0 : static_cast<double>(workingWidth) / width;
+}
+
 enum class Refinement { Off = 0, Planar = 1 };
 
 struct RefineParams {
