@@ -1,6 +1,7 @@
 #include "sightline/perception/two_frame/region_segmentation.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace sightline::two_frame {
@@ -21,23 +22,26 @@ void RegionSegmenter::segment(const cv::Mat& bgr, double E, Segmentation& out) {
   parent_.resize(n);
   n_.assign(n, 1);
   sum_.resize(3 * n);
-  const float e = static_cast<float>(E);
+  // Eq. 11 without divisions: |sa/na - sb/nb| < E  <=>  16 |sa nb - sb na| < 16E na nb.
+  const std::int64_t e16 = std::llround(E * 16.0);
   // First scan (seed 002 sec. III-C steps 1-3): each pixel is a region; merge
   // it with the region of its left and upper neighbour when eq. 11 holds.
   auto tryMerge = [&](int a, int b) {
     int ra = find(a), rb = find(b);
     if (ra == rb) return;
-    const float* sa = &sum_[3 * static_cast<size_t>(ra)];
-    const float* sb = &sum_[3 * static_cast<size_t>(rb)];
-    const float ia = 1.0f / static_cast<float>(n_[static_cast<size_t>(ra)]);
-    const float ib = 1.0f / static_cast<float>(n_[static_cast<size_t>(rb)]);
-    for (int c = 0; c < 3; ++c)
-      if (std::abs(sa[c] * ia - sb[c] * ib) >= e) return;  // eq. 11 fails
-    if (n_[static_cast<size_t>(ra)] < n_[static_cast<size_t>(rb)]) std::swap(ra, rb);
+    const std::int32_t* sa = &sum_[3 * static_cast<size_t>(ra)];
+    const std::int32_t* sb = &sum_[3 * static_cast<size_t>(rb)];
+    const std::int64_t na = n_[static_cast<size_t>(ra)], nb = n_[static_cast<size_t>(rb)];
+    const std::int64_t lim = e16 * na * nb;
+    for (int c = 0; c < 3; ++c) {
+      const std::int64_t d = static_cast<std::int64_t>(sa[c]) * nb - static_cast<std::int64_t>(sb[c]) * na;
+      if (16 * (d < 0 ? -d : d) >= lim) return;  // eq. 11 fails
+    }
+    if (na < nb) std::swap(ra, rb);
     parent_[static_cast<size_t>(rb)] = ra;
-    n_[static_cast<size_t>(ra)] += n_[static_cast<size_t>(rb)];
-    float* d = &sum_[3 * static_cast<size_t>(ra)];
-    const float* s = &sum_[3 * static_cast<size_t>(rb)];
+    n_[static_cast<size_t>(ra)] = static_cast<int>(na + nb);
+    std::int32_t* d = &sum_[3 * static_cast<size_t>(ra)];
+    const std::int32_t* s = &sum_[3 * static_cast<size_t>(rb)];
     d[0] += s[0];
     d[1] += s[1];
     d[2] += s[2];
@@ -47,7 +51,7 @@ void RegionSegmenter::segment(const cv::Mat& bgr, double E, Segmentation& out) {
     for (int u = 0; u < w; ++u) {
       const int i = v * w + u;
       parent_[static_cast<size_t>(i)] = i;
-      float* s = &sum_[3 * static_cast<size_t>(i)];
+      std::int32_t* s = &sum_[3 * static_cast<size_t>(i)];
       s[0] = row[3 * u];
       s[1] = row[3 * u + 1];
       s[2] = row[3 * u + 2];
@@ -71,8 +75,9 @@ void RegionSegmenter::segment(const cv::Mat& bgr, double E, Segmentation& out) {
       if (c < 0) {
         c = count++;
         const float inv = 1.0f / static_cast<float>(n_[static_cast<size_t>(r)]);
-        const float* s = &sum_[3 * static_cast<size_t>(r)];
-        out.meanBgr.emplace_back(s[0] * inv, s[1] * inv, s[2] * inv);
+        const std::int32_t* s = &sum_[3 * static_cast<size_t>(r)];
+        out.meanBgr.emplace_back(static_cast<float>(s[0]) * inv, static_cast<float>(s[1]) * inv,
+                                 static_cast<float>(s[2]) * inv);
         out.area.push_back(n_[static_cast<size_t>(r)]);
         out.borderCount.push_back(0);
       }

@@ -5,6 +5,7 @@
 // three mean colours differ by less than E (eq. 11), updating the mean; the
 // second scan labels regions and marks border pixels (a 4-neighbour in another
 // region). Satisfies eqs. 9-10: the regions partition the image.
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -28,7 +29,7 @@ class RegionSegmenter {
  private:
   int find(int i);
   std::vector<int> parent_, n_, compact_;
-  std::vector<float> sum_;  // 3 per pixel-region
+  std::vector<std::int32_t> sum_;  // B, G, R sums per region root
 };
 
 }  // namespace sightline::two_frame
