@@ -5,12 +5,14 @@
 //   bench_seed002 --benchmark_filter=Accuracy  floor IoU / obstacle called floor
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/perception/two_frame/region_disparity_detector.hpp"
@@ -161,6 +163,15 @@ void accuracy(benchmark::State& state, const std::string& scenario, const std::s
           }
         }
     }
+  }
+  if (const char* dump = std::getenv("SEED002_DUMP")) {  // the last frame, for looking at
+    Evidence ev;
+    det->reset();
+    for (size_t i = 0; i < s.frames.size(); ++i) det->detect(input(s, i, *p.values), ev);
+    const std::string base = std::string(dump) + "/" + scenario + "_" + which;
+    cv::imwrite(base + "_evidence.png", ev.map * 255);
+    cv::imwrite(base + "_label.png", s.labels.back());
+    cv::imwrite(base + "_image.png", s.frames.back().image);
   }
   state.counters["floor_iou"] = uni > 0 ? inter / uni : 0;
   state.counters["obstacle_called_floor"] = obst > 0 ? obstFloor / obst : 0;

@@ -4,6 +4,7 @@
 // without a usable pair give neutral evidence.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 
@@ -184,5 +185,13 @@ TEST(Seed002RegionDisparity, RefinementAbsorbsOdometryNoise) {
   Outcome o = runSequence(det, rig, shadowFloor(), 7, 0.002, 0.3 * M_PI / 180);
   ASSERT_EQ(o.ev.diagnostics.at("pair_status"), 0);
   EXPECT_EQ(o.ev.diagnostics.at("refined"), 1);
-  EXPECT_LT(fractionAbove(o.ev.map, o.floorSeen, 0.75f), 0.03);
+  EXPECT_GT(o.ev.diagnostics.at("refine_correction_px"), 0.0);
+  const double refined = fractionAbove(o.ev.map, o.floorSeen, 0.75f);
+  EXPECT_LT(refined, 0.03);
+  rig.set("region_disparity.refine", 0);
+  det.reset();
+  o = runSequence(det, rig, shadowFloor(), 7, 0.002, 0.3 * M_PI / 180);
+  const double raw = fractionAbove(o.ev.map, o.floorSeen, 0.75f);
+  std::printf("[seed002] floor called obstacle with noisy odometry: %.3f refined, %.3f unrefined\n", refined, raw);
+  EXPECT_LE(refined, raw);
 }

@@ -39,6 +39,14 @@ std::vector<ParamSpec> RegionDisparityDetector::params() {
        "...and by at least this many grey levels (weighted MAD); rejects matches along edges parallel to the "
        "epipolar line.",
        g, {}},
+      {"region_disparity.statistic", "Region statistic", "", ParamType::Choice, 1, 0, 1, 1,
+       "mean: seed 002 eq. 4, mean border disparity > D. fraction: at least the obstacle fraction of the border "
+       "matches have disparity > D (the floor contact of an obstacle has zero disparity and dilutes the mean).",
+       g, {"mean", "fraction"}},
+      {"region_disparity.obstacle_fraction", "Obstacle fraction", "", ParamType::Double, 0.3, 0.01, 1, 0.01,
+       "With the fraction statistic: share of a region's border matches with disparity > D that makes it an "
+       "obstacle.",
+       g, {}},
       {"region_disparity.cell_px", "Classification cell", "px", ParamType::Int, 32, 0, 512, 8,
        "Regions are classified separately in each cell of this size (working pixels) where the cell holds enough "
        "of the region's border matches, so that one region spanning floor and obstacle is split; 0 = whole "
@@ -124,13 +132,22 @@ void RegionDisparityDetector::classify(const ParamValues& p, int minMatches, dou
   };
   const size_t nreg = static_cast<size_t>(seg_.count);
   const int cellMin = p.getInt("region_disparity.cell_min_matches");
+  // Seed 002 eq. 4 (statistic "mean"): mean border disparity > D. Statistic
+  // "fraction" (an extension): at least a share q of the border matches have
+  // disparity > D -- an obstacle's border includes its floor contact, where the
+  // disparity is zero, and the mean dilutes the rest.
+  const bool useMean = p.getInt("region_disparity.statistic") == 0;
+  const double q = p.get("region_disparity.obstacle_fraction");
+  const auto isObstacle = [&](float mean, int above, int matched) {
+    return useMean ? mean > d_px_full : above >= q * matched;
+  };
   class_.assign(nreg, RegionClass::Unknown);
   meanDisp_.assign(nreg, std::numeric_limits<float>::quiet_NaN());
   for (size_t k = 0; k < nreg; ++k) {
     if (matched_[k] < minMatches) continue;
     const float mean = sumDisp_[k] / static_cast<float>(matched_[k]) / s;
     meanDisp_[k] = mean;
-    class_[k] = mean > d_px_full ? RegionClass::Obstacle : RegionClass::Floor;
+    class_[k] = isObstacle(mean, above_[k], matched_[k]) ? RegionClass::Obstacle : RegionClass::Floor;
   }
   // Per region and cell: its own class where the cell holds enough matches of
   // the region's border, else the region's.
@@ -140,8 +157,9 @@ void RegionDisparityDetector::classify(const ParamValues& p, int minMatches, dou
       const size_t i = k * ncells_ + c;
       RegionClass rc = class_[k];
       if (cellMatched_[i] >= std::max(minMatches, cellMin))
-        rc = cellSum_[i] / static_cast<float>(cellMatched_[i]) / s > d_px_full ? RegionClass::Obstacle
-                                                                                : RegionClass::Floor;
+        rc = isObstacle(cellSum_[i] / static_cast<float>(cellMatched_[i]) / s, cellAbove_[i], cellMatched_[i])
+                 ? RegionClass::Obstacle
+                 : RegionClass::Floor;
       cellValue_[i] = value(rc);
     }
 }
@@ -163,6 +181,7 @@ void RegionDisparityDetector::setupCells(int w, int h, int cellPx) {
   }
   cellSum_.assign(nreg * ncells_, 0.0f);
   cellMatched_.assign(nreg * ncells_, 0);
+  cellAbove_.assign(nreg * ncells_, 0);
 }
 
 void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
@@ -206,6 +225,8 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
   seen_.assign(nreg, 0);
   matched_.assign(nreg, 0);
   sumDisp_.assign(nreg, 0.0f);
+  above_.assign(nreg, 0);
+  const float dWork = static_cast<float>(p.get("region_disparity.disparity_threshold_px") * scale);
   int attempts = 0, matches = 0;
   for (int v = 2; v < h - 2; ++v) {
     const uchar* b = seg_.border.ptr<uchar>(v);
@@ -221,9 +242,11 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
         ++matches;
         ++matched_[l];
         sumDisp_[l] += d;
+        above_[l] += d > dWork;
         const size_t cell = cellPx_ > 0 ? static_cast<size_t>((v / cellPx_) * ncx_ + u / cellPx_) : 0;
         ++cellMatched_[l * ncells_ + cell];
         cellSum_[l * ncells_ + cell] += d;
+        cellAbove_[l * ncells_ + cell] += d > dWork;
       }
     }
   }

@@ -62,7 +62,7 @@ class RegionDisparityDetector final : public Detector {
   int cellPx_ = 0, ncx_ = 1;
   size_t ncells_ = 1;
   std::vector<float> cellSum_, cellValue_;
-  std::vector<int> cellMatched_;
+  std::vector<int> cellMatched_, cellAbove_, above_;
 };
 
 }  // namespace sightline
