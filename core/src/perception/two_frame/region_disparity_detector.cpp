@@ -184,28 +184,11 @@ void RegionDisparityDetector::setupCells(int w, int h, int cellPx) {
   cellAbove_.assign(nreg * ncells_, 0);
 }
 
-void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
-  const ParamValues& p = *in.params;
-  out.diagnostics.clear();
-  const cv::Size full = in.frame ? in.frame->image.size() : cv::Size();
-  last_ = pair_.prepare(in, PairParams::read(p, "region_disparity"), RefineParams::read(p, "region_disparity"),
-                        workingScale(full.width, p.getInt("region_disparity.working_width_px")), true);
-  last_.addDiagnostics(out.diagnostics);
-  out.map.create(full);
-  if (last_.status != PairStatus::Ok) {
-    out.map.setTo(0);  // neutral: never a false obstacle without a pair
-    seg_.count = 0;
-    class_.clear();
-    pair_.commit();
-    return;
-  }
-  const double scale = pair_.maps().scale();
-  segmenter_.segment(pair_.currentImage(), p.get("region_disparity.colour_threshold"), seg_);
-  const BufferedFrame& ref = pair_.reference(last_);
-  cv::warpPerspective(ref.gray, warped_, cv::Mat(last_.H), pair_.currentGray().size(), cv::INTER_LINEAR,
-                      cv::BORDER_REPLICATE);
-  pair_.validRegion(in.ground->camera(), last_.H, valid_);
-
+void RegionDisparityDetector::matchBorders(const ParamValues& p, double scale, int& attempts, int& matches) {
+  // Border pixels of every region (evenly subsampled), matched along the
+  // epipolar line; per region and per cell: matches, disparity sum, and
+  // matches with disparity above D.
+  const int w = seg_.labels.cols, h = seg_.labels.rows;
   MatchParams mp;
   mp.search = std::max(1, static_cast<int>(std::lround(p.getInt("region_disparity.search_px") * scale)));
   mp.uniqueness = static_cast<float>(p.get("region_disparity.uniqueness"));
@@ -213,7 +196,6 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
   costs_.resize(static_cast<size_t>(mp.search + mp.back + 1));
   const int samples = p.getInt("region_disparity.samples_per_region");
   const size_t nreg = static_cast<size_t>(seg_.count);
-  const int w = seg_.labels.cols, h = seg_.labels.rows;
   setupCells(w, h, p.getInt("region_disparity.cell_px"));
   const double cellArea = cellPx_ > 0 ? static_cast<double>(cellPx_) * cellPx_ : static_cast<double>(w) * h;
   step_.resize(nreg);
@@ -227,7 +209,6 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
   sumDisp_.assign(nreg, 0.0f);
   above_.assign(nreg, 0);
   const float dWork = static_cast<float>(p.get("region_disparity.disparity_threshold_px") * scale);
-  int attempts = 0, matches = 0;
   for (int v = 2; v < h - 2; ++v) {
     const uchar* b = seg_.border.ptr<uchar>(v);
     const uchar* ok = valid_.ptr<uchar>(v);
@@ -250,7 +231,34 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
       }
     }
   }
+}
+
+void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
+  const ParamValues& p = *in.params;
+  out.diagnostics.clear();
+  const cv::Size full = in.frame ? in.frame->image.size() : cv::Size();
+  last_ = pair_.prepare(in, PairParams::read(p, "region_disparity"), RefineParams::read(p, "region_disparity"),
+                        workingScale(full.width, p.getInt("region_disparity.working_width_px")), true);
+  last_.addDiagnostics(out.diagnostics);
+  out.map.create(full);
+  if (last_.status != PairStatus::Ok) {
+    out.map.setTo(0);  // neutral: never a false obstacle without a pair
+    seg_.count = 0;
+    class_.clear();
+    pair_.commit();
+    return;
+  }
+  const double scale = pair_.maps().scale();
+  segmenter_.segment(pair_.currentImage(), p.get("region_disparity.colour_threshold"), seg_);
+  const BufferedFrame& ref = pair_.reference(last_);
+  cv::warpPerspective(ref.gray, warped_, cv::Mat(last_.H), pair_.currentGray().size(), cv::INTER_LINEAR,
+                      cv::BORDER_REPLICATE);
+  pair_.validRegion(in.ground->camera(), last_.H, valid_);
+
+  int attempts = 0, matches = 0;
+  matchBorders(p, scale, attempts, matches);
   classify(p, p.getInt("region_disparity.min_matches"), p.get("region_disparity.disparity_threshold_px"));
+  const int w = seg_.labels.cols, h = seg_.labels.rows;
   evidenceWork_.create(h, w);
   int nObs = 0, nFloor = 0;
   for (int r = 0; r < seg_.count; ++r) {

@@ -47,6 +47,7 @@ class RegionDisparityDetector final : public Detector {
   bool matchBorderPixel(int u, int v, const cv::Vec2f& dir, const MatchParams& mp, float& disp) const;
   void classify(const ParamValues& p, int minMatches, double d_px_full);
   void setupCells(int w, int h, int cellPx);
+  void matchBorders(const ParamValues& p, double scale, int& attempts, int& matches);
 
   two_frame::TwoFramePair pair_;
   two_frame::PairResult last_;
