@@ -184,6 +184,7 @@ void Accuracy_RegionDisparity(benchmark::State& state, const char* scenario) {
 void Accuracy_WarpSubtract(benchmark::State& state, const char* scenario) {
   accuracy(state, scenario, "warp_subtract");
 }
+// Each runs once (a whole sequence); refine 0 / 1 = the odometry homography / planar refinement.
 #define SEED002_ACCURACY(fn, name)                                                                           \
   BENCHMARK_CAPTURE(fn, name, #name)->ArgNames({"refine"})->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond)
 SEED002_ACCURACY(Accuracy_RegionDisparity, shadows);

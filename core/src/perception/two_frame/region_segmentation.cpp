@@ -26,16 +26,16 @@ void RegionSegmenter::segment(const cv::Mat& bgr, double E, Segmentation& out) {
   const std::int64_t e16 = std::llround(E * 16.0);
   // First scan (seed 002 sec. III-C steps 1-3): each pixel is a region; merge
   // it with the region of its left and upper neighbour when eq. 11 holds.
-  auto tryMerge = [&](int a, int b) {
-    int ra = find(a), rb = find(b);
-    if (ra == rb) return;
+  // Merges the regions with roots ra and rb if eq. 11 holds; returns the root.
+  auto tryMerge = [&](int ra, int rb) {
+    if (ra == rb) return ra;
     const std::int32_t* sa = &sum_[3 * static_cast<size_t>(ra)];
     const std::int32_t* sb = &sum_[3 * static_cast<size_t>(rb)];
     const std::int64_t na = n_[static_cast<size_t>(ra)], nb = n_[static_cast<size_t>(rb)];
     const std::int64_t lim = e16 * na * nb;
     for (int c = 0; c < 3; ++c) {
       const std::int64_t d = static_cast<std::int64_t>(sa[c]) * nb - static_cast<std::int64_t>(sb[c]) * na;
-      if (16 * (d < 0 ? -d : d) >= lim) return;  // eq. 11 fails
+      if (16 * (d < 0 ? -d : d) >= lim) return rb;  // eq. 11 fails
     }
     if (na < nb) std::swap(ra, rb);
     parent_[static_cast<size_t>(rb)] = ra;
@@ -45,9 +45,11 @@ void RegionSegmenter::segment(const cv::Mat& bgr, double E, Segmentation& out) {
     d[0] += s[0];
     d[1] += s[1];
     d[2] += s[2];
+    return ra;
   };
   for (int v = 0; v < h; ++v) {
     const uchar* row = bgr.ptr<uchar>(v);
+    int leftRoot = -1;  // root of the left neighbour's region
     for (int u = 0; u < w; ++u) {
       const int i = v * w + u;
       parent_[static_cast<size_t>(i)] = i;
@@ -55,8 +57,10 @@ void RegionSegmenter::segment(const cv::Mat& bgr, double E, Segmentation& out) {
       s[0] = row[3 * u];
       s[1] = row[3 * u + 1];
       s[2] = row[3 * u + 2];
-      if (u > 0) tryMerge(i - 1, i);
-      if (v > 0) tryMerge(i - w, i);
+      int root = i;
+      if (leftRoot >= 0) root = tryMerge(find(leftRoot), root);
+      if (v > 0) root = tryMerge(find(i - w), root);
+      leftRoot = find(root);
     }
   }
   // Second scan (step 4): compact labels, region means, border pixels.
