@@ -25,9 +25,12 @@ sightline_module(robot    DEPS sightline::common PkgConfig::SERIALPORT)
 target_include_directories(sightline_robot SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(sightline_robot PUBLIC ASIO_STANDALONE)
 sightline_module(sim      DEPS sightline::geometry sightline::robot)
+# The live pipeline must not depend on the simulator (issue 7): evaluation,
+# the report and the scripted drive live in `eval`, which may use both.
 sightline_module(pipeline DEPS sightline::perception sightline::mapping sightline::control
-                               sightline::robot sightline::sim)
+                               sightline::robot)
+sightline_module(eval     DEPS sightline::pipeline sightline::sim)
 
 add_library(sightline_core INTERFACE)
 add_library(sightline::core ALIAS sightline_core)
-target_link_libraries(sightline_core INTERFACE sightline::pipeline)
+target_link_libraries(sightline_core INTERFACE sightline::pipeline sightline::eval)

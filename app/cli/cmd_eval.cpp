@@ -4,7 +4,7 @@
 
 #include "cli_util.hpp"
 #include "command.hpp"
-#include "sightline/pipeline/evaluation.hpp"
+#include "sightline/eval/evaluation.hpp"
 
 namespace sightline::cli {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "cli_util.hpp"
 #include "command.hpp"
-#include "sightline/pipeline/scripted_drive.hpp"
+#include "sightline/eval/scripted_drive.hpp"
 #include "sightline/sim/simulation.hpp"
 
 namespace sightline::cli {

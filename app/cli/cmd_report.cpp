@@ -6,7 +6,7 @@
 
 #include "cli_util.hpp"
 #include "command.hpp"
-#include "sightline/pipeline/report.hpp"
+#include "sightline/eval/report.hpp"
 
 namespace sightline::cli {
 namespace {

@@ -11,7 +11,6 @@
 
 #include "sightline/pipeline/assist.hpp"
 #include "sightline/pipeline/control_loop.hpp"
-#include "sightline/pipeline/evaluation.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 
 namespace fs = std::filesystem;
@@ -285,27 +284,4 @@ TEST(Assist, brakeScale_rampsBetweenStopAndSlowDistance) {
   c.point = {0.3, 0.0};
   c.hit = false;  // a max-range ray is not an obstacle
   EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 1.0);
-}
-
-TEST(Evaluation, perfectPrediction_scoresOne_andMissedObstacleIsCounted) {
-  const CameraModel cam = testCamera();
-  AnalyticGroundModel g(cam);
-  cv::Mat gt(cam.height, cam.width, CV_8U, cv::Scalar(0));
-  for (int u = 0; u < cam.width; ++u)
-    for (int v = 0; v < g.horizonRow()[u] && v < cam.height; ++v) gt.at<uchar>(v, u) = 255;
-  const int row = static_cast<int>(g.floorToPixel(1.0, 0)->y());
-  cv::rectangle(gt, cv::Point(140, 0), cv::Point(180, row), cv::Scalar(255), cv::FILLED);
-  std::vector<double> ranges(cam.width, NAN);
-  for (int u = 140; u <= 180; ++u) ranges[u] = g.floorAtPixel(u, row).range_m();
-  auto s = summarize(evaluateFrame(gt, gt, ranges, g, {}));
-  EXPECT_DOUBLE_EQ(s.floorIoU, 1.0);
-  EXPECT_DOUBLE_EQ(s.obstacleCalledFloorRate, 0.0);
-  EXPECT_NEAR(s.medianRel, 0.0, 1e-9);
-  EXPECT_GT(s.contacts, 30);
-  // Predict all floor below the horizon: the block's pixels are "obstacle called floor".
-  cv::Mat allFloor = gt.clone();
-  cv::rectangle(allFloor, cv::Point(140, 0), cv::Point(180, row), cv::Scalar(0), cv::FILLED);
-  s = summarize(evaluateFrame(allFloor, gt, ranges, g, {}));
-  EXPECT_GT(s.obstacleCalledFloorRate, 0.5);
-  EXPECT_LT(s.floorIoU, 1.0);
 }

@@ -1,5 +1,5 @@
 // Clarke's ranging experiment (seed 003 sec. 9.1) reproduced in the simulator.
-#include "sightline/pipeline/ranging.hpp"
+#include "sightline/eval/ranging.hpp"
 
 #include <algorithm>
 #include <cmath>

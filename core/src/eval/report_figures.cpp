@@ -6,7 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "sightline/pipeline/report.hpp"
+#include "sightline/eval/report.hpp"
 
 namespace sightline {
 namespace {

@@ -1,4 +1,4 @@
-#include "sightline/pipeline/evaluation.hpp"
+#include "sightline/eval/evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>

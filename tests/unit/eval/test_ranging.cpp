@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "sightline/geometry/ground_model.hpp"
-#include "sightline/pipeline/ranging.hpp"
+#include "sightline/eval/ranging.hpp"
 
 using namespace sightline;
 

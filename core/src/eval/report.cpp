@@ -1,5 +1,5 @@
 // `sightline-cli report`: renders, runs, scores and writes docs/evaluation.md.
-#include "sightline/pipeline/report.hpp"
+#include "sightline/eval/report.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -14,9 +14,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/perception/segmenter.hpp"
-#include "sightline/pipeline/depth_labels.hpp"
+#include "sightline/eval/depth_labels.hpp"
 #include "sightline/pipeline/pipeline.hpp"
-#include "sightline/pipeline/scripted_drive.hpp"
+#include "sightline/eval/scripted_drive.hpp"
 #include "sightline/sim/simulation.hpp"
 
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "sightline/pipeline/scripted_drive.hpp"
+#include "sightline/eval/scripted_drive.hpp"
 
 #include <cmath>
 

@@ -11,8 +11,8 @@
 #include <opencv2/core.hpp>
 
 #include "sightline/common/params.hpp"
-#include "sightline/pipeline/evaluation.hpp"
-#include "sightline/pipeline/ranging.hpp"
+#include "sightline/eval/evaluation.hpp"
+#include "sightline/eval/ranging.hpp"
 
 namespace sightline {
 

@@ -1,4 +1,4 @@
-#include "sightline/pipeline/depth_labels.hpp"
+#include "sightline/eval/depth_labels.hpp"
 
 #include <algorithm>
 #include <cmath>

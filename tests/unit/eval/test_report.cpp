@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "sightline/pipeline/pipeline.hpp"
-#include "sightline/pipeline/report.hpp"
+#include "sightline/eval/report.hpp"
 
 using namespace sightline;
 namespace fs = std::filesystem;

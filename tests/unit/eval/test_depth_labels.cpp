@@ -6,7 +6,7 @@
 #include <random>
 
 #include "sightline/geometry/ground_model.hpp"
-#include "sightline/pipeline/depth_labels.hpp"
+#include "sightline/eval/depth_labels.hpp"
 
 using namespace sightline;
 namespace fs = std::filesystem;

@@ -1,0 +1,35 @@
+#pragma once
+// The frame-source interface: anything that yields camera frames (image
+// folder, video, V4L2 camera — pipeline/frame_source.hpp — and the simulator —
+// sim/sim_frame_source.hpp). In common so that both the live pipeline and the
+// simulator can implement it without depending on each other. CameraModel is
+// only used by value here (header-only), so no link dependency on geometry.
+#include <optional>
+#include <string>
+
+#include "sightline/common/types.hpp"
+#include "sightline/geometry/camera_model.hpp"
+
+namespace sightline {
+
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  // Blocks until the next frame. nullopt with `error` set when an input could
+  // not be read; if finished() is then still false the source goes on (an
+  // unreadable file of a folder is skipped) and the caller may call next()
+  // again, otherwise the source has ended. Timestamps are steady-clock seconds
+  // (monotonicSeconds); seq counts frames produced.
+  virtual std::optional<Frame> next(std::string& error) = 0;
+  // True once the source can give no more frames (end of a folder or video, a
+  // camera that failed).
+  virtual bool finished() const = 0;
+  virtual std::string description() const = 0;
+  virtual bool isLive() const = 0;  // camera / simulator (pace themselves) vs files
+  // Number of frames if known (folder, video), else -1.
+  virtual long long frameCount() const { return -1; }
+  // The source's own camera model if it has one (the simulator).
+  virtual std::optional<CameraModel> camera() const { return std::nullopt; }
+};
+
+}  // namespace sightline
