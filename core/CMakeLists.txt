@@ -30,6 +30,9 @@ sightline_module(sim      DEPS sightline::geometry sightline::robot)
 sightline_module(pipeline DEPS sightline::perception sightline::mapping sightline::control
                                sightline::robot)
 sightline_module(eval     DEPS sightline::pipeline sightline::sim)
+# The report's prose (resources/report/*.md.tpl) embedded at build time: no
+# runtime path lookup. Re-configures when a template changes.
+include(${CMAKE_CURRENT_SOURCE_DIR}/embed_report_templates.cmake)
 
 add_library(sightline_core INTERFACE)
 add_library(sightline::core ALIAS sightline_core)

@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(SIGHTLINE_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
-set(SIGHTLINE_REAL_DATA_DIR ${CMAKE_SOURCE_DIR}/../shared/data/real)
+set(SIGHTLINE_REAL_DATA_DIR ${CMAKE_SOURCE_DIR}/../shared/data/real CACHE PATH
+    "real RGB-D frames (PROVENANCE.md, rgbd-frames/); tests that need them skip when absent")
 
 # One test program per core module: tests/unit/<module>/*.cpp
 function(sightline_unit_tests module)
@@ -15,7 +16,8 @@ function(sightline_unit_tests module)
                         sightline_warnings)
   target_compile_definitions(test_${module} PRIVATE
     SIGHTLINE_TEST_DATA_DIR="${SIGHTLINE_TEST_DATA_DIR}"
-    SIGHTLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    SIGHTLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SIGHTLINE_REAL_DATA_DIR="${SIGHTLINE_REAL_DATA_DIR}")
   gtest_discover_tests(test_${module} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endfunction()
 

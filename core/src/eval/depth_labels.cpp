@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <random>
 
 #include <Eigen/Eigenvalues>
+#include <opencv2/imgcodecs.hpp>
 
 namespace sightline {
 namespace {
@@ -66,67 +67,29 @@ cv::Mat1f decodeDepth(const cv::Mat& raw16, DepthEncoding enc) {
   return out;
 }
 
-cv::Mat readPgm16(const std::string& path, std::string& error) {
+cv::Mat readDepth16(const std::string& path, std::string& error) {
   error.clear();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
     error = "cannot open '" + path + "'";
     return {};
   }
-  // Header: "P5" <ws> width <ws> height <ws> maxval <one ws>, '#' comments allowed.
-  auto token = [&](std::string& t) {
-    t.clear();
-    int c;
-    while ((c = in.get()) != EOF) {
-      if (c == '#') {
-        while ((c = in.get()) != EOF && c != '\n') {
-        }
-        continue;
-      }
-      if (std::isspace(c)) {
-        if (!t.empty()) return true;
-        continue;
-      }
-      t.push_back(static_cast<char>(c));
-      if (t.size() > 16) return false;
-    }
-    return !t.empty();
-  };
-  std::string magic, ws, hs, ms;
-  if (!token(magic) || magic != "P5") {
-    error = "'" + path + "' is not a binary PGM (P5)";
-    return {};
-  }
-  if (!token(ws) || !token(hs) || !token(ms)) {
-    error = "'" + path + "' has a truncated PGM header";
-    return {};
-  }
-  int w = 0, h = 0, maxval = 0;
+  cv::Mat m;
   try {
-    w = std::stoi(ws);
-    h = std::stoi(hs);
-    maxval = std::stoi(ms);
-  } catch (const std::exception&) {
-    error = "'" + path + "' has a malformed PGM header";
+    m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  } catch (const cv::Exception& e) {
+    error = "cannot decode '" + path + "': " + e.what();
     return {};
   }
-  if (w <= 0 || h <= 0 || w > 20000 || h > 20000 || maxval <= 255 || maxval > 65535) {
-    error = "'" + path + "' is not a 16-bit PGM of a sensible size (" + ws + "x" + hs + ", maxval " + ms + ")";
+  if (m.empty()) {
+    error = "cannot decode '" + path + "' (not an image, or truncated)";
     return {};
   }
-  std::vector<unsigned char> bytes(static_cast<size_t>(w) * h * 2);
-  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (in.gcount() != static_cast<std::streamsize>(bytes.size())) {
-    error = "'" + path + "' is shorter than its header says";
+  if (m.type() != CV_16UC1) {
+    error = "'" + path + "' is not a 16-bit single-channel image";
     return {};
   }
-  cv::Mat out(h, w, CV_16UC1);
-  for (int v = 0; v < h; ++v) {
-    auto* o = out.ptr<std::uint16_t>(v);
-    const unsigned char* b = bytes.data() + static_cast<size_t>(v) * w * 2;
-    for (int u = 0; u < w; ++u) o[u] = static_cast<std::uint16_t>((b[2 * u] << 8) | b[2 * u + 1]);  // big-endian
-  }
-  return out;
+  return m;
 }
 
 PlaneFitResult fitPlaneRansac(const std::vector<Eigen::Vector3d>& pts, const PlaneFitOptions& opt) {

@@ -10,21 +10,14 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "sightline/common/stats.hpp"
+#include "sightline/geometry/floor_mask.hpp"
 #include "sightline/perception/segmenter.hpp"
 #include "sightline/pipeline/frame_source.hpp"
 
 namespace fs = std::filesystem;
 
 namespace sightline {
-namespace {
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  const size_t k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * (v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
-}  // namespace
-
 void EvalCounts::add(const EvalCounts& o) {
   floorInter += o.floorInter;
   floorUnion += o.floorUnion;
@@ -58,16 +51,14 @@ EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vect
                          const AnalyticGroundModel& g, const EvalOptions& opt, const cv::Mat& scored) {
   EvalCounts c;
   c.frames = 1;
-  const double r2 = opt.maskMaxRange_m * opt.maskMaxRange_m;
+  const cv::Mat1b region = floorVisibleMask(g, opt.maskMaxRange_m);
   for (int v = 0; v < gt.rows; ++v) {
     const uchar* pp = pred.ptr<uchar>(v);
     const uchar* gp = gt.ptr<uchar>(v);
+    const uchar* rp = region.ptr<uchar>(v);
     const uchar* sp = scored.empty() ? nullptr : scored.ptr<uchar>(v);
     for (int u = 0; u < gt.cols; ++u) {
-      if (!g.seesFloor(u, v)) continue;
-      if (sp && !sp[u]) continue;
-      const FloorPoint f = g.floorAtPixel(u, v);
-      if (f.x_m * f.x_m + f.y_m * f.y_m > r2) continue;
+      if (!rp[u] || (sp && !sp[u])) continue;
       const bool pf = pp[u] < 128, gf = gp[u] < 128;
       c.floorInter += pf && gf;
       c.floorUnion += pf || gf;

@@ -6,16 +6,12 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "report_steps.hpp"
 #include "sightline/eval/report.hpp"
 
 namespace sightline {
 namespace {
-std::string num(double v, const char* fmt) {
-  if (!std::isfinite(v)) return "–";
-  char b[32];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
+std::string num(double v, const char* f) { return report_detail::fmt(f, v); }
 }  // namespace
 
 double obstacleIoU(const EvalCounts& c) {

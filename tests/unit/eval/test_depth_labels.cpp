@@ -8,6 +8,8 @@
 #include "sightline/geometry/ground_model.hpp"
 #include "sightline/eval/depth_labels.hpp"
 
+#include <opencv2/imgcodecs.hpp>
+
 using namespace sightline;
 namespace fs = std::filesystem;
 
@@ -99,7 +101,7 @@ TEST(DepthDecode, wrongType_givesEmpty) {
   EXPECT_TRUE(decodeDepth(raw, DepthEncoding::TumPng).empty());
 }
 
-TEST(Pgm16, bigEndianSamples_readInHostOrder_andBadFilesRefused) {
+TEST(Depth16, bigEndianPgmSamples_readInHostOrder_andBadFilesRefused) {
   const fs::path dir = fs::temp_directory_path() / "sightline_test_pgm";
   fs::create_directories(dir);
   {
@@ -113,19 +115,64 @@ TEST(Pgm16, bigEndianSamples_readInHostOrder_andBadFilesRefused) {
     g << "P2 3 1 255\n1 2 3\n";
   }
   std::string err;
-  const cv::Mat m = readPgm16((dir / "ok.pgm").string(), err);
+  const cv::Mat m = readDepth16((dir / "ok.pgm").string(), err);
   ASSERT_TRUE(err.empty()) << err;
   ASSERT_EQ(m.cols, 3);
   EXPECT_EQ(m.at<std::uint16_t>(0, 0), 0x0102);
   EXPECT_EQ(m.at<std::uint16_t>(0, 1), 0xff00);
   EXPECT_EQ(m.at<std::uint16_t>(0, 2), 0x0007);
-  EXPECT_TRUE(readPgm16((dir / "short.pgm").string(), err).empty());
-  EXPECT_NE(err.find("shorter"), std::string::npos);
-  EXPECT_TRUE(readPgm16((dir / "p2.pgm").string(), err).empty());
-  EXPECT_NE(err.find("P5"), std::string::npos);
-  EXPECT_TRUE(readPgm16((dir / "missing.pgm").string(), err).empty());
-  EXPECT_FALSE(err.empty());
+  EXPECT_TRUE(readDepth16((dir / "short.pgm").string(), err).empty());
+  EXPECT_NE(err.find("short.pgm"), std::string::npos) << err;
+  EXPECT_TRUE(readDepth16((dir / "p2.pgm").string(), err).empty());
+  EXPECT_NE(err.find("16-bit"), std::string::npos) << err;
+  EXPECT_TRUE(readDepth16((dir / "missing.pgm").string(), err).empty());
+  EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
   fs::remove_all(dir);
+}
+
+// The real NYU raw PGM: cv::imread gives exactly the big-endian samples (read
+// here byte by byte), and the TUM/SUN PNGs the values IMREAD_UNCHANGED gives.
+TEST(Depth16, realFrames_readAsTheFormatSays) {
+  const fs::path dir = fs::path(SIGHTLINE_REAL_DATA_DIR) / "rgbd-frames";
+  if (!fs::exists(dir / "NYU_depth.pgm")) GTEST_SKIP() << "no real frames at " << dir;
+  std::ifstream in(dir / "NYU_depth.pgm", std::ios::binary);
+  std::string magic;
+  int w = 0, h = 0, maxval = 0;
+  in >> magic >> w >> h >> maxval;
+  in.get();  // the single whitespace before the samples (no comments in this file)
+  ASSERT_EQ(magic, "P5");
+  ASSERT_GT(maxval, 255);
+  std::vector<unsigned char> bytes(static_cast<size_t>(w) * h * 2);
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  ASSERT_EQ(in.gcount(), static_cast<std::streamsize>(bytes.size()));
+  std::string err;
+  const cv::Mat m = readDepth16((dir / "NYU_depth.pgm").string(), err);
+  ASSERT_TRUE(err.empty()) << err;
+  ASSERT_EQ(m.cols, w);
+  ASSERT_EQ(m.rows, h);
+  long long differ = 0, nonzero = 0;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const size_t i = (static_cast<size_t>(v) * w + u) * 2;
+      const std::uint16_t be = static_cast<std::uint16_t>((bytes[i] << 8) | bytes[i + 1]);
+      differ += m.at<std::uint16_t>(v, u) != be;
+      nonzero += be != 0;
+    }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(nonzero, w * h / 2);
+  // Decoded (byte swap, then Kinect disparity -> metres) it is indoor depth.
+  const cv::Mat1f d = decodeDepth(m, DepthEncoding::NyuDisparity);
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(d, &lo, &hi, nullptr, nullptr, d > 0);
+  EXPECT_GT(lo, 0.3);
+  EXPECT_LT(hi, 12.0);
+  for (const char* png : {"TUM_depth.png", "SUN_depth.png"}) {
+    const cv::Mat a = readDepth16((dir / png).string(), err);
+    ASSERT_TRUE(err.empty()) << err;
+    const cv::Mat b = cv::imread((dir / png).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(b.type(), CV_16UC1);
+    EXPECT_EQ(cv::countNonZero(a != b), 0) << png;
+  }
 }
 
 // A depth image rendered from a known mount: floor everywhere plus a box; the

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,13 +10,14 @@
 
 #include "sightline/pipeline/pipeline.hpp"
 #include "sightline/eval/report.hpp"
+#include "sightline/eval/report_template.hpp"
 
 using namespace sightline;
 namespace fs = std::filesystem;
 
 TEST(ReportConfigs, eachSingleConfig_enablesExactlyItsDetector) {
   const ParamTable& t = builtinParamTable();
-  const auto configs = detectorConfigs(t);
+  const auto configs = reportConfigurations(t);
   int singles = 0;
   bool haveFused = false;
   for (const auto& c : configs) {
@@ -104,4 +106,49 @@ TEST(ReportGeneration, unknownScenario_isAnErrorNamingIt) {
   const ReportResult r = generateReport(opt);
   EXPECT_NE(r.error.find("no-such-scenario"), std::string::npos);
   fs::remove_all(dir);
+}
+
+TEST(ReportConfigs, rangingMethods_areClarkesTwoTheFusionAndTheLabel) {
+  const ParamTable& t = builtinParamTable();
+  const auto methods = rangingMethods(reportConfigurations(t), ParamValues(&t));
+  std::vector<std::string> names;
+  for (const auto& m : methods) names.push_back(m.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"colour", "edge", kFusedDefaultConfig, kGroundTruthRangingMethod}));
+  EXPECT_TRUE(methods.back().groundTruth);
+  EXPECT_FALSE(methods.front().groundTruth);
+}
+
+TEST(ReportTemplate, fillReplacesKeys_andAMissingKeyIsAnErrorNamingIt) {
+  EXPECT_EQ(fillTemplate("a {{x}} b {{y}}{{x}}", {{"x", "1"}, {"y", "{{x}}"}}), "a 1 b {{x}}1");
+  try {
+    fillTemplate("see {{nope}}", {});
+    FAIL() << "expected an exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("nope"), std::string::npos);
+  }
+  EXPECT_THROW(reportPiece("no-such-piece"), std::out_of_range);
+}
+
+// The embedded template holds the report's fixed text: every piece the code
+// fills exists, and the notes of the built-in hard cases and detectors are there.
+TEST(ReportTemplate, embeddedPiecesExist_andEndInANewline) {
+  const auto names = reportPieceNames();
+  for (const char* n : {"header", "configuration", "headline", "headline_sim_data", "headline_real_data",
+                        "headline_ranging", "headline_pooling", "failures", "scenario", "scenario_why",
+                        "scenario_figure", "real_missing", "real", "real_frame", "real_figure", "ranging",
+                        "ranging_figure", "ranging_details", "warnings", "footer"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  for (const auto& n : names) {
+    const std::string p = reportPiece(n);
+    ASSERT_FALSE(p.empty()) << n;
+    EXPECT_EQ(p.back(), '\n') << n;
+    EXPECT_EQ(p.find("@@"), std::string::npos) << n;
+  }
+  for (const char* s : {"shadows", "camouflage", "carpet", "wall-close"})
+    EXPECT_FALSE(reportNote(std::string("hard_case.") + s).empty()) << s;
+  for (const auto& c : reportConfigurations(builtinParamTable()))
+    if (c.single) {
+      EXPECT_FALSE(reportNote("detector." + c.name).empty()) << c.name;
+    }
+  EXPECT_NE(reportPiece("header").find("## How it is measured"), std::string::npos);
 }

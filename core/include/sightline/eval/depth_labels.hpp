@@ -30,9 +30,10 @@ cv::Mat1f decodeDepth(const cv::Mat& raw16, DepthEncoding enc);
 // One raw value, as decodeDepth (0 = invalid).
 double decodeDepthValue(std::uint16_t raw, DepthEncoding enc);
 
-// Binary 16-bit PGM (P5, maxval > 255, big-endian samples as the format says)
-// -> CV_16UC1 in host order. Empty Mat and a message naming the problem on error.
-cv::Mat readPgm16(const std::string& path, std::string& error);
+// A 16-bit single-channel image (PNG, or binary PGM whose big-endian samples
+// OpenCV returns in host order) -> CV_16UC1, read by cv::imread(IMREAD_ANYDEPTH).
+// Empty Mat and a message naming the file and the problem on error.
+cv::Mat readDepth16(const std::string& path, std::string& error);
 
 // Plane n.p + d = 0 with |n| = 1.
 struct Plane {

@@ -24,10 +24,20 @@ struct DetectorConfig {
   bool single = false;      // one detector alone
 };
 
-// Every detector of the table alone (an "<d>.enabled" key with a matching
+// Names of the fused configurations and of the ranging experiment's geometric limit.
+inline constexpr const char* kFusedDefaultConfig = "fused (default)";
+inline constexpr const char* kFusedMedianConfig = "fused (column median)";
+inline constexpr const char* kGroundTruthRangingMethod = "ground-truth mask";
+
+// The configurations the report evaluates — the one place that lists them:
+// every detector of the table alone (an "<d>.enabled" key with a matching
 // "fusion.w_<d>" weight: that detector on with weight 1, all others off), the
 // default fusion, and the column-median fusion of the default detectors.
-std::vector<DetectorConfig> detectorConfigs(const ParamTable& table);
+std::vector<DetectorConfig> reportConfigurations(const ParamTable& table);
+
+// The ranging experiment's methods, taken from `configs`: Clarke's colour and
+// edge, the default fusion, and the renderer's label (kGroundTruthRangingMethod).
+std::vector<RangingMethod> rangingMethods(const std::vector<DetectorConfig>& configs, const ParamValues& defaults);
 
 struct ScoreRow {
   std::string dataset;  // scenario name or real frame name
