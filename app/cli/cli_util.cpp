@@ -6,6 +6,8 @@
 #include <filesystem>
 
 #include "sightline/common/types.hpp"
+#include "sightline/pipeline/frame_source.hpp"
+#include "sightline/pipeline/pipeline.hpp"
 
 namespace sightline::cli {
 
@@ -37,6 +39,80 @@ std::string makeDirs(const std::string& dir) {
 int fail(const std::string& cmd, const std::string& msg) {
   std::fprintf(stderr, "sightline-cli %s: error: %s\n", cmd.c_str(), msg.c_str());
   return 1;
+}
+
+void warn(const std::string& cmd, const std::string& msg) {
+  std::fprintf(stderr, "sightline-cli %s: warning: %s\n", cmd.c_str(), msg.c_str());
+}
+
+int parseArgs(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return -1;
+}
+
+void addParamOptions(CLI::App& app, ParamArgs& args) {
+  app.add_option("--preset", args.preset, "parameter preset (JSON)");
+  app.add_option("--set", args.sets, "override a parameter: key=value (repeatable)");
+}
+
+std::string loadParams(const ParamArgs& args, ParamValues& params) {
+  params = ParamValues(&builtinParamTable());
+  if (!args.preset.empty()) {
+    const std::string err = params.loadPreset(args.preset);
+    if (!err.empty()) return err;
+  }
+  for (const auto& s : args.sets) {
+    const std::string err = params.applyAssignment(s);
+    if (!err.empty()) return "--set " + s + ": " + err;
+  }
+  return {};
+}
+
+std::optional<CameraModel> loadCamera(const std::string& file, std::string& error) {
+  auto cam = readCameraFile(file);
+  if (!cam.camera) error = cam.error;
+  return cam.camera;
+}
+
+void addScenarioOption(CLI::App& app, std::string& scenario) {
+  app.add_option("--scenario", scenario, "built-in scenario name or JSON scenario file")->required();
+}
+
+std::optional<sim::Scenario> loadScenario(const std::string& nameOrFile, std::string& error) {
+  return sim::loadScenario(nameOrFile, error);
+}
+
+std::unique_ptr<FrameSource> openInput(const std::string& input, std::string& error) {
+  std::error_code ec;
+  return std::filesystem::is_directory(input, ec) ? openImageFolder(input, error) : openVideoFile(input, error);
+}
+
+std::string FrameLoop::run(const std::string& cmd, FrameSource& src, const std::function<std::string(Frame&)>& onFrame) {
+  Progress progress(cmd, src.frameCount());
+  for (;;) {
+    std::string ferr;
+    auto frame = src.next(ferr);
+    if (!ferr.empty()) {
+      warn(cmd, ferr);
+      ++skipped;
+    }
+    if (!frame) {
+      if (src.finished()) break;
+      continue;  // an unreadable input was skipped (warned above)
+    }
+    const std::string err = onFrame(*frame);
+    if (!err.empty()) {
+      progress.finish();
+      return err;
+    }
+    progress.update(++frames);
+  }
+  progress.finish();
+  return {};
 }
 
 }  // namespace sightline::cli

@@ -1,6 +1,19 @@
 #pragma once
-// Small helpers shared by the CLI subcommands.
+// Helpers shared by the CLI subcommands: progress, errors, and the steps every
+// batch command repeats (parameters from preset + --set, camera file, scenario,
+// input source, the frame loop).
+#include <functional>
+#include <memory>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "sightline/common/frame_source.hpp"
+#include "sightline/common/params.hpp"
+#include "sightline/geometry/camera_model.hpp"
+#include "sightline/sim/world.hpp"
 
 namespace sightline::cli {
 
@@ -22,5 +35,37 @@ class Progress {
 std::string makeDirs(const std::string& dir);
 // One line "sightline-cli <cmd>: error: <msg>" on stderr; returns exit code 1.
 int fail(const std::string& cmd, const std::string& msg);
+// One line "sightline-cli <cmd>: warning: <msg>" on stderr.
+void warn(const std::string& cmd, const std::string& msg);
+// Parses argv into app; returns -1 to go on, else the exit code (--help: 0).
+int parseArgs(CLI::App& app, int argc, char** argv);
+
+// --preset FILE and --set key=value (repeatable).
+struct ParamArgs {
+  std::string preset;
+  std::vector<std::string> sets;
+};
+void addParamOptions(CLI::App& app, ParamArgs& args);
+// The built-in defaults, then the preset, then each --set in order; "" or the message.
+std::string loadParams(const ParamArgs& args, ParamValues& params);
+
+// A camera file (ROS camera_info YAML with a mount: map); nullopt and the message on error.
+std::optional<CameraModel> loadCamera(const std::string& file, std::string& error);
+
+// --scenario NAME|FILE (required) and its loading.
+void addScenarioOption(CLI::App& app, std::string& scenario);
+std::optional<sim::Scenario> loadScenario(const std::string& nameOrFile, std::string& error);
+
+// An image folder (sorted by name) or a video file; nullptr and the message on error.
+std::unique_ptr<FrameSource> openInput(const std::string& input, std::string& error);
+
+// The batch frame loop: every frame of `src` in order to `onFrame`, which
+// returns "" or an error that ends the loop (returned). Unreadable inputs are
+// warned about and counted in `skipped`; `frames` counts frames handed on, so
+// during a call `frames + skipped` is the current frame's position in the input.
+struct FrameLoop {
+  long long frames = 0, skipped = 0;
+  std::string run(const std::string& cmd, FrameSource& src, const std::function<std::string(Frame&)>& onFrame);
+};
 
 }  // namespace sightline::cli

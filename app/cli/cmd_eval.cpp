@@ -21,11 +21,7 @@ int run(int argc, char** argv) {
   app.add_option("--contact-range", opt.contactMaxRange_m, "score contacts whose true range is within this (m)")
       ->check(CLI::Range(0.1, 100.0));
   app.add_flag("--json", json, "print the result as JSON");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
   std::string err;
   const EvalSummary s = evaluateFolders(pred, gt, opt, err);
   if (!err.empty()) return fail("eval", err);

@@ -1,9 +1,6 @@
 // sightline-cli process: run the perception pipeline over a folder or video.
 #include <CLI/CLI.hpp>
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <map>
 
@@ -12,109 +9,99 @@
 
 #include "cli_util.hpp"
 #include "command.hpp"
+#include "sightline/common/pose_file.hpp"
+#include "sightline/common/stats.hpp"
 #include "sightline/perception/detectors.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 
 namespace sightline::cli {
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+void writeContacts(std::ofstream& csv, long long n, const Frame& frame, const FrameResult& r) {
+  for (const auto& c : r.seg.contacts) {
+    if (!c.hit) continue;
+    char line[256];
+    std::snprintf(line, sizeof line, "%lld,%s,%d,%d,%.4f,%.4f,%.4f,%.5f\n", n, frame.name.c_str(), c.column, c.row,
+                  c.point.x_m, c.point.y_m, c.range_m(), c.bearing_rad());
+    csv << line;
+  }
+}
+
+// The pose of input position `pos` (poses are matched to the input's frames in order).
+std::string attachPose(const std::vector<TimedPose>& poses, const std::string& file, long long pos, Frame& frame) {
+  if (poses.empty()) return {};
+  if (pos >= static_cast<long long>(poses.size()))
+    return "poses file '" + file + "' ends at line " + std::to_string(poses.size() + 1) + ": no pose for frame " +
+           std::to_string(pos) + " ('" + frame.name + "')";
+  frame.odomPose = poses[pos].pose;
+  return {};
 }
 
 int run(int argc, char** argv) {
   CLI::App app{"Detect obstacles in every frame of a folder or video: masks, floor contacts, timings", "process"};
-  std::string cameraFile, input, out, preset, floorModelFile;
-  std::vector<std::string> sets;
+  std::string cameraFile, input, out, floorModelFile, posesFile;
+  ParamArgs paramArgs;
   app.add_option("--camera", cameraFile, "camera file (ROS camera_info YAML with a mount: map)")->required();
   app.add_option("--input", input, "image folder (sorted by name) or video file")->required();
   app.add_option("--out", out, "output folder")->required();
-  app.add_option("--preset", preset, "parameter preset (JSON)");
-  app.add_option("--set", sets, "override a parameter: key=value (repeatable)");
+  addParamOptions(app, paramArgs);
   app.add_option("--floor-model", floorModelFile,
                  "starting colour floor model (from learn-floor); colour.adapt_rate = 0 keeps it fixed");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  const auto cam = readCameraFile(cameraFile);
-  if (!cam.camera) return fail("process", cam.error);
-  ParamValues params(&builtinParamTable());
-  if (!preset.empty()) {
-    const std::string err = params.loadPreset(preset);
-    if (!err.empty()) return fail("process", err);
-  }
-  for (const auto& s : sets) {
-    const std::string err = params.applyAssignment(s);
-    if (!err.empty()) return fail("process", "--set " + s + ": " + err);
-  }
-  ColourFloorModel floorModel;
-  if (!floorModelFile.empty()) {
-    const std::string err = floorModel.load(floorModelFile);
-    if (!err.empty()) return fail("process", err);
-  }
+  app.add_option("--poses", posesFile,
+                 "odometry per frame (poses.csv of `render`: frame,t_s,x_m,y_m,theta_rad; matched to frames in order)");
+  if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
   std::string err;
-  std::error_code ec;
-  std::unique_ptr<FrameSource> src = std::filesystem::is_directory(input, ec) ? openImageFolder(input, err)
-                                                                               : openVideoFile(input, err);
+  const auto camera = loadCamera(cameraFile, err);
+  if (!camera) return fail("process", err);
+  ParamValues params;
+  if (err = loadParams(paramArgs, params); !err.empty()) return fail("process", err);
+  ColourFloorModel floorModel;
+  if (!floorModelFile.empty() && !(err = floorModel.load(floorModelFile)).empty()) return fail("process", err);
+  std::vector<TimedPose> poses;
+  if (!posesFile.empty() && !(err = readPoseFile(posesFile, poses)).empty()) return fail("process", err);
+  std::unique_ptr<FrameSource> src = openInput(input, err);
   if (!src) return fail("process", err);
-  err = makeDirs(out + "/masks");
-  if (!err.empty()) return fail("process", err);
+  if (!poses.empty() && src->frameCount() > static_cast<long long>(poses.size()))
+    return fail("process", "poses file '" + posesFile + "' has " + std::to_string(poses.size()) + " poses for " +
+                               std::to_string(src->frameCount()) + " frames: line " +
+                               std::to_string(poses.size() + 2) + " (frame " + std::to_string(poses.size()) +
+                               ") is missing");
+  if (err = makeDirs(out + "/masks"); !err.empty()) return fail("process", err);
   std::ofstream csv(out + "/contacts.csv");
   if (!csv) return fail("process", "cannot write '" + out + "/contacts.csv'");
   csv << "frame,image,column,row,x_m,y_m,range_m,bearing_rad\n";
 
-  Pipeline pipeline(*cam.camera);
+  Pipeline pipeline(*camera);
   if (floorModel.valid) pipeline.setFloorModel(floorModel);
   std::map<std::string, std::vector<double>> stageMs;
   std::vector<std::string> stageOrder;
-  Progress progress("process", src->frameCount());
-  long long n = 0, skipped = 0;
-  for (;;) {
-    std::string ferr;
-    auto frame = src->next(ferr);
-    if (!ferr.empty()) {
-      std::fprintf(stderr, "sightline-cli process: warning: %s\n", ferr.c_str());
-      ++skipped;
-    }
-    if (!frame) {
-      if (src->finished()) break;
-      continue;  // an unreadable input was skipped (warned above)
-    }
+  long long withPose = 0;
+  FrameLoop loop;
+  err = loop.run("process", *src, [&](Frame& frame) -> std::string {
+    if (auto e = attachPose(poses, posesFile, loop.frames + loop.skipped, frame); !e.empty()) return e;
+    withPose += frame.odomPose.has_value();
     std::string perr;
-    auto r = pipeline.process(*frame, params, &perr);
-    if (!r) return fail("process", perr + " (is --camera the right file for this input?)");
-    if (!cv::imwrite(out + "/masks/" + frame->name + ".png", r->seg.obstacleMask))
-      return fail("process", "cannot write mask for '" + frame->name + "'");
-    for (const auto& c : r->seg.contacts) {
-      if (!c.hit) continue;
-      char line[256];
-      std::snprintf(line, sizeof line, "%lld,%s,%d,%d,%.4f,%.4f,%.4f,%.5f\n", n, frame->name.c_str(), c.column, c.row,
-                    c.point.x_m, c.point.y_m, c.range_m(), c.bearing_rad());
-      csv << line;
-    }
+    auto r = pipeline.process(frame, params, &perr);
+    if (!r) return perr + " (is --camera the right file for this input?)";
+    if (!cv::imwrite(out + "/masks/" + frame.name + ".png", r->seg.obstacleMask))
+      return "cannot write mask for '" + frame.name + "'";
+    writeContacts(csv, loop.frames, frame, *r);
     for (const auto& [stage, ms] : r->timings_ms) {
       if (!stageMs.count(stage)) stageOrder.push_back(stage);
       stageMs[stage].push_back(ms);
     }
-    ++n;
-    progress.update(n);
-  }
-  progress.finish();
-  if (n == 0) return fail("process", "no frame could be read from '" + input + "'");
-  nlohmann::json summary;
-  summary["frames_processed"] = n;
-  summary["frames_skipped"] = skipped;
-  summary["input"] = input;
+    return {};
+  });
+  if (!err.empty()) return fail("process", err);
+  if (loop.frames == 0) return fail("process", "no frame could be read from '" + input + "'");
+  nlohmann::json summary{{"frames_processed", loop.frames}, {"frames_skipped", loop.skipped}, {"input", input}};
+  if (!posesFile.empty()) summary["frames_with_pose"] = withPose;
   nlohmann::json med = nlohmann::json::object();
   for (const auto& s : stageOrder) med[s] = median(stageMs[s]);
   summary["median_ms"] = med;
   summary["params"] = params.toJson()["values"];
   std::ofstream(out + "/summary.json") << summary.dump(2) << "\n";
-  std::printf("processed %lld frames into %s (median total %.2f ms/frame)\n", n, out.c_str(),
+  std::printf("processed %lld frames into %s (median total %.2f ms/frame)\n", loop.frames, out.c_str(),
               median(stageMs["total"]));
   return 0;
 }

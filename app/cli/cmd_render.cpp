@@ -20,18 +20,14 @@ int run(int argc, char** argv) {
   int frames = 0;
   double fps = 10.0;
   unsigned long long seed = 1;
-  app.add_option("--scenario", scenario, "built-in scenario name or JSON scenario file")->required();
+  addScenarioOption(app, scenario);
   app.add_option("--frames", frames, "number of frames to render")->required()->check(CLI::Range(1, 1000000));
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--fps", fps, "simulated frame rate (robot motion between frames)")->check(CLI::Range(0.5, 200.0));
   app.add_option("--seed", seed, "noise seed (same seed, same images)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
   std::string err;
-  auto sc = sim::loadScenario(scenario, err);
+  auto sc = loadScenario(scenario, err);
   if (!sc) return fail("render", err);
   for (const char* sub : {"images", "gt_masks", "depth"}) {
     err = makeDirs(out + "/" + sub);

@@ -27,11 +27,7 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 50));
   app.add_flag("--no-ranging", noRanging, "skip Clarke's ranging experiment");
   app.add_flag("--no-real", noReal, "skip the real RGB-D frames");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
   opt.ranging = !noRanging;
   std::error_code ec;
   const bool realGiven = app.count("--real-data") > 0;

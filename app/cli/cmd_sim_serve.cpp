@@ -25,7 +25,7 @@ int run(int argc, char** argv) {
   int port = 8101, watchdogMs = 1000;
   double duration_s = 0, report_s = 0;
   unsigned long long seed = 1;
-  app.add_option("--scenario", scenario, "built-in scenario name or JSON scenario file")->required();
+  addScenarioOption(app, scenario);
   app.add_option("--port", port, "TCP port on 127.0.0.1 (0 = any free port, printed at start)")
       ->check(CLI::Range(0, 65535));
   app.add_option("--watchdog-ms", watchdogMs, "stop the robot when no command arrives for this long")
@@ -34,13 +34,9 @@ int run(int argc, char** argv) {
   app.add_option("--report-s", report_s, "print the true robot state as a JSON line this often (0 = never)")
       ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--seed", seed, "odometry noise seed");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
   std::string err;
-  auto sc = sim::loadScenario(scenario, err);
+  auto sc = loadScenario(scenario, err);
   if (!sc) return fail("sim-serve", err);
   auto simulation = std::make_shared<sim::Simulation>(*sc, seed);
   sim::ArcosServerConfig cfg;

@@ -5,7 +5,7 @@ set -u
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$WORK"; mkdir -p "$WORK"
 "$CLI" --version | grep -q "sightline-cli" || fail "--version"
-for c in render process eval; do
+for c in render process eval report learn-floor sim-serve drive; do
   "$CLI" $c --help >/dev/null || fail "$c --help"
 done
 expect_error() {  # expect_error "<grep pattern>" args...
