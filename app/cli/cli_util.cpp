@@ -91,7 +91,8 @@ std::unique_ptr<FrameSource> openInput(const std::string& input, std::string& er
   return std::filesystem::is_directory(input, ec) ? openImageFolder(input, error) : openVideoFile(input, error);
 }
 
-std::string FrameLoop::run(const std::string& cmd, FrameSource& src, const std::function<std::string(Frame&)>& onFrame) {
+std::string FrameLoop::run(const std::string& cmd, FrameSource& src,
+                           const std::function<std::string(Frame&)>& onFrame) {
   Progress progress(cmd, src.frameCount());
   for (;;) {
     std::string ferr;

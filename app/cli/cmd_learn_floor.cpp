@@ -18,11 +18,13 @@ void addOptions(CLI::App& app, Args& a) {
   app.add_option("--input", a.input, "image folder (sorted by name) or video file of floor views")->required();
   app.add_option("--out", a.out, "model file to write (OpenCV FileStorage: .yml, .yaml or .json)")->required();
   app.add_option("--space", a.space, "colour space: rgb or hs")->check(CLI::IsMember({"rgb", "hs"}));
-  app.add_option("--region", a.region, "part of each image that is floor: all, bottom_band or trapezoid (as colour.region)")
+  app.add_option("--region", a.region,
+                 "part of each image that is floor: all, bottom_band or trapezoid (as colour.region)")
       ->check(CLI::IsMember({"all", "bottom_band", "trapezoid"}));
   app.add_option("--fraction", a.fraction, "height of the bottom band / trapezoid as a fraction of the image (0.5)")
       ->check(CLI::Range(0.02, 1.0));
-  app.add_option("--camera", a.cameraFile, "camera file: images must have its size, and only pixels that see the floor are used");
+  app.add_option("--camera", a.cameraFile,
+                 "camera file: images must have its size, and only pixels that see the floor are used");
   app.add_option("--modes", a.modes, "colour modes to learn as well (1 = Clarke's single model; as colour.modes)")
       ->check(CLI::Range(1, 4));
   app.add_option("--min-mode-weight", a.minModeWeight, "drop modes with less than this share of the pixels")

@@ -47,8 +47,8 @@ std::string parsePoseFile(const std::string& text, const std::string& what, std:
     if (!parseLine(line, p))
       return what + " line " + std::to_string(lineNo) + ": expected five numbers (" + kHeader + "), got '" + line + "'";
     if (!out.empty() && p.frame != out.back().frame + 1)
-      return what + " line " + std::to_string(lineNo) + ": frame " + std::to_string(p.frame) + " does not follow frame " +
-             std::to_string(out.back().frame);
+      return what + " line " + std::to_string(lineNo) + ": frame " + std::to_string(p.frame) +
+             " does not follow frame " + std::to_string(out.back().frame);
     out.push_back(p);
   }
   if (out.empty()) return what + ": no poses after the header";

@@ -61,7 +61,8 @@ std::vector<DetectorConfig> reportConfigurations(const ParamTable& table) {
   fused.params = def;
   std::string enabled;
   for (const auto& d : detectors)
-    if (def.getBool(enableKey(d))) enabled += (enabled.empty() ? "" : ", ") + d + " w=" + fmt("%g", def.get(weightKey(d)));
+    if (def.getBool(enableKey(d)))
+      enabled += (enabled.empty() ? "" : ", ") + d + " w=" + fmt("%g", def.get(weightKey(d)));
   fused.description = "the default parameters: weighted sum (Clarke eq. 8.1) of " + enabled + ", threshold " +
                       fmt("%g", def.get("fusion.threshold"));
   out.push_back(fused);

@@ -84,7 +84,8 @@ std::string rankingSentence(const std::vector<ScoreRow>& rows) {
 
 std::string headerSection(const ReportOptions& opt, const ReportData& data) {
   std::string configs;
-  for (const auto& c : data.configs) configs += fillPiece("configuration", {{"name", c.name}, {"description", c.description}});
+  for (const auto& c : data.configs)
+    configs += fillPiece("configuration", {{"name", c.name}, {"description", c.description}});
   return fillPiece("header", {{"command", opt.command.empty() ? "sightline-cli report --out docs" : opt.command},
                               {"frames", std::to_string(opt.frames)},
                               {"configurations", configs}});
@@ -118,7 +119,8 @@ std::string headlineSection(const ReportOptions& opt, const ReportResult& res, c
   if (opt.ranging) {
     std::string methods;
     for (size_t m = 0; m < res.ranging.methods.size(); ++m)
-      methods += (m ? ", " : "") + res.ranging.methods[m] + " " + fmt("%.1f %%", 100 * res.ranging.overallMeanRelError(m));
+      methods += (m ? ", " : "") + res.ranging.methods[m] + " " +
+                 fmt("%.1f %%", 100 * res.ranging.overallMeanRelError(m));
     ranging = fillPiece("headline_ranging", {{"methods", methods}});
   }
   return fillPiece("headline", {{"rows", rows},
@@ -189,12 +191,13 @@ std::string realSection(const ReportResult& res, const ReportData& data) {
   for (const auto& rf : data.real) {
     const std::vector<ScoreRow> rows = rowsOf(res.real, rf.name);
     if (rows.empty()) continue;
-    out += fillPiece("real_frame",
-                     {{"name", rf.name},
-                      {"origin", rf.origin},
-                      {"table", formatScoreTable(rows, false)},
-                      {"ranking", rankingSentence(rows)},
-                      {"figure", rf.figure.empty() ? "" : fillPiece("real_figure", {{"name", rf.name}, {"path", rf.figure}})}});
+    const std::string figure =
+        rf.figure.empty() ? "" : fillPiece("real_figure", {{"name", rf.name}, {"path", rf.figure}});
+    out += fillPiece("real_frame", {{"name", rf.name},
+                                    {"origin", rf.origin},
+                                    {"table", formatScoreTable(rows, false)},
+                                    {"ranking", rankingSentence(rows)},
+                                    {"figure", figure}});
   }
   return out;
 }
@@ -217,7 +220,8 @@ std::string rangingErrorTable(const RangingResult& rr) {
     md << "\n";
   }
   md << "| **mean** |";
-  for (size_t mi = 0; mi < rr.methods.size(); ++mi) md << " **" << fmt("%.1f %%", 100 * rr.overallMeanRelError(mi)) << "** |";
+  for (size_t mi = 0; mi < rr.methods.size(); ++mi)
+    md << " **" << fmt("%.1f %%", 100 * rr.overallMeanRelError(mi)) << "** |";
   md << "\n";
   return md.str();
 }
