@@ -22,6 +22,10 @@ endfunction()
 foreach(m common geometry perception mapping control robot sim pipeline)
   sightline_unit_tests(${m})
 endforeach()
+# The seed 004 perception tests render moving sequences with the simulator.
+if(TARGET test_perception)
+  target_link_libraries(test_perception PRIVATE sightline::sim)
+endif()
 
 # core must not include Qt (DESIGN.md): a test that fails on any Qt include.
 add_test(NAME core.noQtIncludes

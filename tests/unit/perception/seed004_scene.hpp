@@ -1,0 +1,96 @@
+#pragma once
+// Rendered moving sequences for the seed 004 tests: the simulator's exact
+// poses and ground truth, with odometry noise added here.
+#include <functional>
+#include <random>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sightline/common/params.hpp"
+#include "sightline/geometry/ground_model.hpp"
+#include "sightline/perception/features/ipt_detector.hpp"
+#include "sightline/sim/renderer.hpp"
+#include "sightline/sim/world.hpp"
+
+namespace sightline::test004 {
+
+struct SeqFrame {
+  sim::RenderOutput render;
+  Pose2D truePose, odomPose;
+};
+
+// Straight drive along +x from x0 in steps of step_m; odometry accumulates
+// Gaussian noise per step (sigma_m on each axis, sigma_rad on heading).
+// `paint` may alter each rendered image (e.g. a painted shadow) before use.
+inline std::vector<SeqFrame> renderDrive(const sim::World& world, const CameraModel& cam, int frames,
+                                         double step_m, double sigma_m, double sigma_rad, unsigned seed = 7,
+                                         const std::function<void(SeqFrame&)>& paint = {}) {
+  sim::Renderer r(world, cam);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> nm(0, sigma_m > 0 ? sigma_m : 1e-12), na(0, sigma_rad > 0 ? sigma_rad : 1e-12);
+  std::vector<SeqFrame> out(frames);
+  Pose2D odom;
+  for (int i = 0; i < frames; ++i) {
+    out[i].truePose = {i * step_m, 0, 0};
+    if (i > 0) {
+      odom.x_m += step_m + nm(rng);
+      odom.y_m += nm(rng);
+      odom.theta_rad += na(rng);
+    }
+    out[i].odomPose = odom;
+    r.render(out[i].truePose, out[i].render, static_cast<std::uint64_t>(i + 1));
+    if (paint) paint(out[i]);
+  }
+  return out;
+}
+
+// Runs the "ipt" detector over the sequence and returns the last frame's evidence.
+struct DetectorRun {
+  ParamTable table{features::IptDetector::params()};
+  ParamValues values{&table};
+  features::IptDetector det;
+  Evidence ev;
+
+  void run(const std::vector<SeqFrame>& seq, const CameraModel& cam, int upTo = -1) {
+    AnalyticGroundModel ground(cam);
+    const int n = upTo < 0 ? static_cast<int>(seq.size()) : upTo;
+    for (int i = 0; i < n; ++i) {
+      Frame f;
+      f.image = seq[i].render.image;
+      f.odomPose = seq[i].odomPose;
+      f.seq = static_cast<std::uint64_t>(i);
+      cv::Mat gray;
+      cv::cvtColor(f.image, gray, cv::COLOR_BGR2GRAY);
+      DetectorInput in;
+      in.frame = &f;
+      in.gray = &gray;
+      in.ground = &ground;
+      in.params = &values;
+      det.detect(in, ev);
+    }
+  }
+};
+
+// Ground truth of a feature at pixel p: +1 obstacle, 0 floor, -1 mixed (its
+// 5x5 neighbourhood has both labels) or outside.
+inline int truthAt(const sim::RenderOutput& r, cv::Point2f p) {
+  const int u = cvRound(p.x), v = cvRound(p.y);
+  if (u < 2 || v < 2 || u >= r.label.cols - 2 || v >= r.label.rows - 2) return -1;
+  int ob = 0;
+  for (int dv = -2; dv <= 2; ++dv)
+    for (int du = -2; du <= 2; ++du) ob += r.label(v + dv, u + du) != 0;
+  return ob == 25 ? 1 : ob == 0 ? 0 : -1;
+}
+
+// Height above the floor of the scene point seen at pixel p (from the depth).
+inline double heightAt(const sim::RenderOutput& r, const CameraModel& cam, cv::Point2f p) {
+  const int u = cvRound(p.x), v = cvRound(p.y);
+  const double z = r.depth_m(v, u);
+  if (z <= 0) return 1e9;  // nothing hit: sky
+  const Eigen::Vector2d xn = cam.undistortPixel({p.x, p.y});
+  const Eigen::Vector3d pc(xn.x() * z, xn.y() * z, z);
+  return (cam.robotFromCamera() * pc + cam.positionInRobot()).z();
+}
+
+}  // namespace sightline::test004
