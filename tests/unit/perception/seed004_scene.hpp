@@ -1,10 +1,13 @@
 #pragma once
 // Rendered moving sequences for the seed 004 tests: the simulator's exact
 // poses and ground truth, with odometry noise added here.
+#include <cstdlib>
 #include <functional>
+#include <string>
 #include <random>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/common/params.hpp"
@@ -54,6 +57,14 @@ struct DetectorRun {
 
   void run(const std::vector<SeqFrame>& seq, const CameraModel& cam, int upTo = -1) {
     AnalyticGroundModel ground(cam);
+    if (const char* e = std::getenv("SEED004_SET")) {  // debugging aid: "k=v;k=v"
+      std::string all(e);
+      for (size_t a = 0; a < all.size();) {
+        const size_t b = std::min(all.find(';', a), all.size());
+        values.applyAssignment(all.substr(a, b - a));
+        a = b + 1;
+      }
+    }
     const int n = upTo < 0 ? static_cast<int>(seq.size()) : upTo;
     for (int i = 0; i < n; ++i) {
       Frame f;
@@ -71,6 +82,27 @@ struct DetectorRun {
     }
   }
 };
+
+// Debugging aid: with SEED004_DEBUG_DIR set, writes the frame with its
+// features (blue floor, red obstacle, magenta above horizon, grey rejected /
+// far), contact traces (yellow) and the edge map.
+inline void dumpDebug(const std::string& name, const cv::Mat& bgr, const features::IptFeatureChain& c) {
+  const char* dir = std::getenv("SEED004_DEBUG_DIR");
+  if (!dir) return;
+  cv::Mat img = bgr.clone();
+  if (!c.edges().empty()) img.setTo(cv::Scalar(0, 160, 0), c.edges());
+  for (const auto& ct : c.contacts()) {
+    cv::line(img, ct.featurePx, ct.contactPx, {0, 255, 255}, 1);
+    cv::circle(img, ct.contactPx, 3, {0, 255, 255}, -1);
+  }
+  for (const auto& f : c.features()) {
+    using FC = features::FeatureClass;
+    const cv::Scalar col = f.cls == FC::Floor ? cv::Scalar(255, 0, 0) : f.cls == FC::Obstacle ? cv::Scalar(0, 0, 255)
+                           : f.cls == FC::Above  ? cv::Scalar(255, 0, 255) : cv::Scalar(128, 128, 128);
+    cv::circle(img, f.curPx, 3, col, 1);
+  }
+  cv::imwrite(std::string(dir) + "/" + name + ".png", img);
+}
 
 // Ground truth of a feature at pixel p: +1 obstacle, 0 floor, -1 mixed (its
 // 5x5 neighbourhood has both labels) or outside.

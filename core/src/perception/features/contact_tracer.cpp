@@ -18,11 +18,14 @@ void ContactTracer::trace(const cv::Mat& gray, const std::vector<ClassifiedFeatu
   if (lo > hi) std::swap(lo, hi);
   cv::Canny(blurred_, edges_, lo, hi, 3, true);
   // Floor features stop a trace (seed 004 sec. 3.1: "until the last edge pixels
-  // or a ground point is found").
+  // or a ground point is found"). Only clear floor points count: the lowest
+  // few centimetres of an obstacle also pass the beta test (their floor points
+  // move by less than beta), and stopping there would cut the trace short of
+  // the true contact.
   floorMask_.create(gray.size());
   floorMask_.setTo(0);
   for (const ClassifiedFeature& f : features)
-    if (f.cls == FeatureClass::Floor) cv::circle(floorMask_, f.curPx, p.floorStop_px, cv::Scalar(255), -1);
+    if (f.cls == FeatureClass::Floor && f.disagreement_m < p.floorStopFraction * f.threshold_m) cv::circle(floorMask_, f.curPx, p.floorStop_px, cv::Scalar(255), -1);
   contacts.clear();
   for (const ClassifiedFeature& f : features)
     if (countsAsObstacle(f, p)) contacts.push_back(traceOne(cv::Point(cvRound(f.curPx.x), cvRound(f.curPx.y)), p));
@@ -49,12 +52,12 @@ Contact ContactTracer::traceOne(const cv::Point& start, const ContactParams& p) 
   c.traced = true;
   int u = bu, v = bv;
   // Follow the edge down: the next edge pixel within `gapRows` rows, drifting
-  // at most one column per row, nearest to the current column.
+  // at most two columns per row (slanted corners), nearest to the current column.
   for (;;) {
     bool found = false;
     for (int dv = 1; dv <= p.gapRows && v + dv < H && !found; ++dv) {
       const uchar* e = edges_.ptr<uchar>(v + dv);
-      for (int k = 0; k <= dv && !found; ++k)
+      for (int k = 0; k <= 2 * dv && !found; ++k)
         for (int s : {-1, 1}) {
           const int uu = u + s * k;
           if (uu < 0 || uu >= W || !e[uu]) continue;

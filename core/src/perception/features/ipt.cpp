@@ -49,6 +49,7 @@ const char* featureClassName(FeatureClass c) {
     case FeatureClass::Floor: return "floor";
     case FeatureClass::Obstacle: return "obstacle";
     case FeatureClass::Above: return "above_horizon";
+    case FeatureClass::Far: return "far";
     case FeatureClass::Rejected: return "rejected";
   }
   return "?";
@@ -126,9 +127,12 @@ void IptClassifier::classify(const CameraModel& cam, const CameraPose3D& ref, co
     const auto a = floorFromNormalized(ref, refN_[i], p.maxRange_m);
     const auto b = floorFromNormalized(cur, curN_[i], p.maxRange_m);
     if (!a || !b) {
-      // The ray misses the floor: the point cannot lie on it (seed 004: the
-      // floor hypothesis is false), but its disagreement is undefined.
-      o.cls = FeatureClass::Above;
+      // A ray that misses the floor: the point cannot lie on it (seed 004: the
+      // floor hypothesis is false), though its disagreement is undefined. A
+      // ray that meets it beyond the range: one pixel covers metres, the test
+      // cannot decide.
+      const bool missesA = !floorFromNormalized(ref, refN_[i], 1e12), missesB = !floorFromNormalized(cur, curN_[i], 1e12);
+      o.cls = (missesA || missesB) ? FeatureClass::Above : FeatureClass::Far;
       continue;
     }
     o.floorCur = *b;

@@ -33,8 +33,8 @@ std::vector<ParamSpec> IptDetector::params() {
       {"ipt.track_error_px", "Tracking error allowance", "px", T::Double, 1.0, 0, 5, 0.1,
        "Threshold = max(beta, this x floor metres per pixel at the feature): far floor, where one pixel covers "
        "more than beta, is not called obstacle for a sub-pixel tracking error (0 = beta only).", g, {}},
-      {"ipt.max_range_m", "Max IPT range", "m", T::Double, 10, 1, 100, 0.5,
-       "A back-projection farther than this counts as at the horizon (not floor).", g, {}},
+      {"ipt.max_range_m", "Max IPT range", "m", T::Double, 5, 1, 100, 0.5,
+       "A feature whose floor point is farther than this is not classified (far / unknown).", g, {}},
       {"ipt.epipolar_px", "Odometry epipolar gate", "px", T::Double, 4, 0, 50, 0.5,
        "Drop matches farther than this (Sampson distance) from the epipolar line predicted by the odometry "
        "(0 = off).", g, {}},
@@ -46,15 +46,20 @@ std::vector<ParamSpec> IptDetector::params() {
       {"ipt.min_baseline_m", "Minimum baseline", "m", T::Double, 0.02, 0.001, 1.0, 0.005,
        "Below this camera motion there is no pair and no evidence (a stopped robot).", g, {}},
       {"ipt.max_age", "Max pair age", "frames", T::Int, 20, 1, 31, 1, "Oldest frame a pair may use.", g, {}},
-      {"ipt.canny_low", "Canny low", "", T::Double, 40, 0, 1000, 1, "Edge map (seed 004 sec. 3.1) low threshold.", g, {}},
-      {"ipt.canny_high", "Canny high", "", T::Double, 110, 1, 1000, 1, "Edge map high threshold.", g, {}},
-      {"ipt.window_half_w_px", "Edge window half-width", "px", T::Int, 3, 0, 20, 1,
+      {"ipt.canny_low", "Canny low", "", T::Double, 20, 0, 1000, 1, "Edge map (seed 004 sec. 3.1) low threshold.", g, {}},
+      {"ipt.canny_high", "Canny high", "", T::Double, 60, 1, 1000, 1, "Edge map high threshold.", g, {}},
+      {"ipt.window_half_w_px", "Edge window half-width", "px", T::Int, 5, 0, 20, 1,
        "Window around an obstacle feature searched for an edge (taller than wide, seed 004 sec. 4).", g, {}},
-      {"ipt.window_half_h_px", "Edge window half-height", "px", T::Int, 8, 0, 40, 1, "", g, {}},
+      {"ipt.window_half_h_px", "Edge window half-height", "px", T::Int, 12, 0, 40, 1, "", g, {}},
       {"ipt.gap_rows", "Edge gap", "rows", T::Int, 4, 1, 20, 1,
        "Rows an edge may skip while it is followed down to the floor.", g, {}},
-      {"ipt.floor_stop_px", "Floor-feature stop", "px", T::Int, 3, 0, 20, 1,
-       "A trace stops at a floor feature within this distance (seed 004 sec. 3.1).", g, {}},
+      {"ipt.floor_stop_px", "Floor-feature stop", "px", T::Int, 0, 0, 20, 1,
+       "A trace stops at a floor feature within this distance (seed 004 sec. 3.1; 0 = off, the default: features "
+       "tracking the floor texture at an obstacle's silhouette stopped traces 10+ rows above the true base on "
+       "rendered boxes).", g, {}},
+      {"ipt.floor_stop_fraction", "Floor-feature stop margin", "", T::Double, 0.5, 0, 1, 0.05,
+       "Only floor features whose disagreement is below this fraction of the threshold stop a trace (the base of "
+       "an obstacle also passes the beta test).", g, {}},
       {"ipt.band_half_px", "Contact band half-width", "px", T::Int, 6, 0, 40, 1,
        "Evidence: obstacle in this column band above each contact.", g, {}},
       {"ipt.floor_support_px", "Floor support radius", "px", T::Int, 10, 0, 60, 1,
@@ -89,6 +94,7 @@ ChainParams chainParamsFrom(const ParamValues& v) {
   p.contact.windowHalfH_px = v.getInt("ipt.window_half_h_px");
   p.contact.gapRows = v.getInt("ipt.gap_rows");
   p.contact.floorStop_px = v.getInt("ipt.floor_stop_px");
+  p.contact.floorStopFraction = v.get("ipt.floor_stop_fraction");
   p.contact.bandHalf_px = v.getInt("ipt.band_half_px");
   p.contact.floorSupport_px = v.getInt("ipt.floor_support_px");
   p.contact.aboveIsObstacle = v.getInt("ipt.above_horizon") == 0;
@@ -165,11 +171,12 @@ void IptFeatureChain::process(const cv::Mat& gray, const CameraModel& cam, const
                                   p.ipt.maxRange_m);
     contactFloor_[i] = f ? *f : Eigen::Vector2d(nan, nan);
   }
-  int nFloor = 0, nObst = 0, nAbove = 0, nRej = 0, nTraced = 0;
+  int nFloor = 0, nObst = 0, nAbove = 0, nFar = 0, nRej = 0, nTraced = 0;
   for (const ClassifiedFeature& f : classified_) {
     nFloor += f.cls == FeatureClass::Floor;
     nObst += f.cls == FeatureClass::Obstacle;
     nAbove += f.cls == FeatureClass::Above;
+    nFar += f.cls == FeatureClass::Far;
     nRej += f.cls == FeatureClass::Rejected;
   }
   for (const Contact& c : contacts_) nTraced += c.traced;
@@ -180,6 +187,7 @@ void IptFeatureChain::process(const cv::Mat& gray, const CameraModel& cam, const
   diag_["features_floor"] = nFloor;
   diag_["features_obstacle"] = nObst;
   diag_["features_above_horizon"] = nAbove;
+  diag_["features_far"] = nFar;
   diag_["features_rejected"] = nRej;
   diag_["contacts"] = static_cast<double>(contacts_.size());
   diag_["contacts_traced"] = nTraced;

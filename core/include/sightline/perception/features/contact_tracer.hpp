@@ -13,11 +13,12 @@
 namespace sightline::features {
 
 struct ContactParams {
-  double cannyLow = 40, cannyHigh = 110;  // hysteresis thresholds after a 5x5 Gaussian
-  int windowHalfW_px = 3;   // search window around an obstacle feature: (2w+1) x (2h+1)
-  int windowHalfH_px = 8;
+  double cannyLow = 20, cannyHigh = 60;   // hysteresis thresholds after a 5x5 Gaussian
+  int windowHalfW_px = 5;   // search window around an obstacle feature: (2w+1) x (2h+1)
+  int windowHalfH_px = 12;
   int gapRows = 4;          // rows an edge may skip while it is followed down
-  int floorStop_px = 3;     // the trace stops within this distance of a floor feature
+  int floorStop_px = 0;     // the trace stops within this distance of a floor feature (0 = never)
+  double floorStopFraction = 0.5;  // ... whose disagreement is below this fraction of its threshold
   int bandHalf_px = 6;      // evidence: half-width of the column band of a contact
   int floorSupport_px = 10; // evidence: radius of floor support around a floor feature
   bool aboveIsObstacle = true;  // features whose ray misses the floor count as obstacle

@@ -41,6 +41,7 @@ enum class FeatureClass : std::uint8_t {
   Floor,     // both floor points agree within the threshold
   Obstacle,  // they disagree: an elevated scene point
   Above,     // the ray of either view does not meet the floor (at/above the horizon)
+  Far,       // it meets the floor beyond the IPT's range: undecidable, ignored
   Rejected,  // dropped as a bad match (epipolar / RANSAC)
 };
 const char* featureClassName(FeatureClass c);
@@ -60,7 +61,7 @@ struct IptClassifierParams {
   // where one pixel covers more floor than beta (far features): threshold =
   // max(beta, trackError_px * metres-per-pixel at the feature). 0 = beta only.
   double trackError_px = 1.0;
-  double maxRange_m = 30.0;      // IPT beyond this range counts as the horizon
+  double maxRange_m = 5.0;       // beyond this range a feature is Far (not classified)
   double epipolar_px = 4.0;      // odometry-predicted epipolar gate (Sampson, px); 0 = off
   double ransac_px = 0.0;        // RANSAC fundamental-matrix threshold (px); 0 = off
 };
