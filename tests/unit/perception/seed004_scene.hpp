@@ -1,6 +1,7 @@
 #pragma once
 // Rendered moving sequences for the seed 004 tests: the simulator's exact
 // poses and ground truth, with odometry noise added here.
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <string>
@@ -23,22 +24,26 @@ struct SeqFrame {
   Pose2D truePose, odomPose;
 };
 
-// Straight drive along +x from x0 in steps of step_m; odometry accumulates
+// Straight drive from `start` along its heading in steps of step_m; odometry accumulates
 // Gaussian noise per step (sigma_m on each axis, sigma_rad on heading).
 // `paint` may alter each rendered image (e.g. a painted shadow) before use.
 inline std::vector<SeqFrame> renderDrive(const sim::World& world, const CameraModel& cam, int frames,
                                          double step_m, double sigma_m, double sigma_rad, unsigned seed = 7,
-                                         const std::function<void(SeqFrame&)>& paint = {}) {
+                                         const std::function<void(SeqFrame&)>& paint = {}, Pose2D start = {}) {
   sim::Renderer r(world, cam);
   std::mt19937 rng(seed);
   std::normal_distribution<double> nm(0, sigma_m > 0 ? sigma_m : 1e-12), na(0, sigma_rad > 0 ? sigma_rad : 1e-12);
   std::vector<SeqFrame> out(frames);
   Pose2D odom;
   for (int i = 0; i < frames; ++i) {
-    out[i].truePose = {i * step_m, 0, 0};
+    out[i].truePose = {start.x_m + i * step_m * std::cos(start.theta_rad),
+                       start.y_m + i * step_m * std::sin(start.theta_rad), start.theta_rad};
+    if (i == 0) odom = start;
     if (i > 0) {
-      odom.x_m += step_m + nm(rng);
-      odom.y_m += nm(rng);
+      // Noise on the body-frame increment, integrated like wheel odometry.
+      const double dx = step_m + nm(rng), dy = nm(rng);
+      odom.x_m += dx * std::cos(odom.theta_rad) - dy * std::sin(odom.theta_rad);
+      odom.y_m += dx * std::sin(odom.theta_rad) + dy * std::cos(odom.theta_rad);
       odom.theta_rad += na(rng);
     }
     out[i].odomPose = odom;

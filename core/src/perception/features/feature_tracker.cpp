@@ -1,6 +1,8 @@
 // Feature tracking for the seed 004 chain (see feature_tracker.hpp).
 #include "sightline/perception/features/feature_tracker.hpp"
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -94,7 +96,7 @@ void FeatureTracker::pushLk(const cv::Mat& gray, const TrackerParams& p) {
     const int r = std::max(1, static_cast<int>(p.minDistance_px));
     for (int t = 0; t < maxTracks; ++t)
       if (birth_[t] >= 0) cv::circle(mask_, pos_[static_cast<size_t>(t) * kMaxHistory + s], r, cv::Scalar(0), -1);
-    cv::goodFeaturesToTrack(gray, corners_, maxTracks - alive, p.quality, p.minDistance_px, mask_, 3);
+    detectCorners(gray, maxTracks - alive, p);
     int t = 0;
     for (const cv::Point2f& c : corners_) {
       while (t < maxTracks && birth_[t] >= 0) ++t;
@@ -104,6 +106,40 @@ void FeatureTracker::pushLk(const cv::Mat& gray, const TrackerParams& p) {
     }
   }
   std::swap(pyrPrev_, pyrCur_);
+}
+
+// Shi-Tomasi corners (minimum eigenvalue of the structure tensor), one per
+// grid cell of the minimum spacing: the strongest above `quality` x the best
+// response, outside mask_, strongest first. The same criterion as
+// cv::goodFeaturesToTrack, but linear in the image size: on a noisy textured
+// floor that sorts tens of thousands of candidates and costs ~30 ms at 640x480.
+void FeatureTracker::detectCorners(const cv::Mat& gray, int wanted, const TrackerParams& p) {
+  corners_.clear();
+  if (wanted <= 0) return;
+  cv::cornerMinEigenVal(gray, eig_, 3, 3, cv::BORDER_REPLICATE);
+  double maxVal = 0;
+  cv::minMaxLoc(eig_, nullptr, &maxVal);
+  const float thr = static_cast<float>(std::max(p.quality * maxVal, 1e-7));
+  const int cell = std::max(4, static_cast<int>(p.minDistance_px));
+  cand_.clear();
+  const int border = 3;
+  for (int y0 = border; y0 < gray.rows - border; y0 += cell)
+    for (int x0 = border; x0 < gray.cols - border; x0 += cell) {
+      float best = thr;
+      int bx = -1, by = -1;
+      const int y1 = std::min(y0 + cell, gray.rows - border), x1 = std::min(x0 + cell, gray.cols - border);
+      for (int y = y0; y < y1; ++y) {
+        const float* e = eig_.ptr<float>(y);
+        const uchar* m = mask_.ptr<uchar>(y);
+        for (int x = x0; x < x1; ++x)
+          if (e[x] > best && m[x]) best = e[x], bx = x, by = y;
+      }
+      if (bx >= 0) cand_.push_back({best, cv::Point2f(static_cast<float>(bx), static_cast<float>(by))});
+    }
+  const size_t n = std::min(cand_.size(), static_cast<size_t>(wanted));
+  std::partial_sort(cand_.begin(), cand_.begin() + static_cast<long>(n), cand_.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (size_t i = 0; i < n; ++i) corners_.push_back(cand_[i].second);
 }
 
 void FeatureTracker::pushDescriptors(const cv::Mat& gray, const TrackerParams& p) {

@@ -7,6 +7,7 @@
 // the whole chain within its time budget; ORB and SIFT (descriptor matching
 // with Lowe's ratio test) are selectable.
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -21,8 +22,8 @@ struct TrackerParams {
   int maxFeatures = 300;
   double quality = 0.01;        // Shi-Tomasi quality level (fraction of the best corner)
   double minDistance_px = 8;    // minimum spacing of corners
-  int lkWindow_px = 21;         // LK window side
-  int lkLevels = 3;             // LK pyramid levels above the base
+  int lkWindow_px = 15;         // LK window side
+  int lkLevels = 2;             // LK pyramid levels above the base
   double fbMax_px = 1.0;        // forward-backward error limit; 0 = no backward pass
   double ratio = 0.8;           // descriptor modes: Lowe's ratio test
 };
@@ -48,6 +49,7 @@ class FeatureTracker {
  private:
   void pushLk(const cv::Mat& gray, const TrackerParams& p);
   void pushDescriptors(const cv::Mat& gray, const TrackerParams& p);
+  void detectCorners(const cv::Mat& gray, int wanted, const TrackerParams& p);
   int slot(long frame) const { return static_cast<int>(frame % kMaxHistory); }
 
   FeatureMethod method_ = FeatureMethod::ShiTomasiLK;
@@ -65,6 +67,8 @@ class FeatureTracker {
   std::vector<uchar> status_, backStatus_;
   std::vector<float> err_;
   cv::Mat1b mask_;
+  cv::Mat1f eig_;
+  std::vector<std::pair<float, cv::Point2f>> cand_;
 
   // Descriptor modes: keypoints and descriptors per history slot.
   cv::Ptr<cv::Feature2D> extractor_;
