@@ -117,7 +117,9 @@ void BM_Seed004Accuracy(benchmark::State& state, const std::string& scenario) {
   const auto& seq = sequence(scenario);
   const CameraModel cam = sim::defaultSimCamera();
   int floorN = 0, floorOk = 0, obstN = 0, obstOk = 0, tracedN = 0, falseContacts = 0, contactsN = 0;
-  std::vector<int> rowErr;
+  std::vector<int> rowErr, colErr;
+  int colsNear = 0, colsNearWithEvidence = 0, colsFalseNear = 0, colsAll = 0;
+  AnalyticGroundModel ground(cam);
   for (auto _ : state) {
     Runner r(seq);
     Evidence ev;
@@ -126,6 +128,7 @@ void BM_Seed004Accuracy(benchmark::State& state, const std::string& scenario) {
       const IptFeatureChain& c = r.det.chain();
       if (!c.hasPair()) continue;
       const auto& gt = seq[i].render;
+      if (i == 20) dumpDebug("acc_" + scenario, gt.image, c);  // only with SEED004_DEBUG_DIR
       const double H = cam.mount.height_m, b = c.pairBaseline_m();
       const double hMin = 2 * 0.02 * H / (b + 2 * 0.02);  // IPT-visible: b h / (H - h) > 2 beta
       for (const ClassifiedFeature& f : c.features()) {
@@ -151,8 +154,31 @@ void BM_Seed004Accuracy(benchmark::State& state, const std::string& scenario) {
         ++tracedN;
         rowErr.push_back(std::abs(ct.contactPx.y - base));
       }
+      // Per column: the true nearest obstacle row (lowest non-floor pixel)
+      // against the evidence's lowest obstacle row.
+      for (int u = 0; u < gt.label.cols; u += 4) {
+        int truthRow = -1, evRow = -1;
+        for (int v = gt.label.rows - 1; v >= 0 && truthRow < 0; --v)
+          if (gt.label(v, u)) truthRow = v;
+        for (int v = gt.label.rows - 1; v >= 0 && evRow < 0; --v)
+          if (ev.map(v, u) > 0.5f) evRow = v;
+        ++colsAll;
+        if (evRow >= 0 && evRow > truthRow + 4) ++colsFalseNear;
+        const int below = std::min(truthRow + 1, gt.label.rows - 1);
+        if (truthRow >= 0 && ground.seesFloor(u, below) && ground.floorAtPixel(u, below).range_m() < 1.5) {
+          ++colsNear;
+          if (evRow >= 0) {
+            ++colsNearWithEvidence;
+            colErr.push_back(std::abs(evRow - truthRow));
+          }
+        }
+      }
     }
   }
+  std::sort(colErr.begin(), colErr.end());
+  state.counters["cols_false_near_pct"] = colsAll ? 100.0 * colsFalseNear / colsAll : -1;
+  state.counters["cols_obst_1p5m_with_evidence_pct"] = colsNear ? 100.0 * colsNearWithEvidence / colsNear : -1;
+  state.counters["cols_obst_1p5m_row_err_med"] = colErr.empty() ? -1 : colErr[colErr.size() / 2];
   std::sort(rowErr.begin(), rowErr.end());
   auto pct = [&](double q) { return rowErr.empty() ? -1.0 : double(rowErr[size_t(q * (rowErr.size() - 1))]); };
   state.counters["floor_as_floor_pct"] = floorN ? 100.0 * floorOk / floorN : -1;

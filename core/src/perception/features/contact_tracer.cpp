@@ -27,8 +27,14 @@ void ContactTracer::trace(const cv::Mat& gray, const std::vector<ClassifiedFeatu
   for (const ClassifiedFeature& f : features)
     if (f.cls == FeatureClass::Floor && f.disagreement_m < p.floorStopFraction * f.threshold_m) cv::circle(floorMask_, f.curPx, p.floorStop_px, cv::Scalar(255), -1);
   contacts.clear();
-  for (const ClassifiedFeature& f : features)
-    if (countsAsObstacle(f, p)) contacts.push_back(traceOne(cv::Point(cvRound(f.curPx.x), cvRound(f.curPx.y)), p));
+  for (const ClassifiedFeature& f : features) {
+    if (!countsAsObstacle(f, p)) continue;
+    const Contact c = traceOne(cv::Point(cvRound(f.curPx.x), cvRound(f.curPx.y)), p);
+    // Seed 004 sec. 3.1: obstacle points lie on or near an edge; an isolated
+    // "obstacle" feature with no edge around it is most often a bad track on
+    // a plain surface, so by default it gives no contact.
+    if (c.traced || !p.requireEdge) contacts.push_back(c);
+  }
 }
 
 Contact ContactTracer::traceOne(const cv::Point& start, const ContactParams& p) const {

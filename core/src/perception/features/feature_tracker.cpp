@@ -143,7 +143,8 @@ void FeatureTracker::detectCorners(const cv::Mat& gray, int wanted, const Tracke
 }
 
 void FeatureTracker::pushDescriptors(const cv::Mat& gray, const TrackerParams& p) {
-  if (!extractor_) {
+  if (!extractor_ || extractorFeatures_ != p.maxFeatures) {
+    extractorFeatures_ = p.maxFeatures;
     if (method_ == FeatureMethod::Orb) {
       extractor_ = cv::ORB::create(p.maxFeatures);
       matcher_ = cv::BFMatcher::create(cv::NORM_HAMMING);
@@ -155,6 +156,7 @@ void FeatureTracker::pushDescriptors(const cv::Mat& gray, const TrackerParams& p
     desc_.assign(kMaxHistory, cv::Mat());
   }
   const int s = slot(frame_);
+  keys_[s].clear();
   extractor_->detectAndCompute(gray, cv::noArray(), keys_[s], desc_[s]);
 }
 
@@ -173,6 +175,7 @@ void FeatureTracker::pairs(int age, std::vector<cv::Point2f>& ref, std::vector<c
     return;
   }
   if (desc_[s].empty() || desc_[sr].empty() || desc_[sr].rows < 2) return;
+  knn_.clear();
   matcher_->knnMatch(desc_[s], desc_[sr], knn_, 2);
   for (const auto& m : knn_) {
     if (m.size() < 2 || m[0].distance > ratio_ * m[1].distance) continue;

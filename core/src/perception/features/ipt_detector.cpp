@@ -64,6 +64,9 @@ std::vector<ParamSpec> IptDetector::params() {
        "Evidence: obstacle in this column band above each contact.", g, {}},
       {"ipt.floor_support_px", "Floor support radius", "px", T::Int, 10, 0, 60, 1,
        "Labels: floor around each floor feature (evidence 0 like neutral).", g, {}},
+      {"ipt.require_edge", "Contacts need an edge", "", T::Bool, 1, 0, 1, 1,
+       "An obstacle feature with no edge in its window gives no contact (seed 004 sec. 3.1: obstacle points lie "
+       "on edges; isolated ones are mostly bad tracks on plain surfaces).", g, {}},
       {"ipt.above_horizon", "Features above horizon", "", T::Choice, 0, 0, 1, 1,
        "A feature whose ray misses the floor cannot lie on it: obstacle (traced down) or unknown (ignored).", g,
        {"obstacle", "unknown"}},
@@ -98,6 +101,7 @@ ChainParams chainParamsFrom(const ParamValues& v) {
   p.contact.bandHalf_px = v.getInt("ipt.band_half_px");
   p.contact.floorSupport_px = v.getInt("ipt.floor_support_px");
   p.contact.aboveIsObstacle = v.getInt("ipt.above_horizon") == 0;
+  p.contact.requireEdge = v.getBool("ipt.require_edge");
   return p;
 }
 

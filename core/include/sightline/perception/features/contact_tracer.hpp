@@ -22,6 +22,7 @@ struct ContactParams {
   int bandHalf_px = 6;      // evidence: half-width of the column band of a contact
   int floorSupport_px = 10; // evidence: radius of floor support around a floor feature
   bool aboveIsObstacle = true;  // features whose ray misses the floor count as obstacle
+  bool requireEdge = true;      // an obstacle feature with no edge in its window gives no contact
 };
 
 struct Contact {
@@ -37,7 +38,8 @@ enum : uchar { kLabelNeutral = 0, kLabelFloor = 1, kLabelObstacle = 2 };
 class ContactTracer {
  public:
   // Edge map of `gray` and one contact per obstacle feature (and per Above
-  // feature when aboveIsObstacle). `contacts` is overwritten.
+  // feature when aboveIsObstacle) — only those with an edge in their window
+  // when requireEdge. `contacts` is overwritten.
   void trace(const cv::Mat& gray, const std::vector<ClassifiedFeature>& features, const ContactParams& p,
              std::vector<Contact>& contacts);
   // Evidence from the last trace: labels (neutral / floor / obstacle: the

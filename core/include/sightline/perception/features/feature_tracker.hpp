@@ -72,6 +72,7 @@ class FeatureTracker {
 
   // Descriptor modes: keypoints and descriptors per history slot.
   cv::Ptr<cv::Feature2D> extractor_;
+  int extractorFeatures_ = 0;
   std::vector<std::vector<cv::KeyPoint>> keys_;
   std::vector<cv::Mat> desc_;
   cv::Ptr<cv::DescriptorMatcher> matcher_;
