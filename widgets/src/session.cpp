@@ -9,6 +9,7 @@
 #include "sightline/robot/link_factory.hpp"
 #include "sightline/sim/arcos_server.hpp"
 #include "sightline/sim/direct_link.hpp"
+#include "sightline/sim/sim_frame_source.hpp"
 
 namespace sightline::gui {
 
@@ -38,7 +39,7 @@ std::unique_ptr<Session> Session::create(const SessionOptions& opt, std::string&
     s->simLinkKind_ = opt.simLink;
     s->arcosPort_ = opt.arcosPort;
     // With the ARCOS server, the server steps the physics; in-process, the frame source does.
-    source = openSimulator(s->sim_, opt.fps, opt.simLink == "direct");
+    source = sim::openSimulatorSource(s->sim_, opt.fps, opt.simLink == "direct");
   } else {
     source = openFrameSource(opt.source, error);
     if (!source) {

@@ -1,15 +1,12 @@
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <filesystem>
-#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "sightline/pipeline/frame_source.hpp"
-#include "sightline/sim/simulation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -106,41 +103,6 @@ class CaptureSource final : public FrameSource {
   bool ended_ = false;
 };
 
-class SimulatorSource final : public FrameSource {
- public:
-  SimulatorSource(std::shared_ptr<sim::Simulation> s, double fps, bool step)
-      : sim_(std::move(s)), period_(1.0 / std::max(1.0, fps)), step_(step) {}
-  std::optional<Frame> next(std::string&) override {
-    const double now = monotonicSeconds();
-    if (nextAt_ == 0) nextAt_ = now;
-    if (nextAt_ > now) std::this_thread::sleep_for(std::chrono::duration<double>(nextAt_ - now));
-    if (step_) {
-      const double t = monotonicSeconds();
-      double dt = lastStep_ == 0 ? 0 : std::min(t - lastStep_, 0.25);
-      lastStep_ = t;
-      while (dt > 1e-6) {  // sub-steps keep collisions honest at low frame rates
-        const double h = std::min(dt, 0.01);
-        sim_->step(h);
-        dt -= h;
-      }
-    }
-    nextAt_ = std::max(nextAt_ + period_, monotonicSeconds() - period_);
-    Frame f = sim_->renderFrame();
-    f.t_s = monotonicSeconds();  // one clock for every live source
-    return f;
-  }
-  bool finished() const override { return false; }
-  std::string description() const override { return "simulator: " + sim_->scenario().name; }
-  bool isLive() const override { return true; }
-  std::optional<CameraModel> camera() const override { return sim_->camera(); }
-
- private:
-  std::shared_ptr<sim::Simulation> sim_;
-  double period_;
-  bool step_;
-  double nextAt_ = 0, lastStep_ = 0;
-};
-
 const char* kImageExt[] = {".png", ".jpg", ".jpeg", ".bmp", ".ppm", ".pgm", ".tif", ".tiff"};
 
 }  // namespace
@@ -210,22 +172,19 @@ std::unique_ptr<FrameSource> openCamera(const std::string& indexOrDevice, std::s
   return std::make_unique<CaptureSource>(std::move(cap), "camera " + indexOrDevice, true, "camera");
 }
 
-std::unique_ptr<FrameSource> openSimulator(std::shared_ptr<sim::Simulation> s, double fps, bool stepPhysics) {
-  return std::make_unique<SimulatorSource>(std::move(s), fps, stepPhysics);
-}
-
 std::unique_ptr<FrameSource> openFrameSource(const std::string& spec, std::string& error) {
   if (spec.rfind("sim:", 0) == 0) {
-    auto sc = sim::loadScenario(spec.substr(4), error);
-    if (!sc) return nullptr;
-    return openSimulator(std::make_shared<sim::Simulation>(*sc), 30.0, true);
+    // The pipeline module knows no simulator; sessions resolve "sim:" themselves.
+    error = "source '" + spec + "' is the simulator, which this program cannot open here "
+            "(use a session: the GUI or sightline-cli run)";
+    return nullptr;
   }
   if (spec.rfind("camera:", 0) == 0) return openCamera(spec.substr(7), error);
   if (spec.rfind("/dev/video", 0) == 0) return openCamera(spec, error);
   std::error_code ec;
   if (fs::is_directory(spec, ec)) return openImageFolder(spec, error);
   if (fs::exists(spec, ec)) return openVideoFile(spec, error);
-  error = "no such source '" + spec + "' (expected sim:NAME, camera:N, /dev/videoN, a folder or a video file)";
+  error = "no such source '" + spec + "' (expected camera:N, /dev/videoN, a folder or a video file)";
   return nullptr;
 }
 
