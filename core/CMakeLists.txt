@@ -27,7 +27,11 @@ target_compile_definitions(sightline_robot PUBLIC ASIO_STANDALONE)
 sightline_module(sim      DEPS sightline::geometry sightline::robot)
 sightline_module(pipeline DEPS sightline::perception sightline::mapping sightline::control
                                sightline::robot sightline::sim)
+sightline_module(eval     DEPS sightline::pipeline sightline::sim)
+# The live session (frame source, worker, link, control loop, optional simulator)
+# sits above pipeline because it builds the simulator; the GUI and `run` use it.
+sightline_module(session  DEPS sightline::pipeline sightline::sim)
 
 add_library(sightline_core INTERFACE)
 add_library(sightline::core ALIAS sightline_core)
-target_link_libraries(sightline_core INTERFACE sightline::pipeline)
+target_link_libraries(sightline_core INTERFACE sightline::pipeline sightline::session sightline::eval)

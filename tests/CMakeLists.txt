@@ -19,7 +19,7 @@ function(sightline_unit_tests module)
   gtest_discover_tests(test_${module} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(m common geometry perception mapping control robot sim pipeline)
+foreach(m common geometry perception mapping control robot sim pipeline eval session)
   sightline_unit_tests(${m})
 endforeach()
 

@@ -1,6 +1,8 @@
 // sightline-cli drive: connect to a robot, drive at (v, w) for a while, stop,
-// disconnect; one JSON line per odometry update on stdout.
+// disconnect; one JSON line per odometry update on stdout. The command goes
+// through the same ControlLoop and Arbiter (manual mode) as the GUI and `run`.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +10,7 @@
 
 #include "cli_util.hpp"
 #include "command.hpp"
+#include "sightline/pipeline/control_loop.hpp"
 #include "sightline/robot/link_factory.hpp"
 
 namespace sightline::cli {
@@ -53,7 +56,7 @@ int run(int argc, char** argv) {
   opt.lostTimeout_s = lostMs / 1000.0;
   opt.autoReconnect = false;  // a finite drive reports a loss instead of waiting for the robot
   std::string err;
-  auto link = robot::makeRobotLink(uri, *protocol, pc, opt, err);
+  std::shared_ptr<RobotLink> link = robot::makeRobotLink(uri, *protocol, pc, opt, err);
   if (!link) return fail("drive", err);
   if (!link->connect(err)) return fail("drive", err);
   const auto st0 = link->status();
@@ -70,35 +73,39 @@ int run(int argc, char** argv) {
     std::fflush(stdout);
     return o;
   };
+  ControlLoop loop;  // 20 Hz, sends whatever the arbiter decides
+  Arbiter::Limits lim;  // the operator asked for these speeds: the arbiter must not cut them
+  lim.maxV_mps = std::max(lim.maxV_mps, std::abs(v));
+  lim.maxW_radps = std::max(lim.maxW_radps, std::abs(w));
+  loop.setLimits(lim);
+  loop.setLink(link);
+  loop.setMode(DriveMode::Manual);
+  loop.start();
   auto lost = [&] {
     const auto s = link->status();
     if (s.state == LinkState::Connected) return false;
     std::fprintf(stderr, "sightline-cli drive: error: link lost (%s): %s\n", toString(s.state), s.error.c_str());
+    loop.stop();
+    link->disconnect();
     return true;
   };
-  // Drive, resending at 20 Hz like the control loop.
+  // Drive: the operator input is renewed well within the arbiter's stale time.
   while (monotonicSeconds() - t0 < duration_s) {
-    link->sendVelocity({v, w});
+    loop.operatorCommand({v, w});
     printNew();
-    if (lost()) {
-      link->disconnect();
-      return 3;
-    }
+    if (lost()) return 3;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   // Stop and wait (up to 3 s) until the robot reports standing still.
-  link->sendVelocity({});
   const double tStop = monotonicSeconds();
   int still = 0;
   while (monotonicSeconds() - tStop < 3.0 && still < 2) {
-    link->sendVelocity({});
+    loop.operatorCommand({});
     if (const auto o = printNew()) still = (std::abs(o->twist.v_mps) < 0.005 && std::abs(o->twist.w_radps) < 0.01) ? still + 1 : 0;
-    if (lost()) {
-      link->disconnect();
-      return 3;
-    }
+    if (lost()) return 3;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  loop.stop();  // one last zero command
   link->disconnect();
   if (still < 2) return fail("drive", "the robot did not report standing still within 3 s of the stop");
   return 0;

@@ -19,7 +19,6 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "sightline/robot/serial_transport.hpp"
-#include "sightline/sim/simulation.hpp"
 #include "sightline/widgets/camera_pane.hpp"
 #include "sightline/widgets/comparison_figure.hpp"
 #include "sightline/widgets/comparison_pane.hpp"
@@ -130,6 +129,8 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
     session_.connectRobot(r.uri().toStdString(), r.protocol.toStdString());
   });
   connect(connection_, &ConnectionPanel::disconnectRequested, this, [this] { session_.disconnectRobot(); });
+  // A failing source or pipeline says so instead of leaving "waiting for frames…".
+  connect(&session_, &Session::sessionError, this, [this](const QString& msg) { status_->showMessage(msg, 0); });
   connect(&session_, &Session::linkChanged, this, [this](const QString& err) {
     if (err.isEmpty()) status_->showMessage(tr("robot link: %1").arg(QString::fromStdString(session_.linkDescription())));
     else status_->showMessage(tr("robot link failed: %1").arg(err), 15000);
@@ -266,7 +267,8 @@ void MainWindow::refreshStatus() {
     status_->setLink(none, tr("none"));
     connection_->showStatus(none);
   }
-  status_->setCollisions(session_.simulation() ? session_.simulation()->collisions() : -1);
+  const session::SessionStatus st = session_.status();
+  status_->setCollisions(st.simulated ? st.collisions : -1, st.simTime_s);
   const std::string err = session_.captureError();
   if (!err.empty() && statusBar()->currentMessage().isEmpty()) status_->showMessage(QString::fromStdString(err), 0);
 }

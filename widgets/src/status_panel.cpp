@@ -66,9 +66,11 @@ void StatusPanel::setLink(const RobotStatus& s, const QString& description) {
   link_l_->setStyleSheet(s.state == LinkState::Lost ? "QLabel{color:#e06060;font-weight:bold;}" : "");
 }
 
-void StatusPanel::setCollisions(int n) {
+void StatusPanel::setCollisions(int n, double simTime_s) {
   coll_l_->setVisible(n >= 0);
   coll_l_->setText(tr("collisions: %1").arg(n));
+  coll_l_->setToolTip(simTime_s > 0 ? tr("Collisions in the simulator (simulated time %1 s)").arg(simTime_s, 0, 'f', 1)
+                                    : tr("Collisions in the simulator"));
   coll_l_->setStyleSheet(n > 0 ? "QLabel{color:#ff9040;font-weight:bold;}" : "");
 }
 

@@ -1,40 +1,24 @@
 #pragma once
-// One running Sightline: frame source (simulator by default), capture thread,
-// pipeline worker, control loop and robot link, wired together. The GUI reads
-// results through `receiver()` and sends commands through `control()`.
+// The GUI's view of one running Sightline: a thin Qt adapter over the Qt-free
+// session::LiveSession (core). Results reach the GUI thread through
+// `receiver()` (coalesced, latest wins); errors of the source and the pipeline
+// and link changes arrive as queued signals; status() is the newest snapshot
+// the session published. Commands go through `control()`.
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
-#include <vector>
 
 #include <QObject>
-#include <thread>
 
-#include "sightline/pipeline/control_loop.hpp"
-#include "sightline/pipeline/pipeline.hpp"
-
-namespace sightline::sim {
-class Simulation;
-class ArcosSimServer;
-}
+#include "sightline/session/live_session.hpp"
 
 namespace sightline::gui {
 
 class ResultReceiver;
 
-struct SessionOptions {
-  std::string scenario;    // built-in name or JSON file; "" = the first built-in scenario
-  std::string source;      // frame source spec instead of the simulator ("" = simulator)
-  std::string cameraFile;  // camera YAML ("" = the source's own camera or a default)
-  std::string preset;      // JSON preset ("" = defaults)
-  std::string floorModel;  // colour floor model from `sightline-cli learn-floor` ("" = learn at run time)
-  std::vector<std::string> assignments;  // "key=value" overrides applied after the preset
-  double fps = 30.0;       // simulator frame rate
-  int guiPeriod_ms = 33;   // coalescing period of results shown
-  // How the GUI drives the simulated robot: "arcos" = through the real ARCOS
-  // client over loopback to the simulator's ARCOS server (the path a real robot
-  // takes, issue 3); "direct" = in-process, no network.
-  std::string simLink = "arcos";
-  int arcosPort = 0;       // 0 = any free loopback port
+struct SessionOptions : session::SessionOptions {
+  int guiPeriod_ms = 33;  // coalescing period of results shown
 };
 
 class Session : public QObject {
@@ -44,48 +28,46 @@ class Session : public QObject {
   static std::unique_ptr<Session> create(const SessionOptions& opt, std::string& error);
   ~Session() override;  // stops and joins all threads
 
-  void start();
-  void stop();
+  void start() { live_->start(); }
+  void stop() { live_->stop(); }
 
-  const CameraModel& camera() const { return camera_; }
-  const ParamTable& paramTable() const { return builtinParamTable(); }
-  const ParamValues& initialParams() const { return initialParams_; }
-  PipelineWorker& worker() { return *worker_; }
-  ControlLoop& control() { return control_; }
+  session::LiveSession& live() { return *live_; }
+  const CameraModel& camera() const { return live_->camera(); }
+  const ParamTable& paramTable() const { return live_->paramTable(); }
+  const ParamValues& initialParams() const { return live_->initialParams(); }
+  PipelineWorker& worker() { return *live_->worker(); }
+  ControlLoop& control() { return live_->control(); }
   ResultReceiver& receiver() { return *receiver_; }
-  std::shared_ptr<RobotLink> link() const { return control_.link(); }
-  sim::Simulation* simulation() const { return sim_.get(); }  // nullptr if not simulating
-  double robotRadius_m() const;
-  std::string sourceDescription() const;
+  std::shared_ptr<RobotLink> link() const { return live_->link(); }
+  // The simulator for tests and tools (nullptr if not simulating); the widgets
+  // themselves read only status().
+  sim::Simulation* simulation() const { return live_->simulation().get(); }
+  double robotRadius_m() const { return live_->status().robotRadius_m; }
+  std::string sourceDescription() const { return live_->sourceDescription(); }
+  // The newest source or pipeline error ("" = none).
   std::string captureError() const;
   // "loopback ARCOS tcp://127.0.0.1:N", "in-process simulator", "none".
-  std::string linkDescription() const { return linkDescription_; }
+  std::string linkDescription() const { return live_->linkDescription(); }
+  // The newest status the session published (10 Hz); status() itself if none yet.
+  session::SessionStatus status() const;
 
-  // Replace the robot link in the background (connect may take seconds);
-  // emits linkChanged with an empty error on success. protocol: arcos|line|rosbridge,
-  // or "simulator" for the session's own simulated robot.
-  void connectRobot(const std::string& uri, const std::string& protocol);
-  void disconnectRobot();
+  // Replace the robot link in the background; linkChanged follows (empty error = success).
+  // protocol: arcos|line|rosbridge, or "simulator" for the session's own simulated robot.
+  void connectRobot(const std::string& uri, const std::string& protocol) { live_->connectRobot(uri, protocol); }
+  void disconnectRobot() { live_->disconnectRobot(); }
 
  signals:
   void linkChanged(const QString& error);
+  // The frame source or the pipeline failed (or the source ended): the message says what.
+  void sessionError(const QString& message);
 
  private:
   Session() = default;
-  std::shared_ptr<RobotLink> makeSimulatorLink(std::string& error);
-  void joinConnect();
-  std::shared_ptr<sim::Simulation> sim_;
-  std::unique_ptr<sim::ArcosSimServer> server_;
-  std::string simLinkKind_, linkDescription_ = "none";
-  int arcosPort_ = 0;
-  std::thread connectThread_;
-  CameraModel camera_;
-  ParamValues initialParams_;
-  std::unique_ptr<CaptureThread> capture_;
-  std::unique_ptr<PipelineWorker> worker_;
-  ControlLoop control_;
+  std::unique_ptr<session::LiveSession> live_;
   ResultReceiver* receiver_ = nullptr;
-  bool started_ = false;
+  mutable std::mutex m_;
+  std::optional<session::SessionStatus> status_;
+  std::string lastError_;
 };
 
 }  // namespace sightline::gui

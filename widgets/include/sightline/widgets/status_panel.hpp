@@ -23,7 +23,7 @@ class StatusPanel : public QObject {
   void setMode(DriveMode m);
   void setEstop(bool on);
   void setLink(const RobotStatus& s, const QString& description = {});
-  void setCollisions(int n);  // < 0 hides (not a simulator)
+  void setCollisions(int n, double simTime_s = 0);  // n < 0 hides (not a simulator)
   double frameRate_hz() const { return fps_; }
   QString stageText() const;
 
