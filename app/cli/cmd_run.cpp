@@ -1,0 +1,95 @@
+// sightline-cli run: the whole loop headless (camera -> perception -> planner ->
+// arbiter -> link -> simulated robot) in simulated time, as fast as the machine
+// allows; writes summary.json, trajectory.csv and trajectory.png (see
+// eval/closed_loop.hpp for what each metric means).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "cli_util.hpp"
+#include "command.hpp"
+#include "sightline/eval/closed_loop.hpp"
+#include "sightline/session/live_session.hpp"
+#include "sightline/sim/simulation.hpp"
+
+namespace sightline::cli {
+namespace {
+
+std::optional<DriveMode> parseMode(const std::string& s) {
+  if (s == "manual") return DriveMode::Manual;
+  if (s == "assisted") return DriveMode::Assisted;
+  if (s == "autonomous") return DriveMode::Autonomous;
+  return std::nullopt;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Run the closed loop headless in simulated time and score it", "run"};
+  session::SessionOptions opt;
+  opt.stepped = true;
+  opt.simLink = "direct";
+  double minutes = 0;
+  std::string planner, modeName = "autonomous", out;
+  app.add_option("--scenario", opt.scenario, "built-in scenario name or JSON scenario file")->required();
+  app.add_option("--minutes", minutes, "simulated minutes to run")->required()->check(CLI::Range(0.001, 1440.0));
+  app.add_option("--planner", planner, "planner (sets planner.kind)");
+  app.add_option("--seed", opt.seed, "simulator noise seed (same seed, same run)");
+  app.add_option("--preset", opt.preset, "parameter preset (JSON)");
+  app.add_option("--set", opt.assignments, "override one parameter, KEY=VALUE (repeatable)");
+  app.add_option("--link", opt.simLink, "direct (in-process, deterministic) | arcos (loopback ARCOS, not bit-exact)")
+      ->check(CLI::IsMember({"direct", "arcos"}));
+  app.add_option("--mode", modeName, "manual | assisted | autonomous")->check(CLI::IsMember({"manual", "assisted", "autonomous"}));
+  app.add_option("--width", opt.width, "camera width, pixels (with --height)")->check(CLI::Range(32, 4096));
+  app.add_option("--height", opt.height, "camera height, pixels (with --width)")->check(CLI::Range(24, 4096));
+  app.add_option("--fps", opt.fps, "camera frames per simulated second")->check(CLI::Range(1.0, 240.0));
+  app.add_option("--out", out, "output folder")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail("run", e.what()), 2;  // one line, not CLI11's two
+  }
+  if ((opt.width == 0) != (opt.height == 0)) return fail("run", "--width and --height go together"), 2;
+  const bool hasPlannerKey = builtinParamTable().find("planner.kind") != nullptr;
+  if (!planner.empty()) {
+    if (!hasPlannerKey)
+      return fail("run", "--planner needs the parameter planner.kind, which this build does not have "
+                         "(its only planner is the force field)"), 2;
+    opt.assignments.push_back("planner.kind=" + planner);
+  }
+  std::string err;
+  auto session = session::LiveSession::create(opt, err);
+  if (!session) return fail("run", err), 2;
+  if (err = makeDirs(out); !err.empty()) return fail("run", err);
+  const DriveMode mode = *parseMode(modeName);
+  session->control().setMode(mode);
+  const std::string plannerName = hasPlannerKey ? session->params().getChoice("planner.kind") : "force_field";
+  const auto sim = session->simulation();
+  const sim::Scenario& sc = sim->scenario();
+  eval::ClosedLoopRecorder rec(sc.world, sc.robot.radius_m, sim->truePose());
+  const long long ticks = static_cast<long long>(minutes * 60.0 * opt.controlRate_hz + 0.5) + 1;
+  Progress progress("run " + sc.name, ticks);
+  const double t0 = monotonicSeconds();
+  for (long long k = 0; k < ticks; ++k) {
+    const session::StepReport rep = session->stepControlPeriod();
+    rec.record(rep.t_s, sim->truePose(), rep.output.command, sim->inCollision(), toString(mode), plannerName);
+    progress.update(k + 1);
+  }
+  const double wall_s = monotonicSeconds() - t0;
+  progress.finish();
+  for (const auto& [name, write] :
+       {std::pair<const char*, std::function<std::string(const std::string&)>>{
+            "summary.json", [&](const std::string& p) { return rec.writeSummaryJson(p, wall_s); }},
+        {"trajectory.csv", [&](const std::string& p) { return rec.writeTrajectoryCsv(p); }},
+        {"trajectory.png", [&](const std::string& p) { return rec.writeTrajectoryPng(p); }}})
+    if (err = write(out + "/" + name); !err.empty()) return fail("run", err);
+  const eval::ClosedLoopSummary s = rec.summary(wall_s);
+  std::fprintf(stderr, "run: %.2f sim min in %.1f s wall (%.1fx real time), %d collisions, %.1f m, coverage %.2f\n",
+               s.sim_minutes, wall_s, wall_s > 0 ? s.sim_minutes * 60 / wall_s : 0.0, s.collisions, s.distance_m,
+               s.coverage_fraction);
+  return 0;
+}
+
+Register reg({"run", "run the closed loop headless on a simulated scenario (simulated time); score it", run});
+
+}  // namespace
+}  // namespace sightline::cli
