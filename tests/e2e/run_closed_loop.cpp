@@ -1,0 +1,156 @@
+// sightline-cli run: short closed-loop runs (a few simulated seconds at a small
+// camera size): the files and keys it promises, determinism for a seed, a robot
+// driven into a wall counted as a collision, bad arguments refused in one line.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "sightline/pipeline/pipeline.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string runCli(const std::string& args, int& rc) {
+  std::string out;
+  FILE* p = popen((std::string(SIGHTLINE_CLI) + " run " + args + " 2>&1").c_str(), "r");
+  if (!p) {
+    rc = -1;
+    return out;
+  }
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  rc = pclose(p);
+  return out;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path workDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sightline_e2e_run_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+const std::string kSmall = " --width 160 --height 120 ";
+
+}  // namespace
+
+TEST(RunCommand, writesSummaryWithExactlyTheDocumentedKeys_csvAndMap) {
+  const fs::path d = workDir("keys");
+  int rc = 0;
+  const std::string out = runCli("--scenario corridor --minutes 0.05 --seed 2" + kSmall + "--out " + d.string(), rc);
+  ASSERT_EQ(rc, 0) << out;
+  const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
+  std::set<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.insert(k);
+  const std::set<std::string> want = {"sim_minutes", "collisions", "first_collision_s", "contact_s", "distance_m",
+                                      "mean_speed_mps", "max_speed_mps", "min_clearance_m", "stuck_s",
+                                      "coverage_fraction", "wall_s"};
+  EXPECT_EQ(keys, want);
+  EXPECT_NEAR(j["sim_minutes"].get<double>(), 0.05, 1e-9);
+  EXPECT_TRUE(j["first_collision_s"].is_null() || j["first_collision_s"].is_number());
+  EXPECT_GT(j["wall_s"].get<double>(), 0.0);
+  std::ifstream csv(d / "trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "t_s,x_m,y_m,theta_rad,v_mps,w_radps,mode,planner");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    EXPECT_NE(line.find(",autonomous,"), std::string::npos) << line;  // --mode defaults to autonomous
+  }
+  EXPECT_EQ(rows, 61);  // 3 s at 20 Hz, both ends
+  EXPECT_FALSE(cv::imread((d / "trajectory.png").string()).empty());
+  fs::remove_all(d);
+}
+
+TEST(RunCommand, sameSeed_givesAnIdenticalTrajectory) {
+  const fs::path a = workDir("seed_a"), b = workDir("seed_b");
+  int rc = 0;
+  const std::string args = "--scenario office --minutes 0.05 --seed 5" + kSmall;
+  ASSERT_EQ((runCli(args + "--out " + a.string(), rc), rc), 0);
+  ASSERT_EQ((runCli(args + "--out " + b.string(), rc), rc), 0);
+  const std::string ta = slurp(a / "trajectory.csv");
+  EXPECT_GT(ta.size(), 1000u);
+  EXPECT_EQ(ta, slurp(b / "trajectory.csv"));
+  auto ja = nlohmann::json::parse(slurp(a / "summary.json")), jb = nlohmann::json::parse(slurp(b / "summary.json"));
+  ja.erase("wall_s");
+  jb.erase("wall_s");
+  EXPECT_EQ(ja, jb);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(RunCommand, robotDrivenIntoAWall_registersACollision) {
+  // Perception blinded (nothing reaches the thresholds): the planner cruises
+  // straight into the wall ahead of wall-close's start.
+  const fs::path d = workDir("wall");
+  int rc = 0;
+  const std::string out = runCli("--scenario wall-close --minutes 0.08" + kSmall +
+                                     "--set force.intensity_threshold=1.0 --set fusion.threshold=1.0 "
+                                     "--set force.cruise_speed_mps=0.4 --out " + d.string(), rc);
+  ASSERT_EQ(rc, 0) << out;
+  const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
+  EXPECT_EQ(j["collisions"].get<int>(), 1) << j.dump();  // pinned against it: one event
+  ASSERT_TRUE(j["first_collision_s"].is_number());
+  EXPECT_LT(j["first_collision_s"].get<double>(), 4.0);
+  EXPECT_GT(j["contact_s"].get<double>(), 0.5);
+  EXPECT_GT(j["stuck_s"].get<double>(), 0.5);
+  EXPECT_LT(j["min_clearance_m"].get<double>(), 0.005);
+  fs::remove_all(d);
+}
+
+TEST(RunCommand, badArguments_areRefusedWithOneLine) {
+  const std::string out = workDir("bad").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--minutes 1 --out " + out, "--scenario"},
+      {"--scenario nowhere --minutes 1 --out " + out, "nowhere"},
+      {"--scenario corridor --minutes -2 --out " + out, "--minutes"},
+      {"--scenario corridor --minutes 1 --link carrier-pigeon --out " + out, "--link"},
+      {"--scenario corridor --minutes 1 --width 320 --out " + out, "--height"},
+      {"--scenario corridor --minutes 1 --set no.such.key=1 --out " + out, "no.such.key"},
+      {"--scenario corridor --minutes 1 --mode sideways --out " + out, "--mode"},
+  };
+  for (const auto& [args, expect] : cases) {
+    int rc = 0;
+    const std::string msg = runCli(args, rc);
+    EXPECT_NE(rc, 0) << args;
+    EXPECT_LT(WEXITSTATUS(rc), 128) << args;
+    EXPECT_NE(msg.find(expect), std::string::npos) << args << " -> " << msg;
+    EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << args << " -> " << msg;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RunCommand, planner_setsPlannerKind_orIsRefusedWhenTheKeyIsAbsent) {
+  int rc = 0;
+  const fs::path d = workDir("planner");
+  if (sightline::builtinParamTable().find("planner.kind") == nullptr) {
+    const std::string msg = runCli("--scenario corridor --minutes 0.01 --planner force_field --out " + d.string(), rc);
+    EXPECT_NE(rc, 0);
+    EXPECT_NE(msg.find("planner.kind"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("does not have"), std::string::npos) << msg;
+  } else {
+    // The choice goes through the parameter table: an unknown planner is refused by key.
+    const std::string msg = runCli("--scenario corridor --minutes 0.01 --planner no-such-planner --out " + d.string(), rc);
+    EXPECT_NE(rc, 0);
+    EXPECT_NE(msg.find("planner.kind"), std::string::npos) << msg;
+  }
+  EXPECT_FALSE(fs::exists(d / "summary.json"));
+}
