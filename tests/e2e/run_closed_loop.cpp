@@ -154,3 +154,15 @@ TEST(RunCommand, planner_setsPlannerKind_orIsRefusedWhenTheKeyIsAbsent) {
   }
   EXPECT_FALSE(fs::exists(d / "summary.json"));
 }
+
+TEST(RunCommand, arcosLink_drivesTheSimulatedRobotThroughTheLoopbackServer) {
+  // Not bit-exact (the command reaches the simulator in wall time), so only
+  // that the loop closes over ARCOS: the planner's cruise moves the robot.
+  const fs::path d = workDir("arcos");
+  int rc = 0;
+  const std::string out = runCli("--scenario corridor --minutes 0.05 --link arcos" + kSmall + "--out " + d.string(), rc);
+  ASSERT_EQ(rc, 0) << out;
+  const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
+  EXPECT_GT(j["distance_m"].get<double>(), 0.2) << j.dump();
+  fs::remove_all(d);
+}
