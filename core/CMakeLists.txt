@@ -29,6 +29,9 @@ sightline_module(sim      DEPS sightline::geometry sightline::robot)
 # the report and the scripted drive live in `eval`, which may use both.
 sightline_module(pipeline DEPS sightline::perception sightline::mapping sightline::control
                                sightline::robot)
+# The live session (frame source, worker, link, control loop, optional simulator)
+# sits above pipeline because it builds the simulator; the GUI and `run` use it.
+sightline_module(session  DEPS sightline::pipeline sightline::sim)
 sightline_module(eval     DEPS sightline::pipeline sightline::sim)
 # The report's prose (resources/report/*.md.tpl) embedded at build time: no
 # runtime path lookup. Re-configures when a template changes.
@@ -36,4 +39,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/embed_report_templates.cmake)
 
 add_library(sightline_core INTERFACE)
 add_library(sightline::core ALIAS sightline_core)
-target_link_libraries(sightline_core INTERFACE sightline::pipeline sightline::eval)
+target_link_libraries(sightline_core INTERFACE sightline::pipeline sightline::session sightline::eval)

@@ -21,7 +21,7 @@ function(sightline_unit_tests module)
   gtest_discover_tests(test_${module} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(m common geometry perception mapping control robot sim pipeline eval)
+foreach(m common geometry perception mapping control robot sim pipeline eval session)
   sightline_unit_tests(${m})
 endforeach()
 # The seed 004 perception tests render moving sequences with the simulator.

@@ -1,8 +1,6 @@
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <filesystem>
-#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -176,8 +174,9 @@ std::unique_ptr<FrameSource> openCamera(const std::string& indexOrDevice, std::s
 
 std::unique_ptr<FrameSource> openFrameSource(const std::string& spec, std::string& error) {
   if (spec.rfind("sim:", 0) == 0) {
-    error = "'" + spec + "' is a simulator source: open it with sim::openSimulatorSpec (the pipeline does not "
-            "depend on the simulator)";
+    // The pipeline module knows no simulator; sessions resolve "sim:" themselves.
+    error = "source '" + spec + "' is the simulator, which this program cannot open here "
+            "(use a session: the GUI or sightline-cli run)";
     return nullptr;
   }
   if (spec.rfind("camera:", 0) == 0) return openCamera(spec.substr(7), error);

@@ -1,12 +1,8 @@
-// The simulator as a frame source (moved out of the pipeline's frame_sources.cpp
-// so that the pipeline does not depend on the simulator).
 #include "sightline/sim/sim_frame_source.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <thread>
-
-#include "sightline/sim/simulation.hpp"
 
 namespace sightline::sim {
 namespace {
@@ -48,8 +44,8 @@ class SimulatorSource final : public FrameSource {
 
 }  // namespace
 
-std::unique_ptr<FrameSource> openSimulatorSource(std::shared_ptr<Simulation> s, double fps, bool stepPhysics) {
-  return std::make_unique<SimulatorSource>(std::move(s), fps, stepPhysics);
+std::unique_ptr<FrameSource> openSimulatorSource(std::shared_ptr<Simulation> sim, double fps, bool stepPhysics) {
+  return std::make_unique<SimulatorSource>(std::move(sim), fps, stepPhysics);
 }
 
 std::unique_ptr<FrameSource> openSimulatorSpec(const std::string& spec, std::string& error) {

@@ -1,9 +1,8 @@
 #pragma once
-// The frame-source interface: anything that yields camera frames (image
-// folder, video, V4L2 camera — pipeline/frame_source.hpp — and the simulator —
-// sim/sim_frame_source.hpp). In common so that both the live pipeline and the
-// simulator can implement it without depending on each other. CameraModel is
-// only used by value here (header-only), so no link dependency on geometry.
+// The FrameSource interface: anything that yields camera frames (image folder,
+// video file, V4L2 camera, the simulator, a recording). It lives in common so
+// that sources may be implemented in any module — the simulator's source is in
+// sim, the file and camera sources in pipeline — without pipeline knowing sim.
 #include <optional>
 #include <string>
 
@@ -19,7 +18,7 @@ class FrameSource {
   // not be read; if finished() is then still false the source goes on (an
   // unreadable file of a folder is skipped) and the caller may call next()
   // again, otherwise the source has ended. Timestamps are steady-clock seconds
-  // (monotonicSeconds); seq counts frames produced.
+  // (monotonicSeconds) for live sources; seq counts frames produced.
   virtual std::optional<Frame> next(std::string& error) = 0;
   // True once the source can give no more frames (end of a folder or video, a
   // camera that failed).

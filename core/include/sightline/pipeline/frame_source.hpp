@@ -1,8 +1,9 @@
 #pragma once
-// Frame sources of the live pipeline: image folder (sorted by file name),
-// video file, V4L2 camera (index or device path). The interface itself is in
-// common/frame_source.hpp (this header forwards it); the simulator's source is
-// sim/sim_frame_source.hpp (the pipeline does not depend on the simulator).
+// The file and camera frame sources: image folder (sorted by file name), video
+// file, V4L2 camera. The FrameSource interface itself is in common; the
+// simulator's source is in sim (sim/sim_frame_source.hpp) so that the pipeline
+// module never depends on the simulator. A spec naming the simulator
+// ("sim:NAME") is resolved above pipeline, by the session builder.
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ std::unique_ptr<FrameSource> openVideoFile(const std::string& path, std::string&
 std::unique_ptr<FrameSource> openCamera(const std::string& indexOrDevice, std::string& error);
 
 // "camera:N", "/dev/videoN", a folder, or a video file. "sim:NAME" is refused
-// with a message pointing to sim::openSimulatorSpec (the simulator's own module).
+// here with a message pointing at the session (session::openSourceSpec).
 std::unique_ptr<FrameSource> openFrameSource(const std::string& spec, std::string& error);
 
 std::vector<std::string> listImageFiles(const std::string& dir);
