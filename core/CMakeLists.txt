@@ -25,6 +25,7 @@ sightline_module(robot    DEPS sightline::common PkgConfig::SERIALPORT)
 target_include_directories(sightline_robot SYSTEM PUBLIC ${ASIO_INCLUDE_DIR})
 target_compile_definitions(sightline_robot PUBLIC ASIO_STANDALONE)
 sightline_module(sim      DEPS sightline::geometry sightline::robot)
+include(src/sim/embed_scenarios.cmake)  # built-in scenario JSON compiled into sightline_sim
 sightline_module(pipeline DEPS sightline::perception sightline::mapping sightline::control
                                sightline::robot sightline::sim)
 

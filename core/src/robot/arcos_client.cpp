@@ -244,7 +244,9 @@ void ArcosClientSession::fillStatus(RobotStatus& s) const {
     s.battery_v = sip_->battery_dV / 10.0;
     s.motorsEnabled = sip_->motorsOn();
     s.stalled = sip_->leftStall() || sip_->rightStall();
-    s.bumped = sip_->frontBumped() || sip_->rearBumped();
+    s.bumpedFront = sip_->frontBumped();
+    s.bumpedRear = sip_->rearBumped();
+    s.bumped = s.bumpedFront || s.bumpedRear;
     s.estopped = sip_->estopped();
   }
   if (config_) s.watchdog_ms = config_->watchdog_ms;

@@ -158,7 +158,7 @@ RobotConfig ArcosServerSession::config() const {
   return c;
 }
 
-robot::Bytes ArcosServerSession::makeSip(const Odometry& odom, bool colliding) {
+robot::Bytes ArcosServerSession::makeSip(const Odometry& odom, const BumpState& bump) {
   Sip s;
   const double xu = std::lround(odom.pose.x_m * 1000.0 / f_.dist), yu = std::lround(odom.pose.y_m * 1000.0 / f_.dist);
   s.x = static_cast<std::uint16_t>(static_cast<long>(xu) & 0x7FFF);
@@ -170,7 +170,10 @@ robot::Bytes ArcosServerSession::makeSip(const Odometry& odom, bool colliding) {
   s.leftVel = s16((v - half) / f_.vel);
   s.rightVel = s16((v + half) / f_.vel);
   s.battery_dV = 130;
-  if (colliding) s.stallBumpers = 0x0101 | 0x0200;  // both wheels stalled, front bumper
+  // PROTOCOLS.md: low byte bit 0 left stall, bits 1-7 rear bumpers; high byte
+  // bit 0 right stall, bits 1-7 front bumpers (the middle segment is reported).
+  s.stallBumpers = static_cast<std::uint16_t>((bump.stalled ? 0x0101u : 0u) | (bump.front ? 0x0800u : 0u) |
+                                              (bump.rear ? 0x0008u : 0u));
   s.flags = static_cast<std::uint16_t>((enabled_ ? 1u : 0u) | (estop_ ? 1u << 5 : 0u));
   s.moving = std::abs(v) > 1 || std::abs(odom.twist.w_radps) > 0.01;
   const auto p = encodeSip(s);

@@ -164,7 +164,7 @@ struct ArcosSimServer::Impl {
       if (session && session->open()) {
         Odometry o = sim->odometry();
         o.pose = relativeTo(origin, o.pose);
-        send(session->makeSip(o, sim->inCollision()));
+        send(session->makeSip(o, sim->bumpState()));
       }
       sipTick();
     });

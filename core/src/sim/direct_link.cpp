@@ -48,7 +48,11 @@ RobotStatus DirectSimLink::status() const {
   s.odometryStale = !connected_;
   if (sim_) {
     s.collisions = sim_->collisions();
-    s.bumped = s.stalled = sim_->inCollision();
+    const BumpState b = sim_->bumpState();
+    s.stalled = b.stalled;
+    s.bumped = b.bumped();
+    s.bumpedFront = b.front;
+    s.bumpedRear = b.rear;
   }
   s.connectEpoch = epoch_;
   s.detail = "direct";

@@ -58,7 +58,7 @@ bool discCollides(const World& world, double x_m, double y_m, double radius_m) {
 }
 
 SimRobot::SimRobot(const World& world, const RobotSpec& spec, const Pose2D& start, std::uint64_t seed)
-    : world_(&world), spec_(spec), pose_(start), odom_(start), rng_(seed) {
+    : world_(&world), spec_(spec), movers_(world), pose_(start), odom_(start), rng_(seed) {
   std::normal_distribution<double> n(0.0, 1.0);
   // A fixed scale error per run (like a wheel-diameter calibration error) plus a
   // random walk per metre travelled makes odometry drift like a real robot's.
@@ -79,34 +79,75 @@ void SimRobot::step(double dt_s) {
   for (int i = 0; i < n; ++i) advance(dt_s / n);
 }
 
+bool SimRobot::blocked(const Pose2D& p) const {
+  return discCollides(*world_, p.x_m, p.y_m, spec_.radius_m) ||
+         (!movers_.empty() && movers_.discCollides({p.x_m, p.y_m}, spec_.radius_m));
+}
+
+BumpState SimRobot::bumpState() const {
+  BumpState b;
+  b.stalled = t_ - lastStall_s_ <= kBumpHold_s;
+  const bool bumped = contact_ || t_ - lastContact_s_ <= kBumpHold_s;
+  b.front = bumped && contactFront_;
+  b.rear = bumped && !contactFront_;
+  return b;
+}
+
+// Contact begins with a blocked move or a mover's hit and lasts until the robot
+// is kContact_m clear of every obstacle; each beginning is one collision.
+void SimRobot::updateContact(bool hit, bool stalled, double dt) {
+  const Eigen::Vector2d c(pose_.x_m, pose_.y_m);
+  const double r = spec_.radius_m + kContact_m;
+  const bool touching = hit || discCollides(*world_, c.x(), c.y(), r) || (!movers_.empty() && movers_.discCollides(c, r));
+  const bool wasContact = contact_;
+  contact_ = touching && (contact_ || hit);
+  if (contact_ && !wasContact) ++collisions_;
+  if (stalled) lastStall_s_ = t_;
+  if (!contact_) return;
+  contactTime_s_ += dt;
+  lastContact_s_ = t_;
+  // Which half of the bumper ring: probe the footprint's front and rear halves.
+  const double h = spec_.radius_m * 0.5, ct = std::cos(pose_.theta_rad), st = std::sin(pose_.theta_rad);
+  auto near = [&](double sgn) {
+    const double x = c.x() + sgn * h * ct, y = c.y() + sgn * h * st, rr = spec_.radius_m - h + 2 * kContact_m;
+    return discCollides(*world_, x, y, rr) || (!movers_.empty() && movers_.discCollides({x, y}, rr));
+  };
+  if (near(1)) contactFront_ = true;
+  else if (near(-1)) contactFront_ = false;
+}
+
 void SimRobot::advance(double dt) {
+  if (!movers_.empty()) movers_.step(dt, {pose_.x_m, pose_.y_m}, spec_.radius_m);
   vel_.v_mps = approach(vel_.v_mps, cmd_.v_mps, spec_.maxAcc_mps2 * dt);
   vel_.w_radps = approach(vel_.w_radps, cmd_.w_radps, spec_.maxWAcc_radps2 * dt);
   const Pose2D from = pose_;
   Pose2D to = integrate(from, vel_.v_mps, vel_.w_radps, dt);
   double travelled = 1.0;  // fraction of the step actually moved
-  if (discCollides(*world_, to.x_m, to.y_m, spec_.radius_m)) {
+  bool hit = false;
+  if (blocked(to)) {
     // Bisect for the furthest collision-free point so the robot stops at the
     // obstacle rather than one step short of it.
     double lo = 0, hi = 1;
     for (int k = 0; k < 14; ++k) {
       const double mid = 0.5 * (lo + hi);
       const Pose2D p = integrate(from, vel_.v_mps, vel_.w_radps, mid * dt);
-      (discCollides(*world_, p.x_m, p.y_m, spec_.radius_m) ? hi : lo) = mid;
+      (blocked(p) ? hi : lo) = mid;
     }
     travelled = lo;
     to = integrate(from, vel_.v_mps, vel_.w_radps, lo * dt);
-    if (!colliding_) ++collisions_;
-    colliding_ = true;
-  } else {
-    colliding_ = false;
+    hit = true;
   }
+  colliding_ = hit || movers_.struckRobot();
   const double ds = vel_.v_mps * dt * travelled, dth = vel_.w_radps * dt * travelled;
-  if (colliding_) vel_ = {};
+  if (hit) vel_ = {};
   pose_ = to;
   t_ += dt;
+  updateContact(colliding_, hit, dt);
+  integrateOdometry(ds, dth);
+}
 
-  // Odometry: the wheel encoders see the actual motion, with scale errors and noise.
+// The wheel encoders see the actual motion, with scale errors and noise.
+void SimRobot::integrateOdometry(double ds, double dth) {
   std::normal_distribution<double> n(0.0, 1.0);
   const double dsO = ds * (1 + biasV_) + spec_.odomNoiseV * std::sqrt(std::abs(ds) * 1.0) * n(rng_);
   const double dthO = dth * (1 + biasW_) + spec_.odomNoiseW * std::sqrt(std::abs(dth) * 1.0) * n(rng_) +

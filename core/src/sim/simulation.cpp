@@ -20,6 +20,7 @@ void Simulation::step(double dt_s) {
 
 Frame Simulation::renderFrame(RenderOutput* groundTruth) {
   Pose2D pose, odom;
+  std::vector<MoverPose> movers;
   double t = 0;
   std::uint64_t seq = 0;
   {
@@ -28,12 +29,13 @@ Frame Simulation::renderFrame(RenderOutput* groundTruth) {
     odom = robot_.odomPose();
     t = robot_.time_s();
     seq = frameSeq_++;
+    movers = robot_.movers().poses();
   }
   // Rendering reads only immutable state, so it runs outside the lock and
   // physics keeps stepping meanwhile.
   RenderOutput local;
   RenderOutput& out = groundTruth ? *groundTruth : local;
-  renderer_.render(pose, out, seed_ * 1000003ull + seq);
+  renderer_.render(pose, out, seed_ * 1000003ull + seq, movers);
   Frame f;
   f.image = groundTruth ? out.image.clone() : out.image;
   f.t_s = t;
@@ -60,6 +62,26 @@ int Simulation::collisions() const {
 bool Simulation::inCollision() const {
   std::lock_guard<std::mutex> lock(m_);
   return robot_.inCollision();
+}
+
+bool Simulation::inContact() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return robot_.inContact();
+}
+
+double Simulation::contactTime_s() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return robot_.contactTime_s();
+}
+
+BumpState Simulation::bumpState() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return robot_.bumpState();
+}
+
+std::vector<MoverPose> Simulation::moverPoses() const {
+  std::lock_guard<std::mutex> lock(m_);
+  return robot_.movers().poses();
 }
 
 double Simulation::time_s() const {

@@ -23,6 +23,7 @@ struct RobotStatus {
   bool motorsEnabled = false;
   bool stalled = false;
   bool bumped = false;
+  bool bumpedFront = false, bumpedRear = false;  // which bumper (bumped = either); issue 10's back-off
   int collisions = 0;          // simulator only
   // Added with the link layer (issue 3):
   std::string robotClass, robotSubclass;  // from the ARCOS SYNC2 reply

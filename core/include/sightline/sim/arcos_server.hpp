@@ -37,8 +37,9 @@ class ArcosServerSession {
 
   // Client bytes; replies are appended to the outgoing queue.
   void onBytes(const std::uint8_t* p, std::size_t n, double now_s);
-  // The status packet for the current robot state (odometry since OPEN/SETO).
-  robot::Bytes makeSip(const Odometry& odom, bool colliding) ;
+  // The status packet for the current robot state (odometry since OPEN/SETO):
+  // stall bits (both wheels) while stalled, a front or rear bumper bit while bumped.
+  robot::Bytes makeSip(const Odometry& odom, const BumpState& bump);
   robot::Bytes takeOutgoing();
 
   Phase phase() const { return phase_; }

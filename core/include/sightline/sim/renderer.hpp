@@ -4,9 +4,11 @@
 // evaluation only — perception, mapping and control never read it.
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "sightline/sim/movers.hpp"
 #include "sightline/sim/world.hpp"
 
 namespace sightline::sim {
@@ -15,18 +17,22 @@ struct RenderOutput {
   cv::Mat3b image;     // BGR
   cv::Mat1b label;     // 0 floor, 255 obstacle (anything not floor, incl. nothing hit)
   cv::Mat1f depth_m;   // z-depth along the optical axis, 0 where nothing is hit
-  cv::Mat1w objectId;  // 0 floor / nothing, 1.. objects in world order (walls, boxes, cylinders, balls)
+  cv::Mat1w objectId;  // 0 floor / nothing, 1.. objects in world order (walls, boxes, cylinders, balls, movers)
 };
 
 class Renderer {
  public:
   Renderer(const World& world, const CameraModel& camera);
   ~Renderer();
-  // `robotPose` is the true pose; `noiseSeed` selects the sensor-noise sample.
-  void render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t noiseSeed = 0) const;
+  // `robotPose` is the true pose; `noiseSeed` selects the sensor-noise sample;
+  // `movers` the moving obstacles' poses (MovingObstacles::poses(); empty = their
+  // starting poses). Thread-safe: render() only reads the renderer.
+  void render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t noiseSeed = 0,
+              const std::vector<MoverPose>& movers = {}) const;
+
+  struct Impl;  // render_internal.hpp (public for its helper functions only)
 
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

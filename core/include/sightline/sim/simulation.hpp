@@ -23,8 +23,12 @@ class Simulation {
 
   Pose2D truePose() const;
   Odometry odometry() const;  // noisy odometry pose, measured velocity, sim time
-  int collisions() const;
-  bool inCollision() const;
+  int collisions() const;       // contact onsets (static or moving obstacles)
+  bool inCollision() const;     // the last physics substep was blocked: pushing against something
+  bool inContact() const;       // touching an obstacle since a collision
+  double contactTime_s() const; // total time in contact
+  BumpState bumpState() const;  // what the bumpers and motor stall sensing report now
+  std::vector<MoverPose> moverPoses() const;
   double time_s() const;
   void resetOdometry();
 
