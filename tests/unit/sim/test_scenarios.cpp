@@ -1,7 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "free_space.hpp"
+
+#include "sightline/sim/movers.hpp"
 #include "sightline/sim/renderer.hpp"
 #include "sightline/sim/sim_robot.hpp"
 #include "sightline/sim/world.hpp"
@@ -37,6 +43,108 @@ TEST(Scenarios, everyBuiltin_loadsByName_andStartsCollisionFree) {
     EXPECT_EQ(s->camera.width, 640);
     EXPECT_EQ(s->camera.height, 480);
   }
+}
+
+TEST(Scenarios, perceptionSet_isUnchanged_andTheClosedLoopSetFollowsIt) {
+  // The evaluation report iterates over the perception set; its figures depend on it.
+  const std::vector<std::string> perception{"corridor", "office", "arena", "shadows", "camouflage", "carpet",
+                                            "table-legs", "cable", "wall-close", "dim", "ranging"};
+  EXPECT_EQ(perceptionScenarioNames(), perception);
+  const auto closed = closedLoopScenarioNames();
+  EXPECT_GE(closed.size(), 8u);
+  std::vector<std::string> all = perception;
+  all.insert(all.end(), closed.begin(), closed.end());
+  EXPECT_EQ(builtinScenarioNames(), all);
+  EXPECT_EQ(builtinScenarioNames().front(), "corridor");  // the GUI's default
+}
+
+TEST(Scenarios, everyResourceFile_isABuiltin_andLoadsToTheSameScenario) {
+  const std::filesystem::path dir = std::filesystem::path(SIGHTLINE_SOURCE_DIR) / "resources/scenarios/builtin";
+  std::vector<std::string> stems;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    const std::string stem = e.path().stem().string();
+    stems.push_back(stem);
+    std::string err;
+    const auto fromFile = loadScenario(e.path().string(), err);
+    ASSERT_TRUE(fromFile) << err;
+    EXPECT_EQ(fromFile->name, stem);
+    const auto names = builtinScenarioNames();
+    ASSERT_NE(std::find(names.begin(), names.end(), stem), names.end()) << stem << " is not listed";
+    if (stem == "ranging") continue;  // the generator adds the balls
+    EXPECT_EQ(scenarioToJson(*fromFile), scenarioToJson(*builtinScenario(stem))) << stem;
+  }
+  EXPECT_EQ(stems.size(), builtinScenarioNames().size());
+}
+
+TEST(Scenarios, closedLoopBuiltins_haveAFreeStart_roomToDrive_andClutter) {
+  for (const auto& n : closedLoopScenarioNames()) {
+    SCOPED_TRACE(n);
+    const Scenario s = *builtinScenario(n);
+    EXPECT_FALSE(discCollides(s.world, s.start.x_m, s.start.y_m, s.robot.radius_m + 0.15));
+    Eigen::Vector2d lo, hi;
+    test::wallBounds(s, lo, hi);
+    EXPECT_GT(test::reachableArea(s, lo, hi), 10.0);  // square metres the robot can reach
+    EXPECT_GE(s.world.boxes.size() + s.world.cylinders.size() + s.world.balls.size() + s.world.movers.size(), 3u);
+    const double near = (s.world.movers.empty() ? 1e9 : MovingObstacles(s.world).distance({s.start.x_m, s.start.y_m}));
+    EXPECT_GT(near, s.robot.radius_m + 0.3);
+  }
+  EXPECT_FALSE(builtinScenario("ball-crossing")->world.movers.empty());
+  EXPECT_EQ(builtinScenario("walker")->world.movers.at(0).shape, MoverShape::Person);
+  EXPECT_LT(builtinScenario("dim-clutter")->world.light.brightness, 0.5);
+}
+
+TEST(Scenarios, roomsAndLegs_expandToWallsAndCylinders_commentsAreAllowed) {
+  std::string err;
+  const auto s = parseScenarioJson(R"({"comment": "x",
+      "rooms": [{"min": [-1, -2], "max": [3, 2], "height_m": 0.7, "comment": "outer"}],
+      "walls": [{"a": [1, -2], "b": [1, -1]}],
+      "legs": [{"centre": [2, 1], "sx_m": 0.4, "sy_m": 0.2, "radius_m": 0.01, "height_m": 0.45}],
+      "cylinders": [{"centre": [2, -1]}]})", err);
+  ASSERT_TRUE(s) << err;
+  ASSERT_EQ(s->world.walls.size(), 5u);
+  EXPECT_EQ(s->world.walls[0].a, Eigen::Vector2d(-1, -2));
+  EXPECT_EQ(s->world.walls[0].b, Eigen::Vector2d(3, -2));
+  EXPECT_EQ(s->world.walls[3].b, Eigen::Vector2d(-1, -2));
+  EXPECT_DOUBLE_EQ(s->world.walls[2].height_m, 0.7);
+  EXPECT_EQ(s->world.walls[4].a, Eigen::Vector2d(1, -2));
+  ASSERT_EQ(s->world.cylinders.size(), 5u);
+  EXPECT_EQ(s->world.cylinders[0].centre, Eigen::Vector2d(1.8, 0.9));
+  EXPECT_EQ(s->world.cylinders[3].centre, Eigen::Vector2d(2.2, 1.1));
+  EXPECT_DOUBLE_EQ(s->world.cylinders[3].radius_m, 0.01);
+  EXPECT_EQ(s->world.cylinders[4].centre, Eigen::Vector2d(2, -1));
+}
+
+TEST(Scenarios, movers_roundTripThroughJson_andBadMoversAreRefusedByName) {
+  std::string err;
+  const auto s = parseScenarioJson(R"({"movers": [
+      {"shape": "ball", "radius_m": 0.1, "position": [2, 0], "velocity_mps": [0.1, 0.4]},
+      {"shape": "person", "path": [[3, -1], [3, 1]], "speed_mps": 0.7, "yield_m": 0.3},
+      {"shape": "box", "sx_m": 0.5, "sy_m": 0.3, "path": [[5, 0], [6, 0], [6, 1]], "loop": true}]})", err);
+  ASSERT_TRUE(s) << err;
+  ASSERT_EQ(s->world.movers.size(), 3u);
+  EXPECT_EQ(s->world.movers[0].motion, MoverMotion::Bounce);
+  EXPECT_EQ(s->world.movers[1].motion, MoverMotion::Path);
+  EXPECT_EQ(s->world.movers[1].position, Eigen::Vector2d(3, -1));
+  EXPECT_DOUBLE_EQ(s->world.movers[1].radius_m, 0.06);  // a person's leg by default
+  EXPECT_TRUE(s->world.movers[2].loop);
+  const std::string text = scenarioToJson(*s);
+  const auto back = parseScenarioJson(text, err);
+  ASSERT_TRUE(back) << err;
+  EXPECT_EQ(scenarioToJson(*back), text);
+
+  EXPECT_TRUE(contains(refused(R"({"movers":[{"shape":"dog","position":[2,0],"velocity_mps":[0,0]}]})"),
+                       "movers[0].shape must be one of"));
+  EXPECT_TRUE(contains(refused(R"({"movers":[{"position":[2,0]}]})"), "movers[0].velocity_mps is missing"));
+  EXPECT_TRUE(contains(refused(R"({"movers":[{"path":[[2,0]]}]})"), "movers[0].path must be an array of at least 2"));
+  EXPECT_TRUE(contains(refused(R"({"movers":[{"path":[[2,0],[3,0]],"position":[2,0]}]})"), "replaces position"));
+  EXPECT_TRUE(contains(refused(R"({"movers":[{"position":[0.1,0],"velocity_mps":[1,0]}]})"),
+                       "movers[0] starts on the robot"));
+  EXPECT_TRUE(contains(refused(R"({"walls":[{"a":[3,-1],"b":[3,1]}],
+                                   "movers":[{"shape":"person","path":[[2,0],[4,0]]}]})"),
+                       "movers[0].path runs through an obstacle"));
+  EXPECT_TRUE(contains(refused(R"({"movers":[{"position":[2,0],"velocity_mps":[1,0],"speed":1}]})"),
+                       "unknown field movers[0].speed"));
 }
 
 TEST(Scenarios, defaultCamera_seesTheFloorFromUnder30cmToSeveralMetres) {
@@ -78,6 +186,12 @@ TEST(Scenarios, jsonRoundTrip_ofEveryBuiltin_preservesTheScenario) {
     EXPECT_EQ(back->world.walls.size(), s.world.walls.size());
     EXPECT_EQ(back->world.cylinders.size(), s.world.cylinders.size());
     EXPECT_EQ(back->world.balls.size(), s.world.balls.size());
+    ASSERT_EQ(back->world.movers.size(), s.world.movers.size());
+    for (size_t i = 0; i < s.world.movers.size(); ++i) {
+      EXPECT_EQ(back->world.movers[i].shape, s.world.movers[i].shape);
+      EXPECT_EQ(back->world.movers[i].path, s.world.movers[i].path);
+      EXPECT_EQ(back->world.movers[i].velocity_mps, s.world.movers[i].velocity_mps);
+    }
     EXPECT_EQ(back->world.floor.texture, s.world.floor.texture);
     EXPECT_DOUBLE_EQ(back->world.light.brightness, s.world.light.brightness);
     EXPECT_NEAR(back->start.theta_rad, s.start.theta_rad, 1e-12);
