@@ -28,7 +28,8 @@ void renderScenario(benchmark::State& state, const std::string& name) {
   state.SetItemsProcessed(state.iterations() * s.camera.width * s.camera.height);
 }
 
-// One benchmark per built-in scenario: BM_Render640x480/corridor, ...
+// One benchmark per built-in scenario: BM_Render640x480/corridor, ... (movers at
+// their starting poses).
 const bool registered = [] {
   for (const auto& name : builtinScenarioNames())
     benchmark::RegisterBenchmark(("BM_Render640x480/" + name).c_str(),
@@ -56,5 +57,17 @@ void BM_SimRobotStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SimRobotStep);
+
+// Physics with moving obstacles (a walker and a trolley) in the loop.
+void BM_SimRobotStepWithMovers(benchmark::State& state) {
+  const Scenario s = *builtinScenario("walker");
+  SimRobot robot(s.world, s.robot, s.start);
+  robot.setCommand({0.2, 0.3});
+  for (auto _ : state) {
+    robot.step(0.01);
+    benchmark::DoNotOptimize(robot.truePose());
+  }
+}
+BENCHMARK(BM_SimRobotStepWithMovers);
 
 }  // namespace

@@ -143,3 +143,43 @@ TEST(ArcosServerLimits, realClientOverLoopback_setaLimitsTheSimulatedRobot_watch
   link->disconnect();
   server.stop();
 }
+
+// Issue 10: the planner backs off after a bump, so the ARCOS link must report
+// the bumper and the stall while the robot is pressed against a wall, and clear
+// them once it has backed away.
+TEST(ArcosServerBump, realClientOverLoopback_reportsBumpAndStall_whileInContact) {
+  std::string err;
+  auto sc = sim::loadScenario("wall-close", err);  // a low wall 9 cm ahead of the footprint
+  ASSERT_TRUE(sc) << err;
+  auto simulation = std::make_shared<sim::Simulation>(*sc, 3);
+  sim::ArcosServerConfig cfg;
+  cfg.port = 0;
+  sim::ArcosSimServer server(simulation, cfg);
+  ASSERT_TRUE(server.start(err)) << err;
+  auto link = robot::makeRobotLink(server.uri(), robot::Protocol::Arcos, {}, {}, err);
+  ASSERT_TRUE(link) << err;
+  ASSERT_TRUE(link->connect(err)) << err;
+  auto driveFor = [&](Twist cmd, std::chrono::milliseconds d) {
+    const auto until = std::chrono::steady_clock::now() + d;
+    while (std::chrono::steady_clock::now() < until) {
+      link->sendVelocity(cmd);
+      std::this_thread::sleep_for(50ms);
+    }
+  };
+  EXPECT_FALSE(link->status().bumped);
+  driveFor({0.2, 0}, 1500ms);  // reaches the wall after ~0.6 s and keeps pushing
+  ASSERT_TRUE(simulation->inContact());
+  RobotStatus st = link->status();
+  EXPECT_TRUE(st.bumped);
+  EXPECT_TRUE(st.bumpedFront);
+  EXPECT_FALSE(st.bumpedRear);
+  EXPECT_TRUE(st.stalled);
+  driveFor({-0.2, 0}, 800ms);
+  EXPECT_FALSE(simulation->inContact());
+  st = link->status();
+  EXPECT_FALSE(st.bumped);
+  EXPECT_FALSE(st.stalled);
+  link->sendVelocity({});
+  link->disconnect();
+  server.stop();
+}
