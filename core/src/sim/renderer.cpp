@@ -277,11 +277,11 @@ SL_HOT_INLINE void hitPrism(const LocalPrim& l, const Ray& r, int k, float tin, 
   }
 }
 
-SL_HOT_INLINE Hit trace(const Ray& r, float floorT, const std::vector<std::uint16_t>& list,
-                        const std::vector<LocalPrim>& lp) {
+SL_HOT_INLINE Hit trace(const Ray& r, float floorT, const std::uint16_t* list, std::size_t n, const LocalPrim* lp) {
   Hit h;
   h.best = floorT;
-  for (std::uint16_t k : list) {
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint16_t k = list[j];
     const LocalPrim& l = lp[k];
     float tin, tout, fnx = 0, fny = 0;
     if (l.kind == Prim::WallK) {
@@ -304,10 +304,21 @@ SL_HOT_INLINE Hit trace(const Ray& r, float floorT, const std::vector<std::uint1
   return h;
 }
 
-// Colour and ground truth of one pixel from its hit.
+// Colour and ground truth of one pixel from its hit. Holds copies of the
+// frame's scalars: the image stores (bytes) may alias anything reached through
+// a reference, which would force a reload of each per pixel.
 struct PixelShader {
+  struct Scalars {
+    float fcamX, fcamY, fct, fst, camH, toLx, toLy, toLz, amb, dif, gain;
+  };
   const Renderer::Impl& m;
-  const FrameCtx& f;
+  const LocalPrim* lp;
+  const ShadePatch *shadeBegin, *shadeEnd;
+  Scalars f;
+
+  PixelShader(const Renderer::Impl& impl, const FrameCtx& c)
+      : m(impl), lp(c.lp.data()), shadeBegin(c.shade.data()), shadeEnd(c.shade.data() + c.shade.size()),
+        f{c.fcamX, c.fcamY, c.fct, c.fst, c.camH, c.toLx, c.toLy, c.toLz, c.amb, c.dif, c.gain} {}
 
   SL_HOT_INLINE cv::Vec3f shade(const Ray& r, const Hit& h, size_t i, int v, std::uint8_t& lab, float& dep,
                                 std::uint16_t& oid) const {
@@ -315,7 +326,7 @@ struct PixelShader {
       const float lx = m.fpx[i], ly = m.fpy[i];
       const float wx = f.fcamX + f.fct * lx - f.fst * ly, wy = f.fcamY + f.fst * lx + f.fct * ly;
       float light = m.floorLight(wx, wy);
-      for (const ShadePatch& p : f.shade) light *= p.at(wx, wy);
+      for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light *= p->at(wx, wy);
       lab = 0, dep = h.best * m.kd[i], oid = 0;
       return m.floorTexture(wx, wy, m.fw[i]) * light;
     }
@@ -324,7 +335,7 @@ struct PixelShader {
       lab = 255, dep = 0, oid = 0;
       return mix(m.skyTop, m.skyBottom, t);
     }
-    const LocalPrim& l = f.lp[static_cast<size_t>(h.prim)];
+    const LocalPrim& l = lp[h.prim];
     const float best = h.best;
     const float z = f.camH + r.rs * best;  // height of the hit above the floor
     float nx = h.nx, ny = h.ny, nz = 0;
@@ -378,7 +389,11 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, std:
   cullTile(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.lp, list);
   const int W = m.W;
   const int u1 = std::min(W, (tx + 1) * kTile), v1 = std::min(m.H, (ty + 1) * kTile);
-  const PixelShader shader{m, f};
+  const PixelShader shader(m, f);
+  const std::uint16_t* ids = list.data();
+  const std::size_t nIds = list.size();
+  const LocalPrim* lp = f.lp.data();
+  const float noiseScale = f.noiseScale;
   for (int v = ty * kTile; v < v1; ++v) {
     // Sensor noise: Gaussian samples from the table, read from a hashed offset per row and frame.
     const std::int8_t* rowNoise =
@@ -390,14 +405,14 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, std:
     for (int u = tx * kTile; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
       const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], m.q[i]};
-      const Hit h = trace(r, m.hF[i], list, f.lp);
+      const Hit h = trace(r, m.hF[i], ids, nIds, lp);
       const cv::Vec3f c = shader.shade(r, h, i, v, lab[u], dep[u], oid[u]);
       const std::int8_t* nz = rowNoise + 3 * u;
       const float vg = m.vig[i] * 255.f;
       cv::Vec3b& px = img[u];
-      px[0] = static_cast<std::uint8_t>(std::clamp(c[0] * vg + nz[0] * f.noiseScale + 0.5f, 0.f, 255.f));
-      px[1] = static_cast<std::uint8_t>(std::clamp(c[1] * vg + nz[1] * f.noiseScale + 0.5f, 0.f, 255.f));
-      px[2] = static_cast<std::uint8_t>(std::clamp(c[2] * vg + nz[2] * f.noiseScale + 0.5f, 0.f, 255.f));
+      px[0] = static_cast<std::uint8_t>(std::clamp(c[0] * vg + nz[0] * noiseScale + 0.5f, 0.f, 255.f));
+      px[1] = static_cast<std::uint8_t>(std::clamp(c[1] * vg + nz[1] * noiseScale + 0.5f, 0.f, 255.f));
+      px[2] = static_cast<std::uint8_t>(std::clamp(c[2] * vg + nz[2] * noiseScale + 0.5f, 0.f, 255.f));
     }
   }
 }
