@@ -195,7 +195,8 @@ void cullTile(const TileCone& tc, const std::vector<LocalPrim>& lp, std::vector<
 }
 
 struct Ray {
-  float rx, ry, rs, ris, q;
+  float rx, ry, rs, ris;
+  const float* q;  // 1 + s^2, read only for balls
 };
 struct Hit {
   float best;     // ray parameter of the nearest hit (floor distance when no object)
@@ -252,9 +253,10 @@ SL_HOT_INLINE bool boxInterval(const LocalPrim& l, const Ray& r, float& tin, flo
 
 SL_HOT_INLINE void hitBall(const LocalPrim& l, const Ray& r, int k, Hit& h) {
   const float B = r.rx * l.p0 + r.ry * l.p1 + r.rs * l.p4;
-  const float disc = B * B - r.q * l.p2;
+  const float qq = *r.q;
+  const float disc = B * B - qq * l.p2;
   if (disc < 0) return;
-  const float t = (B - std::sqrt(disc)) / r.q;
+  const float t = (B - std::sqrt(disc)) / qq;
   if (t <= 1e-4f || t >= h.best) return;
   h.best = t, h.prim = k, h.face = 2;
 }
@@ -326,7 +328,8 @@ struct PixelShader {
       const float lx = m.fpx[i], ly = m.fpy[i];
       const float wx = f.fcamX + f.fct * lx - f.fst * ly, wy = f.fcamY + f.fst * lx + f.fct * ly;
       float light = m.floorLight(wx, wy);
-      for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light *= p->at(wx, wy);
+      if (shadeBegin != shadeEnd)
+        for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light *= p->at(wx, wy);
       lab = 0, dep = h.best * m.kd[i], oid = 0;
       return m.floorTexture(wx, wy, m.fw[i]) * light;
     }
@@ -404,7 +407,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, std:
     std::uint16_t* oid = out.objectId[v];
     for (int u = tx * kTile; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
-      const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], m.q[i]};
+      const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
       const Hit h = trace(r, m.hF[i], ids, nIds, lp);
       const cv::Vec3f c = shader.shade(r, h, i, v, lab[u], dep[u], oid[u]);
       const std::int8_t* nz = rowNoise + 3 * u;
