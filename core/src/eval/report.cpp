@@ -321,7 +321,7 @@ ReportResult generateReport(const ReportOptions& opt) {
   data.configs = reportConfigurations(builtinParamTable());
   data.scenarios = opt.scenarios;
   if (data.scenarios.empty())
-    for (const auto& n : sim::builtinScenarioNames())
+    for (const auto& n : sim::perceptionScenarioNames())
       if (n != "ranging") data.scenarios.push_back(n);
 
   for (const auto& name : data.scenarios)
