@@ -2,6 +2,8 @@
 // image and the drive law built on it.
 #include "sightline/control/force_field.hpp"
 
+#include "sightline/control/planner.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -78,48 +80,26 @@ ForceResult ForceField::resultant(const cv::Mat1f& intensity, const AnalyticGrou
   return f;
 }
 
-Twist forceToCommand(const ForceResult& force, const ParamValues& p) {
-  Twist t;
-  const double stop = p.get("force.stop_distance_m");
-  if (force.nearestObstacle_m > 0 && force.nearestObstacle_m < stop) {
-    // Too close: stop and rotate on the spot toward the side the force pushes to.
-    t.v_mps = 0;
-    t.w_radps = (force.fy >= 0 ? 1.0 : -1.0) * p.get("force.rotate_speed_radps");
-    return t;
-  }
-  const double maxW = p.get("force.max_turn_radps");
-  t.v_mps = p.get("force.cruise_speed_mps");
-  t.w_radps = std::clamp(p.get("force.steer_gain") * force.fy, -maxW, maxW);
-  return t;
-}
-
-double brakeScale(const ForceResult& force, const ParamValues& p) {
-  if (!(force.nearestObstacle_m > 0)) return 1.0;
-  const double stop = p.get("force.stop_distance_m"), slow = p.get("force.slow_distance_m");
-  if (slow <= stop) return force.nearestObstacle_m < stop ? 0.0 : 1.0;
-  return std::clamp((force.nearestObstacle_m - stop) / (slow - stop), 0.0, 1.0);
-}
-
-std::vector<ParamSpec> controlParams() {
+std::vector<ParamSpec> forceFieldParams() {
   const std::string g = "Force field (Clarke ch. 8)";
   return {
       {"force.min_distance_m", "Minimum distance", "m", ParamType::Double, 0.05, 0.005, 1.0, 0.005,
        "Floor distances are clamped to at least this before I / d^3, so near pixels cannot blow up.", g, {}},
       {"force.intensity_threshold", "Obstacle intensity", "", ParamType::Double, 0.5, 0.01, 1.0, 0.01,
        "Pixels at or above this intensity count for the nearest-obstacle distance.", g, {}},
-      {"force.cruise_speed_mps", "Cruise speed", "m/s", ParamType::Double, 0.15, 0.0, 1.0, 0.01,
-       "Clarke's robot always tries to drive ahead at a fixed speed.", g, {}},
+      {"force.cruise_speed_mps", "Cruise speed", "m/s", ParamType::Double, 0.4, 0.0, 1.0, 0.01,
+       "Clarke's robot always tries to drive ahead at a fixed speed (the governor slows it near obstacles).", g, {}},
+      {"force.map_gain", "Map steering gain", "rad/s per unit", ParamType::Double, 0.005, 0.0, 1.0, 0.001,
+       "Turn rate per unit of the lateral force from the local map's obstacle cells (1/d^3 per cell "
+       "within 1.5 m): obstacles that left the view still push.", g, {}},
       {"force.steer_gain", "Steering gain", "rad/s per unit", ParamType::Double, 0.5, 0.0, 10.0, 0.05,
        "Turn rate per unit of the force's lateral component (force in 1/m^3 per floor pixel).", g, {}},
       {"force.max_turn_radps", "Maximum turn rate", "rad/s", ParamType::Double, 1.0, 0.0, 5.0, 0.05,
        "Steering is clamped to this turn rate.", g, {}},
-      {"force.stop_distance_m", "Stop distance", "m", ParamType::Double, 0.2, 0.0, 2.0, 0.01,
-       "Closer than this to an obstacle the robot stops and rotates on the spot.", g, {}},
-      {"force.rotate_speed_radps", "Rotate speed", "rad/s", ParamType::Double, 0.6, 0.0, 5.0, 0.05,
-       "Turn rate while rotating on the spot.", g, {}},
-      {"force.slow_distance_m", "Brake from", "m", ParamType::Double, 0.6, 0.0, 5.0, 0.05,
-       "Assisted mode: forward speed scales from 1 at this distance down to 0 at the stop distance.", g, {}},
   };
 }
+
+// The force field's group comes in through its registry entry.
+std::vector<ParamSpec> controlParams() { return plannerParams(); }
 
 }  // namespace sightline

@@ -6,30 +6,41 @@
 namespace sightline {
 
 std::vector<ParamSpec> assistParams() {
+  const std::string g = "Assisted driving";
   return {
-      {"assist.half_width_m", "Corridor half width", "m", ParamType::Double, 0.18, 0.05, 1.0, 0.01,
-       "Half the width of the path checked ahead of the robot in assisted mode (robot radius plus a margin).",
-       "Assisted driving"},
-      {"assist.stop_distance_m", "Stop distance", "m", ParamType::Double, 0.35, 0.05, 2.0, 0.01,
-       "Assisted mode allows no forward motion when an obstacle in the corridor is this close.",
-       "Assisted driving"},
+      {"assist.half_width_m", "Footprint radius", "m", ParamType::Double, 0.16, 0.05, 1.0, 0.01,
+       "Radius swept along the commanded arc in assisted mode (robot radius plus a margin).", g, {}},
+      {"assist.stop_distance_m", "Reserve", "m", ParamType::Double, 0.04, 0.0, 2.0, 0.01,
+       "Free travel of the footprint that is never entered: motion along an arc stops this far short of "
+       "the first obstacle the map holds on it.", g, {}},
       {"assist.slow_distance_m", "Slow-down distance", "m", ParamType::Double, 1.0, 0.1, 5.0, 0.05,
-       "Assisted mode starts reducing forward speed when an obstacle in the corridor is this close.",
-       "Assisted driving"},
+       "Free travel straight ahead below which the shown brake factor falls below 1.", g, {}},
+      {"assist.ttc_s", "Time to contact", "s", ParamType::Double, 0.8, 0.1, 5.0, 0.05,
+       "Along the commanded arc the operator's speed is limited so that contact is never nearer than "
+       "this in time.", g, {}},
+      {"assist.decel_mps2", "Braking deceleration", "m/s²", ParamType::Double, 0.8, 0.05, 5.0, 0.05,
+       "The speed allowed can always stop within the free travel at this deceleration.", g, {}},
   };
 }
 
-double assistBrakeScale(const std::vector<FloorContact>& contacts, const ParamValues& p) {
-  const double half = p.get("assist.half_width_m");
+BrakeRule assistBrakeRule(const ParamValues& p) {
+  BrakeRule r;
+  r.stop_m = p.get("assist.stop_distance_m");
+  r.ttc_s = p.get("assist.ttc_s");
+  r.decel_mps2 = p.get("assist.decel_mps2");
+  return r;
+}
+
+ClearanceEnvelope assistEnvelope(const NavWorld& world, const ParamValues& p) {
+  return ClearanceEnvelope::fromWorld(world, p.get("assist.half_width_m"),
+                                      std::max(1.5, p.get("assist.slow_distance_m")), assistBrakeRule(p));
+}
+
+double assistBrakeScale(const ClearanceEnvelope& e, const ParamValues& p) {
+  if (!e.valid) return 1.0;
   const double stop = p.get("assist.stop_distance_m");
   const double slow = std::max(stop + 1e-3, p.get("assist.slow_distance_m"));
-  double nearest = INFINITY;
-  for (const auto& c : contacts) {
-    if (!c.hit || c.point.x_m <= 0 || std::abs(c.point.y_m) > half) continue;
-    nearest = std::min(nearest, c.point.x_m);
-  }
-  if (!std::isfinite(nearest)) return 1.0;
-  return std::clamp((nearest - stop) / (slow - stop), 0.0, 1.0);
+  return std::clamp((e.freeTravel(Twist{1.0, 0.0}) - stop) / (slow - stop), 0.0, 1.0);
 }
 
 }  // namespace sightline

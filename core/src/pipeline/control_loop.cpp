@@ -68,6 +68,19 @@ ArbiterOutput ControlLoop::tick(double now_s) {
       lastEpoch_ = st.connectEpoch;
     }
     out = arbiter_.update(now_s);
+    const bool contact = l && (st.bumped || st.stalled);
+    Twist rec;
+    if (arbiter_.mode() == DriveMode::Autonomous && out.reason == "autonomous" &&
+        recovery_.update(contact, last_.command, turnAway_, now_s, rec)) {
+      out.command = rec;  // the planner's command is overridden until the recovery ends
+      out.reason = recovery_.describe();
+    } else if (arbiter_.mode() != DriveMode::Autonomous) {
+      recovery_.reset();
+      if (contact && arbiter_.mode() == DriveMode::Assisted && out.command.v_mps > 0) {
+        out.command.v_mps = 0;  // touching something: do not push on
+        out.reason = "assisted (contact: no forward)";
+      }
+    }
     if (l && st.state != LinkState::Connected && out.command != Twist{}) {
       out.command = {};
       out.reason = std::string("link ") + toString(st.state);
@@ -81,6 +94,7 @@ ArbiterOutput ControlLoop::tick(double now_s) {
 void ControlLoop::setMode(DriveMode m) {
   std::lock_guard lk(m_);
   arbiter_.setMode(m);
+  recovery_.reset();
 }
 DriveMode ControlLoop::mode() const {
   std::lock_guard lk(m_);
@@ -94,13 +108,25 @@ void ControlLoop::engageEstop() {
   std::lock_guard lk(m_);
   arbiter_.engageEstop();
 }
-void ControlLoop::releaseEstop() {
+EstopState ControlLoop::releaseEstop() {
   std::lock_guard lk(m_);
-  arbiter_.releaseEstop();
+  return arbiter_.releaseEstop();
 }
 bool ControlLoop::estopped() const {
   std::lock_guard lk(m_);
   return arbiter_.estopped();
+}
+EstopState ControlLoop::estopState() const {
+  std::lock_guard lk(m_);
+  return arbiter_.estopState();
+}
+BumpRecovery::Phase ControlLoop::recoveryPhase() const {
+  std::lock_guard lk(m_);
+  return recovery_.phase();
+}
+int ControlLoop::recoveries() const {
+  std::lock_guard lk(m_);
+  return recovery_.recoveries();
 }
 void ControlLoop::setLimits(const Arbiter::Limits& l) {
   std::lock_guard lk(m_);
@@ -109,7 +135,9 @@ void ControlLoop::setLimits(const Arbiter::Limits& l) {
 void ControlLoop::perceptionResult(const FrameResult& r) {
   std::lock_guard lk(m_);
   // Stamped with the frame's capture time so a stalled pipeline goes stale.
-  arbiter_.perceptionCommand(r.plannerCommand, r.brakeScale, r.frame.t_s);
+  if (r.assist.valid) arbiter_.perceptionCommand(r.plannerCommand, r.assist, r.frame.t_s);
+  else arbiter_.perceptionCommand(r.plannerCommand, r.brakeScale, r.frame.t_s);
+  turnAway_ = r.planner.freerSide;
 }
 std::optional<Odometry> ControlLoop::odometryAt(double t_s) const { return odometry_.at(t_s); }
 

@@ -17,6 +17,7 @@ const ParamTable& builtinParamTable() {
     t.add(mappingParams());
     t.add(controlParams());
     t.add(assistParams());
+    addControlRenames(t);
     return t;
   }();
   return table;
@@ -27,6 +28,7 @@ struct Pipeline::Impl {
   std::unique_ptr<AnalyticGroundModel> ground;
   ObstacleSegmenter segmenter;
   LocalMap localMap;  // evidence kept between frames by odometry
+  PlannerHost planner;  // the chosen planner and its safety governor (stateful)
 };
 
 Pipeline::Pipeline(const CameraModel& camera) : impl_(std::make_unique<Impl>()) { setCamera(camera); }
@@ -37,12 +39,14 @@ void Pipeline::setCamera(const CameraModel& camera) {
   impl_->ground = std::make_unique<AnalyticGroundModel>(camera);
   impl_->segmenter.reset();
   impl_->localMap.reset();
+  impl_->planner.reset();
 }
 const CameraModel& Pipeline::camera() const { return impl_->camera; }
 const AnalyticGroundModel& Pipeline::ground() const { return *impl_->ground; }
 void Pipeline::reset() {
   impl_->segmenter.reset();
   impl_->localMap.reset();
+  impl_->planner.reset();
 }
 void Pipeline::setFloorModel(const ColourFloorModel& model) { impl_->segmenter.setFloorModel(model); }
 
@@ -70,9 +74,13 @@ FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, 
   impl_->localMap.update(r->seg.contacts, frame.odomPose, frame.t_s, LocalMapSettings::fromParams(params));
   r->grid = impl_->localMap.toOccupancyGrid();
   const auto t2 = clock::now();
-  r->force = ForceField::resultant(r->seg.intensity, *impl_->ground, params);
-  r->plannerCommand = forceToCommand(r->force, params);
-  r->brakeScale = assistBrakeScale(r->seg.contacts, params);
+  r->planner = impl_->planner.step({&r->seg.contacts, &r->seg.intensity, impl_->ground.get(), &r->grid,
+                                     &impl_->localMap, RobotState{false, false, std::nullopt, frame.odomPose, frame.t_s}},
+                                    params);
+  r->force = r->planner.force;
+  r->plannerCommand = r->planner.command;
+  r->assist = assistEnvelope(impl_->planner.world(), params);
+  r->brakeScale = assistBrakeScale(r->assist, params);
   const auto t3 = clock::now();
   r->timings_ms = r->seg.timings_ms;
   r->timings_ms.emplace_back("map", ms(t1, t2));

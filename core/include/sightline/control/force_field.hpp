@@ -22,14 +22,11 @@ class ForceField {
                                const ParamValues& params);
 };
 
-// Clarke's drive law: drive ahead at a fixed speed, steer with the force's
-// lateral component, stop and rotate on the spot when too close.
-Twist forceToCommand(const ForceResult& force, const ParamValues& params);
-
-// Assisted-mode brake: 1 with nothing near, falling linearly to 0 at the stop
-// distance (force.slow_distance_m .. force.stop_distance_m).
-double brakeScale(const ForceResult& force, const ParamValues& params);
-
+// The force field's own parameters (group "Force field (Clarke ch. 8)"),
+// the planners' shared ones and each planner's: the whole control table.
+std::vector<ParamSpec> forceFieldParams();
 std::vector<ParamSpec> controlParams();
+// Old keys of moved parameters, so older presets still load.
+void addControlRenames(ParamTable& t);
 
 }  // namespace sightline

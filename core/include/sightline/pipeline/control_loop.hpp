@@ -1,12 +1,17 @@
 #pragma once
 // Fixed-rate control loop (default 20 Hz), independent of the frame rate:
 // arbitration, safety and sending. Owns the Arbiter; all methods thread-safe.
+// Each tick reads the link's bump / stall flags: in autonomous mode a contact
+// starts the bump recovery (back off, turn away toward the freer side of the
+// latest frame's map) instead of pushing on; in assisted mode forward motion
+// is refused while in contact.
 #include <atomic>
 #include <memory>
 #include <mutex>
 #include <thread>
 
 #include "sightline/control/arbiter.hpp"
+#include "sightline/control/bump_recovery.hpp"
 #include "sightline/pipeline/frame_result.hpp"
 #include "sightline/robot/odometry_buffer.hpp"
 #include "sightline/robot/robot_link.hpp"
@@ -26,10 +31,13 @@ class ControlLoop {
   DriveMode mode() const;
   void operatorCommand(const Twist& t);  // stamped now
   void engageEstop();
-  void releaseEstop();
+  EstopState releaseEstop();  // see Arbiter::releaseEstop (deadman re-arm)
   bool estopped() const;
+  EstopState estopState() const;
+  BumpRecovery::Phase recoveryPhase() const;
+  int recoveries() const;
   void setLimits(const Arbiter::Limits& l);
-  // Feed each FrameResult: its planner command and brake scale, stamped with the frame time.
+  // Feed each FrameResult: its planner command and clearance envelope, stamped with the frame time.
   void perceptionResult(const FrameResult& r);
 
   ArbiterOutput lastOutput() const;
@@ -46,6 +54,8 @@ class ControlLoop {
   Arbiter arbiter_;
   std::shared_ptr<RobotLink> link_;
   ArbiterOutput last_;
+  BumpRecovery recovery_;
+  int turnAway_ = 1;  // freer side from the latest frame
   std::uint64_t lastEpoch_ = 0;
   robot::OdometryBuffer odometry_;
   std::thread thread_;

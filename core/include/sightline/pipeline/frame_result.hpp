@@ -9,7 +9,9 @@
 
 #include "sightline/common/params.hpp"
 #include "sightline/common/types.hpp"
+#include "sightline/control/clearance.hpp"
 #include "sightline/control/force_field.hpp"
+#include "sightline/control/planner.hpp"
 #include "sightline/mapping/occupancy_grid.hpp"
 #include "sightline/perception/segmenter.hpp"
 
@@ -19,9 +21,11 @@ struct FrameResult {
   Frame frame;                 // the input frame as captured
   SegmentationResult seg;      // per-detector evidence, fused intensity, obstacle mask, contacts
   OccupancyGrid grid;          // robot-centred bird's-eye map
-  ForceResult force;           // Clarke's virtual force
-  Twist plannerCommand;        // what the autonomous planner asks for
-  double brakeScale = 1.0;     // assisted-mode forward speed factor in [0,1]
+  ForceResult force;           // Clarke's virtual force (of the current image)
+  Twist plannerCommand;        // what the autonomous planner asks for (after its safety governor)
+  PlannerOutput planner;       // the chosen planner's command and internals (forces, gaps, sectors)
+  ClearanceEnvelope assist;    // assisted mode: free travel of the footprint along a fan of arcs
+  double brakeScale = 1.0;     // assisted-mode straight-ahead forward speed factor in [0,1] (display)
   ParamValues params;          // the parameter snapshot this frame was processed with
   std::vector<std::pair<std::string, double>> timings_ms;  // every stage, plus "total"
   std::uint64_t sourceDropped = 0;  // frames the capture stage dropped so far
