@@ -33,8 +33,8 @@ bool stale(double now, double at, double limit) { return at <= kNever || now - a
 Arbiter::Arbiter(Limits limits) : limits_(limits) {}
 
 void Arbiter::setMode(DriveMode m) {
-  if (m == DriveMode::Autonomous && !autoArmed_) {
-    autoArmed_ = true;  // the deliberate re-selection after an e-stop
+  if (m == DriveMode::Autonomous && !autoArmed_ && estop_ == EstopState::Off) {
+    autoArmed_ = true;  // the deliberate re-selection after an e-stop (selecting during one does not count)
     auto_ = {};
     autoTime_ = kNever;  // only a frame after this moment drives
   }

@@ -95,9 +95,13 @@ double NavWorld::sweep(const Twist& cmd, double radius_m, double maxDist_m) cons
   if (dist_m_.empty()) return maxDist_m;
   if (std::abs(cmd.v_mps) < 1e-6) return clearance(0, 0) < radius_m ? 0.0 : maxDist_m;
   const double step = std::max(0.01, grid_.resolution_m());
+  // Starting already inside the margin (beside a wall): any motion that does
+  // not bring the footprint closer is allowed, so the robot can leave.
+  const double c0 = clearance(0, 0);
+  const double limit = c0 < radius_m ? std::max(0.0, c0 - 0.01) : radius_m;
   const auto pts = arcSamples(cmd, maxDist_m, step);
-  for (size_t i = 0; i < pts.size(); ++i)
-    if (clearance(pts[i].x_m, pts[i].y_m) < radius_m) return std::max(0.0, (static_cast<double>(i) - 1) * step);
+  for (size_t i = 1; i < pts.size(); ++i)
+    if (clearance(pts[i].x_m, pts[i].y_m) < limit) return std::max(0.0, (static_cast<double>(i) - 1) * step);
   return maxDist_m;
 }
 
@@ -105,8 +109,10 @@ double NavWorld::rayClear(double bearing_rad, double radius_m, double maxDist_m)
   if (dist_m_.empty()) return maxDist_m;
   const double step = std::max(0.01, grid_.resolution_m());
   const double c = std::cos(bearing_rad), s = std::sin(bearing_rad);
-  for (double d = 0; d <= maxDist_m; d += step)
-    if (clearance(d * c, d * s) < radius_m) return std::max(0.0, d - step);
+  const double c0 = clearance(0, 0);
+  const double limit = c0 < radius_m ? std::max(0.0, c0 - 0.01) : radius_m;
+  for (double d = step; d <= maxDist_m; d += step)
+    if (clearance(d * c, d * s) < limit) return std::max(0.0, d - step);
   return maxDist_m;
 }
 

@@ -101,8 +101,29 @@ int freerSide(const NavWorld& w, double radius, double preferW) {
 }
 }  // namespace
 
-void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& g, PlannerOutput& out) {
+namespace {
+// Nearest floor the camera sees straight ahead (bottom image row, within the
+// footprint's width): anything nearer is in the blind zone.
+double nearestVisibleFloorAhead(const AnalyticGroundModel& ground, double halfWidth_m) {
+  double best = 1e9;
+  for (int v = ground.height() - 1; v >= ground.height() - 2 && v >= 0; --v)
+    for (int u = 0; u < ground.width(); ++u) {
+      if (!ground.seesFloor(u, v)) continue;
+      const FloorPoint p = ground.floorAtPixel(u, v);
+      if (p.x_m > 0 && std::abs(p.y_m) <= halfWidth_m) best = std::min(best, p.x_m);
+    }
+  return best < 1e9 ? best : 0.0;
+}
+}  // namespace
+
+void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, PlannerOutput& out) {
+  GovernorSettings g = gIn;
   const double radius = g.robotRadius_m + g.margin_m;
+  // Stop relative to what the camera can see: an obstacle at (or nearer than)
+  // the nearest visible floor always stops the robot, whatever the setting.
+  g.stopClearance_m = std::max(g.stopClearance_m, nearestVisibleFloorAhead(*in.ground, g.robotRadius_m) - radius + 0.02);
+  g.resumeClearance_m = std::max(g.resumeClearance_m, g.stopClearance_m + 0.1);
+  g.slowClearance_m = std::max(g.slowClearance_m, g.stopClearance_m + 0.1);
   const Twist want = out.desired;
   const double t = in.robot.t_s;
   const Twist straight{1.0, 0.0};
@@ -134,6 +155,13 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& g, Plan
     // Blocked (obstacle within the stop clearance, or nothing known ahead):
     // stop and rotate. Re-blocked soon after a turn: keep the same direction.
     rotateDir_ = (t - lastRotateEnd_s_ < g.commit_s && lastRotateDir_ != 0) ? lastRotateDir_ : out.freerSide;
+  }
+  if (rotateDir_ == 0 && want.v_mps <= 0 && want.w_radps != 0 &&
+      (sStraight < g.stopClearance_m || !knownStraight)) {
+    // The planner itself turns on the spot because the way is shut: the same
+    // commitment holds (its own choice of side can flicker with the evidence).
+    rotateDir_ = (t - lastRotateEnd_s_ < g.commit_s && lastRotateDir_ != 0) ? lastRotateDir_
+                                                                           : (want.w_radps > 0 ? 1 : -1);
   }
   if (rotateDir_ != 0) {
     out.clearAhead_m = sStraight;

@@ -17,9 +17,67 @@ TEST(Arbiter, estop_latchesUntilReleased) {
   a.setMode(DriveMode::Autonomous);  // switching modes does not clear it either
   a.perceptionCommand({0.2, 0}, 1.0, 0.2);
   EXPECT_EQ(a.update(0.2).reason, "e-stop");
-  a.releaseEstop();
+  EXPECT_EQ(a.releaseEstop(), EstopState::Off);  // the operator input had gone stale: nothing held
   a.perceptionCommand({0.2, 0}, 1.0, 0.3);
-  EXPECT_EQ(a.update(0.3).command.v_mps, 0.2);
+  // Autonomous motion does not resume by itself: the mode must be selected again.
+  EXPECT_EQ(a.update(0.3).command, Twist{});
+  EXPECT_FALSE(a.autonomousArmed());
+  a.setMode(DriveMode::Autonomous);
+  a.perceptionCommand({0.2, 0}, 1.0, 0.4);
+  EXPECT_EQ(a.update(0.4).command.v_mps, 0.2);
+}
+
+TEST(Arbiter, estopRelease_withDriveKeyHeld_needsZeroInputFirst) {
+  Arbiter a;
+  a.operatorCommand({0.3, 0.0}, 1.0);
+  a.engageEstop();
+  a.operatorCommand({0.3, 0.0}, 1.1);  // still held
+  EXPECT_EQ(a.releaseEstop(), EstopState::Rearming);
+  EXPECT_FALSE(a.estopped());
+  for (double t = 1.15; t < 2.0; t += 0.05) {
+    a.operatorCommand({0.3, 0.0}, t);  // held all along: never drives off
+    const ArbiterOutput o = a.update(t);
+    EXPECT_EQ(o.command, Twist{}) << t;
+    EXPECT_NE(o.reason.find("re-arm"), std::string::npos);
+  }
+  a.operatorCommand({}, 2.0);  // let go
+  EXPECT_EQ(a.estopState(), EstopState::Off);
+  EXPECT_EQ(a.update(2.0).command, Twist{});
+  a.operatorCommand({0.3, 0.0}, 2.1);  // a deliberate new press drives
+  EXPECT_DOUBLE_EQ(a.update(2.1).command.v_mps, 0.3);
+}
+
+TEST(Arbiter, estopRearm_completesWhenInputGoesStale_andReleaseWhileOffIsNoop) {
+  Arbiter a;  // operatorStale_s = 0.5
+  EXPECT_EQ(a.releaseEstop(), EstopState::Off);
+  a.operatorCommand({0.2, 0.0}, 1.0);
+  a.engageEstop();
+  EXPECT_EQ(a.releaseEstop(), EstopState::Rearming);
+  EXPECT_EQ(a.update(1.2).command, Twist{});
+  EXPECT_EQ(a.update(1.7).command, Twist{});  // the input went quiet (a key released, its zero lost)
+  EXPECT_EQ(a.estopState(), EstopState::Off);
+  a.operatorCommand({0.2, 0.0}, 1.8);
+  EXPECT_DOUBLE_EQ(a.update(1.8).command.v_mps, 0.2);
+  a.engageEstop();  // engaging while re-arming latches again
+  EXPECT_TRUE(a.estopped());
+}
+
+TEST(Arbiter, estopInAutonomous_releaseNeverResumesUntilReselected) {
+  Arbiter a;
+  a.setMode(DriveMode::Autonomous);
+  a.perceptionCommand({0.3, 0.1}, 1.0, 1.0);
+  EXPECT_EQ(a.update(1.0).command, (Twist{0.3, 0.1}));
+  a.engageEstop();
+  EXPECT_EQ(a.releaseEstop(), EstopState::Off);
+  for (double t = 1.1; t < 3.0; t += 0.1) {
+    a.perceptionCommand({0.3, 0.1}, 1.0, t);
+    EXPECT_EQ(a.update(t).command, Twist{}) << t;
+  }
+  EXPECT_NE(a.update(3.0).reason.find("select autonomous again"), std::string::npos);
+  a.setMode(DriveMode::Autonomous);  // re-selected (already the mode): armed
+  EXPECT_EQ(a.update(3.0).command, Twist{});  // the command from before the re-selection is dropped
+  a.perceptionCommand({0.3, 0.1}, 1.0, 3.1);
+  EXPECT_EQ(a.update(3.1).command, (Twist{0.3, 0.1}));
 }
 
 TEST(Arbiter, staleOperatorInput_stopsManual) {

@@ -49,37 +49,3 @@ TEST(ForceField, emptyIntensity_noForceNoObstacle) {
   EXPECT_EQ(r.nearestObstacle_m, 0.0);
   EXPECT_EQ(ForceField::resultant(cv::Mat1f(), f.ground, f.p).magnitude(), 0.0);
 }
-
-TEST(ForceToCommand, obstacleLeft_steersRight_atCruiseSpeed) {
-  Fixture f;
-  ForceResult r;
-  r.fy = -0.5;
-  r.nearestObstacle_m = 1.0;
-  const Twist t = forceToCommand(r, f.p);
-  EXPECT_DOUBLE_EQ(t.v_mps, f.p.get("force.cruise_speed_mps"));
-  EXPECT_LT(t.w_radps, 0.0);
-  r.fy = -100;
-  EXPECT_DOUBLE_EQ(forceToCommand(r, f.p).w_radps, -f.p.get("force.max_turn_radps"));
-}
-
-TEST(ForceToCommand, tooClose_stopsAndRotatesAway) {
-  Fixture f;
-  ForceResult r;
-  r.fy = 0.3;  // obstacle on the right
-  r.nearestObstacle_m = 0.5 * f.p.get("force.stop_distance_m");
-  const Twist t = forceToCommand(r, f.p);
-  EXPECT_EQ(t.v_mps, 0.0);
-  EXPECT_DOUBLE_EQ(t.w_radps, f.p.get("force.rotate_speed_radps"));
-}
-
-TEST(BrakeScale, fallsFromOneToZeroBetweenSlowAndStopDistance) {
-  Fixture f;
-  ForceResult r;
-  EXPECT_EQ(brakeScale(r, f.p), 1.0);  // nothing seen
-  r.nearestObstacle_m = 5.0;
-  EXPECT_EQ(brakeScale(r, f.p), 1.0);
-  r.nearestObstacle_m = 0.5 * (f.p.get("force.stop_distance_m") + f.p.get("force.slow_distance_m"));
-  EXPECT_NEAR(brakeScale(r, f.p), 0.5, 1e-9);
-  r.nearestObstacle_m = 0.01;
-  EXPECT_EQ(brakeScale(r, f.p), 0.0);
-}

@@ -40,7 +40,7 @@ class Arbiter {
   const Limits& limits() const { return limits_; }
 
   // Switching modes drops the previous mode's command. Selecting autonomous
-  // (again, even if already in it) arms it after an e-stop.
+  // (again, even if already in it) once the e-stop is off arms it after an e-stop.
   void setMode(DriveMode m);
   DriveMode mode() const { return mode_; }
   void operatorCommand(const Twist& t, double now_s);

@@ -128,7 +128,7 @@ class PlannerHost {
  private:
   struct Memory;
   void buildWorld(const PlannerInput& in, const GovernorSettings& g);
-  void govern(const PlannerInput& in, const GovernorSettings& g, PlannerOutput& out);
+  void govern(const PlannerInput& in, const GovernorSettings& gIn, PlannerOutput& out);
   std::string kind_;
   std::unique_ptr<Planner> planner_;
   NavWorld world_;

@@ -1,0 +1,281 @@
+// Each planner on situations it must pass, on hand-made local maps (the
+// closed loop in the simulator is in tests/unit/pipeline/test_control_closed_loop.cpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sightline/control/planner.hpp"
+
+using namespace sightline;
+
+namespace {
+
+struct Scene {
+  ParamTable table{controlParams()};
+  ParamValues p{&table};
+  AnalyticGroundModel ground{[] {
+    Mount m;
+    m.height_m = 0.2;
+    m.pitch_deg = 25;
+    return CameraModel::withFov(160, 120, 70.0, m);
+  }()};
+  cv::Mat1f intensity{120, 160, 0.0f};
+  std::vector<FloorContact> contacts;
+  OccupancyGrid grid{4.0, 0.02};
+  std::optional<Pose2D> pose;
+  double t_s = 0;
+
+  Scene() {
+    // Everything the camera would have seen ahead (and what the robot drove over) is free floor.
+    fillFree(-0.4, 2.0, -1.6, 1.6);
+  }
+  void setKind(const std::string& k) { EXPECT_EQ(p.setFromString("planner.kind", k), ""); }
+  void fill(double x0, double x1, double y0, double y1, OccupancyGrid::Cell c) {
+    for (double x = x0; x <= x1; x += 0.01)
+      for (double y = y0; y <= y1; y += 0.01) {
+        int r, col;
+        if (grid.cellOf(x, y, r, col)) grid.cells()(r, col) = c;
+      }
+  }
+  void fillFree(double x0, double x1, double y0, double y1) { fill(x0, x1, y0, y1, OccupancyGrid::Free); }
+  void wall(double x0, double x1, double y0, double y1) { fill(x0, x1, y0, y1, OccupancyGrid::Occupied); }
+  PlannerInput input() const {
+    PlannerInput in;
+    in.contacts = &contacts;
+    in.intensity = &intensity;
+    in.ground = &ground;
+    in.map = &grid;
+    in.robot.odomPose = pose;
+    in.robot.t_s = t_s;
+    return in;
+  }
+};
+
+const char* kAll[] = {"force_field", "gap_waypoint", "polar_histogram"};
+
+}  // namespace
+
+TEST(Planners, registryListsAllThree_andKindIsATableChoice) {
+  ASSERT_EQ(plannerRegistry().size(), 3u);
+  Scene s;
+  const ParamSpec* k = s.table.find("planner.kind");
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->type, ParamType::Choice);
+  EXPECT_EQ(k->choices, (std::vector<std::string>{"force_field", "gap_waypoint", "polar_histogram"}));
+  EXPECT_EQ(s.p.getChoice("planner.kind"), "force_field");  // the default
+  EXPECT_TRUE(s.table.find("gap.wall_distance_m"));
+  EXPECT_TRUE(s.table.find("polar.radius_m"));
+  EXPECT_NE(s.p.setFromString("planner.kind", "bogus"), "");
+  // Old presets' keys still load into the moved parameters.
+  ParamTable t{controlParams()};
+  addControlRenames(t);
+  ParamValues v(&t);
+  EXPECT_EQ(v.set("force.stop_distance_m", 0.2), "");
+  EXPECT_DOUBLE_EQ(v.get("planner.stop_clearance_m"), 0.2);
+}
+
+TEST(Planners, openFloor_everyPlannerDrivesAtCruiseSpeed) {
+  for (const char* kind : kAll) {
+    Scene s;
+    s.setKind(kind);
+    PlannerHost host;
+    const PlannerOutput o = host.step(s.input(), s.p);
+    EXPECT_EQ(o.planner, kind);
+    EXPECT_GE(o.command.v_mps, 0.3) << kind << " " << o.state;
+    EXPECT_LT(std::abs(o.command.w_radps), 0.3) << kind;
+  }
+}
+
+TEST(Planners, wallAhead_everyPlannerTurnsWithoutForwardMotion) {
+  for (const char* kind : kAll) {
+    Scene s;
+    s.setKind(kind);
+    s.wall(0.22, 0.26, -1.6, 1.6);  // a wall across the whole way, 6 cm beyond the footprint
+    PlannerHost host;
+    const PlannerOutput o = host.step(s.input(), s.p);
+    EXPECT_LE(o.command.v_mps, 0.0) << kind << " " << o.state;
+    EXPECT_GT(std::abs(o.command.w_radps), 0.3) << kind << " " << o.state;
+  }
+}
+
+TEST(Planners, obstacleOnlyInTheMap_blindZone_isAvoided) {
+  // Nothing in the current image (intensity 0, no contacts), but the map holds a
+  // box that went under the camera's view, just ahead of the footprint.
+  for (const char* kind : kAll) {
+    Scene s;
+    s.setKind(kind);
+    s.wall(0.16, 0.22, -0.10, 0.10);
+    PlannerHost host;
+    const PlannerOutput o = host.step(s.input(), s.p);
+    EXPECT_LE(o.command.v_mps, 0.0) << kind << " " << o.state;
+    EXPECT_NE(o.command.w_radps, 0.0) << kind;
+  }
+}
+
+TEST(Planners, allUnknownAhead_noForwardMotion) {
+  for (const char* kind : kAll) {
+    Scene s;
+    s.setKind(kind);
+    s.grid.clear();  // the map knows nothing
+    PlannerHost host;
+    const PlannerOutput o = host.step(s.input(), s.p);
+    EXPECT_LE(o.command.v_mps, 0.0) << kind << " " << o.state;
+  }
+}
+
+TEST(GapWaypoint, obstacleAhead_choosesTheWiderGap_waypointInItsMiddle) {
+  Scene s;
+  s.setKind("gap_waypoint");
+  // Corridor walls at y = +-0.9; a box ahead at x = 1.0 spanning y in [0.0, 0.4]:
+  // the gap on the right (1.3 m... from y = 0 to -0.9) is wider than the left one (0.5 m).
+  s.wall(-0.4, 2.0, 0.9, 0.94);
+  s.wall(-0.4, 2.0, -0.94, -0.9);
+  s.wall(1.0, 1.2, -0.02, 0.4);
+  PlannerHost host;
+  const PlannerOutput o = host.step(s.input(), s.p);
+  ASSERT_TRUE(o.waypoint);
+  int chosen = 0;
+  for (const auto& g : o.gaps) chosen += g.chosen;
+  EXPECT_EQ(chosen, 1);
+  EXPECT_NEAR(o.waypoint->x_m, 1.0, 0.03);
+  EXPECT_NEAR(o.waypoint->y_m, -0.46, 0.05);  // middle of [-0.9, -0.02]
+  EXPECT_LT(o.command.w_radps, 0.0);           // turning right, toward it
+  EXPECT_GT(o.command.v_mps, 0.1);
+  // Mirror: the box on the right sends it left.
+  Scene m;
+  m.setKind("gap_waypoint");
+  m.wall(-0.4, 2.0, 0.9, 0.94);
+  m.wall(-0.4, 2.0, -0.94, -0.9);
+  m.wall(1.0, 1.2, -0.4, 0.02);
+  PlannerHost h2;
+  const PlannerOutput o2 = h2.step(m.input(), m.p);
+  ASSERT_TRUE(o2.waypoint);
+  EXPECT_GT(o2.waypoint->y_m, 0.3);
+}
+
+TEST(GapWaypoint, gapsNarrowerThanTheRobot_areNotChosen) {
+  Scene s;
+  s.setKind("gap_waypoint");
+  // A wall across at x = 0.8 with a 0.2 m slot (narrower than D_H = 0.32 m).
+  s.wall(0.8, 0.84, 0.1, 1.6);
+  s.wall(0.8, 0.84, -1.6, -0.1);
+  PlannerHost host;
+  const PlannerOutput o = host.step(s.input(), s.p);
+  for (const auto& g : o.gaps) EXPECT_FALSE(g.chosen && g.width_m < 0.32);
+  EXPECT_FALSE(o.waypoint && std::abs(o.waypoint->y_m) < 0.1);
+}
+
+TEST(GapWaypoint, nothingAhead_followsTheWallAtFiftyCentimetres) {
+  Scene s;
+  s.setKind("gap_waypoint");
+  s.wall(-0.4, 2.0, 0.9, 0.94);  // a wall 0.9 m on the left, parallel
+  PlannerHost host;
+  PlannerOutput o = host.step(s.input(), s.p);
+  EXPECT_NE(o.state.find("cruise"), std::string::npos);
+  EXPECT_GT(o.desired.w_radps, 0.05);  // farther than d_w = 0.5 m: closes in on it
+  Scene n;
+  n.setKind("gap_waypoint");
+  n.wall(-0.4, 2.0, 0.3, 0.34);  // nearer than d_w: moves away
+  PlannerHost h2;
+  o = h2.step(n.input(), n.p);
+  EXPECT_LT(o.desired.w_radps, -0.05);
+  Scene at;
+  at.setKind("gap_waypoint");
+  at.wall(-0.4, 2.0, 0.5, 0.54);  // at d_w: runs parallel
+  PlannerHost h3;
+  o = h3.step(at.input(), at.p);
+  EXPECT_LT(std::abs(o.desired.w_radps), 0.15);
+}
+
+TEST(PolarHistogram, steersToTheCentreOfTheWidestFreeSector) {
+  Scene s;
+  s.setKind("polar_histogram");
+  // Obstacles ahead and to the right within the 1.5 m ROI; free from ~+30 deg to +90 deg on the left.
+  for (double b = -1.5; b <= 0.3; b += 0.05) s.wall(1.0 * std::cos(b), 1.0 * std::cos(b) + 0.03, 1.0 * std::sin(b), 1.0 * std::sin(b) + 0.03);
+  PlannerHost host;
+  const PlannerOutput o = host.step(s.input(), s.p);
+  ASSERT_FALSE(o.sectors.empty());
+  EXPECT_GT(o.heading_rad, 0.6);
+  EXPECT_LT(o.heading_rad, 1.4);
+  EXPECT_GT(o.command.w_radps, 0.0);
+  // The sectors holding obstacles are forbidden, the target's sector free.
+  for (const auto& sec : o.sectors) {
+    const double c = 0.5 * (sec.from_rad + sec.to_rad);
+    if (c < 0.0 && c > -1.2) {
+      EXPECT_FALSE(sec.free) << c;
+    }
+    if (std::abs(c - o.heading_rad) < 0.05) {
+      EXPECT_TRUE(sec.free);
+    }
+  }
+}
+
+TEST(Planners, emptyViewAfterANearWall_isNotTrusted) {
+  // Frame 1: the map holds a wall 0.3 m ahead. Frame 2 (robot has not moved):
+  // the wall was learned as floor, the map now says free. The memory keeps it.
+  for (const char* kind : kAll) {
+    Scene s;
+    s.setKind(kind);
+    s.pose = Pose2D{1.0, 2.0, 0.3};
+    s.wall(0.22, 0.26, -1.6, 1.6);
+    PlannerHost host;
+    PlannerOutput o = host.step(s.input(), s.p);
+    EXPECT_LE(o.command.v_mps, 0.0);
+    s.fillFree(-0.4, 2.0, -1.6, 1.6);
+    s.t_s = 0.5;
+    o = host.step(s.input(), s.p);
+    EXPECT_LE(o.command.v_mps, 0.0) << kind << " " << o.state;
+    // Without the memory (a new host), the empty view alone would drive on.
+    PlannerHost fresh;
+    EXPECT_GT(fresh.step(s.input(), s.p).command.v_mps, 0.2) << kind;
+  }
+}
+
+TEST(Planners, stopAndRotate_commitsToOneDirectionUntilClear) {
+  // A wall ahead whose evidence flickers from side to side each frame (what made
+  // the old law swing +-w on one spot): the turn direction never flips.
+  for (const char* kind : kAll) {
+    Scene base;
+    base.setKind(kind);
+    PlannerHost host;
+    int dir = 0, flips = 0;
+    for (int i = 0; i < 30; ++i) {
+      Scene s;
+      s.setKind(kind);
+      s.wall(0.22, 0.26, -1.6, 1.6);
+      if (i % 2) s.wall(0.22, 1.5, 0.4, 0.5);   // clutter appearing left ...
+      else s.wall(0.22, 1.5, -0.5, -0.4);       // ... then right
+      s.t_s = 0.1 * i;
+      const PlannerOutput o = host.step(s.input(), s.p);
+      ASSERT_LE(o.command.v_mps, 0.0) << kind << " frame " << i;
+      const int d = o.command.w_radps > 0 ? 1 : o.command.w_radps < 0 ? -1 : 0;
+      ASSERT_NE(d, 0) << kind;
+      if (dir != 0 && d != dir) ++flips;
+      dir = d;
+    }
+    EXPECT_EQ(flips, 0) << kind;
+  }
+}
+
+TEST(Planners, bumpFlag_remembersAnObstacleAtTheFront) {
+  Scene s;
+  s.pose = Pose2D{0, 0, 0};
+  PlannerInput in = s.input();
+  in.robot.bumped = true;
+  PlannerHost host;
+  host.step(in, s.p);  // open floor, but the bumper says something is there
+  in.robot.bumped = false;
+  in.robot.t_s = 0.1;
+  const PlannerOutput o = host.step(in, s.p);
+  EXPECT_LE(o.command.v_mps, 0.0) << o.state;
+}
+
+TEST(Planners, nearObstacle_slowsDown) {
+  Scene far, near;
+  far.wall(1.6, 1.64, -1.6, 1.6);
+  near.wall(0.55, 0.59, -1.6, 1.6);
+  PlannerHost a, b;
+  const double vFar = a.step(far.input(), far.p).command.v_mps, vNear = b.step(near.input(), near.p).command.v_mps;
+  EXPECT_GT(vFar, vNear + 0.1);
+  EXPECT_GT(vNear, 0.0);
+}
