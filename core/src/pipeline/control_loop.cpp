@@ -100,9 +100,10 @@ DriveMode ControlLoop::mode() const {
   std::lock_guard lk(m_);
   return arbiter_.mode();
 }
-void ControlLoop::operatorCommand(const Twist& t) {
+void ControlLoop::operatorCommand(const Twist& t) { operatorCommand(t, monotonicSeconds()); }
+void ControlLoop::operatorCommand(const Twist& t, double now_s) {
   std::lock_guard lk(m_);
-  arbiter_.operatorCommand(t, monotonicSeconds());
+  arbiter_.operatorCommand(t, now_s);
 }
 void ControlLoop::engageEstop() {
   std::lock_guard lk(m_);

@@ -270,21 +270,26 @@ TEST(ControlLoop, linkOdometry_isInterpolatedToFrameTimes) {
   EXPECT_FALSE(loop.odometryAt(t0 + 5.0));  // far beyond the last sample: unknown, not extrapolated
 }
 
-TEST(Assist, brakeScale_rampsBetweenStopAndSlowDistance) {
+TEST(Assist, brakeScale_rampsWithTheFootprintsFreeTravelStraightAhead) {
   ParamValues p(&builtinParamTable());
-  ASSERT_EQ(p.set("assist.stop_distance_m", 0.4), "");
-  ASSERT_EQ(p.set("assist.slow_distance_m", 1.2), "");
-  FloorContact c;
-  c.hit = true;
-  c.point = {0.8, 0.0};
-  EXPECT_NEAR(assistBrakeScale({c}, p), 0.5, 1e-9);
-  c.point = {0.3, 0.0};
-  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 0.0);
-  c.point = {0.3, 1.0};  // beside the path: no braking
-  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 1.0);
-  c.point = {0.3, 0.0};
-  c.hit = false;  // a max-range ray is not an obstacle
-  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 1.0);
+  ASSERT_EQ(p.set("assist.stop_distance_m", 0.1), "");
+  ASSERT_EQ(p.set("assist.slow_distance_m", 1.1), "");
+  auto scaleWithWallAt = [&](double x, double y0, double y1) {
+    OccupancyGrid g(4.0, 0.02);
+    g.cells().setTo(OccupancyGrid::Free);
+    for (double y = y0; y <= y1; y += 0.01) {
+      int r, c;
+      if (g.cellOf(x, y, r, c)) g.cells()(r, c) = OccupancyGrid::Occupied;
+    }
+    NavWorld w;
+    w.build(g, nullptr, 0, {}, 0.1);
+    return assistBrakeScale(assistEnvelope(w, p), p);
+  };
+  const double r = p.get("assist.half_width_m");
+  EXPECT_NEAR(scaleWithWallAt(0.6 + r + 0.01, -1, 1), 0.5, 0.05);  // free travel 0.6 of 0.1 .. 1.1
+  EXPECT_NEAR(scaleWithWallAt(0.2 + r, -1, 1), 0.1, 0.03);
+  EXPECT_DOUBLE_EQ(scaleWithWallAt(0.05 + r, -1, 1), 0.0);
+  EXPECT_DOUBLE_EQ(scaleWithWallAt(0.3, 0.6, 1.0), 1.0);  // beside the path: no braking
 }
 
 TEST(Evaluation, perfectPrediction_scoresOne_andMissedObstacleIsCounted) {

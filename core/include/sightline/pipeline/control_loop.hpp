@@ -30,6 +30,7 @@ class ControlLoop {
   void setMode(DriveMode m);
   DriveMode mode() const;
   void operatorCommand(const Twist& t);  // stamped now
+  void operatorCommand(const Twist& t, double now_s);  // stamped by the caller's clock (simulated time)
   void engageEstop();
   EstopState releaseEstop();  // see Arbiter::releaseEstop (deadman re-arm)
   bool estopped() const;
