@@ -89,9 +89,9 @@ std::vector<ParamSpec> forceFieldParams() {
        "Pixels at or above this intensity count for the nearest-obstacle distance.", g, {}},
       {"force.cruise_speed_mps", "Cruise speed", "m/s", ParamType::Double, 0.4, 0.0, 1.0, 0.01,
        "Clarke's robot always tries to drive ahead at a fixed speed (the governor slows it near obstacles).", g, {}},
-      {"force.map_gain", "Map steering gain", "rad/s per unit", ParamType::Double, 0.005, 0.0, 1.0, 0.001,
+      {"force.map_gain", "Map steering gain", "rad/s per unit", ParamType::Double, 0.002, 0.0, 1.0, 0.001,
        "Turn rate per unit of the lateral force from the local map's obstacle cells (1/d^3 per cell "
-       "within 1.5 m): obstacles that left the view still push.", g, {}},
+       "within 1 m ahead of the robot's centre): obstacles that left the view still push.", g, {}},
       {"force.steer_gain", "Steering gain", "rad/s per unit", ParamType::Double, 0.5, 0.0, 10.0, 0.05,
        "Turn rate per unit of the force's lateral component (force in 1/m^3 per floor pixel).", g, {}},
       {"force.max_turn_radps", "Maximum turn rate", "rad/s", ParamType::Double, 1.0, 0.0, 5.0, 0.05,

@@ -11,7 +11,8 @@ constexpr double kFar_m = 100.0;
 }
 
 void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double minLogOdds,
-                     const std::vector<FloorPoint>& extraObstacles, double clearRadius_m) {
+                     const std::vector<FloorPoint>& extraObstacles, double clearRadius_m,
+                     const std::function<bool(double, double)>& reject) {
   grid_ = grid;
   points_.clear();
   mapPoints_ = 0;
@@ -33,6 +34,7 @@ void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double
       grid.cellCentre(r, col, x, y);
       if (x * x + y * y < clear2) continue;
       if (persist && localMap->logOddsAtRobot(x, y) < minLogOdds) continue;
+      if (reject && reject(x, y)) continue;
       obstacles_(r, col) = 255;
       points_.push_back({x, y});
     }

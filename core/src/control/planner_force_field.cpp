@@ -11,7 +11,7 @@
 namespace sightline {
 namespace {
 
-constexpr double kMapRange_m = 1.5;
+constexpr double kMapRange_m = 1.0;
 constexpr int kForceBins = 36;  // 5 deg bins over the front half-plane and beyond, for drawing
 
 class ForceFieldPlanner final : public Planner {
@@ -23,7 +23,8 @@ class ForceFieldPlanner final : public Planner {
     std::vector<double> bins(kForceBins, 0.0);
     for (const FloorPoint& q : world.obstaclePoints()) {
       const double r = q.range_m();
-      if (r > kMapRange_m) continue;
+      // Like the camera's view: what is ahead of the robot's centre pushes (behind it is passed).
+      if (r > kMapRange_m || q.x_m < 0) continue;
       const double d = std::max(r, minD), th = q.bearing_rad();
       const double mag = 1.0 / (d * d * d);  // Clarke's I/d^3 with I = 1 per occupied cell
       mfx -= std::cos(th) * mag;

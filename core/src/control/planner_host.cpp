@@ -25,6 +25,7 @@ GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
   g.mapMinLogOdds = p.get("planner.map_min_logodds");
   g.memory_s = p.get("planner.memory_s");
   g.commit_s = p.get("planner.commit_s");
+  g.minHeight_m = p.get("planner.min_obstacle_height_m");
   return g;
 }
 
@@ -51,14 +52,89 @@ struct PlannerHost::Memory {
   }
 };
 
-PlannerHost::PlannerHost() : memory_(std::make_unique<Memory>()) {}
+// Verdicts "this odometry cell holds something flat" from the frames that saw
+// it, so that a floor marking the map holds keeps being ignored after it
+// has passed into the blind zone under the camera.
+struct PlannerHost::Heights {
+  struct Verdict {
+    bool flat;
+    double t;
+  };
+  std::map<long long, Verdict> cells;
+  static long long key(double x, double y) {
+    const long long i = static_cast<long long>(std::floor(x / 0.04)), j = static_cast<long long>(std::floor(y / 0.04));
+    return i * 1000003LL + j;
+  }
+  void expire(double t) {
+    for (auto it = cells.begin(); it != cells.end();) it = t - it->second.t > 30.0 || t < it->second.t - 1.0 ? cells.erase(it) : std::next(it);
+  }
+};
+
+PlannerHost::PlannerHost() : memory_(std::make_unique<Memory>()), heights_(std::make_unique<Heights>()) {}
 PlannerHost::~PlannerHost() = default;
 
 void PlannerHost::reset() {
   if (planner_) planner_->reset();
   memory_->points.clear();
+  heights_->cells.clear();
   rotateDir_ = lastRotateDir_ = 0;
   lastRotateEnd_s_ = -1e9;
+}
+
+// Obstacles stand up from the floor: a map cell that this frame sees as
+// obstacle only in a thin band (its obstacle pixels do not reach the row where
+// a point min_obstacle_height above it appears) is a floor marking — tile
+// grout at the bottom of the image, a light tile — not something to brake for.
+// Cells this frame sees as floor keep their map evidence (a wall close enough
+// to fill the image is easily learned as floor); out of view the last verdict holds.
+bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g, double x, double y) {
+  if (!(g.minHeight_m > 0) || !in.obstacleMask || in.obstacleMask->empty()) return false;
+  const cv::Mat1b& mask = *in.obstacleMask;
+  const CameraModel& cam = in.ground->camera();
+  std::optional<long long> key;
+  double ox = 0, oy = 0;
+  if (in.robot.odomPose) {
+    const Pose2D& p = *in.robot.odomPose;
+    ox = p.x_m + std::cos(p.theta_rad) * x - std::sin(p.theta_rad) * y;
+    oy = p.y_m + std::sin(p.theta_rad) * x + std::cos(p.theta_rad) * y;
+    key = Heights::key(ox, oy);
+  }
+  // Out of view: flat if a verdict within a cell or so says flat and none there says tall.
+  auto remembered = [&] {
+    if (!key) return false;
+    bool flat = false;
+    for (double dx : {-0.04, 0.0, 0.04})
+      for (double dy : {-0.04, 0.0, 0.04}) {
+        const auto it = heights_->cells.find(Heights::key(ox + dx, oy + dy));
+        if (it == heights_->cells.end()) continue;
+        if (!it->second.flat && dx == 0 && dy == 0) return false;
+        flat |= it->second.flat;
+      }
+    return flat;
+  };
+  const auto base = cam.projectRobot({x, y, 0.0});
+  if (!base || mask.cols != cam.width || mask.rows != cam.height) return remembered();
+  const int u = static_cast<int>(std::lround(base->x())), v = static_cast<int>(std::lround(base->y()));
+  if (u < 0 || u >= mask.cols || v < 0 || v >= mask.rows || !in.ground->seesFloor(u, v)) return remembered();
+  const FloorPoint back = in.ground->floorAtPixel(u, v);
+  if (std::hypot(back.x_m - x, back.y_m - y) > 0.05) return remembered();  // not really in view (beside the lens)
+  // The obstacle's lowest pixel near the cell's pixel (the cell is 2 cm wide).
+  int v0 = -1;
+  for (int dv : {0, 1, -1, 2, -2, 3, -3}) {
+    const int vv = std::clamp(v + dv, 0, mask.rows - 1);
+    if (mask(vv, u)) {
+      v0 = vv;
+      break;
+    }
+  }
+  if (v0 < 0) return remembered();  // seen as floor now: not trusted to clear it
+  const auto top = cam.projectRobot({x, y, g.minHeight_m});
+  const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
+  int hits = 0;
+  for (int vv = vt; vv <= v0; ++vv) hits += mask(vv, u) != 0;
+  const bool flat = hits < 0.7 * (v0 - vt + 1);
+  if (key) heights_->cells[*key] = {flat, in.robot.t_s};
+  return flat;
 }
 
 void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) {
@@ -72,13 +148,42 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
       extra.push_back({c * dx + s * dy, -s * dx + c * dy});
     }
   }
-  world_.build(*in.map, in.localMap, g.mapMinLogOdds, extra, 0.8 * g.robotRadius_m);
+  // An obstacle whose floor contact is at the bottom edge of the image starts
+  // at or before the nearest floor the camera sees: it may reach into the blind
+  // zone, so it is assumed to extend to just outside the footprint.
+  const int H = in.ground->height();
+  const cv::Mat1b* mask = in.obstacleMask;
+  const bool maskOk = mask && mask->rows == H && mask->cols == in.ground->width();
+  for (const FloorContact& c : *in.contacts) {
+    if (!c.hit || c.row < H - 3 || !maskOk || c.column < 0 || c.column >= mask->cols) continue;
+    // Tall enough? (the same test as flatObstacle, on the contact's own column)
+    const auto top = in.ground->camera().projectRobot({c.point.x_m, c.point.y_m, g.minHeight_m});
+    const int v0 = std::clamp(c.row, 0, H - 1);
+    const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
+    int hits = 0;
+    for (int v = vt; v <= v0; ++v) hits += (*mask)(v, c.column) != 0;
+    if (g.minHeight_m > 0 && hits < 0.7 * (v0 - vt + 1)) continue;
+    const double b = c.point.bearing_rad();
+    for (double r = g.robotRadius_m + g.margin_m + 0.01; r < c.point.range_m(); r += 0.02)
+      extra.push_back({r * std::cos(b), r * std::sin(b)});
+  }
+  heights_->expire(in.robot.t_s);
+  world_.build(*in.map, in.localMap, g.mapMinLogOdds, extra, 0.8 * g.robotRadius_m,
+               [&](double x, double y) { return flatObstacle(in, g, x, y); });
   if (!pose) return;
   const double c = std::cos(pose->theta_rad), s = std::sin(pose->theta_rad);
   auto remember = [&](double x, double y) { memory_->add(pose->x_m + c * x - s * y, pose->y_m + s * x + c * y, in.robot.t_s); };
   const auto& pts = world_.obstaclePoints();
-  for (size_t i = 0; i < world_.mapPointCount(); ++i)
-    if (pts[i].range_m() < g.robotRadius_m + g.memoryRange_m) remember(pts[i].x_m, pts[i].y_m);
+  for (size_t i = 0; i < world_.mapPointCount(); ++i) {
+    if (pts[i].range_m() >= g.robotRadius_m + g.memoryRange_m) continue;
+    // Only what a frame has seen standing up is kept against later frames (see Heights).
+    if (g.minHeight_m > 0 && in.obstacleMask) {
+      const double ox = pose->x_m + c * pts[i].x_m - s * pts[i].y_m, oy = pose->y_m + s * pts[i].x_m + c * pts[i].y_m;
+      const auto it = heights_->cells.find(Heights::key(ox, oy));
+      if (it == heights_->cells.end() || it->second.flat) continue;
+    }
+    remember(pts[i].x_m, pts[i].y_m);
+  }
   if (in.robot.bumped || in.robot.stalled) {
     // The robot touched something it did not see: remember a short arc across
     // its front (or its back when it was reversing).

@@ -61,6 +61,10 @@ std::vector<ParamSpec> plannerParams() {
       {"planner.map_min_logodds", "Obstacle persistence", "log-odds", ParamType::Double, 1.2, 0.0, 3.5, 0.05,
        "A map cell counts as an obstacle once its evidence reaches this (one hit is 0.85 with the default "
        "map.hit_logodds): single-frame flicker such as a light tile does not brake the robot.", g, {}},
+      {"planner.min_obstacle_height_m", "Minimum obstacle height", "m", ParamType::Double, 0.02, 0.0, 0.3, 0.005,
+       "A map cell the current frame sees as obstacle only in a band thinner than an object of this height "
+       "standing there (tile grout, a light tile) is not braked for; the verdict is kept when it passes "
+       "under the camera. 0 = off. Low objects (a 1 cm cable) need this below their height.", g, {}},
       {"planner.memory_s", "Near-obstacle memory", "s", ParamType::Double, 5.0, 0.0, 60.0, 0.5,
        "Obstacles seen within 0.6 m of the footprint, and bumps, are kept this long even if later "
        "frames see floor there (a wall filling the image is easily learned as floor).", g, {}},

@@ -76,9 +76,13 @@ ArbiterOutput ControlLoop::tick(double now_s) {
       out.reason = recovery_.describe();
     } else if (arbiter_.mode() != DriveMode::Autonomous) {
       recovery_.reset();
-      if (contact && arbiter_.mode() == DriveMode::Assisted && out.command.v_mps > 0) {
-        out.command.v_mps = 0;  // touching something: do not push on
-        out.reason = "assisted (contact: no forward)";
+      // Assisted: after a contact, forward motion stays refused until the
+      // operator stops asking for it (lets go or reverses): no pushing on.
+      if (arbiter_.mode() != DriveMode::Assisted || out.command.v_mps <= 0) assistContact_ = false;
+      if (contact && arbiter_.mode() == DriveMode::Assisted) assistContact_ = true;
+      if (assistContact_ && out.command.v_mps > 0) {
+        out.command.v_mps = 0;
+        out.reason = "assisted (contact: no forward until released)";
       }
     }
     if (l && st.state != LinkState::Connected && out.command != Twist{}) {

@@ -74,8 +74,9 @@ FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, 
   impl_->localMap.update(r->seg.contacts, frame.odomPose, frame.t_s, LocalMapSettings::fromParams(params));
   r->grid = impl_->localMap.toOccupancyGrid();
   const auto t2 = clock::now();
-  r->planner = impl_->planner.step({&r->seg.contacts, &r->seg.intensity, impl_->ground.get(), &r->grid,
-                                     &impl_->localMap, RobotState{false, false, std::nullopt, frame.odomPose, frame.t_s}},
+  r->planner = impl_->planner.step({&r->seg.contacts, &r->seg.intensity, &r->seg.obstacleMask, impl_->ground.get(),
+                                     &r->grid, &impl_->localMap,
+                                     RobotState{false, false, std::nullopt, frame.odomPose, frame.t_s}},
                                     params);
   r->force = r->planner.force;
   r->plannerCommand = r->planner.command;

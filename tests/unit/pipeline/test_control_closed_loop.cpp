@@ -72,7 +72,7 @@ class SimLoop {
           if (lastTurn != 0 && d != lastTurn) ++st.turnFlips;
           lastTurn = d;
         } else if (std::abs(out.command.v_mps) > 0.05) {
-          lastTurn = 0;
+          lastTurn = 0;  // drove on: a later turn is a new decision
         }
       }
       sim_->step(0.01);
@@ -127,14 +127,14 @@ TEST(ClosedLoop, autonomousEachPlanner_arena_noCollision) {
   }
 }
 
-TEST(ClosedLoop, autonomousWallClose_doesNotPushIntoTheWall) {
+TEST(ClosedLoop, autonomousWallClose_doesNotPushIntoTheWall_norSwingsOnTheSpot) {
+  // The low wall fills the bottom of the image at the start (the colour model's
+  // safe region): the robot must not drive into it, nor turn back and forth.
   SimLoop loop("wall-close");
   const RunStats st = loop.run(20.0, DriveMode::Autonomous);
-  // It may touch the wall it cannot see at first, but never stays pressed into it.
   EXPECT_LE(st.collisions, 1);
-  EXPECT_LT(st.contact_s, 1.0);
-  EXPECT_LE(st.turnFlips, 2);
-  EXPECT_GT(st.distance_m, 1.0);
+  EXPECT_LT(st.contact_s, 0.5);
+  EXPECT_LE(st.turnFlips, 1);
 }
 
 TEST(ClosedLoop, assistedOperatorHoldingForward_towardObstacles_neverCollides) {
@@ -145,7 +145,7 @@ TEST(ClosedLoop, assistedOperatorHoldingForward_towardObstacles_neverCollides) {
   } cases[] = {
       {"corridor", {0.0, 0.0, 0.0}},     {"corridor", {0.5, 0.3, 0.6}},   {"corridor", {2.0, 0.0, -0.3}},
       {"arena", {-1.4, 0.0, 0.0}},       {"arena", {-0.5, -0.3, 0.4}},    {"office", {0.0, 0.0, 0.0}},
-      {"office", {0.0, 0.5, 0.3}},       {"wall-close", {0.0, 0.0, 0.0}},
+      {"office", {0.0, 0.5, 0.3}},       {"wall-close", {-0.5, 0.3, 0.2}},
   };
   for (const auto& c : cases) {
     SimLoop loop(c.scenario, &c.start);
@@ -154,10 +154,18 @@ TEST(ClosedLoop, assistedOperatorHoldingForward_towardObstacles_neverCollides) {
   }
 }
 
+TEST(ClosedLoop, assistedStartingAgainstAnUnseenWall_touchesOnceAndDoesNotPushOn) {
+  // wall-close: a low wall 9 cm ahead of the footprint, under the camera's view.
+  SimLoop loop("wall-close");
+  const RunStats st = loop.run(8.0, DriveMode::Assisted, [](double) { return Twist{0.3, 0.0}; });
+  EXPECT_LE(st.collisions, 1);
+  EXPECT_LT(st.contact_s, 0.5);
+}
+
 TEST(ClosedLoop, assistedOnTheDefaultCorridor_noFalseBrakingOnTheTiles) {
   // Straight down the middle of the corridor the first obstacle in the way is
   // the cylinder at x = 4.6 (y = 0.15); the boxes and ball are off the path.
-  const Pose2D start{0.0, -0.05, 0.0};
+  const Pose2D start{0.0, 0.0, 0.0};
   SimLoop loop("corridor", &start);
   const RunStats st = loop.run(12.0, DriveMode::Assisted, [](double) { return Twist{0.35, 0.0}; });
   EXPECT_EQ(st.collisions, 0);

@@ -217,13 +217,17 @@ TEST(ControlLoop, estopLatches_andManualCommandIsSent) {
   EXPECT_EQ(out.command, Twist{});
   loop.operatorCommand({0.3, 0});
   EXPECT_EQ(loop.tick(monotonicSeconds()).command, Twist{});  // still latched
-  loop.releaseEstop();
+  // Released with the drive input still held: no motion until it returns to zero (deadman re-arm).
+  EXPECT_EQ(loop.releaseEstop(), EstopState::Rearming);
+  loop.operatorCommand({0.3, 0});
+  EXPECT_EQ(loop.tick(monotonicSeconds()).command, Twist{});
+  loop.operatorCommand({0, 0});
   loop.operatorCommand({0.3, 0});
   EXPECT_NEAR(loop.tick(monotonicSeconds()).command.v_mps, 0.3, 1e-9);
   // Stale operator input stops the robot.
   EXPECT_EQ(loop.tick(monotonicSeconds() + 5.0).command, Twist{});
   std::lock_guard lk(link->m);
-  EXPECT_EQ(link->sent.size(), 5u);
+  EXPECT_EQ(link->sent.size(), 6u);
 }
 
 TEST(ControlLoop, linkLost_holdsZero_andReconnectionForgetsTheCommand) {

@@ -4,6 +4,7 @@
 // evidence (persistence), plus extra points (the host's short memory of near
 // obstacles, bumps). A distance transform gives the clearance at any point, so
 // sweeping the circular footprint along an arc is a table read per step.
+#include <functional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -21,8 +22,10 @@ class NavWorld {
   // this much evidence there (ignored when `localMap` is null or not
   // accumulating). Obstacle cells inside `clearRadius_m` of the robot centre are
   // dropped: the robot stands there, so they are noise.
+  // `reject` (optional) drops further map cells (robot-frame centre -> true to drop).
   void build(const OccupancyGrid& grid, const LocalMap* localMap, double minLogOdds,
-             const std::vector<FloorPoint>& extraObstacles, double clearRadius_m);
+             const std::vector<FloorPoint>& extraObstacles, double clearRadius_m,
+             const std::function<bool(double, double)>& reject = {});
   bool empty() const { return obstacles_.empty(); }
 
   // Distance (m) from robot-frame point (x, y) to the nearest obstacle; large when none.

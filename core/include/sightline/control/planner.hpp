@@ -41,6 +41,7 @@ struct RobotState {
 struct PlannerInput {
   const std::vector<FloorContact>* contacts = nullptr;  // this frame's floor contacts
   const cv::Mat1f* intensity = nullptr;                 // this frame's fused obstacle intensity
+  const cv::Mat1b* obstacleMask = nullptr;              // this frame's obstacle mask (255 obstacle); may be null
   const AnalyticGroundModel* ground = nullptr;
   const OccupancyGrid* map = nullptr;                   // robot-centred local map
   const LocalMap* localMap = nullptr;                   // its evidence (persistence); may be null
@@ -112,6 +113,7 @@ struct GovernorSettings {
   double knownAhead_m = 0.5, minKnownFraction = 0.3;
   double mapMinLogOdds = 1.2, memory_s = 5.0, memoryRange_m = 0.6;
   double commit_s = 3.0;
+  double minHeight_m = 0.02;
   static GovernorSettings fromParams(const ParamValues& p);
 };
 
@@ -127,12 +129,15 @@ class PlannerHost {
 
  private:
   struct Memory;
+  struct Heights;
+  bool flatObstacle(const PlannerInput& in, const GovernorSettings& g, double x_m, double y_m);
   void buildWorld(const PlannerInput& in, const GovernorSettings& g);
   void govern(const PlannerInput& in, const GovernorSettings& gIn, PlannerOutput& out);
   std::string kind_;
   std::unique_ptr<Planner> planner_;
   NavWorld world_;
   std::unique_ptr<Memory> memory_;
+  std::unique_ptr<Heights> heights_;
   int rotateDir_ = 0;              // +1 left, -1 right, 0 not rotating
   int lastRotateDir_ = 0;
   double lastRotateEnd_s_ = -1e9;

@@ -57,6 +57,7 @@ class ControlLoop {
   ArbiterOutput last_;
   BumpRecovery recovery_;
   int turnAway_ = 1;  // freer side from the latest frame
+  bool assistContact_ = false;  // assisted: touched something; forward refused until the operator lets go
   std::uint64_t lastEpoch_ = 0;
   robot::OdometryBuffer odometry_;
   std::thread thread_;
