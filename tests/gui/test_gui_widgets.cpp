@@ -20,6 +20,7 @@
 #include "sightline/widgets/param_panel.hpp"
 #include "sightline/widgets/screenshot.hpp"
 #include "sightline/widgets/segmentation_pane.hpp"
+#include "sightline/widgets/force_pane.hpp"
 #include "sightline/widgets/teleop_keys.hpp"
 
 using namespace sightline;
@@ -202,6 +203,61 @@ class WidgetsTest : public QObject {
     keys.handleKey(Qt::Key_Space, true, true);
     QCOMPARE(estop.count(), 1);
     QVERIFY(!keys.handleKey(Qt::Key_X, true, false));  // not ours
+  }
+
+  void teleop_estopToggleWithKeyHeld_keyGoesDeadUntilPressedAgain() {
+    TeleopKeys keys;
+    keys.setSpeeds(0.3, 1.0);
+    QSignalSpy cmds(&keys, &TeleopKeys::operatorCommand);
+    QSignalSpy estop(&keys, &TeleopKeys::estopToggleRequested);
+    keys.handleKey(Qt::Key_Up, true, false);
+    QCOMPARE(cmds.last().at(0).value<Twist>().v_mps, 0.3);
+    keys.handleKey(Qt::Key_Space, true, false);  // e-stop engaged while Up is held
+    QCOMPARE(estop.count(), 1);
+    QVERIFY(cmds.last().at(0).value<Twist>() == Twist{});  // the input returns to zero at once
+    keys.handleKey(Qt::Key_Space, true, false);  // released, Up still down
+    const int n = cmds.count();
+    QTest::qWait(150);
+    QCOMPARE(cmds.count(), n);  // nothing sent for the dead key
+    QVERIFY(!keys.anyHeld());
+    keys.handleKey(Qt::Key_Up, false, false);  // let go ...
+    QCOMPARE(cmds.count(), n);
+    keys.handleKey(Qt::Key_Up, true, false);  // ... and press again: drives
+    QCOMPARE(cmds.last().at(0).value<Twist>().v_mps, 0.3);
+    keys.handleKey(Qt::Key_Up, false, false);
+  }
+
+  void forcePane_drawsTheChosenPlannersInternals() {
+    ForcePane pane;
+    pane.resize(480, 360);
+    pane.setCamera(CameraModel::withFov(320, 240, 70, Mount{0.2, 25, 0, 0, 0, 0}));
+    auto r = std::make_shared<FrameResult>();
+    r->planner.planner = "gap_waypoint";
+    r->planner.state = "cruise";
+    PlannerGap g;
+    g.leftBearing_rad = 0.3;
+    g.rightBearing_rad = -0.1;
+    g.depth_m = 1.0;
+    g.chosen = g.passable = true;
+    r->planner.gaps.push_back(g);
+    r->planner.waypoint = FloorPoint{1.0, 0.1};
+    PlannerSector sec;
+    sec.from_rad = -0.2;
+    sec.to_rad = 0.2;
+    sec.range_m = 1.5;
+    sec.free = true;
+    r->planner.sectors.push_back(sec);
+    r->planner.forces.push_back({0.5, 3.0});
+    pane.showResult(r);
+    const QImage img = pane.grab().toImage();
+    // The chosen gap and the waypoint are drawn in green somewhere in the plot.
+    int green = 0;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x) {
+        const QColor c = img.pixelColor(x, y);
+        green += c.green() > 200 && c.red() < 120 && c.blue() < 150;
+      }
+    QVERIFY2(green > 30, qPrintable(QString("green pixels: %1").arg(green)));
   }
 
   void teleop_digitKeys_requestModes() {

@@ -83,6 +83,54 @@ void ForcePane::setSentCommand(const Twist& cmd, const QString& reason) {
   update();
 }
 
+// What the chosen planner reasoned with: the map's forces (force field), the
+// gaps and the waypoint (Li et al.), the polar sectors (Bonin-Font & Ortiz).
+void ForcePane::drawPlannerInternals(QPainter& p, const std::function<QPointF(double, double)>& toW) const {
+  const PlannerOutput& pl = result_->planner;
+  p.save();
+  // Polar sectors: wedges out to the nearest obstacle, green free / red forbidden.
+  const double scale = std::hypot(toW(1, 0).x() - toW(0, 0).x(), toW(1, 0).y() - toW(0, 0).y());
+  const QPointF o = toW(0, 0);
+  for (const PlannerSector& sec : pl.sectors) {
+    QPainterPath wedge;
+    wedge.moveTo(o);
+    const double r = std::min(sec.range_m, kViewRange_m) * scale;
+    // Qt angles: degrees counter-clockwise from +x of the widget; robot bearing 0 points up (+90 deg).
+    wedge.arcTo(QRectF(o.x() - r, o.y() - r, 2 * r, 2 * r), 90.0 + sec.from_rad * 180.0 / M_PI,
+                (sec.to_rad - sec.from_rad) * 180.0 / M_PI);
+    wedge.closeSubpath();
+    p.setPen(Qt::NoPen);
+    p.setBrush(sec.free ? QColor(60, 200, 90, 60) : QColor(220, 60, 60, 50));
+    p.drawPath(wedge);
+  }
+  // Force field: the local map's per-bearing pushes (what left the view included).
+  double maxF = 0;
+  for (const PlannerForce& f : pl.forces) maxF = std::max(maxF, f.magnitude);
+  for (const PlannerForce& f : pl.forces) {
+    const double t = maxF > 0 ? std::log1p(9 * f.magnitude / maxF) / std::log(10.0) : 0;
+    const double len = 0.2 + t * 0.8;
+    p.setPen(QPen(QColor(120, 220, 255, 170), 2, Qt::SolidLine, Qt::RoundCap));
+    p.drawLine(toW(0.15 * std::cos(f.bearing_rad), 0.15 * std::sin(f.bearing_rad)),
+               toW(len * std::cos(f.bearing_rad), len * std::sin(f.bearing_rad)));
+  }
+  // Gaps at the first obstacle's depth, and the waypoint.
+  for (const PlannerGap& g : pl.gaps) {
+    const QPointF a = toW(g.depth_m, g.depth_m * std::tan(g.leftBearing_rad));
+    const QPointF b = toW(g.depth_m, g.depth_m * std::tan(g.rightBearing_rad));
+    p.setPen(QPen(g.chosen ? QColor(80, 230, 120) : g.passable ? QColor(90, 170, 255) : QColor(140, 140, 150), g.chosen ? 4 : 2));
+    p.drawLine(a, b);
+  }
+  if (pl.waypoint) {
+    const QPointF w = toW(pl.waypoint->x_m, pl.waypoint->y_m);
+    p.setPen(QPen(QColor(80, 230, 120), 2));
+    p.setBrush(QColor(80, 230, 120));
+    p.drawEllipse(w, 5, 5);
+    p.setPen(QPen(QColor(80, 230, 120), 1.5, Qt::DashLine));
+    p.drawLine(o, w);
+  }
+  p.restore();
+}
+
 void ForcePane::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing);
@@ -92,7 +140,11 @@ void ForcePane::paintEvent(QPaintEvent*) {
   bold.setBold(true);
   p.setFont(bold);
   p.setPen(QColor(230, 232, 236));
-  p.drawText(QRect(8, 0, width() - 16, kTitle), Qt::AlignVCenter | Qt::AlignLeft, tr("Force field"));
+  const QString title = result_ ? tr("Planner: %1 — %2")
+                                      .arg(QString::fromStdString(result_->planner.planner))
+                                      .arg(QString::fromStdString(result_->planner.state))
+                                : tr("Planner");
+  p.drawText(QRect(8, 0, width() - 16, kTitle), Qt::AlignVCenter | Qt::AlignLeft, title);
   p.setFont(font());
 
   // Robot frame -> widget: forward is up, left is left; robot near the bottom centre.
@@ -130,6 +182,8 @@ void ForcePane::paintEvent(QPaintEvent*) {
       p.drawLine(toW(0.2 * std::cos(b), 0.2 * std::sin(b)), toW(len * std::cos(b), len * std::sin(b)));
     }
   }
+
+  if (result_) drawPlannerInternals(p, toW);
 
   // Robot footprint.
   p.setPen(QPen(QColor(220, 220, 230), 1.5));
@@ -175,10 +229,11 @@ void ForcePane::paintEvent(QPaintEvent*) {
                  .arg(result_->force.magnitude(), 0, 'g', 3)
                  .arg(result_->force.nearestObstacle_m > 0 ? QString::number(result_->force.nearestObstacle_m, 'f', 2) + " m"
                                                            : tr("none"));
-    lines << tr("planner v %1 m/s  ω %2 rad/s  brake %3")
+    lines << tr("planner v %1 m/s  ω %2 rad/s  brake %3  clear %4 m")
                  .arg(result_->plannerCommand.v_mps, 0, 'f', 2)
                  .arg(result_->plannerCommand.w_radps, 0, 'f', 2)
-                 .arg(result_->brakeScale, 0, 'f', 2);
+                 .arg(result_->brakeScale, 0, 'f', 2)
+                 .arg(result_->planner.clearAhead_m, 0, 'f', 2);
   }
   lines << tr("sent v %1 m/s  ω %2 rad/s  (%3)").arg(sent_.v_mps, 0, 'f', 2).arg(sent_.w_radps, 0, 'f', 2).arg(sentReason_);
   for (int i = 0; i < lines.size(); ++i) p.drawText(QPointF(8, kTitle + 4 + lh * (i + 1)), lines[i]);
@@ -192,6 +247,9 @@ void ForcePane::paintEvent(QPaintEvent*) {
     ly += lh;
   };
   key(QColor(255, 80, 200), Qt::SolidLine, tr("resultant force"));
+  if (result_ && !result_->planner.forces.empty()) key(QColor(120, 220, 255), Qt::SolidLine, tr("map force"));
+  if (result_ && !result_->planner.gaps.empty()) key(QColor(80, 230, 120), Qt::SolidLine, tr("chosen gap"));
+  if (result_ && !result_->planner.sectors.empty()) key(QColor(60, 200, 90), Qt::SolidLine, tr("free sector"));
   key(QColor(255, 150, 40), Qt::SolidLine, tr("force per bearing"));
   key(QColor(90, 170, 255), Qt::SolidLine, tr("planner path 2 s"));
   key(QColor(255, 255, 255), Qt::DashLine, tr("sent path 2 s"));

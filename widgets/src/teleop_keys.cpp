@@ -33,7 +33,9 @@ TeleopKeys::TeleopKeys(QObject* parent) : QObject(parent) {
   // arrive: forget them and stop. (Reacting to the transition, not polling the
   // active window, keeps this right without a window manager, e.g. under Xvfb.)
   connect(qApp, &QGuiApplication::applicationStateChanged, this, [this](Qt::ApplicationState st) {
-    if (st == Qt::ApplicationActive || !anyHeld()) return;
+    if (st == Qt::ApplicationActive) return;
+    ignored_.clear();
+    if (!anyHeld()) return;
     held_.clear();
     timer_.stop();
     emit operatorCommand(Twist{});
@@ -70,11 +72,24 @@ bool TeleopKeys::handleKey(int key, bool pressed, bool autoRepeat) {
     return true;
   }
   if (key == Qt::Key_Space) {
-    if (pressed && !autoRepeat) emit estopToggleRequested();
+    if (pressed && !autoRepeat) {
+      // Keys held now go dead until released and pressed again, and the drive
+      // input returns to zero at once: the arbiter re-arms only on zero input.
+      const bool was = anyHeld();
+      ignored_.insert(held_.begin(), held_.end());
+      held_.clear();
+      timer_.stop();
+      emit estopToggleRequested();
+      if (was) emit operatorCommand(Twist{});
+    }
     return true;
   }
   if (dirOf(key) == None) return false;
   if (autoRepeat) return true;  // holding is tracked by press/release, not repeats
+  if (ignored_.count(key)) {
+    if (!pressed) ignored_.erase(key);  // released: live again on its next press
+    return true;
+  }
   const bool was = anyHeld();
   if (pressed) held_.insert(key);
   else held_.erase(key);

@@ -1,10 +1,14 @@
 #pragma once
-// Pane 3: Clarke's virtual force field (seed 003, ch. 8) seen from above:
-// the per-bearing sum of the per-pixel forces I/d³, the resultant arrow, the
-// planner's command and the command actually sent, as predicted paths.
+// Pane 3: the chosen planner seen from above: Clarke's virtual force field
+// (seed 003, ch. 8: per-bearing sums of I/d³, the resultant arrow) and the
+// planner's own internals — the map's forces, Li's gaps and waypoint, or the
+// polar histogram's sectors — with the planner's command and the command
+// actually sent, as predicted paths.
+#include <functional>
 #include <memory>
 #include <vector>
 
+#include <QPainter>
 #include <QWidget>
 
 #include "sightline/common/types.hpp"
@@ -32,6 +36,7 @@ class ForcePane : public QWidget {
 
  private:
   void accumulate(const FrameResult& r);
+  void drawPlannerInternals(QPainter& p, const std::function<QPointF(double, double)>& toW) const;
   std::unique_ptr<AnalyticGroundModel> ground_;
   FrameResultPtr result_;
   std::vector<double> bins_;

@@ -1,7 +1,9 @@
 #pragma once
 // Keyboard driving: arrows / WASD press-and-hold become operator commands sent
 // at the control rate while held (and one zero on release); space toggles the
-// e-stop; 1/2/3 ask for manual / assisted / autonomous. Installed as an application-wide event filter, but it leaves keys to
+// e-stop, and the drive keys held at that moment stop counting until they are
+// released and pressed again (deadman re-arm: releasing the e-stop with a key
+// still down never drives off); 1/2/3 ask for manual / assisted / autonomous. Installed as an application-wide event filter, but it leaves keys to
 // text and number entry widgets that have focus (except the e-stop key).
 #include <set>
 
@@ -37,6 +39,7 @@ class TeleopKeys : public QObject {
  private:
   void tick();
   std::set<int> held_;
+  std::set<int> ignored_;  // held across an e-stop toggle: dead until released
   QTimer timer_;
   double v_ = 0.3, w_ = 1.0;
 };
