@@ -121,7 +121,9 @@ TEST(ClosedLoop, autonomousEachPlanner_arena_noCollision) {
     EXPECT_GT(st.distance_m, 2.0) << kind;
     EXPECT_LE(st.turnFlips, 3) << kind;
     // Ten times the i-Rat's 31 mm/s is the aim in open space; the arena is cluttered, so a little less.
-    if (std::string(kind) == "force_field") EXPECT_GT(st.meanSpeed(), 0.25);
+    if (std::string(kind) == "force_field") {
+      EXPECT_GT(st.meanSpeed(), 0.25);
+    }
     ASSERT_TRUE(loop.lastResult);
     EXPECT_EQ(loop.lastResult->planner.planner, kind);
     std::cout << "arena " << kind << ": " << st.distance_m << " m, mean " << st.meanSpeed() << " m/s, flips "
