@@ -216,13 +216,17 @@ TEST(ControlLoop, estopLatches_andManualCommandIsSent) {
   EXPECT_EQ(out.command, Twist{});
   loop.operatorCommand({0.3, 0});
   EXPECT_EQ(loop.tick(monotonicSeconds()).command, Twist{});  // still latched
-  loop.releaseEstop();
+  // Released with the drive input still held: no motion until it returns to zero (deadman re-arm).
+  EXPECT_EQ(loop.releaseEstop(), EstopState::Rearming);
+  loop.operatorCommand({0.3, 0});
+  EXPECT_EQ(loop.tick(monotonicSeconds()).command, Twist{});
+  loop.operatorCommand({0, 0});
   loop.operatorCommand({0.3, 0});
   EXPECT_NEAR(loop.tick(monotonicSeconds()).command.v_mps, 0.3, 1e-9);
   // Stale operator input stops the robot.
   EXPECT_EQ(loop.tick(monotonicSeconds() + 5.0).command, Twist{});
   std::lock_guard lk(link->m);
-  EXPECT_EQ(link->sent.size(), 5u);
+  EXPECT_EQ(link->sent.size(), 6u);
 }
 
 TEST(ControlLoop, linkLost_holdsZero_andReconnectionForgetsTheCommand) {
@@ -269,19 +273,24 @@ TEST(ControlLoop, linkOdometry_isInterpolatedToFrameTimes) {
   EXPECT_FALSE(loop.odometryAt(t0 + 5.0));  // far beyond the last sample: unknown, not extrapolated
 }
 
-TEST(Assist, brakeScale_rampsBetweenStopAndSlowDistance) {
+TEST(Assist, brakeScale_rampsWithTheFootprintsFreeTravelStraightAhead) {
   ParamValues p(&builtinParamTable());
-  ASSERT_EQ(p.set("assist.stop_distance_m", 0.4), "");
-  ASSERT_EQ(p.set("assist.slow_distance_m", 1.2), "");
-  FloorContact c;
-  c.hit = true;
-  c.point = {0.8, 0.0};
-  EXPECT_NEAR(assistBrakeScale({c}, p), 0.5, 1e-9);
-  c.point = {0.3, 0.0};
-  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 0.0);
-  c.point = {0.3, 1.0};  // beside the path: no braking
-  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 1.0);
-  c.point = {0.3, 0.0};
-  c.hit = false;  // a max-range ray is not an obstacle
-  EXPECT_DOUBLE_EQ(assistBrakeScale({c}, p), 1.0);
+  ASSERT_EQ(p.set("assist.stop_distance_m", 0.1), "");
+  ASSERT_EQ(p.set("assist.slow_distance_m", 1.1), "");
+  auto scaleWithWallAt = [&](double x, double y0, double y1) {
+    OccupancyGrid g(4.0, 0.02);
+    g.cells().setTo(OccupancyGrid::Free);
+    for (double y = y0; y <= y1; y += 0.01) {
+      int r, c;
+      if (g.cellOf(x, y, r, c)) g.cells()(r, c) = OccupancyGrid::Occupied;
+    }
+    NavWorld w;
+    w.build(g, nullptr, 0, {}, 0.1);
+    return assistBrakeScale(assistEnvelope(w, p), p);
+  };
+  const double r = p.get("assist.half_width_m");
+  EXPECT_NEAR(scaleWithWallAt(0.6 + r + 0.01, -1, 1), 0.5, 0.05);  // free travel 0.6 of 0.1 .. 1.1
+  EXPECT_NEAR(scaleWithWallAt(0.2 + r, -1, 1), 0.1, 0.03);
+  EXPECT_DOUBLE_EQ(scaleWithWallAt(0.05 + r, -1, 1), 0.0);
+  EXPECT_DOUBLE_EQ(scaleWithWallAt(0.3, 0.6, 1.0), 1.0);  // beside the path: no braking
 }

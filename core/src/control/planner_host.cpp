@@ -1,0 +1,312 @@
+// The shared part of every planner: the obstacle view (local map + short
+// memory of near obstacles and bumps), and the governor that turns a
+// planner's wish into a safe command — slowing with the footprint's free
+// travel, refusing to drive into what the map holds or into the unknown, and
+// Clarke's stop-and-rotate (003 ch. 8: "stop and rotate on the spot until a
+// clear path has been found"), committed to one direction until clear.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "sightline/control/planner.hpp"
+
+namespace sightline {
+
+GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
+  GovernorSettings g;
+  g.robotRadius_m = p.get("planner.robot_radius_m");
+  g.margin_m = p.get("planner.margin_m");
+  g.stopClearance_m = p.get("planner.stop_clearance_m");
+  g.slowClearance_m = std::max(g.stopClearance_m + 0.01, p.get("planner.slow_clearance_m"));
+  g.resumeClearance_m = std::max(g.stopClearance_m, p.get("planner.resume_clearance_m"));
+  g.rotate_radps = p.get("planner.rotate_speed_radps");
+  g.decel_mps2 = p.get("planner.decel_mps2");
+  g.minKnownFraction = p.get("planner.min_known_fraction");
+  g.mapMinLogOdds = p.get("planner.map_min_logodds");
+  g.memory_s = p.get("planner.memory_s");
+  g.commit_s = p.get("planner.commit_s");
+  g.minHeight_m = p.get("planner.min_obstacle_height_m");
+  return g;
+}
+
+// Odometry-frame points of obstacles seen near the robot (and of bumps), kept
+// for memory_s whatever later frames say: a wall close enough to fill the
+// bottom of the image is easily learned as floor (Clarke 003 ch. 6 fail case),
+// so an empty view right after a near obstacle is not trusted.
+struct PlannerHost::Memory {
+  struct Entry {
+    double x, y, t;
+  };
+  std::map<long long, Entry> points;
+  static long long key(double x, double y) {
+    const long long i = static_cast<long long>(std::floor(x / 0.02)), j = static_cast<long long>(std::floor(y / 0.02));
+    return i * 1000003LL + j;
+  }
+  void add(double x, double y, double t) { points[key(x, y)] = {x, y, t}; }
+  void expire(double t, double maxAge_s, const Pose2D& at) {
+    for (auto it = points.begin(); it != points.end();) {
+      const bool old = t - it->second.t > maxAge_s || t < it->second.t - 1.0;  // also a clock jump back
+      const bool far = std::hypot(it->second.x - at.x_m, it->second.y - at.y_m) > 2.0;
+      it = old || far ? points.erase(it) : std::next(it);
+    }
+  }
+};
+
+// Verdicts "this odometry cell holds something flat" from the frames that saw
+// it, so that a floor marking the map holds keeps being ignored after it
+// has passed into the blind zone under the camera.
+struct PlannerHost::Heights {
+  struct Verdict {
+    bool flat;
+    double t;
+  };
+  std::map<long long, Verdict> cells;
+  static long long key(double x, double y) {
+    const long long i = static_cast<long long>(std::floor(x / 0.04)), j = static_cast<long long>(std::floor(y / 0.04));
+    return i * 1000003LL + j;
+  }
+  void expire(double t) {
+    for (auto it = cells.begin(); it != cells.end();) it = t - it->second.t > 30.0 || t < it->second.t - 1.0 ? cells.erase(it) : std::next(it);
+  }
+};
+
+PlannerHost::PlannerHost() : memory_(std::make_unique<Memory>()), heights_(std::make_unique<Heights>()) {}
+PlannerHost::~PlannerHost() = default;
+
+void PlannerHost::reset() {
+  if (planner_) planner_->reset();
+  memory_->points.clear();
+  heights_->cells.clear();
+  rotateDir_ = lastRotateDir_ = 0;
+  lastRotateEnd_s_ = -1e9;
+}
+
+// Obstacles stand up from the floor: a map cell that this frame sees as
+// obstacle only in a thin band (its obstacle pixels do not reach the row where
+// a point min_obstacle_height above it appears) is a floor marking — tile
+// grout at the bottom of the image, a light tile — not something to brake for.
+// Cells this frame sees as floor keep their map evidence (a wall close enough
+// to fill the image is easily learned as floor); out of view the last verdict holds.
+bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g, double x, double y) {
+  if (!(g.minHeight_m > 0) || !in.obstacleMask || in.obstacleMask->empty()) return false;
+  const cv::Mat1b& mask = *in.obstacleMask;
+  const CameraModel& cam = in.ground->camera();
+  std::optional<long long> key;
+  double ox = 0, oy = 0;
+  if (in.robot.odomPose) {
+    const Pose2D& p = *in.robot.odomPose;
+    ox = p.x_m + std::cos(p.theta_rad) * x - std::sin(p.theta_rad) * y;
+    oy = p.y_m + std::sin(p.theta_rad) * x + std::cos(p.theta_rad) * y;
+    key = Heights::key(ox, oy);
+  }
+  // Out of view: flat if a verdict within a cell or so says flat and none there says tall.
+  auto remembered = [&] {
+    if (!key) return false;
+    bool flat = false;
+    for (double dx : {-0.04, 0.0, 0.04})
+      for (double dy : {-0.04, 0.0, 0.04}) {
+        const auto it = heights_->cells.find(Heights::key(ox + dx, oy + dy));
+        if (it == heights_->cells.end()) continue;
+        if (!it->second.flat && dx == 0 && dy == 0) return false;
+        flat |= it->second.flat;
+      }
+    return flat;
+  };
+  const auto base = cam.projectRobot({x, y, 0.0});
+  if (!base || mask.cols != cam.width || mask.rows != cam.height) return remembered();
+  const int u = static_cast<int>(std::lround(base->x())), v = static_cast<int>(std::lround(base->y()));
+  if (u < 0 || u >= mask.cols || v < 0 || v >= mask.rows || !in.ground->seesFloor(u, v)) return remembered();
+  const FloorPoint back = in.ground->floorAtPixel(u, v);
+  if (std::hypot(back.x_m - x, back.y_m - y) > 0.05) return remembered();  // not really in view (beside the lens)
+  // The obstacle's lowest pixel near the cell's pixel (the cell is 2 cm wide).
+  int v0 = -1;
+  for (int dv : {0, 1, -1, 2, -2, 3, -3}) {
+    const int vv = std::clamp(v + dv, 0, mask.rows - 1);
+    if (mask(vv, u)) {
+      v0 = vv;
+      break;
+    }
+  }
+  if (v0 < 0) return remembered();  // seen as floor now: not trusted to clear it
+  const auto top = cam.projectRobot({x, y, g.minHeight_m});
+  const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
+  int hits = 0;
+  for (int vv = vt; vv <= v0; ++vv) hits += mask(vv, u) != 0;
+  const bool flat = hits < 0.7 * (v0 - vt + 1);
+  if (key) heights_->cells[*key] = {flat, in.robot.t_s};
+  return flat;
+}
+
+void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) {
+  std::vector<FloorPoint> extra;
+  const auto& pose = in.robot.odomPose;
+  if (pose) {
+    memory_->expire(in.robot.t_s, g.memory_s, *pose);
+    const double c = std::cos(pose->theta_rad), s = std::sin(pose->theta_rad);
+    for (const auto& [k, e] : memory_->points) {
+      const double dx = e.x - pose->x_m, dy = e.y - pose->y_m;
+      extra.push_back({c * dx + s * dy, -s * dx + c * dy});
+    }
+  }
+  // An obstacle whose floor contact is at the bottom edge of the image starts
+  // at or before the nearest floor the camera sees: it may reach into the blind
+  // zone, so it is assumed to extend to just outside the footprint.
+  const int H = in.ground->height();
+  const cv::Mat1b* mask = in.obstacleMask;
+  const bool maskOk = mask && mask->rows == H && mask->cols == in.ground->width();
+  for (const FloorContact& c : *in.contacts) {
+    if (!c.hit || c.row < H - 3 || !maskOk || c.column < 0 || c.column >= mask->cols) continue;
+    // Tall enough? (the same test as flatObstacle, on the contact's own column)
+    const auto top = in.ground->camera().projectRobot({c.point.x_m, c.point.y_m, g.minHeight_m});
+    const int v0 = std::clamp(c.row, 0, H - 1);
+    const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
+    int hits = 0;
+    for (int v = vt; v <= v0; ++v) hits += (*mask)(v, c.column) != 0;
+    if (g.minHeight_m > 0 && hits < 0.7 * (v0 - vt + 1)) continue;
+    const double b = c.point.bearing_rad();
+    for (double r = g.robotRadius_m + g.margin_m + 0.01; r < c.point.range_m(); r += 0.02)
+      extra.push_back({r * std::cos(b), r * std::sin(b)});
+  }
+  heights_->expire(in.robot.t_s);
+  world_.build(*in.map, in.localMap, g.mapMinLogOdds, extra, 0.8 * g.robotRadius_m,
+               [&](double x, double y) { return flatObstacle(in, g, x, y); });
+  if (!pose) return;
+  const double c = std::cos(pose->theta_rad), s = std::sin(pose->theta_rad);
+  auto remember = [&](double x, double y) { memory_->add(pose->x_m + c * x - s * y, pose->y_m + s * x + c * y, in.robot.t_s); };
+  const auto& pts = world_.obstaclePoints();
+  for (size_t i = 0; i < world_.mapPointCount(); ++i) {
+    if (pts[i].range_m() >= g.robotRadius_m + g.memoryRange_m) continue;
+    // Only what a frame has seen standing up is kept against later frames (see Heights).
+    if (g.minHeight_m > 0 && in.obstacleMask) {
+      const double ox = pose->x_m + c * pts[i].x_m - s * pts[i].y_m, oy = pose->y_m + s * pts[i].x_m + c * pts[i].y_m;
+      const auto it = heights_->cells.find(Heights::key(ox, oy));
+      if (it == heights_->cells.end() || it->second.flat) continue;
+    }
+    remember(pts[i].x_m, pts[i].y_m);
+  }
+  if (in.robot.bumped || in.robot.stalled) {
+    // The robot touched something it did not see: remember a short arc across
+    // its front (or its back when it was reversing).
+    const double dir = in.robot.measured && in.robot.measured->v_mps < -0.01 ? -1.0 : 1.0;
+    for (double a = -0.6; a <= 0.61; a += 0.15)
+      remember(dir * (g.robotRadius_m + 0.03) * std::cos(a), (g.robotRadius_m + 0.03) * std::sin(a));
+  }
+}
+
+namespace {
+// Which way to rotate: the side whose rays (30..150 deg off the heading) run freer.
+int freerSide(const NavWorld& w, double radius, double preferW) {
+  double left = 0, right = 0;
+  for (double b = 0.5; b <= 2.6; b += 0.3) {
+    left += w.rayClear(b, radius, 1.5);
+    right += w.rayClear(-b, radius, 1.5);
+  }
+  if (std::abs(left - right) < 0.05) return preferW < 0 ? -1 : 1;
+  return left > right ? 1 : -1;
+}
+}  // namespace
+
+namespace {
+// Nearest floor the camera sees straight ahead (bottom image row, within the
+// footprint's width): anything nearer is in the blind zone.
+double nearestVisibleFloorAhead(const AnalyticGroundModel& ground, double halfWidth_m) {
+  double best = 1e9;
+  for (int v = ground.height() - 1; v >= ground.height() - 2 && v >= 0; --v)
+    for (int u = 0; u < ground.width(); ++u) {
+      if (!ground.seesFloor(u, v)) continue;
+      const FloorPoint p = ground.floorAtPixel(u, v);
+      if (p.x_m > 0 && std::abs(p.y_m) <= halfWidth_m) best = std::min(best, p.x_m);
+    }
+  return best < 1e9 ? best : 0.0;
+}
+}  // namespace
+
+void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, PlannerOutput& out) {
+  GovernorSettings g = gIn;
+  const double radius = g.robotRadius_m + g.margin_m;
+  // Stop relative to what the camera can see: an obstacle at (or nearer than)
+  // the nearest visible floor always stops the robot, whatever the setting.
+  g.stopClearance_m = std::max(g.stopClearance_m, nearestVisibleFloorAhead(*in.ground, g.robotRadius_m) - radius + 0.02);
+  g.resumeClearance_m = std::max(g.resumeClearance_m, g.stopClearance_m + 0.1);
+  g.slowClearance_m = std::max(g.slowClearance_m, g.stopClearance_m + 0.1);
+  const Twist want = out.desired;
+  const double t = in.robot.t_s;
+  const Twist straight{1.0, 0.0};
+  out.freerSide = freerSide(world_, radius, want.w_radps);
+  const double sStraight = world_.sweep(straight, radius, g.lookahead_m);
+  const bool knownStraight = world_.knownFreeFraction(straight, g.robotRadius_m, g.knownAhead_m) >= g.minKnownFraction;
+  if (rotateDir_ != 0) {
+    // Committed: keep turning the same way until the way ahead is clear with margin.
+    if (sStraight >= g.resumeClearance_m && knownStraight) {
+      lastRotateDir_ = rotateDir_;
+      rotateDir_ = 0;
+      lastRotateEnd_s_ = t;
+    }
+  }
+  if (rotateDir_ == 0 && want.v_mps > 0) {
+    const double s = world_.sweep(want, radius, g.lookahead_m);
+    const bool known = world_.knownFreeFraction(want, g.robotRadius_m, g.knownAhead_m) >= g.minKnownFraction;
+    out.clearAhead_m = s;
+    if (s >= g.stopClearance_m && known) {
+      // Slow with the free travel: linear between stop and slow clearance, and
+      // never faster than can stop in it (v^2 = 2 a d).
+      const double room = s - g.stopClearance_m;
+      const double scale = std::clamp(room / (g.slowClearance_m - g.stopClearance_m), 0.0, 1.0);
+      const double v = std::min({want.v_mps, want.v_mps * std::max(0.2, scale), std::sqrt(2 * g.decel_mps2 * room)});
+      out.command = {v, want.w_radps};
+      out.state = scale < 1 ? "slowing" : "cruise";
+      return;
+    }
+    // Blocked (obstacle within the stop clearance, or nothing known ahead):
+    // stop and rotate. Re-blocked soon after a turn: keep the same direction.
+    rotateDir_ = (t - lastRotateEnd_s_ < g.commit_s && lastRotateDir_ != 0) ? lastRotateDir_ : out.freerSide;
+  }
+  if (rotateDir_ == 0 && want.v_mps <= 0 && want.w_radps != 0 &&
+      (sStraight < g.stopClearance_m || !knownStraight)) {
+    // The planner itself turns on the spot because the way is shut: the same
+    // commitment holds (its own choice of side can flicker with the evidence).
+    rotateDir_ = (t - lastRotateEnd_s_ < g.commit_s && lastRotateDir_ != 0) ? lastRotateDir_
+                                                                           : (want.w_radps > 0 ? 1 : -1);
+  }
+  if (rotateDir_ != 0) {
+    out.clearAhead_m = sStraight;
+    out.command = {0.0, rotateDir_ * g.rotate_radps};
+    out.state = rotateDir_ > 0 ? "stop-and-rotate left" : "stop-and-rotate right";
+    return;
+  }
+  // The planner asks to turn in place or reverse: a disc turning in place sweeps
+  // nothing; reversing is held to the map behind.
+  out.clearAhead_m = sStraight;
+  Twist cmd = want;
+  if (cmd.v_mps < 0) {
+    const double s = world_.sweep(cmd, radius, 0.5);
+    if (s < g.stopClearance_m) cmd.v_mps = 0;
+  }
+  out.command = cmd;
+  out.state = cmd.v_mps < 0 ? "reversing" : "turning";
+}
+
+PlannerOutput PlannerHost::step(const PlannerInput& in, const ParamValues& p) {
+  PlannerOutput out;
+  const std::string kind = p.getChoice("planner.kind");
+  if (!planner_ || kind != kind_) {
+    const PlannerInfo* info = findPlanner(kind);
+    if (!info) info = &plannerRegistry().front();
+    planner_ = info->make();
+    kind_ = kind;
+    rotateDir_ = 0;
+  }
+  out.planner = kind_;
+  if (!in.map || !in.contacts || !in.intensity || !in.ground) {
+    out.state = "no input";
+    return out;
+  }
+  const GovernorSettings g = GovernorSettings::fromParams(p);
+  buildWorld(in, g);
+  out.force = ForceField::resultant(*in.intensity, *in.ground, p);  // every planner shows Clarke's force
+  planner_->plan(in, world_, p, out);
+  govern(in, g, out);
+  return out;
+}
+
+}  // namespace sightline
