@@ -18,8 +18,7 @@ CameraPane::CameraPane(QWidget* parent) : ImagePane(tr("Camera"), parent) {
 }
 
 void CameraPane::setCamera(const CameraModel& camera) {
-  const AnalyticGroundModel ground(camera);
-  horizon_ = ground.horizonRow();
+  horizon_ = makeGroundModel(camera)->horizonRow();
   update();
 }
 

@@ -18,7 +18,7 @@ struct ForceTables {
   bool valid = false;
 };
 
-const ForceTables& tablesFor(const AnalyticGroundModel& ground, double minDistance) {
+const ForceTables& tablesFor(const GroundModel& ground, double minDistance) {
   thread_local ForceTables t;
   if (t.valid && t.minDistance == minDistance && t.camera == ground.camera()) return t;
   const int W = ground.width(), H = ground.height();
@@ -60,7 +60,7 @@ const ForceTables& tablesFor(const AnalyticGroundModel& ground, double minDistan
 
 double ForceResult::magnitude() const { return std::hypot(fx, fy); }
 
-ForceResult ForceField::resultant(const cv::Mat1f& intensity, const AnalyticGroundModel& ground,
+ForceResult ForceField::resultant(const cv::Mat1f& intensity, const GroundModel& ground,
                                   const ParamValues& params) {
   ForceResult f;
   if (intensity.empty() || intensity.cols != ground.width() || intensity.rows != ground.height()) return f;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <opencv2/calib3d.hpp>
+
 namespace sightline {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
@@ -50,21 +52,25 @@ Eigen::Vector2d CameraModel::distortNormalized(const Eigen::Vector2d& xn) const 
 }
 
 Eigen::Vector2d CameraModel::undistortPixel(const Eigen::Vector2d& px) const {
-  const double xd = (px.x() - cx) / fx, yd = (px.y() - cy) / fy;
-  if (!hasDistortion()) return {xd, yd};
-  const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
-  double x = xd, y = yd;
-  // Fixed-point iteration as in cv::undistortPoints; converges for the
-  // moderate distortion of ordinary lenses.
-  for (int i = 0; i < 20; ++i) {
-    const double r2 = x * x + y * y;
-    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double dx = 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
-    const double dy = p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
-    x = (xd - dx) / radial;
-    y = (yd - dy) / radial;
+  if (!hasDistortion()) return {(px.x() - cx) / fx, (px.y() - cy) / fy};
+  const std::vector<cv::Point2d> xn = undistortPixels({cv::Point2d(px.x(), px.y())});
+  return {xn[0].x, xn[0].y};
+}
+
+std::vector<cv::Point2d> CameraModel::undistortPixels(const std::vector<cv::Point2d>& px) const {
+  std::vector<cv::Point2d> out(px.size());
+  if (px.empty()) return out;
+  if (!hasDistortion()) {
+    for (size_t i = 0; i < px.size(); ++i) out[i] = {(px[i].x - cx) / fx, (px[i].y - cy) / fy};
+    return out;
   }
-  return {x, y};
+  const cv::Matx33d K(fx, 0, cx, 0, fy, cy, 0, 0, 1);
+  const cv::Vec<double, 5> D(dist[0], dist[1], dist[2], dist[3], dist[4]);
+  // OpenCV's fixed-point inverse of the plumb_bob model; 20 iterations (the
+  // default 5 leaves a visible error at the corners of wide lenses).
+  cv::undistortPoints(px, out, K, D, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT, 20, 0));
+  return out;
 }
 
 std::optional<Eigen::Vector2d> CameraModel::projectCamera(const Eigen::Vector3d& pc) const {

@@ -55,7 +55,7 @@ EvalSummary summarize(const EvalCounts& c) {
 }
 
 EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vector<double>& predRanges,
-                         const AnalyticGroundModel& g, const EvalOptions& opt, const cv::Mat& scored) {
+                         const GroundModel& g, const EvalOptions& opt, const cv::Mat& scored) {
   EvalCounts c;
   c.frames = 1;
   const double r2 = opt.maskMaxRange_m * opt.maskMaxRange_m;

@@ -144,7 +144,7 @@ std::vector<double> rangesPerColumn(const std::vector<FloorContact>& contacts, i
 }
 
 // Pixels outside the scored region (above the horizon or beyond the range).
-cv::Mat1b unscoredMask(const AnalyticGroundModel& g, double maxRange_m, const cv::Mat& valid = cv::Mat()) {
+cv::Mat1b unscoredMask(const GroundModel& g, double maxRange_m, const cv::Mat& valid = cv::Mat()) {
   cv::Mat1b m(g.height(), g.width(), uchar(0));
   for (int v = 0; v < g.height(); ++v)
     for (int u = 0; u < g.width(); ++u) {

@@ -21,7 +21,7 @@ namespace {
 CameraModel testCamera() { return CameraModel::withFov(320, 240, 70, Mount{0.2, 25, 0, 0, 0, 0}); }
 
 // A grey floor with a red block standing on it, whose base is at floor x = 1 m.
-cv::Mat floorWithBlock(const AnalyticGroundModel& g, double blockX_m) {
+cv::Mat floorWithBlock(const GroundModel& g, double blockX_m) {
   cv::Mat img(g.height(), g.width(), CV_8UC3, cv::Scalar(120, 125, 130));
   cv::RNG rng(3);
   cv::Mat noise(img.size(), CV_8UC3);

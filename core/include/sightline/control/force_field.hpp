@@ -18,7 +18,7 @@ struct ForceResult {
 class ForceField {
  public:
   // intensity: fused obstacle intensity, frame size. Pixels that do not see the floor are ignored.
-  static ForceResult resultant(const cv::Mat1f& intensity, const AnalyticGroundModel& ground,
+  static ForceResult resultant(const cv::Mat1f& intensity, const GroundModel& ground,
                                const ParamValues& params);
 };
 

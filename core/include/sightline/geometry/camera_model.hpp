@@ -10,9 +10,11 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <opencv2/core/types.hpp>
 
 namespace sightline {
 
@@ -46,8 +48,10 @@ struct CameraModel {
 
   // Normalised (undistorted) image point -> distorted pixel.
   Eigen::Vector2d distortNormalized(const Eigen::Vector2d& xn) const;
-  // Pixel -> undistorted normalised point (iterative inverse of the distortion).
+  // Pixel -> undistorted normalised point (cv::undistortPoints, 20 iterations).
   Eigen::Vector2d undistortPixel(const Eigen::Vector2d& px) const;
+  // The same for many pixels in one call.
+  std::vector<cv::Point2d> undistortPixels(const std::vector<cv::Point2d>& px) const;
 
   // Camera-frame point -> pixel (with distortion); nullopt behind the camera.
   std::optional<Eigen::Vector2d> projectCamera(const Eigen::Vector3d& pc) const;

@@ -43,7 +43,7 @@ EvalSummary summarize(const EvalCounts& c);
 // pixels where it is non-zero count in the mask scores (e.g. where a
 // depth-derived label exists); contacts are always taken from `gt`.
 EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vector<double>& predRanges_m,
-                         const AnalyticGroundModel& ground, const EvalOptions& opt,
+                         const GroundModel& ground, const EvalOptions& opt,
                          const cv::Mat& scored = cv::Mat());
 
 // Folders as written by `render` (gt: gt_masks/, camera.yaml) and `process`

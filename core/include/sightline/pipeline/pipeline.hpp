@@ -27,7 +27,7 @@ class Pipeline {
   ~Pipeline();
   void setCamera(const CameraModel& camera);
   const CameraModel& camera() const;
-  const AnalyticGroundModel& ground() const;
+  const GroundModel& ground() const;
   // The frame must have the camera's size (an error message otherwise).
   FrameResultPtr process(const Frame& frame, const ParamValues& params, std::string* error = nullptr);
   void reset();
