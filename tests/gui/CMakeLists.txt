@@ -15,6 +15,10 @@ sightline_gui_test(test_gui_widgets)
 add_test(NAME gui.widgets COMMAND test_gui_widgets)
 set_tests_properties(gui.widgets PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
 
+sightline_gui_test(test_gui_detector_registry)
+add_test(NAME gui.detectorRegistry COMMAND test_gui_detector_registry)
+set_tests_properties(gui.detectorRegistry PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
+
 sightline_gui_test(test_gui_mainwindow)
 if(XVFB_RUN)
   add_test(NAME gui.mainWindow COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_mainwindow>)

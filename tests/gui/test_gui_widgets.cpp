@@ -11,6 +11,8 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <nlohmann/json.hpp>
+
 #include "sightline/pipeline/pipeline.hpp"
 #include "sightline/widgets/camera_pane.hpp"
 #include "sightline/widgets/comparison_figure.hpp"
@@ -31,11 +33,10 @@ const QStringList kDetectors{"colour", "edge", "temporal", "histogram", "li"};
 
 // A synthetic result at 160x120 with the given detectors enabled; detector k of
 // the enabled list has constant evidence (k+1)/(n+1), so each tile can be told apart.
-FrameResultPtr makeResult(const QStringList& enabled, const std::string& view = "fused") {
+FrameResultPtr makeResult(const QStringList& enabled) {
   auto r = std::make_shared<FrameResult>();
   r->params = ParamValues(&builtinParamTable());
   for (const auto& d : kDetectors) r->params.set(d.toStdString() + ".enabled", enabled.contains(d) ? 1 : 0);
-  r->params.setFromString("fusion.view", view);
   r->frame.image = cv::Mat3b(120, 160, cv::Vec3b(90, 100, 110));
   r->frame.seq = 7;
   for (int k = 0; k < enabled.size(); ++k) {
@@ -283,15 +284,20 @@ class WidgetsTest : public QObject {
     QVERIFY(!pane.setView("nonsense"));
   }
 
-  void segmentationSelector_followsTheFusionViewParameter() {
+  void segmentationSelector_keepsItsOwnView_andOldPresetsWithFusionViewLoad() {
     SegmentationPane pane;
-    pane.showResult(makeResult({"colour", "temporal"}, "fused"));
+    pane.showResult(makeResult({"colour", "temporal"}));
     QCOMPARE(pane.currentView(), QString(SegmentationPane::kMask));
-    pane.showResult(makeResult({"colour", "temporal"}, "temporal"));
+    QVERIFY(pane.setView("temporal"));
+    pane.showResult(makeResult({"colour", "temporal"}));  // a new frame does not move the choice
     QCOMPARE(pane.currentView(), QString("temporal"));
-    pane.setView(SegmentationPane::kIntensity);  // chosen in the pane: kept while the parameter stays
-    pane.showResult(makeResult({"colour", "temporal"}, "temporal"));
-    QCOMPARE(pane.currentView(), QString(SegmentationPane::kIntensity));
+    // The view is no longer a core parameter; a preset written before still loads.
+    QVERIFY(builtinParamTable().find("fusion.view") == nullptr);
+    ParamValues v(&builtinParamTable());
+    const auto j = nlohmann::json::parse(R"({"format":"sightline-preset","version":1,
+                                            "values":{"fusion.view":"edge","fusion.threshold":0.4}})");
+    QCOMPARE(QString::fromStdString(v.fromJson(j)), QString());
+    QCOMPARE(v.get("fusion.threshold"), 0.4);
   }
 
   void cameraPane_liBoxesAndLines_drawWithEmptyAndNonEmptyLists() {

@@ -5,6 +5,7 @@
 
 #include <QPainter>
 
+#include "sightline/perception/detector_registry.hpp"
 #include "sightline/widgets/image_convert.hpp"
 
 namespace sightline::gui {
@@ -29,18 +30,23 @@ const Evidence* evidenceOf(const FrameResult& r, const std::string& id) {
 
 QStringList allDetectorIds(const FrameResult& r) {
   QStringList ids;
-  if (const ParamSpec* view = specOf(r, "fusion.view"))
-    for (const auto& c : view->choices)
-      if (c != "fused") ids << QString::fromStdString(c);
+  for (const DetectorInfo& d : detectorRegistry()) ids << QString::fromStdString(d.name);
   for (const auto& [name, ev] : r.seg.evidence)
     if (!ids.contains(QString::fromStdString(name))) ids << QString::fromStdString(name);
   return ids;
 }
 
 bool detectorEnabled(const FrameResult& r, const QString& id) {
-  const std::string key = id.toStdString() + ".enabled";
-  if (specOf(r, key)) return r.params.getBool(key) && evidenceOf(r, id.toStdString());
-  return evidenceOf(r, id.toStdString()) != nullptr;
+  const std::string name = id.toStdString();
+  const DetectorInfo* d = findDetector(name);
+  if (d && specOf(r, d->enableKey())) return r.params.getBool(d->enableKey()) && evidenceOf(r, name);
+  return evidenceOf(r, name) != nullptr;
+}
+
+QString detectorTitle(const std::string& name) {
+  const DetectorInfo* d = findDetector(name);
+  if (!d) return QString::fromStdString(name);
+  return QString::fromStdString(d->label) + QStringLiteral(" (") + QString::fromStdString(d->seed) + QStringLiteral(")");
 }
 
 std::vector<ComparisonTile> comparisonTiles(const FrameResult& r) {
@@ -50,11 +56,10 @@ std::vector<ComparisonTile> comparisonTiles(const FrameResult& r) {
   tiles.push_back({QObject::tr("input  ·  frame %1").arg(r.frame.seq), input});
   for (const auto& [name, ev] : r.seg.evidence) {
     if (ev.map.empty()) continue;
-    // The detector's group title in the parameter table names its method and seed.
-    QString label = QString::fromStdString(name);
-    if (const ParamSpec* s = specOf(r, name + ".enabled"); s && !s->group.empty())
-      label = QString::fromStdString(s->group);
-    if (specOf(r, "fusion.w_" + name)) label += QObject::tr("  ·  w %1").arg(r.params.get("fusion.w_" + name), 0, 'f', 2);
+    // The registry names each detector's method and seed.
+    QString label = detectorTitle(name);
+    if (const DetectorInfo* d = findDetector(name); d && specOf(r, d->weightKey()))
+      label += QObject::tr("  ·  w %1").arg(r.params.get(d->weightKey()), 0, 'f', 2);
     tiles.push_back({label, evidenceToQImage(ev.map)});
   }
   QString fused = QObject::tr("fused obstacle mask");

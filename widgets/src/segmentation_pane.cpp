@@ -3,6 +3,7 @@
 #include <QComboBox>
 #include <QPainter>
 
+#include "sightline/perception/detector_registry.hpp"
 #include "sightline/widgets/comparison_figure.hpp"
 #include "sightline/widgets/image_convert.hpp"
 
@@ -63,7 +64,8 @@ void SegmentationPane::syncSelector(const FrameResult& r) {
   enabled_ = enabled;
   for (int i = 2; i < selector_->count(); ++i) {
     const QString d = selector_->itemData(i).toString();
-    selector_->setItemText(i, enabled.contains(d) ? tr("Evidence: %1").arg(d) : tr("Evidence: %1 (off)").arg(d));
+    const QString title = detectorTitle(d.toStdString());
+    selector_->setItemText(i, enabled.contains(d) ? tr("Evidence: %1").arg(title) : tr("Evidence: %1 (off)").arg(title));
   }
   const int i = selector_->findData(keep);
   selector_->setCurrentIndex(i >= 0 ? i : 0);
@@ -73,14 +75,6 @@ void SegmentationPane::showResult(const FrameResultPtr& r) {
   if (!r) return;
   result_ = r;
   syncSelector(*r);
-  // Follow "fusion.view" when it is changed (in the parameter panel or a preset).
-  if (const ParamTable* t = r->params.table(); t && t->find("fusion.view")) {
-    const std::string v = r->params.getChoice("fusion.view");
-    if (v != lastParamView_) {
-      if (!lastParamView_.empty()) setView(v == "fused" ? QString(kMask) : QString::fromStdString(v));
-      lastParamView_ = v;
-    }
-  }
   rebuild();
 }
 
@@ -100,8 +94,10 @@ void SegmentationPane::rebuild() {
       }
     // Not run on this frame: say so rather than keep a stale picture.
     disabledNotice_ = true;
-    setPlaceholder(tr("The \"%1\" detector is not enabled.\nTurn on \"%1.enabled\" in Parameters to see its evidence.")
-                       .arg(view));
+    const DetectorInfo* d = findDetector(view.toStdString());
+    const QString key = d ? QString::fromStdString(d->enableKey()) : view + ".enabled";
+    setPlaceholder(tr("The \"%1\" detector is not enabled.\nTurn on \"%2\" in Parameters to see its evidence.")
+                       .arg(view, key));
     setImage(QImage());
     return;
   }

@@ -32,6 +32,8 @@ void ParamTable::addRename(const std::string& oldKey, const std::string& newKey)
   renames_[oldKey] = newKey;
 }
 
+void ParamTable::addRetired(const std::string& key) { retired_.insert(key); }
+
 std::string ParamTable::canonicalKey(const std::string& key) const {
   auto it = renames_.find(key);
   return it == renames_.end() ? key : it->second;
@@ -138,6 +140,7 @@ std::string ParamValues::fromJson(const nlohmann::json& j) {
   if (!j.contains("values") || !j["values"].is_object()) return "preset: missing object 'values'";
   ParamValues next = *this;
   for (const auto& [key, v] : j["values"].items()) {
+    if (table_ && table_->isRetired(key)) continue;
     std::string err;
     if (v.is_boolean()) err = next.set(key, v.get<bool>() ? 1.0 : 0.0);
     else if (v.is_number()) err = next.set(key, v.get<double>());

@@ -163,6 +163,10 @@ void LiDetector::detect(const DetectorInput& in, Evidence& out) {
   lines_.clear();
   cv::HoughLinesP(edges_, lines_, 1.0, CV_PI / 180.0, p.getInt("li.hough_threshold"),
                   p.getInt("li.hough_min_length_px"), p.getInt("li.hough_max_gap_px"));
+  out.boxes.clear();
+  for (const Box& b : boxes_) out.boxes.push_back({b.box, b.bottomMid, false, {}});
+  out.lines.clear();
+  for (const cv::Vec4i& l : lines_) out.lines.push_back({{l[0], l[1]}, {l[2], l[3]}, false, {}, {}});
   out.diagnostics.clear();
   out.diagnostics["boxes"] = static_cast<double>(boxes_.size());
   out.diagnostics["lines"] = static_cast<double>(lines_.size());

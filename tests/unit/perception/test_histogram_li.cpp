@@ -98,12 +98,11 @@ TEST(ObstacleSegmenter, liEnabled_reportsBoxesWithFloorPointsAndLines) {
   EXPECT_NEAR(r.boxes[0].floor.range_m(),
               ground.floorAtPixel(r.boxes[0].bottomMid.x, r.boxes[0].bottomMid.y).range_m(), 1e-9);
   ASSERT_EQ(r.evidence.back().first, "li");
-  p.set("fusion.view", 5);
-  EXPECT_EQ(shownEvidence(r, p.values), &r.evidence.back().second.map);
-  p.set("fusion.view", 0);
-  EXPECT_EQ(shownEvidence(r, p.values), &r.obstacleMask);
-  p.set("fusion.view", 4);  // histogram is not enabled
-  EXPECT_EQ(shownEvidence(r, p.values), nullptr);
+  EXPECT_EQ(shownEvidence(r, "li"), &r.evidence.back().second.map);
+  EXPECT_EQ(shownEvidence(r, "fused"), &r.obstacleMask);
+  EXPECT_EQ(shownEvidence(r, "histogram"), nullptr);  // histogram is not enabled
+  // The overlays travel in the detector's own evidence too.
+  EXPECT_EQ(r.evidence.back().second.boxes.size(), r.boxes.size());
 }
 
 TEST(PerceptionParams, everySpecIsWellFormed) {

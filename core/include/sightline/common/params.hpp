@@ -3,6 +3,7 @@
 // presets, `--set key=value`, validation — is derived from the table.
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -34,10 +35,14 @@ class ParamTable {
   // Old key -> new key, so presets written by older versions still load.
   void addRename(const std::string& oldKey, const std::string& newKey);
   std::string canonicalKey(const std::string& key) const;
+  // A key that no longer exists: presets that still carry it load, its value is ignored.
+  void addRetired(const std::string& key);
+  bool isRetired(const std::string& key) const { return retired_.count(key) != 0; }
 
  private:
   std::vector<ParamSpec> specs_;
   std::map<std::string, std::string> renames_;
+  std::set<std::string> retired_;
 };
 
 // A snapshot of values for a table. Copyable; the pipeline takes a copy per frame.

@@ -83,6 +83,7 @@ class ColourDetector final : public Detector {
   // A model learned offline (learnFromImages / load): used as the starting
   // model; with colour.adapt_rate = 0 it is never changed at run time.
   void setModel(const ColourFloorModel& m) { model_ = m; prior_ = m; }
+  void setFloorModel(const ColourFloorModel& m) override { setModel(m); }
   // The safe region used for learning at run time for an image of this size.
   static cv::Mat1b safeRegion(const cv::Size& size, const ParamValues& p, const cv::Mat* floorVisible);
 
@@ -141,7 +142,7 @@ class HistogramDetector final : public Detector {
 // median filter, Canny, morphological closing, connected-component labelling;
 // each component's bounding box inside the visual domain (the lower 3/5 of the
 // image) is an obstacle (evidence 1 inside the box). Hough lines on the edges
-// are reported as wall-line diagnostics.
+// are reported as line overlays (Evidence::lines), the boxes as box overlays.
 class LiDetector final : public Detector {
  public:
   struct Box {

@@ -13,31 +13,14 @@ namespace sightline {
 
 struct ColourFloorModel;
 
-// Li et al. (seed 001 §II, §V): an obstacle's bounding box; the bottom
-// mid-point is the obstacle's image coordinate.
-struct ObstacleBox {
-  cv::Rect box;
-  cv::Point bottomMid;
-  bool onFloor = false;  // bottomMid sees the floor
-  FloorPoint floor;      // floor point of bottomMid (if onFloor)
-};
-
-// A Hough line (Li et al. §II.5, wall edges) in the image and, where both ends
-// see the floor, on the floor in the robot frame.
-struct WallLine {
-  cv::Point a, b;
-  bool onFloor = false;
-  FloorPoint floorA, floorB;
-};
-
 struct SegmentationResult {
-  std::vector<std::pair<std::string, Evidence>> evidence;  // per enabled detector, in order
+  std::vector<std::pair<std::string, Evidence>> evidence;  // per enabled detector, in registry order
   cv::Mat1f intensity;     // fused obstacle intensity I in [0,1]
   cv::Mat1b obstacleMask;  // 255 obstacle, 0 floor; above the horizon = obstacle
   std::vector<FloorContact> contacts;  // one per column (hit or max range)
   std::vector<std::pair<std::string, double>> timings_ms;  // stage name -> ms
-  std::vector<ObstacleBox> boxes;  // from the "li" detector when enabled
-  std::vector<WallLine> lines;     // Hough wall lines from the "li" detector when enabled
+  std::vector<ObstacleBox> boxes;  // every enabled detector's box overlays, with floor points
+  std::vector<WallLine> lines;     // every enabled detector's line overlays (e.g. Li's Hough wall lines)
 };
 
 class ObstacleSegmenter {
@@ -45,12 +28,13 @@ class ObstacleSegmenter {
   ObstacleSegmenter();
   ~ObstacleSegmenter();
   // `frame.image` must have the ground model's size.
-  void process(const Frame& frame, const AnalyticGroundModel& ground, const ParamValues& params,
+  void process(const Frame& frame, const GroundModel& ground, const ParamValues& params,
                SegmentationResult& out);
   void reset();  // forget the previous frame and any learned model
   // The colour detector's starting model (learned offline, e.g. by
   // `sightline-cli learn-floor`); reset() returns to it.
   void setFloorModel(const ColourFloorModel& model);
+  // The detectors it runs (when enabled), in registry order.
   std::vector<std::string> detectorNames() const;
 
  private:
@@ -58,10 +42,9 @@ class ObstacleSegmenter {
   std::unique_ptr<Impl> impl_;
 };
 
-// What the segmentation pane shows for "fusion.view": the fused obstacle mask
-// (8U) or the chosen detector's evidence (32F); nullptr if that detector is
-// not enabled.
-const cv::Mat* shownEvidence(const SegmentationResult& r, const ParamValues& params);
+// The image for a view id: "fused" (or "") the fused obstacle mask (8U), a
+// detector's name its evidence (32F); nullptr if that detector did not run.
+const cv::Mat* shownEvidence(const SegmentationResult& r, const std::string& view);
 
 // Obstacles stand up from the floor; floor markings (tile grout, tape, the
 // edge of a shadow) lie flat in it. For each column, a run of obstacle pixels
@@ -69,7 +52,7 @@ const cv::Mat* shownEvidence(const SegmentationResult& r, const ParamValues& par
 // above b's floor point would appear is flat: it is cleared. Runs that reach
 // the horizon are kept. `raisedRow` caches that row per pixel (see
 // raisedRowTable). Returns the number of pixels cleared.
-int removeFlatRuns(cv::Mat1b& mask, const AnalyticGroundModel& ground, const std::vector<float>& raisedRow);
+int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector<float>& raisedRow);
 // Obstacles have width: per image row, a run of obstacle pixels narrower than
 // an object of `minWidth_m` at that row's floor distance (pixels per metre
 // from `pxPerMetre`, one value per row) is cleared — a grout line running
@@ -78,24 +61,30 @@ int removeFlatRuns(cv::Mat1b& mask, const AnalyticGroundModel& ground, const std
 int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx);
 // Per row, the horizontal pixel width of `width_m` at the floor distance of the
 // row's centre pixel; 0 where the row does not see the floor.
-std::vector<float> minWidthTable(const AnalyticGroundModel& ground, double width_m);
+std::vector<float> minWidthTable(const GroundModel& ground, double width_m);
 // Per pixel (row-major), the image row of the point `height_m` above the
 // pixel's floor point; NaN where the pixel does not see the floor.
-std::vector<float> raisedRowTable(const AnalyticGroundModel& ground, double height_m);
+std::vector<float> raisedRowTable(const GroundModel& ground, double height_m);
 
-// Parameters of perception (detectors, fusion, contacts).
+// Parameters of perception: every registered detector's, the fusion weights
+// and the fusion and contact settings.
 std::vector<ParamSpec> perceptionParams();
+// Keys perception no longer has that old presets may still carry (ignored on load).
+std::vector<std::string> retiredPerceptionKeys();
 
 // Per column, the lowest obstacle pixel that lies on the floor within max range.
-std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const AnalyticGroundModel& ground,
+std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const GroundModel& ground,
                                           double maxRange_m);
 // As above, but a contact needs a run of at least `minRun_px` obstacle pixels up
 // the column (a run that reaches the horizon counts whatever its length).
-std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const AnalyticGroundModel& ground,
+std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const GroundModel& ground,
                                           double maxRange_m, int minRun_px);
+// As above, into `out` (its capacity is kept between frames).
+void extractContacts(const cv::Mat1b& obstacleMask, const GroundModel& ground, double maxRange_m, int minRun_px,
+                     std::vector<FloorContact>& out);
 // Per column, the row of the lowest obstacle run (>= minRun_px) below the
 // horizon, or -1 if the column is free up to its horizon.
-std::vector<int> contactRowsPerColumn(const cv::Mat1b& obstacleMask, const AnalyticGroundModel& ground,
+std::vector<int> contactRowsPerColumn(const cv::Mat1b& obstacleMask, const GroundModel& ground,
                                       int minRun_px);
 
 }  // namespace sightline

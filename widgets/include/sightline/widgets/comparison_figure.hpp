@@ -3,6 +3,7 @@
 // the input frame, each enabled detector's evidence and the fused obstacle
 // mask, side by side, each tile labelled. Drawn with QPainter into one QImage
 // so that the on-screen view and the exported PNG are the same picture.
+#include <string>
 #include <vector>
 
 #include <QImage>
@@ -15,13 +16,15 @@
 
 namespace sightline::gui {
 
-// Every detector the pipeline knows, in the order of the parameter table: the
-// choices of "fusion.view" without "fused" (declared once in core). Without a
-// table (or that key), the names found in the evidence list.
+// Every detector of the registry (detectorRegistry(), declared once in core),
+// then any other name found in the result's evidence list.
 QStringList allDetectorIds(const FrameResult& r);
-// Whether detector `id` ran on this frame: its "<id>.enabled" parameter if the
-// table has one, else whether its evidence is in the result.
+// Whether detector `id` ran on this frame: its enable parameter if the table
+// has one, and its evidence is in the result.
 bool detectorEnabled(const FrameResult& r, const QString& id);
+// "Colour floor model (seed 003 (Clarke) ch. 5)": the registry's label and
+// seed, or the bare name for a detector the registry does not know.
+QString detectorTitle(const std::string& name);
 
 struct ComparisonTile {
   QString label;  // "input", "colour  w 0.60", "fused mask" ...

@@ -2,7 +2,8 @@
 // Pane 2: segmentation — the fused obstacle mask over the camera image, the
 // fused intensity, or one detector's evidence, chosen with a selector that lists
 // every detector; a detector that is not enabled is said to be off, not shown stale.
-// The selector follows the "fusion.view" parameter when it changes.
+// Which view is shown is a setting of this pane (it used to be the core
+// parameter "fusion.view"); the detectors come from the detector registry.
 #include <string>
 
 #include <QStringList>
@@ -22,8 +23,8 @@ class SegmentationPane : public ImagePane {
 
   explicit SegmentationPane(QWidget* parent = nullptr);
   void showResult(const FrameResultPtr& r);
-  // "mask" (the fused mask), "intensity", then every detector the pipeline
-  // knows ("colour", "edge", "temporal", "histogram", "li"), enabled or not.
+  // "mask" (the fused mask), "intensity", then every registered detector
+  // ("colour", "edge", "temporal", "histogram", "li", ...), enabled or not.
   QStringList viewIds() const;
   // The text of the selector entry for `id` (says "off" for a detector that is not enabled).
   QString viewLabel(const QString& id) const;
@@ -46,7 +47,6 @@ class SegmentationPane : public ImagePane {
   QComboBox* selector_;
   FrameResultPtr result_;
   QStringList detectors_, enabled_;
-  std::string lastParamView_;  // "fusion.view" of the previous frame, to follow changes made in the panel
   bool disabledNotice_ = false;
 };
 

@@ -1,0 +1,102 @@
+// Filters of the fused obstacle mask that know what an obstacle looks like on
+// the floor: it stands up (flat-run filter) and has width (narrow-run filter).
+#include <cmath>
+#include <cstring>
+
+#include <opencv2/core.hpp>
+
+#include "sightline/perception/segmenter.hpp"
+
+namespace sightline {
+
+std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
+  const int W = ground.width(), H = ground.height();
+  std::vector<float> t(H, 0.0f);
+  const CameraModel& cam = ground.camera();
+  const int u = W / 2;
+  for (int v = 0; v < H; ++v) {
+    if (!ground.seesFloor(u, v)) continue;
+    const FloorPoint f = ground.floorAtPixel(u, v);
+    // Offset the floor point sideways (perpendicular to its bearing) by the width.
+    const double b = f.bearing_rad();
+    const auto a = cam.projectRobot({f.x_m, f.y_m, 0.0});
+    const auto c = cam.projectRobot({f.x_m - width_m * std::sin(b), f.y_m + width_m * std::cos(b), 0.0});
+    if (a && c) t[v] = static_cast<float>(std::hypot(c->x() - a->x(), c->y() - a->y()));
+  }
+  return t;
+}
+
+int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx) {
+  if (static_cast<int>(minWidthPx.size()) != mask.rows) return 0;
+  int cleared = 0;
+  for (int v = 0; v < mask.rows; ++v) {
+    const float need = minWidthPx[v];
+    if (need <= 1.0f) continue;  // a one-pixel obstacle is still an obstacle
+    uchar* row = mask.ptr<uchar>(v);
+    int u = 0;
+    while (u < mask.cols) {
+      if (!row[u]) {
+        ++u;
+        continue;
+      }
+      const int start = u;
+      while (u < mask.cols && row[u]) ++u;
+      // Runs touching the image border may continue outside it: keep them.
+      if (start > 0 && u < mask.cols && static_cast<float>(u - start) < need) {
+        std::memset(row + start, 0, static_cast<size_t>(u - start));
+        cleared += u - start;
+      }
+    }
+  }
+  return cleared;
+}
+
+std::vector<float> raisedRowTable(const GroundModel& ground, double height_m) {
+  const int W = ground.width(), H = ground.height();
+  std::vector<float> t(static_cast<size_t>(W) * H, NAN);
+  const CameraModel& cam = ground.camera();
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      if (!ground.seesFloor(u, v)) continue;
+      const FloorPoint f = ground.floorAtPixel(u, v);
+      const auto px = cam.projectRobot({f.x_m, f.y_m, height_m});
+      // Points above the camera's height never appear lower than the horizon: -inf means "any run is too short".
+      t[static_cast<size_t>(v) * W + u] = px ? static_cast<float>(px->y()) : -INFINITY;
+    }
+  return t;
+}
+
+int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector<float>& raisedRow) {
+  const int W = mask.cols, H = mask.rows;
+  if (W != ground.width() || H != ground.height() || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
+  const std::vector<int>& horizon = ground.horizonRow();
+  thread_local cv::Mat1b t;
+  cv::transpose(mask, t);
+  int cleared = 0;
+  for (int u = 0; u < W; ++u) {
+    const int stop = horizon[u];
+    if (stop >= H) continue;
+    uchar* col = t.ptr<uchar>(u);
+    int v = H - 1;
+    while (v >= stop) {
+      if (!col[v]) {
+        --v;
+        continue;
+      }
+      const int bottom = v;
+      while (v >= stop && col[v]) --v;
+      if (v < stop) break;  // the run reaches the horizon: it continues into what is not floor
+      const int top = v + 1;
+      const float need = raisedRow[static_cast<size_t>(bottom) * W + u];
+      // The run must rise at least to where the raised point appears.
+      if (std::isnan(need) || static_cast<float>(top) > need + 0.5f) {
+        std::memset(col + top, 0, static_cast<size_t>(bottom - top + 1));
+        cleared += bottom - top + 1;
+      }
+    }
+  }
+  if (cleared) cv::transpose(t, mask);
+  return cleared;
+}
+
+}  // namespace sightline
