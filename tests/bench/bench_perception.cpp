@@ -9,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/control/force_field.hpp"
+#include "sightline/pipeline/pipeline.hpp"
+#include "sightline/sim/simulation.hpp"
 #include "sightline/perception/detectors.hpp"
 #include "sightline/perception/segmenter.hpp"
 
@@ -136,8 +138,42 @@ void BM_ForceField(benchmark::State& state) {
   }
 }
 
+// The product path: distinct rendered textured frames (with their odometry
+// poses) through Pipeline::process exactly as `sightline-cli process` and the
+// GUI's worker call it — detectors, fusion, contacts, local map, force — one
+// result held at a time. Its median should match summary.json's "total".
+const char* const kProductScenarios[] = {"carpet", "corridor"};
+
+void BM_ProductPath(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const std::string name = kProductScenarios[state.range(0)];
+  std::string err;
+  auto sc = sim::loadScenario(name, err);
+  if (!sc) {
+    state.SkipWithError(err.c_str());
+    return;
+  }
+  sim::Simulation simulation(*sc, 1);
+  std::vector<Frame> frames;
+  for (int i = 0; i < 32; ++i) {
+    frames.push_back(simulation.renderFrame());
+    simulation.setCommand({0.25, 0.15});
+    for (int k = 0; k < 5; ++k) simulation.step(0.01);  // 20 fps: 0.05 s between frames
+  }
+  const ParamValues params(&builtinParamTable());
+  Pipeline pipeline(sc->camera);
+  size_t i = 0;
+  for (auto _ : state) {
+    FrameResultPtr r = pipeline.process(frames[i % frames.size()], params);
+    benchmark::DoNotOptimize(r.get());
+    ++i;
+  }
+  state.SetLabel(name);
+}
+
 }  // namespace
 
+BENCHMARK(BM_ProductPath)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Colour)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Edge)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Temporal)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <mutex>
 
 #include "sightline/control/arbiter.hpp"
 #include "sightline/mapping/local_map.hpp"
@@ -13,18 +14,70 @@ namespace sightline {
 const ParamTable& builtinParamTable() {
   static const ParamTable table = [] {
     ParamTable t;
+    t.add(groundParams());
     t.add(perceptionParams());
     t.add(mappingParams());
     t.add(controlParams());
     t.add(assistParams());
+    for (const auto& k : retiredPerceptionKeys()) t.addRetired(k);
     return t;
   }();
   return table;
 }
 
+namespace {
+
+// Drops a Mat's buffer when someone outside the result still shares it (a
+// pane kept a header), so that reusing the result never writes into an image
+// another thread reads.
+void releaseIfShared(cv::Mat& m) {
+  if (m.u && m.u->refcount > 1) m.release();
+}
+
+}  // namespace
+
+// FrameResults recycled through the shared_ptr deleter: a published result is
+// immutable while anyone holds it; when the last holder lets go it returns
+// here with its image buffers, so the next frame writes into memory that is
+// already mapped instead of fresh pages (the product path's page faults).
+struct ResultPool {
+  static constexpr size_t kMaxFree = 6;  // bounds memory when the GUI holds a few
+  std::mutex m;
+  std::vector<std::unique_ptr<FrameResult>> free;
+
+  static std::shared_ptr<FrameResult> acquire(const std::shared_ptr<ResultPool>& pool) {
+    std::unique_ptr<FrameResult> r;
+    {
+      std::lock_guard lk(pool->m);
+      if (!pool->free.empty()) {
+        r = std::move(pool->free.back());
+        pool->free.pop_back();
+      }
+    }
+    if (!r) r = std::make_unique<FrameResult>();
+    std::weak_ptr<ResultPool> weak = pool;
+    return {r.release(), [weak](FrameResult* p) {
+              std::unique_ptr<FrameResult> owned(p);
+              const auto pool = weak.lock();
+              if (!pool) return;
+              // Keep only the segmentation buffers; every other field starts afresh.
+              SegmentationResult seg = std::move(owned->seg);
+              *owned = FrameResult{};
+              for (auto& [name, ev] : seg.evidence) releaseIfShared(ev.map);
+              releaseIfShared(seg.intensity);
+              releaseIfShared(seg.obstacleMask);
+              owned->seg = std::move(seg);
+              std::lock_guard lk(pool->m);
+              if (pool->free.size() < kMaxFree) pool->free.push_back(std::move(owned));
+            }};
+  }
+};
+
 struct Pipeline::Impl {
+  std::shared_ptr<ResultPool> pool = std::make_shared<ResultPool>();
   CameraModel camera;
-  std::unique_ptr<AnalyticGroundModel> ground;
+  std::unique_ptr<GroundModel> ground;
+  std::string groundKind = "analytic";  // the `ground.model` the table was built with
   ObstacleSegmenter segmenter;
   LocalMap localMap;  // evidence kept between frames by odometry
 };
@@ -34,12 +87,12 @@ Pipeline::~Pipeline() = default;
 
 void Pipeline::setCamera(const CameraModel& camera) {
   impl_->camera = camera;
-  impl_->ground = std::make_unique<AnalyticGroundModel>(camera);
+  impl_->ground = makeGroundModel(camera, impl_->groundKind);
   impl_->segmenter.reset();
   impl_->localMap.reset();
 }
 const CameraModel& Pipeline::camera() const { return impl_->camera; }
-const AnalyticGroundModel& Pipeline::ground() const { return *impl_->ground; }
+const GroundModel& Pipeline::ground() const { return *impl_->ground; }
 void Pipeline::reset() {
   impl_->segmenter.reset();
   impl_->localMap.reset();
@@ -61,7 +114,18 @@ FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, 
     }
     return nullptr;
   }
-  auto r = std::make_shared<FrameResult>();
+  if (const ParamTable* t = params.table(); t && t->find("ground.model")) {
+    const std::string kind = params.getChoice("ground.model");
+    if (kind != impl_->groundKind) {
+      // Another ground model: the per-pixel table and everything learned in image
+      // coordinates start again.
+      impl_->ground = makeGroundModel(impl_->camera, kind);
+      impl_->groundKind = kind;
+      impl_->segmenter.reset();
+      impl_->localMap.reset();
+    }
+  }
+  const std::shared_ptr<FrameResult> r = ResultPool::acquire(impl_->pool);
   const auto t0 = clock::now();
   r->frame = frame;
   r->params = params;
