@@ -88,6 +88,15 @@ class ColourDetector final : public Detector {
   static cv::Mat1b safeRegion(const cv::Size& size, const ParamValues& p, const cv::Mat* floorVisible);
 
  private:
+  struct RegionStats {
+    cv::Vec3f mean{0, 0, 0}, var{0, 0, 0};
+    int count = 0;
+  };
+  void prepareRegion(const DetectorInput& in);
+  void learnIfNeeded(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes,
+                     double minModeWeight, const RegionStats& rs);
+  bool adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes, double minModeWeight,
+             const RegionStats& rs, double rate, float maxD, const ParamValues& p, Evidence& out);
   ColourFloorModel model_, prior_;
   cv::Mat space_, region_, work_, samples_;
   cv::Size regionSize_;

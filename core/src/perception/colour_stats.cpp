@@ -1,0 +1,213 @@
+// Clarke (seed 003) ch. 5: statistics of the floor colour model.
+#include <algorithm>
+#include <cmath>
+
+#include "colour_stats.hpp"
+
+namespace sightline::detail {
+
+
+// Mean / variance of the region pixels of a model-space image, single model.
+// Hue (HS space, component 0) uses the circular mean and wrapped deviations.
+void regionStats(const cv::Mat& space32f3, const cv::Mat1b& region, ColourFloorModel::Space s, cv::Vec3f& mean,
+                 cv::Vec3f& var, int& count) {
+  double sum[3] = {0, 0, 0}, c = 0, sn = 0;
+  count = 0;
+  for (int v = 0; v < space32f3.rows; ++v) {
+    const cv::Vec3f* p = space32f3.ptr<cv::Vec3f>(v);
+    const uchar* r = region.ptr<uchar>(v);
+    for (int u = 0; u < space32f3.cols; ++u) {
+      if (!r[u]) continue;
+      ++count;
+      for (int k = 0; k < 3; ++k) sum[k] += p[u][k];
+      if (s == ColourFloorModel::Space::HS) {
+        c += std::cos(kTwoPi * p[u][0]);
+        sn += std::sin(kTwoPi * p[u][0]);
+      }
+    }
+  }
+  if (count == 0) return;
+  for (int k = 0; k < 3; ++k) mean[k] = static_cast<float>(sum[k] / count);
+  if (s == ColourFloorModel::Space::HS) {
+    double h = std::atan2(sn, c) / kTwoPi;
+    if (h < 0) h += 1.0;
+    mean[0] = static_cast<float>(h);
+  }
+  double sq[3] = {0, 0, 0};
+  for (int v = 0; v < space32f3.rows; ++v) {
+    const cv::Vec3f* p = space32f3.ptr<cv::Vec3f>(v);
+    const uchar* r = region.ptr<uchar>(v);
+    for (int u = 0; u < space32f3.cols; ++u) {
+      if (!r[u]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const float d = componentDelta(p[u][k], mean[k], k, s == ColourFloorModel::Space::HS);
+        sq[k] += static_cast<double>(d) * d;
+      }
+    }
+  }
+  for (int k = 0; k < 3; ++k) var[k] = static_cast<float>(sq[k] / count);
+}
+
+// As regionStats, on an 8-bit BGR (RGB space) or HSV (HS space) image, over the
+// region's bounding box only.
+void regionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::Rect& box, ColourFloorModel::Space s,
+                  cv::Vec3f& mean, cv::Vec3f& var, int& count) {
+  const bool hs = s == ColourFloorModel::Space::HS;
+  const float scale[3] = {hs ? 1.0f / 180.0f : 1.0f / 255.0f, 1.0f / 255.0f, hs ? 0.0f : 1.0f / 255.0f};
+  count = 0;
+  if (box.area() == 0) return;
+  if (!hs) {
+    // RGB: OpenCV's masked mean / standard deviation over the box.
+    cv::Scalar m, sd;
+    cv::meanStdDev(img(box), m, sd, region(box));
+    count = cv::countNonZero(region(box));
+    for (int k = 0; k < 3; ++k) {
+      mean[k] = static_cast<float>(m[k] * scale[k]);
+      var[k] = static_cast<float>(sd[k] * sd[k] * scale[k] * scale[k]);
+    }
+    return;
+  }
+  double c = 0, sn = 0, sum = 0;
+  count = 0;
+  float hueLut[256][2];
+  for (int i = 0; i < 256; ++i) {
+    hueLut[i][0] = std::cos(kTwoPi * i * scale[0]);
+    hueLut[i][1] = std::sin(kTwoPi * i * scale[0]);
+  }
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const uchar* p = img.ptr<uchar>(v);
+    const uchar* r = region.ptr<uchar>(v);
+    for (int u = box.x; u < box.x + box.width; ++u) {
+      if (!r[u]) continue;
+      ++count;
+      c += hueLut[p[3 * u]][0];
+      sn += hueLut[p[3 * u]][1];
+      sum += p[3 * u + 1];
+    }
+  }
+  mean = {0, 0, 0};
+  var = {0, 0, 0};
+  if (count == 0) return;
+  double h = std::atan2(sn, c) / kTwoPi;
+  if (h < 0) h += 1.0;
+  mean[0] = static_cast<float>(h);
+  mean[1] = static_cast<float>(sum / count * scale[1]);
+  double sq0 = 0, sq1 = 0;
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const uchar* p = img.ptr<uchar>(v);
+    const uchar* r = region.ptr<uchar>(v);
+    for (int u = box.x; u < box.x + box.width; ++u) {
+      if (!r[u]) continue;
+      const float d0 = hueDelta(p[3 * u] * scale[0], mean[0]);
+      const float d1 = p[3 * u + 1] * scale[1] - mean[1];
+      sq0 += d0 * d0;
+      sq1 += d1 * d1;
+    }
+  }
+  var[0] = static_cast<float>(sq0 / count);
+  var[1] = static_cast<float>(sq1 / count);
+}
+
+ColourFloorModel::Space spaceOf(const ParamValues& p) {
+  return p.getInt("colour.space") == 1 ? ColourFloorModel::Space::HS : ColourFloorModel::Space::RGB;
+}
+
+// Eq. 5.1 as one table per component of the 8-bit image (BGR, or HSV for HS):
+// D = lut[0][c0] + lut[1][c1] + lut[2][c2].
+void fillLut(float lut[3][256], const cv::Vec3f& mean, const cv::Vec3f& var, ColourFloorModel::Space s) {
+  for (int k = 0; k < 3; ++k) {
+    const float w = 1.0f / (2.0f * var[k] * var[k] + 1.0f);
+    for (int i = 0; i < 256; ++i) {
+      float d;
+      if (s == ColourFloorModel::Space::RGB) d = i / 255.0f - mean[k];
+      else if (k == 0) d = i < 180 ? hueDelta(i / 180.0f, mean[0]) : 0.0f;
+      else if (k == 1) d = i / 255.0f - mean[1];
+      else d = 0.0f;
+      lut[k][i] = d * d * w;
+    }
+  }
+}
+
+
+// Moves `cur` toward `target` by `a`, the short way round for hue (HS component 0).
+void blendTowards(cv::Vec3f& cur, const cv::Vec3f& target, float a, bool hueFirst) {
+  for (int k = 0; k < 3; ++k) {
+    float dm = target[k] - cur[k];
+    if (k == 0 && hueFirst) dm = shortHueStep(dm);
+    cur[k] += a * dm;
+    if (k == 0 && hueFirst) cur[0] -= std::floor(cur[0]);
+  }
+}
+
+// The modes used for D: those at or above the minimum weight (at least the largest).
+int activeModes(const std::vector<ColourFloorModel::Mode>& modes, double minWeight,
+                const ColourFloorModel::Mode* out[4]) {
+  int n = 0;
+  size_t best = 0;
+  for (size_t j = 0; j < modes.size(); ++j) {
+    if (modes[j].weight > modes[best].weight) best = j;
+    if (modes[j].weight >= minWeight && n < 4) out[n++] = &modes[j];
+  }
+  if (n == 0 && !modes.empty()) out[n++] = &modes[best];
+  return n;
+}
+
+// Up to about `maxSamples` pixels of the region (inside `box`) of an 8-bit BGR
+// (RGB) or HSV (HS) image, as model-space values in an N x 1 CV_32FC3 matrix.
+void subsampleRegion(const cv::Mat& img8, const cv::Mat1b& region, const cv::Rect& box, ColourFloorModel::Space s,
+                     int regionCount, int maxSamples, cv::Mat& samples) {
+  const bool hs = s == ColourFloorModel::Space::HS;
+  const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(regionCount) / maxSamples))));
+  samples.create(std::max(1, regionCount / (step * step) + box.width + box.height + 1), 1, CV_32FC3);
+  int n = 0;
+  for (int v = box.y; v < box.y + box.height; v += step) {
+    const uchar* p = img8.ptr<uchar>(v);
+    const uchar* r = region.ptr<uchar>(v);
+    for (int u = box.x; u < box.x + box.width && n < samples.rows; u += step) {
+      if (!r[u]) continue;
+      const uchar* q = p + 3 * u;
+      samples.at<cv::Vec3f>(n++) = hs ? cv::Vec3f(q[0] / 180.0f, q[1] / 255.0f, 0.0f)
+                                      : cv::Vec3f(q[0] / 255.0f, q[1] / 255.0f, q[2] / 255.0f);
+    }
+  }
+  samples = samples.rowRange(0, n);
+}
+
+// One step of online k-means (hard assignment by eq. 5.1) toward the samples:
+// each mode's mean, variance and weight move by `a` toward those of the
+// samples nearest to it. Samples farther than `maxD` from every mode (called
+// obstacle outright) teach no mode, so that an obstacle entering part of the
+// safe region cannot drag the smaller modes toward itself.
+void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& samples, ColourFloorModel::Space s, float a,
+                float maxD) {
+  if (modes.empty() || samples.rows == 0) return;
+  cv::Mat1b member(samples.rows, 1);
+  std::vector<int> label(samples.rows);
+  for (int i = 0; i < samples.rows; ++i) {
+    const cv::Vec3f& q = samples.at<cv::Vec3f>(i);
+    float best = maxD;
+    label[i] = -1;
+    for (size_t j = 0; j < modes.size(); ++j) {
+      const float D = likeness(q, modes[j].mean, modes[j].variance, s);
+      if (D < best) {
+        best = D;
+        label[i] = static_cast<int>(j);
+      }
+    }
+  }
+  const int inliers = static_cast<int>(std::count_if(label.begin(), label.end(), [](int l) { return l >= 0; }));
+  if (inliers == 0) return;
+  for (size_t j = 0; j < modes.size(); ++j) {
+    for (int i = 0; i < samples.rows; ++i) member(i) = label[i] == static_cast<int>(j) ? 255 : 0;
+    cv::Vec3f m, v;
+    int count = 0;
+    regionStats(samples, member, s, m, v, count);
+    const float w = static_cast<float>(count) / inliers;
+    modes[j].weight += a * (w - modes[j].weight);
+    if (count == 0) continue;
+    blendTowards(modes[j].mean, m, a, s == ColourFloorModel::Space::HS);
+    for (int k = 0; k < 3; ++k) modes[j].variance[k] += a * (v[k] - modes[j].variance[k]);
+  }
+}
+
+}  // namespace sightline::detail

@@ -1,0 +1,64 @@
+#pragma once
+// Statistics of Clarke's floor colour model (seed 003 ch. 5) shared by the
+// model learner and the colour detector (not public API). Components are in
+// [0,1]; in HS space component 0 is hue on a circle of circumference 1.
+#include <cmath>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "sightline/perception/detectors.hpp"
+
+namespace sightline::detail {
+
+constexpr float kTwoPi = 6.28318530717958647692f;
+
+// The hue component (in [0,1), circular) differs from the mean by at most 1/2.
+inline float hueDelta(float a, float b) {
+  float d = std::fabs(a - b);
+  return d > 0.5f ? 1.0f - d : d;
+}
+
+// A hue step taken the short way round the circle: in [-1/2, 1/2].
+inline float shortHueStep(float d) {
+  if (d > 0.5f) d -= 1.0f;
+  if (d < -0.5f) d += 1.0f;
+  return d;
+}
+
+// The difference of component k from its mean (wrapped for hue in HS space).
+inline float componentDelta(float q, float m, int k, bool hs) { return (k == 0 && hs) ? hueDelta(q, m) : q - m; }
+
+// Eq. 5.1 for one model-space pixel against one mean / variance.
+inline float likeness(const cv::Vec3f& q, const cv::Vec3f& m, const cv::Vec3f& v, ColourFloorModel::Space s) {
+  const bool hs = s == ColourFloorModel::Space::HS;
+  float D = 0;
+  for (int k = 0; k < (hs ? 2 : 3); ++k) {
+    const float d = componentDelta(q[k], m[k], k, hs);
+    D += d * d / (2.0f * v[k] * v[k] + 1.0f);
+  }
+  return D;
+}
+
+// Mean / variance of the region pixels of a model-space image, single model.
+void regionStats(const cv::Mat& space32f3, const cv::Mat1b& region, ColourFloorModel::Space s, cv::Vec3f& mean,
+                 cv::Vec3f& var, int& count);
+// As regionStats, on an 8-bit BGR (RGB space) or HSV (HS space) image, over `box` only.
+void regionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::Rect& box, ColourFloorModel::Space s,
+                  cv::Vec3f& mean, cv::Vec3f& var, int& count);
+ColourFloorModel::Space spaceOf(const ParamValues& p);
+// Eq. 5.1 as one table per component of the 8-bit image: D = lut[0][c0] + lut[1][c1] + lut[2][c2].
+void fillLut(float lut[3][256], const cv::Vec3f& mean, const cv::Vec3f& var, ColourFloorModel::Space s);
+// Moves `cur` toward `target` by `a`, the short way round for hue (HS component 0).
+void blendTowards(cv::Vec3f& cur, const cv::Vec3f& target, float a, bool hueFirst);
+// The modes used for D: those at or above the minimum weight (at least the largest); at most 4.
+int activeModes(const std::vector<ColourFloorModel::Mode>& modes, double minWeight,
+                const ColourFloorModel::Mode* out[4]);
+// Up to about `maxSamples` region pixels (inside `box`) as model-space values, N x 1 CV_32FC3.
+void subsampleRegion(const cv::Mat& img8, const cv::Mat1b& region, const cv::Rect& box, ColourFloorModel::Space s,
+                     int regionCount, int maxSamples, cv::Mat& samples);
+// One step of online k-means (hard assignment by eq. 5.1) toward the samples.
+void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& samples, ColourFloorModel::Space s, float a,
+                float maxD);
+
+}  // namespace sightline::detail
