@@ -209,7 +209,7 @@ int freerSide(const NavWorld& w, double radius, double preferW) {
 namespace {
 // Nearest floor the camera sees straight ahead (bottom image row, within the
 // footprint's width): anything nearer is in the blind zone.
-double nearestVisibleFloorAhead(const AnalyticGroundModel& ground, double halfWidth_m) {
+double nearestVisibleFloorAhead(const GroundModel& ground, double halfWidth_m) {
   double best = 1e9;
   for (int v = ground.height() - 1; v >= ground.height() - 2 && v >= 0; --v)
     for (int u = 0; u < ground.width(); ++u) {

@@ -88,7 +88,7 @@ std::vector<double> rangesPerColumn(const std::vector<FloorContact>& contacts, i
 
 // Pixels outside the scored region (above the horizon, beyond the range, or
 // where `valid` is given and zero): greyed out in the figures.
-cv::Mat1b unscoredMask(const AnalyticGroundModel& g, double maxRange_m, const cv::Mat& valid = cv::Mat()) {
+cv::Mat1b unscoredMask(const GroundModel& g, double maxRange_m, const cv::Mat& valid = cv::Mat()) {
   cv::Mat1b scored = floorVisibleMask(g, maxRange_m);
   if (!valid.empty()) scored.setTo(0, valid == 0);
   cv::Mat1b unscored;

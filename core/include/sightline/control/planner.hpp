@@ -42,7 +42,7 @@ struct PlannerInput {
   const std::vector<FloorContact>* contacts = nullptr;  // this frame's floor contacts
   const cv::Mat1f* intensity = nullptr;                 // this frame's fused obstacle intensity
   const cv::Mat1b* obstacleMask = nullptr;              // this frame's obstacle mask (255 obstacle); may be null
-  const AnalyticGroundModel* ground = nullptr;
+  const GroundModel* ground = nullptr;
   const OccupancyGrid* map = nullptr;                   // robot-centred local map
   const LocalMap* localMap = nullptr;                   // its evidence (persistence); may be null
   RobotState robot;

@@ -83,10 +83,20 @@ class ColourDetector final : public Detector {
   // A model learned offline (learnFromImages / load): used as the starting
   // model; with colour.adapt_rate = 0 it is never changed at run time.
   void setModel(const ColourFloorModel& m) { model_ = m; prior_ = m; }
+  void setFloorModel(const ColourFloorModel& m) override { setModel(m); }
   // The safe region used for learning at run time for an image of this size.
   static cv::Mat1b safeRegion(const cv::Size& size, const ParamValues& p, const cv::Mat* floorVisible);
 
  private:
+  struct RegionStats {
+    cv::Vec3f mean{0, 0, 0}, var{0, 0, 0};
+    int count = 0;
+  };
+  void prepareRegion(const DetectorInput& in);
+  void learnIfNeeded(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes,
+                     double minModeWeight, const RegionStats& rs);
+  bool adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes, double minModeWeight,
+             const RegionStats& rs, double rate, float maxD, const ParamValues& p, Evidence& out);
   ColourFloorModel model_, prior_;
   cv::Mat space_, region_, work_, samples_;
   cv::Size regionSize_;
@@ -141,7 +151,7 @@ class HistogramDetector final : public Detector {
 // median filter, Canny, morphological closing, connected-component labelling;
 // each component's bounding box inside the visual domain (the lower 3/5 of the
 // image) is an obstacle (evidence 1 inside the box). Hough lines on the edges
-// are reported as wall-line diagnostics.
+// are reported as line overlays (Evidence::lines), the boxes as box overlays.
 class LiDetector final : public Detector {
  public:
   struct Box {
