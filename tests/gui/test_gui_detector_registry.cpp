@@ -3,6 +3,7 @@
 // comparison figure (issue 7: "a new detector = one file + one registration line").
 #include <QtTest>
 
+#include "sightline/eval/report.hpp"
 #include "sightline/perception/detector_registry.hpp"
 #include "sightline/perception/segmenter.hpp"
 #include "sightline/pipeline/frame_result.hpp"
@@ -66,6 +67,21 @@ class DetectorRegistryTest : public QObject {
     QVERIFY(t.find("top_band.enabled"));
     QVERIFY(t.find("fusion.w_top_band"));
     QCOMPARE(t.find("fusion.w_top_band")->def, 0.25);
+  }
+
+  void registered_isAReportConfiguration() {
+    // The report evaluates each table detector alone and the fused default.
+    const ParamTable table(perceptionParams());
+    const auto configs = reportConfigurations(table);
+    const auto alone = std::find_if(configs.begin(), configs.end(),
+                                    [](const DetectorConfig& c) { return c.name == "top_band" && c.single; });
+    QVERIFY(alone != configs.end());
+    QVERIFY(alone->params.getBool("top_band.enabled"));
+    QVERIFY(!alone->params.getBool("colour.enabled"));
+    QCOMPARE(alone->params.get("fusion.w_top_band"), 1.0);
+    // In every other single-detector configuration it is off.
+    for (const auto& c : configs)
+      if (c.single && c.name != "top_band") QVERIFY(!c.params.getBool("top_band.enabled"));
   }
 
   void registered_runsInSegmenter_andShowsInSelectorAndComparison() {

@@ -1,7 +1,8 @@
 // The detector configurations the report evaluates, and the methods of the
-// ranging experiment: the one place that builds per-detector parameter keys
-// for the evaluation (to be switched to the detector registry, issue 7 item 1).
+// ranging experiment, from the detector registry.
 #include <cstdio>
+
+#include "sightline/perception/detector_registry.hpp"
 
 #include "report_steps.hpp"
 #include "sightline/eval/report.hpp"
@@ -23,19 +24,21 @@ std::string paramDiff(const ParamValues& p, const ParamValues& def) {
   return s.empty() ? "the defaults" : "`" + s + "`";
 }
 
-std::string enableKey(const std::string& d) { return d + ".enabled"; }
-std::string weightKey(const std::string& d) { return "fusion.w_" + d; }
+std::string enableKey(const std::string& d) {
+  const DetectorInfo* info = findDetector(d);
+  return info ? info->enableKey() : d + ".enabled";
+}
+std::string weightKey(const std::string& d) {
+  const DetectorInfo* info = findDetector(d);
+  return info ? info->weightKey() : "fusion.w_" + d;
+}
 
-// Detectors of the table: an "<d>.enabled" key with a matching "fusion.w_<d>" weight.
+// The registry's detectors whose enable and weight keys are in the table (a
+// detector registered after the table was built is not).
 std::vector<std::string> tableDetectors(const ParamTable& table) {
   std::vector<std::string> detectors;
-  const std::string suffix = ".enabled";
-  for (const auto& s : table.specs()) {
-    if (s.key.size() <= suffix.size() || s.key.compare(s.key.size() - suffix.size(), suffix.size(), suffix) != 0)
-      continue;
-    const std::string d = s.key.substr(0, s.key.size() - suffix.size());
-    if (table.find(weightKey(d))) detectors.push_back(d);
-  }
+  for (const auto& d : detectorRegistry())
+    if (table.find(d.enableKey()) && table.find(d.weightKey())) detectors.push_back(d.name);
   return detectors;
 }
 

@@ -2,7 +2,7 @@
 
 namespace sightline {
 
-cv::Mat1b floorVisibleMask(const AnalyticGroundModel& g, double maxRange_m) {
+cv::Mat1b floorVisibleMask(const GroundModel& g, double maxRange_m) {
   cv::Mat1b m(g.height(), g.width(), uchar(0));
   for (int v = 0; v < g.height(); ++v) {
     uchar* row = m.ptr<uchar>(v);

@@ -5,6 +5,9 @@
 #include <stdexcept>
 
 #include "sightline/perception/detectors.hpp"
+#include "sightline/perception/features/ipt_detector.hpp"
+#include "sightline/perception/two_frame/region_disparity_detector.hpp"
+#include "sightline/perception/two_frame/warp_subtract_detector.hpp"
 
 namespace sightline {
 namespace {
@@ -28,6 +31,14 @@ std::vector<DetectorInfo> builtins() {
        {false, false, true, false}, factory<HistogramDetector>()},
       {"li", "Li et al. boxes and wall lines", "seed 001 (Li et al.) §II, §V", LiDetector::params, 0.5,
        "Weight of the Li et al. box detector when enabled.", {false, false, true, false}, factory<LiDetector>()},
+      {"warp_subtract", "Warp and subtract (odometry homography)", "seed 002 §3 (inverse perspective baseline)",
+       WarpSubtractDetector::params, 0.5, "Weight of the warp-and-subtract evidence when enabled.",
+       {false, true, true, false}, factory<WarpSubtractDetector>()},
+      {"region_disparity", "Region disparity (odometry homography)", "seed 002 §4-5 (regions E, disparity D)",
+       RegionDisparityDetector::params, 0.5, "Weight of the region-disparity evidence when enabled.",
+       {false, true, true, false}, factory<RegionDisparityDetector>()},
+      {"ipt", "Feature IPT classifier", "seed 004 (Bonin-Font & Ortiz)", features::IptDetector::params, 0.5,
+       "Weight of the feature IPT evidence when enabled.", {false, true, true, false}, factory<features::IptDetector>()},
   };
 }
 

@@ -294,3 +294,10 @@ TEST(Assist, brakeScale_rampsWithTheFootprintsFreeTravelStraightAhead) {
   EXPECT_DOUBLE_EQ(scaleWithWallAt(0.05 + r, -1, 1), 0.0);
   EXPECT_DOUBLE_EQ(scaleWithWallAt(0.3, 0.6, 1.0), 1.0);  // beside the path: no braking
 }
+
+// Every typed parameter key the linked code declares names a parameter of the
+// built-in table with the type it is read as (a typo fails here, not in a frame).
+TEST(ParamTable, declaredKeys_allResolveInTheBuiltinTable) {
+  const auto errors = checkDeclaredParamKeys(builtinParamTable());
+  for (const auto& e : errors) ADD_FAILURE() << e;
+}

@@ -10,7 +10,7 @@ namespace sightline {
 
 // 255 where the pixel centre's ray meets the floor (below the horizon) at a
 // range (from the robot origin) of at most maxRange_m, else 0.
-cv::Mat1b floorVisibleMask(const AnalyticGroundModel& ground,
+cv::Mat1b floorVisibleMask(const GroundModel& ground,
                            double maxRange_m = std::numeric_limits<double>::infinity());
 
 }  // namespace sightline

@@ -11,7 +11,7 @@ std::vector<ParamSpec> IptDetector::params() {
   const std::string g = "Features + IPT (Bonin-Font & Ortiz, seed 004)";
   using T = ParamType;
   return {
-      {"ipt.enabled", "Feature IPT detector", "", T::Bool, 1, 0, 1, 1,
+      {"ipt.enabled", "Feature IPT detector", "", T::Bool, 0, 0, 1, 1,
        "Classify tracked features as floor / obstacle by the inverse perspective transform over two views "
        "(seed 004 sec. 2) and trace obstacle edges down to the floor (sec. 3.1).", g, {}},
       {"ipt.features", "Features", "", T::Choice, 0, 0, 2, 1,

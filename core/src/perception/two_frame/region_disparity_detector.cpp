@@ -13,7 +13,7 @@ using namespace two_frame;
 std::vector<ParamSpec> RegionDisparityDetector::params() {
   const std::string g = "Region disparity (seed 002 sec. III)";
   std::vector<ParamSpec> s{
-      {"region_disparity.enabled", "Region disparity", "", ParamType::Bool, 1, 0, 1, 1,
+      {"region_disparity.enabled", "Region disparity", "", ParamType::Bool, 0, 0, 1, 1,
        "Seed 002: colour regions classified as floor or obstacle by the mean disparity of their border pixels "
        "from the odometry floor homography.",
        g, {}},

@@ -9,7 +9,7 @@ using namespace two_frame;
 std::vector<ParamSpec> WarpSubtractDetector::params() {
   const std::string g = "Warp and subtract (seed 002 eqs. 1-2)";
   std::vector<ParamSpec> s{
-      {"warp_subtract.enabled", "Warp and subtract", "", ParamType::Bool, 1, 0, 1, 1,
+      {"warp_subtract.enabled", "Warp and subtract", "", ParamType::Bool, 0, 0, 1, 1,
        "Inverse perspective mapping of seed 002: warp the reference frame by the odometry floor homography and "
        "subtract.",
        g, {}},
