@@ -113,6 +113,10 @@ struct TileCone {
   float ax, ay, az, cosH, sinH, maxFloorH;
 };
 
+// Tiles are culled in groups of kGroup x kGroup: a group's cone contains all its
+// tiles' cones, so a group's object list is a superset of each tile's.
+constexpr int kGroup = 4;
+
 // The light's geometry for floor shadows.
 struct LightGeom {
   Eigen::Vector3d dir;      // unit, pointing down
@@ -147,6 +151,8 @@ struct Renderer::Impl {
   // Per pixel, robot frame, horizontal parametrisation P = h * (ux, uy, s) from the camera.
   std::vector<float> ux, uy, s, invS, q, kd, hF, fpx, fpy, fw, vig;
   std::vector<render::TileCone> tiles;
+  int groupsX = 0, groupsY = 0;
+  std::vector<render::TileCone> groups;  // cones containing kGroup x kGroup tiles' cones
   std::vector<Prim> prims;  // the static world
   // Floor light map (ambient with contact darkening + diffuse with soft shadows).
   cv::Mat1f light;
@@ -161,6 +167,7 @@ struct Renderer::Impl {
 
   void buildRays();
   void buildTiles(const std::vector<Eigen::Vector3f>& ray3);
+  void buildGroups();
   void buildPrims();
   void buildLightMap();
   // The movers' primitives at their poses for one frame.

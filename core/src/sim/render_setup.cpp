@@ -228,6 +228,7 @@ void Renderer::Impl::buildRays() {
       vig[i] = static_cast<float>(1.0 - 0.10 * (du * du + dv * dv) / rmax2);  // mild lens vignetting
     }
   buildTiles(ray3);
+  buildGroups();
 }
 
 void Renderer::Impl::buildTiles(const std::vector<Eigen::Vector3f>& ray3) {
@@ -254,6 +255,42 @@ void Renderer::Impl::buildTiles(const std::vector<Eigen::Vector3f>& ray3) {
       const float halfAngle = std::acos(std::clamp(minCos, -1.0f, 1.0f)) + 1e-3f;
       tiles[static_cast<size_t>(ty) * tilesX + tx] = {a.x(), a.y(), a.z(), std::cos(halfAngle), std::sin(halfAngle),
                                                       maxH};
+    }
+}
+
+// A group's cone: around the mean of its tiles' axes, wide enough to hold each
+// tile's cone (angle between the axes + the tile's half angle) with a margin
+// far above float rounding, so that culling by group first never drops an
+// object that a tile's own test would keep.
+void Renderer::Impl::buildGroups() {
+  using render::kGroup;
+  groupsX = (tilesX + kGroup - 1) / kGroup;
+  groupsY = (tilesY + kGroup - 1) / kGroup;
+  groups.assign(static_cast<size_t>(groupsX) * groupsY, {});
+  for (int gy = 0; gy < groupsY; ++gy)
+    for (int gx = 0; gx < groupsX; ++gx) {
+      const int tx1 = std::min(tilesX, (gx + 1) * kGroup), ty1 = std::min(tilesY, (gy + 1) * kGroup);
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      float maxH = 0;
+      for (int ty = gy * kGroup; ty < ty1; ++ty)
+        for (int tx = gx * kGroup; tx < tx1; ++tx) {
+          const render::TileCone& t = tiles[static_cast<size_t>(ty) * tilesX + tx];
+          sum += Eigen::Vector3d(t.ax, t.ay, t.az);
+          maxH = std::max(maxH, t.maxFloorH);
+        }
+      const Eigen::Vector3d a = sum.normalized();
+      double half = 0;
+      for (int ty = gy * kGroup; ty < ty1; ++ty)
+        for (int tx = gx * kGroup; tx < tx1; ++tx) {
+          const render::TileCone& t = tiles[static_cast<size_t>(ty) * tilesX + tx];
+          const Eigen::Vector3d ta = Eigen::Vector3d(t.ax, t.ay, t.az).normalized();
+          const double between = std::acos(std::clamp(a.dot(ta), -1.0, 1.0));
+          half = std::max(half, between + std::atan2(static_cast<double>(t.sinH), static_cast<double>(t.cosH)));
+        }
+      half = std::min(half + 5e-3, M_PI);
+      groups[static_cast<size_t>(gy) * groupsX + gx] = {static_cast<float>(a.x()), static_cast<float>(a.y()),
+                                                        static_cast<float>(a.z()), static_cast<float>(std::cos(half)),
+                                                        static_cast<float>(std::sin(half)), maxH};
     }
 }
 

@@ -108,6 +108,15 @@ Renderer::~Renderer() = default;
 
 namespace {
 
+// A primitive's bounding sphere, with what the cone test needs computed once
+// per frame (the same float operations as the per-tile test always did).
+struct CullSphere {
+  float bx, by, bz;
+  bool inside;      // the camera is inside the sphere: never culled
+  float horizGap;   // horizontal distance to the sphere's near side
+  float d, sinB, cosB;
+};
+
 // What one frame needs besides the renderer's fixed tables.
 struct FrameCtx {
   double ct, st, camX, camY;
@@ -116,6 +125,7 @@ struct FrameCtx {
   float toLx, toLy, toLz, amb, dif, gain, noiseScale;
   std::uint64_t seedMix;
   std::vector<LocalPrim> lp;
+  std::vector<CullSphere> spheres;  // lp's bounding spheres
   std::vector<ShadePatch> shade;  // moving obstacles' shadows
 
   void toLocal(double x, double y, float& lx, float& ly) const {
@@ -171,27 +181,37 @@ LocalPrim toLocalPrim(const Prim& p, const FrameCtx& f, double robotTheta) {
   return l;
 }
 
-// The primitives (of the tile's list) whose bounding sphere may meet a ray of the tile.
-void cullTile(const TileCone& tc, const std::vector<LocalPrim>& lp, std::vector<std::uint16_t>& list) {
+CullSphere cullSphere(const LocalPrim& l) {
+  CullSphere c{};
+  c.bx = l.bx, c.by = l.by, c.bz = l.bz;
+  const float d2 = l.bx * l.bx + l.by * l.by + l.bz * l.bz;
+  c.inside = d2 <= l.br * l.br;
+  if (c.inside) return c;
+  c.horizGap = std::sqrt(l.bx * l.bx + l.by * l.by) - l.br;
+  c.d = std::sqrt(d2);
+  c.sinB = l.br / c.d, c.cosB = std::sqrt(1 - c.sinB * c.sinB);
+  return c;
+}
+
+// May the bounding sphere meet a ray of the cone?
+inline bool mayMeet(const TileCone& tc, const CullSphere& c) {
+  if (c.inside) return true;
+  // Beyond the furthest floor point of the tile: every ray has met the floor first.
+  if (c.horizGap > tc.maxFloorH) return false;
+  const float cosA = (tc.ax * c.bx + tc.ay * c.by + tc.az * c.bz) / c.d;
+  // Inside the cone widened by the sphere's angular radius?
+  // cos and sin of (half angle + beta); a negative sine means the sum exceeds 180 deg.
+  const float cosSum = tc.cosH * c.cosB - tc.sinH * c.sinB;
+  const float sinSum = tc.sinH * c.cosB + tc.cosH * c.sinB;
+  return sinSum < 0 || cosA >= cosSum;
+}
+
+// The primitives of `candidates` (in order) whose bounding sphere may meet a ray of the cone.
+void cullCone(const TileCone& tc, const std::vector<CullSphere>& spheres, const std::vector<std::uint16_t>& candidates,
+              std::vector<std::uint16_t>& list) {
   list.clear();
-  for (size_t k = 0; k < lp.size(); ++k) {
-    const LocalPrim& l = lp[k];
-    const float d2 = l.bx * l.bx + l.by * l.by + l.bz * l.bz;
-    if (d2 <= l.br * l.br) {
-      list.push_back(static_cast<std::uint16_t>(k));
-      continue;
-    }
-    // Beyond the furthest floor point of the tile: every ray has met the floor first.
-    if (std::sqrt(l.bx * l.bx + l.by * l.by) - l.br > tc.maxFloorH) continue;
-    const float d = std::sqrt(d2);
-    const float sinB = l.br / d, cosB = std::sqrt(1 - sinB * sinB);
-    const float cosA = (tc.ax * l.bx + tc.ay * l.by + tc.az * l.bz) / d;
-    // Inside the cone widened by the sphere's angular radius?
-    // cos and sin of (half angle + beta); a negative sine means the sum exceeds 180 deg.
-    const float cosSum = tc.cosH * cosB - tc.sinH * sinB;
-    const float sinSum = tc.sinH * cosB + tc.cosH * sinB;
-    if (sinSum < 0 || cosA >= cosSum) list.push_back(static_cast<std::uint16_t>(k));
-  }
+  for (const std::uint16_t k : candidates)
+    if (mayMeet(tc, spheres[k])) list.push_back(k);
 }
 
 struct Ray {
@@ -370,6 +390,8 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
   f.lp.reserve(m.prims.size() + moving.size());
   for (const Prim& p : m.prims) f.lp.push_back(toLocalPrim(p, f, pose.theta_rad));
   for (const Prim& p : moving) f.lp.push_back(toLocalPrim(p, f, pose.theta_rad));
+  f.spheres.reserve(f.lp.size());
+  for (const LocalPrim& l : f.lp) f.spheres.push_back(cullSphere(l));
   f.shade = m.moverShade(moving);
   // Light direction in the robot frame, pointing toward the light.
   Eigen::Vector3d Ld = m.world.light.direction;
@@ -387,9 +409,8 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
   return f;
 }
 
-void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, std::vector<std::uint16_t>& list,
+void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, const std::vector<std::uint16_t>& list,
                 RenderOutput& out) {
-  cullTile(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.lp, list);
   const int W = m.W;
   const int u1 = std::min(W, (tx + 1) * kTile), v1 = std::min(m.H, (ty + 1) * kTile);
   const PixelShader shader(m, f);
@@ -430,10 +451,22 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
   out.depth_m.create(m.H, m.W);
   out.objectId.create(m.H, m.W);
   const FrameCtx f = frameContext(m, robotPose, noiseSeed, movers);
-  std::vector<std::uint16_t> list;
-  list.reserve(f.lp.size());
-  for (int ty = 0; ty < m.tilesY; ++ty)
-    for (int tx = 0; tx < m.tilesX; ++tx) renderTile(m, f, tx, ty, list, out);
+  std::vector<std::uint16_t> all(f.lp.size()), groupList, list;
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<std::uint16_t>(k);
+  groupList.reserve(all.size());
+  list.reserve(all.size());
+  // Cull by group of tiles, then each tile from its group's list: the same
+  // per-tile lists as culling every tile against all primitives.
+  for (int gy = 0; gy < m.groupsY; ++gy)
+    for (int gx = 0; gx < m.groupsX; ++gx) {
+      cullCone(m.groups[static_cast<size_t>(gy) * m.groupsX + gx], f.spheres, all, groupList);
+      const int tx1 = std::min(m.tilesX, (gx + 1) * kGroup), ty1 = std::min(m.tilesY, (gy + 1) * kGroup);
+      for (int ty = gy * kGroup; ty < ty1; ++ty)
+        for (int tx = gx * kGroup; tx < tx1; ++tx) {
+          cullCone(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.spheres, groupList, list);
+          renderTile(m, f, tx, ty, list, out);
+        }
+    }
 }
 
 }  // namespace sightline::sim
