@@ -159,6 +159,11 @@ struct Renderer::Impl {
   double lx0 = 0, ly0 = 0, cell = 0.01;
   float flx0 = 0, fly0 = 0, invCell = 100;  // float copies for the per-pixel lookup
   float lightDefault = 1;
+  // The light map's data for the per-pixel lookup (null without a map); the
+  // bounds as floats, as `gx < light.cols - 1` converts them.
+  const float* lightData = nullptr;
+  std::size_t lightStride = 0;
+  float lightMaxGx = 0, lightMaxGy = 0;
   float invScale = 1;  // 1 / floor.scale_m
   cv::Vec3f skyTop, skyBottom;
   const std::vector<std::int8_t>* noiseTable = nullptr;  // fixed Gaussian samples, sd kNoiseTableSigma
@@ -175,6 +180,7 @@ struct Renderer::Impl {
   // Shadow and contact-darkening patches of the movers' primitives (one per mover).
   std::vector<render::ShadePatch> moverShade(const std::vector<Prim>& moverPrims) const;
   float floorLight(float x, float y) const;
+  template <FloorTexture T>
   cv::Vec3f floorTexture(float x, float y, float w) const;
 };
 

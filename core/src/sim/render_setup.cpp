@@ -403,6 +403,9 @@ void Renderer::Impl::buildLightMap() {
   const float gain = static_cast<float>(L.brightness);
   for (int j = 0; j < gh; ++j)
     for (int i = 0; i < gw; ++i) light(j, i) = gain * (amb * ambient(j, i) + dif * (1.f - shadow(j, i)) * (0.6f + 0.4f * ambient(j, i)));
+  lightData = light[0];
+  lightStride = light.step1();
+  lightMaxGx = static_cast<float>(light.cols - 1), lightMaxGy = static_cast<float>(light.rows - 1);
 }
 
 // As the static light map, on a coarser grid around each mover, expressed as a

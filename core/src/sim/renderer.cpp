@@ -26,22 +26,25 @@ namespace sightline::sim {
 
 using namespace render;
 
-float Renderer::Impl::floorLight(float x, float y) const {
-  if (light.empty()) return lightDefault;
+SL_HOT_INLINE float Renderer::Impl::floorLight(float x, float y) const {
+  if (!lightData) return lightDefault;
   const float gx = (x - flx0) * invCell, gy = (y - fly0) * invCell;
-  if (!(gx >= 0 && gy >= 0 && gx < light.cols - 1 && gy < light.rows - 1)) return lightDefault;
+  if (!(gx >= 0 && gy >= 0 && gx < lightMaxGx && gy < lightMaxGy)) return lightDefault;
   const int i = static_cast<int>(gx), j = static_cast<int>(gy);
   const float tx = gx - i, ty = gy - j;
-  const float* r0 = light[j] + i;
-  const float* r1 = light[j + 1] + i;
+  const float* r0 = lightData + static_cast<std::size_t>(j) * lightStride + i;
+  const float* r1 = r0 + lightStride;
   const float top = r0[0] + (r0[1] - r0[0]) * tx, bot = r1[0] + (r1[1] - r1[0]) * tx;
   return top + (bot - top) * ty;
 }
 
-cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
+// The texture kind is a template parameter so that the per-pixel loop carries
+// no switch (render() picks the instance once per frame).
+template <FloorTexture T>
+SL_HOT_INLINE cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
   const Floor& f = world.floor;
   const float sc = static_cast<float>(f.scale_m), isc = invScale;
-  switch (f.texture) {
+  switch (T) {
     case FloorTexture::Plain: {
       // Faint large-scale mottling so that a plain floor is not perfectly uniform.
       const float m = valueNoise(x * 2.0f, y * 2.0f, 11) - 0.5f;
@@ -65,15 +68,15 @@ cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
     }
     case FloorTexture::Carpet:
     case FloorTexture::Pattern: {
-      const float csc = f.texture == FloorTexture::Carpet ? sc : 0.06f;
-      const float icsc = f.texture == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
+      const float csc = T == FloorTexture::Carpet ? sc : 0.06f;
+      const float icsc = T == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
       // Octaves that the pixel footprint averages away are skipped.
       float n = 0;
       if (const float f1 = fade(w, csc); f1 > 0) n += 0.45f * (valueNoise(x * icsc, y * icsc, 1) - 0.5f) * f1;
       if (const float f2 = fade(w, csc * 0.25f); f2 > 0)
         n += 0.30f * (valueNoise(x * 4 * icsc, y * 4 * icsc, 2) - 0.5f) * f2;
       if (const float f3 = fade(w, 1.f / 600.f); f3 > 0) n += 0.55f * (valueNoise(x * 600.f, y * 600.f, 5) - 0.5f) * f3;
-      if (f.texture == FloorTexture::Carpet) return mix(f.colour, f.colour2, std::clamp(0.5f + 1.6f * n, 0.f, 1.f));
+      if (T == FloorTexture::Carpet) return mix(f.colour, f.colour2, std::clamp(0.5f + 1.6f * n, 0.f, 1.f));
       const cv::Vec3f base = f.colour * (1.0f + 0.5f * n);
       // Diamond lattice lines and a dot in each diamond.
       const float a = (x + y) * isc, b = (x - y) * isc, wu = w * isc;
@@ -342,6 +345,7 @@ struct PixelShader {
       : m(impl), lp(c.lp.data()), shadeBegin(c.shade.data()), shadeEnd(c.shade.data() + c.shade.size()),
         f{c.fcamX, c.fcamY, c.fct, c.fst, c.camH, c.toLx, c.toLy, c.toLz, c.amb, c.dif, c.gain} {}
 
+  template <FloorTexture T>
   SL_HOT_INLINE cv::Vec3f shade(const Ray& r, const Hit& h, size_t i, int v, std::uint8_t& lab, float& dep,
                                 std::uint16_t& oid) const {
     if (h.prim < 0 && h.best < kInf) {  // floor
@@ -351,7 +355,7 @@ struct PixelShader {
       if (shadeBegin != shadeEnd)
         for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light *= p->at(wx, wy);
       lab = 0, dep = h.best * m.kd[i], oid = 0;
-      return m.floorTexture(wx, wy, m.fw[i]) * light;
+      return m.floorTexture<T>(wx, wy, m.fw[i]) * light;
     }
     if (h.prim < 0) {  // nothing: a dim background
       const float t = std::clamp(static_cast<float>(v) / m.H * 2.f, 0.f, 1.f);
@@ -409,6 +413,9 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
   return f;
 }
 
+// One tile; without objects in its list a pixel is floor or background and
+// needs no ray.
+template <FloorTexture T, bool kObjects>
 void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, const std::vector<std::uint16_t>& list,
                 RenderOutput& out) {
   const int W = m.W;
@@ -428,9 +435,17 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
     std::uint16_t* oid = out.objectId[v];
     for (int u = tx * kTile; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
-      const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
-      const Hit h = trace(r, m.hF[i], ids, nIds, lp);
-      const cv::Vec3f c = shader.shade(r, h, i, v, lab[u], dep[u], oid[u]);
+      cv::Vec3f c;
+      if constexpr (kObjects) {
+        const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
+        const Hit h = trace(r, m.hF[i], ids, nIds, lp);
+        c = shader.shade<T>(r, h, i, v, lab[u], dep[u], oid[u]);
+      } else {
+        const Ray r{};
+        Hit h;
+        h.best = m.hF[i];
+        c = shader.shade<T>(r, h, i, v, lab[u], dep[u], oid[u]);
+      }
       const std::int8_t* nz = rowNoise + 3 * u;
       const float vg = m.vig[i] * 255.f;
       cv::Vec3b& px = img[u];
@@ -441,16 +456,8 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
   }
 }
 
-}  // namespace
-
-void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t noiseSeed,
-                      const std::vector<MoverPose>& movers) const {
-  const Impl& m = *impl_;
-  out.image.create(m.H, m.W);
-  out.label.create(m.H, m.W);
-  out.depth_m.create(m.H, m.W);
-  out.objectId.create(m.H, m.W);
-  const FrameCtx f = frameContext(m, robotPose, noiseSeed, movers);
+template <FloorTexture T>
+void renderTiles(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) {
   std::vector<std::uint16_t> all(f.lp.size()), groupList, list;
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<std::uint16_t>(k);
   groupList.reserve(all.size());
@@ -464,9 +471,29 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
       for (int ty = gy * kGroup; ty < ty1; ++ty)
         for (int tx = gx * kGroup; tx < tx1; ++tx) {
           cullCone(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.spheres, groupList, list);
-          renderTile(m, f, tx, ty, list, out);
+          if (list.empty()) renderTile<T, false>(m, f, tx, ty, list, out);
+          else renderTile<T, true>(m, f, tx, ty, list, out);
         }
     }
+}
+
+}  // namespace
+
+void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t noiseSeed,
+                      const std::vector<MoverPose>& movers) const {
+  const Impl& m = *impl_;
+  out.image.create(m.H, m.W);
+  out.label.create(m.H, m.W);
+  out.depth_m.create(m.H, m.W);
+  out.objectId.create(m.H, m.W);
+  const FrameCtx f = frameContext(m, robotPose, noiseSeed, movers);
+  switch (m.world.floor.texture) {
+    case FloorTexture::Plain: renderTiles<FloorTexture::Plain>(m, f, out); break;
+    case FloorTexture::Tiles: renderTiles<FloorTexture::Tiles>(m, f, out); break;
+    case FloorTexture::Checker: renderTiles<FloorTexture::Checker>(m, f, out); break;
+    case FloorTexture::Carpet: renderTiles<FloorTexture::Carpet>(m, f, out); break;
+    case FloorTexture::Pattern: renderTiles<FloorTexture::Pattern>(m, f, out); break;
+  }
 }
 
 }  // namespace sightline::sim
