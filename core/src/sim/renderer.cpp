@@ -415,7 +415,7 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
 
 // One tile; without objects in its list a pixel is floor or background and
 // needs no ray.
-template <FloorTexture T, bool kObjects>
+template <FloorTexture T, bool kObjects, bool kTruth>
 void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, const std::vector<std::uint16_t>& list,
                 RenderOutput& out) {
   const int W = m.W;
@@ -430,21 +430,27 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
     const std::int8_t* rowNoise =
         m.noiseTable->data() + (splitmix64(f.seedMix ^ static_cast<std::uint64_t>(v)) % (m.noiseTable->size() - 3 * W));
     cv::Vec3b* img = out.image[v];
-    std::uint8_t* lab = out.label[v];
-    float* dep = out.depth_m[v];
-    std::uint16_t* oid = out.objectId[v];
+    // Without ground truth, its values go to a scratch row.
+    std::uint8_t labRow[kTile];
+    float depRow[kTile];
+    std::uint16_t oidRow[kTile];
+    const int u0 = tx * kTile;
+    std::uint8_t* lab = labRow;
+    float* dep = depRow;
+    std::uint16_t* oid = oidRow;
+    if constexpr (kTruth) lab = out.label[v] + u0, dep = out.depth_m[v] + u0, oid = out.objectId[v] + u0;
     for (int u = tx * kTile; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
       cv::Vec3f c;
       if constexpr (kObjects) {
         const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
         const Hit h = trace(r, m.hF[i], ids, nIds, lp);
-        c = shader.shade<T>(r, h, i, v, lab[u], dep[u], oid[u]);
+        c = shader.shade<T>(r, h, i, v, lab[u - u0], dep[u - u0], oid[u - u0]);
       } else {
         const Ray r{};
         Hit h;
         h.best = m.hF[i];
-        c = shader.shade<T>(r, h, i, v, lab[u], dep[u], oid[u]);
+        c = shader.shade<T>(r, h, i, v, lab[u - u0], dep[u - u0], oid[u - u0]);
       }
       const std::int8_t* nz = rowNoise + 3 * u;
       const float vg = m.vig[i] * 255.f;
@@ -456,7 +462,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
   }
 }
 
-template <FloorTexture T>
+template <FloorTexture T, bool kTruth>
 void renderTiles(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) {
   std::vector<std::uint16_t> all(f.lp.size()), groupList, list;
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<std::uint16_t>(k);
@@ -471,10 +477,21 @@ void renderTiles(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) 
       for (int ty = gy * kGroup; ty < ty1; ++ty)
         for (int tx = gx * kGroup; tx < tx1; ++tx) {
           cullCone(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.spheres, groupList, list);
-          if (list.empty()) renderTile<T, false>(m, f, tx, ty, list, out);
-          else renderTile<T, true>(m, f, tx, ty, list, out);
+          if (list.empty()) renderTile<T, false, kTruth>(m, f, tx, ty, list, out);
+          else renderTile<T, true, kTruth>(m, f, tx, ty, list, out);
         }
     }
+}
+
+template <bool kTruth>
+void renderFrame(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) {
+  switch (m.world.floor.texture) {
+    case FloorTexture::Plain: renderTiles<FloorTexture::Plain, kTruth>(m, f, out); break;
+    case FloorTexture::Tiles: renderTiles<FloorTexture::Tiles, kTruth>(m, f, out); break;
+    case FloorTexture::Checker: renderTiles<FloorTexture::Checker, kTruth>(m, f, out); break;
+    case FloorTexture::Carpet: renderTiles<FloorTexture::Carpet, kTruth>(m, f, out); break;
+    case FloorTexture::Pattern: renderTiles<FloorTexture::Pattern, kTruth>(m, f, out); break;
+  }
 }
 
 }  // namespace
@@ -486,14 +503,17 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
   out.label.create(m.H, m.W);
   out.depth_m.create(m.H, m.W);
   out.objectId.create(m.H, m.W);
-  const FrameCtx f = frameContext(m, robotPose, noiseSeed, movers);
-  switch (m.world.floor.texture) {
-    case FloorTexture::Plain: renderTiles<FloorTexture::Plain>(m, f, out); break;
-    case FloorTexture::Tiles: renderTiles<FloorTexture::Tiles>(m, f, out); break;
-    case FloorTexture::Checker: renderTiles<FloorTexture::Checker>(m, f, out); break;
-    case FloorTexture::Carpet: renderTiles<FloorTexture::Carpet>(m, f, out); break;
-    case FloorTexture::Pattern: renderTiles<FloorTexture::Pattern>(m, f, out); break;
-  }
+  renderFrame<true>(m, frameContext(m, robotPose, noiseSeed, movers), out);
+}
+
+void Renderer::renderImage(const Pose2D& robotPose, cv::Mat3b& image, std::uint64_t noiseSeed,
+                           const std::vector<MoverPose>& movers) const {
+  const Impl& m = *impl_;
+  RenderOutput out;
+  out.image = image;  // shares the buffer when it has the right size already
+  out.image.create(m.H, m.W);
+  renderFrame<false>(m, frameContext(m, robotPose, noiseSeed, movers), out);
+  image = out.image;
 }
 
 }  // namespace sightline::sim

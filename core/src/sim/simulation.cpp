@@ -33,11 +33,15 @@ Frame Simulation::renderFrame(RenderOutput* groundTruth) {
   }
   // Rendering reads only immutable state, so it runs outside the lock and
   // physics keeps stepping meanwhile.
-  RenderOutput local;
-  RenderOutput& out = groundTruth ? *groundTruth : local;
-  renderer_.render(pose, out, seed_ * 1000003ull + seq, movers);
   Frame f;
-  f.image = groundTruth ? out.image.clone() : out.image;
+  if (groundTruth) {
+    renderer_.render(pose, *groundTruth, seed_ * 1000003ull + seq, movers);
+    f.image = groundTruth->image.clone();
+  } else {
+    cv::Mat3b image;  // the same pixels as with ground truth, less work
+    renderer_.renderImage(pose, image, seed_ * 1000003ull + seq, movers);
+    f.image = image;
+  }
   f.t_s = t;
   f.seq = seq;
   f.odomPose = odom;

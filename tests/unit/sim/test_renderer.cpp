@@ -225,3 +225,27 @@ TEST(Renderer, everyTexture_rendersWithoutFlatImages) {
     EXPECT_GT(sd[0], 0.5) << floorTextureName(t);  // not flat
   }
 }
+
+// The image-only path (used by the closed loop) must give the very pixels of
+// the full render: with objects, shadows, a textured floor, sensor noise and
+// moving obstacles away from their starting poses.
+TEST(Renderer, renderImage_isBitIdenticalToRenderImage) {
+  for (const char* name : {"corridor", "office", "shadows", "carpet", "walker"}) {
+    const auto s = builtinScenario(name);
+    ASSERT_TRUE(s.has_value()) << name;
+    Renderer r(s->world, s->camera);
+    std::vector<MoverPose> movers = MovingObstacles(s->world).poses();
+    for (auto& p : movers) p.centre.x() += 0.3, p.heading_rad += 0.4;
+    RenderOutput full;
+    r.render(s->start, full, 7, movers);
+    cv::Mat3b image;
+    r.renderImage(s->start, image, 7, movers);
+    ASSERT_EQ(image.size(), full.image.size()) << name;
+    EXPECT_EQ(cv::norm(image, full.image, cv::NORM_INF), 0.0) << name;
+    // A different seed changes the noise, so the comparison above can fail.
+    r.renderImage(s->start, image, 8, movers);
+    if (s->world.noiseSigma > 0) {
+      EXPECT_GT(cv::norm(image, full.image, cv::NORM_INF), 0.0) << name;
+    }
+  }
+}

@@ -29,6 +29,10 @@ class Renderer {
   // starting poses). Thread-safe: render() only reads the renderer.
   void render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t noiseSeed = 0,
               const std::vector<MoverPose>& movers = {}) const;
+  // The same image as render() (bit for bit) without the ground truth, for the
+  // closed loop, which needs only the camera's view.
+  void renderImage(const Pose2D& robotPose, cv::Mat3b& image, std::uint64_t noiseSeed = 0,
+                   const std::vector<MoverPose>& movers = {}) const;
 
   struct Impl;  // render_internal.hpp (public for its helper functions only)
 
