@@ -1,5 +1,6 @@
-// Simulator speed. The renderer must reach 30 frames/s at 640x480 on one core,
-// i.e. at most 33 ms of CPU per frame; single-threaded by construction.
+// Simulator speed, single-threaded by construction. The renderer must reach 30
+// frames/s at 640x480 on one core (33 ms per frame); issue 10's closed loop at
+// 5x real time needs far less (about 3-4 ms per 640x480 frame).
 //   build-*/tests/bench/bench_sim --benchmark_filter=BM_Render640x480
 #include <benchmark/benchmark.h>
 
@@ -37,6 +38,22 @@ const bool registered = [] {
         ->Unit(benchmark::kMillisecond);
   return true;
 }();
+
+// The image alone (what the closed loop renders): the same pixels, no ground truth.
+void BM_RenderImage640x480Corridor(benchmark::State& state) {
+  const Scenario s = *builtinScenario("corridor");
+  Renderer renderer(s.world, s.camera);
+  cv::Mat3b image;
+  std::uint64_t seed = 0;
+  Pose2D pose = s.start;
+  for (auto _ : state) {
+    pose.theta_rad = s.start.theta_rad + 0.05 * static_cast<double>(seed % 5);
+    renderer.renderImage(pose, image, ++seed);
+    benchmark::DoNotOptimize(image.data);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderImage640x480Corridor)->Unit(benchmark::kMillisecond);
 
 void BM_RendererConstruct(benchmark::State& state) {
   const Scenario s = *builtinScenario("corridor");
