@@ -6,7 +6,10 @@
 //  - walls, boxes and cylinders are vertical prisms: the ray's horizontal
 //    projection is intersected in 2-D, then the hit height is checked;
 //  - per 16x16 tile, a bounding cone of its rays culls objects outside the
-//    view, and the tile's furthest floor point culls objects behind the floor;
+//    view, and the tile's furthest floor point culls objects behind the floor
+//    (first per group of 4x4 tiles, with each sphere's terms made once a frame);
+//  - the floor texture is a template parameter (no switch per pixel), and a tile
+//    without objects takes a path with no ray at all;
 //  - floor shadows and contact darkening are baked once into a floor light map
 //    (moving obstacles get small per-frame patches);
 //  - hash-based value noise for textures and sensor noise, floats per pixel,
