@@ -113,6 +113,10 @@ struct TileCone {
   float ax, ay, az, cosH, sinH, maxFloorH;
 };
 
+// Tiles are culled in groups of kGroup x kGroup: a group's cone contains all its
+// tiles' cones, so a group's object list is a superset of each tile's.
+constexpr int kGroup = 4;
+
 // The light's geometry for floor shadows.
 struct LightGeom {
   Eigen::Vector3d dir;      // unit, pointing down
@@ -147,12 +151,19 @@ struct Renderer::Impl {
   // Per pixel, robot frame, horizontal parametrisation P = h * (ux, uy, s) from the camera.
   std::vector<float> ux, uy, s, invS, q, kd, hF, fpx, fpy, fw, vig;
   std::vector<render::TileCone> tiles;
+  int groupsX = 0, groupsY = 0;
+  std::vector<render::TileCone> groups;  // cones containing kGroup x kGroup tiles' cones
   std::vector<Prim> prims;  // the static world
   // Floor light map (ambient with contact darkening + diffuse with soft shadows).
   cv::Mat1f light;
   double lx0 = 0, ly0 = 0, cell = 0.01;
   float flx0 = 0, fly0 = 0, invCell = 100;  // float copies for the per-pixel lookup
   float lightDefault = 1;
+  // The light map's data for the per-pixel lookup (null without a map); the
+  // bounds as floats, as `gx < light.cols - 1` converts them.
+  const float* lightData = nullptr;
+  std::size_t lightStride = 0;
+  float lightMaxGx = 0, lightMaxGy = 0;
   float invScale = 1;  // 1 / floor.scale_m
   cv::Vec3f skyTop, skyBottom;
   const std::vector<std::int8_t>* noiseTable = nullptr;  // fixed Gaussian samples, sd kNoiseTableSigma
@@ -161,6 +172,7 @@ struct Renderer::Impl {
 
   void buildRays();
   void buildTiles(const std::vector<Eigen::Vector3f>& ray3);
+  void buildGroups();
   void buildPrims();
   void buildLightMap();
   // The movers' primitives at their poses for one frame.
@@ -168,6 +180,7 @@ struct Renderer::Impl {
   // Shadow and contact-darkening patches of the movers' primitives (one per mover).
   std::vector<render::ShadePatch> moverShade(const std::vector<Prim>& moverPrims) const;
   float floorLight(float x, float y) const;
+  template <FloorTexture T>
   cv::Vec3f floorTexture(float x, float y, float w) const;
 };
 

@@ -6,7 +6,10 @@
 //  - walls, boxes and cylinders are vertical prisms: the ray's horizontal
 //    projection is intersected in 2-D, then the hit height is checked;
 //  - per 16x16 tile, a bounding cone of its rays culls objects outside the
-//    view, and the tile's furthest floor point culls objects behind the floor;
+//    view, and the tile's furthest floor point culls objects behind the floor
+//    (first per group of 4x4 tiles, with each sphere's terms made once a frame);
+//  - the floor texture is a template parameter (no switch per pixel), and a tile
+//    without objects takes a path with no ray at all;
 //  - floor shadows and contact darkening are baked once into a floor light map
 //    (moving obstacles get small per-frame patches);
 //  - hash-based value noise for textures and sensor noise, floats per pixel,
@@ -26,22 +29,25 @@ namespace sightline::sim {
 
 using namespace render;
 
-float Renderer::Impl::floorLight(float x, float y) const {
-  if (light.empty()) return lightDefault;
+SL_HOT_INLINE float Renderer::Impl::floorLight(float x, float y) const {
+  if (!lightData) return lightDefault;
   const float gx = (x - flx0) * invCell, gy = (y - fly0) * invCell;
-  if (!(gx >= 0 && gy >= 0 && gx < light.cols - 1 && gy < light.rows - 1)) return lightDefault;
+  if (!(gx >= 0 && gy >= 0 && gx < lightMaxGx && gy < lightMaxGy)) return lightDefault;
   const int i = static_cast<int>(gx), j = static_cast<int>(gy);
   const float tx = gx - i, ty = gy - j;
-  const float* r0 = light[j] + i;
-  const float* r1 = light[j + 1] + i;
+  const float* r0 = lightData + static_cast<std::size_t>(j) * lightStride + i;
+  const float* r1 = r0 + lightStride;
   const float top = r0[0] + (r0[1] - r0[0]) * tx, bot = r1[0] + (r1[1] - r1[0]) * tx;
   return top + (bot - top) * ty;
 }
 
-cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
+// The texture kind is a template parameter so that the per-pixel loop carries
+// no switch (render() picks the instance once per frame).
+template <FloorTexture T>
+SL_HOT_INLINE cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
   const Floor& f = world.floor;
   const float sc = static_cast<float>(f.scale_m), isc = invScale;
-  switch (f.texture) {
+  switch (T) {
     case FloorTexture::Plain: {
       // Faint large-scale mottling so that a plain floor is not perfectly uniform.
       const float m = valueNoise(x * 2.0f, y * 2.0f, 11) - 0.5f;
@@ -65,15 +71,15 @@ cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
     }
     case FloorTexture::Carpet:
     case FloorTexture::Pattern: {
-      const float csc = f.texture == FloorTexture::Carpet ? sc : 0.06f;
-      const float icsc = f.texture == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
+      const float csc = T == FloorTexture::Carpet ? sc : 0.06f;
+      const float icsc = T == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
       // Octaves that the pixel footprint averages away are skipped.
       float n = 0;
       if (const float f1 = fade(w, csc); f1 > 0) n += 0.45f * (valueNoise(x * icsc, y * icsc, 1) - 0.5f) * f1;
       if (const float f2 = fade(w, csc * 0.25f); f2 > 0)
         n += 0.30f * (valueNoise(x * 4 * icsc, y * 4 * icsc, 2) - 0.5f) * f2;
       if (const float f3 = fade(w, 1.f / 600.f); f3 > 0) n += 0.55f * (valueNoise(x * 600.f, y * 600.f, 5) - 0.5f) * f3;
-      if (f.texture == FloorTexture::Carpet) return mix(f.colour, f.colour2, std::clamp(0.5f + 1.6f * n, 0.f, 1.f));
+      if (T == FloorTexture::Carpet) return mix(f.colour, f.colour2, std::clamp(0.5f + 1.6f * n, 0.f, 1.f));
       const cv::Vec3f base = f.colour * (1.0f + 0.5f * n);
       // Diamond lattice lines and a dot in each diamond.
       const float a = (x + y) * isc, b = (x - y) * isc, wu = w * isc;
@@ -108,6 +114,15 @@ Renderer::~Renderer() = default;
 
 namespace {
 
+// A primitive's bounding sphere, with what the cone test needs computed once
+// per frame (the same float operations as the per-tile test always did).
+struct CullSphere {
+  float bx, by, bz;
+  bool inside;      // the camera is inside the sphere: never culled
+  float horizGap;   // horizontal distance to the sphere's near side
+  float d, sinB, cosB;
+};
+
 // What one frame needs besides the renderer's fixed tables.
 struct FrameCtx {
   double ct, st, camX, camY;
@@ -116,6 +131,7 @@ struct FrameCtx {
   float toLx, toLy, toLz, amb, dif, gain, noiseScale;
   std::uint64_t seedMix;
   std::vector<LocalPrim> lp;
+  std::vector<CullSphere> spheres;  // lp's bounding spheres
   std::vector<ShadePatch> shade;  // moving obstacles' shadows
 
   void toLocal(double x, double y, float& lx, float& ly) const {
@@ -171,27 +187,37 @@ LocalPrim toLocalPrim(const Prim& p, const FrameCtx& f, double robotTheta) {
   return l;
 }
 
-// The primitives (of the tile's list) whose bounding sphere may meet a ray of the tile.
-void cullTile(const TileCone& tc, const std::vector<LocalPrim>& lp, std::vector<std::uint16_t>& list) {
+CullSphere cullSphere(const LocalPrim& l) {
+  CullSphere c{};
+  c.bx = l.bx, c.by = l.by, c.bz = l.bz;
+  const float d2 = l.bx * l.bx + l.by * l.by + l.bz * l.bz;
+  c.inside = d2 <= l.br * l.br;
+  if (c.inside) return c;
+  c.horizGap = std::sqrt(l.bx * l.bx + l.by * l.by) - l.br;
+  c.d = std::sqrt(d2);
+  c.sinB = l.br / c.d, c.cosB = std::sqrt(1 - c.sinB * c.sinB);
+  return c;
+}
+
+// May the bounding sphere meet a ray of the cone?
+inline bool mayMeet(const TileCone& tc, const CullSphere& c) {
+  if (c.inside) return true;
+  // Beyond the furthest floor point of the tile: every ray has met the floor first.
+  if (c.horizGap > tc.maxFloorH) return false;
+  const float cosA = (tc.ax * c.bx + tc.ay * c.by + tc.az * c.bz) / c.d;
+  // Inside the cone widened by the sphere's angular radius?
+  // cos and sin of (half angle + beta); a negative sine means the sum exceeds 180 deg.
+  const float cosSum = tc.cosH * c.cosB - tc.sinH * c.sinB;
+  const float sinSum = tc.sinH * c.cosB + tc.cosH * c.sinB;
+  return sinSum < 0 || cosA >= cosSum;
+}
+
+// The primitives of `candidates` (in order) whose bounding sphere may meet a ray of the cone.
+void cullCone(const TileCone& tc, const std::vector<CullSphere>& spheres, const std::vector<std::uint16_t>& candidates,
+              std::vector<std::uint16_t>& list) {
   list.clear();
-  for (size_t k = 0; k < lp.size(); ++k) {
-    const LocalPrim& l = lp[k];
-    const float d2 = l.bx * l.bx + l.by * l.by + l.bz * l.bz;
-    if (d2 <= l.br * l.br) {
-      list.push_back(static_cast<std::uint16_t>(k));
-      continue;
-    }
-    // Beyond the furthest floor point of the tile: every ray has met the floor first.
-    if (std::sqrt(l.bx * l.bx + l.by * l.by) - l.br > tc.maxFloorH) continue;
-    const float d = std::sqrt(d2);
-    const float sinB = l.br / d, cosB = std::sqrt(1 - sinB * sinB);
-    const float cosA = (tc.ax * l.bx + tc.ay * l.by + tc.az * l.bz) / d;
-    // Inside the cone widened by the sphere's angular radius?
-    // cos and sin of (half angle + beta); a negative sine means the sum exceeds 180 deg.
-    const float cosSum = tc.cosH * cosB - tc.sinH * sinB;
-    const float sinSum = tc.sinH * cosB + tc.cosH * sinB;
-    if (sinSum < 0 || cosA >= cosSum) list.push_back(static_cast<std::uint16_t>(k));
-  }
+  for (const std::uint16_t k : candidates)
+    if (mayMeet(tc, spheres[k])) list.push_back(k);
 }
 
 struct Ray {
@@ -322,6 +348,7 @@ struct PixelShader {
       : m(impl), lp(c.lp.data()), shadeBegin(c.shade.data()), shadeEnd(c.shade.data() + c.shade.size()),
         f{c.fcamX, c.fcamY, c.fct, c.fst, c.camH, c.toLx, c.toLy, c.toLz, c.amb, c.dif, c.gain} {}
 
+  template <FloorTexture T>
   SL_HOT_INLINE cv::Vec3f shade(const Ray& r, const Hit& h, size_t i, int v, std::uint8_t& lab, float& dep,
                                 std::uint16_t& oid) const {
     if (h.prim < 0 && h.best < kInf) {  // floor
@@ -331,7 +358,7 @@ struct PixelShader {
       if (shadeBegin != shadeEnd)
         for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light *= p->at(wx, wy);
       lab = 0, dep = h.best * m.kd[i], oid = 0;
-      return m.floorTexture(wx, wy, m.fw[i]) * light;
+      return m.floorTexture<T>(wx, wy, m.fw[i]) * light;
     }
     if (h.prim < 0) {  // nothing: a dim background
       const float t = std::clamp(static_cast<float>(v) / m.H * 2.f, 0.f, 1.f);
@@ -370,6 +397,8 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
   f.lp.reserve(m.prims.size() + moving.size());
   for (const Prim& p : m.prims) f.lp.push_back(toLocalPrim(p, f, pose.theta_rad));
   for (const Prim& p : moving) f.lp.push_back(toLocalPrim(p, f, pose.theta_rad));
+  f.spheres.reserve(f.lp.size());
+  for (const LocalPrim& l : f.lp) f.spheres.push_back(cullSphere(l));
   f.shade = m.moverShade(moving);
   // Light direction in the robot frame, pointing toward the light.
   Eigen::Vector3d Ld = m.world.light.direction;
@@ -387,9 +416,11 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
   return f;
 }
 
-void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, std::vector<std::uint16_t>& list,
+// One tile; without objects in its list a pixel is floor or background and
+// needs no ray.
+template <FloorTexture T, bool kObjects, bool kTruth>
+void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, const std::vector<std::uint16_t>& list,
                 RenderOutput& out) {
-  cullTile(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.lp, list);
   const int W = m.W;
   const int u1 = std::min(W, (tx + 1) * kTile), v1 = std::min(m.H, (ty + 1) * kTile);
   const PixelShader shader(m, f);
@@ -402,14 +433,28 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, std:
     const std::int8_t* rowNoise =
         m.noiseTable->data() + (splitmix64(f.seedMix ^ static_cast<std::uint64_t>(v)) % (m.noiseTable->size() - 3 * W));
     cv::Vec3b* img = out.image[v];
-    std::uint8_t* lab = out.label[v];
-    float* dep = out.depth_m[v];
-    std::uint16_t* oid = out.objectId[v];
+    // Without ground truth, its values go to a scratch row.
+    std::uint8_t labRow[kTile];
+    float depRow[kTile];
+    std::uint16_t oidRow[kTile];
+    const int u0 = tx * kTile;
+    std::uint8_t* lab = labRow;
+    float* dep = depRow;
+    std::uint16_t* oid = oidRow;
+    if constexpr (kTruth) lab = out.label[v] + u0, dep = out.depth_m[v] + u0, oid = out.objectId[v] + u0;
     for (int u = tx * kTile; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
-      const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
-      const Hit h = trace(r, m.hF[i], ids, nIds, lp);
-      const cv::Vec3f c = shader.shade(r, h, i, v, lab[u], dep[u], oid[u]);
+      cv::Vec3f c;
+      if constexpr (kObjects) {
+        const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
+        const Hit h = trace(r, m.hF[i], ids, nIds, lp);
+        c = shader.shade<T>(r, h, i, v, lab[u - u0], dep[u - u0], oid[u - u0]);
+      } else {
+        const Ray r{};
+        Hit h;
+        h.best = m.hF[i];
+        c = shader.shade<T>(r, h, i, v, lab[u - u0], dep[u - u0], oid[u - u0]);
+      }
       const std::int8_t* nz = rowNoise + 3 * u;
       const float vg = m.vig[i] * 255.f;
       cv::Vec3b& px = img[u];
@@ -417,6 +462,38 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, std:
       px[1] = static_cast<std::uint8_t>(std::clamp(c[1] * vg + nz[1] * noiseScale + 0.5f, 0.f, 255.f));
       px[2] = static_cast<std::uint8_t>(std::clamp(c[2] * vg + nz[2] * noiseScale + 0.5f, 0.f, 255.f));
     }
+  }
+}
+
+template <FloorTexture T, bool kTruth>
+void renderTiles(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) {
+  std::vector<std::uint16_t> all(f.lp.size()), groupList, list;
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<std::uint16_t>(k);
+  groupList.reserve(all.size());
+  list.reserve(all.size());
+  // Cull by group of tiles, then each tile from its group's list: the same
+  // per-tile lists as culling every tile against all primitives.
+  for (int gy = 0; gy < m.groupsY; ++gy)
+    for (int gx = 0; gx < m.groupsX; ++gx) {
+      cullCone(m.groups[static_cast<size_t>(gy) * m.groupsX + gx], f.spheres, all, groupList);
+      const int tx1 = std::min(m.tilesX, (gx + 1) * kGroup), ty1 = std::min(m.tilesY, (gy + 1) * kGroup);
+      for (int ty = gy * kGroup; ty < ty1; ++ty)
+        for (int tx = gx * kGroup; tx < tx1; ++tx) {
+          cullCone(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.spheres, groupList, list);
+          if (list.empty()) renderTile<T, false, kTruth>(m, f, tx, ty, list, out);
+          else renderTile<T, true, kTruth>(m, f, tx, ty, list, out);
+        }
+    }
+}
+
+template <bool kTruth>
+void renderFrame(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) {
+  switch (m.world.floor.texture) {
+    case FloorTexture::Plain: renderTiles<FloorTexture::Plain, kTruth>(m, f, out); break;
+    case FloorTexture::Tiles: renderTiles<FloorTexture::Tiles, kTruth>(m, f, out); break;
+    case FloorTexture::Checker: renderTiles<FloorTexture::Checker, kTruth>(m, f, out); break;
+    case FloorTexture::Carpet: renderTiles<FloorTexture::Carpet, kTruth>(m, f, out); break;
+    case FloorTexture::Pattern: renderTiles<FloorTexture::Pattern, kTruth>(m, f, out); break;
   }
 }
 
@@ -429,11 +506,17 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
   out.label.create(m.H, m.W);
   out.depth_m.create(m.H, m.W);
   out.objectId.create(m.H, m.W);
-  const FrameCtx f = frameContext(m, robotPose, noiseSeed, movers);
-  std::vector<std::uint16_t> list;
-  list.reserve(f.lp.size());
-  for (int ty = 0; ty < m.tilesY; ++ty)
-    for (int tx = 0; tx < m.tilesX; ++tx) renderTile(m, f, tx, ty, list, out);
+  renderFrame<true>(m, frameContext(m, robotPose, noiseSeed, movers), out);
+}
+
+void Renderer::renderImage(const Pose2D& robotPose, cv::Mat3b& image, std::uint64_t noiseSeed,
+                           const std::vector<MoverPose>& movers) const {
+  const Impl& m = *impl_;
+  RenderOutput out;
+  out.image = image;  // shares the buffer when it has the right size already
+  out.image.create(m.H, m.W);
+  renderFrame<false>(m, frameContext(m, robotPose, noiseSeed, movers), out);
+  image = out.image;
 }
 
 }  // namespace sightline::sim
