@@ -13,6 +13,11 @@
 
 namespace sightline {
 namespace {
+
+// Parameters read here (checked against the table by a test).
+const DoubleParam kContactsMaxRangeM{"contacts.max_range_m"};
+const IntParam kContactsMinRunPx{"contacts.min_run_px"};
+
 constexpr double kDeg = M_PI / 180.0;
 }
 
@@ -109,8 +114,8 @@ RangingResult runRangingExperiment(const std::vector<RangingMethod>& methods, co
       for (int k = 0; k < r.framesPerPosition; ++k) {
         std::vector<FloorContact> contacts;
         if (methods[mi].groundTruth) {
-          contacts = extractContacts(labels[k], pipeline.ground(), methods[mi].params.get("contacts.max_range_m"),
-                                     methods[mi].params.getInt("contacts.min_run_px"));
+          contacts = extractContacts(labels[k], pipeline.ground(), methods[mi].params.get(kContactsMaxRangeM),
+                                     methods[mi].params.get(kContactsMinRunPx));
         } else {
           const FrameResultPtr res = pipeline.process(frames[k], methods[mi].params);
           if (!res) continue;

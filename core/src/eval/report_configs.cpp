@@ -10,6 +10,10 @@
 namespace sightline {
 namespace {
 
+// Parameters read here (checked against the table by a test).
+const DoubleParam kFusionThreshold{"fusion.threshold"};
+
+
 using report_detail::fmt;
 
 // "the defaults" or `k=v, ...` for the values of p that differ from def.
@@ -67,7 +71,7 @@ std::vector<DetectorConfig> reportConfigurations(const ParamTable& table) {
     if (def.getBool(enableKey(d)))
       enabled += (enabled.empty() ? "" : ", ") + d + " w=" + fmt("%g", def.get(weightKey(d)));
   fused.description = "the default parameters: weighted sum (Clarke eq. 8.1) of " + enabled + ", threshold " +
-                      fmt("%g", def.get("fusion.threshold"));
+                      fmt("%g", def.get(kFusionThreshold));
   out.push_back(fused);
   if (table.find("fusion.mode")) {
     DetectorConfig med;

@@ -41,8 +41,10 @@ TEST(SimFrameSource, sharedSimulationIsNotSteppedUnlessAsked) {
   EXPECT_DOUBLE_EQ(simulation->time_s(), 0.0);
 }
 
-TEST(PipelineFrameSource, simSpecPointsToTheSimulatorModule) {
+TEST(PipelineFrameSource, simSpecIsRefusedWithAMessageNamingTheSimulator) {
+  // The pipeline module knows no simulator: "sim:" is resolved above it.
   std::string err;
   EXPECT_FALSE(openFrameSource("sim:corridor", err));
-  EXPECT_NE(err.find("openSimulatorSpec"), std::string::npos) << err;
+  EXPECT_NE(err.find("simulator"), std::string::npos) << err;
+  EXPECT_NE(err.find("sim:corridor"), std::string::npos) << err;
 }

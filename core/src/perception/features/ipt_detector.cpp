@@ -6,6 +6,37 @@
 #include <limits>
 
 namespace sightline::features {
+namespace {
+// Parameters read here (checked against the table by a test).
+const ChoiceParam kIptAboveHorizon{"ipt.above_horizon"};
+const IntParam kIptBandHalfPx{"ipt.band_half_px"};
+const DoubleParam kIptBetaM{"ipt.beta_m"};
+const DoubleParam kIptCannyHigh{"ipt.canny_high"};
+const DoubleParam kIptCannyLow{"ipt.canny_low"};
+const DoubleParam kIptCornerQuality{"ipt.corner_quality"};
+const DoubleParam kIptEpipolarPx{"ipt.epipolar_px"};
+const DoubleParam kIptFbMaxPx{"ipt.fb_max_px"};
+const ChoiceParam kIptFeatures{"ipt.features"};
+const DoubleParam kIptFloorStopFraction{"ipt.floor_stop_fraction"};
+const IntParam kIptFloorStopPx{"ipt.floor_stop_px"};
+const IntParam kIptFloorSupportPx{"ipt.floor_support_px"};
+const IntParam kIptGapRows{"ipt.gap_rows"};
+const IntParam kIptLkLevels{"ipt.lk_levels"};
+const IntParam kIptLkWindowPx{"ipt.lk_window_px"};
+const IntParam kIptMaxAge{"ipt.max_age"};
+const IntParam kIptMaxFeatures{"ipt.max_features"};
+const DoubleParam kIptMaxRangeM{"ipt.max_range_m"};
+const DoubleParam kIptMinBaselineM{"ipt.min_baseline_m"};
+const DoubleParam kIptMinDistancePx{"ipt.min_distance_px"};
+const DoubleParam kIptRansacPx{"ipt.ransac_px"};
+const DoubleParam kIptRatio{"ipt.ratio"};
+const BoolParam kIptRequireEdge{"ipt.require_edge"};
+const DoubleParam kIptTargetBaselineM{"ipt.target_baseline_m"};
+const DoubleParam kIptTrackErrorPx{"ipt.track_error_px"};
+const IntParam kIptWindowHalfHPx{"ipt.window_half_h_px"};
+const IntParam kIptWindowHalfWPx{"ipt.window_half_w_px"};
+}  // namespace
+
 
 std::vector<ParamSpec> IptDetector::params() {
   const std::string g = "Features + IPT (Bonin-Font & Ortiz, seed 004)";
@@ -75,33 +106,33 @@ std::vector<ParamSpec> IptDetector::params() {
 
 ChainParams chainParamsFrom(const ParamValues& v) {
   ChainParams p;
-  p.tracker.method = static_cast<FeatureMethod>(v.getInt("ipt.features"));
-  p.tracker.maxFeatures = v.getInt("ipt.max_features");
-  p.tracker.quality = v.get("ipt.corner_quality");
-  p.tracker.minDistance_px = v.get("ipt.min_distance_px");
-  p.tracker.lkWindow_px = v.getInt("ipt.lk_window_px") | 1;
-  p.tracker.lkLevels = v.getInt("ipt.lk_levels");
-  p.tracker.fbMax_px = v.get("ipt.fb_max_px");
-  p.tracker.ratio = v.get("ipt.ratio");
-  p.ipt.beta_m = v.get("ipt.beta_m");
-  p.ipt.trackError_px = v.get("ipt.track_error_px");
-  p.ipt.maxRange_m = v.get("ipt.max_range_m");
-  p.ipt.epipolar_px = v.get("ipt.epipolar_px");
-  p.ipt.ransac_px = v.get("ipt.ransac_px");
-  p.targetBaseline_m = v.get("ipt.target_baseline_m");
-  p.minBaseline_m = v.get("ipt.min_baseline_m");
-  p.maxAge = std::min(v.getInt("ipt.max_age"), FeatureTracker::kMaxHistory - 1);
-  p.contact.cannyLow = v.get("ipt.canny_low");
-  p.contact.cannyHigh = v.get("ipt.canny_high");
-  p.contact.windowHalfW_px = v.getInt("ipt.window_half_w_px");
-  p.contact.windowHalfH_px = v.getInt("ipt.window_half_h_px");
-  p.contact.gapRows = v.getInt("ipt.gap_rows");
-  p.contact.floorStop_px = v.getInt("ipt.floor_stop_px");
-  p.contact.floorStopFraction = v.get("ipt.floor_stop_fraction");
-  p.contact.bandHalf_px = v.getInt("ipt.band_half_px");
-  p.contact.floorSupport_px = v.getInt("ipt.floor_support_px");
-  p.contact.aboveIsObstacle = v.getInt("ipt.above_horizon") == 0;
-  p.contact.requireEdge = v.getBool("ipt.require_edge");
+  p.tracker.method = static_cast<FeatureMethod>(v.index(kIptFeatures));
+  p.tracker.maxFeatures = v.get(kIptMaxFeatures);
+  p.tracker.quality = v.get(kIptCornerQuality);
+  p.tracker.minDistance_px = v.get(kIptMinDistancePx);
+  p.tracker.lkWindow_px = v.get(kIptLkWindowPx) | 1;
+  p.tracker.lkLevels = v.get(kIptLkLevels);
+  p.tracker.fbMax_px = v.get(kIptFbMaxPx);
+  p.tracker.ratio = v.get(kIptRatio);
+  p.ipt.beta_m = v.get(kIptBetaM);
+  p.ipt.trackError_px = v.get(kIptTrackErrorPx);
+  p.ipt.maxRange_m = v.get(kIptMaxRangeM);
+  p.ipt.epipolar_px = v.get(kIptEpipolarPx);
+  p.ipt.ransac_px = v.get(kIptRansacPx);
+  p.targetBaseline_m = v.get(kIptTargetBaselineM);
+  p.minBaseline_m = v.get(kIptMinBaselineM);
+  p.maxAge = std::min(v.get(kIptMaxAge), FeatureTracker::kMaxHistory - 1);
+  p.contact.cannyLow = v.get(kIptCannyLow);
+  p.contact.cannyHigh = v.get(kIptCannyHigh);
+  p.contact.windowHalfW_px = v.get(kIptWindowHalfWPx);
+  p.contact.windowHalfH_px = v.get(kIptWindowHalfHPx);
+  p.contact.gapRows = v.get(kIptGapRows);
+  p.contact.floorStop_px = v.get(kIptFloorStopPx);
+  p.contact.floorStopFraction = v.get(kIptFloorStopFraction);
+  p.contact.bandHalf_px = v.get(kIptBandHalfPx);
+  p.contact.floorSupport_px = v.get(kIptFloorSupportPx);
+  p.contact.aboveIsObstacle = v.index(kIptAboveHorizon) == 0;
+  p.contact.requireEdge = v.get(kIptRequireEdge);
   return p;
 }
 

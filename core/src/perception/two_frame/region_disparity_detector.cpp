@@ -7,6 +7,23 @@
 #include <opencv2/imgproc.hpp>
 
 namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const IntParam kRegionDisparityCellMinMatches{"region_disparity.cell_min_matches"};
+const IntParam kRegionDisparityCellPx{"region_disparity.cell_px"};
+const DoubleParam kRegionDisparityColourThreshold{"region_disparity.colour_threshold"};
+const DoubleParam kRegionDisparityDisparityThresholdPx{"region_disparity.disparity_threshold_px"};
+const IntParam kRegionDisparityMinMatches{"region_disparity.min_matches"};
+const DoubleParam kRegionDisparityObstacleFraction{"region_disparity.obstacle_fraction"};
+const IntParam kRegionDisparitySamplesPerRegion{"region_disparity.samples_per_region"};
+const IntParam kRegionDisparitySearchPx{"region_disparity.search_px"};
+const ChoiceParam kRegionDisparityStatistic{"region_disparity.statistic"};
+const DoubleParam kRegionDisparityUniqueness{"region_disparity.uniqueness"};
+const DoubleParam kRegionDisparityUniquenessMargin{"region_disparity.uniqueness_margin"};
+const DoubleParam kRegionDisparityUnknownEvidence{"region_disparity.unknown_evidence"};
+const IntParam kRegionDisparityWorkingWidthPx{"region_disparity.working_width_px"};
+}  // namespace
+
 
 using namespace two_frame;
 
@@ -126,18 +143,18 @@ bool RegionDisparityDetector::matchBorderPixel(int u, int v, const cv::Vec2f& di
 void RegionDisparityDetector::classify(const ParamValues& p, int minMatches, double d_px_full) {
   // Seed 002 eq. 4: mean over the region's border pixels of ||x'' - H x'|| vs D.
   const float s = static_cast<float>(pair_.maps().scale());
-  const float unknown = static_cast<float>(p.get("region_disparity.unknown_evidence"));
+  const float unknown = static_cast<float>(p.get(kRegionDisparityUnknownEvidence));
   const auto value = [&](RegionClass c) {
     return c == RegionClass::Obstacle ? 1.0f : c == RegionClass::Floor ? 0.0f : unknown;
   };
   const size_t nreg = static_cast<size_t>(seg_.count);
-  const int cellMin = p.getInt("region_disparity.cell_min_matches");
+  const int cellMin = p.get(kRegionDisparityCellMinMatches);
   // Seed 002 eq. 4 (statistic "mean"): mean border disparity > D. Statistic
   // "fraction" (an extension): at least a share q of the border matches have
   // disparity > D -- an obstacle's border includes its floor contact, where the
   // disparity is zero, and the mean dilutes the rest.
-  const bool useMean = p.getInt("region_disparity.statistic") == 0;
-  const double q = p.get("region_disparity.obstacle_fraction");
+  const bool useMean = p.index(kRegionDisparityStatistic) == 0;
+  const double q = p.get(kRegionDisparityObstacleFraction);
   const auto isObstacle = [&](float mean, int above, int matched) {
     return useMean ? mean > d_px_full : above >= q * matched;
   };
@@ -190,13 +207,13 @@ void RegionDisparityDetector::matchBorders(const ParamValues& p, double scale, i
   // matches with disparity above D.
   const int w = seg_.labels.cols, h = seg_.labels.rows;
   MatchParams mp;
-  mp.search = std::max(1, static_cast<int>(std::lround(p.getInt("region_disparity.search_px") * scale)));
-  mp.uniqueness = static_cast<float>(p.get("region_disparity.uniqueness"));
-  mp.margin = static_cast<float>(p.get("region_disparity.uniqueness_margin"));
+  mp.search = std::max(1, static_cast<int>(std::lround(p.get(kRegionDisparitySearchPx) * scale)));
+  mp.uniqueness = static_cast<float>(p.get(kRegionDisparityUniqueness));
+  mp.margin = static_cast<float>(p.get(kRegionDisparityUniquenessMargin));
   costs_.resize(static_cast<size_t>(mp.search + mp.back + 1));
-  const int samples = p.getInt("region_disparity.samples_per_region");
+  const int samples = p.get(kRegionDisparitySamplesPerRegion);
   const size_t nreg = static_cast<size_t>(seg_.count);
-  setupCells(w, h, p.getInt("region_disparity.cell_px"));
+  setupCells(w, h, p.get(kRegionDisparityCellPx));
   const double cellArea = cellPx_ > 0 ? static_cast<double>(cellPx_) * cellPx_ : static_cast<double>(w) * h;
   step_.resize(nreg);
   for (size_t r = 0; r < nreg; ++r) {
@@ -208,7 +225,7 @@ void RegionDisparityDetector::matchBorders(const ParamValues& p, double scale, i
   matched_.assign(nreg, 0);
   sumDisp_.assign(nreg, 0.0f);
   above_.assign(nreg, 0);
-  const float dWork = static_cast<float>(p.get("region_disparity.disparity_threshold_px") * scale);
+  const float dWork = static_cast<float>(p.get(kRegionDisparityDisparityThresholdPx) * scale);
   for (int v = 2; v < h - 2; ++v) {
     const uchar* b = seg_.border.ptr<uchar>(v);
     const uchar* ok = valid_.ptr<uchar>(v);
@@ -238,7 +255,7 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
   out.diagnostics.clear();
   const cv::Size full = in.frame ? in.frame->image.size() : cv::Size();
   last_ = pair_.prepare(in, PairParams::read(p, "region_disparity"), RefineParams::read(p, "region_disparity"),
-                        workingScale(full.width, p.getInt("region_disparity.working_width_px")), true);
+                        workingScale(full.width, p.get(kRegionDisparityWorkingWidthPx)), true);
   last_.addDiagnostics(out.diagnostics);
   out.map.create(full);
   if (last_.status != PairStatus::Ok) {
@@ -249,7 +266,7 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
     return;
   }
   const double scale = pair_.maps().scale();
-  segmenter_.segment(pair_.currentImage(), p.get("region_disparity.colour_threshold"), seg_);
+  segmenter_.segment(pair_.currentImage(), p.get(kRegionDisparityColourThreshold), seg_);
   const BufferedFrame& ref = pair_.reference(last_);
   cv::warpPerspective(ref.gray, warped_, cv::Mat(last_.H), pair_.currentGray().size(), cv::INTER_LINEAR,
                       cv::BORDER_REPLICATE);
@@ -257,7 +274,7 @@ void RegionDisparityDetector::detect(const DetectorInput& in, Evidence& out) {
 
   int attempts = 0, matches = 0;
   matchBorders(p, scale, attempts, matches);
-  classify(p, p.getInt("region_disparity.min_matches"), p.get("region_disparity.disparity_threshold_px"));
+  classify(p, p.get(kRegionDisparityMinMatches), p.get(kRegionDisparityDisparityThresholdPx));
   const int w = seg_.labels.cols, h = seg_.labels.rows;
   evidenceWork_.create(h, w);
   int nObs = 0, nFloor = 0;

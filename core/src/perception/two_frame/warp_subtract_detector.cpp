@@ -3,6 +3,14 @@
 #include <opencv2/imgproc.hpp>
 
 namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const IntParam kWarpSubtractBlurPx{"warp_subtract.blur_px"};
+const BoolParam kWarpSubtractColour{"warp_subtract.colour"};
+const DoubleParam kWarpSubtractThreshold{"warp_subtract.threshold"};
+const IntParam kWarpSubtractWorkingWidthPx{"warp_subtract.working_width_px"};
+}  // namespace
+
 
 using namespace two_frame;
 
@@ -37,9 +45,9 @@ void WarpSubtractDetector::detect(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
   out.diagnostics.clear();
   const cv::Size full = in.frame ? in.frame->image.size() : cv::Size();
-  const bool colour = p.getBool("warp_subtract.colour");
+  const bool colour = p.get(kWarpSubtractColour);
   last_ = pair_.prepare(in, PairParams::read(p, "warp_subtract"), RefineParams::read(p, "warp_subtract"),
-                        workingScale(full.width, p.getInt("warp_subtract.working_width_px")), colour);
+                        workingScale(full.width, p.get(kWarpSubtractWorkingWidthPx)), colour);
   last_.addDiagnostics(out.diagnostics);
   out.map.create(full);
   if (last_.status != PairStatus::Ok) {
@@ -53,7 +61,7 @@ void WarpSubtractDetector::detect(const DetectorInput& in, Evidence& out) {
   const cv::Size ws = curImg.size();
   // Seed 002 eq. 1: warped(x) = pi'(H^-1 x), H reference -> current.
   cv::warpPerspective(refImg, warped_, cv::Mat(last_.H), ws, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  const int blur = p.getInt("warp_subtract.blur_px") | 1;
+  const int blur = p.get(kWarpSubtractBlurPx) | 1;
   const cv::Mat* a = &curImg;
   if (blur > 1) {
     cv::blur(warped_, warped_, cv::Size(blur, blur));
@@ -69,7 +77,7 @@ void WarpSubtractDetector::detect(const DetectorInput& in, Evidence& out) {
   } else {
     diffMax_ = diff_;
   }
-  const double delta = p.get("warp_subtract.threshold");
+  const double delta = p.get(kWarpSubtractThreshold);
   cv::threshold(diffMax_, binary_, delta - 0.5, 255, cv::THRESH_BINARY);
   pair_.validRegion(in.ground->camera(), last_.H, valid_);
   cv::bitwise_and(binary_, valid_, binary_);
