@@ -33,7 +33,7 @@ sightline_module(pipeline DEPS sightline::perception sightline::mapping sightlin
 # The live session (frame source, worker, link, control loop, optional simulator)
 # sits above pipeline because it builds the simulator; the GUI and `run` use it.
 sightline_module(session  DEPS sightline::pipeline sightline::sim)
-sightline_module(eval     DEPS sightline::pipeline sightline::sim)
+sightline_module(eval     DEPS sightline::pipeline sightline::sim sightline::session)
 # The report's prose (resources/report/*.md.tpl) embedded at build time: no
 # runtime path lookup. Re-configures when a template changes.
 include(${CMAKE_CURRENT_SOURCE_DIR}/embed_report_templates.cmake)

@@ -4,12 +4,11 @@
 // eval/closed_loop.hpp for what each metric means).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <optional>
 
 #include "cli_util.hpp"
 #include "command.hpp"
-#include "sightline/eval/closed_loop.hpp"
-#include "sightline/session/live_session.hpp"
-#include "sightline/sim/simulation.hpp"
+#include "sightline/eval/closed_loop_run.hpp"
 
 namespace sightline::cli {
 namespace {
@@ -56,36 +55,27 @@ int run(int argc, char** argv) {
                          "(its only planner is the force field)"), 2;
     opt.assignments.push_back("planner.kind=" + planner);
   }
-  std::string err;
-  auto session = session::LiveSession::create(opt, err);
-  if (!session) return fail("run", err), 2;
-  if (err = makeDirs(out); !err.empty()) return fail("run", err);
-  const DriveMode mode = *parseMode(modeName);
-  session->control().setMode(mode);
-  const std::string plannerName = hasPlannerKey ? session->params().getChoice("planner.kind") : "force_field";
-  const auto sim = session->simulation();
-  const sim::Scenario& sc = sim->scenario();
-  eval::ClosedLoopRecorder rec(sc.world, sc.robot.radius_m, sim->truePose());
-  const long long ticks = static_cast<long long>(minutes * 60.0 * opt.controlRate_hz + 0.5) + 1;
-  Progress progress("run " + sc.name, ticks);
-  const double t0 = monotonicSeconds();
-  for (long long k = 0; k < ticks; ++k) {
-    const session::StepReport rep = session->stepControlPeriod();
-    rec.record(rep.t_s, sim->truePose(), rep.output.command, sim->inCollision(), toString(mode), plannerName);
-    progress.update(k + 1);
-  }
-  const double wall_s = monotonicSeconds() - t0;
-  progress.finish();
-  for (const auto& [name, write] :
-       {std::pair<const char*, std::function<std::string(const std::string&)>>{
-            "summary.json", [&](const std::string& p) { return rec.writeSummaryJson(p, wall_s); }},
-        {"trajectory.csv", [&](const std::string& p) { return rec.writeTrajectoryCsv(p); }},
-        {"trajectory.png", [&](const std::string& p) { return rec.writeTrajectoryPng(p); }}})
-    if (err = write(out + "/" + name); !err.empty()) return fail("run", err);
-  const eval::ClosedLoopSummary s = rec.summary(wall_s);
+  eval::ClosedLoopRunSpec spec;
+  spec.session = opt;
+  spec.minutes = minutes;
+  spec.mode = *parseMode(modeName);
+  std::optional<Progress> progress;
+  spec.progress = [&](long long done, long long total) {
+    if (!progress) progress.emplace("run " + opt.scenario, total);
+    progress->update(done);
+  };
+  const eval::ClosedLoopRun r = eval::runClosedLoop(spec);
+  if (!r.error.empty()) return fail("run", r.error), 2;
+  if (progress) progress->finish();
+  if (const std::string err = makeDirs(out); !err.empty()) return fail("run", err);
+  if (const std::string err = r.write(out); !err.empty()) return fail("run", err);
+  const eval::ClosedLoopSummary s = r.summary();
   std::fprintf(stderr, "run: %.2f sim min in %.1f s wall (%.1fx real time), %d collisions, %.1f m, coverage %.2f\n",
-               s.sim_minutes, wall_s, wall_s > 0 ? s.sim_minutes * 60 / wall_s : 0.0, s.collisions, s.distance_m,
+               s.sim_minutes, r.wall_s, r.wall_s > 0 ? s.sim_minutes * 60 / r.wall_s : 0.0, s.collisions, s.distance_m,
                s.coverage_fraction);
+  for (const auto& c : s.causes)
+    std::fprintf(stderr, "  collision at %.1f s: %s (%s, in view %s, in map %s)\n", c.t_s, c.cause.c_str(),
+                 c.obstacle.c_str(), c.inView ? "yes" : "no", c.inMap ? "yes" : "no");
   return 0;
 }
 

@@ -61,7 +61,7 @@ TEST(RunCommand, writesSummaryWithExactlyTheDocumentedKeys_csvAndMap) {
   for (const auto& [k, v] : j.items()) keys.insert(k);
   const std::set<std::string> want = {"sim_minutes", "collisions", "first_collision_s", "contact_s", "distance_m",
                                       "mean_speed_mps", "max_speed_mps", "min_clearance_m", "stuck_s",
-                                      "coverage_fraction", "wall_s"};
+                                      "coverage_fraction", "wall_s", "collision_causes"};
   EXPECT_EQ(keys, want);
   EXPECT_NEAR(j["sim_minutes"].get<double>(), 0.05, 1e-9);
   EXPECT_TRUE(j["first_collision_s"].is_null() || j["first_collision_s"].is_number());
@@ -113,6 +113,14 @@ TEST(RunCommand, robotDrivenIntoAWall_registersACollision) {
   EXPECT_GT(j["contact_s"].get<double>(), 0.5);
   EXPECT_GT(j["stuck_s"].get<double>(), 0.5);
   EXPECT_LT(j["min_clearance_m"].get<double>(), 0.005);
+  // Blinded perception: the wall was in view, never in the map.
+  ASSERT_EQ(j["collision_causes"].size(), 1u) << j.dump();
+  const auto& c = j["collision_causes"][0];
+  EXPECT_EQ(c["obstacle"], "wall");
+  EXPECT_TRUE(c["in_view"].get<bool>());
+  EXPECT_FALSE(c["in_map"].get<bool>());
+  EXPECT_EQ(c["cause"], "perception miss");
+  EXPECT_NEAR(c["t_s"].get<double>(), j["first_collision_s"].get<double>(), 1e-9);
   fs::remove_all(d);
 }
 

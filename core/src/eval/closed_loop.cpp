@@ -107,7 +107,7 @@ void ClosedLoopRecorder::record(double t_s, const Pose2D& pose, const Twist& com
   s.commanded = commanded;
   s.mode = mode;
   s.planner = planner;
-  const double clearance = std::max(0.0, footprintClearance_m(world_, pose.x_m, pose.y_m, radius_m_));
+  const double clearance = std::max(0.0, clearanceAt(pose.x_m, pose.y_m));
   minClearance_m_ = std::min(minClearance_m_, clearance);
   s.contact = simCollision || clearance <= cfg_.contact_m;
   if (!samples_.empty()) {
@@ -154,6 +154,7 @@ ClosedLoopSummary ClosedLoopRecorder::summary(double wall_s) const {
   for (size_t i = 0; i < cellVisited_.size(); ++i) visited += (cellVisited_[i] && cellReachable_[i]) ? 1 : 0;
   out.coverage_fraction = reachable_ > 0 ? static_cast<double>(visited) / reachable_ : 0.0;
   out.wall_s = wall_s;
+  out.causes = causes_;
   return out;
 }
 

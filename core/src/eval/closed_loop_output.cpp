@@ -24,6 +24,12 @@ std::string ClosedLoopRecorder::writeSummaryJson(const std::string& path, double
   j["stuck_s"] = s.stuck_s;
   j["coverage_fraction"] = s.coverage_fraction;
   j["wall_s"] = s.wall_s;
+  nlohmann::ordered_json causes = nlohmann::ordered_json::array();
+  for (const CollisionCause& c : s.causes)
+    causes.push_back({{"t_s", c.t_s}, {"x_m", c.robot.x()}, {"y_m", c.robot.y()}, {"obstacle", c.obstacle},
+                      {"hit_x_m", c.hit.x()}, {"hit_y_m", c.hit.y()}, {"in_view", c.inView}, {"in_map", c.inMap},
+                      {"cause", c.cause}});
+  j["collision_causes"] = causes;
   std::ofstream f(path);
   if (!f) return "cannot write '" + path + "'";
   f << j.dump(2) << "\n";

@@ -29,10 +29,15 @@ struct Pipeline::Impl {
   ObstacleSegmenter segmenter;
   LocalMap localMap;  // evidence kept between frames by odometry
   PlannerHost planner;  // the chosen planner and its safety governor (stateful)
+  bool bumped = false, stalled = false;  // the link's contact flags (setRobotContact)
 };
 
 Pipeline::Pipeline(const CameraModel& camera) : impl_(std::make_unique<Impl>()) { setCamera(camera); }
 Pipeline::~Pipeline() = default;
+void Pipeline::setRobotContact(bool bumped, bool stalled) {
+  impl_->bumped = bumped;
+  impl_->stalled = stalled;
+}
 
 void Pipeline::setCamera(const CameraModel& camera) {
   impl_->camera = camera;
@@ -76,7 +81,7 @@ FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, 
   const auto t2 = clock::now();
   r->planner = impl_->planner.step({&r->seg.contacts, &r->seg.intensity, &r->seg.obstacleMask, impl_->ground.get(),
                                      &r->grid, &impl_->localMap,
-                                     RobotState{false, false, std::nullopt, frame.odomPose, frame.t_s}},
+                                     RobotState{impl_->bumped, impl_->stalled, std::nullopt, frame.odomPose, frame.t_s}},
                                     params);
   r->force = r->planner.force;
   r->plannerCommand = r->planner.command;
@@ -176,6 +181,10 @@ void PipelineWorker::setOdometryLookup(std::function<std::optional<Pose2D>(doubl
   std::lock_guard lk(m_);
   odometryLookup_ = std::move(lookup);
 }
+void PipelineWorker::setContactLookup(std::function<std::pair<bool, bool>()> lookup) {
+  std::lock_guard lk(m_);
+  contactLookup_ = std::move(lookup);
+}
 FrameResultPtr PipelineWorker::latest() const {
   std::lock_guard lk(m_);
   return latest_;
@@ -214,6 +223,10 @@ void PipelineWorker::run() {
       }
       snapshot = params_;
       if (!frame->odomPose && odometryLookup_) frame->odomPose = odometryLookup_(frame->t_s);
+      if (contactLookup_) {
+        const auto [bumped, stalled] = contactLookup_();
+        pipeline_->setRobotContact(bumped, stalled);
+      }
     }
     std::string err;
     std::shared_ptr<const FrameResult> result;

@@ -109,8 +109,18 @@ void LiveSession::Impl::advancePhysics(double target_s) {
   physicsNow_s = std::max(physicsNow_s, target_s);
 }
 
+std::pair<bool, bool> LiveSession::Impl::linkContact() const {
+  if (const auto l = control.link()) {
+    const RobotStatus st = l->status();
+    return {st.bumped, st.stalled};
+  }
+  return {false, false};
+}
+
 void LiveSession::Impl::processSteppedFrame() {
   const Frame frame = sim->renderFrame();  // simulated time, odometry pose: what a robot's camera gives
+  const auto [bumped, stalled] = linkContact();
+  pipeline->setRobotContact(bumped, stalled);
   ParamValues snapshot;
   {
     std::lock_guard lk(m);

@@ -148,6 +148,8 @@ std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std:
       if (auto o = self->control.odometryAt(t_s)) return o->pose;
       return std::nullopt;
     });
+    // The link's bump / stall flags reach the planner with each frame (it remembers the contact).
+    s.worker->setContactLookup([self] { return self->linkContact(); });
   }
   if (s.sim) {
     auto link = s.makeSimulatorLink(error);

@@ -92,6 +92,7 @@ struct LiveSession::Impl {
   void monitorLoop();
   void advancePhysics(double target_s);
   void processSteppedFrame();
+  std::pair<bool, bool> linkContact() const;  // the link's (bumped, stalled) flags, for the planner
   void joinConnect() {
     if (connectThread.joinable()) connectThread.join();
   }

@@ -25,6 +25,14 @@
 //                     start cell, inside the world's bounding box; visited = cells
 //                     the robot's centre entered
 //  wall_s             wall-clock seconds the run took
+//  collision_causes   one entry per collision event (classifyCollisions): what was
+//                     hit (nearest ground-truth obstacle point), whether that point
+//                     was in the camera's view from any pose of the last
+//                     view_window_s, whether the robot's map held it then, and the
+//                     cause: "planner" (the map held it and the robot still drove
+//                     into it), "perception miss" (in view, not in the map), "out of
+//                     view" (never in view in the window, not in the map)
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,12 +57,29 @@ struct TrajectorySample {
   std::string mode, planner;
 };
 
+// Why one collision happened (ground truth only, for the evaluation).
+struct CollisionCause {
+  double t_s = 0;
+  Eigen::Vector2d robot{0, 0}, hit{0, 0};  // true robot centre; nearest obstacle point (world)
+  std::string obstacle;                    // "wall", "box", "cylinder", "ball", "mover"
+  bool inView = false, inMap = false;
+  std::string cause;                       // "planner" | "perception miss" | "out of view"
+};
+
+// What the classification asks of the robot's camera and map, in the robot frame.
+struct CollisionProbe {
+  std::function<bool(double x_m, double y_m)> inView;  // a floor point is in the camera's view
+  std::function<bool(double x_m, double y_m)> inMap;   // the current map holds an obstacle there
+  double view_window_s = 3.0;
+};
+
 struct ClosedLoopSummary {
   double sim_minutes = 0;
   int collisions = 0;
   std::optional<double> first_collision_s;
   double contact_s = 0, distance_m = 0, mean_speed_mps = 0, max_speed_mps = 0;
   double min_clearance_m = 0, stuck_s = 0, coverage_fraction = 0, wall_s = 0;
+  std::vector<CollisionCause> causes;
 };
 
 // Ground-truth distance from a disc of `radius_m` at (x, y) to the nearest
@@ -68,6 +93,11 @@ class ClosedLoopRecorder {
   void record(double t_s, const Pose2D& truePose, const Twist& commanded, bool simCollision, const std::string& mode,
               const std::string& planner);
   ClosedLoopSummary summary(double wall_s) const;
+  // Moving obstacles: distance from a world floor point to the nearest one (large if none).
+  // Counted as obstacles for contact, clearance and causes from the next sample on.
+  void setMoverDistance(std::function<double(double x_m, double y_m)> f) { moverDistance_ = std::move(f); }
+  // Classifies every collision event not classified yet (call after each record()).
+  void classifyCollisions(const CollisionProbe& probe);
   const std::vector<TrajectorySample>& samples() const { return samples_; }
   const std::vector<Eigen::Vector2d>& collisionPoints() const { return collisionAt_; }
   int reachableCells() const { return reachable_; }
@@ -81,6 +111,8 @@ class ClosedLoopRecorder {
  private:
   int cellIndex(double x_m, double y_m) const;  // -1 outside the grid
   void floodReachable(const Pose2D& start);
+  double clearanceAt(double x_m, double y_m) const;  // static + movers
+  CollisionCause classify(std::size_t event, const CollisionProbe& probe) const;
   const sim::World& world_;
   double radius_m_;
   ClosedLoopConfig cfg_;
@@ -90,6 +122,8 @@ class ClosedLoopRecorder {
   std::vector<TrajectorySample> samples_;
   std::vector<Eigen::Vector2d> collisionAt_;
   std::vector<double> collisionTimes_;
+  std::vector<CollisionCause> causes_;
+  std::function<double(double, double)> moverDistance_;
   double minClearance_m_ = 1e9, contact_s_ = 0, stuck_s_ = 0, distance_m_ = 0, maxSpeed_ = 0;
   bool inContact_ = false, separated_ = true;
 };

@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "sightline/common/latest_slot.hpp"
 #include "sightline/geometry/ground_model.hpp"
@@ -33,6 +34,8 @@ class Pipeline {
   void reset();
   // The colour detector's starting model (see ObstacleSegmenter::setFloorModel).
   void setFloorModel(const ColourFloorModel& model);
+  // The robot link's bumper / motor-stall flags, given to the planner with the next frames.
+  void setRobotContact(bool bumped, bool stalled);
 
  private:
   struct Impl;
@@ -78,6 +81,8 @@ class PipelineWorker {
   // Odometry for frames whose source does not carry it (cameras, video): the
   // pose at the frame's capture time, e.g. ControlLoop::odometryAt.
   void setOdometryLookup(std::function<std::optional<Pose2D>(double t_s)> lookup);
+  // The link's (bumped, stalled) flags, read before each frame (Pipeline::setRobotContact).
+  void setContactLookup(std::function<std::pair<bool, bool>()> lookup);
   FrameResultPtr latest() const;
   std::uint64_t processedCount() const { return processed_; }
   std::string lastError() const;
@@ -93,6 +98,7 @@ class PipelineWorker {
   std::shared_ptr<const ColourFloorModel> pendingFloorModel_;
   std::function<void(FrameResultPtr)> onResult_;
   std::function<std::optional<Pose2D>(double)> odometryLookup_;
+  std::function<std::pair<bool, bool>()> contactLookup_;
   FrameResultPtr latest_;
   std::string lastError_;
   std::thread thread_;

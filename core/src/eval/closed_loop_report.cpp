@@ -1,0 +1,203 @@
+// The closed-loop report (closed_loop_report.hpp): runs, figures, markdown.
+#include "sightline/eval/closed_loop_report.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <optional>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "sightline/control/planner.hpp"
+#include "sightline/eval/closed_loop_run.hpp"
+#include "sightline/sim/world.hpp"
+
+namespace sightline::eval {
+namespace fs = std::filesystem;
+namespace {
+
+struct Row {
+  std::string planner, scenario, figure;
+  ClosedLoopSummary s;
+};
+
+std::string fixed(double v, int digits) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(digits);
+  o << v;
+  return o.str();
+}
+
+std::string safeName(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return s;
+}
+
+std::string causesText(const ClosedLoopSummary& s) {
+  std::string t;
+  for (const auto& c : s.causes) t += (t.empty() ? "" : "; ") + fixed(c.t_s, 1) + " s " + c.obstacle + ": " + c.cause;
+  return t.empty() ? "-" : t;
+}
+
+// One run; its figure copied to OUT/figures/closed_loop/<name>.png.
+std::string runOne(const ClosedLoopReportSpec& spec, ClosedLoopRunSpec r, const std::string& figName,
+                   const std::string& outDir, Row& row) {
+  r.session.width = spec.width;
+  r.session.height = spec.height;
+  r.session.seed = spec.seed;
+  r.session.simLink = "direct";
+  for (const auto& a : spec.assignments) r.session.assignments.push_back(a);
+  const ClosedLoopRun run = runClosedLoop(r);
+  if (!run.error.empty()) return r.session.scenario + ": " + run.error;
+  const std::string tmp = (fs::temp_directory_path() / ("sightline_cl_" + safeName(figName))).string();
+  std::error_code ec;
+  fs::create_directories(tmp, ec);
+  if (auto e = run.write(tmp); !e.empty()) return e;
+  const fs::path fig = fs::path(outDir) / "figures" / "closed_loop" / (safeName(figName) + ".png");
+  fs::copy_file(fs::path(tmp) / "trajectory.png", fig, fs::copy_options::overwrite_existing, ec);
+  fs::remove_all(tmp, ec);
+  if (ec) return "cannot write '" + fig.string() + "'";
+  row.planner = run.planner;
+  row.scenario = run.scenario->name;
+  row.figure = "figures/closed_loop/" + fig.filename().string();
+  row.s = run.summary();
+  if (spec.log)
+    spec.log(row.planner + " " + row.scenario + ": " + std::to_string(row.s.collisions) + " collisions, " +
+             fixed(row.s.mean_speed_mps, 2) + " m/s, coverage " + fixed(row.s.coverage_fraction, 2));
+  return "";
+}
+
+// A start pose 0.7..1.8 m from a random obstacle, facing it, the footprint clear.
+std::optional<sim::Scenario> assistedScenario(std::uint64_t seed, std::string& err) {
+  auto sc = sim::loadScenario("random:" + std::to_string(seed), err);
+  if (!sc) return std::nullopt;
+  std::vector<Eigen::Vector2d> targets;
+  for (const auto& b : sc->world.boxes) targets.push_back(b.centre);
+  for (const auto& c : sc->world.cylinders) targets.push_back(c.centre);
+  for (const auto& b : sc->world.balls) targets.push_back(b.centre);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int tries = 0; tries < 200 && !targets.empty(); ++tries) {
+    const Eigen::Vector2d t = targets[static_cast<size_t>(u(rng) * targets.size()) % targets.size()];
+    const double a = 2 * M_PI * u(rng), d = 0.7 + 1.1 * u(rng);
+    const Eigen::Vector2d p = t + d * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if (footprintClearance_m(sc->world, p.x(), p.y(), sc->robot.radius_m) < 0.15) continue;
+    sc->start = {p.x(), p.y(), std::atan2(t.y() - p.y(), t.x() - p.x())};
+    sc->name = "assisted:" + std::to_string(seed);
+    return sc;
+  }
+  return sc;  // no obstacle to face: the generator's own start
+}
+
+std::string tableRows(const std::vector<Row>& rows) {
+  std::string t = "| planner | scenario | sim min | collisions | first collision (s) | mean speed (m/s) | coverage | "
+                  "stuck (s) | causes | figure |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows)
+    t += "| " + r.planner + " | " + r.scenario + " | " + fixed(r.s.sim_minutes, 1) + " | " +
+         std::to_string(r.s.collisions) + " | " + (r.s.first_collision_s ? fixed(*r.s.first_collision_s, 1) : "-") +
+         " | " + fixed(r.s.mean_speed_mps, 3) + " | " + fixed(r.s.coverage_fraction, 2) + " | " +
+         fixed(r.s.stuck_s, 1) + " | " + causesText(r.s) + " | [png](" + r.figure + ") |\n";
+  return t;
+}
+
+
+std::string summaryLine(const std::vector<Row>& rows, const char* what) {
+  int clean = 0, collisions = 0;
+  double speed = 0;
+  for (const Row& r : rows) {
+    clean += r.s.collisions == 0;
+    collisions += r.s.collisions;
+    speed += r.s.mean_speed_mps;
+  }
+  return std::to_string(clean) + " of " + std::to_string(rows.size()) + " " + what + " without a collision (" +
+         std::to_string(collisions) + " collisions in all), mean speed " +
+         fixed(rows.empty() ? 0.0 : speed / rows.size(), 3) + " m/s.\n";
+}
+
+std::string writeClosedLoopMarkdown(const ClosedLoopReportSpec& spec, const std::vector<Row>& matrix,
+                                    const std::vector<Row>& random, const std::vector<Row>& assisted,
+                                    const std::string& outDir) {
+  std::ostringstream md;
+  md << "# Closed-loop evaluation\n\n"
+     << "Generated by `sightline-cli run-report`: the whole loop (simulated camera " << spec.width << "x"
+     << spec.height << " -> perception -> planner -> arbiter -> direct link -> simulated robot) headless in "
+     << "simulated time, seed " << spec.seed << ". Scored from the simulator's ground truth "
+     << "(core/include/sightline/eval/closed_loop.hpp defines every metric); a collision is a contact event, "
+     << "classified as *planner* (the map held the obstacle), *perception miss* (in the camera's view in the "
+     << "last 3 s, not in the map) or *out of view*.\n\n"
+     << "**Durations of this edition:** " << fixed(spec.minutes, 2) << " simulated minutes per planner x scenario run, "
+     << spec.randomCount << " random scenarios x " << fixed(spec.randomMinutes, 2) << " min, " << spec.assistedRuns
+     << " assisted runs x " << fixed(spec.assistedSeconds, 0) << " s. Issue 10 asks for 60 min per built-in, "
+     << "50 random x 5 min and 100 assisted runs: `sightline-cli run-report --out docs --minutes 60 "
+     << "--random 50 --random-minutes 5 --assisted 100` (hours of machine time).\n\n"
+     << "## The seeds' closed-loop figures\n\n"
+     << "- Clarke's i-Rat (003 sec. 9): first collision after 7 min 13 s, mean speed 31 mm/s.\n"
+     << "- Bonin-Font & Ortiz (004): four scenes traversed at 40 mm/s.\n"
+     << "- Li et al. (001): waypoint paths with < 5 % position error on a Pioneer 3-DX (not a collision figure; "
+     << "our runs report collisions and coverage instead).\n\n"
+     << "## Planner x scenario\n\n" << summaryLine(matrix, "runs") << "\n" << tableRows(matrix)
+     << "\n## Random clutter (default planner)\n\n" << summaryLine(random, "random scenarios") << "\n"
+     << tableRows(random)
+     << "\n## Assisted mode: an operator holding forward\n\n"
+     << "Each run starts 0.7-1.8 m from a random obstacle of a random:SEED room, facing it; the operator "
+     << "holds 0.3 m/s forward for the whole run in assisted mode.\n\n"
+     << summaryLine(assisted, "assisted runs") << "\n" << tableRows(assisted);
+  const fs::path path = fs::path(outDir) / "closed_loop.md";
+  std::ofstream f(path);
+  if (!(f << md.str())) return "cannot write '" + path.string() + "'";
+  return "";
+}
+
+}  // namespace
+
+std::string writeClosedLoopReport(const ClosedLoopReportSpec& specIn, const std::string& outDir) {
+  ClosedLoopReportSpec spec = specIn;
+  if (spec.planners.empty())
+    for (const auto& p : plannerRegistry()) spec.planners.push_back(p.name);
+  if (spec.scenarios.empty()) spec.scenarios = sim::closedLoopScenarioNames();
+  std::error_code ec;
+  fs::create_directories(fs::path(outDir) / "figures" / "closed_loop", ec);
+  if (ec) return "cannot create '" + outDir + "/figures/closed_loop': " + ec.message();
+  std::vector<Row> matrix, random, assisted;
+  for (const auto& p : spec.planners)
+    for (const auto& sc : spec.scenarios) {
+      ClosedLoopRunSpec r;
+      r.session.scenario = sc;
+      r.session.assignments = {"planner.kind=" + p};
+      r.minutes = spec.minutes;
+      Row row;
+      if (auto e = runOne(spec, r, p + "_" + sc, outDir, row); !e.empty()) return e;
+      matrix.push_back(row);
+    }
+  for (int i = 0; i < spec.randomCount; ++i) {
+    ClosedLoopRunSpec r;
+    r.session.scenario = "random:" + std::to_string(i + 1);
+    r.minutes = spec.randomMinutes;
+    Row row;
+    if (auto e = runOne(spec, r, "random_" + std::to_string(i + 1), outDir, row); !e.empty()) return e;
+    random.push_back(row);
+  }
+  for (int i = 0; i < spec.assistedRuns; ++i) {
+    std::string err;
+    const auto sc = assistedScenario(1000 + static_cast<std::uint64_t>(i), err);
+    if (!sc) return err;
+    const fs::path file = fs::temp_directory_path() / ("sightline_assisted_" + std::to_string(i) + ".json");
+    std::ofstream(file) << sim::scenarioToJson(*sc);
+    ClosedLoopRunSpec r;
+    r.session.scenario = file.string();
+    r.minutes = spec.assistedSeconds / 60.0;
+    r.mode = DriveMode::Assisted;
+    r.operatorInput = [](double) { return Twist{0.3, 0.0}; };  // the operator holds "forward"
+    Row row;
+    const std::string e = runOne(spec, r, "assisted_" + std::to_string(i), outDir, row);
+    fs::remove(file, ec);
+    if (!e.empty()) return e;
+    assisted.push_back(row);
+  }
+  return writeClosedLoopMarkdown(spec, matrix, random, assisted, outDir);
+}
+
+}  // namespace sightline::eval
