@@ -174,3 +174,53 @@ TEST(RunCommand, arcosLink_drivesTheSimulatedRobotThroughTheLoopbackServer) {
   EXPECT_GT(j["distance_m"].get<double>(), 0.2) << j.dump();
   fs::remove_all(d);
 }
+
+// sightline-cli run-report with tiny durations: one planner x two scenarios,
+// one random room, one assisted run; the markdown has a row per run and links
+// figures that exist.
+TEST(RunReportCommand, tinyReport_writesTableRowsAndFigures) {
+  const fs::path d = workDir("report");
+  std::string out;
+  {
+    FILE* p = popen((std::string(SIGHTLINE_CLI) + " run-report --out " + d.string() +
+                     " --planner gap_waypoint --scenario doorways --scenario walker --minutes 0.03 --random 1"
+                     " --random-minutes 0.03 --assisted 1 --assisted-seconds 2 --width 160 --height 120 2>&1")
+                        .c_str(),
+                    "r");
+    ASSERT_NE(p, nullptr);
+    std::array<char, 4096> buf{};
+    while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+    ASSERT_EQ(pclose(p), 0) << out;
+  }
+  const std::string md = slurp(d / "closed_loop.md");
+  for (const char* want : {"| gap_waypoint | doorways |", "| gap_waypoint | walker |", "| random:1 |",
+                           "assisted:1000", "7 min 13 s", "--minutes 60"})
+    EXPECT_NE(md.find(want), std::string::npos) << want << "\n" << md;
+  int figures = 0;
+  for (size_t at = md.find("](figures/"); at != std::string::npos; at = md.find("](figures/", at + 1)) {
+    const size_t end = md.find(')', at);
+    EXPECT_TRUE(fs::exists(d / md.substr(at + 2, end - at - 2))) << md.substr(at, end - at);
+    ++figures;
+  }
+  EXPECT_EQ(figures, 4);  // 2 scenarios + 1 random + 1 assisted
+  fs::remove_all(d);
+}
+
+TEST(RunReportCommand, badArguments_areRefusedWithOneLine) {
+  int rc = 0;
+  std::string out;
+  FILE* p = popen((std::string(SIGHTLINE_CLI) + " run-report --out /tmp/x --minutes -1 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  rc = pclose(p);
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(out.find("--minutes"), std::string::npos) << out;
+  p = popen((std::string(SIGHTLINE_CLI) + " run-report --out " + workDir("bad").string() +
+             " --scenario nowhere --planner force_field --random 0 --assisted 0 --minutes 0.01 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  out.clear();
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  EXPECT_NE(pclose(p), 0);
+  EXPECT_NE(out.find("nowhere"), std::string::npos) << out;
+}

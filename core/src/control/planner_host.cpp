@@ -11,6 +11,9 @@
 #include "sightline/control/planner.hpp"
 
 namespace sightline {
+namespace {
+constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothing to the near-obstacle memory
+}  // namespace
 
 GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
   GovernorSettings g;
@@ -38,6 +41,8 @@ struct PlannerHost::Memory {
     double x, y, t;
   };
   std::map<long long, Entry> points;
+  std::optional<Pose2D> lastPose;  // the previous frame's odometry, for the turn rate
+  double lastT = 0;
   static long long key(double x, double y) {
     const long long i = static_cast<long long>(std::floor(x / 0.02)), j = static_cast<long long>(std::floor(y / 0.02));
     return i * 1000003LL + j;
@@ -76,6 +81,7 @@ PlannerHost::~PlannerHost() = default;
 void PlannerHost::reset() {
   if (planner_) planner_->reset();
   memory_->points.clear();
+  memory_->lastPose.reset();
   heights_->cells.clear();
   rotateDir_ = lastRotateDir_ = 0;
   lastRotateEnd_s_ = -1e9;
@@ -171,10 +177,22 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   world_.build(*in.map, in.localMap, g.mapMinLogOdds, extra, 0.8 * g.robotRadius_m,
                [&](double x, double y) { return flatObstacle(in, g, x, y); });
   if (!pose) return;
+  // Turning fast (stop-and-rotate), a frame's near obstacles are the least
+  // trustworthy (blur on a real camera, temporal cues disturbed by the rotation):
+  // they are not remembered against later frames, else a phantom kept for
+  // memory_s blocks the next heading too and the robot spins on the spot. What
+  // was remembered before the turn stays; the map keeps its own evidence.
+  double turn_radps = 0;
+  if (memory_->lastPose && in.robot.t_s > memory_->lastT)
+    turn_radps = std::abs(std::remainder(pose->theta_rad - memory_->lastPose->theta_rad, 2 * M_PI)) /
+                 (in.robot.t_s - memory_->lastT);
+  memory_->lastPose = *pose;
+  memory_->lastT = in.robot.t_s;
+  const bool trustFrame = turn_radps <= kMemoryMaxTurn_radps;
   const double c = std::cos(pose->theta_rad), s = std::sin(pose->theta_rad);
   auto remember = [&](double x, double y) { memory_->add(pose->x_m + c * x - s * y, pose->y_m + s * x + c * y, in.robot.t_s); };
   const auto& pts = world_.obstaclePoints();
-  for (size_t i = 0; i < world_.mapPointCount(); ++i) {
+  for (size_t i = 0; i < world_.mapPointCount() && trustFrame; ++i) {
     if (pts[i].range_m() >= g.robotRadius_m + g.memoryRange_m) continue;
     // Only what a frame has seen standing up is kept against later frames (see Heights).
     if (g.minHeight_m > 0 && in.obstacleMask) {
