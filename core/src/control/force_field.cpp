@@ -87,7 +87,7 @@ std::vector<ParamSpec> forceFieldParams() {
        "Floor distances are clamped to at least this before I / d^3, so near pixels cannot blow up.", g, {}},
       {"force.intensity_threshold", "Obstacle intensity", "", ParamType::Double, 0.5, 0.01, 1.0, 0.01,
        "Pixels at or above this intensity count for the nearest-obstacle distance.", g, {}},
-      {"force.cruise_speed_mps", "Cruise speed", "m/s", ParamType::Double, 0.4, 0.0, 1.0, 0.01,
+      {"force.cruise_speed_mps", "Cruise speed", "m/s", ParamType::Double, 0.5, 0.0, 1.0, 0.01,
        "Clarke's robot always tries to drive ahead at a fixed speed (the governor slows it near obstacles).", g, {}},
       {"force.map_gain", "Map steering gain", "rad/s per unit", ParamType::Double, 0.002, 0.0, 1.0, 0.001,
        "Turn rate per unit of the lateral force from the local map's obstacle cells (1/d^3 per cell "

@@ -13,6 +13,7 @@
 namespace sightline {
 namespace {
 constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothing to the near-obstacle memory
+constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
 }  // namespace
 
 GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
@@ -162,13 +163,16 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   const bool maskOk = mask && mask->rows == H && mask->cols == in.ground->width();
   for (const FloorContact& c : *in.contacts) {
     if (!c.hit || c.row < H - 3 || !maskOk || c.column < 0 || c.column >= mask->cols) continue;
-    // Tall enough? (the same test as flatObstacle, on the contact's own column)
-    const auto top = in.ground->camera().projectRobot({c.point.x_m, c.point.y_m, g.minHeight_m});
+    // Tall enough? (the test of flatObstacle, on the contact's own column, but
+    // for kBlindExtendHeight_m: extending into the unseen zone is a strong
+    // assumption, and a dark grout line slanting off the bottom edge fills a
+    // column for a couple of centimetres' worth of rows, not for five)
+    const auto top = in.ground->camera().projectRobot({c.point.x_m, c.point.y_m, kBlindExtendHeight_m});
     const int v0 = std::clamp(c.row, 0, H - 1);
     const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
     int hits = 0;
     for (int v = vt; v <= v0; ++v) hits += (*mask)(v, c.column) != 0;
-    if (g.minHeight_m > 0 && hits < 0.7 * (v0 - vt + 1)) continue;
+    if (hits < 0.7 * (v0 - vt + 1)) continue;
     const double b = c.point.bearing_rad();
     for (double r = g.robotRadius_m + g.margin_m + 0.01; r < c.point.range_m(); r += 0.02)
       extra.push_back({r * std::cos(b), r * std::sin(b)});
