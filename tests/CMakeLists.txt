@@ -28,6 +28,10 @@ endforeach()
 if(TARGET test_perception)
   target_link_libraries(test_perception PRIVATE sightline::sim)
 endif()
+# The closed-loop control tests drive the simulated robot (the pipeline itself does not depend on sim).
+if(TARGET test_pipeline)
+  target_link_libraries(test_pipeline PRIVATE sightline::sim)
+endif()
 
 # core must not include Qt (DESIGN.md): a test that fails on any Qt include.
 add_test(NAME core.noQtIncludes

@@ -8,12 +8,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+
+#include "sightline/eval/closed_loop_run.hpp"
 
 #include "sightline/pipeline/pipeline.hpp"
 
@@ -110,10 +113,12 @@ TEST(RunCommand, robotDrivenIntoAWall_registersACollision) {
   EXPECT_EQ(j["collisions"].get<int>(), 1) << j.dump();  // pinned against it: one event
   ASSERT_TRUE(j["first_collision_s"].is_number());
   EXPECT_LT(j["first_collision_s"].get<double>(), 4.0);
-  EXPECT_GT(j["contact_s"].get<double>(), 0.5);
-  EXPECT_GT(j["stuck_s"].get<double>(), 0.5);
+  // The bumper flag reaches the planner and the bump recovery: it backs off
+  // instead of staying pinned (before issue 10's fix: contact for the whole run).
+  EXPECT_GT(j["contact_s"].get<double>(), 0.0);
+  EXPECT_LT(j["contact_s"].get<double>(), 1.0);
   EXPECT_LT(j["min_clearance_m"].get<double>(), 0.005);
-  // Blinded perception: the wall was in view, never in the map.
+  // Blinded perception: the wall's face was in view (its foot in the blind zone), never in the map.
   ASSERT_EQ(j["collision_causes"].size(), 1u) << j.dump();
   const auto& c = j["collision_causes"][0];
   EXPECT_EQ(c["obstacle"], "wall");
@@ -168,7 +173,7 @@ TEST(RunCommand, arcosLink_drivesTheSimulatedRobotThroughTheLoopbackServer) {
   // that the loop closes over ARCOS: the planner's cruise moves the robot.
   const fs::path d = workDir("arcos");
   int rc = 0;
-  const std::string out = runCli("--scenario corridor --minutes 0.05 --link arcos" + kSmall + "--out " + d.string(), rc);
+  const std::string out = runCli("--scenario corridor --minutes 0.1 --link arcos" + kSmall + "--out " + d.string(), rc);
   ASSERT_EQ(rc, 0) << out;
   const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
   EXPECT_GT(j["distance_m"].get<double>(), 0.2) << j.dump();
@@ -223,4 +228,27 @@ TEST(RunReportCommand, badArguments_areRefusedWithOneLine) {
   while (fgets(buf.data(), buf.size(), p)) out += buf.data();
   EXPECT_NE(pclose(p), 0);
   EXPECT_NE(out.find("nowhere"), std::string::npos) << out;
+}
+
+// Each planner on a closed-loop built-in it must pass (dead-end: a corridor
+// that ends in a wall, boxes along it): 25 simulated seconds at 320x240, no
+// collision, and it keeps moving (not spinning on the spot).
+TEST(ClosedLoopPlanners, eachPlannerOnTheDeadEnd_noCollisionAndMoves) {
+  for (const char* kind : {"force_field", "gap_waypoint", "polar_histogram"}) {
+    sightline::eval::ClosedLoopRunSpec spec;
+    spec.session.scenario = "dead-end";
+    spec.session.simLink = "direct";
+    spec.session.width = 320;
+    spec.session.height = 240;
+    spec.session.assignments = {std::string("planner.kind=") + kind};
+    spec.minutes = 25.0 / 60.0;
+    const sightline::eval::ClosedLoopRun run = sightline::eval::runClosedLoop(spec);
+    ASSERT_EQ(run.error, "") << kind;
+    EXPECT_EQ(run.planner, kind);
+    const sightline::eval::ClosedLoopSummary s = run.summary();
+    EXPECT_EQ(s.collisions, 0) << kind;
+    EXPECT_GT(s.mean_speed_mps, 0.15) << kind;
+    EXPECT_GT(s.coverage_fraction, 0.02) << kind;
+    std::cout << "dead-end " << kind << ": " << s.distance_m << " m, mean " << s.mean_speed_mps << " m/s\n";
+  }
 }

@@ -18,30 +18,32 @@ Eigen::Vector2d nearestOnSegment(const Eigen::Vector2d& p, const Eigen::Vector2d
 }
 
 // Nearest point of the static world to p, with what it belongs to.
-Eigen::Vector2d nearestStatic(const sim::World& w, const Eigen::Vector2d& p, std::string& what, double& dist) {
+Eigen::Vector2d nearestStatic(const sim::World& w, const Eigen::Vector2d& p, std::string& what, double& dist,
+                              double& height) {
   Eigen::Vector2d best = p;
   dist = 1e9;
-  auto take = [&](const Eigen::Vector2d& q, const char* kind) {
+  auto take = [&](const Eigen::Vector2d& q, const char* kind, double h) {
     if (const double d = (q - p).norm(); d < dist) {
       dist = d;
       best = q;
       what = kind;
+      height = h;
     }
   };
-  for (const auto& x : w.walls) take(nearestOnSegment(p, x.a, x.b), "wall");
+  for (const auto& x : w.walls) take(nearestOnSegment(p, x.a, x.b), "wall", x.height_m);
   for (const auto& b : w.boxes) {
     const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
     const Eigen::Vector2d q = p - b.centre;
     const double lx = std::clamp(c * q.x() + s * q.y(), -0.5 * b.sx_m, 0.5 * b.sx_m);
     const double ly = std::clamp(-s * q.x() + c * q.y(), -0.5 * b.sy_m, 0.5 * b.sy_m);
-    take(b.centre + Eigen::Vector2d(c * lx - s * ly, s * lx + c * ly), "box");
+    take(b.centre + Eigen::Vector2d(c * lx - s * ly, s * lx + c * ly), "box", b.sz_m);
   }
   auto onCircle = [&](const Eigen::Vector2d& centre, double r) {
     const Eigen::Vector2d d = p - centre;
     return d.norm() > 1e-9 ? Eigen::Vector2d(centre + r * d.normalized()) : centre;
   };
-  for (const auto& c : w.cylinders) take(onCircle(c.centre, c.radius_m), "cylinder");
-  for (const auto& b : w.balls) take(onCircle(b.centre, b.radius_m), "ball");
+  for (const auto& c : w.cylinders) take(onCircle(c.centre, c.radius_m), "cylinder", c.height_m);
+  for (const auto& b : w.balls) take(onCircle(b.centre, b.radius_m), "ball", 2 * b.radius_m);
   return best;
 }
 
@@ -63,8 +65,8 @@ CollisionCause ClosedLoopRecorder::classify(std::size_t event, const CollisionPr
   CollisionCause c;
   c.t_s = collisionTimes_[event];
   c.robot = collisionAt_[event];
-  double dist = 0;
-  c.hit = nearestStatic(world_, c.robot, c.obstacle, dist);
+  double dist = 0, height = 0.05;
+  c.hit = nearestStatic(world_, c.robot, c.obstacle, dist, height);
   if (moverDistance_ && moverDistance_(c.robot.x(), c.robot.y()) < dist) {
     // A mover is nearer: the hit point is on the robot's rim towards it (its shape is not known here).
     c.obstacle = "mover";
@@ -75,17 +77,18 @@ CollisionCause ClosedLoopRecorder::classify(std::size_t event, const CollisionPr
         break;
       }
     c.hit = c.robot + radius_m_ * Eigen::Vector2d(std::cos(at.theta_rad), std::sin(at.theta_rad));
+    height = 0.1;  // whatever its shape, something of a leg's or a ball's height
   }
-  // In view from any pose of the window before the event (a point on the obstacle
-  // a little inside its contact with the floor stands for it).
+  // In view from any pose of the window before the event: the hit point at the
+  // floor or up the obstacle's face (a wall whose foot is in the blind zone
+  // below the image still shows its face).
   for (auto it = samples_.rbegin(); it != samples_.rend() && probe.inView; ++it) {
     if (it->t_s > c.t_s + 1e-9) continue;
     if (it->t_s < c.t_s - probe.view_window_s) break;
     const Eigen::Vector2d r = toRobot(it->pose, c.hit);
-    if (probe.inView(r.x(), r.y())) {
-      c.inView = true;
-      break;
-    }
+    for (double z : {0.0, 0.25 * height, 0.5 * height, height})
+      if (probe.inView(r.x(), r.y(), z)) c.inView = true;
+    if (c.inView) break;
   }
   if (probe.inMap && !samples_.empty()) {
     const Eigen::Vector2d r = toRobot(samples_.back().pose, c.hit);

@@ -78,13 +78,28 @@ std::optional<sim::Scenario> assistedScenario(std::uint64_t seed, std::string& e
   for (const auto& b : sc->world.boxes) targets.push_back(b.centre);
   for (const auto& c : sc->world.cylinders) targets.push_back(c.centre);
   for (const auto& b : sc->world.balls) targets.push_back(b.centre);
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const auto& w : sc->world.walls) {
+    lo = lo.cwiseMin(w.a.cwiseMin(w.b));
+    hi = hi.cwiseMax(w.a.cwiseMax(w.b));
+  }
+  lo += Eigen::Vector2d(0.3, 0.3);
+  hi -= Eigen::Vector2d(0.3, 0.3);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int tries = 0; tries < 200 && !targets.empty(); ++tries) {
     const Eigen::Vector2d t = targets[static_cast<size_t>(u(rng) * targets.size()) % targets.size()];
     const double a = 2 * M_PI * u(rng), d = 0.7 + 1.1 * u(rng);
     const Eigen::Vector2d p = t + d * Eigen::Vector2d(std::cos(a), std::sin(a));
-    if (footprintClearance_m(sc->world, p.x(), p.y(), sc->robot.radius_m) < 0.15) continue;
+    // Inside the room (the walls' bounding box) and with a free run towards
+    // the target, so that it is the obstacle the operator drives at.
+    if (p.x() < lo.x() || p.y() < lo.y() || p.x() > hi.x() || p.y() > hi.y()) continue;
+    bool clear = true;
+    for (double s = 0; s <= d - 0.45 && clear; s += 0.05) {
+      const Eigen::Vector2d q = p + s * (t - p).normalized();
+      clear = footprintClearance_m(sc->world, q.x(), q.y(), sc->robot.radius_m) >= 0.1;
+    }
+    if (!clear) continue;
     sc->start = {p.x(), p.y(), std::atan2(t.y() - p.y(), t.x() - p.x())};
     sc->name = "assisted:" + std::to_string(seed);
     return sc;

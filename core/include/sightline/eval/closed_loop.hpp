@@ -27,7 +27,8 @@
 //  wall_s             wall-clock seconds the run took
 //  collision_causes   one entry per collision event (classifyCollisions): what was
 //                     hit (nearest ground-truth obstacle point), whether that point
-//                     was in the camera's view from any pose of the last
+//                     (at the floor or up the obstacle's face) was in the
+//                     camera's view from any pose of the last
 //                     view_window_s, whether the robot's map held it then, and the
 //                     cause: "planner" (the map held it and the robot still drove
 //                     into it), "perception miss" (in view, not in the map), "out of
@@ -68,7 +69,7 @@ struct CollisionCause {
 
 // What the classification asks of the robot's camera and map, in the robot frame.
 struct CollisionProbe {
-  std::function<bool(double x_m, double y_m)> inView;  // a floor point is in the camera's view
+  std::function<bool(double x_m, double y_m, double z_m)> inView;  // a point is in the camera's view
   std::function<bool(double x_m, double y_m)> inMap;   // the current map holds an obstacle there
   double view_window_s = 3.0;
 };
