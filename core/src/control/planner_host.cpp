@@ -13,6 +13,7 @@
 namespace sightline {
 namespace {
 constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothing to the near-obstacle memory
+constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
 constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
 }  // namespace
 
@@ -83,6 +84,8 @@ void PlannerHost::reset() {
   if (planner_) planner_->reset();
   memory_->points.clear();
   memory_->lastPose.reset();
+  rotateTurned_rad_ = 0;
+  rotateLastTheta_.reset();
   heights_->cells.clear();
   rotateDir_ = lastRotateDir_ = 0;
   lastRotateEnd_s_ = -1e9;
@@ -257,12 +260,25 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
   out.freerSide = freerSide(world_, radius, want.w_radps);
   const double sStraight = world_.sweep(straight, radius, g.lookahead_m);
   const bool knownStraight = world_.knownFreeFraction(straight, g.robotRadius_m, g.knownAhead_m) >= g.minKnownFraction;
+  if (rotateDir_ != 0 && in.robot.odomPose) {
+    if (rotateLastTheta_)
+      rotateTurned_rad_ += std::abs(std::remainder(in.robot.odomPose->theta_rad - *rotateLastTheta_, 2 * M_PI));
+    rotateLastTheta_ = in.robot.odomPose->theta_rad;
+  }
+  // A full turn without a heading clear by the resume margin: the evidence all
+  // around is contradictory (a floor pattern taken for obstacles, say), and
+  // spinning on will not change it. Explore instead: take the first heading the
+  // footprint can move along at all, slowly (the slow-down law still holds).
+  const bool exhausted = rotateTurned_rad_ > 2 * M_PI;
+  const double resume = exhausted ? g.stopClearance_m + kExploreMargin_m : g.resumeClearance_m;
   if (rotateDir_ != 0) {
     // Committed: keep turning the same way until the way ahead is clear with margin.
-    if (sStraight >= g.resumeClearance_m && knownStraight) {
+    if (sStraight >= resume && knownStraight) {
       lastRotateDir_ = rotateDir_;
       rotateDir_ = 0;
       lastRotateEnd_s_ = t;
+      rotateTurned_rad_ = 0;
+      rotateLastTheta_.reset();
     }
   }
   if (rotateDir_ == 0 && want.v_mps > 0) {
@@ -317,6 +333,8 @@ PlannerOutput PlannerHost::step(const PlannerInput& in, const ParamValues& p) {
     planner_ = info->make();
     kind_ = kind;
     rotateDir_ = 0;
+    rotateTurned_rad_ = 0;
+    rotateLastTheta_.reset();
   }
   out.planner = kind_;
   if (!in.map || !in.contacts || !in.intensity || !in.ground) {

@@ -141,6 +141,8 @@ class PlannerHost {
   int rotateDir_ = 0;              // +1 left, -1 right, 0 not rotating
   int lastRotateDir_ = 0;
   double lastRotateEnd_s_ = -1e9;
+  double rotateTurned_rad_ = 0;           // heading turned in the current stop-and-rotate
+  std::optional<double> rotateLastTheta_;  // odometry heading at the previous frame while rotating
 };
 
 }  // namespace sightline
