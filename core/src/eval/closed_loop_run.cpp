@@ -9,9 +9,9 @@
 namespace sightline::eval {
 namespace {
 
-// The camera sees a robot-frame floor point: it projects inside the image.
-bool inCameraView(const CameraModel& cam, double x_m, double y_m) {
-  const auto p = cam.projectRobot({x_m, y_m, 0.0});
+// The camera sees a robot-frame point: it projects inside the image.
+bool inCameraView(const CameraModel& cam, double x_m, double y_m, double z_m) {
+  const auto p = cam.projectRobot({x_m, y_m, z_m});
   return p && p->x() >= 0 && p->y() >= 0 && p->x() < cam.width && p->y() < cam.height;
 }
 
@@ -72,7 +72,7 @@ ClosedLoopRun runClosedLoop(const ClosedLoopRunSpec& spec) {
     }
     const session::StepReport rep = session->stepControlPeriod();
     run.recorder->record(rep.t_s, sim->truePose(), rep.output.command, sim->inCollision(), mode, run.planner);
-    run.recorder->classifyCollisions({[&cam](double x, double y) { return inCameraView(cam, x, y); },
+    run.recorder->classifyCollisions({[&cam](double x, double y, double z) { return inCameraView(cam, x, y, z); },
                                       [&rep](double x, double y) { return mapHolds(rep.latest, x, y); }});
     if (spec.progress) spec.progress(k + 1, ticks);
   }
