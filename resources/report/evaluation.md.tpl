@@ -149,3 +149,9 @@ Clarke ch. 7: frame difference. It sees only what moves in the image, so it miss
 Reference-area colour histogram (Ulrich & Nourbakhsh): robust to multi-coloured floors (carpet), but it inherits the safe-region assumption (wall-close) and calls shadows obstacle like the colour model.
 @@ detector.li
 Li et al. image processing (seed 001): binarised at a fixed t = 128, so it finds only obstacles on the other side of 128 from the floor within the lower 3/5 of the image, and reports whole boxes; on most of these scenes it reports little or nothing (high obstacle-called-floor).
+@@ detector.warp_subtract
+Seed 002's baseline: the reference frame warped onto the current one by the floor homography from odometry, then subtracted. Needs motion between frames (no pair on single images or a stopped robot: it then says nothing), and fires only where an obstacle's texture changes under the warp — on plain obstacles mostly their edges, as the seed warns.
+@@ detector.region_disparity
+Seed 002: two-scan colour regions (threshold E), each classified by the border disparity of 5x5 block matches after the homography warp (threshold D). Shadows, grout and carpet lie on the floor and are called floor; a plain obstacle whose region merges with the floor (camouflage) or whose floor contact dominates its border is missed. Needs motion between frames.
+@@ detector.ipt
+Seed 004: tracked corner features back-projected onto the floor from both odometry poses; a feature whose two floor points disagree by more than beta = 20 mm is obstacle, and its edge is traced down to the floor contact. Evidence is sparse (only where features are), plain obstacles give few features, and it needs motion between frames.

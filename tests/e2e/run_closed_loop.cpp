@@ -8,12 +8,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+
+#include "sightline/eval/closed_loop_run.hpp"
 
 #include "sightline/pipeline/pipeline.hpp"
 
@@ -61,7 +64,7 @@ TEST(RunCommand, writesSummaryWithExactlyTheDocumentedKeys_csvAndMap) {
   for (const auto& [k, v] : j.items()) keys.insert(k);
   const std::set<std::string> want = {"sim_minutes", "collisions", "first_collision_s", "contact_s", "distance_m",
                                       "mean_speed_mps", "max_speed_mps", "min_clearance_m", "stuck_s",
-                                      "coverage_fraction", "wall_s"};
+                                      "coverage_fraction", "wall_s", "collision_causes"};
   EXPECT_EQ(keys, want);
   EXPECT_NEAR(j["sim_minutes"].get<double>(), 0.05, 1e-9);
   EXPECT_TRUE(j["first_collision_s"].is_null() || j["first_collision_s"].is_number());
@@ -110,9 +113,19 @@ TEST(RunCommand, robotDrivenIntoAWall_registersACollision) {
   EXPECT_EQ(j["collisions"].get<int>(), 1) << j.dump();  // pinned against it: one event
   ASSERT_TRUE(j["first_collision_s"].is_number());
   EXPECT_LT(j["first_collision_s"].get<double>(), 4.0);
-  EXPECT_GT(j["contact_s"].get<double>(), 0.5);
-  EXPECT_GT(j["stuck_s"].get<double>(), 0.5);
+  // The bumper flag reaches the planner and the bump recovery: it backs off
+  // instead of staying pinned (before issue 10's fix: contact for the whole run).
+  EXPECT_GT(j["contact_s"].get<double>(), 0.0);
+  EXPECT_LT(j["contact_s"].get<double>(), 1.0);
   EXPECT_LT(j["min_clearance_m"].get<double>(), 0.005);
+  // Blinded perception: the wall's face was in view (its foot in the blind zone), never in the map.
+  ASSERT_EQ(j["collision_causes"].size(), 1u) << j.dump();
+  const auto& c = j["collision_causes"][0];
+  EXPECT_EQ(c["obstacle"], "wall");
+  EXPECT_TRUE(c["in_view"].get<bool>());
+  EXPECT_FALSE(c["in_map"].get<bool>());
+  EXPECT_EQ(c["cause"], "perception miss");
+  EXPECT_NEAR(c["t_s"].get<double>(), j["first_collision_s"].get<double>(), 1e-9);
   fs::remove_all(d);
 }
 
@@ -160,9 +173,82 @@ TEST(RunCommand, arcosLink_drivesTheSimulatedRobotThroughTheLoopbackServer) {
   // that the loop closes over ARCOS: the planner's cruise moves the robot.
   const fs::path d = workDir("arcos");
   int rc = 0;
-  const std::string out = runCli("--scenario corridor --minutes 0.05 --link arcos" + kSmall + "--out " + d.string(), rc);
+  const std::string out = runCli("--scenario corridor --minutes 0.1 --link arcos" + kSmall + "--out " + d.string(), rc);
   ASSERT_EQ(rc, 0) << out;
   const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
   EXPECT_GT(j["distance_m"].get<double>(), 0.2) << j.dump();
   fs::remove_all(d);
+}
+
+// sightline-cli run-report with tiny durations: one planner x two scenarios,
+// one random room, one assisted run; the markdown has a row per run and links
+// figures that exist.
+TEST(RunReportCommand, tinyReport_writesTableRowsAndFigures) {
+  const fs::path d = workDir("report");
+  std::string out;
+  {
+    FILE* p = popen((std::string(SIGHTLINE_CLI) + " run-report --out " + d.string() +
+                     " --planner gap_waypoint --scenario doorways --scenario walker --minutes 0.03 --random 1"
+                     " --random-minutes 0.03 --assisted 1 --assisted-seconds 2 --width 160 --height 120 2>&1")
+                        .c_str(),
+                    "r");
+    ASSERT_NE(p, nullptr);
+    std::array<char, 4096> buf{};
+    while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+    ASSERT_EQ(pclose(p), 0) << out;
+  }
+  const std::string md = slurp(d / "closed_loop.md");
+  for (const char* want : {"| gap_waypoint | doorways |", "| gap_waypoint | walker |", "| random:1 |",
+                           "assisted:1000", "7 min 13 s", "--minutes 60"})
+    EXPECT_NE(md.find(want), std::string::npos) << want << "\n" << md;
+  int figures = 0;
+  for (size_t at = md.find("](figures/"); at != std::string::npos; at = md.find("](figures/", at + 1)) {
+    const size_t end = md.find(')', at);
+    EXPECT_TRUE(fs::exists(d / md.substr(at + 2, end - at - 2))) << md.substr(at, end - at);
+    ++figures;
+  }
+  EXPECT_EQ(figures, 4);  // 2 scenarios + 1 random + 1 assisted
+  fs::remove_all(d);
+}
+
+TEST(RunReportCommand, badArguments_areRefusedWithOneLine) {
+  int rc = 0;
+  std::string out;
+  FILE* p = popen((std::string(SIGHTLINE_CLI) + " run-report --out /tmp/x --minutes -1 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  rc = pclose(p);
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(out.find("--minutes"), std::string::npos) << out;
+  p = popen((std::string(SIGHTLINE_CLI) + " run-report --out " + workDir("bad").string() +
+             " --scenario nowhere --planner force_field --random 0 --assisted 0 --minutes 0.01 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  out.clear();
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  EXPECT_NE(pclose(p), 0);
+  EXPECT_NE(out.find("nowhere"), std::string::npos) << out;
+}
+
+// Each planner on a closed-loop built-in it must pass (dead-end: a corridor
+// that ends in a wall, boxes along it): 25 simulated seconds at 320x240, no
+// collision, and it keeps moving (not spinning on the spot).
+TEST(ClosedLoopPlanners, eachPlannerOnTheDeadEnd_noCollisionAndMoves) {
+  for (const char* kind : {"force_field", "gap_waypoint", "polar_histogram"}) {
+    sightline::eval::ClosedLoopRunSpec spec;
+    spec.session.scenario = "dead-end";
+    spec.session.simLink = "direct";
+    spec.session.width = 320;
+    spec.session.height = 240;
+    spec.session.assignments = {std::string("planner.kind=") + kind};
+    spec.minutes = 25.0 / 60.0;
+    const sightline::eval::ClosedLoopRun run = sightline::eval::runClosedLoop(spec);
+    ASSERT_EQ(run.error, "") << kind;
+    EXPECT_EQ(run.planner, kind);
+    const sightline::eval::ClosedLoopSummary s = run.summary();
+    EXPECT_EQ(s.collisions, 0) << kind;
+    EXPECT_GT(s.mean_speed_mps, 0.15) << kind;
+    EXPECT_GT(s.coverage_fraction, 0.02) << kind;
+    std::cout << "dead-end " << kind << ": " << s.distance_m << " m, mean " << s.mean_speed_mps << " m/s\n";
+  }
 }

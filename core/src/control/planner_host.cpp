@@ -11,6 +11,11 @@
 #include "sightline/control/planner.hpp"
 
 namespace sightline {
+namespace {
+constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothing to the near-obstacle memory
+constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
+constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
+}  // namespace
 
 GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
   GovernorSettings g;
@@ -38,6 +43,8 @@ struct PlannerHost::Memory {
     double x, y, t;
   };
   std::map<long long, Entry> points;
+  std::optional<Pose2D> lastPose;  // the previous frame's odometry, for the turn rate
+  double lastT = 0;
   static long long key(double x, double y) {
     const long long i = static_cast<long long>(std::floor(x / 0.02)), j = static_cast<long long>(std::floor(y / 0.02));
     return i * 1000003LL + j;
@@ -76,6 +83,9 @@ PlannerHost::~PlannerHost() = default;
 void PlannerHost::reset() {
   if (planner_) planner_->reset();
   memory_->points.clear();
+  memory_->lastPose.reset();
+  rotateTurned_rad_ = 0;
+  rotateLastTheta_.reset();
   heights_->cells.clear();
   rotateDir_ = lastRotateDir_ = 0;
   lastRotateEnd_s_ = -1e9;
@@ -156,13 +166,16 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   const bool maskOk = mask && mask->rows == H && mask->cols == in.ground->width();
   for (const FloorContact& c : *in.contacts) {
     if (!c.hit || c.row < H - 3 || !maskOk || c.column < 0 || c.column >= mask->cols) continue;
-    // Tall enough? (the same test as flatObstacle, on the contact's own column)
-    const auto top = in.ground->camera().projectRobot({c.point.x_m, c.point.y_m, g.minHeight_m});
+    // Tall enough? (the test of flatObstacle, on the contact's own column, but
+    // for kBlindExtendHeight_m: extending into the unseen zone is a strong
+    // assumption, and a dark grout line slanting off the bottom edge fills a
+    // column for a couple of centimetres' worth of rows, not for five)
+    const auto top = in.ground->camera().projectRobot({c.point.x_m, c.point.y_m, kBlindExtendHeight_m});
     const int v0 = std::clamp(c.row, 0, H - 1);
     const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
     int hits = 0;
     for (int v = vt; v <= v0; ++v) hits += (*mask)(v, c.column) != 0;
-    if (g.minHeight_m > 0 && hits < 0.7 * (v0 - vt + 1)) continue;
+    if (hits < 0.7 * (v0 - vt + 1)) continue;
     const double b = c.point.bearing_rad();
     for (double r = g.robotRadius_m + g.margin_m + 0.01; r < c.point.range_m(); r += 0.02)
       extra.push_back({r * std::cos(b), r * std::sin(b)});
@@ -171,10 +184,22 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   world_.build(*in.map, in.localMap, g.mapMinLogOdds, extra, 0.8 * g.robotRadius_m,
                [&](double x, double y) { return flatObstacle(in, g, x, y); });
   if (!pose) return;
+  // Turning fast (stop-and-rotate), a frame's near obstacles are the least
+  // trustworthy (blur on a real camera, temporal cues disturbed by the rotation):
+  // they are not remembered against later frames, else a phantom kept for
+  // memory_s blocks the next heading too and the robot spins on the spot. What
+  // was remembered before the turn stays; the map keeps its own evidence.
+  double turn_radps = 0;
+  if (memory_->lastPose && in.robot.t_s > memory_->lastT)
+    turn_radps = std::abs(std::remainder(pose->theta_rad - memory_->lastPose->theta_rad, 2 * M_PI)) /
+                 (in.robot.t_s - memory_->lastT);
+  memory_->lastPose = *pose;
+  memory_->lastT = in.robot.t_s;
+  const bool trustFrame = turn_radps <= kMemoryMaxTurn_radps;
   const double c = std::cos(pose->theta_rad), s = std::sin(pose->theta_rad);
   auto remember = [&](double x, double y) { memory_->add(pose->x_m + c * x - s * y, pose->y_m + s * x + c * y, in.robot.t_s); };
   const auto& pts = world_.obstaclePoints();
-  for (size_t i = 0; i < world_.mapPointCount(); ++i) {
+  for (size_t i = 0; i < world_.mapPointCount() && trustFrame; ++i) {
     if (pts[i].range_m() >= g.robotRadius_m + g.memoryRange_m) continue;
     // Only what a frame has seen standing up is kept against later frames (see Heights).
     if (g.minHeight_m > 0 && in.obstacleMask) {
@@ -235,12 +260,25 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
   out.freerSide = freerSide(world_, radius, want.w_radps);
   const double sStraight = world_.sweep(straight, radius, g.lookahead_m);
   const bool knownStraight = world_.knownFreeFraction(straight, g.robotRadius_m, g.knownAhead_m) >= g.minKnownFraction;
+  if (rotateDir_ != 0 && in.robot.odomPose) {
+    if (rotateLastTheta_)
+      rotateTurned_rad_ += std::abs(std::remainder(in.robot.odomPose->theta_rad - *rotateLastTheta_, 2 * M_PI));
+    rotateLastTheta_ = in.robot.odomPose->theta_rad;
+  }
+  // A full turn without a heading clear by the resume margin: the evidence all
+  // around is contradictory (a floor pattern taken for obstacles, say), and
+  // spinning on will not change it. Explore instead: take the first heading the
+  // footprint can move along at all, slowly (the slow-down law still holds).
+  const bool exhausted = rotateTurned_rad_ > 2 * M_PI;
+  const double resume = exhausted ? g.stopClearance_m + kExploreMargin_m : g.resumeClearance_m;
   if (rotateDir_ != 0) {
     // Committed: keep turning the same way until the way ahead is clear with margin.
-    if (sStraight >= g.resumeClearance_m && knownStraight) {
+    if (sStraight >= resume && knownStraight) {
       lastRotateDir_ = rotateDir_;
       rotateDir_ = 0;
       lastRotateEnd_s_ = t;
+      rotateTurned_rad_ = 0;
+      rotateLastTheta_.reset();
     }
   }
   if (rotateDir_ == 0 && want.v_mps > 0) {
@@ -295,6 +333,8 @@ PlannerOutput PlannerHost::step(const PlannerInput& in, const ParamValues& p) {
     planner_ = info->make();
     kind_ = kind;
     rotateDir_ = 0;
+    rotateTurned_rad_ = 0;
+    rotateLastTheta_.reset();
   }
   out.planner = kind_;
   if (!in.map || !in.contacts || !in.intensity || !in.ground) {
