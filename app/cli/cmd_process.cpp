@@ -5,6 +5,7 @@
 #include <map>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli_util.hpp"
@@ -41,6 +42,7 @@ int run(int argc, char** argv) {
   CLI::App app{"Detect obstacles in every frame of a folder or video: masks, floor contacts, timings", "process"};
   std::string cameraFile, input, out, floorModelFile, posesFile;
   ParamArgs paramArgs;
+  int threads = 1;
   app.add_option("--camera", cameraFile, "camera file (ROS camera_info YAML with a mount: map)")->required();
   app.add_option("--input", input, "image folder (sorted by name) or video file")->required();
   app.add_option("--out", out, "output folder")->required();
@@ -49,7 +51,12 @@ int run(int argc, char** argv) {
                  "starting colour floor model (from learn-floor); colour.adapt_rate = 0 keeps it fixed");
   app.add_option("--poses", posesFile,
                  "odometry per frame (poses.csv of `render`: frame,t_s,x_m,y_m,theta_rad; matched to frames in order)");
+  app.add_option("--threads", threads,
+                 "OpenCV worker threads (1 = one core, the figure the benchmark gives; 0 = OpenCV's default)")
+      ->check(CLI::Range(0, 256));
   if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
+  // One core by default: reproducible timings, comparable with BM_ProductPath (one thread too).
+  cv::setNumThreads(threads == 0 ? -1 : threads);
   std::string err;
   const auto camera = loadCamera(cameraFile, err);
   if (!camera) return fail("process", err);
@@ -99,6 +106,7 @@ int run(int argc, char** argv) {
   nlohmann::json med = nlohmann::json::object();
   for (const auto& s : stageOrder) med[s] = median(stageMs[s]);
   summary["median_ms"] = med;
+  summary["threads"] = threads;
   summary["params"] = params.toJson()["values"];
   std::ofstream(out + "/summary.json") << summary.dump(2) << "\n";
   std::printf("processed %lld frames into %s (median total %.2f ms/frame)\n", loop.frames, out.c_str(),

@@ -70,12 +70,21 @@ ForceResult ForceField::resultant(const cv::Mat1f& intensity, const GroundModel&
   f.fx = intensity.dot(t.wx);
   f.fy = intensity.dot(t.wy);
   const float thr = static_cast<float>(params.get("force.intensity_threshold"));
-  float nearest = std::numeric_limits<float>::infinity();
+  // Eight independent running minima (min is exact in any order; a NaN range
+  // never wins, as with std::min), so the compiler can keep them in one register.
+  constexpr int kLanes = 8;
+  float lane[kLanes];
+  std::fill_n(lane, kLanes, std::numeric_limits<float>::infinity());
   for (int v = 0; v < intensity.rows; ++v) {
     const float* i = intensity.ptr<float>(v);
     const float* r = t.range.ptr<float>(v);
-    for (int u = 0; u < intensity.cols; ++u) nearest = std::min(nearest, i[u] >= thr ? r[u] : nearest);
+    int u = 0;
+    for (; u + kLanes <= intensity.cols; u += kLanes)
+      for (int k = 0; k < kLanes; ++k) lane[k] = std::min(lane[k], i[u + k] >= thr ? r[u + k] : lane[k]);
+    for (; u < intensity.cols; ++u) lane[0] = std::min(lane[0], i[u] >= thr ? r[u] : lane[0]);
   }
+  float nearest = lane[0];
+  for (int k = 1; k < kLanes; ++k) nearest = std::min(nearest, lane[k]);
   f.nearestObstacle_m = std::isfinite(nearest) ? nearest : 0.0;
   return f;
 }

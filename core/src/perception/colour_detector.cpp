@@ -95,6 +95,16 @@ int singleModelEvidence(const cv::Mat& src8, const ColourFloorModel& model, Colo
   if (nm == 0) fillLut(luts[0], model.mean, model.variance, s);
   for (int j = 0; j < nm; ++j) fillLut(luts[j], active[j]->mean, active[j]->variance, s);
   const int n = std::max(nm, 1);
+  if (n == 1) {  // the default: no inner loop over modes
+    const float(&l)[3][256] = luts[0];
+    for (int v = 0; v < src8.rows; ++v) {
+      const uchar* q = src8.ptr<uchar>(v);
+      float* e = map.ptr<float>(v);
+      for (int u = 0; u < src8.cols; ++u, q += 3)
+        e[u] = detail::ramp(l[0][q[0]] + l[1][q[1]] + l[2][q[2]], ramp.lo, ramp.inv);
+    }
+    return nm;
+  }
   for (int v = 0; v < src8.rows; ++v) {
     const uchar* q = src8.ptr<uchar>(v);
     float* e = map.ptr<float>(v);

@@ -1,6 +1,7 @@
 // Filters of the fused obstacle mask that know what an obstacle looks like on
 // the floor: it stands up (flat-run filter) and has width (narrow-run filter).
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include <opencv2/core.hpp>
@@ -79,6 +80,15 @@ int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector
     uchar* col = t.ptr<uchar>(u);
     int v = H - 1;
     while (v >= stop) {
+      // Free stretches (most of a column) are skipped eight bytes at a time.
+      if (v - 7 >= stop) {
+        std::uint64_t word;
+        std::memcpy(&word, col + v - 7, 8);
+        if (word == 0) {
+          v -= 8;
+          continue;
+        }
+      }
       if (!col[v]) {
         --v;
         continue;
