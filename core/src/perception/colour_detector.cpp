@@ -97,11 +97,15 @@ int singleModelEvidence(const cv::Mat& src8, const ColourFloorModel& model, Colo
   const int n = std::max(nm, 1);
   if (n == 1) {  // the default: no inner loop over modes
     const float(&l)[3][256] = luts[0];
+    const float lo = ramp.lo, inv = ramp.inv;
     for (int v = 0; v < src8.rows; ++v) {
       const uchar* q = src8.ptr<uchar>(v);
       float* e = map.ptr<float>(v);
-      for (int u = 0; u < src8.cols; ++u, q += 3)
-        e[u] = detail::ramp(l[0][q[0]] + l[1][q[1]] + l[2][q[2]], ramp.lo, ramp.inv);
+      if (inv == 0.0f)  // hard step (detail::ramp with inv = 0), the branch out of the loop
+        for (int u = 0; u < src8.cols; ++u, q += 3) e[u] = l[0][q[0]] + l[1][q[1]] + l[2][q[2]] > lo ? 1.0f : 0.0f;
+      else
+        for (int u = 0; u < src8.cols; ++u, q += 3)
+          e[u] = std::clamp((l[0][q[0]] + l[1][q[1]] + l[2][q[2]] - lo) * inv, 0.0f, 1.0f);
     }
     return nm;
   }

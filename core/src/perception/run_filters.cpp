@@ -36,6 +36,14 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx) {
     uchar* row = mask.ptr<uchar>(v);
     int u = 0;
     while (u < mask.cols) {
+      if (u + 8 <= mask.cols) {  // free stretches eight bytes at a time
+        std::uint64_t word;
+        std::memcpy(&word, row + u, 8);
+        if (word == 0) {
+          u += 8;
+          continue;
+        }
+      }
       if (!row[u]) {
         ++u;
         continue;
