@@ -11,14 +11,18 @@
 namespace sightline {
 
 std::vector<int> contactRowsPerColumn(const cv::Mat1b& mask, const GroundModel& ground, int minRun_px) {
-  const int W = mask.cols, H = mask.rows;
-  const std::vector<int>& horizon = ground.horizonRow();
-  minRun_px = std::max(1, minRun_px);
-  std::vector<int> contact(W, -1);
   // Columns become contiguous rows of the transposed mask, so the bottom-up
   // scan of a free column skips eight zero bytes at a time.
   thread_local cv::Mat1b t;
   cv::transpose(mask, t);
+  return contactRowsPerColumnTransposed(t, ground, minRun_px);
+}
+
+std::vector<int> contactRowsPerColumnTransposed(const cv::Mat1b& t, const GroundModel& ground, int minRun_px) {
+  const int W = t.rows, H = t.cols;
+  const std::vector<int>& horizon = ground.horizonRow();
+  minRun_px = std::max(1, minRun_px);
+  std::vector<int> contact(W, -1);
   for (int u = 0; u < W; ++u) {
     const int stop = horizon[u];  // rows below it see the floor
     if (stop >= H) continue;      // the column never sees the floor
@@ -61,11 +65,13 @@ std::vector<FloorContact> extractContacts(const cv::Mat1b& mask, const GroundMod
 }
 
 void extractContacts(const cv::Mat1b& mask, const GroundModel& ground, double maxRange_m, int minRun_px,
-                     std::vector<FloorContact>& contacts) {
+                     std::vector<FloorContact>& contacts, const cv::Mat1b* maskT) {
   contacts.clear();
   if (mask.empty() || mask.cols != ground.width() || mask.rows != ground.height()) return;
   const int W = mask.cols, H = mask.rows;
-  const std::vector<int> rows = contactRowsPerColumn(mask, ground, minRun_px);
+  const bool haveT = maskT && maskT->rows == W && maskT->cols == H;
+  const std::vector<int> rows = haveT ? contactRowsPerColumnTransposed(*maskT, ground, minRun_px)
+                                      : contactRowsPerColumn(mask, ground, minRun_px);
   const std::vector<int>& horizon = ground.horizonRow();
   contacts.reserve(W);
   for (int u = 0; u < W; ++u) {

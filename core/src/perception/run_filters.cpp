@@ -27,8 +27,9 @@ std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
   return t;
 }
 
-int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx) {
+int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT) {
   if (static_cast<int>(minWidthPx.size()) != mask.rows) return 0;
+  if (maskT && (maskT->rows != mask.cols || maskT->cols != mask.rows)) maskT = nullptr;
   int cleared = 0;
   for (int v = 0; v < mask.rows; ++v) {
     const float need = minWidthPx[v];
@@ -53,6 +54,8 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx) {
       // Runs touching the image border may continue outside it: keep them.
       if (start > 0 && u < mask.cols && static_cast<float>(u - start) < need) {
         std::memset(row + start, 0, static_cast<size_t>(u - start));
+        if (maskT)
+          for (int k = start; k < u; ++k) (*maskT)(k, v) = 0;
         cleared += u - start;
       }
     }
@@ -76,11 +79,18 @@ std::vector<float> raisedRowTable(const GroundModel& ground, double height_m) {
 }
 
 int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector<float>& raisedRow) {
-  const int W = mask.cols, H = mask.rows;
-  if (W != ground.width() || H != ground.height() || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
-  const std::vector<int>& horizon = ground.horizonRow();
+  if (mask.cols != ground.width() || mask.rows != ground.height()) return 0;
   thread_local cv::Mat1b t;
   cv::transpose(mask, t);
+  const int cleared = removeFlatRunsTransposed(t, ground, raisedRow);
+  if (cleared) cv::transpose(t, mask);
+  return cleared;
+}
+
+int removeFlatRunsTransposed(cv::Mat1b& t, const GroundModel& ground, const std::vector<float>& raisedRow) {
+  const int W = t.rows, H = t.cols;
+  if (W != ground.width() || H != ground.height() || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
+  const std::vector<int>& horizon = ground.horizonRow();
   int cleared = 0;
   for (int u = 0; u < W; ++u) {
     const int stop = horizon[u];
@@ -113,7 +123,6 @@ int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector
       }
     }
   }
-  if (cleared) cv::transpose(t, mask);
   return cleared;
 }
 

@@ -54,7 +54,8 @@ struct ObstacleSegmenter::Impl {
   cv::Mat bgr;  // converted input when the frame is not BGR
   // Per ground model: where pixels do not see the floor.
   std::uint64_t groundId = 0;
-  cv::Mat1b notFloor, columnDet;
+  cv::Mat1b notFloor, notFloorT, columnDet;
+  cv::Mat1b maskT;  // the cleaned mask transposed: shared by the run filters and the contact scan
   // Per ground model and height / width: the flat- and narrow-run tables.
   std::vector<float> raisedRow, minWidthPx;
   double raisedHeight = -1, minWidth = -1;
@@ -85,6 +86,7 @@ struct ObstacleSegmenter::Impl {
     const bool first = groundId == 0;
     groundId = ground.id();
     cv::bitwise_not(ground.floorVisible(), notFloor);
+    cv::transpose(notFloor, notFloorT);
     raisedHeight = -1;
     minWidth = -1;
     if (first) return;
@@ -226,13 +228,16 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
   const int open = params.getInt("fusion.open_px");
   if (open > 1)
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {open, open}));
+  // One transpose: the flat-run filter works on it (copied back only if it
+  // cleared something), the narrow-run filter keeps it in step, the contact scan reads it.
+  cv::transpose(mask, maskT);
   const double minHeight = params.get("fusion.min_height_m");
   if (minHeight > 0) {
     if (raisedHeight != minHeight) {
       raisedRow = raisedRowTable(ground, minHeight);
       raisedHeight = minHeight;
     }
-    removeFlatRuns(mask, ground, raisedRow);
+    if (removeFlatRunsTransposed(maskT, ground, raisedRow) > 0) cv::transpose(maskT, mask);
   }
   const double width = params.get("fusion.min_width_m");
   if (width > 0) {
@@ -240,9 +245,10 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
       minWidthPx = minWidthTable(ground, width);
       minWidth = width;
     }
-    removeNarrowRuns(mask, minWidthPx);
+    removeNarrowRuns(mask, minWidthPx, &maskT);
   }
   cv::bitwise_or(mask, notFloor, mask);
+  cv::bitwise_or(maskT, notFloorT, maskT);
 }
 
 // Keep this frame for the time derivative (swap: no copy, no allocation).
@@ -286,7 +292,7 @@ void ObstacleSegmenter::process(const Frame& frame, const GroundModel& ground, c
 
   t0 = Clock::now();
   extractContacts(out.obstacleMask, ground, params.get("contacts.max_range_m"), params.getInt("contacts.min_run_px"),
-                  out.contacts);
+                  out.contacts, &m.maskT);
   out.timings_ms.emplace_back("contacts", msSince(t0));
   m.keepAsPrevious(*cur);
 }

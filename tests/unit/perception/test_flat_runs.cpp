@@ -87,3 +87,44 @@ TEST(NarrowRuns, lineTowardHorizonIsCleared_wideObstacleAndBorderRunsKept) {
   const int far = g.horizonRow()[g.width() / 2] + 5;
   EXPECT_LT(need[far], need[v]);
 }
+
+// The segmenter keeps one transposed mask for the flat- and narrow-run filters
+// and the contact scan: each filter must give the same pixels as on the plain
+// mask, and the narrow-run filter must keep the transposed copy in step.
+TEST(RunFilters, transposedMaskGivesTheSameResult) {
+  AnalyticGroundModel g(cam());
+  cv::Mat1b mask(g.height(), g.width());
+  cv::RNG rng(7);
+  rng.fill(mask, cv::RNG::UNIFORM, 0, 2);
+  mask *= 255;
+  // Wide blocks too, so that some runs are long enough to survive the filters.
+  mask(cv::Rect(40, g.height() - 60, 80, 60)).setTo(255);
+  mask(cv::Rect(180, g.horizonRow()[180], 50, 40)).setTo(255);
+  const auto raised = raisedRowTable(g, 0.01);
+  const auto need = minWidthTable(g, 0.02);
+
+  cv::Mat1b plain = mask.clone(), t;
+  cv::transpose(mask, t);
+  const int flatPlain = removeFlatRuns(plain, g, raised);
+  const int flatT = removeFlatRunsTransposed(t, g, raised);
+  EXPECT_GT(flatPlain, 0);
+  EXPECT_EQ(flatT, flatPlain);
+  cv::Mat1b back;
+  cv::transpose(t, back);
+  EXPECT_EQ(cv::countNonZero(back != plain), 0);
+
+  const int narrowPlain = removeNarrowRuns(plain, need);
+  const int narrowT = removeNarrowRuns(back, need, &t);
+  EXPECT_GT(narrowPlain, 0);
+  EXPECT_EQ(narrowT, narrowPlain);
+  cv::Mat1b tt;
+  cv::transpose(back, tt);
+  EXPECT_EQ(cv::countNonZero(tt != t), 0);
+
+  EXPECT_EQ(contactRowsPerColumnTransposed(t, g, 3), contactRowsPerColumn(plain, g, 3));
+  std::vector<FloorContact> a, b;
+  extractContacts(plain, g, 3.0, 3, a);
+  extractContacts(plain, g, 3.0, 3, b, &t);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].row, b[i].row);
+}

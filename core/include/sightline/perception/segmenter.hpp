@@ -53,12 +53,16 @@ const cv::Mat* shownEvidence(const SegmentationResult& r, const std::string& vie
 // the horizon are kept. `raisedRow` caches that row per pixel (see
 // raisedRowTable). Returns the number of pixels cleared.
 int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector<float>& raisedRow);
+// The same on the transposed mask (row u = image column u), which the
+// segmenter keeps for the narrow-run filter and the contact scan.
+int removeFlatRunsTransposed(cv::Mat1b& maskT, const GroundModel& ground, const std::vector<float>& raisedRow);
 // Obstacles have width: per image row, a run of obstacle pixels narrower than
 // an object of `minWidth_m` at that row's floor distance (pixels per metre
 // from `pxPerMetre`, one value per row) is cleared — a grout line running
 // toward the horizon is tall in its column but a few pixels wide. Returns the
 // number of pixels cleared.
-int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx);
+// When `maskT` is given (the transposed mask) it is cleared in step.
+int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT = nullptr);
 // Per row, the horizontal pixel width of `width_m` at the floor distance of the
 // row's centre pixel; 0 where the row does not see the floor.
 std::vector<float> minWidthTable(const GroundModel& ground, double width_m);
@@ -80,11 +84,14 @@ std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const G
 std::vector<FloorContact> extractContacts(const cv::Mat1b& obstacleMask, const GroundModel& ground,
                                           double maxRange_m, int minRun_px);
 // As above, into `out` (its capacity is kept between frames).
+// `maskT`, when given, is the mask already transposed (saves the transpose).
 void extractContacts(const cv::Mat1b& obstacleMask, const GroundModel& ground, double maxRange_m, int minRun_px,
-                     std::vector<FloorContact>& out);
+                     std::vector<FloorContact>& out, const cv::Mat1b* maskT = nullptr);
 // Per column, the row of the lowest obstacle run (>= minRun_px) below the
 // horizon, or -1 if the column is free up to its horizon.
 std::vector<int> contactRowsPerColumn(const cv::Mat1b& obstacleMask, const GroundModel& ground,
                                       int minRun_px);
+// The same from the transposed mask (row u = image column u).
+std::vector<int> contactRowsPerColumnTransposed(const cv::Mat1b& maskT, const GroundModel& ground, int minRun_px);
 
 }  // namespace sightline
