@@ -10,6 +10,12 @@
 
 namespace sightline {
 namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kForceIntensityThreshold{"force.intensity_threshold"};
+const DoubleParam kForceMinDistanceM{"force.min_distance_m"};
+}  // namespace
+
+namespace {
 
 // Per-pixel force weights for one camera: w = -(cos th, sin th) / d^3 divided
 // by the number of floor pixels, and the pixel's floor range (inf where none).
@@ -66,10 +72,10 @@ ForceResult ForceField::resultant(const cv::Mat1f& intensity, const GroundModel&
                                   const ParamValues& params) {
   ForceResult f;
   if (intensity.empty() || intensity.cols != ground.width() || intensity.rows != ground.height()) return f;
-  const ForceTables& t = tablesFor(ground, params.get("force.min_distance_m"));
+  const ForceTables& t = tablesFor(ground, params.get(kForceMinDistanceM));
   f.fx = intensity.dot(t.wx);
   f.fy = intensity.dot(t.wy);
-  const float thr = static_cast<float>(params.get("force.intensity_threshold"));
+  const float thr = static_cast<float>(params.get(kForceIntensityThreshold));
   // Eight independent running minima (min is exact in any order; a NaN range
   // never wins, as with std::min), so the compiler can keep them in one register.
   constexpr int kLanes = 8;

@@ -10,6 +10,15 @@
 
 namespace sightline {
 namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kForceCruiseSpeedMps{"force.cruise_speed_mps"};
+const DoubleParam kForceMapGain{"force.map_gain"};
+const DoubleParam kForceMaxTurnRadps{"force.max_turn_radps"};
+const DoubleParam kForceMinDistanceM{"force.min_distance_m"};
+const DoubleParam kForceSteerGain{"force.steer_gain"};
+}  // namespace
+
+namespace {
 
 constexpr double kMapRange_m = 1.0;
 constexpr int kForceBins = 36;  // 5 deg bins over the front half-plane and beyond, for drawing
@@ -18,7 +27,7 @@ class ForceFieldPlanner final : public Planner {
  public:
   void plan(const PlannerInput&, const NavWorld& world, const ParamValues& p, PlannerOutput& out) override {
     // out.force: Clarke's resultant of this frame's intensity image (the host computes it for every planner).
-    const double minD = p.get("force.min_distance_m");
+    const double minD = p.get(kForceMinDistanceM);
     double mfx = 0, mfy = 0;
     std::vector<double> bins(kForceBins, 0.0);
     for (const FloorPoint& q : world.obstaclePoints()) {
@@ -35,9 +44,9 @@ class ForceFieldPlanner final : public Planner {
     for (int b = 0; b < kForceBins; ++b)
       if (bins[static_cast<size_t>(b)] > 0)
         out.forces.push_back({-M_PI + (b + 0.5) * 2 * M_PI / kForceBins, bins[static_cast<size_t>(b)]});
-    const double maxW = p.get("force.max_turn_radps");
-    const double w = p.get("force.steer_gain") * out.force.fy + p.get("force.map_gain") * mfy;
-    out.desired = {p.get("force.cruise_speed_mps"), std::clamp(w, -maxW, maxW)};
+    const double maxW = p.get(kForceMaxTurnRadps);
+    const double w = p.get(kForceSteerGain) * out.force.fy + p.get(kForceMapGain) * mfy;
+    out.desired = {p.get(kForceCruiseSpeedMps), std::clamp(w, -maxW, maxW)};
     out.heading_rad = out.desired.w_radps * 1.0;  // where the steering points after 1 s
   }
 };

@@ -12,14 +12,28 @@
 
 namespace sightline {
 namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kGapCruiseSpeedMps{"gap.cruise_speed_mps"};
+const DoubleParam kGapDepthM{"gap.depth_m"};
+const DoubleParam kGapDomainM{"gap.domain_m"};
+const DoubleParam kGapHalfWidthM{"gap.half_width_m"};
+const DoubleParam kGapMaxTurnRadps{"gap.max_turn_radps"};
+const DoubleParam kGapWallDistanceM{"gap.wall_distance_m"};
+const DoubleParam kGapWallGain{"gap.wall_gain"};
+const DoubleParam kPlannerMarginM{"planner.margin_m"};
+const DoubleParam kPlannerRobotRadiusM{"planner.robot_radius_m"};
+const DoubleParam kPlannerRotateSpeedRadps{"planner.rotate_speed_radps"};
+}  // namespace
+
+namespace {
 
 class GapWaypointPlanner final : public Planner {
  public:
   void plan(const PlannerInput&, const NavWorld& world, const ParamValues& p, PlannerOutput& out) override {
-    const double dh = 2 * p.get("planner.robot_radius_m") + 2 * p.get("planner.margin_m");  // D_H with margin
-    const double domain = p.get("gap.domain_m");
-    const double cruise = p.get("gap.cruise_speed_mps");
-    const double halfY = p.get("gap.half_width_m");
+    const double dh = 2 * p.get(kPlannerRobotRadiusM) + 2 * p.get(kPlannerMarginM);  // D_H with margin
+    const double domain = p.get(kGapDomainM);
+    const double cruise = p.get(kGapCruiseSpeedMps);
+    const double halfY = p.get(kGapHalfWidthM);
     const auto& pts = world.obstaclePoints();
     // First obstacle: nearest point in the robot's own lane ahead (Li's C_A).
     double xA = domain + 1;
@@ -31,7 +45,7 @@ class GapWaypointPlanner final : public Planner {
     }
     // Lateral profile of everything between the robot and just past the
     // obstacle: free intervals of y are the gaps (D_{C_A W_la}, D_{W_ra C_A}).
-    const double res = 0.02, band = xA + p.get("gap.depth_m");
+    const double res = 0.02, band = xA + p.get(kGapDepthM);
     const int n = static_cast<int>(std::ceil(2 * halfY / res));
     std::vector<char> blocked(static_cast<size_t>(n), 0);
     for (const FloorPoint& q : pts) {
@@ -67,7 +81,7 @@ class GapWaypointPlanner final : public Planner {
       // No gap wider than the robot: turn toward the wider side in place.
       double wl = 0, wr = 0;
       for (const auto& g : out.gaps) (0.5 * (g.leftBearing_rad + g.rightBearing_rad) > 0 ? wl : wr) += g.width_m;
-      out.desired = {0.0, (wl >= wr ? 1.0 : -1.0) * p.get("planner.rotate_speed_radps")};
+      out.desired = {0.0, (wl >= wr ? 1.0 : -1.0) * p.get(kPlannerRotateSpeedRadps)};
       out.state = "no gap";
       return;
     }
@@ -82,7 +96,7 @@ class GapWaypointPlanner final : public Planner {
   // Pure pursuit toward a robot-frame point: curvature 2y / L^2.
   static void steerTo(const FloorPoint& wp, double v, const ParamValues& p, PlannerOutput& out) {
     const double L2 = std::max(0.05, wp.x_m * wp.x_m + wp.y_m * wp.y_m);
-    const double maxW = p.get("gap.max_turn_radps");
+    const double maxW = p.get(kGapMaxTurnRadps);
     const double bearing = wp.bearing_rad();
     // Sharp waypoints: slow down in proportion (cos of the bearing), never backwards.
     const double vv = v * std::max(0.0, std::cos(bearing));
@@ -93,7 +107,7 @@ class GapWaypointPlanner final : public Planner {
   // Li's Situation 4: with nothing ahead, keep d_w from the nearer wall (a
   // line fitted to the map's obstacle cells on that side) and run parallel to it.
   static void wallFollow(const NavWorld& world, const ParamValues& p, double cruise, PlannerOutput& out) {
-    const double dw = p.get("gap.wall_distance_m");
+    const double dw = p.get(kGapWallDistanceM);
     double best = 1e9;
     int side = 0;
     double angle = 0;
@@ -118,8 +132,8 @@ class GapWaypointPlanner final : public Planner {
     }
     // Steer along the wall, toward it when farther than d_w, away when nearer.
     const double heading = angle + side * std::atan(2.0 * (best - dw));
-    const double maxW = p.get("gap.max_turn_radps");
-    out.desired = {cruise, std::clamp(p.get("gap.wall_gain") * heading, -maxW, maxW)};
+    const double maxW = p.get(kGapMaxTurnRadps);
+    out.desired = {cruise, std::clamp(p.get(kGapWallGain) * heading, -maxW, maxW)};
     out.heading_rad = heading;
     out.waypoint = FloorPoint{0.6 * std::cos(heading), 0.6 * std::sin(heading)};
     out.state = side > 0 ? "wall follow (left)" : "wall follow (right)";

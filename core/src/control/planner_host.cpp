@@ -12,6 +12,23 @@
 
 namespace sightline {
 namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kPlannerCommitS{"planner.commit_s"};
+const DoubleParam kPlannerDecelMps2{"planner.decel_mps2"};
+const ChoiceParam kPlannerKind{"planner.kind"};
+const DoubleParam kPlannerMapMinLogodds{"planner.map_min_logodds"};
+const DoubleParam kPlannerMarginM{"planner.margin_m"};
+const DoubleParam kPlannerMemoryS{"planner.memory_s"};
+const DoubleParam kPlannerMinKnownFraction{"planner.min_known_fraction"};
+const DoubleParam kPlannerMinObstacleHeightM{"planner.min_obstacle_height_m"};
+const DoubleParam kPlannerResumeClearanceM{"planner.resume_clearance_m"};
+const DoubleParam kPlannerRobotRadiusM{"planner.robot_radius_m"};
+const DoubleParam kPlannerRotateSpeedRadps{"planner.rotate_speed_radps"};
+const DoubleParam kPlannerSlowClearanceM{"planner.slow_clearance_m"};
+const DoubleParam kPlannerStopClearanceM{"planner.stop_clearance_m"};
+}  // namespace
+
+namespace {
 constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothing to the near-obstacle memory
 constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
 constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
@@ -19,18 +36,18 @@ constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge t
 
 GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
   GovernorSettings g;
-  g.robotRadius_m = p.get("planner.robot_radius_m");
-  g.margin_m = p.get("planner.margin_m");
-  g.stopClearance_m = p.get("planner.stop_clearance_m");
-  g.slowClearance_m = std::max(g.stopClearance_m + 0.01, p.get("planner.slow_clearance_m"));
-  g.resumeClearance_m = std::max(g.stopClearance_m, p.get("planner.resume_clearance_m"));
-  g.rotate_radps = p.get("planner.rotate_speed_radps");
-  g.decel_mps2 = p.get("planner.decel_mps2");
-  g.minKnownFraction = p.get("planner.min_known_fraction");
-  g.mapMinLogOdds = p.get("planner.map_min_logodds");
-  g.memory_s = p.get("planner.memory_s");
-  g.commit_s = p.get("planner.commit_s");
-  g.minHeight_m = p.get("planner.min_obstacle_height_m");
+  g.robotRadius_m = p.get(kPlannerRobotRadiusM);
+  g.margin_m = p.get(kPlannerMarginM);
+  g.stopClearance_m = p.get(kPlannerStopClearanceM);
+  g.slowClearance_m = std::max(g.stopClearance_m + 0.01, p.get(kPlannerSlowClearanceM));
+  g.resumeClearance_m = std::max(g.stopClearance_m, p.get(kPlannerResumeClearanceM));
+  g.rotate_radps = p.get(kPlannerRotateSpeedRadps);
+  g.decel_mps2 = p.get(kPlannerDecelMps2);
+  g.minKnownFraction = p.get(kPlannerMinKnownFraction);
+  g.mapMinLogOdds = p.get(kPlannerMapMinLogodds);
+  g.memory_s = p.get(kPlannerMemoryS);
+  g.commit_s = p.get(kPlannerCommitS);
+  g.minHeight_m = p.get(kPlannerMinObstacleHeightM);
   return g;
 }
 
@@ -326,7 +343,7 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
 
 PlannerOutput PlannerHost::step(const PlannerInput& in, const ParamValues& p) {
   PlannerOutput out;
-  const std::string kind = p.getChoice("planner.kind");
+  const std::string kind = p.get(kPlannerKind);
   if (!planner_ || kind != kind_) {
     const PlannerInfo* info = findPlanner(kind);
     if (!info) info = &plannerRegistry().front();

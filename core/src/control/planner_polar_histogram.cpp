@@ -13,15 +13,28 @@
 
 namespace sightline {
 namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kPlannerMarginM{"planner.margin_m"};
+const DoubleParam kPlannerRobotRadiusM{"planner.robot_radius_m"};
+const DoubleParam kPlannerRotateSpeedRadps{"planner.rotate_speed_radps"};
+const DoubleParam kPolarCruiseSpeedMps{"polar.cruise_speed_mps"};
+const DoubleParam kPolarMaxCount{"polar.max_count"};
+const DoubleParam kPolarMaxTurnRadps{"polar.max_turn_radps"};
+const DoubleParam kPolarRadiusM{"polar.radius_m"};
+const DoubleParam kPolarSectorDeg{"polar.sector_deg"};
+const DoubleParam kPolarSteerGain{"polar.steer_gain"};
+}  // namespace
+
+namespace {
 
 class PolarHistogramPlanner final : public Planner {
  public:
   void reset() override { lastTarget_rad_ = 0; }
 
   void plan(const PlannerInput&, const NavWorld& world, const ParamValues& p, PlannerOutput& out) override {
-    const double roi = p.get("polar.radius_m");
-    const double width = p.get("polar.sector_deg") * M_PI / 180.0;
-    const double radius = p.get("planner.robot_radius_m") + p.get("planner.margin_m");
+    const double roi = p.get(kPolarRadiusM);
+    const double width = p.get(kPolarSectorDeg) * M_PI / 180.0;
+    const double radius = p.get(kPlannerRobotRadiusM) + p.get(kPlannerMarginM);
     const int n = std::max(3, static_cast<int>(std::round(M_PI / width)));
     const double w = M_PI / n;
     out.sectors.assign(static_cast<size_t>(n), {});
@@ -45,7 +58,7 @@ class PolarHistogramPlanner final : public Planner {
         s.range_m = std::min(s.range_m, r);
       }
     }
-    const double minCount = p.get("polar.max_count");
+    const double minCount = p.get(kPolarMaxCount);
     const double knownLen = std::min(roi, 0.8);
     for (auto& s : out.sectors) {
       const double c = 0.5 * (s.from_rad + s.to_rad);
@@ -70,7 +83,7 @@ class PolarHistogramPlanner final : public Planner {
       if (score > bestScore) bestScore = score, bestLo = i, bestHi = j;
       i = j + 1;
     }
-    const double rot = p.get("planner.rotate_speed_radps");
+    const double rot = p.get(kPlannerRotateSpeedRadps);
     if (bestLo < 0) {
       // Nothing free and known: turn in place toward the side with fewer contacts.
       double l = 0, r = 0;
@@ -83,10 +96,10 @@ class PolarHistogramPlanner final : public Planner {
                                  out.sectors[static_cast<size_t>(bestHi)].to_rad);
     lastTarget_rad_ = target;
     out.heading_rad = target;
-    const double maxW = p.get("polar.max_turn_radps");
-    const double wcmd = std::clamp(p.get("polar.steer_gain") * target, -maxW, maxW);
+    const double maxW = p.get(kPolarMaxTurnRadps);
+    const double wcmd = std::clamp(p.get(kPolarSteerGain) * target, -maxW, maxW);
     // Far off the heading: turn first; otherwise drive, slower the more it turns.
-    const double v = std::abs(target) > 1.0 ? 0.0 : p.get("polar.cruise_speed_mps") * std::cos(target);
+    const double v = std::abs(target) > 1.0 ? 0.0 : p.get(kPolarCruiseSpeedMps) * std::cos(target);
     out.desired = {v, wcmd};
   }
 

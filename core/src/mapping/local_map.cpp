@@ -9,18 +9,31 @@
 #include "ray_trace.hpp"
 
 namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const BoolParam kMapAccumulate{"map.accumulate"};
+const DoubleParam kMapClampLogodds{"map.clamp_logodds"};
+const DoubleParam kMapDecayPerS{"map.decay_per_s"};
+const DoubleParam kMapFreeLogodds{"map.free_logodds"};
+const DoubleParam kMapHitLogodds{"map.hit_logodds"};
+const DoubleParam kMapMissLogodds{"map.miss_logodds"};
+const DoubleParam kMapOccupiedLogodds{"map.occupied_logodds"};
+const DoubleParam kMapResolutionM{"map.resolution_m"};
+const DoubleParam kMapSizeM{"map.size_m"};
+}  // namespace
+
 
 LocalMapSettings LocalMapSettings::fromParams(const ParamValues& p) {
   LocalMapSettings s;
-  s.accumulate = p.getBool("map.accumulate");
-  s.size_m = p.get("map.size_m");
-  s.resolution_m = p.get("map.resolution_m");
-  s.hit_logodds = p.get("map.hit_logodds");
-  s.miss_logodds = p.get("map.miss_logodds");
-  s.clamp_logodds = p.get("map.clamp_logodds");
-  s.decay_per_s = p.get("map.decay_per_s");
-  s.occupied_logodds = p.get("map.occupied_logodds");
-  s.free_logodds = p.get("map.free_logodds");
+  s.accumulate = p.get(kMapAccumulate);
+  s.size_m = p.get(kMapSizeM);
+  s.resolution_m = p.get(kMapResolutionM);
+  s.hit_logodds = p.get(kMapHitLogodds);
+  s.miss_logodds = p.get(kMapMissLogodds);
+  s.clamp_logodds = p.get(kMapClampLogodds);
+  s.decay_per_s = p.get(kMapDecayPerS);
+  s.occupied_logodds = p.get(kMapOccupiedLogodds);
+  s.free_logodds = p.get(kMapFreeLogodds);
   return s;
 }
 

@@ -10,6 +10,21 @@
 #include "sightline/perception/detectors.hpp"
 
 namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kColourAdaptRate{"colour.adapt_rate"};
+const DoubleParam kColourBandFraction{"colour.band_fraction"};
+const DoubleParam kColourGuardFraction{"colour.guard_fraction"};
+const DoubleParam kColourModeMinWeight{"colour.mode_min_weight"};
+const ChoiceParam kColourModel{"colour.model"};
+const IntParam kColourModes{"colour.modes"};
+const DoubleParam kColourRamp{"colour.ramp"};
+const ChoiceParam kColourRegion{"colour.region"};
+const DoubleParam kColourThreshold{"colour.threshold"};
+const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
+const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
+}  // namespace
+
 
 using namespace detail;
 
@@ -59,12 +74,12 @@ std::vector<ParamSpec> ColourDetector::params() {
 
 cv::Mat1b ColourDetector::safeRegion(const cv::Size& size, const ParamValues& p, const cv::Mat* floorVisible) {
   cv::Mat1b r(size, uchar(0));
-  const int h = std::clamp(static_cast<int>(std::lround(p.get("colour.band_fraction") * size.height)), 1,
+  const int h = std::clamp(static_cast<int>(std::lround(p.get(kColourBandFraction) * size.height)), 1,
                            size.height);
-  if (p.getInt("colour.region") == 0) {
+  if (p.index(kColourRegion) == 0) {
     r.rowRange(size.height - h, size.height).setTo(255);
   } else {
-    const double wt = p.get("colour.trap_top_width"), wb = p.get("colour.trap_bottom_width");
+    const double wt = p.get(kColourTrapTopWidth), wb = p.get(kColourTrapBottomWidth);
     const cv::Point pts[4] = {
         {static_cast<int>(std::lround(size.width * (1 - wb) / 2)), size.height - 1},
         {static_cast<int>(std::lround(size.width * (1 + wb) / 2)) - 1, size.height - 1},
@@ -165,8 +180,8 @@ void ColourDetector::prepareRegion(const DetectorInput& in) {
   const ParamValues& p = *in.params;
   const cv::Size size = in.frame->image.size();
   // The safe region depends only on the size and a few parameters: cache it.
-  const std::vector<double> key{p.get("colour.region"), p.get("colour.band_fraction"),
-                                p.get("colour.trap_top_width"), p.get("colour.trap_bottom_width")};
+  const std::vector<double> key{static_cast<double>(p.index(kColourRegion)), p.get(kColourBandFraction),
+                                p.get(kColourTrapTopWidth), p.get(kColourTrapBottomWidth)};
   if (regionSize_ == size && key == regionKey_) return;
   region_ = safeRegion(size, p, in.floorVisible);
   regionSize_ = size;
@@ -214,7 +229,7 @@ bool ColourDetector::adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool 
   }
   const double regionObstacle = rs.count > 0 ? static_cast<double>(obstacleInRegion) / rs.count : 0.0;
   out.diagnostics["region_obstacle_fraction"] = regionObstacle;
-  const bool keep = regionObstacle > p.get("colour.guard_fraction");
+  const bool keep = regionObstacle > p.get(kColourGuardFraction);
   if (rate <= 0 || rs.count == 0 || keep) return keep;
   const float a = static_cast<float>(rate);
   const bool hs = s == ColourFloorModel::Space::HS;
@@ -238,8 +253,8 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
   const cv::Mat& bgr = in.frame->image;
   const ColourFloorModel::Space s = spaceOf(p);
-  const bool perPixel = p.getInt("colour.model") == 1;
-  const double t = p.get("colour.threshold"), r = p.get("colour.ramp");
+  const bool perPixel = p.index(kColourModel) == 1;
+  const double t = p.get(kColourThreshold), r = p.get(kColourRamp);
   const Ramp ramp{t, r, static_cast<float>(t * (1 - r)), r > 0 ? static_cast<float>(1.0 / (2 * r * t)) : 0.0f};
   prepareRegion(in);
 
@@ -256,13 +271,13 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   if (perPixel) toModelSpace(bgr, s, space_);
 
   RegionStats rs;
-  const double rate = p.get("colour.adapt_rate");
+  const double rate = p.get(kColourAdaptRate);
   if (!model_.valid || rate > 0) {
     if (perPixel) regionStats(space_, region_, s, rs.mean, rs.var, rs.count);
     else regionStats8(src8, region_, regionBox_, s, rs.mean, rs.var, rs.count);
   }
-  const int wantModes = perPixel ? 1 : p.getInt("colour.modes");
-  const double minModeWeight = p.get("colour.mode_min_weight");
+  const int wantModes = perPixel ? 1 : p.get(kColourModes);
+  const double minModeWeight = p.get(kColourModeMinWeight);
   learnIfNeeded(src8, s, perPixel, wantModes, minModeWeight, rs);
 
   out.map.create(bgr.size());

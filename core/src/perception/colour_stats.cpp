@@ -5,6 +5,11 @@
 #include "colour_stats.hpp"
 
 namespace sightline::detail {
+namespace {
+// Parameters read here (checked against the table by a test).
+const ChoiceParam kColourSpace{"colour.space"};
+}  // namespace
+
 
 
 // Mean / variance of the region pixels of a model-space image, single model.
@@ -109,7 +114,7 @@ void regionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::Rect& b
 }
 
 ColourFloorModel::Space spaceOf(const ParamValues& p) {
-  return p.getInt("colour.space") == 1 ? ColourFloorModel::Space::HS : ColourFloorModel::Space::RGB;
+  return p.index(kColourSpace) == 1 ? ColourFloorModel::Space::HS : ColourFloorModel::Space::RGB;
 }
 
 // Eq. 5.1 as one table per component of the 8-bit image (BGR, or HSV for HS):

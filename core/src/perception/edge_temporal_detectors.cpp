@@ -4,6 +4,13 @@
 #include "sightline/perception/detectors.hpp"
 
 namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const IntParam kEdgeBlurPasses{"edge.blur_passes"};
+const DoubleParam kEdgeCannyHigh{"edge.canny_high"};
+const DoubleParam kEdgeCannyLow{"edge.canny_low"};
+}  // namespace
+
 
 std::vector<ParamSpec> EdgeDetector::params() {
   const std::string g = "Edge method (Clarke ch. 6)";
@@ -22,7 +29,7 @@ std::vector<ParamSpec> EdgeDetector::params() {
 void EdgeDetector::detect(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
   const cv::Mat& gray = *in.gray;
-  const int passes = p.getInt("edge.blur_passes");
+  const int passes = p.get(kEdgeBlurPasses);
   // Ping-pong between two buffers so the passes do not allocate.
   const cv::Mat* src = &gray;
   for (int i = 0; i < passes; ++i) {
@@ -30,7 +37,7 @@ void EdgeDetector::detect(const DetectorInput& in, Evidence& out) {
     cv::GaussianBlur(*src, dst, cv::Size(3, 3), 0, 0, cv::BORDER_REPLICATE);
     src = &dst;
   }
-  double lo = p.get("edge.canny_low"), hi = p.get("edge.canny_high");
+  double lo = p.get(kEdgeCannyLow), hi = p.get(kEdgeCannyHigh);
   if (lo > hi) std::swap(lo, hi);
   cv::Canny(*src, edges_, lo, hi, 3, false);
 

@@ -8,6 +8,26 @@
 #include "sightline/perception/detectors.hpp"
 
 namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kHistogramAdaptRate{"histogram.adapt_rate"};
+const IntParam kHistogramBins{"histogram.bins"};
+const DoubleParam kHistogramMinSaturation{"histogram.min_saturation"};
+const DoubleParam kHistogramThreshold{"histogram.threshold"};
+const BoolParam kLiBinarise{"li.binarise"};
+const DoubleParam kLiCannyHigh{"li.canny_high"};
+const DoubleParam kLiCannyLow{"li.canny_low"};
+const DoubleParam kLiDomainFraction{"li.domain_fraction"};
+const IntParam kLiHoughMaxGapPx{"li.hough_max_gap_px"};
+const IntParam kLiHoughMinLengthPx{"li.hough_min_length_px"};
+const IntParam kLiHoughThreshold{"li.hough_threshold"};
+const DoubleParam kLiMaxWidthFraction{"li.max_width_fraction"};
+const IntParam kLiMedianKsize{"li.median_ksize"};
+const IntParam kLiMinAreaPx{"li.min_area_px"};
+const IntParam kLiMorphKsize{"li.morph_ksize"};
+const IntParam kLiThreshold{"li.threshold"};
+}  // namespace
+
 
 std::vector<ParamSpec> HistogramDetector::params() {
   const std::string g = "Reference-area histograms (Ulrich & Nourbakhsh)";
@@ -29,9 +49,9 @@ std::vector<ParamSpec> HistogramDetector::params() {
 void HistogramDetector::detect(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
   const cv::Mat& bgr = in.frame->image;
-  const int bins = p.getInt("histogram.bins");
-  const double rate = p.get("histogram.adapt_rate");
-  const int minSat = static_cast<int>(std::lround(255 * p.get("histogram.min_saturation")));
+  const int bins = p.get(kHistogramBins);
+  const double rate = p.get(kHistogramAdaptRate);
+  const int minSat = static_cast<int>(std::lround(255 * p.get(kHistogramMinSaturation)));
   cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);  // H in [0,180), S, V in [0,255]
   const cv::Mat1b region = ColourDetector::safeRegion(bgr.size(), p, in.floorVisible);
 
@@ -72,7 +92,7 @@ void HistogramDetector::detect(const DetectorInput& in, Evidence& out) {
     }
   }
   // Per grey level / hue value: is its bin rare in the reference area?
-  const double t = p.get("histogram.threshold");
+  const double t = p.get(kHistogramThreshold);
   uchar hueRare[256], valRare[256];
   for (int i = 0; i < 256; ++i) {
     hueRare[i] = (i < 180 && nHue > 0) ? hue_[hueBin(i)] < t : 0;
@@ -129,29 +149,29 @@ void LiDetector::detect(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
   const cv::Mat1b& gray = *in.gray;  // eq. 1, 0.299 R + 0.587 G + 0.114 B
   const int H = gray.rows, W = gray.cols;
-  if (p.getBool("li.binarise"))
-    cv::threshold(gray, bin_, p.getInt("li.threshold") - 1, 255, cv::THRESH_BINARY);  // eq. 2: >= t -> 255
+  if (p.get(kLiBinarise))
+    cv::threshold(gray, bin_, p.get(kLiThreshold) - 1, 255, cv::THRESH_BINARY);  // eq. 2: >= t -> 255
   else
     gray.copyTo(bin_);
-  int k = p.getInt("li.median_ksize");
+  int k = p.get(kLiMedianKsize);
   if (k % 2 == 0) ++k;
   if (k > 1) cv::medianBlur(bin_, med_, k);
   else bin_.copyTo(med_);
-  double lo = p.get("li.canny_low"), hi = p.get("li.canny_high");
+  double lo = p.get(kLiCannyLow), hi = p.get(kLiCannyHigh);
   if (lo > hi) std::swap(lo, hi);
   cv::Canny(med_, edges_, lo, hi, 3, false);
   // Only the visual domain (lower part of the image) counts.
-  const int top = std::clamp(static_cast<int>(std::lround(H * (1.0 - p.get("li.domain_fraction")))), 0, H - 1);
+  const int top = std::clamp(static_cast<int>(std::lround(H * (1.0 - p.get(kLiDomainFraction)))), 0, H - 1);
   edges_.rowRange(0, top).setTo(0);
-  const int m = p.getInt("li.morph_ksize");
+  const int m = p.get(kLiMorphKsize);
   cv::morphologyEx(edges_, closed_, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {m, m}));
   const int n = cv::connectedComponentsWithStats(closed_, labels_, stats_, centroids_, 8, CV_32S);
 
   boxes_.clear();
   out.map.create(gray.size());
   out.map.setTo(0);
-  const int minArea = p.getInt("li.min_area_px");
-  const int maxWidth = static_cast<int>(p.get("li.max_width_fraction") * W);
+  const int minArea = p.get(kLiMinAreaPx);
+  const int maxWidth = static_cast<int>(p.get(kLiMaxWidthFraction) * W);
   for (int i = 1; i < n; ++i) {
     const cv::Rect r(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
                      stats_.at<int>(i, cv::CC_STAT_WIDTH), stats_.at<int>(i, cv::CC_STAT_HEIGHT));
@@ -161,8 +181,8 @@ void LiDetector::detect(const DetectorInput& in, Evidence& out) {
   }
   // Wall edges as line segments (Li et al. §II.5).
   lines_.clear();
-  cv::HoughLinesP(edges_, lines_, 1.0, CV_PI / 180.0, p.getInt("li.hough_threshold"),
-                  p.getInt("li.hough_min_length_px"), p.getInt("li.hough_max_gap_px"));
+  cv::HoughLinesP(edges_, lines_, 1.0, CV_PI / 180.0, p.get(kLiHoughThreshold),
+                  p.get(kLiHoughMinLengthPx), p.get(kLiHoughMaxGapPx));
   out.boxes.clear();
   for (const Box& b : boxes_) out.boxes.push_back({b.box, b.bottomMid, false, {}});
   out.lines.clear();

@@ -14,6 +14,18 @@
 
 namespace sightline {
 namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kContactsMaxRangeM{"contacts.max_range_m"};
+const IntParam kContactsMinRunPx{"contacts.min_run_px"};
+const DoubleParam kFusionMinHeightM{"fusion.min_height_m"};
+const DoubleParam kFusionMinWidthM{"fusion.min_width_m"};
+const ChoiceParam kFusionMode{"fusion.mode"};
+const BoolParam kFusionNormalise{"fusion.normalise"};
+const IntParam kFusionOpenPx{"fusion.open_px"};
+const DoubleParam kFusionThreshold{"fusion.threshold"};
+}  // namespace
+
+namespace {
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) {
@@ -181,14 +193,14 @@ size_t ObstacleSegmenter::Impl::runDetectors(const DetectorInput& in, const Para
 void ObstacleSegmenter::Impl::fuseWeighted(SegmentationResult& out, size_t n, const ParamValues& params) {
   double wsum = 0;
   for (double w : weights) wsum += w;
-  const double norm = (params.getBool("fusion.normalise") && wsum > 0) ? 1.0 / wsum : 1.0;
+  const double norm = (params.get(kFusionNormalise) && wsum > 0) ? 1.0 / wsum : 1.0;
   if (n == 0) out.intensity.setTo(0);
   for (size_t k = 0; k < n; ++k) {
     if (k == 0) out.evidence[0].second.map.convertTo(out.intensity, CV_32F, weights[0] * norm);
     else cv::scaleAdd(out.evidence[k].second.map, weights[k] * norm, out.intensity, out.intensity);
   }
   if (norm == 1.0 && n > 1) cv::min(out.intensity, 1.0, out.intensity);
-  cv::compare(out.intensity, params.get("fusion.threshold"), out.obstacleMask, cv::CMP_GE);
+  cv::compare(out.intensity, params.get(kFusionThreshold), out.obstacleMask, cv::CMP_GE);
 }
 
 // Column-wise median of the detectors' contact rows (Lorigo et al.): each
@@ -197,8 +209,8 @@ void ObstacleSegmenter::Impl::fuseWeighted(SegmentationResult& out, size_t n, co
 void ObstacleSegmenter::Impl::fuseColumnMedian(SegmentationResult& out, size_t n, const GroundModel& ground,
                                                const ParamValues& params) {
   const int W = gray.cols, H = gray.rows;
-  const double threshold = params.get("fusion.threshold");
-  const int minRun = params.getInt("contacts.min_run_px");
+  const double threshold = params.get(kFusionThreshold);
+  const int minRun = params.get(kContactsMinRunPx);
   std::vector<std::vector<int>> rows(n);
   for (size_t k = 0; k < n; ++k) {
     cv::compare(out.evidence[k].second.map, threshold, columnDet, cv::CMP_GE);
@@ -225,13 +237,13 @@ void ObstacleSegmenter::Impl::fuseColumnMedian(SegmentationResult& out, size_t n
 void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& ground, const ParamValues& params) {
   // Opening removes obstacle structures thinner than the kernel (tile grout,
   // specks) that would otherwise become contacts on a patterned floor.
-  const int open = params.getInt("fusion.open_px");
+  const int open = params.get(kFusionOpenPx);
   if (open > 1)
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {open, open}));
   // One transpose: the flat-run filter works on it (copied back only if it
   // cleared something), the narrow-run filter keeps it in step, the contact scan reads it.
   cv::transpose(mask, maskT);
-  const double minHeight = params.get("fusion.min_height_m");
+  const double minHeight = params.get(kFusionMinHeightM);
   if (minHeight > 0) {
     if (raisedHeight != minHeight) {
       raisedRow = raisedRowTable(ground, minHeight);
@@ -239,7 +251,7 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
     }
     if (removeFlatRunsTransposed(maskT, ground, raisedRow) > 0) cv::transpose(maskT, mask);
   }
-  const double width = params.get("fusion.min_width_m");
+  const double width = params.get(kFusionMinWidthM);
   if (width > 0) {
     if (minWidth != width) {
       minWidthPx = minWidthTable(ground, width);
@@ -285,13 +297,13 @@ void ObstacleSegmenter::process(const Frame& frame, const GroundModel& ground, c
 
   t0 = Clock::now();
   out.intensity.create(m.gray.size());
-  if (params.getInt("fusion.mode") == 0) m.fuseWeighted(out, n, params);
+  if (params.index(kFusionMode) == 0) m.fuseWeighted(out, n, params);
   else m.fuseColumnMedian(out, n, ground, params);
   m.cleanMask(out.obstacleMask, ground, params);
   out.timings_ms.emplace_back("fusion", msSince(t0));
 
   t0 = Clock::now();
-  extractContacts(out.obstacleMask, ground, params.get("contacts.max_range_m"), params.getInt("contacts.min_run_px"),
+  extractContacts(out.obstacleMask, ground, params.get(kContactsMaxRangeM), params.get(kContactsMinRunPx),
                   out.contacts, &m.maskT);
   out.timings_ms.emplace_back("contacts", msSince(t0));
   m.keepAsPrevious(*cur);

@@ -4,6 +4,15 @@
 #include <cmath>
 
 namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const DoubleParam kAssistDecelMps2{"assist.decel_mps2"};
+const DoubleParam kAssistHalfWidthM{"assist.half_width_m"};
+const DoubleParam kAssistSlowDistanceM{"assist.slow_distance_m"};
+const DoubleParam kAssistStopDistanceM{"assist.stop_distance_m"};
+const DoubleParam kAssistTtcS{"assist.ttc_s"};
+}  // namespace
+
 
 std::vector<ParamSpec> assistParams() {
   const std::string g = "Assisted driving";
@@ -25,21 +34,21 @@ std::vector<ParamSpec> assistParams() {
 
 BrakeRule assistBrakeRule(const ParamValues& p) {
   BrakeRule r;
-  r.stop_m = p.get("assist.stop_distance_m");
-  r.ttc_s = p.get("assist.ttc_s");
-  r.decel_mps2 = p.get("assist.decel_mps2");
+  r.stop_m = p.get(kAssistStopDistanceM);
+  r.ttc_s = p.get(kAssistTtcS);
+  r.decel_mps2 = p.get(kAssistDecelMps2);
   return r;
 }
 
 ClearanceEnvelope assistEnvelope(const NavWorld& world, const ParamValues& p) {
-  return ClearanceEnvelope::fromWorld(world, p.get("assist.half_width_m"),
-                                      std::max(1.5, p.get("assist.slow_distance_m")), assistBrakeRule(p));
+  return ClearanceEnvelope::fromWorld(world, p.get(kAssistHalfWidthM),
+                                      std::max(1.5, p.get(kAssistSlowDistanceM)), assistBrakeRule(p));
 }
 
 double assistBrakeScale(const ClearanceEnvelope& e, const ParamValues& p) {
   if (!e.valid) return 1.0;
-  const double stop = p.get("assist.stop_distance_m");
-  const double slow = std::max(stop + 1e-3, p.get("assist.slow_distance_m"));
+  const double stop = p.get(kAssistStopDistanceM);
+  const double slow = std::max(stop + 1e-3, p.get(kAssistSlowDistanceM));
   return std::clamp((e.freeTravel(Twist{1.0, 0.0}) - stop) / (slow - stop), 0.0, 1.0);
 }
 
