@@ -229,16 +229,21 @@ void ForcePane::paintEvent(QPaintEvent*) {
                  .arg(result_->force.magnitude(), 0, 'g', 3)
                  .arg(result_->force.nearestObstacle_m > 0 ? QString::number(result_->force.nearestObstacle_m, 'f', 2) + " m"
                                                            : tr("none"));
-    lines << tr("planner v %1 m/s  ω %2 rad/s  brake %3  clear %4 m")
+    lines << tr("planner v %1 m/s  ω %2 rad/s")
                  .arg(result_->plannerCommand.v_mps, 0, 'f', 2)
-                 .arg(result_->plannerCommand.w_radps, 0, 'f', 2)
-                 .arg(result_->brakeScale, 0, 'f', 2)
-                 .arg(result_->planner.clearAhead_m, 0, 'f', 2);
+                 .arg(result_->plannerCommand.w_radps, 0, 'f', 2);
+    // brakeScale is the factor assisted mode leaves of the operator's speed (1 = no braking).
+    lines << tr("free ahead %1 m  assisted speed ×%2")
+                 .arg(result_->planner.clearAhead_m, 0, 'f', 2)
+                 .arg(result_->brakeScale, 0, 'f', 2);
   }
   lines << tr("sent v %1 m/s  ω %2 rad/s  (%3)").arg(sent_.v_mps, 0, 'f', 2).arg(sent_.w_radps, 0, 'f', 2).arg(sentReason_);
   for (int i = 0; i < lines.size(); ++i) p.drawText(QPointF(8, kTitle + 4 + lh * (i + 1)), lines[i]);
   const int lx = width() - 150;
-  int ly = kTitle + 4 + lh;
+  int textRight = 0;
+  for (const auto& l : lines) textRight = std::max(textRight, 8 + fontMetrics().horizontalAdvance(l));
+  // The legend sits beside the figures when they leave room, else below them.
+  int ly = textRight + 12 <= lx ? kTitle + 4 + lh : kTitle + 4 + lh * (static_cast<int>(lines.size()) + 2);
   auto key = [&](const QColor& c, Qt::PenStyle st, const QString& text) {
     p.setPen(QPen(c, 2.5, st));
     p.drawLine(QPointF(lx, ly - lh / 3.0), QPointF(lx + 22, ly - lh / 3.0));
