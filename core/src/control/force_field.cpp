@@ -13,9 +13,7 @@ namespace {
 // Parameters read here (checked against the table by a test).
 const DoubleParam kForceIntensityThreshold{"force.intensity_threshold"};
 const DoubleParam kForceMinDistanceM{"force.min_distance_m"};
-}  // namespace
 
-namespace {
 
 // Per-pixel force weights for one camera: w = -(cos th, sin th) / d^3 divided
 // by the number of floor pixels, and the pixel's floor range (inf where none).

@@ -16,9 +16,7 @@ const DoubleParam kForceMapGain{"force.map_gain"};
 const DoubleParam kForceMaxTurnRadps{"force.max_turn_radps"};
 const DoubleParam kForceMinDistanceM{"force.min_distance_m"};
 const DoubleParam kForceSteerGain{"force.steer_gain"};
-}  // namespace
 
-namespace {
 
 constexpr double kMapRange_m = 1.0;
 constexpr int kForceBins = 36;  // 5 deg bins over the front half-plane and beyond, for drawing

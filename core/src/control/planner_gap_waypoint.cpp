@@ -23,9 +23,7 @@ const DoubleParam kGapWallGain{"gap.wall_gain"};
 const DoubleParam kPlannerMarginM{"planner.margin_m"};
 const DoubleParam kPlannerRobotRadiusM{"planner.robot_radius_m"};
 const DoubleParam kPlannerRotateSpeedRadps{"planner.rotate_speed_radps"};
-}  // namespace
 
-namespace {
 
 class GapWaypointPlanner final : public Planner {
  public:

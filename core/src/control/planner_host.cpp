@@ -26,9 +26,7 @@ const DoubleParam kPlannerRobotRadiusM{"planner.robot_radius_m"};
 const DoubleParam kPlannerRotateSpeedRadps{"planner.rotate_speed_radps"};
 const DoubleParam kPlannerSlowClearanceM{"planner.slow_clearance_m"};
 const DoubleParam kPlannerStopClearanceM{"planner.stop_clearance_m"};
-}  // namespace
 
-namespace {
 constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothing to the near-obstacle memory
 constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
 constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone

@@ -23,9 +23,7 @@ const DoubleParam kPolarMaxTurnRadps{"polar.max_turn_radps"};
 const DoubleParam kPolarRadiusM{"polar.radius_m"};
 const DoubleParam kPolarSectorDeg{"polar.sector_deg"};
 const DoubleParam kPolarSteerGain{"polar.steer_gain"};
-}  // namespace
 
-namespace {
 
 class PolarHistogramPlanner final : public Planner {
  public:

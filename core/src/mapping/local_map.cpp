@@ -22,7 +22,6 @@ const DoubleParam kMapResolutionM{"map.resolution_m"};
 const DoubleParam kMapSizeM{"map.size_m"};
 }  // namespace
 
-
 LocalMapSettings LocalMapSettings::fromParams(const ParamValues& p) {
   LocalMapSettings s;
   s.accumulate = p.get(kMapAccumulate);

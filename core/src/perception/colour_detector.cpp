@@ -25,7 +25,6 @@ const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
 }  // namespace
 
-
 using namespace detail;
 
 std::vector<ParamSpec> ColourDetector::params() {

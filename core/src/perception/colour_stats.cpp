@@ -10,8 +10,6 @@ namespace {
 const ChoiceParam kColourSpace{"colour.space"};
 }  // namespace
 
-
-
 // Mean / variance of the region pixels of a model-space image, single model.
 // Hue (HS space, component 0) uses the circular mean and wrapped deviations.
 void regionStats(const cv::Mat& space32f3, const cv::Mat1b& region, ColourFloorModel::Space s, cv::Vec3f& mean,

@@ -11,7 +11,6 @@ const DoubleParam kEdgeCannyHigh{"edge.canny_high"};
 const DoubleParam kEdgeCannyLow{"edge.canny_low"};
 }  // namespace
 
-
 std::vector<ParamSpec> EdgeDetector::params() {
   const std::string g = "Edge method (Clarke ch. 6)";
   return {

@@ -28,7 +28,6 @@ const IntParam kLiMorphKsize{"li.morph_ksize"};
 const IntParam kLiThreshold{"li.threshold"};
 }  // namespace
 
-
 std::vector<ParamSpec> HistogramDetector::params() {
   const std::string g = "Reference-area histograms (Ulrich & Nourbakhsh)";
   return {

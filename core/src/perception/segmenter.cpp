@@ -23,9 +23,7 @@ const ChoiceParam kFusionMode{"fusion.mode"};
 const BoolParam kFusionNormalise{"fusion.normalise"};
 const IntParam kFusionOpenPx{"fusion.open_px"};
 const DoubleParam kFusionThreshold{"fusion.threshold"};
-}  // namespace
 
-namespace {
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) {

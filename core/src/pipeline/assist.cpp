@@ -13,7 +13,6 @@ const DoubleParam kAssistStopDistanceM{"assist.stop_distance_m"};
 const DoubleParam kAssistTtcS{"assist.ttc_s"};
 }  // namespace
 
-
 std::vector<ParamSpec> assistParams() {
   const std::string g = "Assisted driving";
   return {

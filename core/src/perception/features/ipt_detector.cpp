@@ -37,7 +37,6 @@ const IntParam kIptWindowHalfHPx{"ipt.window_half_h_px"};
 const IntParam kIptWindowHalfWPx{"ipt.window_half_w_px"};
 }  // namespace
 
-
 std::vector<ParamSpec> IptDetector::params() {
   const std::string g = "Features + IPT (Bonin-Font & Ortiz, seed 004)";
   using T = ParamType;

@@ -24,7 +24,6 @@ const DoubleParam kRegionDisparityUnknownEvidence{"region_disparity.unknown_evid
 const IntParam kRegionDisparityWorkingWidthPx{"region_disparity.working_width_px"};
 }  // namespace
 
-
 using namespace two_frame;
 
 std::vector<ParamSpec> RegionDisparityDetector::params() {

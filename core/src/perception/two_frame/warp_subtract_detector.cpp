@@ -11,7 +11,6 @@ const DoubleParam kWarpSubtractThreshold{"warp_subtract.threshold"};
 const IntParam kWarpSubtractWorkingWidthPx{"warp_subtract.working_width_px"};
 }  // namespace
 
-
 using namespace two_frame;
 
 std::vector<ParamSpec> WarpSubtractDetector::params() {
