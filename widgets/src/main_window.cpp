@@ -105,13 +105,6 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
 
   connect(&session.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
   connect(comparison_, &ComparisonPane::exportRequested, this, [this] { saveComparisonFigure(); });
-  // The pane's selector and the "fusion.view" parameter name the same thing: keep them together.
-  connect(seg_, &SegmentationPane::viewChanged, this, [this](const QString& id) {
-    const QString choice = id == SegmentationPane::kMask ? QStringLiteral("fused") : id;
-    ParamValues v = params_->values();
-    if (!v.table() || !v.table()->find("fusion.view") || v.getChoice("fusion.view") == choice.toStdString()) return;
-    if (v.setFromString("fusion.view", choice.toStdString()).empty()) params_->setValues(v);
-  });
   connect(params_, &ParamPanel::paramsChanged, this, [this](const ParamValues& v) { session_.worker().setParams(v); });
   connect(params_, &ParamPanel::statusMessage, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
