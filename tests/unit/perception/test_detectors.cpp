@@ -219,6 +219,44 @@ TEST(EdgeDetector, zeroBlurPasses_findsTheFloorTextureToo) {
   EXPECT_GT(raw, 10 * (blurred + 1));  // the eight blurs are what suppresses texture
 }
 
+// Lowest row per column whose evidence is set (-1: none).
+static std::vector<int> lowestRows(const cv::Mat1f& map) {
+  std::vector<int> r(static_cast<size_t>(map.cols), -1);
+  for (int u = 0; u < map.cols; ++u)
+    for (int v = map.rows - 1; v >= 0; --v)
+      if (map(v, u) > 0.5f) {
+        r[static_cast<size_t>(u)] = v;
+        break;
+      }
+  return r;
+}
+
+TEST(EdgeDetector, decimatedAnalysis_findsTheSameLowestEdgesAsFullResolution) {
+  DetectorRun t;
+  cv::Mat img = floorImage(640, 480, {110, 120, 130}, 8.0);  // textured: the blur must still hide it
+  cv::rectangle(img, cv::Rect(100, 120, 160, 140), cv::Scalar(30, 30, 200), cv::FILLED);  // bottom row 259
+  cv::rectangle(img, cv::Rect(400, 200, 120, 180), cv::Scalar(200, 190, 60), cv::FILLED);  // bottom row 379
+  EdgeDetector d;
+  t.p.set("edge.analysis_width_px", 0);
+  const Evidence full = t.run(d, img);
+  EXPECT_EQ(full.diagnostics.at("analysis_level"), 0);
+  const std::vector<int> a = lowestRows(full.map);
+  t.p.set("edge.analysis_width_px", 320);
+  const Evidence half = t.run(d, img);
+  EXPECT_EQ(half.diagnostics.at("analysis_level"), 1);
+  ASSERT_EQ(half.map.size(), img.size());  // evidence stays at full resolution
+  const std::vector<int> b = lowestRows(half.map);
+  for (int u = 110; u < 250; u += 7) {
+    EXPECT_NEAR(a[u], 259, 3) << "column " << u;
+    EXPECT_NEAR(b[u], a[u], 2) << "column " << u;
+  }
+  for (int u = 410; u < 510; u += 7) EXPECT_NEAR(b[u], a[u], 2) << "column " << u;
+  for (int u = 300; u < 380; u += 7) {  // plain (textured) floor between the blocks
+    EXPECT_EQ(a[u], -1) << "column " << u;
+    EXPECT_EQ(b[u], -1) << "column " << u;
+  }
+}
+
 TEST(TemporalDetector, firstFrameIsZero_movedBlockIsFlagged) {
   DetectorRun t;
   TemporalDetector d;

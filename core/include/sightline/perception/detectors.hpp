@@ -111,11 +111,12 @@ class EdgeDetector final : public Detector {
   std::string name() const override { return "edge"; }
   void detect(const DetectorInput& in, Evidence& out) override;
   static std::vector<ParamSpec> params();
-  const cv::Mat1b& edges() const { return edges_; }  // the Canny output of the last frame
+  const cv::Mat1b& edges() const { return edges_; }  // the last frame's Canny output, at the analysis level
 
  private:
-  cv::Mat blurA_, blurB_;
-  cv::Mat1b edges_, filled_;
+  cv::Mat pyramid_[2], blurA_, blurB_;
+  cv::Mat1b edges_;
+  std::vector<int> lowest_, fillRow_;
 };
 
 // Clarke ch. 7: |grey_t - grey_{t-1}| > threshold -> evidence 1; 0 for the first frame.
