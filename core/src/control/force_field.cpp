@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/core/hal/intrin.hpp>
+
 namespace sightline {
 namespace {
 // Parameters read here (checked against the table by a test).
@@ -53,7 +55,8 @@ const ForceTables& tablesFor(const GroundModel& ground, double minDistance) {
       const double mag = norm / (d * d * d);                // I / d^3 per unit intensity
       wx[u] = static_cast<float>(-std::cos(th) * mag);      // repulsive: away from the pixel
       wy[u] = static_cast<float>(-std::sin(th) * mag);
-      r[u] = static_cast<float>(p.range_m());
+      const double range = p.range_m();
+      r[u] = std::isnan(range) ? std::numeric_limits<float>::infinity() : static_cast<float>(range);
     }
   }
   t.camera = ground.camera();
@@ -71,24 +74,40 @@ ForceResult ForceField::resultant(const cv::Mat1f& intensity, const GroundModel&
   ForceResult f;
   if (intensity.empty() || intensity.cols != ground.width() || intensity.rows != ground.height()) return f;
   const ForceTables& t = tablesFor(ground, params.get(kForceMinDistanceM));
-  f.fx = intensity.dot(t.wx);
-  f.fy = intensity.dot(t.wy);
   const float thr = static_cast<float>(params.get(kForceIntensityThreshold));
-  // Eight independent running minima (min is exact in any order; a NaN range
-  // never wins, as with std::min), so the compiler can keep them in one register.
-  constexpr int kLanes = 8;
-  float lane[kLanes];
-  std::fill_n(lane, kLanes, std::numeric_limits<float>::infinity());
+  // One pass over the image in 4-wide vectors: the two weighted sums (eq. 8.4)
+  // and the nearest range at or above the threshold (the range table holds no
+  // NaN, so the order of the minima does not matter). Float row sums go into
+  // double totals.
+  const cv::v_float32x4 vthr = cv::v_setall_f32(thr), inf = cv::v_setall_f32(std::numeric_limits<float>::infinity());
+  cv::v_float32x4 vmin = inf;
+  float nearest = std::numeric_limits<float>::infinity();
+  double fx = 0, fy = 0;
   for (int v = 0; v < intensity.rows; ++v) {
     const float* i = intensity.ptr<float>(v);
     const float* r = t.range.ptr<float>(v);
+    const float* wx = t.wx.ptr<float>(v);
+    const float* wy = t.wy.ptr<float>(v);
+    cv::v_float32x4 sx = cv::v_setzero_f32(), sy = cv::v_setzero_f32();
     int u = 0;
-    for (; u + kLanes <= intensity.cols; u += kLanes)
-      for (int k = 0; k < kLanes; ++k) lane[k] = std::min(lane[k], i[u + k] >= thr ? r[u + k] : lane[k]);
-    for (; u < intensity.cols; ++u) lane[0] = std::min(lane[0], i[u] >= thr ? r[u] : lane[0]);
+    for (; u + 4 <= intensity.cols; u += 4) {
+      const cv::v_float32x4 iv = cv::v_load(i + u);
+      sx = cv::v_muladd(iv, cv::v_load(wx + u), sx);
+      sy = cv::v_muladd(iv, cv::v_load(wy + u), sy);
+      vmin = cv::v_min(vmin, cv::v_select(iv >= vthr, cv::v_load(r + u), inf));
+    }
+    double rx = cv::v_reduce_sum(sx), ry = cv::v_reduce_sum(sy);
+    for (; u < intensity.cols; ++u) {
+      rx += static_cast<double>(i[u] * wx[u]);
+      ry += static_cast<double>(i[u] * wy[u]);
+      if (i[u] >= thr) nearest = std::min(nearest, r[u]);
+    }
+    fx += rx;
+    fy += ry;
   }
-  float nearest = lane[0];
-  for (int k = 1; k < kLanes; ++k) nearest = std::min(nearest, lane[k]);
+  nearest = std::min(nearest, cv::v_reduce_min(vmin));
+  f.fx = fx;
+  f.fy = fy;
   f.nearestObstacle_m = std::isfinite(nearest) ? nearest : 0.0;
   return f;
 }

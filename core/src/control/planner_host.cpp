@@ -112,7 +112,8 @@ void PlannerHost::reset() {
 // grout at the bottom of the image, a light tile — not something to brake for.
 // Cells this frame sees as floor keep their map evidence (a wall close enough
 // to fill the image is easily learned as floor); out of view the last verdict holds.
-bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g, double x, double y) {
+bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g, const RobotProjector& project,
+                               double x, double y) {
   if (!(g.minHeight_m > 0) || !in.obstacleMask || in.obstacleMask->empty()) return false;
   const cv::Mat1b& mask = *in.obstacleMask;
   const CameraModel& cam = in.ground->camera();
@@ -137,7 +138,7 @@ bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g
       }
     return flat;
   };
-  const auto base = cam.projectRobot({x, y, 0.0});
+  const auto base = project({x, y, 0.0});
   if (!base || mask.cols != cam.width || mask.rows != cam.height) return remembered();
   const int u = static_cast<int>(std::lround(base->x())), v = static_cast<int>(std::lround(base->y()));
   if (u < 0 || u >= mask.cols || v < 0 || v >= mask.rows || !in.ground->seesFloor(u, v)) return remembered();
@@ -153,7 +154,7 @@ bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g
     }
   }
   if (v0 < 0) return remembered();  // seen as floor now: not trusted to clear it
-  const auto top = cam.projectRobot({x, y, g.minHeight_m});
+  const auto top = project({x, y, g.minHeight_m});
   const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
   int hits = 0;
   for (int vv = vt; vv <= v0; ++vv) hits += mask(vv, u) != 0;
@@ -177,6 +178,7 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   // at or before the nearest floor the camera sees: it may reach into the blind
   // zone, so it is assumed to extend to just outside the footprint.
   const int H = in.ground->height();
+  const RobotProjector project(in.ground->camera());
   const cv::Mat1b* mask = in.obstacleMask;
   const bool maskOk = mask && mask->rows == H && mask->cols == in.ground->width();
   for (const FloorContact& c : *in.contacts) {
@@ -185,7 +187,7 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
     // for kBlindExtendHeight_m: extending into the unseen zone is a strong
     // assumption, and a dark grout line slanting off the bottom edge fills a
     // column for a couple of centimetres' worth of rows, not for five)
-    const auto top = in.ground->camera().projectRobot({c.point.x_m, c.point.y_m, kBlindExtendHeight_m});
+    const auto top = project({c.point.x_m, c.point.y_m, kBlindExtendHeight_m});
     const int v0 = std::clamp(c.row, 0, H - 1);
     const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
     int hits = 0;
@@ -197,7 +199,7 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   }
   heights_->expire(in.robot.t_s);
   world_.build(*in.map, in.localMap, g.mapMinLogOdds, extra, 0.8 * g.robotRadius_m,
-               [&](double x, double y) { return flatObstacle(in, g, x, y); });
+               [&](double x, double y) { return flatObstacle(in, g, project, x, y); });
   if (!pose) return;
   // Turning fast (stop-and-rotate), a frame's near obstacles are the least
   // trustworthy (blur on a real camera, temporal cues disturbed by the rotation):

@@ -13,15 +13,15 @@ namespace sightline {
 std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
   const int W = ground.width(), H = ground.height();
   std::vector<float> t(H, 0.0f);
-  const CameraModel& cam = ground.camera();
+  const RobotProjector project(ground.camera());
   const int u = W / 2;
   for (int v = 0; v < H; ++v) {
     if (!ground.seesFloor(u, v)) continue;
     const FloorPoint f = ground.floorAtPixel(u, v);
     // Offset the floor point sideways (perpendicular to its bearing) by the width.
     const double b = f.bearing_rad();
-    const auto a = cam.projectRobot({f.x_m, f.y_m, 0.0});
-    const auto c = cam.projectRobot({f.x_m - width_m * std::sin(b), f.y_m + width_m * std::cos(b), 0.0});
+    const auto a = project({f.x_m, f.y_m, 0.0});
+    const auto c = project({f.x_m - width_m * std::sin(b), f.y_m + width_m * std::cos(b), 0.0});
     if (a && c) t[v] = static_cast<float>(std::hypot(c->x() - a->x(), c->y() - a->y()));
   }
   return t;
@@ -66,12 +66,12 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
 std::vector<float> raisedRowTable(const GroundModel& ground, double height_m) {
   const int W = ground.width(), H = ground.height();
   std::vector<float> t(static_cast<size_t>(W) * H, NAN);
-  const CameraModel& cam = ground.camera();
+  const RobotProjector project(ground.camera());
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
       if (!ground.seesFloor(u, v)) continue;
       const FloorPoint f = ground.floorAtPixel(u, v);
-      const auto px = cam.projectRobot({f.x_m, f.y_m, height_m});
+      const auto px = project({f.x_m, f.y_m, height_m});
       // Points above the camera's height never appear lower than the horizon: -inf means "any run is too short".
       t[static_cast<size_t>(v) * W + u] = px ? static_cast<float>(px->y()) : -INFINITY;
     }

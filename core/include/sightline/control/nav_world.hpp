@@ -53,6 +53,7 @@ class NavWorld {
   OccupancyGrid grid_;
   cv::Mat1b obstacles_;
   cv::Mat1f dist_m_;
+  cv::Mat notObstacle_, distCells_;  // scratch, kept between frames
   std::vector<FloorPoint> points_;
   size_t mapPoints_ = 0;
 };

@@ -130,7 +130,8 @@ class PlannerHost {
  private:
   struct Memory;
   struct Heights;
-  bool flatObstacle(const PlannerInput& in, const GovernorSettings& g, double x_m, double y_m);
+  bool flatObstacle(const PlannerInput& in, const GovernorSettings& g, const RobotProjector& project, double x_m,
+                    double y_m);
   void buildWorld(const PlannerInput& in, const GovernorSettings& g);
   void govern(const PlannerInput& in, const GovernorSettings& gIn, PlannerOutput& out);
   std::string kind_;

@@ -63,6 +63,23 @@ struct CameraModel {
   bool hasDistortion() const;
 };
 
+// Robot-frame points -> pixels for one camera with the mount rotation computed
+// once (CameraModel::projectRobot builds it per call): for loops over many points.
+// Holds a pointer to the camera, which must outlive it.
+class RobotProjector {
+ public:
+  explicit RobotProjector(const CameraModel& cam)
+      : cam_(&cam), cameraFromRobot_(cam.robotFromCamera().transpose()), position_(cam.positionInRobot()) {}
+  std::optional<Eigen::Vector2d> operator()(const Eigen::Vector3d& pr) const {
+    return cam_->projectCamera(cameraFromRobot_ * (pr - position_));
+  }
+
+ private:
+  const CameraModel* cam_;
+  Eigen::Matrix3d cameraFromRobot_;
+  Eigen::Vector3d position_;
+};
+
 // ROS camera_info YAML plus a `mount:` map. Errors name the offending field.
 struct CameraFileResult {
   std::optional<CameraModel> camera;
