@@ -51,11 +51,8 @@ void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double
     dist_m_ = cv::Mat1f(cells.size(), static_cast<float>(kFar_m));
     return;
   }
-  // The 5x5 chamfer mask (OpenCV: a = 1, b = 1.4, c = 2.1969) is within about 2 % of the exact
-  // Euclidean distance, a few millimetres at the robot radius and less than a cell (2 cm), at a
-  // fraction of the exact transform's cost.
   cv::compare(obstacles_, 0, notObstacle_, cv::CMP_EQ);
-  cv::distanceTransform(notObstacle_, distCells_, cv::DIST_L2, cv::DIST_MASK_5, CV_32F);
+  cv::distanceTransform(notObstacle_, distCells_, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   distCells_.convertTo(dist_m_, CV_32F, grid.resolution_m());
 }
 
