@@ -1,4 +1,6 @@
 #include <chrono>
+#include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "session_impl.hpp"
@@ -21,6 +23,7 @@ LiveSession::LiveSession(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) { 
 LiveSession::~LiveSession() {
   impl_->joinConnect();
   stop();
+  stopRecording();
   if (auto l = impl_->control.link()) l->disconnect();
   if (impl_->server) impl_->server->stop();
 }
@@ -64,6 +67,8 @@ void LiveSession::Impl::onResult(const FrameResultPtr& r) {
     std::lock_guard lk(m);
     latest = r;
   }
+  if (replay) replay->frameConsumed(r->frame.seq);
+  if (auto rec = activeRecorder()) rec->addFrame(r);  // queued, never waits
   resultObs.notify(r);
 }
 
@@ -81,15 +86,39 @@ void LiveSession::Impl::checkErrors() {
   if (newSrc) event(SessionEventKind::SourceError, srcErr);
   if (newWork) event(SessionEventKind::WorkerError, workErr);
   if (newEnd) event(SessionEventKind::SourceEnded, srcErr.empty() ? "the source has no more frames" : srcErr);
+  if (replay) {
+    // A recording does not finish at its end (a seek brings it back): say so each time it gets there.
+    const ReplayState st = replay->state();
+    if (st.endCount != replayEndsReported) {
+      replayEndsReported = st.endCount;
+      char text[160];
+      std::snprintf(text, sizeof text, "end of the recording (%lld frames, %.1f s): play or seek to see it again",
+                    st.count, st.duration_s);
+      event(SessionEventKind::SourceEnded, text);
+    }
+  }
+}
+
+void LiveSession::Impl::feedRecorder(std::uint64_t tick) {
+  const auto rec = activeRecorder();
+  if (!rec) return;
+  const double now = monotonicSeconds();
+  const ArbiterOutput out = control.lastOutput();
+  rec->addCommand(now, out.command, out.reason);
+  if (const auto l = control.link()) {
+    if (const auto odo = l->latestOdometry()) rec->addOdometry(*odo);
+    if (tick % 10 == 0) rec->addLinkStatus(now, l->status());  // battery, packet age, flags: once a second
+  }
 }
 
 void LiveSession::Impl::monitorLoop() {
   std::unique_lock lk(monitorM);
-  while (!monitorStop) {
+  for (std::uint64_t tick = 0; !monitorStop; ++tick) {
     monitorCv.wait_for(lk, std::chrono::milliseconds(100), [this] { return monitorStop; });
     if (monitorStop) break;
     lk.unlock();
     checkErrors();
+    feedRecorder(tick);
     if (!statusObs.empty()) statusObs.notify(owner->status());
     lk.lock();
   }
@@ -241,8 +270,12 @@ ParamValues LiveSession::params() const {
 }
 void LiveSession::setParams(const ParamValues& p) {
   if (impl_->worker) impl_->worker->setParams(p);
-  std::lock_guard lk(impl_->m);
-  impl_->params = p;
+  {
+    std::lock_guard lk(impl_->m);
+    impl_->params = p;
+  }
+  if (auto rec = impl_->activeRecorder()) rec->paramsChanged(monotonicSeconds(), p);
+  if (impl_->replay) impl_->replay->refresh();  // a paused frame shows the new parameters
 }
 ControlLoop& LiveSession::control() { return impl_->control; }
 PipelineWorker* LiveSession::worker() { return impl_->worker.get(); }
@@ -259,6 +292,39 @@ std::string LiveSession::sourceDescription() const {
   return impl_->sim ? "simulator (stepped): " + impl_->sim->scenario().name : std::string();
 }
 std::shared_ptr<sim::Simulation> LiveSession::simulation() const { return impl_->sim; }
+
+// ---- recording ---------------------------------------------------------------
+
+std::string LiveSession::startRecording(const std::string& dir) {
+  Impl& s = *impl_;
+  std::lock_guard lk(s.recM);
+  if (s.recorder) return "already recording into '" + s.recorder->dir() + "'";
+  RecorderOptions ro;
+  ro.sourceDescription = sourceDescription();
+  std::string error;
+  auto rec = Recorder::open(dir, s.camera, params(), ro, error);
+  if (!rec) return error;
+  s.recorder = std::move(rec);
+  return {};
+}
+
+std::optional<RecorderStats> LiveSession::stopRecording() {
+  std::shared_ptr<Recorder> rec;
+  {
+    std::lock_guard lk(impl_->recM);
+    rec.swap(impl_->recorder);
+  }
+  if (!rec) return std::nullopt;
+  return rec->stop();  // drains the queue; observers holding a copy only add to a stopped recorder
+}
+
+std::optional<RecorderStats> LiveSession::recordingStats() const {
+  if (auto rec = impl_->activeRecorder()) return rec->stats();
+  return std::nullopt;
+}
+
+ReplaySource* LiveSession::replay() const { return impl_->replay; }
+const std::vector<std::string>& LiveSession::warnings() const { return impl_->warnings; }
 
 // ---- robot link --------------------------------------------------------------
 

@@ -25,12 +25,18 @@ CameraModel resizedCamera(const CameraModel& c, int width, int height) {
   return out;
 }
 
+// "what 'name': error", unless the error names `name` already (no "source 'X': no such source 'X'").
+std::string named(const std::string& what, const std::string& name, const std::string& error) {
+  if (error.find("'" + name + "'") != std::string::npos) return error;
+  return what + " '" + name + "': " + error;
+}
+
 bool loadParams(const SessionOptions& opt, ParamValues& params, std::string& error) {
   params = ParamValues(&builtinParamTable());
   if (!opt.preset.empty()) {
     const std::string err = params.loadPreset(opt.preset);
     if (!err.empty()) {
-      error = "preset '" + opt.preset + "': " + err;
+      error = named("preset", opt.preset, err);
       return false;
     }
   }
@@ -57,7 +63,7 @@ std::shared_ptr<sim::Simulation> makeSimulation(const SessionOptions& opt, std::
   }
   auto sc = sim::loadScenario(name, error);
   if (!sc) {
-    error = "scenario '" + name + "': " + error;
+    error = named("scenario", name, error);
     return nullptr;
   }
   if (opt.width != 0 || opt.height != 0) {
@@ -102,17 +108,27 @@ std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std:
     if (!opt.stepped) source = sim::openSimulatorSource(s.sim, opt.fps, opt.simLink == "direct");
   } else {
     // "sim:NAME" is a self-stepping simulator with no robot link (a moving picture).
-    source = opt.source.rfind("sim:", 0) == 0 ? sim::openSimulatorSpec(opt.source, error)
-                                               : openFrameSource(opt.source, error);
+    if (opt.source.rfind("sim:", 0) == 0) {
+      source = sim::openSimulatorSpec(opt.source, error);
+    } else if (isRecordingFolder(opt.source)) {
+      auto replay = ReplaySource::open(opt.source, error);
+      if (replay) {
+        s.replay = replay.get();  // owned by the capture thread, which lives as long as the session
+        if (!replay->recording().warning.empty()) s.warnings.push_back(replay->recording().warning);
+        source = std::move(replay);
+      }
+    } else {
+      source = openFrameSource(opt.source, error);
+    }
     if (!source) {
-      error = "source '" + opt.source + "': " + error;
+      error = named("source", opt.source, error);
       return nullptr;
     }
   }
   if (!opt.cameraFile.empty()) {
     const CameraFileResult cf = readCameraFile(opt.cameraFile);
     if (!cf.camera) {
-      error = "camera file '" + opt.cameraFile + "': " + cf.error;
+      error = named("camera file", opt.cameraFile, cf.error);
       return nullptr;
     }
     s.camera = *cf.camera;
@@ -120,6 +136,10 @@ std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std:
     s.camera = s.sim->camera();
   } else if (auto cam = source->camera()) {
     s.camera = *cam;
+  } else {
+    s.warnings.push_back("no camera file given (--camera): a default camera model (" + std::to_string(s.camera.width) +
+                         "x" + std::to_string(s.camera.height) +
+                         ", default mount) is used, so ranges are only rough; pass the camera's calibration file");
   }
   if (!loadParams(opt, s.initialParams, error)) return nullptr;
   s.params = s.initialParams;
@@ -128,7 +148,7 @@ std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std:
     ColourFloorModel model;
     const std::string err = model.load(opt.floorModel);
     if (!err.empty()) {
-      error = "floor model '" + opt.floorModel + "': " + err;
+      error = named("floor model", opt.floorModel, err);
       return nullptr;
     }
     floor = model;
@@ -150,6 +170,8 @@ std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std:
     });
     // The link's bump / stall flags reach the planner with each frame (it remembers the contact).
     s.worker->setContactLookup([self] { return self->linkContact(); });
+    // After a seek the previous frame is not the one before: forget the history.
+    if (s.replay) s.replay->setOnDiscontinuity([self] { self->worker->requestReset(); });
   }
   if (s.sim) {
     auto link = s.makeSimulatorLink(error);

@@ -8,6 +8,8 @@
 
 #include "sightline/perception/detectors.hpp"
 #include "sightline/session/live_session.hpp"
+#include "sightline/session/recorder.hpp"
+#include "sightline/session/replay_source.hpp"
 #include "sightline/sim/arcos_server.hpp"
 #include "sightline/sim/simulation.hpp"
 
@@ -65,6 +67,16 @@ struct LiveSession::Impl {
   std::string linkDescription = "none";
   std::string lastSourceError, lastWorkerError;
   bool endReported = false;
+  std::uint64_t replayEndsReported = 0;
+  std::vector<std::string> warnings;  // start-up notices (a default camera, a cut-off recording)
+
+  ReplaySource* replay = nullptr;      // the capture thread's source when it is a recording
+  mutable std::mutex recM;             // guards recorder
+  std::shared_ptr<Recorder> recorder;  // while recording
+  std::shared_ptr<Recorder> activeRecorder() const {
+    std::lock_guard lk(recM);
+    return recorder;
+  }
 
   std::atomic<bool> connecting{false};
   std::thread connectThread;
@@ -87,7 +99,11 @@ struct LiveSession::Impl {
 
   std::shared_ptr<RobotLink> makeSimulatorLink(std::string& error);
   void onResult(const FrameResultPtr& r);
-  void event(SessionEventKind k, const std::string& msg) { eventObs.notify(SessionEvent{k, msg}); }
+  void event(SessionEventKind k, const std::string& msg) {
+    if (auto rec = activeRecorder()) rec->addEvent(monotonicSeconds(), toString(k), msg);
+    eventObs.notify(SessionEvent{k, msg});
+  }
+  void feedRecorder(std::uint64_t tick);  // the monitor's 10 Hz rows: command, odometry, link status
   void checkErrors();  // compares capture/worker errors with the last reported ones
   void monitorLoop();
   void advancePhysics(double target_s);

@@ -24,6 +24,7 @@
 
 #include "sightline/pipeline/control_loop.hpp"
 #include "sightline/pipeline/pipeline.hpp"
+#include "sightline/session/recorder.hpp"
 
 namespace sightline::sim {
 class Simulation;
@@ -31,9 +32,12 @@ class Simulation;
 
 namespace sightline::session {
 
+class ReplaySource;
+
 struct SessionOptions {
   std::string scenario;    // built-in name or JSON file; "" = the first built-in scenario
-  std::string source;      // frame source spec instead of the simulator ("" = simulator; "sim:NAME" too)
+  std::string source;      // frame source spec instead of the simulator ("" = simulator; "sim:NAME" too;
+                           // a recording folder plays with a ReplaySource)
   std::string cameraFile;  // camera YAML ("" = the source's own camera or a default)
   std::string preset;      // JSON preset ("" = defaults)
   std::string floorModel;  // colour floor model from `sightline-cli learn-floor` ("" = learn at run time)
@@ -143,6 +147,19 @@ class LiveSession {
   // or "simulator" for the session's own simulated robot.
   void connectRobot(const std::string& uri, const std::string& protocol);
   void disconnectRobot();
+
+  // Recording (session/recorder.hpp) of the frames processed, the commands
+  // sent, the link's odometry / status / events and each parameter change.
+  // "" on success, else why not (already recording, a folder that holds one).
+  std::string startRecording(const std::string& dir);
+  std::optional<RecorderStats> stopRecording();           // nullopt if not recording
+  std::optional<RecorderStats> recordingStats() const;   // nullopt if not recording
+  // The recording being played when the source is one (nullptr otherwise).
+  // Seeks reset the pipeline's history; a parameter change on a paused
+  // frame processes that frame again.
+  ReplaySource* replay() const;
+  // Notices from start-up the user should see (e.g. a default camera model).
+  const std::vector<std::string>& warnings() const;
 
   struct Impl;
 
