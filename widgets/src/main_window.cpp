@@ -19,6 +19,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "sightline/robot/serial_transport.hpp"
+#include "sightline/widgets/banner.hpp"
 #include "sightline/widgets/camera_pane.hpp"
 #include "sightline/widgets/comparison_figure.hpp"
 #include "sightline/widgets/comparison_pane.hpp"
@@ -26,12 +27,14 @@
 #include "sightline/widgets/force_pane.hpp"
 #include "sightline/widgets/occupancy_view.hpp"
 #include "sightline/widgets/param_panel.hpp"
+#include "sightline/widgets/record_action.hpp"
 #include "sightline/widgets/result_receiver.hpp"
 #include "sightline/widgets/screenshot.hpp"
 #include "sightline/widgets/segmentation_pane.hpp"
 #include "sightline/widgets/session.hpp"
 #include "sightline/widgets/status_panel.hpp"
 #include "sightline/widgets/teleop_keys.hpp"
+#include "sightline/widgets/timeline.hpp"
 
 namespace sightline::gui {
 
@@ -86,6 +89,7 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   teleop_ = new TeleopKeys(this);
   qApp->installEventFilter(teleop_);
   buildToolbar();
+  buildRecordReplay();
 
   // Pane context menus: save one pane as PNG.
   for (QWidget* p : panes()) {
@@ -105,7 +109,7 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
 
   connect(&session.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
   connect(comparison_, &ComparisonPane::exportRequested, this, [this] { saveComparisonFigure(); });
-  connect(params_, &ParamPanel::paramsChanged, this, [this](const ParamValues& v) { session_.worker().setParams(v); });
+  connect(params_, &ParamPanel::paramsChanged, this, [this](const ParamValues& v) { session_.live().setParams(v); });
   connect(params_, &ParamPanel::statusMessage, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
   connect(teleop_, &TeleopKeys::estopToggleRequested, this, &MainWindow::toggleEstop);
@@ -123,7 +127,10 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   });
   connect(connection_, &ConnectionPanel::disconnectRequested, this, [this] { session_.disconnectRobot(); });
   // A failing source or pipeline says so instead of leaving "waiting for frames…".
-  connect(&session_, &Session::sessionError, this, [this](const QString& msg) { status_->showMessage(msg, 0); });
+  connect(&session_, &Session::sessionError, this, [this](const QString& msg) {
+    status_->showMessage(msg, 0);
+    banner_->showNotice(msg, msg.startsWith("source ended") ? Banner::Level::Info : Banner::Level::Error);
+  });
   connect(&session_, &Session::linkChanged, this, [this](const QString& err) {
     if (err.isEmpty()) status_->showMessage(tr("robot link: %1").arg(QString::fromStdString(session_.linkDescription())));
     else status_->showMessage(tr("robot link failed: %1").arg(err), 15000);
@@ -178,6 +185,10 @@ void MainWindow::buildToolbar() {
   connect(estopAction_, &QAction::triggered, this, [this](bool) { toggleEstop(); });
   if (auto* w = tb->widgetForAction(estopAction_)) w->setObjectName("estopButton");
   tb->addSeparator();
+  record_ = new RecordAction(session_, this);
+  tb->addAction(record_);
+  if (auto* w = tb->widgetForAction(record_)) w->setObjectName("recordButton");
+  tb->addSeparator();
   auto* shot = new QAction(tr("Screenshot (F12)"), this);
   shot->setShortcut(QKeySequence(Qt::Key_F12));
   shot->setToolTip(tr("Save the whole window as PNG into the screenshot folder"));
@@ -206,6 +217,23 @@ void MainWindow::buildToolbar() {
   tb->addAction(folder);
   for (QAction* a : tb->actions())
     if (auto* w = tb->widgetForAction(a)) w->setFocusPolicy(Qt::NoFocus);
+}
+
+void MainWindow::buildRecordReplay() {
+  banner_ = Banner::addToWindow(this);
+  for (const std::string& w : session_.live().warnings()) banner_->showNotice(QString::fromStdString(w), Banner::Level::Warning);
+  connect(record_, &RecordAction::message, this, [this](const QString& m, bool isError) {
+    status_->showMessage(m, isError ? 0 : 10000);
+    if (isError) banner_->showNotice(m);
+  });
+  if (auto* replay = session_.live().replay()) {
+    timeline_ = new Timeline(*replay);
+    auto* bar = new QToolBar(tr("Timeline"), this);
+    bar->setObjectName("timelineToolbar");
+    bar->setMovable(false);
+    bar->addWidget(timeline_);
+    addToolBar(Qt::BottomToolBarArea, bar);
+  }
 }
 
 void MainWindow::showResult(const FrameResultPtr& r) {

@@ -24,6 +24,9 @@ class ParamPanel;
 class ConnectionPanel;
 class StatusPanel;
 class TeleopKeys;
+class Banner;
+class Timeline;
+class RecordAction;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -42,6 +45,9 @@ class MainWindow : public QMainWindow {
   ConnectionPanel* connectionPanel() const { return connection_; }
   StatusPanel* statusPanel() const { return status_; }
   TeleopKeys* teleop() const { return teleop_; }
+  Banner* banner() const { return banner_; }
+  RecordAction* recordAction() const { return record_; }
+  Timeline* timeline() const { return timeline_; }  // nullptr unless the source is a recording
   QList<QWidget*> panes() const;
   std::uint64_t shownCount() const { return shown_; }
 
@@ -67,6 +73,7 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildToolbar();
+  void buildRecordReplay();  // notices banner, replay timeline, record messages
   void refreshStatus();
   QString paneName(QWidget* pane) const;
   Session& session_;
@@ -80,6 +87,9 @@ class MainWindow : public QMainWindow {
   ConnectionPanel* connection_;
   StatusPanel* status_;
   TeleopKeys* teleop_;
+  Banner* banner_ = nullptr;
+  RecordAction* record_ = nullptr;
+  Timeline* timeline_ = nullptr;
   QActionGroup* modes_ = nullptr;
   QAction* estopAction_ = nullptr;
   QTimer* statusTimer_;

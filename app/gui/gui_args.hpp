@@ -1,0 +1,27 @@
+#pragma once
+// The `sightline` command line, parsed before any QApplication exists so that
+// --help, --version and argument mistakes work without a display.
+#include <optional>
+
+#include <QString>
+
+#include "sightline/widgets/session.hpp"
+
+namespace sightline::gui {
+
+struct GuiArgs {
+  SessionOptions session;
+  QString screenshot, screenshotComparison, screenshotDir, recordDir;
+  int screenshotFrames = 40;
+  double quitAfter_s = 0;
+  DriveMode mode = DriveMode::Manual;
+};
+
+// The arguments, or the exit code (0 after --help / --version, 2 after a
+// mistake, with the message on stderr).
+std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode);
+
+// Whether a window can be shown at all (X11, Wayland or a Qt platform chosen).
+bool displayAvailable();
+
+}  // namespace sightline::gui
