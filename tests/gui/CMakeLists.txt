@@ -32,3 +32,13 @@ else()
   set_tests_properties(gui.mainWindow PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 set_tests_properties(gui.mainWindow PROPERTIES LABELS gui TIMEOUT 180)
+
+# Record toggle, replay timeline, errors in the banner (issue 11).
+sightline_gui_test(test_gui_record_replay)
+if(XVFB_RUN)
+  add_test(NAME gui.recordReplay COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_record_replay>)
+else()
+  add_test(NAME gui.recordReplay COMMAND test_gui_record_replay)
+  set_tests_properties(gui.recordReplay PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+set_tests_properties(gui.recordReplay PROPERTIES LABELS gui TIMEOUT 180)

@@ -29,31 +29,48 @@ Banner::Banner(QWidget* parent) : QFrame(parent) {
 }
 
 void Banner::showNotice(const QString& text, Level level) {
+  if (shown_ && level < level_) {
+    // A lesser notice (the end of a recording) does not hide an error: it goes below it.
+    secondary_ = text;
+    render();
+    return;
+  }
   repeats_ = shown_ && text == text_ ? repeats_ + 1 : 0;
   text_ = text;
+  secondary_.clear();
   level_ = level;
+  render();
+  shown_ = true;
+  if (bar_) bar_->setVisible(true);  // in a tool bar the bar shows and hides, not the widget
+  else setVisible(true);
+}
+
+void Banner::render() {
+  const Level level = level_;
   const char* style = level == Level::Error     ? "background:#5c1f1f;color:#ffe3e0;border:1px solid #c62828;"
                       : level == Level::Warning ? "background:#4d3d10;color:#fff3cf;border:1px solid #c9a227;"
                                                 : "background:#1f3a5c;color:#e3efff;border:1px solid #4080dc;";
   setStyleSheet(QString("QFrame#banner{%1 border-radius:3px;} QLabel{color:inherit;background:transparent;border:0;}")
                     .arg(style));
   const QString prefix = level == Level::Error ? tr("Error: ") : level == Level::Warning ? tr("Warning: ") : QString();
-  label_->setText(prefix + text + (repeats_ > 0 ? tr("  (×%1)").arg(repeats_ + 1) : QString()));
-  shown_ = true;
-  if (bar_) bar_->setVisible(true);  // in a tool bar the bar shows and hides, not the widget
-  else setVisible(true);
+  label_->setText(prefix + text_ + (repeats_ > 0 ? tr("  (×%1)").arg(repeats_ + 1) : QString()) +
+                  (secondary_.isEmpty() ? QString() : "\n" + secondary_));
 }
 
 void Banner::dismiss() {
   if (!shown_) return;
   shown_ = false;
   repeats_ = 0;
+  secondary_.clear();
   if (bar_) bar_->setVisible(false);
   else setVisible(false);
   emit dismissed();
 }
 
-QString Banner::text() const { return shown_ ? text_ : QString(); }
+QString Banner::text() const {
+  if (!shown_) return {};
+  return secondary_.isEmpty() ? text_ : text_ + "\n" + secondary_;
+}
 
 Banner* Banner::addToWindow(QMainWindow* window) {
   window->addToolBarBreak(Qt::TopToolBarArea);

@@ -6,6 +6,7 @@
 #include <QLabel>
 #include <QShortcut>
 #include <QSlider>
+#include <QStyle>
 #include <QTimer>
 #include <QToolButton>
 
@@ -17,18 +18,18 @@ Timeline::Timeline(session::ReplaySource& replay, QWidget* parent) : QWidget(par
   setObjectName("timeline");
   auto* row = new QHBoxLayout(this);
   row->setContentsMargins(6, 2, 6, 2);
-  auto button = [this, row](const QString& text, const QString& name, const QString& tip) {
+  auto button = [this, row](QStyle::StandardPixmap icon, const QString& name, const QString& tip) {
     auto* b = new QToolButton;
-    b->setText(text);
+    b->setIcon(style()->standardIcon(icon));
     b->setObjectName(name);
     b->setToolTip(tip);
     b->setFocusPolicy(Qt::NoFocus);  // the arrow keys stay with driving
     row->addWidget(b);
     return b;
   };
-  back_ = button(QStringLiteral("⏮"), "timelineStepBack", tr("Step one frame back (Ctrl+Left)"));
-  play_ = button(QStringLiteral("⏸"), "timelinePlay", tr("Play / pause (Ctrl+P)"));
-  fwd_ = button(QStringLiteral("⏭"), "timelineStepForward", tr("Step one frame forward (Ctrl+Right)"));
+  back_ = button(QStyle::SP_MediaSkipBackward, "timelineStepBack", tr("Step one frame back (Ctrl+Left)"));
+  play_ = button(QStyle::SP_MediaPause, "timelinePlay", tr("Play / pause (Ctrl+P)"));
+  fwd_ = button(QStyle::SP_MediaSkipForward, "timelineStepForward", tr("Step one frame forward (Ctrl+Right)"));
   slider_ = new QSlider(Qt::Horizontal);
   slider_->setObjectName("timelineSlider");
   slider_->setFocusPolicy(Qt::NoFocus);
@@ -86,7 +87,8 @@ void Timeline::togglePlay() {
 
 void Timeline::refresh() {
   const session::ReplayState st = replay_.state();
-  play_->setText(st.playing ? QStringLiteral("⏸") : QStringLiteral("▶"));
+  play_->setIcon(style()->standardIcon(st.playing ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+  play_->setToolTip(st.playing ? tr("Pause (Ctrl+P)") : tr("Play (Ctrl+P)"));
   if (!slider_->isSliderDown() && st.shown >= 0) {
     const QSignalBlocker block(slider_);
     slider_->setValue(static_cast<int>(st.shown));

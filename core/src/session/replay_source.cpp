@@ -173,7 +173,9 @@ void ReplaySource::step(int delta) {
   long long target;
   {
     std::lock_guard lk(m_);
-    target = shown_ < 0 ? 0 : shown_ + delta;
+    // Steps pile up: a second click before the first frame went out counts from that frame.
+    const long long base = oneShot_ ? nextIndex_ : shown_;
+    target = base < 0 ? 0 : base + delta;
     playing_ = false;
   }
   seek(target);
@@ -184,7 +186,7 @@ void ReplaySource::seek(long long index) {
   {
     std::lock_guard lk(m_);
     if (frameCount() == 0) return;
-    const long long before = shown_;
+    const long long before = shown_;  // the last frame handed out, not a pending one
     jumpLocked(index);
     discontinuity = nextIndex_ != before + 1;
     oneShot_ = true;

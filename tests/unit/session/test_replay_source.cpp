@@ -163,6 +163,10 @@ TEST(ReplaySource, pauseStepSeekRefresh_andTheDiscontinuityCallback) {
   src->refresh();
   ASSERT_TRUE((f = take(*src)));
   EXPECT_EQ(f->name, "000007");
+  src->step(-1);  // two clicks before the first step's frame went out: two frames back
+  src->step(-1);
+  ASSERT_TRUE((f = take(*src)));
+  EXPECT_EQ(f->name, "000005");
   src->seek(1000);  // clamped to the last frame
   ASSERT_TRUE((f = take(*src)));
   EXPECT_EQ(f->name, "000009");

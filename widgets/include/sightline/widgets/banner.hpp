@@ -16,7 +16,8 @@ class Banner : public QFrame {
  public:
   enum class Level { Info, Warning, Error };
   explicit Banner(QWidget* parent = nullptr);
-  // Shows `text` (replacing what was shown); repeated identical notices are counted, not stacked.
+  // Shows `text`, replacing what was shown unless that is more severe (then it
+  // goes on a second line); repeated identical notices are counted, not stacked.
   void showNotice(const QString& text, Level level = Level::Error);
   void dismiss();
   QString text() const;
@@ -32,7 +33,8 @@ class Banner : public QFrame {
   QLabel* label_;
   QToolButton* close_;
   QToolBar* bar_ = nullptr;
-  QString text_;
+  void render();
+  QString text_, secondary_;
   Level level_ = Level::Info;
   int repeats_ = 0;
   bool shown_ = false;
