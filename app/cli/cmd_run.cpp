@@ -40,6 +40,9 @@ int run(int argc, char** argv) {
   app.add_option("--height", opt.height, "camera height, pixels (with --width)")->check(CLI::Range(24, 4096));
   app.add_option("--fps", opt.fps, "camera frames per simulated second")->check(CLI::Range(1.0, 240.0));
   app.add_option("--out", out, "output folder")->required();
+  app.add_option("--record", opt.recordDir,
+                 "also record the run into DIR (images/, camera.yaml, poses.csv, commands.csv, link.jsonl, "
+                 "params.json; times in simulated seconds): `sightline --source DIR` replays it");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -99,10 +99,9 @@ void LiveSession::Impl::checkErrors() {
   }
 }
 
-void LiveSession::Impl::feedRecorder(std::uint64_t tick) {
+void LiveSession::Impl::feedRecorder(std::uint64_t tick, double now) {
   const auto rec = activeRecorder();
   if (!rec) return;
-  const double now = monotonicSeconds();
   const ArbiterOutput out = control.lastOutput();
   rec->addCommand(now, out.command, out.reason);
   if (const auto l = control.link()) {
@@ -118,7 +117,7 @@ void LiveSession::Impl::monitorLoop() {
     if (monitorStop) break;
     lk.unlock();
     checkErrors();
-    feedRecorder(tick);
+    feedRecorder(tick, monotonicSeconds());
     if (!statusObs.empty()) statusObs.notify(owner->status());
     lk.lock();
   }
@@ -189,6 +188,7 @@ StepReport LiveSession::stepControlPeriod() {
   }
   s.advancePhysics(tTick);
   rep.output = s.control.tick(tTick);
+  s.feedRecorder(s.tickIndex / 2, tTick);  // link status once a simulated second at 20 Hz ticks
   if (s.server) {
     // Over ARCOS the command reaches the simulator when the loopback server
     // applies it (every 10 ms of wall time): give it that long. Not bit-exact.
@@ -301,6 +301,10 @@ std::string LiveSession::startRecording(const std::string& dir) {
   if (s.recorder) return "already recording into '" + s.recorder->dir() + "'";
   RecorderOptions ro;
   ro.sourceDescription = sourceDescription();
+  if (s.opt.stepped) {
+    ro.t0_s = 0;  // frames, commands and odometry carry simulated seconds
+    ro.waitWhenFull = true;
+  }
   std::string error;
   auto rec = Recorder::open(dir, s.camera, params(), ro, error);
   if (!rec) return error;

@@ -1,5 +1,6 @@
 #include "sightline/session/recorder.hpp"
 
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -71,9 +72,9 @@ struct Recorder::Impl {
   nlohmann::json lastValues;
 
   mutable std::mutex m;
-  std::condition_variable cv;
+  std::condition_variable cv, roomCv;
   std::deque<Item> queue;
-  std::size_t queuedFrames = 0;
+  std::size_t queuedFrames = 0, queuedRows = 0;  // in the queue or being written
   bool stopping = false;
   bool stopped = false;
   RecorderStats stats;
@@ -83,7 +84,14 @@ struct Recorder::Impl {
   std::uint64_t nextFrame = 0;
   Pose2D lastPose;
 
-  double rel(double t_s) const { return t_s - t0_s; }
+  double lastT_s = 0;  // the newest time seen (under m)
+  bool realTime = true;
+  double duration() const { return realTime ? monotonicSeconds() - t0_s : lastT_s; }  // under m
+  double rel(double t_s) {
+    std::lock_guard lk(m);
+    lastT_s = std::max(lastT_s, t_s - t0_s);
+    return t_s - t0_s;
+  }
   void push(Item item, bool isFrame);
   void run();
   void write(FrameItem& f);
@@ -139,7 +147,8 @@ std::unique_ptr<Recorder> Recorder::open(const std::string& dirName, const Camer
     s.closeFiles();
     return nullptr;
   }
-  s.t0_s = monotonicSeconds();
+  s.realTime = std::isnan(opt.t0_s);
+  s.t0_s = s.realTime ? monotonicSeconds() : opt.t0_s;
   s.stats.dir = dirName;
   s.stats.active = true;
   s.writer = std::thread([&s] { s.run(); });
@@ -152,7 +161,9 @@ const std::string& Recorder::dir() const { return impl_->stats.dir; }
 
 void Recorder::Impl::push(Item item, bool isFrame) {
   {
-    std::lock_guard lk(m);
+    std::unique_lock lk(m);
+    if (opt.waitWhenFull && isFrame)
+      roomCv.wait(lk, [this] { return stopping || queuedFrames < opt.maxQueuedFrames || !stats.error.empty(); });
     if (stopping) return;
     if (isFrame) {
       if (queuedFrames >= opt.maxQueuedFrames || !stats.error.empty()) {
@@ -160,9 +171,11 @@ void Recorder::Impl::push(Item item, bool isFrame) {
         return;
       }
       ++queuedFrames;
-    } else if (queue.size() - queuedFrames >= opt.maxQueuedRows) {
+    } else if (queuedRows >= opt.maxQueuedRows) {
       ++stats.rowsDropped;
       return;
+    } else {
+      ++queuedRows;
     }
     queue.push_back(std::move(item));
   }
@@ -217,6 +230,8 @@ void Recorder::Impl::run() {
     std::visit([this](auto& it) { write(it); }, item);
     lk.lock();
     if (isFrame) --queuedFrames;
+    else --queuedRows;
+    roomCv.notify_all();
   }
 }
 
@@ -278,6 +293,7 @@ RecorderStats Recorder::stop() {
     s.stopping = true;
   }
   s.cv.notify_all();
+  s.roomCv.notify_all();
   if (s.writer.joinable()) s.writer.join();
   s.closeFiles();
   RecorderStats st;
@@ -285,12 +301,13 @@ RecorderStats Recorder::stop() {
     std::lock_guard lk(s.m);
     s.stopped = true;
     s.stats.active = false;
-    s.stats.duration_s = monotonicSeconds() - s.t0_s;
+    s.stats.duration_s = s.duration();
     st = s.stats;
   }
   const nlohmann::json info{{"format", "sightline-recording"}, {"version", 1},
                             {"source", s.opt.sourceDescription}, {"frames", st.framesWritten},
-                            {"frames_dropped_by_recorder", st.framesDropped}, {"duration_s", st.duration_s},
+                            {"frames_dropped_by_recorder", st.framesDropped}, {"rows", st.rowsWritten},
+                            {"rows_dropped", st.rowsDropped}, {"duration_s", st.duration_s},
                             {"error", st.error}};
   std::string err;
   if (!writeFileAtomic(s.dir / "recording.json", info.dump(2) + "\n", err) && st.error.empty()) {
@@ -303,7 +320,7 @@ RecorderStats Recorder::stop() {
 RecorderStats Recorder::stats() const {
   std::lock_guard lk(impl_->m);
   RecorderStats st = impl_->stats;
-  if (st.active) st.duration_s = monotonicSeconds() - impl_->t0_s;
+  st.duration_s = impl_->duration();
   return st;
 }
 

@@ -178,7 +178,14 @@ std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std:
     if (!link) return nullptr;
     s.control.setLink(link);
   }
-  return std::unique_ptr<LiveSession>(new LiveSession(std::move(impl)));
+  std::unique_ptr<LiveSession> session(new LiveSession(std::move(impl)));
+  if (!opt.recordDir.empty()) {
+    if (std::string err = session->startRecording(opt.recordDir); !err.empty()) {
+      error = err;
+      return nullptr;
+    }
+  }
+  return session;
 }
 
 std::shared_ptr<RobotLink> LiveSession::Impl::makeSimulatorLink(std::string& error) {

@@ -103,7 +103,7 @@ struct LiveSession::Impl {
     if (auto rec = activeRecorder()) rec->addEvent(monotonicSeconds(), toString(k), msg);
     eventObs.notify(SessionEvent{k, msg});
   }
-  void feedRecorder(std::uint64_t tick);  // the monitor's 10 Hz rows: command, odometry, link status
+  void feedRecorder(std::uint64_t tick, double now_s);  // the monitor's 10 Hz rows: command, odometry, link status
   void checkErrors();  // compares capture/worker errors with the last reported ones
   void monitorLoop();
   void advancePhysics(double target_s);

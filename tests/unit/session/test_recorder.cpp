@@ -174,8 +174,13 @@ TEST(Recorder, neverBlocks_aFullQueueDropsAndCounts) {
   auto big = std::make_shared<FrameResult>();
   big->frame.image = cv::Mat(960, 1280, CV_8UC3);
   cv::randu(big->frame.image, 0, 255);
-  for (int i = 0; i < 200; ++i) rec->addFrame(big);
+  for (int i = 0; i < 200; ++i) {
+    rec->addFrame(big);
+    rec->addCommand(monotonicSeconds(), Twist{0.1, 0}, "test");  // rows have their own room, frames do not take it
+  }
   const RecorderStats st = rec->stop();
+  EXPECT_EQ(st.rowsWritten, 200u);
+  EXPECT_EQ(st.rowsDropped, 0u);
   EXPECT_GT(st.framesDropped, 0u);
   EXPECT_EQ(st.framesWritten + st.framesDropped, 200u);
   std::vector<TimedPose> poses;
@@ -234,5 +239,39 @@ TEST(Recorder, aLiveSessionRecordsItsFramesCommandsAndParameters) {
   EXPECT_GE(rows, 2);  // header + the monitor's 10 Hz rows
   EXPECT_NE(slurp(dir / "link.jsonl").find("\"odometry\""), std::string::npos);
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "params.json")).at("changes").size(), 1u);
+  fs::remove_all(dir);
+}
+
+TEST(Recorder, aSteppedSession_recordsEveryFrameAndTickInSimulatedSeconds) {
+  const fs::path dir = freshDir("stepped");
+  SessionOptions o;
+  o.scenario = "corridor";
+  o.stepped = true;
+  o.simLink = "direct";
+  o.width = 160;
+  o.height = 120;
+  o.fps = 10;
+  o.recordDir = dir.string();
+  std::string err;
+  auto s = LiveSession::create(o, err);
+  ASSERT_TRUE(s) << err;
+  for (int k = 0; k < 20; ++k) s->stepControlPeriod();  // 0 .. 0.95 simulated s at 20 Hz
+  const auto st = s->stopRecording();
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->framesWritten, 10u);  // frames at 0, 0.1 … 0.9 s: none dropped in simulated time
+  EXPECT_NEAR(st->duration_s, 0.95, 1e-6);
+  std::vector<TimedPose> poses;
+  ASSERT_EQ(readPoseFile((dir / "poses.csv").string(), poses), "");
+  ASSERT_EQ(poses.size(), 10u);
+  EXPECT_NEAR(poses[9].t_s, 0.9, 1e-4);
+  std::istringstream cmds(slurp(dir / "commands.csv"));
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(cmds, line)) ++rows;
+  EXPECT_EQ(rows, 20);
+  // A recording folder given at creation that cannot be written refuses the session.
+  o.recordDir = dir.string();  // already holds one
+  EXPECT_FALSE(LiveSession::create(o, err));
+  EXPECT_NE(err.find("already holds a recording"), std::string::npos) << err;
   fs::remove_all(dir);
 }

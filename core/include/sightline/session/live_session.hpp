@@ -52,6 +52,7 @@ struct SessionOptions {
   std::uint64_t seed = 1;     // simulator noise (odometry, sensor) sequence
   int width = 0, height = 0;  // simulated camera size (0 = the scenario's); intrinsics scaled
   bool stepped = false;       // simulated time, no threads (see above)
+  std::string recordDir;      // record from the start into this folder (startRecording); "" = not
 };
 
 // A snapshot of everything a status bar shows; cheap enough to poll at 10 Hz.

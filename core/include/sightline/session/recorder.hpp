@@ -19,6 +19,7 @@
 // and params.json is replaced atomically — after kill -9 everything but the
 // rows still queued (well under a second) is readable.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -34,6 +35,11 @@ struct RecorderOptions {
   std::size_t maxQueuedFrames = 16;   // frames waiting for the PNG encoder
   std::size_t maxQueuedRows = 4096;   // command / link / parameter rows waiting
   std::string sourceDescription;      // written to recording.json
+  // Time zero of the recording's t_s columns; NaN = monotonicSeconds() at open.
+  // A simulated-time session gives 0 (its frames carry simulated seconds).
+  double t0_s = std::numeric_limits<double>::quiet_NaN();
+  // Simulated time only: wait for room instead of dropping (no real time to keep up with).
+  bool waitWhenFull = false;
 };
 
 struct RecorderStats {
