@@ -47,7 +47,8 @@ Timeline::Timeline(session::ReplaySource& replay, QWidget* parent) : QWidget(par
   for (const auto& [text, factor] : {std::pair{"¼×", 0.25}, {"½×", 0.5}, {"1×", 1.0}, {"2×", 2.0}, {"4×", 4.0},
                                      {"as fast as processed", 0.0}})
     speed_->addItem(QString::fromUtf8(text), factor);
-  speed_->setCurrentIndex(2);
+  const int current = speed_->findData(replay.state().speed);
+  speed_->setCurrentIndex(current >= 0 ? current : 2);
   row->addWidget(speed_);
   loop_ = new QCheckBox(tr("Loop"));
   loop_->setObjectName("timelineLoop");

@@ -69,10 +69,27 @@ std::unique_ptr<ReplaySource> ReplaySource::open(const std::string& dir, std::st
   return std::make_unique<ReplaySource>(std::move(*rec));
 }
 
+std::unique_ptr<ReplaySource> ReplaySource::openImageFolder(const std::string& dir, std::string& error) {
+  Recording rec;
+  rec.dir = dir;
+  rec.hasCamera = rec.hasPoses = false;
+  rec.images = listImageFiles(dir);
+  if (rec.images.empty()) {
+    error = "no image files (png, jpg, bmp, ppm, pgm, tif) in folder '" + dir + "'";
+    return nullptr;
+  }
+  for (std::size_t i = 0; i < rec.images.size(); ++i)
+    rec.poses.push_back(TimedPose{static_cast<long long>(i), 0.1 * static_cast<double>(i), {}});
+  auto src = std::make_unique<ReplaySource>(std::move(rec));
+  src->setSpeed(0);
+  return src;
+}
+
 ReplaySource::ReplaySource(Recording rec) : rec_(std::move(rec)) {}
 
 std::string ReplaySource::description() const {
-  return "recording " + rec_.dir + " (" + std::to_string(rec_.images.size()) + " frames)";
+  return (rec_.hasPoses ? "recording " : "image folder ") + rec_.dir + " (" + std::to_string(rec_.images.size()) +
+         " frames)";
 }
 
 // Under m_. Whether frame nextIndex_ may go now; otherwise how long to wait.
@@ -145,7 +162,7 @@ std::optional<Frame> ReplaySource::next(std::string& error) {
     return std::nullopt;
   }
   f.t_s = monotonicSeconds();  // one clock for every source (the recorded time is in state())
-  f.odomPose = rec_.poses[idx].pose;
+  if (rec_.hasPoses) f.odomPose = rec_.poses[idx].pose;  // else the link's odometry, if any
   f.name = fs::path(rec_.images[idx]).stem().string();
   std::lock_guard lk(m_);
   f.seq = ++seq_;

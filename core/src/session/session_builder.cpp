@@ -2,6 +2,7 @@
 // preset, --set assignments, floor model, simulator link) into a wired session.
 // Lives above pipeline because it knows the simulator.
 #include <cmath>
+#include <filesystem>
 
 #include "session_impl.hpp"
 #include "sightline/robot/link_factory.hpp"
@@ -110,8 +111,10 @@ std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std:
     // "sim:NAME" is a self-stepping simulator with no robot link (a moving picture).
     if (opt.source.rfind("sim:", 0) == 0) {
       source = sim::openSimulatorSpec(opt.source, error);
-    } else if (isRecordingFolder(opt.source)) {
-      auto replay = ReplaySource::open(opt.source, error);
+    } else if (std::error_code ec; std::filesystem::is_directory(opt.source, ec)) {
+      // A recording, or a plain image folder: both play with the timeline, never dropping a frame.
+      auto replay = isRecordingFolder(opt.source) ? ReplaySource::open(opt.source, error)
+                                                  : ReplaySource::openImageFolder(opt.source, error);
       if (replay) {
         s.replay = replay.get();  // owned by the capture thread, which lives as long as the session
         if (!replay->recording().warning.empty()) s.warnings.push_back(replay->recording().warning);

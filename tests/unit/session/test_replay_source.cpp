@@ -221,6 +221,25 @@ TEST(ReplaySource, aLiveSessionOnARecording_processesEveryFrameOnce_andReportsTh
   fs::remove_all(d);
 }
 
+TEST(ReplaySource, aPlainImageFolder_playsEveryFrameWithoutPoses) {
+  const fs::path d = makeRecording("plain", 5, 0.01);
+  std::string err;
+  EXPECT_FALSE(ReplaySource::openImageFolder(d.string(), err));  // the recording's top folder holds no image
+  EXPECT_NE(err.find("no image files"), std::string::npos) << err;
+  auto src = ReplaySource::openImageFolder((d / "images").string(), err);
+  ASSERT_TRUE(src) << err;
+  EXPECT_FALSE(src->camera());
+  for (int i = 0; i < 5; ++i) {
+    auto f = take(*src);
+    ASSERT_TRUE(f);
+    EXPECT_FALSE(f->odomPose);
+    EXPECT_EQ(f->image.at<cv::Vec3b>(0, 0)[0], i);
+  }
+  EXPECT_FALSE(take(*src, 0.2));
+  EXPECT_TRUE(src->state().atEnd);
+  fs::remove_all(d);
+}
+
 TEST(ReplaySource, aFolderWithoutCamera_givesTheDefaultCameraWarning) {
   const fs::path d = makeRecording("nocam", 2, 0.01);
   SessionOptions o;
@@ -228,7 +247,9 @@ TEST(ReplaySource, aFolderWithoutCamera_givesTheDefaultCameraWarning) {
   std::string err;
   auto s = LiveSession::create(o, err);
   ASSERT_TRUE(s) << err;
-  EXPECT_FALSE(s->replay());
+  ASSERT_TRUE(s->replay());  // a plain folder plays with the same controls
+  EXPECT_FALSE(s->replay()->recording().hasPoses);
+  EXPECT_EQ(s->replay()->state().speed, 0.0);  // as fast as processed: no recorded rate
   ASSERT_EQ(s->warnings().size(), 1u);
   EXPECT_NE(s->warnings()[0].find("--camera"), std::string::npos);
   o.source = (d / "nothing-here").string();

@@ -27,6 +27,8 @@ struct Recording {
   std::vector<std::string> images;  // full paths, frame order
   std::vector<TimedPose> poses;     // one per image
   std::string warning;              // e.g. a truncated last line that was left out ("" = none)
+  bool hasCamera = true;            // false: a plain image folder (no camera.yaml)
+  bool hasPoses = true;             // false: a plain image folder (times are nominal, 10 frames/s)
 };
 
 // Reads the folder; a torn last line of poses.csv (a recording killed mid-row)
@@ -49,6 +51,9 @@ struct ReplayState {
 class ReplaySource : public FrameSource {
  public:
   static std::unique_ptr<ReplaySource> open(const std::string& dir, std::string& error);
+  // A plain folder of images (sorted by name): no camera, no poses; plays as
+  // fast as the pipeline takes frames (speed 0), with the same controls.
+  static std::unique_ptr<ReplaySource> openImageFolder(const std::string& dir, std::string& error);
   explicit ReplaySource(Recording rec);
 
   // FrameSource. next() waits at most ~50 ms, returning nullopt with no error
@@ -58,7 +63,9 @@ class ReplaySource : public FrameSource {
   std::string description() const override;
   bool isLive() const override { return false; }
   long long frameCount() const override { return static_cast<long long>(rec_.images.size()); }
-  std::optional<CameraModel> camera() const override { return rec_.camera; }
+  std::optional<CameraModel> camera() const override {
+    return rec_.hasCamera ? std::optional<CameraModel>(rec_.camera) : std::nullopt;
+  }
 
   // Controls (any thread).
   void setPlaying(bool playing);  // play at the end starts again from frame 0
