@@ -14,14 +14,15 @@ if(size LESS 10000 OR NOT magic STREQUAL "89504e470d0a1a0a")
   message(FATAL_ERROR "screenshot ${OUT} is not a plausible PNG (${size} bytes, magic ${magic})")
 endif()
 # A bad option must fail with a message, not crash.
-execute_process(COMMAND ${XVFB_RUN} -a ${EXE} --scenario no-such-scenario --quit-after-s 5
+# SIGHTLINE_NO_DIALOGS: start-up errors go to stderr only (no dialog waiting for a click).
+execute_process(COMMAND ${CMAKE_COMMAND} -E env SIGHTLINE_NO_DIALOGS=1 ${XVFB_RUN} -a ${EXE} --scenario no-such-scenario --quit-after-s 5
                 RESULT_VARIABLE rc2 ERROR_VARIABLE err2 TIMEOUT 60)
 if(rc2 EQUAL 0 OR NOT err2 MATCHES "no-such-scenario")
   message(FATAL_ERROR "a bad --scenario should fail naming it (rc ${rc2}): ${err2}")
 endif()
 # An unreadable floor model is refused with its name, not ignored.
 file(WRITE ${OUT}.bad-model.yml "not a floor model\n")
-execute_process(COMMAND ${XVFB_RUN} -a ${EXE} --floor-model ${OUT}.bad-model.yml --quit-after-s 5
+execute_process(COMMAND ${CMAKE_COMMAND} -E env SIGHTLINE_NO_DIALOGS=1 ${XVFB_RUN} -a ${EXE} --floor-model ${OUT}.bad-model.yml --quit-after-s 5
                 RESULT_VARIABLE rc3 ERROR_VARIABLE err3 TIMEOUT 60)
 if(rc3 EQUAL 0 OR NOT err3 MATCHES "floor model")
   message(FATAL_ERROR "a bad --floor-model should fail naming it (rc ${rc3}): ${err3}")
