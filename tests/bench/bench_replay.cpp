@@ -11,6 +11,7 @@
 //   build/tests/bench/bench_replay
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <filesystem>
 #include <mutex>
@@ -107,6 +108,38 @@ void BM_SessionSeekToResult(benchmark::State& state) {
   s->stop();
 }
 BENCHMARK(BM_SessionSeekToResult)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The 60-frame recording played through a LiveSession as fast as the pipeline
+// takes frames: time per frame, and no frame dropped.
+void BM_SessionReplayAsFastAsProcessed(benchmark::State& state) {
+  SessionOptions o;
+  o.source = recordingDir().string();
+  std::string err;
+  auto s = LiveSession::create(o, err);
+  if (!s) return state.SkipWithError(err.c_str());
+  std::atomic<int> results{0};
+  std::atomic<std::uint64_t> dropped{0};
+  s->addResultObserver([&](const FrameResultPtr& r) {
+    ++results;
+    dropped = r->sourceDropped;
+  });
+  s->replay()->setSpeed(0);
+  s->replay()->setPlaying(false);
+  s->start();
+  int frames = 0;
+  for (auto _ : state) {
+    const int before = results;
+    s->replay()->seek(0);
+    s->replay()->setPlaying(true);
+    while (!s->replay()->state().atEnd || results - before < s->replay()->frameCount())
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    frames += results - before;
+  }
+  s->stop();
+  state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  state.counters["dropped"] = static_cast<double>(dropped);
+}
+BENCHMARK(BM_SessionReplayAsFastAsProcessed)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 void BM_RecorderFrame(benchmark::State& state) {
   sim::Simulation simulation(*sim::builtinScenario("corridor"), 1);

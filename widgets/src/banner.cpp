@@ -14,7 +14,8 @@ Banner::Banner(QWidget* parent) : QFrame(parent) {
   row->setContentsMargins(10, 4, 4, 4);
   label_ = new QLabel;
   label_->setObjectName("bannerText");
-  label_->setWordWrap(true);
+  label_->setWordWrap(false);  // word wrap in a tool bar makes it tall; the tool tip has all of it
+  setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Maximum);
   label_->setTextInteractionFlags(Qt::TextSelectableByMouse);  // a path or an error can be copied
   row->addWidget(label_, 1);
   close_ = new QToolButton;
@@ -55,6 +56,7 @@ void Banner::render() {
   const QString prefix = level == Level::Error ? tr("Error: ") : level == Level::Warning ? tr("Warning: ") : QString();
   label_->setText(prefix + text_ + (repeats_ > 0 ? tr("  (×%1)").arg(repeats_ + 1) : QString()) +
                   (secondary_.isEmpty() ? QString() : "\n" + secondary_));
+  label_->setToolTip(label_->text());
 }
 
 void Banner::dismiss() {
