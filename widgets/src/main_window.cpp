@@ -133,7 +133,10 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   });
   connect(&session_, &Session::linkChanged, this, [this](const QString& err) {
     if (err.isEmpty()) status_->showMessage(tr("robot link: %1").arg(QString::fromStdString(session_.linkDescription())));
-    else status_->showMessage(tr("robot link failed: %1").arg(err), 15000);
+    else {
+      status_->showMessage(tr("robot link failed: %1").arg(err), 15000);
+      banner_->showNotice(tr("robot link failed: %1").arg(err));
+    }
     refreshStatus();
   });
 
