@@ -190,7 +190,10 @@ void MainWindow::buildToolbar() {
   tb->addSeparator();
   record_ = new RecordAction(session_, this);
   tb->addAction(record_);
-  if (auto* w = tb->widgetForAction(record_)) w->setObjectName("recordButton");
+  if (auto* w = tb->widgetForAction(record_)) {
+    w->setObjectName("recordButton");
+    w->setMinimumWidth(w->fontMetrics().horizontalAdvance("■ Stop recording  0000 s · 00000 frames") + 16);  // no jumps
+  }
   tb->addSeparator();
   auto* shot = new QAction(tr("Screenshot (F12)"), this);
   shot->setShortcut(QKeySequence(Qt::Key_F12));

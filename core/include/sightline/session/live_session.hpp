@@ -37,7 +37,7 @@ class ReplaySource;
 struct SessionOptions {
   std::string scenario;    // built-in name or JSON file; "" = the first built-in scenario
   std::string source;      // frame source spec instead of the simulator ("" = simulator; "sim:NAME" too;
-                           // a recording folder plays with a ReplaySource)
+                           // a recording or an image folder plays with a ReplaySource)
   std::string cameraFile;  // camera YAML ("" = the source's own camera or a default)
   std::string preset;      // JSON preset ("" = defaults)
   std::string floorModel;  // colour floor model from `sightline-cli learn-floor` ("" = learn at run time)
@@ -155,7 +155,7 @@ class LiveSession {
   std::string startRecording(const std::string& dir);
   std::optional<RecorderStats> stopRecording();           // nullopt if not recording
   std::optional<RecorderStats> recordingStats() const;   // nullopt if not recording
-  // The recording being played when the source is one (nullptr otherwise).
+  // The recording (or image folder) being played (nullptr for other sources).
   // Seeks reset the pipeline's history; a parameter change on a paused
   // frame processes that frame again.
   ReplaySource* replay() const;

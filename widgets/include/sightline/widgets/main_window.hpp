@@ -47,7 +47,7 @@ class MainWindow : public QMainWindow {
   TeleopKeys* teleop() const { return teleop_; }
   Banner* banner() const { return banner_; }
   RecordAction* recordAction() const { return record_; }
-  Timeline* timeline() const { return timeline_; }  // nullptr unless the source is a recording
+  Timeline* timeline() const { return timeline_; }  // nullptr unless the source is a recording or image folder
   QList<QWidget*> panes() const;
   std::uint64_t shownCount() const { return shown_; }
 
