@@ -24,6 +24,7 @@
 
 #include "sightline/pipeline/control_loop.hpp"
 #include "sightline/pipeline/pipeline.hpp"
+#include "sightline/session/recorder.hpp"
 
 namespace sightline::sim {
 class Simulation;
@@ -31,9 +32,12 @@ class Simulation;
 
 namespace sightline::session {
 
+class ReplaySource;
+
 struct SessionOptions {
   std::string scenario;    // built-in name or JSON file; "" = the first built-in scenario
-  std::string source;      // frame source spec instead of the simulator ("" = simulator; "sim:NAME" too)
+  std::string source;      // frame source spec instead of the simulator ("" = simulator; "sim:NAME" too;
+                           // a recording or an image folder plays with a ReplaySource)
   std::string cameraFile;  // camera YAML ("" = the source's own camera or a default)
   std::string preset;      // JSON preset ("" = defaults)
   std::string floorModel;  // colour floor model from `sightline-cli learn-floor` ("" = learn at run time)
@@ -48,6 +52,7 @@ struct SessionOptions {
   std::uint64_t seed = 1;     // simulator noise (odometry, sensor) sequence
   int width = 0, height = 0;  // simulated camera size (0 = the scenario's); intrinsics scaled
   bool stepped = false;       // simulated time, no threads (see above)
+  std::string recordDir;      // record from the start into this folder (startRecording); "" = not
 };
 
 // A snapshot of everything a status bar shows; cheap enough to poll at 10 Hz.
@@ -143,6 +148,19 @@ class LiveSession {
   // or "simulator" for the session's own simulated robot.
   void connectRobot(const std::string& uri, const std::string& protocol);
   void disconnectRobot();
+
+  // Recording (session/recorder.hpp) of the frames processed, the commands
+  // sent, the link's odometry / status / events and each parameter change.
+  // "" on success, else why not (already recording, a folder that holds one).
+  std::string startRecording(const std::string& dir);
+  std::optional<RecorderStats> stopRecording();           // nullopt if not recording
+  std::optional<RecorderStats> recordingStats() const;   // nullopt if not recording
+  // The recording (or image folder) being played (nullptr for other sources).
+  // Seeks reset the pipeline's history; a parameter change on a paused
+  // frame processes that frame again.
+  ReplaySource* replay() const;
+  // Notices from start-up the user should see (e.g. a default camera model).
+  const std::vector<std::string>& warnings() const;
 
   struct Impl;
 
