@@ -19,6 +19,9 @@ endfunction()
 sightline_module(common   DEPS nlohmann_json::nlohmann_json Threads::Threads opencv_core)
 sightline_module(geometry DEPS sightline::common Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp)
 sightline_module(perception DEPS sightline::geometry)
+# Camera calibration (issue 9): intrinsics from board views, the mount from a
+# floor board, Clarke's direct lookup table. Only geometry below it.
+sightline_module(calib    DEPS sightline::geometry)
 sightline_module(mapping  DEPS sightline::geometry)
 sightline_module(control  DEPS sightline::mapping)
 sightline_module(robot    DEPS sightline::common PkgConfig::SERIALPORT)
@@ -40,4 +43,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/embed_report_templates.cmake)
 
 add_library(sightline_core INTERFACE)
 add_library(sightline::core ALIAS sightline_core)
-target_link_libraries(sightline_core INTERFACE sightline::pipeline sightline::session sightline::eval)
+target_link_libraries(sightline_core INTERFACE sightline::pipeline sightline::session sightline::eval sightline::calib)

@@ -8,6 +8,7 @@ PKGS=(
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri socat
+  opencv-doc  # left01..14.jpg: the calibration test's real chessboard views
 )
 missing=()
 for p in "${PKGS[@]}"; do

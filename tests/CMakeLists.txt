@@ -21,7 +21,7 @@ function(sightline_unit_tests module)
   gtest_discover_tests(test_${module} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(m common geometry perception mapping control robot sim pipeline eval session)
+foreach(m common geometry perception mapping control robot sim pipeline eval session calib)
   sightline_unit_tests(${m})
 endforeach()
 # The seed 004 perception tests render moving sequences with the simulator.
@@ -30,6 +30,13 @@ if(TARGET test_perception)
 endif()
 # The closed-loop pipeline tests drive the simulated robot (tests only: the
 # pipeline module itself does not link the simulator).
+# The calibration tests use OpenCV's sample chessboard views when Debian's
+# opencv-doc is installed (they skip otherwise).
+if(TARGET test_calib)
+  set(SIGHTLINE_OPENCV_SAMPLES_DIR /usr/share/doc/opencv-doc/examples/data CACHE PATH
+      "OpenCV sample data (left01..14.jpg); calibration tests skip when absent")
+  target_compile_definitions(test_calib PRIVATE SIGHTLINE_OPENCV_SAMPLES_DIR="${SIGHTLINE_OPENCV_SAMPLES_DIR}")
+endif()
 if(TARGET test_pipeline)
   target_link_libraries(test_pipeline PRIVATE sightline::sim)
 endif()

@@ -1,0 +1,54 @@
+#include "board_render.hpp"
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace sightline::calib::test {
+
+BoardRenderer::BoardRenderer(const CameraModel& cam, int supersample) : cam_(cam), ss_(supersample) {
+  const int W = cam.width * ss_, H = cam.height * ss_;
+  std::vector<cv::Point2d> px;
+  px.reserve(static_cast<size_t>(W) * H);
+  // Sample (U, V) of the fine grid sits at ((U + 0.5) / ss - 0.5) in pixel units.
+  for (int V = 0; V < H; ++V)
+    for (int U = 0; U < W; ++U) px.emplace_back((U + 0.5) / ss_ - 0.5, (V + 0.5) / ss_ - 0.5);
+  rays_ = cam.undistortPixels(px);
+}
+
+cv::Mat BoardRenderer::render(const BoardSpec& b, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
+  const int W = cam_.width * ss_, H = cam_.height * ss_;
+  cv::Mat1b fine(H, W, uchar(128));
+  const Eigen::Vector3d n = R.col(2);
+  const double nt = n.dot(t), s = b.square_m;
+  for (int V = 0; V < H; ++V) {
+    uchar* row = fine.ptr<uchar>(V);
+    for (int U = 0; U < W; ++U) {
+      const cv::Point2d& r = rays_[static_cast<size_t>(V) * W + U];
+      const Eigen::Vector3d d(r.x, r.y, 1.0);
+      const double nd = n.dot(d);
+      if (std::abs(nd) < 1e-12) continue;
+      const double k = nt / nd;
+      if (k <= 0) continue;
+      const Eigen::Vector3d p = R.transpose() * (k * d - t);
+      const double i = std::floor(p.x() / s) + 1, j = std::floor(p.y() / s) + 1;
+      if (i < -1 || j < -1 || i > b.cols + 1 || j > b.rows + 1) continue;
+      const bool margin = i < 0 || j < 0 || i > b.cols || j > b.rows;
+      const bool black = !margin && (static_cast<long>(i + j) % 2 == 0);
+      row[U] = black ? 20 : 235;
+    }
+  }
+  cv::Mat1b out;
+  cv::resize(fine, out, {cam_.width, cam_.height}, 0, 0, cv::INTER_AREA);
+  cv::Mat bgr;
+  cv::cvtColor(out, bgr, cv::COLOR_GRAY2BGR);
+  return bgr;
+}
+
+cv::Mat BoardRenderer::renderOnFloor(const BoardSpec& b, const Eigen::Matrix3d& R_rb, const Eigen::Vector3d& t_rb) const {
+  const Eigen::Matrix3d R_rc = cam_.robotFromCamera();
+  const Eigen::Vector3d c = cam_.positionInRobot();
+  return render(b, R_rc.transpose() * R_rb, R_rc.transpose() * (t_rb - c));
+}
+
+}  // namespace sightline::calib::test
