@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace sightline::calib::test {
@@ -13,7 +14,12 @@ BoardRenderer::BoardRenderer(const CameraModel& cam, int supersample) : cam_(cam
   // Sample (U, V) of the fine grid sits at ((U + 0.5) / ss - 0.5) in pixel units.
   for (int V = 0; V < H; ++V)
     for (int U = 0; U < W; ++U) px.emplace_back((U + 0.5) / ss_ - 0.5, (V + 0.5) / ss_ - 0.5);
-  rays_ = cam.undistortPixels(px);
+  // More iterations than CameraModel's 20: the image corners of a strongly
+  // distorted lens need them for an exact render.
+  const cv::Matx33d K(cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1);
+  const cv::Vec<double, 5> D(cam.dist[0], cam.dist[1], cam.dist[2], cam.dist[3], cam.dist[4]);
+  cv::undistortPoints(px, rays_, K, D, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-12));
 }
 
 cv::Mat BoardRenderer::render(const BoardSpec& b, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
