@@ -1,7 +1,9 @@
 #include "sightline/geometry/ground_model.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 namespace sightline {
@@ -85,15 +87,102 @@ std::optional<Eigen::Vector2d> AnalyticGroundModel::floorToPixel(double x_m, dou
   return camera().projectRobot({x_m, y_m, 0.0});
 }
 
+LutGroundModel::LutGroundModel(const CameraModel& cam, std::shared_ptr<const GroundLut> lut)
+    : GroundModel(cam), lut_(std::move(lut)) {
+  if (!lut_) throw std::invalid_argument("ground.model=lut: no lookup table");
+  if (lut_->imageWidth != cam.width || lut_->imageHeight != cam.height)
+    throw std::invalid_argument("ground.model=lut: the lookup table is for " + std::to_string(lut_->imageWidth) + "x" +
+                                std::to_string(lut_->imageHeight) + " images but the camera is " +
+                                std::to_string(cam.width) + "x" + std::to_string(cam.height));
+  buildTable();
+}
+
+std::optional<FloorPoint> LutGroundModel::pixelToFloor(double u, double v) const {
+  const auto p = lut_->lookup(u, v);
+  if (!p) return std::nullopt;
+  return FloorPoint{p->x(), p->y()};
+}
+
+std::optional<Eigen::Vector2d> LutGroundModel::floorToPixel(double x_m, double y_m) const {
+  const GroundLut& t = *lut_;
+  // Start at the node nearest the floor point, then Gauss-Newton on the
+  // interpolated map (its Jacobian by central differences).
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d px(0, 0);
+  for (int j = 0; j < t.nodeRows; ++j)
+    for (int i = 0; i < t.nodeCols; ++i) {
+      if (!t.nodeValid(i, j)) continue;
+      const size_t n = static_cast<size_t>(j) * t.nodeCols + i;
+      const double d = std::hypot(t.x_m[n] - x_m, t.y_m[n] - y_m);
+      if (d < best) {
+        best = d;
+        px = {std::min<double>(i * t.step_px, t.imageWidth - 1), std::min<double>(j * t.step_px, t.imageHeight - 1)};
+      }
+    }
+  if (!std::isfinite(best)) return std::nullopt;
+  const Eigen::Vector2d target(x_m, y_m);
+  const double h = 0.25;
+  for (int it = 0; it < 30; ++it) {
+    const auto f = t.lookup(px.x(), px.y());
+    if (!f) return std::nullopt;
+    const Eigen::Vector2d r = *f - target;
+    if (r.norm() < 1e-6) return px;
+    const auto fu0 = t.lookup(px.x() - h, px.y()), fu1 = t.lookup(px.x() + h, px.y());
+    const auto fv0 = t.lookup(px.x(), px.y() - h), fv1 = t.lookup(px.x(), px.y() + h);
+    // At the table's edge, a one-sided difference.
+    const Eigen::Vector2d du = ((fu1 ? *fu1 : *f) - (fu0 ? *fu0 : *f)) / ((fu1 ? h : 0) + (fu0 ? h : 0));
+    const Eigen::Vector2d dv = ((fv1 ? *fv1 : *f) - (fv0 ? *fv0 : *f)) / ((fv1 ? h : 0) + (fv0 ? h : 0));
+    Eigen::Matrix2d J;
+    J << du, dv;
+    if (!(std::abs(J.determinant()) > 1e-18)) return std::nullopt;
+    Eigen::Vector2d step = J.inverse() * r;
+    const double len = step.norm();
+    if (len > 4 * t.step_px) step *= 4 * t.step_px / len;  // stay near the linearisation
+    px -= step;
+    px.x() = std::clamp(px.x(), 0.0, t.imageWidth - 1.0);
+    px.y() = std::clamp(px.y(), 0.0, t.imageHeight - 1.0);
+  }
+  const auto f = t.lookup(px.x(), px.y());
+  if (f && (*f - target).norm() < 1e-3) return px;
+  return std::nullopt;
+}
+
+namespace {
+std::mutex& lutMutex() {
+  static std::mutex m;
+  return m;
+}
+std::shared_ptr<const GroundLut>& lutSlot() {
+  static std::shared_ptr<const GroundLut> lut;
+  return lut;
+}
+}  // namespace
+
+void setGroundLut(std::shared_ptr<const GroundLut> lut) {
+  std::lock_guard lk(lutMutex());
+  lutSlot() = std::move(lut);
+}
+
+std::shared_ptr<const GroundLut> groundLut() {
+  std::lock_guard lk(lutMutex());
+  return lutSlot();
+}
+
 std::vector<ParamSpec> groundParams() {
   return {{"ground.model", "Ground model", "", ParamType::Choice, 0, 0, 0, 1,
            "How a pixel maps to a floor point: \"analytic\" intersects each pixel's ray (intrinsics, distortion, "
-           "mount) with the floor plane.",
-           "Ground model", {"analytic"}}};
+           "mount) with the floor plane; \"lut\" interpolates Clarke's direct lookup table (seed 003 ch. 4) given "
+           "with --ground-lut FILE (sightline-cli calibrate lut).",
+           "Ground model", {"analytic", "lut"}}};
 }
 
 std::unique_ptr<GroundModel> makeGroundModel(const CameraModel& camera, const std::string& kind) {
   if (kind == "analytic" || kind.empty()) return std::make_unique<AnalyticGroundModel>(camera);
+  if (kind == "lut") {
+    auto lut = groundLut();
+    if (!lut) throw std::invalid_argument("ground.model=lut: no lookup table loaded (give --ground-lut FILE)");
+    return std::make_unique<LutGroundModel>(camera, std::move(lut));
+  }
   throw std::invalid_argument("ground.model: unknown ground model '" + kind + "'");
 }
 

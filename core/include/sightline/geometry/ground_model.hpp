@@ -18,6 +18,7 @@
 
 #include "sightline/common/params.hpp"
 #include "sightline/geometry/camera_model.hpp"
+#include "sightline/geometry/ground_lut.hpp"
 
 namespace sightline {
 
@@ -92,10 +93,35 @@ class AnalyticGroundModel final : public GroundModel {
   std::optional<Eigen::Vector2d> floorToPixel(double x_m, double y_m) const override;
 };
 
+// Clarke's direct lookup table (seed 003 ch. 4; GroundLut): the floor point
+// of a pixel is interpolated from the table, not computed from the camera. The
+// camera is kept for what the table cannot answer (points above the floor).
+// Throws std::invalid_argument when the table's image size is not the camera's.
+class LutGroundModel final : public GroundModel {
+ public:
+  LutGroundModel(const CameraModel& cam, std::shared_ptr<const GroundLut> lut);
+  std::string kind() const override { return "lut"; }
+  std::optional<FloorPoint> pixelToFloor(double u, double v) const override;
+  // Inverts the table (Gauss-Newton from the nearest node); nullopt where the
+  // point is outside the table's valid area.
+  std::optional<Eigen::Vector2d> floorToPixel(double x_m, double y_m) const override;
+  const GroundLut& table() const { return *lut_; }
+
+ private:
+  std::shared_ptr<const GroundLut> lut_;
+};
+
+// The lookup table `ground.model = lut` builds from (sightline-cli's
+// --ground-lut FILE sets it). One per process: a table belongs to one camera,
+// and the parameter table has no file-valued keys. nullptr clears it.
+void setGroundLut(std::shared_ptr<const GroundLut> lut);
+std::shared_ptr<const GroundLut> groundLut();
+
 // Parameters of the ground model ("ground.model").
 std::vector<ParamSpec> groundParams();
 // The ground model chosen by `ground.model` for this camera (analytic when the
-// table has no such key). Throws std::invalid_argument for an unknown model.
+// table has no such key). Throws std::invalid_argument for an unknown model,
+// and for "lut" when no table is set (setGroundLut) or it is for another image size.
 std::unique_ptr<GroundModel> makeGroundModel(const CameraModel& camera, const ParamValues& params);
 std::unique_ptr<GroundModel> makeGroundModel(const CameraModel& camera, const std::string& kind = "analytic");
 
