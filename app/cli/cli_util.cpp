@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "sightline/common/types.hpp"
+#include "sightline/geometry/ground_model.hpp"
 #include "sightline/pipeline/frame_source.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 
@@ -76,6 +77,19 @@ std::optional<CameraModel> loadCamera(const std::string& file, std::string& erro
   auto cam = readCameraFile(file);
   if (!cam.camera) error = cam.error;
   return cam.camera;
+}
+
+std::string useGroundLut(const std::string& file, int width, int height, std::vector<std::string>& assignments) {
+  std::string err;
+  auto lut = readGroundLut(file, err);
+  if (!lut) return err;
+  if (lut->imageWidth != width || lut->imageHeight != height)
+    return "ground lookup table '" + file + "' is for " + std::to_string(lut->imageWidth) + "x" +
+           std::to_string(lut->imageHeight) + " images but the camera is " + std::to_string(width) + "x" +
+           std::to_string(height) + " (make it with `calibrate lut --camera` for this camera)";
+  setGroundLut(std::make_shared<GroundLut>(std::move(*lut)));
+  assignments.push_back("ground.model=lut");
+  return {};
 }
 
 void addScenarioOption(CLI::App& app, std::string& scenario) {

@@ -52,6 +52,11 @@ std::string loadParams(const ParamArgs& args, ParamValues& params);
 // A camera file (ROS camera_info YAML with a mount: map); nullopt and the message on error.
 std::optional<CameraModel> loadCamera(const std::string& file, std::string& error);
 
+// --ground-lut FILE: loads Clarke's lookup table (calibrate lut), checks it is
+// for width x height images, makes it the table of ground.model=lut and adds
+// that assignment; "" or the message.
+std::string useGroundLut(const std::string& file, int width, int height, std::vector<std::string>& assignments);
+
 // --scenario NAME|FILE (required) and its loading.
 void addScenarioOption(CLI::App& app, std::string& scenario);
 std::optional<sim::Scenario> loadScenario(const std::string& nameOrFile, std::string& error);

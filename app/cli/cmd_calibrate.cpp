@@ -30,8 +30,13 @@ std::string forEachInputImage(const std::string& input,
   while (!src->finished()) {
     std::string ferr;
     auto f = src->next(ferr);
-    if (f) onImage(f->name, f->image);
-    else if (!ferr.empty()) onImage("input " + std::to_string(n), cv::Mat());
+    if (f) {
+      onImage(f->name, f->image);
+    } else if (!ferr.empty()) {  // "cannot read image 'PATH' ...": named by its file
+      const size_t a = ferr.find('\''), b = ferr.rfind('\'');
+      onImage(a < b ? std::filesystem::path(ferr.substr(a + 1, b - a - 1)).stem().string() : "input " + std::to_string(n),
+              cv::Mat());
+    }
     ++n;
   }
   return {};

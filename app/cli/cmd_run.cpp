@@ -26,7 +26,7 @@ int run(int argc, char** argv) {
   opt.stepped = true;
   opt.simLink = "direct";
   double minutes = 0;
-  std::string planner, modeName = "autonomous", out;
+  std::string planner, modeName = "autonomous", out, groundLutFile;
   app.add_option("--scenario", opt.scenario, "built-in scenario name or JSON scenario file")->required();
   app.add_option("--minutes", minutes, "simulated minutes to run")->required()->check(CLI::Range(0.001, 1440.0));
   app.add_option("--planner", planner, "planner (sets planner.kind)");
@@ -39,6 +39,7 @@ int run(int argc, char** argv) {
   app.add_option("--width", opt.width, "camera width, pixels (with --height)")->check(CLI::Range(32, 4096));
   app.add_option("--height", opt.height, "camera height, pixels (with --width)")->check(CLI::Range(24, 4096));
   app.add_option("--fps", opt.fps, "camera frames per simulated second")->check(CLI::Range(1.0, 240.0));
+  app.add_option("--ground-lut", groundLutFile, "Clarke's lookup table (calibrate lut); sets ground.model=lut");
   app.add_option("--out", out, "output folder")->required();
   try {
     app.parse(argc, argv);
@@ -54,6 +55,13 @@ int run(int argc, char** argv) {
       return fail("run", "--planner needs the parameter planner.kind, which this build does not have "
                          "(its only planner is the force field)"), 2;
     opt.assignments.push_back("planner.kind=" + planner);
+  }
+  if (!groundLutFile.empty()) {
+    std::string err;
+    const auto scenario = loadScenario(opt.scenario, err);
+    if (!scenario) return fail("run", err), 2;
+    const int w = opt.width ? opt.width : scenario->camera.width, h = opt.height ? opt.height : scenario->camera.height;
+    if (err = useGroundLut(groundLutFile, w, h, opt.assignments); !err.empty()) return fail("run", err), 2;
   }
   eval::ClosedLoopRunSpec spec;
   spec.session = opt;

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# calibrate: intrinsics from OpenCV's sample views (when Debian's opencv-doc is
+# installed), a lookup table from the camera file, `process --ground-lut` with
+# it; bad boards, too few views, unreadable inputs and a board that is not
+# there give one clear message, a non-zero exit, and leave the output alone.
+set -u
+fail() { echo "FAIL: $*"; exit 1; }
+rm -rf "$WORK"; mkdir -p "$WORK"
+expect_error() {  # expect_error "<grep pattern>" args...
+  local pat=$1; shift
+  out=$("$CLI" "$@" 2>&1); rc=$?
+  [ $rc -ne 0 ] || fail "expected non-zero exit: $*"
+  [ $rc -lt 128 ] || fail "crashed (rc=$rc): $*"
+  echo "$out" | grep -qi -- "$pat" || fail "expected '$pat' in: $out"
+}
+"$CLI" calibrate --help | grep -q intrinsics || fail "calibrate --help"
+for w in intrinsics mount lut; do "$CLI" calibrate $w --help >/dev/null || fail "calibrate $w --help"; done
+expect_error "unknown calibration" calibrate focus
+
+# A sentinel in place of every output: a failed calibration must not touch it.
+echo sentinel > "$WORK/keep.yaml"
+kept() { [ "$(cat "$WORK/keep.yaml")" = sentinel ] || fail "output overwritten by a failed run: $*"; }
+
+"$CLI" render --scenario corridor --frames 2 --out "$WORK/r" >/dev/null || fail "render"
+expect_error "does not exist" calibrate intrinsics --input "$WORK/none" --board chessboard:9x6:0.025 --out "$WORK/keep.yaml"
+kept "missing input"
+expect_error "COLSxROWS" calibrate intrinsics --input "$WORK/r/images" --board chessboard:9x6 --out "$WORK/keep.yaml"
+kept "bad board"
+expect_error "only 0 usable board view" calibrate intrinsics --input "$WORK/r/images" --board chessboard:9x6:0.025 \
+  --out "$WORK/keep.yaml"
+kept "no board"
+expect_error "no chessboard:8x5:0.05 board found" calibrate mount --camera "$WORK/r/camera.yaml" \
+  --input "$WORK/r/images" --board chessboard:8x5:0.05 --board-centre 0.5,0 --out "$WORK/keep.yaml"
+kept "mount without a board"
+expect_error "board-centre" calibrate mount --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" \
+  --board chessboard:8x5:0.05 --board-centre 0.5 --out "$WORK/keep.yaml"
+expect_error "cannot open camera file" calibrate lut --camera "$WORK/none.yaml" --out "$WORK/keep.yaml"
+kept "lut without camera"
+
+SAMPLES=/usr/share/doc/opencv-doc/examples/data
+if [ -f "$SAMPLES/left01.jpg" ]; then
+  mkdir -p "$WORK/left" "$WORK/few"
+  cp "$SAMPLES"/left0[1-9].jpg "$SAMPLES"/left1[0-4].jpg "$WORK/left/" 2>/dev/null
+  echo "not an image" > "$WORK/left/left99.jpg"   # unreadable: reported, not fatal
+  cp "$SAMPLES"/left01.jpg "$SAMPLES"/left02.jpg "$WORK/few/"
+  expect_error "only 2 usable board view" calibrate intrinsics --input "$WORK/few" --board chessboard:9x6:0.025 \
+    --out "$WORK/keep.yaml"
+  kept "too few views"
+  out=$("$CLI" calibrate intrinsics --input "$WORK/left" --board chessboard:9x6:0.025 --out "$WORK/left.yaml" \
+        --camera-name left 2>&1) || fail "intrinsics: $out"
+  echo "$out" | grep -q "left99.*unreadable" || fail "the unreadable file is not reported: $out"
+  echo "$out" | grep -q "^coverage" || fail "no coverage line: $out"
+  fx=$(echo "$out" | sed -n 's/^RMS .* fx \([0-9.]*\) .*/\1/p')
+  awk -v f="$fx" 'BEGIN { exit !(f > 530.56 && f < 541.28) }' || fail "fx '$fx' not within 1 % of 535.92: $out"
+  grep -q "camera_name: left" "$WORK/left.yaml" || fail "camera file: $(cat "$WORK/left.yaml")"
+  "$CLI" calibrate lut --camera "$WORK/left.yaml" --out "$WORK/left_lut.json" >/dev/null || fail "lut from left.yaml"
+else
+  echo "note: $SAMPLES/left01.jpg not found (Debian opencv-doc); intrinsics on real views not run"
+fi
+
+# The lookup table of the render's own camera drives `process`.
+out=$("$CLI" calibrate lut --camera "$WORK/r/camera.yaml" --out "$WORK/lut.json" 2>&1) || fail "lut: $out"
+echo "$out" | grep -q "nodes see the floor" || fail "lut output: $out"
+"$CLI" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" --out "$WORK/p" \
+  --ground-lut "$WORK/lut.json" >/dev/null || fail "process --ground-lut"
+grep -q '"ground.model": "lut"' "$WORK/p/summary.json" || fail "ground.model is not lut: $(cat "$WORK/p/summary.json")"
+# A table made for another image size is refused.
+sed 's/^image_width: .*/image_width: 320/' "$WORK/r/camera.yaml" > "$WORK/narrow.yaml"
+"$CLI" calibrate lut --camera "$WORK/narrow.yaml" --out "$WORK/narrow_lut.json" >/dev/null || fail "lut narrow"
+expect_error "is for 320x" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" --out "$WORK/p3" \
+  --ground-lut "$WORK/narrow_lut.json"
+expect_error "not valid JSON" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" \
+  --out "$WORK/p2" --ground-lut "$WORK/r/camera.yaml"
+expect_error "not a ground lookup table" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" \
+  --out "$WORK/p2" --ground-lut "$WORK/p/summary.json"
+echo "PASS"
