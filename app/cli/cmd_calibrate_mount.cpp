@@ -52,7 +52,7 @@ int calibrateMount(int argc, char** argv) {
       return warn(cmd, "'" + n + "' is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
                            " but the camera file is " + std::to_string(camera->width) + "x" +
                            std::to_string(camera->height) + "; skipped");
-    const auto corners = calib::findBoard(img, *board);
+    const auto corners = calib::findBoard(img, *board, calib::BoardDetector::SectorBased);
     if (!corners) return warn(cmd, "no " + boardText + " board found in '" + n + "'; skipped");
     views.push_back(*corners);
   });

@@ -73,4 +73,8 @@ expect_error "not valid JSON" process --camera "$WORK/r/camera.yaml" --input "$W
   --out "$WORK/p2" --ground-lut "$WORK/r/camera.yaml"
 expect_error "not a ground lookup table" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" \
   --out "$WORK/p2" --ground-lut "$WORK/p/summary.json"
+# `run` takes the table too (checked against the scenario camera's size first).
+"$CLI" run --scenario corridor --minutes 0.01 --ground-lut "$WORK/lut.json" --out "$WORK/run" >/dev/null 2>&1 ||
+  fail "run --ground-lut"
+expect_error "is for 320x" run --scenario corridor --minutes 0.01 --ground-lut "$WORK/narrow_lut.json" --out "$WORK/run2"
 echo "PASS"

@@ -49,32 +49,49 @@ cv::Mat toGrey(const cv::Mat& image) {
 }
 }  // namespace
 
-std::optional<std::vector<cv::Point2f>> findBoard(const cv::Mat& image, const BoardSpec& board) {
-  if (image.empty()) return std::nullopt;
-  const cv::Mat grey = toGrey(image);
+namespace {
+std::optional<std::vector<cv::Point2f>> findClassic(const cv::Mat& grey, const BoardSpec& board) {
   std::vector<cv::Point2f> corners;
   const int flags = cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK;
-  if (cv::findChessboardCorners(grey, board.patternSize(), corners, flags)) {
-    // Half the smallest corner spacing (along rows and columns: a floor board
-    // is foreshortened) bounds the window so that it never reaches the next corner.
-    double minSpacing = 1e9;
-    for (int j = 0; j < board.rows; ++j)
-      for (int i = 0; i < board.cols; ++i) {
-        const cv::Point2f& p = corners[j * board.cols + i];
-        if (i + 1 < board.cols) minSpacing = std::min(minSpacing, cv::norm(corners[j * board.cols + i + 1] - p));
-        if (j + 1 < board.rows) minSpacing = std::min(minSpacing, cv::norm(corners[(j + 1) * board.cols + i] - p));
-      }
-    const int win = std::clamp(static_cast<int>(minSpacing / 2) - 1, 2, 11);
-    cv::cornerSubPix(grey, corners, {win, win}, {-1, -1},
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
-    return corners;
-  }
-  // The sector-based detector finds boards the classic one misses (oblique
-  // floor views with small far squares) and is sub-pixel accurate itself.
-  if (cv::findChessboardCornersSB(grey, board.patternSize(), corners,
-                                  cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY))
-    return corners;
+  if (!cv::findChessboardCorners(grey, board.patternSize(), corners, flags)) return std::nullopt;
+  // Half the smallest corner spacing (along rows and columns: a floor board
+  // is foreshortened) bounds the window so that it never reaches the next corner.
+  double minSpacing = 1e9;
+  for (int j = 0; j < board.rows; ++j)
+    for (int i = 0; i < board.cols; ++i) {
+      const cv::Point2f& p = corners[j * board.cols + i];
+      if (i + 1 < board.cols) minSpacing = std::min(minSpacing, cv::norm(corners[j * board.cols + i + 1] - p));
+      if (j + 1 < board.rows) minSpacing = std::min(minSpacing, cv::norm(corners[(j + 1) * board.cols + i] - p));
+    }
+  const int win = std::clamp(static_cast<int>(minSpacing / 2) - 1, 2, 11);
+  cv::cornerSubPix(grey, corners, {win, win}, {-1, -1},
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
+  return corners;
+}
+
+// The sector-based detector finds boards the classic one misses (oblique
+// floor views with small far squares) and is sub-pixel accurate itself.
+std::optional<std::vector<cv::Point2f>> findSectorBased(const cv::Mat& grey, const BoardSpec& board) {
+  std::vector<cv::Point2f> corners;
+  // The exhaustive search only when the quick one fails.
+  for (const int extra : {0, static_cast<int>(cv::CALIB_CB_EXHAUSTIVE)})
+    if (cv::findChessboardCornersSB(grey, board.patternSize(), corners,
+                                    cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY | extra))
+      return corners;
   return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::vector<cv::Point2f>> findBoard(const cv::Mat& image, const BoardSpec& board,
+                                                  BoardDetector first) {
+  if (image.empty()) return std::nullopt;
+  const cv::Mat grey = toGrey(image);
+  if (first == BoardDetector::SectorBased) {
+    if (auto c = findSectorBased(grey, board)) return c;
+    return findClassic(grey, board);
+  }
+  if (auto c = findClassic(grey, board)) return c;
+  return findSectorBased(grey, board);
 }
 
 double boardEdgeWidth_px(const cv::Mat& image, const BoardSpec& board, const std::vector<cv::Point2f>& corners) {

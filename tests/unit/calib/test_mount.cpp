@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "board_render.hpp"
 #include "sightline/calib/mount.hpp"
@@ -52,9 +53,17 @@ TEST_P(MountCalibration, recoversTheMount) {
   Eigen::Matrix3d R;
   Eigen::Vector3d t;
   floorPose(board, mc.place, mc.flipped, R, t);
-  const cv::Mat img = BoardRenderer(cam).renderOnFloor(board, R, t);
+  cv::Mat img = BoardRenderer(cam).renderOnFloor(board, R, t);
+  // A camera's softness and sensor noise: blur sigma 0.7 px, noise sigma 4 grey levels (fixed seed).
+  cv::GaussianBlur(img, img, {0, 0}, 0.7);
+  cv::Mat noise(img.size(), CV_16SC3);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::NORMAL, 0, 4);
+  img.convertTo(img, CV_16SC3);
+  img += noise;
+  img.convertTo(img, CV_8UC3);
   if (const char* d = std::getenv("SIGHTLINE_CALIB_DUMP")) cv::imwrite(std::string(d) + "/" + mc.name + ".png", img);
-  const auto corners = findBoard(img, board);
+  const auto corners = findBoard(img, board, BoardDetector::SectorBased);
   ASSERT_TRUE(corners) << "board not found in the render";
   CameraModel intrinsicsOnly = cam;
   intrinsicsOnly.mount = Mount{};

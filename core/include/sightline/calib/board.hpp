@@ -24,9 +24,17 @@ struct BoardSpec {
 // "chessboard:9x6:0.025" -> spec; nullopt and a message naming what is wrong.
 std::optional<BoardSpec> parseBoardSpec(const std::string& text, std::string& error);
 
-// Corners of the board in an image (grey or BGR), refined to sub-pixel; nullopt
-// when the board is not found whole.
-std::optional<std::vector<cv::Point2f>> findBoard(const cv::Mat& image, const BoardSpec& board);
+// Which OpenCV detector is tried first (the other if it fails): the classic
+// findChessboardCorners + cornerSubPix (fast on frontal views, what OpenCV's
+// published sample calibration used) or the sector-based
+// findChessboardCornersSB (more robust and accurate on oblique floor views,
+// about a second per 640x480 image; the classic one can take as long when it fails).
+enum class BoardDetector { Classic, SectorBased };
+
+// Corners of the board in an image (grey or BGR), sub-pixel; nullopt when the
+// board is not found whole.
+std::optional<std::vector<cv::Point2f>> findBoard(const cv::Mat& image, const BoardSpec& board,
+                                                  BoardDetector first = BoardDetector::Classic);
 
 // Mean width of the board's black/white edges in pixels (10 %..90 % rise,
 // cv::estimateChessboardSharpness): about 1-2 px for a sharp view, larger when
