@@ -36,6 +36,17 @@ expect_error "board-centre" calibrate mount --camera "$WORK/r/camera.yaml" --inp
   --board chessboard:8x5:0.05 --board-centre 0.5 --out "$WORK/keep.yaml"
 expect_error "cannot open camera file" calibrate lut --camera "$WORK/none.yaml" --out "$WORK/keep.yaml"
 kept "lut without camera"
+expect_error "cannot open placements file" calibrate lut --boards "$WORK/none.csv" --board chessboard:8x5:0.05 \
+  --out "$WORK/keep.yaml"
+img=$(ls "$WORK/r/images" | head -n 1)
+printf 'image,centre_x_m,centre_y_m\nimages/%s,0.5\n' "$img" > "$WORK/r/short.csv"
+expect_error "line 2: expected image,centre_x_m" calibrate lut --boards "$WORK/r/short.csv" --board chessboard:8x5:0.05 \
+  --out "$WORK/keep.yaml"
+printf 'images/%s,0.5,0\n' "$img" > "$WORK/r/noboard.csv"
+expect_error "line 1: no board found" calibrate lut --boards "$WORK/r/noboard.csv" --board chessboard:8x5:0.05 \
+  --out "$WORK/keep.yaml"
+expect_error "needs --board" calibrate lut --boards "$WORK/r/noboard.csv" --out "$WORK/keep.yaml"
+kept "lut from boards"
 
 SAMPLES=/usr/share/doc/opencv-doc/examples/data
 if [ -f "$SAMPLES/left01.jpg" ]; then
