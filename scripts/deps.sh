@@ -6,7 +6,7 @@ PKGS=(
   qtbase5-dev libqt5opengl5-dev libvtk9-dev libvtk9-qt-dev
   libopencv-dev libeigen3-dev libserialport-dev libasio-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libsdl2-dev
   xvfb xauth libgl1-mesa-dri socat
 )
 missing=()

@@ -32,3 +32,15 @@ else()
   set_tests_properties(gui.mainWindow PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 set_tests_properties(gui.mainWindow PROPERTIES LABELS gui TIMEOUT 180)
+
+# Gamepad driving through an SDL virtual controller (issue 11): needs the main window, so Xvfb.
+sightline_gui_test(test_gui_gamepad)
+find_package(SDL2 REQUIRED CONFIG)  # the test plugs in SDL virtual controllers itself
+target_link_libraries(test_gui_gamepad PRIVATE SDL2::SDL2)
+if(XVFB_RUN)
+  add_test(NAME gui.gamepad COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_gamepad>)
+else()
+  add_test(NAME gui.gamepad COMMAND test_gui_gamepad)
+  set_tests_properties(gui.gamepad PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+set_tests_properties(gui.gamepad PROPERTIES LABELS gui TIMEOUT 180)

@@ -24,6 +24,7 @@
 #include "sightline/widgets/comparison_pane.hpp"
 #include "sightline/widgets/connection_panel.hpp"
 #include "sightline/widgets/force_pane.hpp"
+#include "sightline/widgets/gamepad_panel.hpp"
 #include "sightline/widgets/occupancy_view.hpp"
 #include "sightline/widgets/param_panel.hpp"
 #include "sightline/widgets/result_receiver.hpp"
@@ -80,6 +81,11 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   cdock->setWidget(connection_);
   addDockWidget(Qt::RightDockWidgetArea, cdock);
   tabifyDockWidget(pdock, cdock);
+  gamepad_ = new GamepadPanel;  // SDL2 pad + on-screen joystick, commands routed like the keys'
+  auto* gdock = new QDockWidget(tr("Gamepad"), this);
+  gdock->setObjectName("gamepadDock");
+  gdock->setWidget(gamepad_);
+  tabifyDockWidget(cdock, gdock);
   pdock->raise();
 
   status_ = new StatusPanel(statusBar());
@@ -110,6 +116,8 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
   connect(teleop_, &TeleopKeys::estopToggleRequested, this, &MainWindow::toggleEstop);
   connect(teleop_, &TeleopKeys::modeRequested, this, &MainWindow::setMode);
+  connect(gamepad_, &GamepadPanel::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
+  connect(gamepad_, &GamepadPanel::estopRequested, this, [this] { if (!session_.control().estopped()) toggleEstop(); });
   connection_->setPortLister([] {
     std::vector<SerialPortEntry> out;
     for (const auto& p : robot::listSerialPorts())
@@ -233,6 +241,7 @@ void MainWindow::toggleEstop() {
   else {
     c.engageEstop();
     if (auto l = c.link()) l->estop();
+    gamepad_->estopEngaged();  // its deadman must be let go before it drives again
   }
   refreshStatus();
 }

@@ -84,7 +84,7 @@ TEST(GamepadTeleop, deadmanHeld_sendsAndResendsAtThePeriod) {
   tp.setResendPeriod(0.05);
   auto o = tp.update(pad(-1.0, 0, true), 0.0);
   ASSERT_TRUE(o.command);
-  EXPECT_GT(o.command->v_mps, 0.3);
+  EXPECT_DOUBLE_EQ(o.command->v_mps, GamepadMapping{}.maxV_mps);
   EXPECT_FALSE(tp.update(pad(-1.0, 0, true), 0.01).command);  // unchanged and recent
   EXPECT_TRUE(tp.update(pad(-1.0, 0, true), 0.06).command);   // refreshed for the stale guard
   EXPECT_TRUE(tp.update(pad(-0.5, 0, true), 0.07).command);   // changed: sent at once

@@ -32,7 +32,7 @@ struct GamepadMapping {
   bool invertTurn = true;      // stick-left is negative in SDL; left is +ω (CCW)
   double deadzone = 0.12;      // fraction of full deflection read as zero, [0, 0.9]
   double expo = 0.35;          // 0 = linear, 1 = cubic (fine control near centre), [0, 1]
-  double maxV_mps = 0.35;      // full forward deflection, (0, 2]
+  double maxV_mps = 0.3;       // full forward deflection, (0, 2]; the keyboard's speed
   double maxW_radps = 1.2;     // full turn deflection, (0, 6]
   int deadmanButton = 9;       // left shoulder
   int estopButton = 1;         // B / circle

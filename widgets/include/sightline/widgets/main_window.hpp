@@ -24,6 +24,7 @@ class ParamPanel;
 class ConnectionPanel;
 class StatusPanel;
 class TeleopKeys;
+class GamepadPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -42,6 +43,7 @@ class MainWindow : public QMainWindow {
   ConnectionPanel* connectionPanel() const { return connection_; }
   StatusPanel* statusPanel() const { return status_; }
   TeleopKeys* teleop() const { return teleop_; }
+  GamepadPanel* gamepadPanel() const { return gamepad_; }
   QList<QWidget*> panes() const;
   std::uint64_t shownCount() const { return shown_; }
 
@@ -80,6 +82,7 @@ class MainWindow : public QMainWindow {
   ConnectionPanel* connection_;
   StatusPanel* status_;
   TeleopKeys* teleop_;
+  GamepadPanel* gamepad_;
   QActionGroup* modes_ = nullptr;
   QAction* estopAction_ = nullptr;
   QTimer* statusTimer_;
