@@ -116,7 +116,8 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
   connect(teleop_, &TeleopKeys::estopToggleRequested, this, &MainWindow::toggleEstop);
   connect(teleop_, &TeleopKeys::modeRequested, this, &MainWindow::setMode);
-  connect(gamepad_, &GamepadPanel::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
+  connect(gamepad_, &GamepadPanel::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); },
+          Qt::DirectConnection);  // from the pad's thread: a busy GUI must not delay a stop
   connect(gamepad_, &GamepadPanel::estopRequested, this, [this] { if (!session_.control().estopped()) toggleEstop(); });
   connection_->setPortLister([] {
     std::vector<SerialPortEntry> out;
@@ -148,7 +149,10 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   camera_->setFocus();
 }
 
-MainWindow::~MainWindow() { qApp->removeEventFilter(teleop_); }
+MainWindow::~MainWindow() {
+  qApp->removeEventFilter(teleop_);
+  delete gamepad_;  // joins the pad's poll thread while the command path (session_) is still ours
+}
 
 QList<QWidget*> MainWindow::panes() const { return {camera_, seg_, force_, occupancy_}; }
 

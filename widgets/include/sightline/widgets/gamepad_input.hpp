@@ -1,18 +1,25 @@
 #pragma once
-// Gamepad driving through SDL2's game-controller / joystick API. Polls on the
-// GUI thread (every 10 ms by default, like the keyboard: user input becomes
-// operator commands here, DESIGN.md "Threads") and hands each snapshot to the
-// Qt-free GamepadTeleop, which decides what to send. Hot-plug: the first
-// device that appears is used; when it is unplugged a zero command goes out
-// at once and the next connected device (if any) takes over.
+// Gamepad driving through SDL2's game-controller / joystick API. A poll thread
+// of its own reads the device every 10 ms and hands each snapshot to the
+// Qt-free GamepadTeleop, which decides what to send. operatorCommand is
+// emitted ON THAT THREAD: connect it with Qt::DirectConnection to something
+// thread-safe (ControlLoop::operatorCommand), so that a release or an unplug
+// stops the robot even while the GUI thread is busy painting. The other
+// signals are for the GUI (connect them normally; they arrive queued).
+// Hot-plug: the first device that appears is used; when it is unplugged a
+// zero command goes out at once and the next connected device takes over.
 //
 // SDL is initialised with only the joystick and game-controller subsystems
 // (no video: Qt owns the window) and without its signal handlers (Ctrl+C
 // stays Qt's); background events are allowed so the pad keeps working when
 // another window has focus — the deadman is what makes that safe.
+#include <atomic>
+#include <mutex>
+#include <thread>
+#include <vector>
+
 #include <QObject>
 #include <QString>
-#include <QTimer>
 
 #include "sightline/control/gamepad_mapping.hpp"
 #include "sightline/widgets/metatypes.hpp"
@@ -24,50 +31,63 @@ namespace sightline::gui {
 
 class GamepadInput : public QObject {
   Q_OBJECT
- public:
-  explicit GamepadInput(QObject* parent = nullptr);
-  ~GamepadInput() override;  // closes the device and releases SDL's subsystems
+public:
+  explicit GamepadInput(QObject *parent = nullptr, int pollPeriod_ms = 10);
+  ~GamepadInput() override; // joins the poll thread (bounded by one period),
+                            // closes the device, releases SDL
 
-  bool available() const { return sdlOk_; }  // false: SDL could not start (error() says why)
-  QString error() const { return error_; }
-  bool connected() const { return joystick_ != nullptr; }
-  QString deviceName() const { return name_; }  // "" when none
-  bool isGameController() const { return controller_ != nullptr; }
+  bool available() const {
+    return sdlOk_;
+  } // false: SDL could not start (error() says why)
+  QString error() const;
+  bool connected() const;
+  QString deviceName() const; // "" when none
+  bool isGameController() const;
 
-  void setMapping(const GamepadMapping& m) { teleop_.setMapping(m); }
-  const GamepadMapping& mapping() const { return teleop_.mapping(); }
-  const GamepadSnapshot& snapshot() const { return snap_; }  // the last one read
-  bool driving() const { return teleop_.driving(); }
-  bool awaitingDeadmanRelease() const { return teleop_.awaitingDeadmanRelease(); }
-  void setPollPeriod(int ms) { timer_.setInterval(ms); }
-  int pollPeriod_ms() const { return timer_.interval(); }
+  void setMapping(const GamepadMapping &m);
+  GamepadMapping mapping() const;
+  GamepadSnapshot snapshot() const; // the last one read
+  bool driving() const;
+  bool awaitingDeadmanRelease() const;
+  int pollPeriod_ms() const { return period_ms_; }
 
- public slots:
-  // Handle SDL's pending events (device added / removed) and read the device.
-  void poll();
-  // An e-stop from anywhere: stop sending; the deadman must be released and pressed again.
+public slots:
+  // An e-stop from anywhere: stop sending; the deadman must be released and
+  // pressed again.
   void estopEngaged();
 
- signals:
-  void operatorCommand(const sightline::Twist& t);
-  void estopRequested();  // the pad's e-stop button was pressed
-  void deviceChanged(const QString& name);  // "" = the device went away
-  void polled();  // after each poll, for displays
+signals:
+  void operatorCommand(
+      const sightline::Twist &t); // emitted on the poll thread (see above)
+  void estopRequested(); // the pad's e-stop button was pressed (poll thread;
+                         // connect queued)
+  void deviceChanged(const QString &name); // "" = the device went away
+  void polled(); // about 20 times a second, for displays
 
- private:
+private:
+  void run();
+  void pollOnce(); // on the poll thread, with m_ held
   void openDevice(int deviceIndex);
   void closeDevice();
   void openFirstAvailable();
   void readSnapshot();
-  void apply(const GamepadTeleop::Output& o);
+  void apply(const GamepadTeleop::Output &o) { pending_.push_back(o); }
+  void deviceEvent(const QString &name) { devices_.push_back(name); }
   bool sdlOk_ = false;
+  int period_ms_;
+  mutable std::mutex m_; // everything below
   QString error_, name_;
-  _SDL_GameController* controller_ = nullptr;
-  _SDL_Joystick* joystick_ = nullptr;
+  _SDL_GameController *controller_ = nullptr;
+  _SDL_Joystick *joystick_ = nullptr;
   int instance_ = -1;
   GamepadTeleop teleop_;
   GamepadSnapshot snap_;
-  QTimer timer_;
+  // Collected under m_ by the poll thread, emitted after it is released (a
+  // directly connected slot may call back in).
+  std::vector<GamepadTeleop::Output> pending_;
+  std::vector<QString> devices_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
 };
 
-}  // namespace sightline::gui
+} // namespace sightline::gui

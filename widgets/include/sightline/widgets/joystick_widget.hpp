@@ -15,32 +15,32 @@ namespace sightline::gui {
 
 class JoystickWidget : public QWidget {
   Q_OBJECT
- public:
-  explicit JoystickWidget(QWidget* parent = nullptr);
+public:
+  explicit JoystickWidget(QWidget *parent = nullptr);
   // Only the shaping and speeds are used; the axes and buttons are the mouse's.
-  void setMapping(const GamepadMapping& m);
+  void setMapping(const GamepadMapping &m);
   bool dragging() const { return dragging_; }
   // Knob deflection: x right, y up, each in [-1, 1] (inside the unit circle).
   QPointF deflection() const { return knob_; }
   QSize sizeHint() const override { return {180, 180}; }
   QSize minimumSizeHint() const override { return {110, 110}; }
 
- public slots:
-  void estopEngaged();  // stop sending; the next press starts afresh
+public slots:
+  void estopEngaged(); // stop sending; the next press starts afresh
 
- signals:
-  void operatorCommand(const sightline::Twist& t);
+signals:
+  void operatorCommand(const sightline::Twist &t);
 
- protected:
-  void paintEvent(QPaintEvent*) override;
-  void mousePressEvent(QMouseEvent* e) override;
-  void mouseMoveEvent(QMouseEvent* e) override;
-  void mouseReleaseEvent(QMouseEvent* e) override;
-  void hideEvent(QHideEvent* e) override;
-  void changeEvent(QEvent* e) override;
+protected:
+  void paintEvent(QPaintEvent *) override;
+  void mousePressEvent(QMouseEvent *e) override;
+  void mouseMoveEvent(QMouseEvent *e) override;
+  void mouseReleaseEvent(QMouseEvent *e) override;
+  void hideEvent(QHideEvent *e) override;
+  void changeEvent(QEvent *e) override;
 
- private:
-  void moveKnob(const QPointF& widgetPos);
+private:
+  void moveKnob(const QPointF &widgetPos);
   void release();
   void send();
   QRectF padRect() const;
@@ -51,4 +51,4 @@ class JoystickWidget : public QWidget {
   QTimer timer_;
 };
 
-}  // namespace sightline::gui
+} // namespace sightline::gui
