@@ -4,10 +4,7 @@
 // must stop when the deadman is released and when the pad is unplugged.
 // Also: the e-stop button, the deadman re-arm, the on-screen joystick and the
 // saved mapping.
-#include <atomic>
-#include <cstdio>
-#include <functional>
-#include <thread>
+#include <SDL.h>
 
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -17,8 +14,11 @@
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QtTest>
-#include <SDL.h>
+#include <atomic>
+#include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "sightline/sim/simulation.hpp"
 #include "sightline/widgets/gamepad_input.hpp"
@@ -33,46 +33,37 @@ using namespace sightline::gui;
 namespace {
 // A virtual controller in SDL's game-controller layout (6 axes, 15 buttons).
 class VirtualPad {
-public:
+ public:
   VirtualPad() {
-    index_ = SDL_JoystickAttachVirtual(SDL_JOYSTICK_TYPE_GAMECONTROLLER,
-                                       SDL_CONTROLLER_AXIS_MAX,
+    index_ = SDL_JoystickAttachVirtual(SDL_JOYSTICK_TYPE_GAMECONTROLLER, SDL_CONTROLLER_AXIS_MAX,
                                        SDL_CONTROLLER_BUTTON_MAX, 0);
-    if (index_ >= 0)
-      js_ = SDL_JoystickOpen(index_);
+    if (index_ >= 0) js_ = SDL_JoystickOpen(index_);
   }
   ~VirtualPad() { unplug(); }
   bool ok() const { return js_ != nullptr; }
-  void axis(int a, double v) {
-    SDL_JoystickSetVirtualAxis(js_, a, static_cast<Sint16>(v * 32767));
-  }
-  void button(int b, bool down) {
-    SDL_JoystickSetVirtualButton(js_, b, down ? 1 : 0);
-  }
+  void axis(int a, double v) { SDL_JoystickSetVirtualAxis(js_, a, static_cast<Sint16>(v * 32767)); }
+  void button(int b, bool down) { SDL_JoystickSetVirtualButton(js_, b, down ? 1 : 0); }
   void unplug() {
-    if (!js_)
-      return;
+    if (!js_) return;
     const int instance = SDL_JoystickInstanceID(js_);
     SDL_JoystickClose(js_);
     js_ = nullptr;
     for (int i = 0; i < SDL_NumJoysticks(); ++i)
-      if (SDL_JoystickGetDeviceInstanceID(i) == instance)
-        SDL_JoystickDetachVirtual(i);
+      if (SDL_JoystickGetDeviceInstanceID(i) == instance) SDL_JoystickDetachVirtual(i);
   }
 
-private:
+ private:
   int index_ = -1;
   SDL_Joystick *js_ = nullptr;
 };
 
 struct StopTimes {
-  double command_ms = -1; // the control loop's sent command became zero
-  double braking_ms = -1; // the simulated robot's measured speed began to fall
-                          // (3 cm/s below its start)
-  double robot_ms =
-      -1; // the simulated robot's measured speed fell below 1 cm/s
+  double command_ms = -1;  // the control loop's sent command became zero
+  double braking_ms = -1;  // the simulated robot's measured speed began to fall
+                           // (3 cm/s below its start)
+  double robot_ms = -1;    // the simulated robot's measured speed fell below 1 cm/s
 };
-} // namespace
+}  // namespace
 
 class GamepadTest : public QObject {
   Q_OBJECT
@@ -86,62 +77,49 @@ class GamepadTest : public QObject {
   // is moving.
   bool driveForward(VirtualPad &pad, double dir = 1.0) {
     const GamepadMapping m = window_->gamepadPanel()->mapping();
-    pad.axis(m.forwardAxis, -dir); // SDL: stick up is negative
+    pad.axis(m.forwardAxis, -dir);  // SDL: stick up is negative
     pad.button(m.deadmanButton, true);
     QElapsedTimer t;
     t.start();
     while (t.elapsed() < 5000) {
       QTest::qWait(10);
-      if (dir * sim()->odometry().twist.v_mps > 0.8 * m.maxV_mps)
-        return true;
+      if (dir * sim()->odometry().twist.v_mps > 0.8 * m.maxV_mps) return true;
     }
     return false;
   }
   // Does `action`, then times (on a thread of its own, so a busy GUI thread
   // cannot blur the figures) until the sent command and the robot's speed are
   // zero.
-  StopTimes measureStop(const std::function<void()> &action,
-                        int timeout_ms = 3000) {
+  StopTimes measureStop(const std::function<void()> &action, int timeout_ms = 3000) {
     StopTimes out;
     const double v0 = std::abs(sim()->odometry().twist.v_mps);
     std::atomic<bool> started{false}, done{false};
     std::thread sampler([&] {
-      while (!started)
-        std::this_thread::yield();
+      while (!started) std::this_thread::yield();
       QElapsedTimer t;
       t.start();
-      while (t.elapsed() < timeout_ms &&
-             (out.command_ms < 0 || out.robot_ms < 0)) {
+      while (t.elapsed() < timeout_ms && (out.command_ms < 0 || out.robot_ms < 0)) {
         const double ms = t.nsecsElapsed() / 1e6;
-        if (out.command_ms < 0 &&
-            session_->control().lastOutput().command == Twist{})
-          out.command_ms = ms;
+        if (out.command_ms < 0 && session_->control().lastOutput().command == Twist{}) out.command_ms = ms;
         const double v = std::abs(sim()->odometry().twist.v_mps);
-        if (out.braking_ms < 0 && v < v0 - 0.03)
-          out.braking_ms = ms;
-        if (out.robot_ms < 0 && v < 0.01)
-          out.robot_ms = ms;
+        if (out.braking_ms < 0 && v < v0 - 0.03) out.braking_ms = ms;
+        if (out.robot_ms < 0 && v < 0.01) out.robot_ms = ms;
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
       done = true;
     });
     started = true;
     action();
-    while (!done)
-      QTest::qWait(
-          20); // the GUI keeps running meanwhile, as it would for a user
+    while (!done) QTest::qWait(20);  // the GUI keeps running meanwhile, as it would for a user
     sampler.join();
     return out;
   }
   // Braking from `v` at the robot's deceleration limit is physics, not latency.
-  double brakingTime_ms(double v) const {
-    return 1000.0 * std::abs(v) / sim()->scenario().robot.maxAcc_mps2;
-  }
+  double brakingTime_ms(double v) const { return 1000.0 * std::abs(v) / sim()->scenario().robot.maxAcc_mps2; }
 
-private slots:
+ private slots:
   void initTestCase() {
-    QStandardPaths::setTestModeEnabled(
-        true); // the mapping file goes to a test folder
+    QStandardPaths::setTestModeEnabled(true);  // the mapping file goes to a test folder
     QFile::remove(GamepadPanel::defaultConfigPath());
     std::string err;
     session_ = Session::create(SessionOptions{}, err);
@@ -151,10 +129,7 @@ private slots:
     QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
     session_->start();
     QVERIFY2(input()->available(), qPrintable(input()->error()));
-    QTRY_VERIFY_WITH_TIMEOUT(session_->link() &&
-                                 session_->link()->status().state ==
-                                     LinkState::Connected,
-                             20000);
+    QTRY_VERIFY_WITH_TIMEOUT(session_->link() && session_->link()->status().state == LinkState::Connected, 20000);
   }
   void cleanupTestCase() {
     window_.reset();
@@ -169,8 +144,7 @@ private slots:
     QTRY_VERIFY_WITH_TIMEOUT(input()->connected(), 2000);
     QVERIFY(input()->isGameController());
     QVERIFY(changed.count() >= 1 && !changed.last().at(0).toString().isEmpty());
-    QVERIFY(
-        window_->gamepadPanel()->statusText().contains(input()->deviceName()));
+    QVERIFY(window_->gamepadPanel()->statusText().contains(input()->deviceName()));
     pad.unplug();
     QTRY_VERIFY_WITH_TIMEOUT(!input()->connected(), 2000);
     QVERIFY(changed.last().at(0).toString().isEmpty());
@@ -189,25 +163,22 @@ private slots:
   void deadmanRelease_stopsTheRobotWithin300ms() {
     VirtualPad pad;
     QTRY_VERIFY_WITH_TIMEOUT(input()->connected(), 2000);
-    QVERIFY2(driveForward(pad),
-             qPrintable(QString("robot did not move: %1 m/s, arbiter '%2'")
-                            .arg(sim()->odometry().twist.v_mps)
-                            .arg(QString::fromStdString(
-                                session_->control().lastOutput().reason))));
+    QVERIFY2(driveForward(pad), qPrintable(QString("robot did not move: %1 m/s, arbiter '%2'")
+                                               .arg(sim()->odometry().twist.v_mps)
+                                               .arg(QString::fromStdString(session_->control().lastOutput().reason))));
     const double v0 = sim()->odometry().twist.v_mps;
     const int deadman = window_->gamepadPanel()->mapping().deadmanButton;
-    const StopTimes s = measureStop(
-        [&] { pad.button(deadman, false); }); // the stick stays pushed
-    std::printf("deadman release at %.2f m/s: command zero after %.0f ms, "
-                "robot braking after %.0f ms, "
-                "below 1 cm/s after %.0f ms (braking at the robot's limit "
-                "alone takes %.0f ms)\n",
-                v0, s.command_ms, s.braking_ms, s.robot_ms, brakingTime_ms(v0));
+    const StopTimes s = measureStop([&] { pad.button(deadman, false); });  // the stick stays pushed
+    std::printf(
+        "deadman release at %.2f m/s: command zero after %.0f ms, "
+        "robot braking after %.0f ms, "
+        "below 1 cm/s after %.0f ms (braking at the robot's limit "
+        "alone takes %.0f ms)\n",
+        v0, s.command_ms, s.braking_ms, s.robot_ms, brakingTime_ms(v0));
     QVERIFY2(s.command_ms >= 0 && s.command_ms <= 300,
              qPrintable(QString("command zero after %1 ms").arg(s.command_ms)));
-    QVERIFY2(
-        s.braking_ms >= 0 && s.braking_ms <= 300,
-        qPrintable(QString("robot braking after %1 ms").arg(s.braking_ms)));
+    QVERIFY2(s.braking_ms >= 0 && s.braking_ms <= 300,
+             qPrintable(QString("robot braking after %1 ms").arg(s.braking_ms)));
     QVERIFY2(s.robot_ms >= 0 && s.robot_ms <= 300 + brakingTime_ms(v0),
              qPrintable(QString("robot stopped after %1 ms").arg(s.robot_ms)));
     // It stays stopped with the stick still pushed.
@@ -218,20 +189,19 @@ private slots:
   void unplugWhileDriving_stopsTheRobotWithin300ms() {
     VirtualPad pad;
     QTRY_VERIFY_WITH_TIMEOUT(input()->connected(), 2000);
-    QVERIFY(driveForward(
-        pad, -1.0)); // backwards: the tests don't run into the scenery
+    QVERIFY(driveForward(pad, -1.0));  // backwards: the tests don't run into the scenery
     const double v0 = sim()->odometry().twist.v_mps;
     const StopTimes s = measureStop([&] { pad.unplug(); });
-    std::printf("unplug at %.2f m/s: command zero after %.0f ms, robot braking "
-                "after %.0f ms, "
-                "below 1 cm/s after %.0f ms (braking alone %.0f ms)\n",
-                v0, s.command_ms, s.braking_ms, s.robot_ms, brakingTime_ms(v0));
+    std::printf(
+        "unplug at %.2f m/s: command zero after %.0f ms, robot braking "
+        "after %.0f ms, "
+        "below 1 cm/s after %.0f ms (braking alone %.0f ms)\n",
+        v0, s.command_ms, s.braking_ms, s.robot_ms, brakingTime_ms(v0));
     QVERIFY(!input()->connected());
     QVERIFY2(s.command_ms >= 0 && s.command_ms <= 300,
              qPrintable(QString("command zero after %1 ms").arg(s.command_ms)));
-    QVERIFY2(
-        s.braking_ms >= 0 && s.braking_ms <= 300,
-        qPrintable(QString("robot braking after %1 ms").arg(s.braking_ms)));
+    QVERIFY2(s.braking_ms >= 0 && s.braking_ms <= 300,
+             qPrintable(QString("robot braking after %1 ms").arg(s.braking_ms)));
     QVERIFY2(s.robot_ms >= 0 && s.robot_ms <= 300 + brakingTime_ms(v0),
              qPrintable(QString("robot stopped after %1 ms").arg(s.robot_ms)));
   }
@@ -244,10 +214,8 @@ private slots:
     pad.button(m.estopButton, true);
     QTRY_VERIFY_WITH_TIMEOUT(session_->control().estopped(), 500);
     pad.button(m.estopButton, false);
-    QTRY_VERIFY_WITH_TIMEOUT(std::abs(sim()->odometry().twist.v_mps) < 0.01,
-                             2000);
-    window_
-        ->toggleEstop(); // released at the bench, deadman and stick still held
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(sim()->odometry().twist.v_mps) < 0.01, 2000);
+    window_->toggleEstop();  // released at the bench, deadman and stick still held
     QVERIFY(!session_->control().estopped());
     QTest::qWait(400);
     QVERIFY2(std::abs(sim()->odometry().twist.v_mps) < 0.01,
@@ -255,10 +223,9 @@ private slots:
     QVERIFY(input()->awaitingDeadmanRelease());
     pad.button(m.deadmanButton, false);
     QTest::qWait(50);
-    QVERIFY(driveForward(pad)); // pressed again: live
+    QVERIFY(driveForward(pad));  // pressed again: live
     pad.button(m.deadmanButton, false);
-    QTRY_VERIFY_WITH_TIMEOUT(std::abs(sim()->odometry().twist.v_mps) < 0.01,
-                             2000);
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(sim()->odometry().twist.v_mps) < 0.01, 2000);
   }
 
   void onScreenJoystick_dragDrivesAndReleaseStops() {
@@ -271,16 +238,14 @@ private slots:
     // A drag with the button held (QTest::mouseMove carries no buttons for
     // widgets).
     const QPoint up = c - QPoint(0, js->height() / 2 - 8);
-    QMouseEvent drag(QEvent::MouseMove, up, js->mapToGlobal(up), Qt::NoButton,
-                     Qt::LeftButton, Qt::NoModifier);
+    QMouseEvent drag(QEvent::MouseMove, up, js->mapToGlobal(up), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(js, &drag);
     QVERIFY(js->dragging());
     QTRY_VERIFY_WITH_TIMEOUT(sim()->odometry().twist.v_mps > 0.1, 3000);
     QVERIFY(!cmds.isEmpty() && cmds.last().at(0).value<Twist>().v_mps > 0.1);
     QTest::mouseRelease(js, Qt::LeftButton, {}, c);
     QCOMPARE(cmds.last().at(0).value<Twist>(), Twist{});
-    QTRY_VERIFY_WITH_TIMEOUT(std::abs(sim()->odometry().twist.v_mps) < 0.01,
-                             2000);
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(sim()->odometry().twist.v_mps) < 0.01, 2000);
   }
 
   void mappingEdit_appliesAndIsSaved_badEditIsRefused() {
@@ -293,8 +258,7 @@ private slots:
     QFile f(p->configPath());
     QVERIFY(f.open(QIODevice::ReadOnly));
     GamepadMapping back;
-    QCOMPARE(fromJson(nlohmann::json::parse(f.readAll().toStdString()), back),
-             std::string());
+    QCOMPARE(fromJson(nlohmann::json::parse(f.readAll().toStdString()), back), std::string());
     QCOMPARE(back, m);
     // A panel created later reads it.
     GamepadPanel again(nullptr, p->configPath());
@@ -312,9 +276,7 @@ private slots:
     c.close();
     GamepadPanel corrupt(nullptr, path);
     QCOMPARE(corrupt.mapping(), GamepadMapping{});
-    QVERIFY(corrupt.findChild<QLabel *>("gamepad.message")
-                ->text()
-                .contains("deadzone"));
+    QVERIFY(corrupt.findChild<QLabel *>("gamepad.message")->text().contains("deadzone"));
     QCOMPARE(p->setMapping(GamepadMapping{}), QString());
   }
 };

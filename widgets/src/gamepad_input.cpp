@@ -1,18 +1,16 @@
 #include "sightline/widgets/gamepad_input.hpp"
 
+#include <SDL.h>
+
 #include <algorithm>
 #include <chrono>
-
-#include <SDL.h>
 
 namespace sightline::gui {
 
 namespace {
 constexpr Uint32 kSubsystems = SDL_INIT_JOYSTICK | SDL_INIT_GAMECONTROLLER;
-double normalised(Sint16 v) {
-  return std::clamp(static_cast<double>(v) / 32767.0, -1.0, 1.0);
-}
-} // namespace
+double normalised(Sint16 v) { return std::clamp(static_cast<double>(v) / 32767.0, -1.0, 1.0); }
+}  // namespace
 
 GamepadInput::GamepadInput(QObject *parent, int pollPeriod_ms)
     : QObject(parent), period_ms_(std::clamp(pollPeriod_ms, 1, 100)) {
@@ -35,12 +33,10 @@ GamepadInput::GamepadInput(QObject *parent, int pollPeriod_ms)
 
 GamepadInput::~GamepadInput() {
   stop_ = true;
-  if (thread_.joinable())
-    thread_.join();
+  if (thread_.joinable()) thread_.join();
   std::lock_guard lk(m_);
   closeDevice();
-  if (sdlOk_)
-    SDL_QuitSubSystem(kSubsystems);
+  if (sdlOk_) SDL_QuitSubSystem(kSubsystems);
 }
 
 QString GamepadInput::error() const {
@@ -81,30 +77,23 @@ bool GamepadInput::awaitingDeadmanRelease() const {
 }
 
 void GamepadInput::openFirstAvailable() {
-  for (int i = 0; i < SDL_NumJoysticks() && !joystick_; ++i)
-    openDevice(i);
+  for (int i = 0; i < SDL_NumJoysticks() && !joystick_; ++i) openDevice(i);
 }
 
 void GamepadInput::openDevice(int deviceIndex) {
-  if (joystick_)
-    return; // one device drives at a time
+  if (joystick_) return;  // one device drives at a time
   if (SDL_IsGameController(deviceIndex)) {
     controller_ = SDL_GameControllerOpen(deviceIndex);
-    if (controller_)
-      joystick_ = SDL_GameControllerGetJoystick(controller_);
+    if (controller_) joystick_ = SDL_GameControllerGetJoystick(controller_);
   }
-  if (!joystick_)
-    joystick_ = SDL_JoystickOpen(deviceIndex);
+  if (!joystick_) joystick_ = SDL_JoystickOpen(deviceIndex);
   if (!joystick_) {
-    error_ = tr("gamepad %1 could not be opened: %2")
-                 .arg(deviceIndex)
-                 .arg(QString::fromUtf8(SDL_GetError()));
+    error_ = tr("gamepad %1 could not be opened: %2").arg(deviceIndex).arg(QString::fromUtf8(SDL_GetError()));
     return;
   }
   error_.clear();
   instance_ = SDL_JoystickInstanceID(joystick_);
-  const char *n = controller_ ? SDL_GameControllerName(controller_)
-                              : SDL_JoystickName(joystick_);
+  const char *n = controller_ ? SDL_GameControllerName(controller_) : SDL_JoystickName(joystick_);
   name_ = n && *n ? QString::fromUtf8(n) : tr("gamepad %1").arg(deviceIndex);
   readSnapshot();
   deviceEvent(name_);
@@ -112,7 +101,7 @@ void GamepadInput::openDevice(int deviceIndex) {
 
 void GamepadInput::closeDevice() {
   if (controller_)
-    SDL_GameControllerClose(controller_); // closes its joystick too
+    SDL_GameControllerClose(controller_);  // closes its joystick too
   else if (joystick_)
     SDL_JoystickClose(joystick_);
   controller_ = nullptr;
@@ -127,12 +116,9 @@ void GamepadInput::readSnapshot() {
   snap_.buttons.clear();
   if (controller_) {
     for (int a = 0; a < SDL_CONTROLLER_AXIS_MAX; ++a)
-      snap_.axes.push_back(normalised(SDL_GameControllerGetAxis(
-          controller_, static_cast<SDL_GameControllerAxis>(a))));
+      snap_.axes.push_back(normalised(SDL_GameControllerGetAxis(controller_, static_cast<SDL_GameControllerAxis>(a))));
     for (int b = 0; b < SDL_CONTROLLER_BUTTON_MAX; ++b)
-      snap_.buttons.push_back(
-          SDL_GameControllerGetButton(
-              controller_, static_cast<SDL_GameControllerButton>(b)) != 0);
+      snap_.buttons.push_back(SDL_GameControllerGetButton(controller_, static_cast<SDL_GameControllerButton>(b)) != 0);
   } else if (joystick_) {
     for (int a = 0; a < SDL_JoystickNumAxes(joystick_); ++a)
       snap_.axes.push_back(normalised(SDL_JoystickGetAxis(joystick_, a)));
@@ -145,26 +131,22 @@ void GamepadInput::pollOnce() {
   SDL_Event e;
   bool lost = false;
   while (SDL_PollEvent(&e)) {
-    if (e.type == SDL_JOYDEVICEREMOVED && joystick_ &&
-        e.jdevice.which == instance_)
+    if (e.type == SDL_JOYDEVICEREMOVED && joystick_ && e.jdevice.which == instance_)
       lost = true;
     else if (e.type == SDL_JOYDEVICEADDED && !joystick_)
       openDevice(e.jdevice.which);
   }
   // A device no longer attached counts as unplugged even if its event went
   // elsewhere.
-  if (joystick_ && !SDL_JoystickGetAttached(joystick_))
-    lost = true;
+  if (joystick_ && !SDL_JoystickGetAttached(joystick_)) lost = true;
   if (lost) {
     closeDevice();
-    apply(teleop_
-              .disconnected()); // stop now, not after the arbiter's stale guard
+    apply(teleop_.disconnected());  // stop now, not after the arbiter's stale guard
     deviceEvent(QString());
   }
   // Another SDL user in the process may have taken the added event: look while
   // none is open.
-  if (!joystick_ && SDL_NumJoysticks() > 0)
-    openFirstAvailable();
+  if (!joystick_ && SDL_NumJoysticks() > 0) openFirstAvailable();
   if (joystick_) {
     readSnapshot();
     apply(teleop_.update(snap_, monotonicSeconds()));
@@ -185,19 +167,14 @@ void GamepadInput::run() {
       devices.swap(devices_);
     }
     for (const auto &o : outs) {
-      if (o.command)
-        emit operatorCommand(*o.command);
-      if (o.estop)
-        emit estopRequested();
+      if (o.command) emit operatorCommand(*o.command);
+      if (o.estop) emit estopRequested();
     }
-    for (const QString &d : devices)
-      emit deviceChanged(d);
-    if (++n % std::max(1, 50 / period_ms_) == 0)
-      emit polled();
+    for (const QString &d : devices) emit deviceChanged(d);
+    if (++n % std::max(1, 50 / period_ms_) == 0) emit polled();
     next += period;
     const auto now = std::chrono::steady_clock::now();
-    if (next < now)
-      next = now; // fell behind (machine busy): don't burst to catch up
+    if (next < now) next = now;  // fell behind (machine busy): don't burst to catch up
     std::this_thread::sleep_until(next);
   }
 }
@@ -208,8 +185,7 @@ void GamepadInput::estopEngaged() {
     std::lock_guard lk(m_);
     o = teleop_.estopEngaged();
   }
-  if (o.command)
-    emit operatorCommand(*o.command);
+  if (o.command) emit operatorCommand(*o.command);
 }
 
-} // namespace sightline::gui
+}  // namespace sightline::gui

@@ -20,18 +20,15 @@
 namespace sightline::gui {
 
 QString GamepadPanel::defaultConfigPath() {
-  QString dir =
-      QStandardPaths::writableLocation(QStandardPaths::GenericConfigLocation);
-  if (dir.isEmpty())
-    dir = QDir::homePath() + "/.config";
+  QString dir = QStandardPaths::writableLocation(QStandardPaths::GenericConfigLocation);
+  if (dir.isEmpty()) dir = QDir::homePath() + "/.config";
   return QDir(dir).filePath("sightline/gamepad.json");
 }
 
 GamepadPanel::GamepadPanel(QWidget *parent, const QString &configPath)
-    : QWidget(parent),
-      path_(configPath.isEmpty() ? defaultConfigPath() : configPath) {
+    : QWidget(parent), path_(configPath.isEmpty() ? defaultConfigPath() : configPath) {
   setObjectName("gamepadPanel");
-  updating_ = true; // the editor's spin boxes emit while they are built
+  updating_ = true;  // the editor's spin boxes emit while they are built
   auto *lay = new QVBoxLayout(this);
   device_ = new QLabel;
   device_->setObjectName("gamepad.device");
@@ -44,8 +41,7 @@ GamepadPanel::GamepadPanel(QWidget *parent, const QString &configPath)
   lay->addWidget(live_);
   joystick_ = new JoystickWidget;
   lay->addWidget(joystick_, 1);
-  auto *box = new QGroupBox(
-      tr("Mapping (saved to %1)").arg(QDir::toNativeSeparators(path_)));
+  auto *box = new QGroupBox(tr("Mapping (saved to %1)").arg(QDir::toNativeSeparators(path_)));
   auto *form = new QFormLayout(box);
   buildEditor(form);
   lay->addWidget(box);
@@ -73,14 +69,10 @@ GamepadPanel::GamepadPanel(QWidget *parent, const QString &configPath)
 
   // Direct: the pad's commands are emitted on its poll thread and must not wait
   // for the GUI thread.
-  connect(input_, &GamepadInput::operatorCommand, this,
-          &GamepadPanel::operatorCommand, Qt::DirectConnection);
-  connect(input_, &GamepadInput::estopRequested, this,
-          &GamepadPanel::estopRequested);
-  connect(joystick_, &JoystickWidget::operatorCommand, this,
-          &GamepadPanel::operatorCommand);
-  connect(input_, &GamepadInput::deviceChanged, this,
-          &GamepadPanel::showDevice);
+  connect(input_, &GamepadInput::operatorCommand, this, &GamepadPanel::operatorCommand, Qt::DirectConnection);
+  connect(input_, &GamepadInput::estopRequested, this, &GamepadPanel::estopRequested);
+  connect(joystick_, &JoystickWidget::operatorCommand, this, &GamepadPanel::operatorCommand);
+  connect(input_, &GamepadInput::deviceChanged, this, &GamepadPanel::showDevice);
   connect(input_, &GamepadInput::polled, this, &GamepadPanel::showLive);
   showDevice();
   showLive();
@@ -92,12 +84,10 @@ void GamepadPanel::buildEditor(QFormLayout *form) {
     s->setObjectName(name);
     s->setRange(0, 63);
     s->setToolTip(tip);
-    connect(s, qOverload<int>(&QSpinBox::valueChanged), this,
-            &GamepadPanel::editorChanged);
+    connect(s, qOverload<int>(&QSpinBox::valueChanged), this, &GamepadPanel::editorChanged);
     return s;
   };
-  auto number = [&](const char *name, double lo, double hi, double step,
-                    const QString &suffix, const QString &tip) {
+  auto number = [&](const char *name, double lo, double hi, double step, const QString &suffix, const QString &tip) {
     auto *s = new QDoubleSpinBox;
     s->setObjectName(name);
     s->setRange(lo, hi);
@@ -105,8 +95,7 @@ void GamepadPanel::buildEditor(QFormLayout *form) {
     s->setDecimals(2);
     s->setSuffix(suffix);
     s->setToolTip(tip);
-    connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
-            &GamepadPanel::editorChanged);
+    connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &GamepadPanel::editorChanged);
     return s;
   };
   auto check = [&](const char *name, const QString &text) {
@@ -115,12 +104,9 @@ void GamepadPanel::buildEditor(QFormLayout *form) {
     connect(c, &QCheckBox::toggled, this, &GamepadPanel::editorChanged);
     return c;
   };
-  fwdAxis_ = index(
-      "gamepad.forwardAxis",
-      tr("Axis for forward speed (1 = left stick Y on a mapped controller)"));
+  fwdAxis_ = index("gamepad.forwardAxis", tr("Axis for forward speed (1 = left stick Y on a mapped controller)"));
   invFwd_ = check("gamepad.invertForward", tr("invert"));
-  turnAxis_ =
-      index("gamepad.turnAxis", tr("Axis for turn rate (0 = left stick X)"));
+  turnAxis_ = index("gamepad.turnAxis", tr("Axis for turn rate (0 = left stick X)"));
   invTurn_ = check("gamepad.invertTurn", tr("invert"));
   auto row = [&](QWidget *a, QWidget *b) {
     auto *w = new QWidget;
@@ -132,20 +118,13 @@ void GamepadPanel::buildEditor(QFormLayout *form) {
   };
   form->addRow(tr("forward axis"), row(fwdAxis_, invFwd_));
   form->addRow(tr("turn axis"), row(turnAxis_, invTurn_));
-  deadzone_ = number("gamepad.deadzone", 0, 0.9, 0.01, {},
-                     tr("Stick deflection read as zero (fraction of full)"));
-  expo_ = number("gamepad.expo", 0, 1, 0.05, {},
-                 tr("0 = linear, 1 = cubic: finer control near the centre"));
-  maxV_ = number("gamepad.maxV", 0.01, 2.0, 0.05, tr(" m/s"),
-                 tr("Forward speed at full deflection"));
-  maxW_ = number("gamepad.maxW", 0.01, 6.0, 0.1, tr(" rad/s"),
-                 tr("Turn rate at full deflection"));
-  deadman_ =
-      index("gamepad.deadmanButton",
-            tr("Hold to drive; release stops at once (9 = left shoulder)"));
-  estop_ =
-      index("gamepad.estopButton", tr("Engages the e-stop (1 = B / circle); "
-                                      "release it with space or the toolbar"));
+  deadzone_ = number("gamepad.deadzone", 0, 0.9, 0.01, {}, tr("Stick deflection read as zero (fraction of full)"));
+  expo_ = number("gamepad.expo", 0, 1, 0.05, {}, tr("0 = linear, 1 = cubic: finer control near the centre"));
+  maxV_ = number("gamepad.maxV", 0.01, 2.0, 0.05, tr(" m/s"), tr("Forward speed at full deflection"));
+  maxW_ = number("gamepad.maxW", 0.01, 6.0, 0.1, tr(" rad/s"), tr("Turn rate at full deflection"));
+  deadman_ = index("gamepad.deadmanButton", tr("Hold to drive; release stops at once (9 = left shoulder)"));
+  estop_ = index("gamepad.estopButton", tr("Engages the e-stop (1 = B / circle); "
+                                           "release it with space or the toolbar"));
   form->addRow(tr("deadzone"), deadzone_);
   form->addRow(tr("expo"), expo_);
   form->addRow(tr("max speed"), maxV_);
@@ -155,8 +134,7 @@ void GamepadPanel::buildEditor(QFormLayout *form) {
 }
 
 void GamepadPanel::editorChanged() {
-  if (updating_)
-    return;
+  if (updating_) return;
   GamepadMapping m;
   m.forwardAxis = fwdAxis_->value();
   m.invertForward = invFwd_->isChecked();
@@ -174,8 +152,7 @@ void GamepadPanel::editorChanged() {
 }
 
 QString GamepadPanel::setMapping(const GamepadMapping &m) {
-  if (const std::string e = validate(m); !e.empty())
-    return QString::fromStdString(e);
+  if (const std::string e = validate(m); !e.empty()) return QString::fromStdString(e);
   mapping_ = m;
   input_->setMapping(m);
   joystick_->setMapping(m);
@@ -199,16 +176,11 @@ QString GamepadPanel::setMapping(const GamepadMapping &m) {
 
 QString GamepadPanel::load() {
   QFile f(path_);
-  if (!f.exists())
-    return {};
+  if (!f.exists()) return {};
   if (!f.open(QIODevice::ReadOnly))
-    return tr("gamepad mapping %1 not read: %2 (defaults used)")
-        .arg(path_, f.errorString());
-  const nlohmann::json j =
-      nlohmann::json::parse(f.readAll().toStdString(), nullptr, false);
-  if (j.is_discarded())
-    return tr("gamepad mapping %1 is not valid JSON (defaults used)")
-        .arg(path_);
+    return tr("gamepad mapping %1 not read: %2 (defaults used)").arg(path_, f.errorString());
+  const nlohmann::json j = nlohmann::json::parse(f.readAll().toStdString(), nullptr, false);
+  if (j.is_discarded()) return tr("gamepad mapping %1 is not valid JSON (defaults used)").arg(path_);
   GamepadMapping m;
   if (const std::string e = fromJson(j, m); !e.empty())
     return tr("%1 in %2 (defaults used)").arg(QString::fromStdString(e), path_);
@@ -219,14 +191,11 @@ QString GamepadPanel::load() {
 QString GamepadPanel::save() const {
   const QFileInfo fi(path_);
   if (!QDir().mkpath(fi.absolutePath()))
-    return tr("mapping applied, not saved: cannot create %1")
-        .arg(fi.absolutePath());
-  QSaveFile f(path_); // temp file + rename: a crash never leaves half a file
-  if (!f.open(QIODevice::WriteOnly))
-    return tr("mapping applied, not saved: %1").arg(f.errorString());
+    return tr("mapping applied, not saved: cannot create %1").arg(fi.absolutePath());
+  QSaveFile f(path_);  // temp file + rename: a crash never leaves half a file
+  if (!f.open(QIODevice::WriteOnly)) return tr("mapping applied, not saved: %1").arg(f.errorString());
   f.write(QByteArray::fromStdString(toJson(mapping_).dump(2) + "\n"));
-  if (!f.commit())
-    return tr("mapping applied, not saved: %1").arg(f.errorString());
+  if (!f.commit()) return tr("mapping applied, not saved: %1").arg(f.errorString());
   return {};
 }
 
@@ -242,36 +211,30 @@ void GamepadPanel::showDevice() {
     device_->setText(input_->error());
   else if (input_->connected())
     device_->setText(tr("gamepad: %1%2 — hold button %3 to drive")
-                         .arg(input_->deviceName(), input_->isGameController()
-                                                        ? QString()
-                                                        : tr(" (raw joystick)"))
+                         .arg(input_->deviceName(), input_->isGameController() ? QString() : tr(" (raw joystick)"))
                          .arg(mapping_.deadmanButton));
   else
-    device_->setText(tr("no gamepad — plug one in (hot-plug works), or drag "
-                        "the on-screen joystick"));
+    device_->setText(
+        tr("no gamepad — plug one in (hot-plug works), or drag "
+           "the on-screen joystick"));
 }
 
 void GamepadPanel::showLive() {
-  if (!isVisible())
-    return; // the label is cheap, but not at 100 Hz when nobody sees it
+  if (!isVisible()) return;  // the label is cheap, but not at 100 Hz when nobody sees it
   const GamepadSnapshot s = input_->snapshot();
   if (!input_->connected()) {
     live_->clear();
     return;
   }
   QStringList axes, held;
-  for (std::size_t i = 0; i < s.axes.size(); ++i)
-    axes << QStringLiteral("%1:%2").arg(i).arg(s.axes[i], 0, 'f', 2);
+  for (std::size_t i = 0; i < s.axes.size(); ++i) axes << QStringLiteral("%1:%2").arg(i).arg(s.axes[i], 0, 'f', 2);
   for (std::size_t i = 0; i < s.buttons.size(); ++i)
-    if (s.buttons[i])
-      held << QString::number(i);
-  QString state = input_->awaitingDeadmanRelease()
-                      ? tr("release the deadman to re-arm")
-                  : input_->driving() ? tr("driving")
-                                      : tr("deadman up");
-  live_->setText(tr("axes %1\nbuttons held: %2 — %3")
-                     .arg(axes.join(' '),
-                          held.isEmpty() ? tr("none") : held.join(' '), state));
+    if (s.buttons[i]) held << QString::number(i);
+  QString state = input_->awaitingDeadmanRelease() ? tr("release the deadman to re-arm")
+                  : input_->driving()              ? tr("driving")
+                                                   : tr("deadman up");
+  live_->setText(
+      tr("axes %1\nbuttons held: %2 — %3").arg(axes.join(' '), held.isEmpty() ? tr("none") : held.join(' '), state));
 }
 
-} // namespace sightline::gui
+}  // namespace sightline::gui

@@ -1,10 +1,9 @@
 #include "sightline/widgets/joystick_widget.hpp"
 
-#include <cmath>
-
 #include <QEvent>
 #include <QMouseEvent>
 #include <QPainter>
+#include <cmath>
 
 namespace sightline::gui {
 
@@ -20,22 +19,20 @@ GamepadMapping mouseMapping(GamepadMapping m) {
   m.estopButton = 1;
   return m;
 }
-} // namespace
+}  // namespace
 
-JoystickWidget::JoystickWidget(QWidget *parent)
-    : QWidget(parent), teleop_(mouseMapping({})) {
+JoystickWidget::JoystickWidget(QWidget *parent) : QWidget(parent), teleop_(mouseMapping({})) {
   setObjectName("joystickWidget");
-  setToolTip(tr("On-screen joystick: press and drag (up = forward, left = turn "
-                "left); release to stop"));
+  setToolTip(
+      tr("On-screen joystick: press and drag (up = forward, left = turn "
+         "left); release to stop"));
   setMouseTracking(false);
   setFocusPolicy(Qt::NoFocus);
   timer_.setInterval(20);
   connect(&timer_, &QTimer::timeout, this, &JoystickWidget::send);
 }
 
-void JoystickWidget::setMapping(const GamepadMapping &m) {
-  teleop_.setMapping(mouseMapping(m));
-}
+void JoystickWidget::setMapping(const GamepadMapping &m) { teleop_.setMapping(mouseMapping(m)); }
 
 QRectF JoystickWidget::padRect() const {
   const double side = std::min(width(), height()) - 12.0;
@@ -51,31 +48,26 @@ GamepadSnapshot JoystickWidget::snapshot() const {
 
 void JoystickWidget::send() {
   const auto out = teleop_.update(snapshot(), monotonicSeconds());
-  if (out.command)
-    emit operatorCommand(*out.command);
+  if (out.command) emit operatorCommand(*out.command);
 }
 
 void JoystickWidget::moveKnob(const QPointF &p) {
   const QRectF r = padRect();
   const double radius = r.width() / 2.0;
-  if (radius <= 0)
-    return;
-  QPointF d((p.x() - r.center().x()) / radius,
-            -(p.y() - r.center().y()) / radius);
+  if (radius <= 0) return;
+  QPointF d((p.x() - r.center().x()) / radius, -(p.y() - r.center().y()) / radius);
   const double len = std::hypot(d.x(), d.y());
-  if (len > 1.0)
-    d /= len;
+  if (len > 1.0) d /= len;
   knob_ = d;
   update();
 }
 
 void JoystickWidget::release() {
-  if (!dragging_)
-    return;
+  if (!dragging_) return;
   dragging_ = false;
   knob_ = {0, 0};
   timer_.stop();
-  send(); // deadman up: one zero at once
+  send();  // deadman up: one zero at once
   update();
 }
 
@@ -84,19 +76,16 @@ void JoystickWidget::estopEngaged() {
   dragging_ = false;
   knob_ = {0, 0};
   timer_.stop();
-  send(); // clears the lock (the mouse is "up" now)
-  if (out.command)
-    emit operatorCommand(*out.command);
+  send();  // clears the lock (the mouse is "up" now)
+  if (out.command) emit operatorCommand(*out.command);
   update();
 }
 
 void JoystickWidget::mousePressEvent(QMouseEvent *e) {
-  if (e->button() != Qt::LeftButton)
-    return;
+  if (e->button() != Qt::LeftButton) return;
   const QRectF r = padRect();
   const QPointF c = r.center();
-  if (std::hypot(e->pos().x() - c.x(), e->pos().y() - c.y()) > r.width() / 2.0)
-    return; // outside the pad
+  if (std::hypot(e->pos().x() - c.x(), e->pos().y() - c.y()) > r.width() / 2.0) return;  // outside the pad
   dragging_ = true;
   moveKnob(e->pos());
   send();
@@ -104,15 +93,13 @@ void JoystickWidget::mousePressEvent(QMouseEvent *e) {
 }
 
 void JoystickWidget::mouseMoveEvent(QMouseEvent *e) {
-  if (!dragging_)
-    return;
+  if (!dragging_) return;
   moveKnob(e->pos());
   send();
 }
 
 void JoystickWidget::mouseReleaseEvent(QMouseEvent *e) {
-  if (e->button() == Qt::LeftButton)
-    release();
+  if (e->button() == Qt::LeftButton) release();
 }
 
 void JoystickWidget::hideEvent(QHideEvent *e) {
@@ -121,10 +108,8 @@ void JoystickWidget::hideEvent(QHideEvent *e) {
 }
 
 void JoystickWidget::changeEvent(QEvent *e) {
-  if (e->type() == QEvent::EnabledChange && !isEnabled())
-    release();
-  if (e->type() == QEvent::ActivationChange && !isActiveWindow())
-    release();
+  if (e->type() == QEvent::EnabledChange && !isEnabled()) release();
+  if (e->type() == QEvent::ActivationChange && !isActiveWindow()) release();
   QWidget::changeEvent(e);
 }
 
@@ -141,15 +126,11 @@ void JoystickWidget::paintEvent(QPaintEvent *) {
   p.setPen(QPen(palette().mid().color(), 1, Qt::DashLine));
   p.setBrush(Qt::NoBrush);
   p.drawEllipse(r.center(), radius * m.deadzone, radius * m.deadzone);
-  p.drawLine(QPointF(r.center().x(), r.top() + 4),
-             QPointF(r.center().x(), r.bottom() - 4));
-  p.drawLine(QPointF(r.left() + 4, r.center().y()),
-             QPointF(r.right() - 4, r.center().y()));
+  p.drawLine(QPointF(r.center().x(), r.top() + 4), QPointF(r.center().x(), r.bottom() - 4));
+  p.drawLine(QPointF(r.left() + 4, r.center().y()), QPointF(r.right() - 4, r.center().y()));
   p.setPen(palette().text().color());
-  p.drawText(r.adjusted(0, 4, 0, 0), Qt::AlignHCenter | Qt::AlignTop,
-             tr("fwd"));
-  const QPointF k(r.center().x() + knob_.x() * radius,
-                  r.center().y() - knob_.y() * radius);
+  p.drawText(r.adjusted(0, 4, 0, 0), Qt::AlignHCenter | Qt::AlignTop, tr("fwd"));
+  const QPointF k(r.center().x() + knob_.x() * radius, r.center().y() - knob_.y() * radius);
   p.setPen(QPen(Qt::black, 1));
   p.setBrush(dragging_ ? QColor(90, 200, 120) : QColor(150, 150, 150));
   p.drawEllipse(k, radius * 0.18, radius * 0.18);
@@ -157,10 +138,8 @@ void JoystickWidget::paintEvent(QPaintEvent *) {
     const Twist t = gamepadTwist(m, snapshot());
     p.setPen(Qt::white);
     p.drawText(r.adjusted(0, 0, 0, -6), Qt::AlignHCenter | Qt::AlignBottom,
-               tr("%1 m/s  %2 rad/s")
-                   .arg(t.v_mps, 0, 'f', 2)
-                   .arg(t.w_radps, 0, 'f', 2));
+               tr("%1 m/s  %2 rad/s").arg(t.v_mps, 0, 'f', 2).arg(t.w_radps, 0, 'f', 2));
   }
 }
 
-} // namespace sightline::gui
+}  // namespace sightline::gui

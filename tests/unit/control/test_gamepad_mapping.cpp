@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "sightline/control/gamepad_mapping.hpp"
@@ -10,8 +10,7 @@ using namespace sightline;
 
 namespace {
 // A pad with the default layout: forward on axis 1, turn on axis 0.
-GamepadSnapshot pad(double fwdAxis, double turnAxis, bool deadman,
-                    bool estop = false) {
+GamepadSnapshot pad(double fwdAxis, double turnAxis, bool deadman, bool estop = false) {
   GamepadMapping m;
   GamepadSnapshot s;
   s.axes.assign(6, 0.0);
@@ -22,7 +21,7 @@ GamepadSnapshot pad(double fwdAxis, double turnAxis, bool deadman,
   s.buttons[static_cast<std::size_t>(m.estopButton)] = estop;
   return s;
 }
-} // namespace
+}  // namespace
 
 TEST(GamepadShape, insideDeadzone_isZero) {
   EXPECT_EQ(shapeAxis(0.1, 0.15, 0.0), 0.0);
@@ -38,8 +37,7 @@ TEST(GamepadShape, deadzoneEdge_isContinuousAndFullDeflectionReachesOne) {
 }
 
 TEST(GamepadShape, expo_softensTheCentreAndKeepsTheSign) {
-  const double lin = shapeAxis(0.5, 0.0, 0.0), cubic = shapeAxis(0.5, 0.0, 1.0),
-               mid = shapeAxis(0.5, 0.0, 0.5);
+  const double lin = shapeAxis(0.5, 0.0, 0.0), cubic = shapeAxis(0.5, 0.0, 1.0), mid = shapeAxis(0.5, 0.0, 0.5);
   EXPECT_DOUBLE_EQ(lin, 0.5);
   EXPECT_DOUBLE_EQ(cubic, 0.125);
   EXPECT_DOUBLE_EQ(mid, 0.5 * 0.5 + 0.5 * 0.125);
@@ -61,8 +59,7 @@ TEST(GamepadShape, nonFiniteOrOutOfRangeInput_isSafe) {
 
 TEST(GamepadTwist, stickUpAndLeft_isForwardAndCounterClockwise) {
   GamepadMapping m;
-  const Twist t =
-      gamepadTwist(m, pad(-1.0, -1.0, true)); // SDL: up and left are negative
+  const Twist t = gamepadTwist(m, pad(-1.0, -1.0, true));  // SDL: up and left are negative
   EXPECT_DOUBLE_EQ(t.v_mps, m.maxV_mps);
   EXPECT_DOUBLE_EQ(t.w_radps, m.maxW_radps);
   m.invertTurn = false;
@@ -88,23 +85,20 @@ TEST(GamepadTeleop, deadmanHeld_sendsAndResendsAtThePeriod) {
   auto o = tp.update(pad(-1.0, 0, true), 0.0);
   ASSERT_TRUE(o.command);
   EXPECT_DOUBLE_EQ(o.command->v_mps, GamepadMapping{}.maxV_mps);
-  EXPECT_FALSE(
-      tp.update(pad(-1.0, 0, true), 0.01).command); // unchanged and recent
-  EXPECT_TRUE(tp.update(pad(-1.0, 0, true), 0.06)
-                  .command); // refreshed for the stale guard
-  EXPECT_TRUE(
-      tp.update(pad(-0.5, 0, true), 0.07).command); // changed: sent at once
+  EXPECT_FALSE(tp.update(pad(-1.0, 0, true), 0.01).command);  // unchanged and recent
+  EXPECT_TRUE(tp.update(pad(-1.0, 0, true), 0.06).command);   // refreshed for the stale guard
+  EXPECT_TRUE(tp.update(pad(-0.5, 0, true), 0.07).command);   // changed: sent at once
 }
 
 TEST(GamepadTeleop, deadmanRelease_sendsOneZeroAtOnce) {
   GamepadTeleop tp;
   tp.update(pad(-1.0, 0, true), 0.0);
   auto o = tp.update(pad(-1.0, 0, false),
-                     0.02); // stick still pushed, deadman let go
+                     0.02);  // stick still pushed, deadman let go
   ASSERT_TRUE(o.command);
   EXPECT_EQ(*o.command, Twist{});
   EXPECT_FALSE(tp.driving());
-  EXPECT_FALSE(tp.update(pad(-1.0, 0, false), 0.2).command); // only once
+  EXPECT_FALSE(tp.update(pad(-1.0, 0, false), 0.2).command);  // only once
 }
 
 TEST(GamepadTeleop, unplugWhileDriving_sendsZero_unplugIdle_sendsNothing) {
@@ -128,7 +122,7 @@ TEST(GamepadTeleop, estopButton_engagesAndDeadmanMustBeRepressed) {
   EXPECT_TRUE(tp.awaitingDeadmanRelease());
   // Holding the e-stop button is one press, not many.
   EXPECT_FALSE(tp.update(pad(-1.0, 0, true, false), 0.6).estop);
-  tp.update(pad(-1.0, 0, false), 0.7); // let go
+  tp.update(pad(-1.0, 0, false), 0.7);  // let go
   EXPECT_FALSE(tp.awaitingDeadmanRelease());
   auto again = tp.update(pad(-1.0, 0, true), 0.8);
   ASSERT_TRUE(again.command);
@@ -160,8 +154,7 @@ TEST(GamepadMappingJson, roundTrip_keepsEveryField) {
   EXPECT_EQ(back, m);
 }
 
-TEST(GamepadMappingJson,
-     badField_isRejectedByNameAndLeavesTheMappingUnchanged) {
+TEST(GamepadMappingJson, badField_isRejectedByNameAndLeavesTheMappingUnchanged) {
   GamepadMapping m;
   m.deadzone = 0.3;
   const GamepadMapping before = m;

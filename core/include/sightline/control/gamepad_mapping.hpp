@@ -12,11 +12,10 @@
 //  * the e-stop button only engages the e-stop (releasing it is a deliberate
 //    act at the workbench); after any e-stop the deadman must be let go and
 //    pressed again before the sticks count (the arbiter's deadman re-arm).
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "sightline/common/types.hpp"
 
@@ -26,18 +25,16 @@ namespace sightline {
 // SDL_GameControllerButton) for mapped controllers, and the raw joystick
 // indices for devices SDL has no mapping for.
 struct GamepadMapping {
-  int forwardAxis = 1;       // left stick Y
-  bool invertForward = true; // SDL reports stick-up as negative
-  int turnAxis = 0;          // left stick X
-  bool invertTurn = true;    // stick-left is negative in SDL; left is +ω (CCW)
-  double deadzone = 0.12; // fraction of full deflection read as zero, [0, 0.9]
-  double expo =
-      0.35; // 0 = linear, 1 = cubic (fine control near centre), [0, 1]
-  double maxV_mps =
-      0.3; // full forward deflection, (0, 2]; the keyboard's speed
-  double maxW_radps = 1.2; // full turn deflection, (0, 6]
-  int deadmanButton = 9;   // left shoulder
-  int estopButton = 1;     // B / circle
+  int forwardAxis = 1;        // left stick Y
+  bool invertForward = true;  // SDL reports stick-up as negative
+  int turnAxis = 0;           // left stick X
+  bool invertTurn = true;     // stick-left is negative in SDL; left is +ω (CCW)
+  double deadzone = 0.12;     // fraction of full deflection read as zero, [0, 0.9]
+  double expo = 0.35;         // 0 = linear, 1 = cubic (fine control near centre), [0, 1]
+  double maxV_mps = 0.3;      // full forward deflection, (0, 2]; the keyboard's speed
+  double maxW_radps = 1.2;    // full turn deflection, (0, 6]
+  int deadmanButton = 9;      // left shoulder
+  int estopButton = 1;        // B / circle
   bool operator==(const GamepadMapping &) const = default;
 };
 
@@ -57,21 +54,20 @@ std::string fromJson(const nlohmann::json &j, GamepadMapping &out);
 double shapeAxis(double raw, double deadzone, double expo);
 
 struct GamepadSnapshot {
-  std::vector<double> axes;  // each in [-1, 1]
-  std::vector<bool> buttons; // pressed
-  double axis(int i) const;  // 0 for an index the device lacks
-  bool button(int i) const;  // false for an index the device lacks
+  std::vector<double> axes;   // each in [-1, 1]
+  std::vector<bool> buttons;  // pressed
+  double axis(int i) const;   // 0 for an index the device lacks
+  bool button(int i) const;   // false for an index the device lacks
 };
 
 // The command the sticks ask for (ignores the deadman).
 Twist gamepadTwist(const GamepadMapping &m, const GamepadSnapshot &s);
 
 class GamepadTeleop {
-public:
+ public:
   struct Output {
-    std::optional<Twist>
-        command; // send this operator command now (nullopt = send nothing)
-    bool estop = false; // the e-stop button was pressed (rising edge)
+    std::optional<Twist> command;  // send this operator command now (nullopt = send nothing)
+    bool estop = false;            // the e-stop button was pressed (rising edge)
   };
 
   explicit GamepadTeleop(GamepadMapping m = {}) : map_(m) {}
@@ -92,14 +88,14 @@ public:
   bool awaitingDeadmanRelease() const { return locked_; }
   void setResendPeriod(double s) { resend_s_ = s; }
 
-private:
+ private:
   GamepadMapping map_;
-  bool driving_ = false; // deadman held and live: commands are being sent
-  bool locked_ = false; // after an e-stop: deadman held, must be released first
+  bool driving_ = false;  // deadman held and live: commands are being sent
+  bool locked_ = false;   // after an e-stop: deadman held, must be released first
   bool estopWasDown_ = false;
   Twist last_{};
   double lastSent_s_ = -1e9;
   double resend_s_ = 0.05;
 };
 
-} // namespace sightline
+}  // namespace sightline

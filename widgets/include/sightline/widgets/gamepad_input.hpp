@@ -13,13 +13,12 @@
 // (no video: Qt owns the window) and without its signal handlers (Ctrl+C
 // stays Qt's); background events are allowed so the pad keeps working when
 // another window has focus — the deadman is what makes that safe.
+#include <QObject>
+#include <QString>
 #include <atomic>
 #include <mutex>
 #include <thread>
 #include <vector>
-
-#include <QObject>
-#include <QString>
 
 #include "sightline/control/gamepad_mapping.hpp"
 #include "sightline/widgets/metatypes.hpp"
@@ -31,42 +30,39 @@ namespace sightline::gui {
 
 class GamepadInput : public QObject {
   Q_OBJECT
-public:
+ public:
   explicit GamepadInput(QObject *parent = nullptr, int pollPeriod_ms = 10);
-  ~GamepadInput() override; // joins the poll thread (bounded by one period),
-                            // closes the device, releases SDL
+  ~GamepadInput() override;  // joins the poll thread (bounded by one period),
+                             // closes the device, releases SDL
 
-  bool available() const {
-    return sdlOk_;
-  } // false: SDL could not start (error() says why)
+  bool available() const { return sdlOk_; }  // false: SDL could not start (error() says why)
   QString error() const;
   bool connected() const;
-  QString deviceName() const; // "" when none
+  QString deviceName() const;  // "" when none
   bool isGameController() const;
 
   void setMapping(const GamepadMapping &m);
   GamepadMapping mapping() const;
-  GamepadSnapshot snapshot() const; // the last one read
+  GamepadSnapshot snapshot() const;  // the last one read
   bool driving() const;
   bool awaitingDeadmanRelease() const;
   int pollPeriod_ms() const { return period_ms_; }
 
-public slots:
+ public slots:
   // An e-stop from anywhere: stop sending; the deadman must be released and
   // pressed again.
   void estopEngaged();
 
-signals:
-  void operatorCommand(
-      const sightline::Twist &t); // emitted on the poll thread (see above)
-  void estopRequested(); // the pad's e-stop button was pressed (poll thread;
-                         // connect queued)
-  void deviceChanged(const QString &name); // "" = the device went away
-  void polled(); // about 20 times a second, for displays
+ signals:
+  void operatorCommand(const sightline::Twist &t);  // emitted on the poll thread (see above)
+  void estopRequested();                            // the pad's e-stop button was pressed (poll thread;
+                                                    // connect queued)
+  void deviceChanged(const QString &name);          // "" = the device went away
+  void polled();                                    // about 20 times a second, for displays
 
-private:
+ private:
   void run();
-  void pollOnce(); // on the poll thread, with m_ held
+  void pollOnce();  // on the poll thread, with m_ held
   void openDevice(int deviceIndex);
   void closeDevice();
   void openFirstAvailable();
@@ -75,7 +71,7 @@ private:
   void deviceEvent(const QString &name) { devices_.push_back(name); }
   bool sdlOk_ = false;
   int period_ms_;
-  mutable std::mutex m_; // everything below
+  mutable std::mutex m_;  // everything below
   QString error_, name_;
   _SDL_GameController *controller_ = nullptr;
   _SDL_Joystick *joystick_ = nullptr;
@@ -90,4 +86,4 @@ private:
   std::thread thread_;
 };
 
-} // namespace sightline::gui
+}  // namespace sightline::gui

@@ -26,10 +26,9 @@ class JoystickWidget;
 
 class GamepadPanel : public QWidget {
   Q_OBJECT
-public:
+ public:
   // `configPath` empty: the default file in the XDG config folder.
-  explicit GamepadPanel(QWidget *parent = nullptr,
-                        const QString &configPath = {});
+  explicit GamepadPanel(QWidget *parent = nullptr, const QString &configPath = {});
   GamepadInput *input() const { return input_; }
   JoystickWidget *joystick() const { return joystick_; }
   GamepadMapping mapping() const { return mapping_; }
@@ -40,14 +39,14 @@ public:
   QString statusText() const;
   static QString defaultConfigPath();
 
-public slots:
-  void estopEngaged(); // lock both devices until their deadman is let go
+ public slots:
+  void estopEngaged();  // lock both devices until their deadman is let go
 
-signals:
+ signals:
   void operatorCommand(const sightline::Twist &t);
   void estopRequested();
 
-private:
+ private:
   void buildEditor(QFormLayout *form);
   void editorChanged();
   void showDevice();
@@ -65,4 +64,4 @@ private:
   bool updating_ = false;
 };
 
-} // namespace sightline::gui
+}  // namespace sightline::gui

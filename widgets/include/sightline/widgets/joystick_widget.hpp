@@ -15,7 +15,7 @@ namespace sightline::gui {
 
 class JoystickWidget : public QWidget {
   Q_OBJECT
-public:
+ public:
   explicit JoystickWidget(QWidget *parent = nullptr);
   // Only the shaping and speeds are used; the axes and buttons are the mouse's.
   void setMapping(const GamepadMapping &m);
@@ -25,13 +25,13 @@ public:
   QSize sizeHint() const override { return {180, 180}; }
   QSize minimumSizeHint() const override { return {110, 110}; }
 
-public slots:
-  void estopEngaged(); // stop sending; the next press starts afresh
+ public slots:
+  void estopEngaged();  // stop sending; the next press starts afresh
 
-signals:
+ signals:
   void operatorCommand(const sightline::Twist &t);
 
-protected:
+ protected:
   void paintEvent(QPaintEvent *) override;
   void mousePressEvent(QMouseEvent *e) override;
   void mouseMoveEvent(QMouseEvent *e) override;
@@ -39,7 +39,7 @@ protected:
   void hideEvent(QHideEvent *e) override;
   void changeEvent(QEvent *e) override;
 
-private:
+ private:
   void moveKnob(const QPointF &widgetPos);
   void release();
   void send();
@@ -51,4 +51,4 @@ private:
   QTimer timer_;
 };
 
-} // namespace sightline::gui
+}  // namespace sightline::gui
