@@ -44,3 +44,13 @@ else()
   set_tests_properties(gui.gamepad PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 set_tests_properties(gui.gamepad PROPERTIES LABELS gui TIMEOUT 180)
+
+# Plots over time and the report figure (issue 11); the report grabs the VTK pane, so Xvfb.
+sightline_gui_test(test_gui_report)
+if(XVFB_RUN)
+  add_test(NAME gui.report COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_report>)
+else()
+  add_test(NAME gui.report COMMAND test_gui_report)
+  set_tests_properties(gui.report PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+set_tests_properties(gui.report PROPERTIES LABELS gui TIMEOUT 180)

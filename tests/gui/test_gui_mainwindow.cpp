@@ -18,6 +18,7 @@
 #include "sightline/widgets/main_window.hpp"
 #include "sightline/widgets/occupancy_view.hpp"
 #include "sightline/widgets/param_panel.hpp"
+#include "sightline/widgets/screenshot.hpp"
 #include "sightline/widgets/segmentation_pane.hpp"
 #include "sightline/widgets/session.hpp"
 
@@ -155,13 +156,13 @@ class MainWindowTest : public QObject {
     QVERIFY(!win.isEmpty());
     QVERIFY(QFileInfo(win).fileName().startsWith("sightline-"));
     QImage img(win);
-    QCOMPARE(img.size(), window_->size() * window_->devicePixelRatioF());
+    QCOMPARE(img.size(), window_->size() * kScreenshotScale);  // 2x, whatever the screen
     for (QWidget* pane : window_->panes()) {
       const QString p = window_->savePaneScreenshot(pane);
       QVERIFY2(!p.isEmpty(), qPrintable(pane->objectName()));
       QVERIFY(p.endsWith("-" + pane->objectName() + ".png"));
       const QImage pi(p);
-      QCOMPARE(pi.size(), pane->size() * window_->devicePixelRatioF());
+      QCOMPARE(pi.size(), pane->size() * kScreenshotScale);
     }
     // The VTK pane is really drawn (not a blank grab): more than one colour in it.
     const QImage occ(window_->savePaneScreenshot(window_->occupancyView(), dir.filePath("occ.png")));

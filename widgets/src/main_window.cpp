@@ -27,6 +27,8 @@
 #include "sightline/widgets/gamepad_panel.hpp"
 #include "sightline/widgets/occupancy_view.hpp"
 #include "sightline/widgets/param_panel.hpp"
+#include "sightline/widgets/plots_pane.hpp"
+#include "sightline/widgets/report_figure.hpp"
 #include "sightline/widgets/result_receiver.hpp"
 #include "sightline/widgets/screenshot.hpp"
 #include "sightline/widgets/segmentation_pane.hpp"
@@ -86,6 +88,11 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   gdock->setObjectName("gamepadDock");
   gdock->setWidget(gamepad_);
   tabifyDockWidget(cdock, gdock);
+  plots_ = new PlotsPane;  // the last 60 s: stages, fps, nearest range, v/ω, battery, link age
+  auto* plotDock = new QDockWidget(tr("Plots"), this);
+  plotDock->setObjectName("plotsDock");
+  plotDock->setWidget(plots_);
+  tabifyDockWidget(gdock, plotDock);
   pdock->raise();
 
   status_ = new StatusPanel(statusBar());
@@ -110,6 +117,9 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   });
 
   connect(&session.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
+  connect(&session.receiver(), &ResultReceiver::resultReady, plots_, &PlotsPane::addResult);
+  plots_->attach(session);
+  connect(plots_, &PlotsPane::message, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(comparison_, &ComparisonPane::exportRequested, this, [this] { saveComparisonFigure(); });
   connect(params_, &ParamPanel::paramsChanged, this, [this](const ParamValues& v) { session_.worker().setParams(v); });
   connect(params_, &ParamPanel::statusMessage, status_, [this](const QString& m) { status_->showMessage(m); });
@@ -206,6 +216,13 @@ void MainWindow::buildToolbar() {
                      "as one PNG into the screenshot folder"));
   connect(cmp, &QAction::triggered, this, [this] { saveComparisonFigure(); });
   tb->addAction(cmp);
+  auto* report = new QAction(tr("Report figure (Ctrl+Shift+F12)"), this);
+  report->setObjectName("reportAction");
+  report->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+F12")));
+  report->setToolTip(tr("The four panes at 2x with the changed parameters, source, time and version: PNG + PDF "
+                        "into the screenshot folder, and a copy on the clipboard"));
+  connect(report, &QAction::triggered, this, [this] { saveReportFigure(); });
+  tb->addAction(report);
   auto* folder = new QAction(tr("Folder…"), this);
   folder->setToolTip(tr("Choose the screenshot folder"));
   connect(folder, &QAction::triggered, this, [this] {
@@ -326,6 +343,23 @@ QString MainWindow::saveComparisonFigure(const QString& path) {
     return {};
   }
   status_->showMessage(tr("comparison saved: %1").arg(p));
+  emit screenshotSaved(p);
+  return p;
+}
+
+QString MainWindow::saveReportFigure(const QString& path) {
+  QList<QPair<QString, QWidget*>> grid;
+  for (QWidget* p : panes()) grid.append({paneName(p), p});
+  const ReportFigureInput in =
+      collectReportInput(grid, session_.worker().params(), QString::fromStdString(session_.sourceDescription()));
+  const QString p =
+      path.isEmpty() ? QDir(shotDir_).filePath(screenshotFileName(QDateTime::currentDateTime(), "report")) : path;
+  QString pdf;
+  if (const QString err = gui::saveReportFigure(in, p, &pdf); !err.isEmpty()) {
+    status_->showMessage(tr("report figure not saved: %1").arg(err));
+    return {};
+  }
+  status_->showMessage(tr("report figure saved: %1 and %2 (copied to the clipboard)").arg(p, QFileInfo(pdf).fileName()));
   emit screenshotSaved(p);
   return p;
 }

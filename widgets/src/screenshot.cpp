@@ -20,11 +20,21 @@ QString defaultScreenshotFolder() {
   return QDir::currentPath();
 }
 
-QString saveWidgetPng(QWidget* w, const QString& path) {
+QPixmap grabWidget(QWidget* w, double scale) {
+  if (!w || w->size().isEmpty()) return {};
+  const double s = scale > 0 ? scale : w->devicePixelRatioF();
+  QPixmap px(w->size() * s);
+  px.setDevicePixelRatio(s);
+  px.fill(Qt::transparent);
+  w->render(&px, QPoint(), QRegion(), QWidget::DrawWindowBackground | QWidget::DrawChildren);
+  return px;
+}
+
+QString saveWidgetPng(QWidget* w, const QString& path, double scale) {
   if (!w) return QStringLiteral("nothing to capture");
   const QFileInfo fi(path);
   if (!fi.absoluteDir().exists()) return QStringLiteral("folder does not exist: %1").arg(fi.absolutePath());
-  const QPixmap px = w->grab();
+  const QPixmap px = grabWidget(w, scale);
   if (px.isNull()) return QStringLiteral("could not capture the window");
   if (!px.save(path, "PNG")) return QStringLiteral("could not write %1").arg(path);
   return {};

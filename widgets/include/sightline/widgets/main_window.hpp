@@ -25,6 +25,7 @@ class ConnectionPanel;
 class StatusPanel;
 class TeleopKeys;
 class GamepadPanel;
+class PlotsPane;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -44,6 +45,7 @@ class MainWindow : public QMainWindow {
   StatusPanel* statusPanel() const { return status_; }
   TeleopKeys* teleop() const { return teleop_; }
   GamepadPanel* gamepadPanel() const { return gamepad_; }
+  PlotsPane* plotsPane() const { return plots_; }
   QList<QWidget*> panes() const;
   std::uint64_t shownCount() const { return shown_; }
 
@@ -62,6 +64,9 @@ class MainWindow : public QMainWindow {
   // The method comparison of the latest frame (input, each enabled detector,
   // fused mask) at full resolution as one PNG; timed "-comparison" name if empty.
   QString saveComparisonFigure(const QString& path = {});
+  // The report figure (four panes at 2x, changed parameters, source, time,
+  // version) as PNG + PDF, also copied to the clipboard; timed "-report" name if empty.
+  QString saveReportFigure(const QString& path = {});
 
  signals:
   void resultShown(quint64 seq);
@@ -83,6 +88,7 @@ class MainWindow : public QMainWindow {
   StatusPanel* status_;
   TeleopKeys* teleop_;
   GamepadPanel* gamepad_;
+  PlotsPane* plots_;
   QActionGroup* modes_ = nullptr;
   QAction* estopAction_ = nullptr;
   QTimer* statusTimer_;
