@@ -25,6 +25,7 @@
 #include "sightline/widgets/gamepad_panel.hpp"
 #include "sightline/widgets/joystick_widget.hpp"
 #include "sightline/widgets/main_window.hpp"
+#include "sightline/widgets/screenshot.hpp"
 #include "sightline/widgets/session.hpp"
 
 using namespace sightline;
@@ -167,6 +168,12 @@ class GamepadTest : public QObject {
                                                .arg(sim()->odometry().twist.v_mps)
                                                .arg(QString::fromStdString(session_->control().lastOutput().reason))));
     const double v0 = sim()->odometry().twist.v_mps;
+    // SIGHTLINE_FIGURE_DIR=DIR keeps a README figure of the panel while the pad drives.
+    if (const QString keep = qEnvironmentVariable("SIGHTLINE_FIGURE_DIR"); !keep.isEmpty()) {
+      window_->findChild<QDockWidget*>("gamepadDock")->raise();
+      QTest::qWait(300);
+      QCOMPARE(saveWidgetPng(window_->gamepadPanel(), QDir(keep).filePath("gamepad-panel.png")), QString());
+    }
     const int deadman = window_->gamepadPanel()->mapping().deadmanButton;
     const StopTimes s = measureStop([&] { pad.button(deadman, false); });  // the stick stays pushed
     std::printf(

@@ -2,6 +2,7 @@
 // figure (PNG + PDF + clipboard with the changed parameters), under Xvfb
 // because the report grabs the main window's VTK pane.
 #include <QClipboard>
+#include <QDockWidget>
 #include <QFile>
 #include <QGuiApplication>
 #include <QSignalSpy>
@@ -190,6 +191,19 @@ class ReportTest : public QObject {
     QCOMPARE(QGuiApplication::clipboard()->image().size(), img.size());
     // An unwritable folder is reported, not a crash.
     QVERIFY(window.saveReportFigure("/nonexistent-folder-xyz/r.png").isEmpty());
+
+    // SIGHTLINE_FIGURE_DIR=DIR keeps README figures: the report after a
+    // little driving, the plots pane and the window with the plots dock raised.
+    const QString keep = qEnvironmentVariable("SIGHTLINE_FIGURE_DIR");
+    if (keep.isEmpty()) return;
+    QVERIFY(QDir(keep).exists());
+    session->control().setMode(DriveMode::Autonomous);
+    window.findChild<QDockWidget*>("plotsDock")->raise();
+    QTest::qWait(20000);
+    QCOMPARE(window.saveReportFigure(QDir(keep).filePath("report-figure.png")).isEmpty(), false);
+    QCOMPARE(window.plotsPane()->savePng(QDir(keep).filePath("plots-pane.png")), QString());
+    QCOMPARE(window.plotsPane()->saveCsv(QDir(keep).filePath("plots-pane.csv")), QString());
+    QCOMPARE(window.saveWindowScreenshot(QDir(keep).filePath("window-plots.png")).isEmpty(), false);
   }
 };
 

@@ -40,8 +40,10 @@ GamepadPanel::GamepadPanel(QWidget *parent, const QString &configPath)
   live_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   lay->addWidget(live_);
   joystick_ = new JoystickWidget;
-  lay->addWidget(joystick_, 1);
-  auto *box = new QGroupBox(tr("Mapping (saved to %1)").arg(QDir::toNativeSeparators(path_)));
+  joystick_->setMaximumSize(320, 320);
+  lay->addWidget(joystick_, 1, Qt::AlignHCenter);
+  auto* box = new QGroupBox(tr("Mapping (saved on every change)"));
+  box->setToolTip(tr("Saved to %1").arg(QDir::toNativeSeparators(path_)));
   auto *form = new QFormLayout(box);
   buildEditor(form);
   lay->addWidget(box);

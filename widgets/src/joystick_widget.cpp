@@ -133,7 +133,7 @@ void JoystickWidget::paintEvent(QPaintEvent *) {
   const QPointF k(r.center().x() + knob_.x() * radius, r.center().y() - knob_.y() * radius);
   p.setPen(QPen(Qt::black, 1));
   p.setBrush(dragging_ ? QColor(90, 200, 120) : QColor(150, 150, 150));
-  p.drawEllipse(k, radius * 0.18, radius * 0.18);
+  p.drawEllipse(k, radius * 0.09, radius * 0.09);  // smaller than a typical deadzone ring
   if (dragging_) {
     const Twist t = gamepadTwist(m, snapshot());
     p.setPen(Qt::white);

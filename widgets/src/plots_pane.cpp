@@ -156,6 +156,7 @@ struct Series {
 struct Strip {
   QString title;
   std::vector<Series> series;
+  bool robust = false;  // y range ignores the top 2 % (start-up spikes); what lies above is clipped
 };
 
 const QColor kPalette[] = {{230, 230, 230}, {255, 160, 60}, {90, 180, 255},  {120, 220, 120},
@@ -163,21 +164,30 @@ const QColor kPalette[] = {{230, 230, 230}, {255, 160, 60}, {90, 180, 255},  {12
 
 std::vector<Strip> buildStrips(const PlotHistory& h) {
   std::vector<Strip> strips;
-  Strip stages{QObject::tr("stage time [ms]"), {}};
-  int colour = 0;
+  Strip stages{QObject::tr("stage time [ms]"), {}, true};
+  // "total" and the five slowest stages (mean >= 0.5 ms, as the status bar lists them), in pipeline order.
+  std::vector<std::pair<double, Series>> all;
   for (const std::string& name : h.stageNames()) {
-    Series s{QString::fromStdString(name), kPalette[colour % 8], {}};
-    double peak = 0;
+    Series s{QString::fromStdString(name), {}, {}};
+    double sum = 0;
     for (const auto& f : h.frames())
       for (const auto& [n, ms] : f.stages_ms)
         if (n == name) {
           s.pts.emplace_back(f.t_s, ms);
-          peak = std::max(peak, ms);
+          sum += ms;
         }
-    if (name == "total" || peak >= 0.5) {  // the stages that take time, as the status bar lists them
-      stages.series.push_back(std::move(s));
-      ++colour;
-    }
+    const double mean = s.pts.empty() ? 0 : sum / static_cast<double>(s.pts.size());
+    all.emplace_back(name == "total" ? 1e9 : mean, std::move(s));
+  }
+  std::vector<double> means;
+  for (const auto& [m, se] : all) means.push_back(m);
+  std::sort(means.rbegin(), means.rend());
+  const double cut = std::max(0.5, means.size() > 6 ? means[5] : 0.0);
+  int colour = 1;
+  for (auto& [m, se] : all) {
+    if (m < cut) continue;
+    se.colour = se.name == "total" ? kPalette[0] : kPalette[colour++ % 8];
+    stages.series.push_back(std::move(se));
   }
   strips.push_back(std::move(stages));
   Series fps{QObject::tr("fps"), kPalette[2], {}}, nearest{QObject::tr("nearest"), kPalette[1], {}};
@@ -209,13 +219,24 @@ std::vector<Strip> buildStrips(const PlotHistory& h) {
 void drawStrip(QPainter& p, const QRectF& r, const Strip& s, double t0, double t1, bool timeLabels) {
   const QFontMetricsF fm(p.font());
   const double labelW = fm.horizontalAdvance("-0000.0") + 6;
-  const QRectF plot(r.left() + labelW, r.top() + fm.height() + 2, r.width() - labelW - 6,
-                    r.height() - fm.height() - 4 - (timeLabels ? fm.height() + 2 : 0));
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  double legendW = 0;
+  if (s.series.size() > 1)
+    for (const auto& se : s.series) legendW += fm.horizontalAdvance(se.name) + 18;
+  // The legend sits beside the title when it fits, else on a line of its own.
+  const bool legendLine = legendW > r.width() - labelW - fm.horizontalAdvance(s.title) - 30;
+  const double head = fm.height() * (legendLine ? 2 : 1) + 2;
+  const QRectF plot(r.left() + labelW, r.top() + head, r.width() - labelW - 6,
+                    r.height() - head - 2 - (timeLabels ? fm.height() + 2 : 0));
+  std::vector<double> ys;
   for (const auto& se : s.series)
     for (const QPointF& q : se.pts)
-      if (std::isfinite(q.y())) lo = std::min(lo, q.y()), hi = std::max(hi, q.y());
-  if (!std::isfinite(lo)) lo = 0, hi = 1;
+      if (std::isfinite(q.y())) ys.push_back(q.y());
+  double lo = 0, hi = 1;
+  if (!ys.empty()) {
+    std::sort(ys.begin(), ys.end());
+    lo = ys.front();
+    hi = s.robust ? ys[static_cast<std::size_t>(0.98 * static_cast<double>(ys.size() - 1))] : ys.back();
+  }
   if (hi - lo < 1e-9) lo -= 0.5, hi += 0.5;
   const double pad = 0.08 * (hi - lo);
   lo -= pad;
@@ -243,8 +264,12 @@ void drawStrip(QPainter& p, const QRectF& r, const Strip& s, double t0, double t
     if (timeLabels) {
       p.save();
       p.setPen(QColor(170, 170, 170));
-      p.drawText(QRectF(X(t1 + t) - 30, plot.bottom() + 1, 60, fm.height()), Qt::AlignCenter,
-                 t == 0 ? QObject::tr("now") : QObject::tr("%1 s").arg(t, 0, 'f', 0));
+      const bool first = t - 10 < t0 - t1, last = t == 0;  // the edge labels stay inside the pane
+      const QRectF box = last ? QRectF(X(t1) - 60, plot.bottom() + 1, 60, fm.height())
+                         : first ? QRectF(X(t1 + t), plot.bottom() + 1, 60, fm.height())
+                                 : QRectF(X(t1 + t) - 30, plot.bottom() + 1, 60, fm.height());
+      p.drawText(box, (last ? Qt::AlignRight : first ? Qt::AlignLeft : Qt::AlignHCenter) | Qt::AlignVCenter,
+                 last ? QObject::tr("now") : QObject::tr("%1 s").arg(t, 0, 'f', 0));
       p.restore();
     }
   }
@@ -253,7 +278,10 @@ void drawStrip(QPainter& p, const QRectF& r, const Strip& s, double t0, double t
   for (const auto& se : s.series) {
     QPainterPath path;
     bool pen = false;
+    double prevT = -1e18;
     for (const QPointF& q : se.pts) {
+      if (q.x() - prevT > 1.0) pen = false;  // a gap of more than a second is not bridged
+      prevT = q.x();
       if (!std::isfinite(q.y())) {
         pen = false;
         continue;
@@ -270,13 +298,14 @@ void drawStrip(QPainter& p, const QRectF& r, const Strip& s, double t0, double t
   }
   p.restore();
   if (s.series.size() > 1) {
+    const double ly = legendLine ? r.top() + fm.height() : r.top();
     double x = plot.right() - 4;
     for (auto it = s.series.rbegin(); it != s.series.rend(); ++it) {
       const double w = fm.horizontalAdvance(it->name) + 18;
       x -= w;
-      p.fillRect(QRectF(x, r.top() + fm.height() / 2 - 1, 10, 3), it->colour);
+      p.fillRect(QRectF(x, ly + fm.height() / 2 - 1, 10, 3), it->colour);
       p.setPen(it->colour);
-      p.drawText(QRectF(x + 13, r.top(), w, fm.height()), Qt::AlignLeft | Qt::AlignVCenter, it->name);
+      p.drawText(QRectF(x + 13, ly, w, fm.height()), Qt::AlignLeft | Qt::AlignVCenter, it->name);
     }
   }
 }
