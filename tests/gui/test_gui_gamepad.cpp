@@ -170,7 +170,7 @@ class GamepadTest : public QObject {
     const double v0 = sim()->odometry().twist.v_mps;
     // SIGHTLINE_FIGURE_DIR=DIR keeps a README figure of the panel while the pad drives.
     if (const QString keep = qEnvironmentVariable("SIGHTLINE_FIGURE_DIR"); !keep.isEmpty()) {
-      window_->findChild<QDockWidget*>("gamepadDock")->raise();
+      window_->findChild<QDockWidget *>("gamepadDock")->raise();
       QTest::qWait(300);
       QCOMPARE(saveWidgetPng(window_->gamepadPanel(), QDir(keep).filePath("gamepad-panel.png")), QString());
     }

@@ -5,9 +5,11 @@
 #include <QDockWidget>
 #include <QFile>
 #include <QGuiApplication>
+#include <QLabel>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <opencv2/videoio.hpp>
 
 #include "sightline/widgets/main_window.hpp"
 #include "sightline/widgets/param_panel.hpp"
@@ -15,6 +17,7 @@
 #include "sightline/widgets/report_figure.hpp"
 #include "sightline/widgets/screenshot.hpp"
 #include "sightline/widgets/session.hpp"
+#include "sightline/widgets/video_export.hpp"
 
 using namespace sightline;
 using namespace sightline::gui;
@@ -126,6 +129,38 @@ class ReportTest : public QObject {
     QVERIFY(colours.size() > 20);
   }
 
+  void videoExport_writesAnMp4OfTheWidget() {
+    QLabel label("0");
+    label.resize(321, 200);  // odd width: the video rounds down to even
+    label.setAutoFillBackground(true);
+    label.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&label));
+    QTemporaryDir dir;
+    const QString path = dir.filePath("pane.mp4");
+    VideoExport video;
+    QSignalSpy stopped(&video, &VideoExport::stopped);
+    QCOMPARE(video.start(&label, path, 20.0), QString());
+    QVERIFY(video.recording());
+    QVERIFY(!video.start(&label, path, 20.0).isEmpty());  // one recording at a time
+    for (int i = 1; i <= 10; ++i) {
+      label.setText(QString::number(i));
+      QTest::qWait(50);
+    }
+    QCOMPARE(video.stop(), path);
+    QCOMPARE(stopped.count(), 1);
+    QVERIFY(!video.recording());
+    cv::VideoCapture cap(path.toStdString(), cv::CAP_FFMPEG);
+    QVERIFY(cap.isOpened());
+    QCOMPARE(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_WIDTH)), 320);
+    QCOMPARE(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_HEIGHT)), 200);
+    int frames = 0;
+    cv::Mat f;
+    while (cap.read(f)) ++frames;
+    QCOMPARE(static_cast<std::uint64_t>(frames), video.framesWritten());
+    QVERIFY2(frames + static_cast<int>(video.framesDropped()) >= 6, qPrintable(QString::number(frames)));
+    QVERIFY(!video.start(&label, "/nonexistent-folder-xyz/v.mp4", 10).isEmpty());
+  }
+
   void changedParameters_listsOnlyWhatDiffers() {
     ParamTable t({{"a.x", "x", "m", ParamType::Double, 0.5, 0, 1, 0.1, "", "", {}},
                   {"a.on", "on", "", ParamType::Bool, 1, 0, 1, 1, "", "", {}},
@@ -204,6 +239,9 @@ class ReportTest : public QObject {
     QCOMPARE(window.plotsPane()->savePng(QDir(keep).filePath("plots-pane.png")), QString());
     QCOMPARE(window.plotsPane()->saveCsv(QDir(keep).filePath("plots-pane.csv")), QString());
     QCOMPARE(window.saveWindowScreenshot(QDir(keep).filePath("window-plots.png")).isEmpty(), false);
+    QCOMPARE(window.toggleVideo(nullptr, QDir(keep).filePath("window.mp4")).isEmpty(), false);
+    QTest::qWait(5000);
+    QCOMPARE(window.toggleVideo(), QDir(keep).filePath("window.mp4"));
   }
 };
 

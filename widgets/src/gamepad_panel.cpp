@@ -42,7 +42,7 @@ GamepadPanel::GamepadPanel(QWidget *parent, const QString &configPath)
   joystick_ = new JoystickWidget;
   joystick_->setMaximumSize(320, 320);
   lay->addWidget(joystick_, 1, Qt::AlignHCenter);
-  auto* box = new QGroupBox(tr("Mapping (saved on every change)"));
+  auto *box = new QGroupBox(tr("Mapping (saved on every change)"));
   box->setToolTip(tr("Saved to %1").arg(QDir::toNativeSeparators(path_)));
   auto *form = new QFormLayout(box);
   buildEditor(form);

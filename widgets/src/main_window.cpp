@@ -35,6 +35,7 @@
 #include "sightline/widgets/session.hpp"
 #include "sightline/widgets/status_panel.hpp"
 #include "sightline/widgets/teleop_keys.hpp"
+#include "sightline/widgets/video_export.hpp"
 
 namespace sightline::gui {
 
@@ -96,6 +97,7 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   pdock->raise();
 
   status_ = new StatusPanel(statusBar());
+  video_ = new VideoExport(this);
   teleop_ = new TeleopKeys(this);
   qApp->installEventFilter(teleop_);
   buildToolbar();
@@ -106,6 +108,8 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
     connect(p, &QWidget::customContextMenuRequested, this, [this, p](const QPoint& at) {
       QMenu menu;
       menu.addAction(tr("Save %1 pane as PNG").arg(paneName(p)), this, [this, p] { savePaneScreenshot(p); });
+      menu.addAction(video_->recording() ? tr("Stop the video") : tr("Record %1 pane as MP4").arg(paneName(p)), this,
+                     [this, p] { toggleVideo(p); });
       menu.exec(p->mapToGlobal(at));
     });
   }
@@ -119,6 +123,10 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   connect(&session.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
   connect(&session.receiver(), &ResultReceiver::resultReady, plots_, &PlotsPane::addResult);
   plots_->attach(session);
+  connect(video_, &VideoExport::failed, this, [this](const QString& m) {
+    videoAction_->setChecked(false);
+    status_->showMessage(m, 0);
+  });
   connect(plots_, &PlotsPane::message, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(comparison_, &ComparisonPane::exportRequested, this, [this] { saveComparisonFigure(); });
   connect(params_, &ParamPanel::paramsChanged, this, [this](const ParamValues& v) { session_.worker().setParams(v); });
@@ -223,6 +231,13 @@ void MainWindow::buildToolbar() {
                         "into the screenshot folder, and a copy on the clipboard"));
   connect(report, &QAction::triggered, this, [this] { saveReportFigure(); });
   tb->addAction(report);
+  videoAction_ = new QAction(tr("Video"), this);
+  videoAction_->setObjectName("videoAction");
+  videoAction_->setCheckable(true);
+  videoAction_->setToolTip(tr("Record the window to MP4 at the frame rate into the screenshot folder; "
+                              "a pane's context menu records that pane"));
+  connect(videoAction_, &QAction::triggered, this, [this] { toggleVideo(); });
+  tb->addAction(videoAction_);
   auto* folder = new QAction(tr("Folder…"), this);
   folder->setToolTip(tr("Choose the screenshot folder"));
   connect(folder, &QAction::triggered, this, [this] {
@@ -361,6 +376,30 @@ QString MainWindow::saveReportFigure(const QString& path) {
   }
   status_->showMessage(tr("report figure saved: %1 and %2 (copied to the clipboard)").arg(p, QFileInfo(pdf).fileName()));
   emit screenshotSaved(p);
+  return p;
+}
+
+QString MainWindow::toggleVideo(QWidget* target, const QString& path) {
+  if (video_->recording()) {
+    const quint64 n = video_->framesWritten(), dropped = video_->framesDropped();
+    const QString p = video_->stop();
+    videoAction_->setChecked(false);
+    status_->showMessage(tr("video saved: %1 (%2 frames, %3 dropped)").arg(p).arg(n).arg(dropped));
+    return p;
+  }
+  QString p = path;
+  if (p.isEmpty()) {
+    const QString name = screenshotFileName(QDateTime::currentDateTime(), target ? paneName(target) + "-video" : "video");
+    p = QDir(shotDir_).filePath(name.chopped(4) + ".mp4");
+  }
+  const double fps = status_->frameRate_hz() >= 1 ? std::round(status_->frameRate_hz()) : 10.0;
+  if (const QString err = video_->start(target ? target : this, p, fps); !err.isEmpty()) {
+    videoAction_->setChecked(false);
+    status_->showMessage(tr("video not started: %1").arg(err));
+    return {};
+  }
+  videoAction_->setChecked(true);
+  status_->showMessage(tr("recording video at %1 fps to %2 (Video again stops)").arg(fps).arg(p), 0);
   return p;
 }
 

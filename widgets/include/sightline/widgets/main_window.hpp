@@ -26,6 +26,7 @@ class StatusPanel;
 class TeleopKeys;
 class GamepadPanel;
 class PlotsPane;
+class VideoExport;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -46,6 +47,7 @@ class MainWindow : public QMainWindow {
   TeleopKeys* teleop() const { return teleop_; }
   GamepadPanel* gamepadPanel() const { return gamepad_; }
   PlotsPane* plotsPane() const { return plots_; }
+  VideoExport* videoExport() const { return video_; }
   QList<QWidget*> panes() const;
   std::uint64_t shownCount() const { return shown_; }
 
@@ -67,6 +69,9 @@ class MainWindow : public QMainWindow {
   // The report figure (four panes at 2x, changed parameters, source, time,
   // version) as PNG + PDF, also copied to the clipboard; timed "-report" name if empty.
   QString saveReportFigure(const QString& path = {});
+  // Starts recording `target` (the window if null) to MP4 at the current frame
+  // rate, or stops a running recording. Returns the file's path, or empty.
+  QString toggleVideo(QWidget* target = nullptr, const QString& path = {});
 
  signals:
   void resultShown(quint64 seq);
@@ -89,6 +94,8 @@ class MainWindow : public QMainWindow {
   TeleopKeys* teleop_;
   GamepadPanel* gamepad_;
   PlotsPane* plots_;
+  VideoExport* video_;
+  QAction* videoAction_ = nullptr;
   QActionGroup* modes_ = nullptr;
   QAction* estopAction_ = nullptr;
   QTimer* statusTimer_;
