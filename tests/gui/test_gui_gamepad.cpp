@@ -139,25 +139,32 @@ class GamepadTest : public QObject {
 
   void plugIn_isDetectedAsAGameController() {
     QVERIFY(!input()->connected());
-    QSignalSpy changed(input(), &GamepadInput::deviceChanged);
+    // Emitted on the poll thread: recorded through a queued connection, on this thread.
+    QStringList changed;
+    auto conn = connect(input(), &GamepadInput::deviceChanged, this, [&changed](const QString& n) { changed << n; },
+                        Qt::QueuedConnection);
     VirtualPad pad;
     QVERIFY2(pad.ok(), SDL_GetError());
     QTRY_VERIFY_WITH_TIMEOUT(input()->connected(), 2000);
     QVERIFY(input()->isGameController());
-    QVERIFY(changed.count() >= 1 && !changed.last().at(0).toString().isEmpty());
-    QVERIFY(window_->gamepadPanel()->statusText().contains(input()->deviceName()));
+    QTRY_VERIFY_WITH_TIMEOUT(changed.size() >= 1 && !changed.last().isEmpty(), 1000);
+    QTRY_VERIFY_WITH_TIMEOUT(window_->gamepadPanel()->statusText().contains(input()->deviceName()), 1000);  // queued
     pad.unplug();
     QTRY_VERIFY_WITH_TIMEOUT(!input()->connected(), 2000);
-    QVERIFY(changed.last().at(0).toString().isEmpty());
+    QTRY_VERIFY_WITH_TIMEOUT(changed.size() >= 2 && changed.last().isEmpty(), 1000);
+    disconnect(conn);
   }
 
   void stickWithoutDeadman_doesNotDrive() {
     VirtualPad pad;
     QTRY_VERIFY_WITH_TIMEOUT(input()->connected(), 2000);
-    QSignalSpy cmds(window_->gamepadPanel(), &GamepadPanel::operatorCommand);
+    std::atomic<int> cmds{0};  // the pad emits on its poll thread
+    auto conn = connect(window_->gamepadPanel(), &GamepadPanel::operatorCommand, this, [&cmds] { ++cmds; },
+                        Qt::DirectConnection);
     pad.axis(window_->gamepadPanel()->mapping().forwardAxis, -1.0);
     QTest::qWait(300);
-    QCOMPARE(cmds.count(), 0);
+    disconnect(conn);
+    QCOMPARE(cmds.load(), 0);
     QVERIFY(std::abs(sim()->odometry().twist.v_mps) < 0.01);
   }
 

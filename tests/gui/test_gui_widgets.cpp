@@ -448,7 +448,9 @@ class WidgetsTest : public QObject {
     const QString p = dir.filePath("w.png");
     QVERIFY(saveWidgetPng(&w, p).isEmpty());
     QImage img(p);
-    QCOMPARE(img.size(), QSize(50, 40));
+    QCOMPARE(img.size(), QSize(50, 40) * kScreenshotScale);  // screenshots are written at 2x
+    QVERIFY(saveWidgetPng(&w, p, 1.0).isEmpty());
+    QCOMPARE(QImage(p).size(), QSize(50, 40));
   }
 };
 
