@@ -214,6 +214,35 @@ std::vector<Strip> buildStrips(const PlotHistory& h) {
   return strips;
 }
 
+// The series as polylines clipped to the plot; NaN values and gaps of more than a second break them.
+template <typename MapX, typename MapY>
+void drawSeries(QPainter& p, const QRectF& plot, const std::vector<Series>& series, MapX X, MapY Y) {
+  p.save();
+  p.setClipRect(plot);
+  for (const auto& se : series) {
+    QPainterPath path;
+    bool pen = false;
+    double prevT = -1e18;
+    for (const QPointF& q : se.pts) {
+      if (q.x() - prevT > 1.0) pen = false;  // a gap of more than a second is not bridged
+      prevT = q.x();
+      if (!std::isfinite(q.y())) {
+        pen = false;
+        continue;
+      }
+      const QPointF at(X(q.x()), Y(q.y()));
+      if (pen)
+        path.lineTo(at);
+      else
+        path.moveTo(at);
+      pen = true;
+    }
+    p.setPen(QPen(se.colour, 1.4));
+    p.drawPath(path);
+  }
+  p.restore();
+}
+
 // One strip: title, y range from its data (or 0..1 when empty), three grid
 // lines with labels, the series, and a legend when there is more than one.
 void drawStrip(QPainter& p, const QRectF& r, const Strip& s, double t0, double t1, bool timeLabels) {
@@ -273,30 +302,7 @@ void drawStrip(QPainter& p, const QRectF& r, const Strip& s, double t0, double t
       p.restore();
     }
   }
-  p.save();
-  p.setClipRect(plot);
-  for (const auto& se : s.series) {
-    QPainterPath path;
-    bool pen = false;
-    double prevT = -1e18;
-    for (const QPointF& q : se.pts) {
-      if (q.x() - prevT > 1.0) pen = false;  // a gap of more than a second is not bridged
-      prevT = q.x();
-      if (!std::isfinite(q.y())) {
-        pen = false;
-        continue;
-      }
-      const QPointF at(X(q.x()), Y(q.y()));
-      if (pen)
-        path.lineTo(at);
-      else
-        path.moveTo(at);
-      pen = true;
-    }
-    p.setPen(QPen(se.colour, 1.4));
-    p.drawPath(path);
-  }
-  p.restore();
+  drawSeries(p, plot, s.series, X, Y);
   if (s.series.size() > 1) {
     const double ly = legendLine ? r.top() + fm.height() : r.top();
     double x = plot.right() - 4;
