@@ -42,3 +42,25 @@ else()
   set_tests_properties(gui.recordReplay PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endif()
 set_tests_properties(gui.recordReplay PROPERTIES LABELS gui TIMEOUT 180)
+
+# Gamepad driving through an SDL virtual controller (issue 11): needs the main window, so Xvfb.
+sightline_gui_test(test_gui_gamepad)
+find_package(SDL2 REQUIRED CONFIG)  # the test plugs in SDL virtual controllers itself
+target_link_libraries(test_gui_gamepad PRIVATE SDL2::SDL2)
+if(XVFB_RUN)
+  add_test(NAME gui.gamepad COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_gamepad>)
+else()
+  add_test(NAME gui.gamepad COMMAND test_gui_gamepad)
+  set_tests_properties(gui.gamepad PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+set_tests_properties(gui.gamepad PROPERTIES LABELS gui TIMEOUT 180)
+
+# Plots over time and the report figure (issue 11); the report grabs the VTK pane, so Xvfb.
+sightline_gui_test(test_gui_report)
+if(XVFB_RUN)
+  add_test(NAME gui.report COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_report>)
+else()
+  add_test(NAME gui.report COMMAND test_gui_report)
+  set_tests_properties(gui.report PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+set_tests_properties(gui.report PROPERTIES LABELS gui TIMEOUT 180)

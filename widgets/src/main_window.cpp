@@ -25,9 +25,12 @@
 #include "sightline/widgets/comparison_pane.hpp"
 #include "sightline/widgets/connection_panel.hpp"
 #include "sightline/widgets/force_pane.hpp"
+#include "sightline/widgets/gamepad_panel.hpp"
 #include "sightline/widgets/occupancy_view.hpp"
 #include "sightline/widgets/param_panel.hpp"
 #include "sightline/widgets/record_action.hpp"
+#include "sightline/widgets/plots_pane.hpp"
+#include "sightline/widgets/report_figure.hpp"
 #include "sightline/widgets/result_receiver.hpp"
 #include "sightline/widgets/screenshot.hpp"
 #include "sightline/widgets/segmentation_pane.hpp"
@@ -35,6 +38,7 @@
 #include "sightline/widgets/status_panel.hpp"
 #include "sightline/widgets/teleop_keys.hpp"
 #include "sightline/widgets/timeline.hpp"
+#include "sightline/widgets/video_export.hpp"
 
 namespace sightline::gui {
 
@@ -83,9 +87,20 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   cdock->setWidget(connection_);
   addDockWidget(Qt::RightDockWidgetArea, cdock);
   tabifyDockWidget(pdock, cdock);
+  gamepad_ = new GamepadPanel;  // SDL2 pad + on-screen joystick, commands routed like the keys'
+  auto* gdock = new QDockWidget(tr("Gamepad"), this);
+  gdock->setObjectName("gamepadDock");
+  gdock->setWidget(gamepad_);
+  tabifyDockWidget(cdock, gdock);
+  plots_ = new PlotsPane;  // the last 60 s: stages, fps, nearest range, v/ω, battery, link age
+  auto* plotDock = new QDockWidget(tr("Plots"), this);
+  plotDock->setObjectName("plotsDock");
+  plotDock->setWidget(plots_);
+  tabifyDockWidget(gdock, plotDock);
   pdock->raise();
 
   status_ = new StatusPanel(statusBar());
+  video_ = new VideoExport(this);
   teleop_ = new TeleopKeys(this);
   qApp->installEventFilter(teleop_);
   buildToolbar();
@@ -97,6 +112,8 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
     connect(p, &QWidget::customContextMenuRequested, this, [this, p](const QPoint& at) {
       QMenu menu;
       menu.addAction(tr("Save %1 pane as PNG").arg(paneName(p)), this, [this, p] { savePaneScreenshot(p); });
+      menu.addAction(video_->recording() ? tr("Stop the video") : tr("Record %1 pane as MP4").arg(paneName(p)), this,
+                     [this, p] { toggleVideo(p); });
       menu.exec(p->mapToGlobal(at));
     });
   }
@@ -108,12 +125,22 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   });
 
   connect(&session.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
+  connect(&session.receiver(), &ResultReceiver::resultReady, plots_, &PlotsPane::addResult);
+  plots_->attach(session);
+  connect(video_, &VideoExport::failed, this, [this](const QString& m) {
+    videoAction_->setChecked(false);
+    status_->showMessage(m, 0);
+  });
+  connect(plots_, &PlotsPane::message, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(comparison_, &ComparisonPane::exportRequested, this, [this] { saveComparisonFigure(); });
   connect(params_, &ParamPanel::paramsChanged, this, [this](const ParamValues& v) { session_.live().setParams(v); });
   connect(params_, &ParamPanel::statusMessage, status_, [this](const QString& m) { status_->showMessage(m); });
   connect(teleop_, &TeleopKeys::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); });
   connect(teleop_, &TeleopKeys::estopToggleRequested, this, &MainWindow::toggleEstop);
   connect(teleop_, &TeleopKeys::modeRequested, this, &MainWindow::setMode);
+  connect(gamepad_, &GamepadPanel::operatorCommand, this, [this](const Twist& t) { session_.control().operatorCommand(t); },
+          Qt::DirectConnection);  // from the pad's thread: a busy GUI must not delay a stop
+  connect(gamepad_, &GamepadPanel::estopRequested, this, [this] { if (!session_.control().estopped()) toggleEstop(); });
   connection_->setPortLister([] {
     std::vector<SerialPortEntry> out;
     for (const auto& p : robot::listSerialPorts())
@@ -150,7 +177,10 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   camera_->setFocus();
 }
 
-MainWindow::~MainWindow() { qApp->removeEventFilter(teleop_); }
+MainWindow::~MainWindow() {
+  qApp->removeEventFilter(teleop_);
+  delete gamepad_;  // joins the pad's poll thread while the command path (session_) is still ours
+}
 
 QList<QWidget*> MainWindow::panes() const { return {camera_, seg_, force_, occupancy_}; }
 
@@ -211,6 +241,20 @@ void MainWindow::buildToolbar() {
                      "as one PNG into the screenshot folder"));
   connect(cmp, &QAction::triggered, this, [this] { saveComparisonFigure(); });
   tb->addAction(cmp);
+  auto* report = new QAction(tr("Report figure (Ctrl+Shift+F12)"), this);
+  report->setObjectName("reportAction");
+  report->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+F12")));
+  report->setToolTip(tr("The four panes at 2x with the changed parameters, source, time and version: PNG + PDF "
+                        "into the screenshot folder, and a copy on the clipboard"));
+  connect(report, &QAction::triggered, this, [this] { saveReportFigure(); });
+  tb->addAction(report);
+  videoAction_ = new QAction(tr("Video"), this);
+  videoAction_->setObjectName("videoAction");
+  videoAction_->setCheckable(true);
+  videoAction_->setToolTip(tr("Record the window to MP4 at the frame rate into the screenshot folder; "
+                              "a pane's context menu records that pane"));
+  connect(videoAction_, &QAction::triggered, this, [this] { toggleVideo(); });
+  tb->addAction(videoAction_);
   auto* folder = new QAction(tr("Folder…"), this);
   folder->setToolTip(tr("Choose the screenshot folder"));
   connect(folder, &QAction::triggered, this, [this] {
@@ -267,6 +311,7 @@ void MainWindow::toggleEstop() {
   else {
     c.engageEstop();
     if (auto l = c.link()) l->estop();
+    gamepad_->estopEngaged();  // its deadman must be let go before it drives again
   }
   refreshStatus();
 }
@@ -348,6 +393,47 @@ QString MainWindow::saveComparisonFigure(const QString& path) {
   }
   status_->showMessage(tr("comparison saved: %1").arg(p));
   emit screenshotSaved(p);
+  return p;
+}
+
+QString MainWindow::saveReportFigure(const QString& path) {
+  QList<QPair<QString, QWidget*>> grid;
+  for (QWidget* p : panes()) grid.append({paneName(p), p});
+  const ReportFigureInput in =
+      collectReportInput(grid, session_.worker().params(), QString::fromStdString(session_.sourceDescription()));
+  const QString p =
+      path.isEmpty() ? QDir(shotDir_).filePath(screenshotFileName(QDateTime::currentDateTime(), "report")) : path;
+  QString pdf;
+  if (const QString err = gui::saveReportFigure(in, p, &pdf); !err.isEmpty()) {
+    status_->showMessage(tr("report figure not saved: %1").arg(err));
+    return {};
+  }
+  status_->showMessage(tr("report figure saved: %1 and %2 (copied to the clipboard)").arg(p, QFileInfo(pdf).fileName()));
+  emit screenshotSaved(p);
+  return p;
+}
+
+QString MainWindow::toggleVideo(QWidget* target, const QString& path) {
+  if (video_->recording()) {
+    const quint64 n = video_->framesWritten(), dropped = video_->framesDropped();
+    const QString p = video_->stop();
+    videoAction_->setChecked(false);
+    status_->showMessage(tr("video saved: %1 (%2 frames, %3 dropped)").arg(p).arg(n).arg(dropped));
+    return p;
+  }
+  QString p = path;
+  if (p.isEmpty()) {
+    const QString name = screenshotFileName(QDateTime::currentDateTime(), target ? paneName(target) + "-video" : "video");
+    p = QDir(shotDir_).filePath(name.chopped(4) + ".mp4");
+  }
+  const double fps = status_->frameRate_hz() >= 1 ? std::round(status_->frameRate_hz()) : 10.0;
+  if (const QString err = video_->start(target ? target : this, p, fps); !err.isEmpty()) {
+    videoAction_->setChecked(false);
+    status_->showMessage(tr("video not started: %1").arg(err));
+    return {};
+  }
+  videoAction_->setChecked(true);
+  status_->showMessage(tr("recording video at %1 fps to %2 (Video again stops)").arg(fps).arg(p), 0);
   return p;
 }
 

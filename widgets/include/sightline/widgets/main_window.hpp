@@ -27,6 +27,9 @@ class TeleopKeys;
 class Banner;
 class Timeline;
 class RecordAction;
+class GamepadPanel;
+class PlotsPane;
+class VideoExport;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -48,6 +51,9 @@ class MainWindow : public QMainWindow {
   Banner* banner() const { return banner_; }
   RecordAction* recordAction() const { return record_; }
   Timeline* timeline() const { return timeline_; }  // nullptr unless the source is a recording or image folder
+  GamepadPanel* gamepadPanel() const { return gamepad_; }
+  PlotsPane* plotsPane() const { return plots_; }
+  VideoExport* videoExport() const { return video_; }
   QList<QWidget*> panes() const;
   std::uint64_t shownCount() const { return shown_; }
 
@@ -66,6 +72,12 @@ class MainWindow : public QMainWindow {
   // The method comparison of the latest frame (input, each enabled detector,
   // fused mask) at full resolution as one PNG; timed "-comparison" name if empty.
   QString saveComparisonFigure(const QString& path = {});
+  // The report figure (four panes at 2x, changed parameters, source, time,
+  // version) as PNG + PDF, also copied to the clipboard; timed "-report" name if empty.
+  QString saveReportFigure(const QString& path = {});
+  // Starts recording `target` (the window if null) to MP4 at the current frame
+  // rate, or stops a running recording. Returns the file's path, or empty.
+  QString toggleVideo(QWidget* target = nullptr, const QString& path = {});
 
  signals:
   void resultShown(quint64 seq);
@@ -90,6 +102,10 @@ class MainWindow : public QMainWindow {
   Banner* banner_ = nullptr;
   RecordAction* record_ = nullptr;
   Timeline* timeline_ = nullptr;
+  GamepadPanel* gamepad_;
+  PlotsPane* plots_;
+  VideoExport* video_;
+  QAction* videoAction_ = nullptr;
   QActionGroup* modes_ = nullptr;
   QAction* estopAction_ = nullptr;
   QTimer* statusTimer_;
