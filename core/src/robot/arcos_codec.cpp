@@ -105,7 +105,10 @@ void PacketReceiver::feed(const std::uint8_t* p, std::size_t n, std::vector<Pack
     i += 3 + len;
   }
   buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(std::min(i, buf_.size())));
-  if (buf_.size() > 4 * (kMaxPayload + 6)) buf_.clear();  // cannot happen, but bound the memory
+  if (buf_.size() > kMaxBufferedBytes) {  // cannot happen (see the header), but bound the memory
+    skipped_ += buf_.size();
+    buf_.clear();
+  }
 }
 
 ConvFactors factorsForSubclass(const std::string& subclass) {

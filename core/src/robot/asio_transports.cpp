@@ -123,6 +123,9 @@ struct StreamCore {
       abandon(*io, *sock);
       return "timed out waiting for the server's reply from " + endpointText(host, port);
     }
+    if (result == asio::error::not_found)  // the streambuf's max_size was reached first
+      return "the server's reply from " + endpointText(host, port) + " has no end within " +
+             std::to_string(sb.max_size()) + " bytes";
     return result ? "reading the server's reply failed: " + result.message() : "";
   }
 
@@ -328,7 +331,7 @@ bool WebSocketTransport::open(std::string& error) {
   for (auto& b : nonce) b = static_cast<std::uint8_t>(impl_->maskKey());
   const std::string key = ws::base64(nonce.data(), nonce.size());
   if (auto e = c.writeAllSync(ws::handshakeRequest(c.host, c.port, impl_->path, key)); !e.empty()) return failWith(e);
-  asio::streambuf sb;
+  asio::streambuf sb(ws::kMaxHandshakeBytes);  // a reply head that never ends cannot grow without bound
   if (auto e = c.readUntilSync(sb, "\r\n\r\n"); !e.empty()) return failWith(e);
   std::string all(asio::buffers_begin(sb.data()), asio::buffers_end(sb.data()));
   const auto end = all.find("\r\n\r\n") + 4;
@@ -435,14 +438,17 @@ bool UdpTransport::open(std::string& error) {
   const auto results = res.resolve(d.host, std::to_string(d.port), ec);
   if (ec || results.empty()) return failWith("cannot resolve " + d.host + ": " + ec.message());
   const udp::endpoint remote = *results.begin();
-  // Bind on loopback when the remote is local, so nothing listens beyond the machine needlessly.
-  const auto localAddr = remote.address().is_loopback()
+  // Nothing listens beyond the machine needlessly (issue 12): a local remote
+  // binds loopback; a remote robot binds the wildcard only when a local port
+  // was asked for, otherwise connect() binds the one address that routes to it.
+  const bool loopback = remote.address().is_loopback();
+  const auto localAddr = loopback
                              ? (remote.address().is_v4() ? asio::ip::address(asio::ip::address_v4::loopback())
                                                          : asio::ip::address(asio::ip::address_v6::loopback()))
                              : (remote.address().is_v4() ? asio::ip::address(asio::ip::address_v4::any())
                                                          : asio::ip::address(asio::ip::address_v6::any()));
   d.sock->open(remote.protocol(), ec);
-  if (!ec) d.sock->bind(udp::endpoint(localAddr, d.bindPort), ec);
+  if (!ec && (loopback || d.bindPort != 0)) d.sock->bind(udp::endpoint(localAddr, d.bindPort), ec);
   if (ec) return failWith("cannot bind UDP port " + std::to_string(d.bindPort) + ": " + ec.message());
   d.sock->connect(remote, ec);  // datagrams from the remote only
   if (ec) return failWith("cannot reach udp://" + endpointText(d.host, d.port) + ": " + ec.message());

@@ -34,8 +34,9 @@ void LineReceiver::feed(const std::uint8_t* p, std::size_t n, std::vector<std::s
       overflow_ = false;
       continue;
     }
-    if (cur_.size() >= 256) {
+    if (!overflow_ && cur_.size() >= kMaxLineBytes) {
       overflow_ = true;
+      ++dropped_;
       cur_.clear();
     }
     if (!overflow_) cur_.push_back(c);
@@ -84,9 +85,12 @@ Odometry EncoderOdometry::update(long long left, long long right, double t_s, co
   if (!have_) {
     have_ = true;
   } else {
-    const long long dl = left - lastL_, dr = right - lastR_;
+    // Counts are whatever the board (or line noise) sent: a difference that
+    // does not fit in 64 bits is a reset too, not undefined behaviour.
+    long long dl = 0, dr = 0;
+    const bool overflow = __builtin_sub_overflow(left, lastL_, &dl) || __builtin_sub_overflow(right, lastR_, &dr);
     const long long maxTicks = static_cast<long long>(c.ticksPerRev) * 50;
-    if (std::llabs(dl) > maxTicks || std::llabs(dr) > maxTicks) {
+    if (overflow || dl > maxTicks || dl < -maxTicks || dr > maxTicks || dr < -maxTicks) {
       odom_.twist = {};  // board reset or garbage: re-base
     } else {
       const double mPerTick = 2.0 * M_PI * c.wheelRadius_m / c.ticksPerRev;
@@ -211,6 +215,9 @@ void LineProtocolSession::fillStatus(RobotStatus& s) const {
   s.motorsEnabled = phase_ == Phase::Ready;
   static const char* names[] = {"idle", "waiting for board reset", "checking (b)", "ready", "closing"};
   s.detail = std::string("line ") + names[static_cast<int>(phase_)];
+  if (rx_.droppedLines() > 0)
+    s.detail += " (" + std::to_string(rx_.droppedLines()) + " reply lines over " + std::to_string(line::kMaxLineBytes) +
+                " bytes discarded)";
 }
 
 }  // namespace sightline::robot

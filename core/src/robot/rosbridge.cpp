@@ -42,9 +42,29 @@ const json* obj(const json& j, const char* k) {
 }
 }  // namespace
 
-std::optional<OdomMessage> parseOdometry(const std::string& text, const std::string& topic) {
-  const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object()) return std::nullopt;
+std::optional<OdomMessage> parseOdometry(const std::string& text, const std::string& topic, std::string* why) {
+  auto refuse = [why](std::string reason) {
+    if (why) *why = std::move(reason);
+    return std::nullopt;
+  };
+  if (text.size() > kMaxMessageBytes)
+    return refuse("message of " + std::to_string(text.size()) + " bytes exceeds the " +
+                  std::to_string(kMaxMessageBytes) + "-byte limit");
+  // The parser callback sees every object / array start with its depth; one
+  // too deep is discarded before it is built (no tree of a million levels).
+  bool tooDeep = false;
+  const json::parser_callback_t depthGuard = [&tooDeep](int depth, json::parse_event_t ev, json&) {
+    if ((ev == json::parse_event_t::object_start || ev == json::parse_event_t::array_start) &&
+        depth >= kMaxJsonDepth) {
+      tooDeep = true;
+      return false;
+    }
+    return !tooDeep;
+  };
+  const json j = json::parse(text, depthGuard, /*allow_exceptions=*/false);
+  if (tooDeep) return refuse("JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  if (j.is_discarded()) return refuse("not valid JSON");
+  if (!j.is_object()) return std::nullopt;
   const auto op = j.find("op");
   const auto tp = j.find("topic");
   if (op == j.end() || !op->is_string() || *op != "publish") return std::nullopt;
@@ -100,6 +120,8 @@ void RosbridgeSession::start(double) {
   commanded_ = false;
   lastPacket_ = -1;
   lastPublish_ = -1e9;
+  rejected_ = 0;
+  lastRejection_.clear();
   started_ = true;
   const std::string twistType = cfg_.ros2TypeNames ? "geometry_msgs/msg/Twist" : "geometry_msgs/Twist";
   const std::string odomType = cfg_.ros2TypeNames ? "nav_msgs/msg/Odometry" : "nav_msgs/Odometry";
@@ -109,9 +131,20 @@ void RosbridgeSession::start(double) {
 
 void RosbridgeSession::onBytes(const std::uint8_t* p, std::size_t n, double now_s) {
   if (!started_) return;
-  const std::string text(reinterpret_cast<const char*>(p), n);
-  const auto m = rosbridge::parseOdometry(text, cfg_.odomTopic);
-  if (!m) return;
+  std::string why;
+  std::optional<rosbridge::OdomMessage> m;
+  if (n > rosbridge::kMaxMessageBytes)  // refused before it is even copied
+    why = "message of " + std::to_string(n) + " bytes exceeds the " + std::to_string(rosbridge::kMaxMessageBytes) +
+          "-byte limit";
+  else
+    m = rosbridge::parseOdometry(std::string(reinterpret_cast<const char*>(p), n), cfg_.odomTopic, &why);
+  if (!m) {
+    if (!why.empty()) {
+      ++rejected_;
+      lastRejection_ = why;
+    }
+    return;
+  }
   lastPacket_ = now_s;
   Odometry o;
   o.t_s = now_s;  // Sightline's clock; the header stamp is another machine's clock
@@ -160,6 +193,8 @@ void RosbridgeSession::fillStatus(RobotStatus& s) const {
   s.robotName = frameId_.empty() ? "rosbridge" : "rosbridge (" + frameId_ + ")";
   s.motorsEnabled = ready();
   s.detail = ready() ? "rosbridge receiving " + cfg_.odomTopic : "rosbridge waiting for " + cfg_.odomTopic;
+  if (rejected_ > 0)
+    s.detail += " (" + std::to_string(rejected_) + " messages discarded, last: " + lastRejection_ + ")";
 }
 
 }  // namespace sightline::robot

@@ -167,7 +167,8 @@ bool FrameDecoder::feed(const std::uint8_t* p, std::size_t n, std::vector<Messag
       for (int k = 0; k < 8; ++k) len = (len << 8) | buf_[i + 2 + k];
       hdr = 10;
     }
-    if (len > max_) return fail("frame of " + std::to_string(len) + " bytes exceeds the limit");
+    if (len > max_)
+      return fail("frame of " + std::to_string(len) + " bytes exceeds the " + std::to_string(max_) + "-byte limit");
     const bool control = static_cast<std::uint8_t>(op) & 0x08;
     if (control && (len > 125 || !fin)) return fail("invalid control frame");
     if (!control && op != Opcode::Continuation && op != Opcode::Text && op != Opcode::Binary)
@@ -192,7 +193,8 @@ bool FrameDecoder::feed(const std::uint8_t* p, std::size_t n, std::vector<Messag
       fragOp_ = op;
       partial_.clear();
     }
-    if (partial_.size() + payload.size() > max_) return fail("message exceeds the limit");
+    if (partial_.size() + payload.size() > max_)
+      return fail("fragmented message of more than " + std::to_string(max_) + " bytes exceeds the limit");
     partial_ += payload;
     inFragmented_ = !fin;
     if (fin) {

@@ -45,11 +45,16 @@ std::optional<std::pair<int, int>> decodeVel2Arg(const Packet& p);
 
 // Finds packets in a byte stream: hunts FA FB, reads the length, drops a bad
 // checksum and resumes hunting right after the FA it had started from.
+// Between feeds at most one incomplete packet is kept (kMaxPayload + 5 bytes);
+// kMaxBufferedBytes is the hard bound behind that (issue 12), never reached
+// unless the framing logic is broken, and then the buffer is discarded.
 class PacketReceiver {
  public:
+  static constexpr std::size_t kMaxBufferedBytes = 4 * (kMaxPayload + 6);
   void feed(const std::uint8_t* p, std::size_t n, std::vector<Packet>& out);
   std::uint64_t badChecksums() const { return badChecksums_; }
   std::uint64_t skippedBytes() const { return skipped_; }
+  std::size_t bufferedBytes() const { return buf_.size(); }
   void reset() { buf_.clear(); }
 
  private:

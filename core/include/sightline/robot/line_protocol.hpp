@@ -26,15 +26,21 @@ namespace line {
 // Wheel speeds (left, right) in ticks per PID step for a body twist.
 std::pair<int, int> wheelTicksPerStep(const Twist& t, const LineConfig& c);
 std::string encodeMotor(const Twist& t, const LineConfig& c);  // "m L R\r"
-// Splits a byte stream into lines (CR LF, LF or CR ended); lines longer than
-// 256 characters are dropped.
+// The longest reply line kept (issue 12): the board's longest is "-2147483648
+// -2147483648"; a peer that never ends a line cannot make the buffer grow.
+constexpr std::size_t kMaxLineBytes = 256;
+// Splits a byte stream into lines (CR LF, LF or CR ended); a line longer than
+// kMaxLineBytes is discarded whole (up to its end) and counted.
 class LineReceiver {
  public:
   void feed(const std::uint8_t* p, std::size_t n, std::vector<std::string>& out);
+  std::uint64_t droppedLines() const { return dropped_; }
+  std::size_t bufferedBytes() const { return cur_.size(); }
 
  private:
   std::string cur_;
   bool overflow_ = false;
+  std::uint64_t dropped_ = 0;
 };
 // "left right" encoder counts.
 std::optional<std::pair<long long, long long>> parseEncoders(const std::string& line);

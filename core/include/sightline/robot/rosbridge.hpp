@@ -2,6 +2,8 @@
 // rosbridge v2 JSON (shared/PROTOCOLS.md §2): advertise and publish
 // geometry_msgs/Twist, subscribe to nav_msgs/Odometry. One JSON object per
 // WebSocket text message.
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -17,6 +19,11 @@ struct RosbridgeConfig {
 };
 
 namespace rosbridge {
+// Limits against a hostile or broken peer (issue 12), checked before a message
+// is turned into a JSON tree: an Odometry message is ~2 kB and 6 levels deep.
+constexpr std::size_t kMaxMessageBytes = 256 * 1024;
+constexpr int kMaxJsonDepth = 32;
+
 std::string advertise(const std::string& topic, const std::string& type);
 std::string subscribe(const std::string& topic, const std::string& type);
 std::string publishTwist(const std::string& topic, const Twist& t);
@@ -30,7 +37,10 @@ struct OdomMessage {
 };
 // A publish on `topic` carrying nav_msgs/Odometry; nullopt for anything else
 // (other ops, other topics, malformed JSON, missing or null fields).
-std::optional<OdomMessage> parseOdometry(const std::string& text, const std::string& topic);
+// `why`, when given, says why a message was refused by a limit or was not JSON
+// (left empty for valid JSON that is simply not our odometry).
+std::optional<OdomMessage> parseOdometry(const std::string& text, const std::string& topic,
+                                         std::string* why = nullptr);
 }  // namespace rosbridge
 
 class RosbridgeSession : public ProtocolSession {
@@ -50,6 +60,9 @@ class RosbridgeSession : public ProtocolSession {
   double lastPacket_s() const override { return lastPacket_; }
   std::optional<Odometry> odometry() const override { return odom_; }
   void fillStatus(RobotStatus& s) const override;
+  // Messages discarded as malformed or over a limit, and the last reason.
+  std::uint64_t rejectedMessages() const { return rejected_; }
+  const std::string& lastRejection() const { return lastRejection_; }
 
  private:
   void send(const std::string& s);
@@ -61,6 +74,8 @@ class RosbridgeSession : public ProtocolSession {
   bool commanded_ = false;
   double lastPacket_ = -1, lastPublish_ = -1e9;
   std::string frameId_;
+  std::uint64_t rejected_ = 0;
+  std::string lastRejection_;
 };
 
 }  // namespace sightline::robot

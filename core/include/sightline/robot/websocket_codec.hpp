@@ -2,6 +2,7 @@
 // RFC 6455 pieces as pure functions: opening handshake and frames. Used by the
 // WebSocket client transport (and by test peers acting as a server).
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -10,6 +11,13 @@
 #include "sightline/robot/transport.hpp"
 
 namespace sightline::robot::ws {
+
+// Limits against a hostile or broken peer (issue 12): a frame or a reassembled
+// message longer than kMaxMessageBytes, or a handshake reply head longer than
+// kMaxHandshakeBytes, is a protocol error and the connection is dropped. A
+// rosbridge odometry message is a few kB; 1 MiB leaves room for large topics.
+constexpr std::size_t kMaxMessageBytes = std::size_t{1} << 20;
+constexpr std::size_t kMaxHandshakeBytes = 16 * 1024;
 
 enum class Opcode : std::uint8_t { Continuation = 0, Text = 1, Binary = 2, Close = 8, Ping = 9, Pong = 10 };
 
@@ -40,11 +48,14 @@ struct Message {
 
 class FrameDecoder {
  public:
-  explicit FrameDecoder(std::size_t maxMessage = 1 << 20) : max_(maxMessage) {}
+  explicit FrameDecoder(std::size_t maxMessage = kMaxMessageBytes) : max_(maxMessage) {}
   // Appends complete messages. Returns false on a protocol violation (then
-  // error() says which and the connection should be closed).
+  // error() says which and the connection should be closed). A frame that
+  // announces more than the limit fails as soon as its header is read, before
+  // any of its payload is buffered.
   bool feed(const std::uint8_t* p, std::size_t n, std::vector<Message>& out);
   const std::string& error() const { return error_; }
+  std::size_t bufferedBytes() const { return buf_.size() + partial_.size(); }
 
  private:
   Bytes buf_;
