@@ -1,4 +1,4 @@
-# libFuzzer targets, one per decoder (-DSIGHTLINE_BUILD_FUZZ=ON with clang):
+# libFuzzer targets, one per decoder and one per file format (-DSIGHTLINE_BUILD_FUZZ=ON with clang):
 #   cmake -S . -B build-fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
 #         -DSIGHTLINE_BUILD_FUZZ=ON -DSIGHTLINE_BUILD_GUI=OFF
 #   ninja -C build-fuzz fuzz_arcos && build-fuzz/tests/fuzz/fuzz_arcos -max_total_time=60
@@ -15,20 +15,44 @@ set(codecs ${codec_dir}/arcos_codec.cpp ${codec_dir}/arcos_client.cpp ${codec_di
            ${codec_dir}/rosbridge.cpp ${codec_dir}/websocket_codec.cpp ${codec_dir}/robot_link.cpp)
 set(SIGHTLINE_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs under CTest")
 
+# -fno-sanitize-recover: undefined behaviour stops the run like a crash (by
+# default UBSan only prints, and libFuzzer would not count it).
+set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+
+function(sightline_fuzz_target t)
+  cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(fuzz_${t} fuzz_${t}.cpp ${F_SOURCES})
+  target_include_directories(fuzz_${t} PRIVATE ${CMAKE_SOURCE_DIR}/core/include ${CMAKE_SOURCE_DIR}/core/src)
+  target_include_directories(fuzz_${t} SYSTEM PRIVATE ${ASIO_INCLUDE_DIR})
+  target_compile_definitions(fuzz_${t} PRIVATE ASIO_STANDALONE)
+  target_compile_options(fuzz_${t} PRIVATE ${fuzz_flags})
+  target_link_options(fuzz_${t} PRIVATE ${fuzz_flags})
+  target_link_libraries(fuzz_${t} PRIVATE ${F_LIBS})
+  # New inputs go to the build tree; the committed seeds are only read.
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus/fuzz_${t})
+  file(MAKE_DIRECTORY ${work})
+  add_test(NAME fuzz.${t} COMMAND fuzz_${t} -max_total_time=${SIGHTLINE_FUZZ_SECONDS} -rss_limit_mb=1024 ${work}
+                                  ${CMAKE_CURRENT_SOURCE_DIR}/corpus/fuzz_${t})
+  set_tests_properties(fuzz.${t} PROPERTIES LABELS fuzz TIMEOUT 300)
+endfunction()
+
+# Decoders (issue 3).
 foreach(t arcos line rosbridge websocket uri)
   set(extra)
   if(t STREQUAL "uri")
     # link_uri.cpp also builds transports; fuzz only its parser through a small shim.
     set(extra ${codec_dir}/link_uri.cpp ${codec_dir}/asio_transports.cpp ${codec_dir}/serial_transport.cpp)
   endif()
-  add_executable(fuzz_${t} fuzz_${t}.cpp ${codecs} ${extra})
-  target_include_directories(fuzz_${t} PRIVATE ${CMAKE_SOURCE_DIR}/core/include)
-  target_include_directories(fuzz_${t} SYSTEM PRIVATE ${ASIO_INCLUDE_DIR})
-  target_compile_definitions(fuzz_${t} PRIVATE ASIO_STANDALONE)
-  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
-  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_${t} PRIVATE sightline::common nlohmann_json::nlohmann_json PkgConfig::SERIALPORT
-                        Threads::Threads)
-  add_test(NAME fuzz.${t} COMMAND fuzz_${t} -max_total_time=${SIGHTLINE_FUZZ_SECONDS} -rss_limit_mb=1024)
-  set_tests_properties(fuzz.${t} PROPERTIES LABELS fuzz TIMEOUT 300)
+  sightline_fuzz_target(${t} SOURCES ${codecs} ${extra}
+                        LIBS sightline::common nlohmann_json::nlohmann_json PkgConfig::SERIALPORT Threads::Threads)
 endforeach()
+
+# Files the program reads (issue 12). The loader's own source is compiled in
+# with coverage and sanitizers (it wins over the same object in the module's
+# static library); what it calls comes uninstrumented from the library.
+set(src ${CMAKE_SOURCE_DIR}/core/src)
+sightline_fuzz_target(camera_file SOURCES ${src}/geometry/camera_file.cpp LIBS sightline::geometry)
+sightline_fuzz_target(preset SOURCES ${src}/common/params.cpp LIBS sightline::common)
+sightline_fuzz_target(pose_file SOURCES ${src}/common/pose_file.cpp LIBS sightline::common)
+sightline_fuzz_target(scenario SOURCES ${src}/sim/scenario_json.cpp LIBS sightline::sim)
+sightline_fuzz_target(floor_model SOURCES ${src}/perception/colour_model.cpp LIBS sightline::perception)

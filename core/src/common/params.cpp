@@ -195,7 +195,10 @@ std::string ParamValues::loadPreset(const std::string& path) {
   } catch (const std::exception& e) {
     return "preset '" + path + "' is not valid JSON: " + e.what();
   }
-  return fromJson(j);
+  // fromJson's messages start "preset: "; from a file, name the file instead.
+  std::string err = fromJson(j);
+  if (const std::string lead = "preset: "; err.rfind(lead, 0) == 0) err = "preset '" + path + "': " + err.substr(lead.size());
+  return err;
 }
 
 std::string ParamValues::savePreset(const std::string& path) const {

@@ -24,7 +24,9 @@ bool parseLine(const std::string& line, TimedPose& p) {
     if (*end != '\0' || !std::isfinite(v[n])) return false;
     ++n;
   }
-  if (n != 5 || v[0] != std::floor(v[0])) return false;
+  // The frame number must be a whole number that a long long holds exactly
+  // (converting 1e300 would be undefined behaviour, not an error).
+  if (n != 5 || v[0] != std::floor(v[0]) || std::fabs(v[0]) > 1e15) return false;
   p.frame = static_cast<long long>(v[0]);
   p.t_s = v[1];
   p.pose = Pose2D{v[2], v[3], v[4]};

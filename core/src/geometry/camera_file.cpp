@@ -1,4 +1,5 @@
 // ROS camera_info YAML (as written by camera_calibration) plus a `mount:` map.
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -20,18 +21,31 @@ YAML::Node need(const YAML::Node& n, const std::string& key, const std::string& 
 }
 
 double num(const YAML::Node& n, const std::string& field) {
+  double v = 0;
   try {
     if (!n.IsScalar()) throw FieldError{"field '" + field + "' is not a number"};
-    return n.as<double>();
+    v = n.as<double>();
   } catch (const YAML::Exception&) {
     throw FieldError{"field '" + field + "' is not a number"};
   }
+  // YAML spells them .nan and .inf: a camera with one would project nowhere.
+  if (!std::isfinite(v)) throw FieldError{"field '" + field + "' must be a finite number"};
+  return v;
+}
+
+// A whole number in [lo, hi], checked before the conversion (a double out of
+// the int range converts to garbage).
+int whole(const YAML::Node& n, const std::string& field, int lo, int hi) {
+  const double v = num(n, field);
+  if (!(v >= lo && v <= hi) || v != std::floor(v))
+    throw FieldError{"field '" + field + "' must be in " + std::to_string(lo) + ".." + std::to_string(hi)};
+  return static_cast<int>(v);
 }
 
 std::vector<double> matrix(const YAML::Node& root, const std::string& key, int rows, int cols) {
   const YAML::Node m = need(root, key, "");
-  const int r = static_cast<int>(num(need(m, "rows", key + "."), key + ".rows"));
-  const int c = static_cast<int>(num(need(m, "cols", key + "."), key + ".cols"));
+  const int r = whole(need(m, "rows", key + "."), key + ".rows", 0, 64);
+  const int c = whole(need(m, "cols", key + "."), key + ".cols", 0, 64);
   if (rows > 0 && (r != rows || c != cols)) {
     std::ostringstream os;
     os << "field '" << key << "' must be " << rows << "x" << cols << ", got " << r << "x" << c;
@@ -68,10 +82,8 @@ CameraFileResult parseCameraYaml(const std::string& text) {
     const YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) return {std::nullopt, "camera file is not a YAML map"};
     CameraModel cam;
-    cam.width = static_cast<int>(num(need(root, "image_width", ""), "image_width"));
-    cam.height = static_cast<int>(num(need(root, "image_height", ""), "image_height"));
-    if (cam.width <= 0 || cam.width > 20000) return {std::nullopt, "field 'image_width' must be in 1..20000"};
-    if (cam.height <= 0 || cam.height > 20000) return {std::nullopt, "field 'image_height' must be in 1..20000"};
+    cam.width = whole(need(root, "image_width", ""), "image_width", 1, 20000);
+    cam.height = whole(need(root, "image_height", ""), "image_height", 1, 20000);
     const YAML::Node name = need(root, "camera_name", "");
     if (!name.IsScalar()) return {std::nullopt, "field 'camera_name' is not a string"};
     cam.name = name.as<std::string>();
@@ -101,6 +113,13 @@ CameraFileResult parseCameraYaml(const std::string& text) {
     cam.mount.x_m = num(need(m, "x_m", "mount."), "mount.x_m");
     cam.mount.y_m = num(need(m, "y_m", "mount."), "mount.y_m");
     if (!(cam.mount.height_m > 0)) return {std::nullopt, "field 'mount.height_m' must be positive"};
+    // The mount map is ours (the rest is ROS camera_info): a misspelt or
+    // invented key there would silently be ignored, so it is refused.
+    for (const auto& kv : m) {
+      const std::string k = kv.first.as<std::string>();
+      if (k != "height_m" && k != "pitch_deg" && k != "roll_deg" && k != "yaw_deg" && k != "x_m" && k != "y_m")
+        return {std::nullopt, "field 'mount." + k + "' is unknown (height_m, pitch_deg, roll_deg, yaw_deg, x_m, y_m)"};
+    }
     res.camera = cam;
   } catch (const FieldError& e) {
     return {std::nullopt, e.msg};

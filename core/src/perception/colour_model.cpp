@@ -216,6 +216,9 @@ std::string ColourFloorModel::load(const std::string& path) {
       m.mean[k] = mean.at<float>(k);
       m.variance[k] = var.at<float>(k);
     }
+    // NaN or Inf would make every pixel's D NaN: obstacle nowhere, or everywhere.
+    if (!cv::checkRange(mean) || !cv::checkRange(var))
+      return "floor model '" + path + "': field 'mean' or 'variance' holds NaN or Inf";
     if (!fs["modes_k"].empty()) {
       fs["modes_k"] >> m.modesK;
       if (m.modesK < 1 || m.modesK > 4) return "floor model '" + path + "': field 'modes_k' must be 1 to 4";
@@ -235,6 +238,7 @@ std::string ColourFloorModel::load(const std::string& path) {
         }
         if (!std::isfinite(md.weight) || md.weight < 0 || md.weight > 1)
           return "floor model '" + path + "': a mode's weight is not in [0,1]";
+        if (!cv::checkRange(mm.row(j))) return "floor model '" + path + "': field 'modes' holds NaN or Inf";
         m.modes.push_back(md);
       }
     }
@@ -248,9 +252,11 @@ std::string ColourFloorModel::load(const std::string& path) {
       if (m.meanMap.type() != CV_32FC3 || m.varianceMap.type() != CV_32FC3 || l.type() != CV_8UC1 ||
           m.meanMap.size() != m.varianceMap.size() || l.size() != m.meanMap.size())
         return "floor model '" + path + "': fields 'mean_map', 'variance_map', 'learned' are malformed";
+      if (!cv::checkRange(m.meanMap) || !cv::checkRange(m.varianceMap))
+        return "floor model '" + path + "': field 'mean_map' or 'variance_map' holds NaN or Inf";
       m.learned = l;
     }
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, or bad_alloc for a matrix of absurd size
     return "cannot read floor model '" + path + "': " + e.what();
   }
   m.valid = true;

@@ -20,10 +20,15 @@ inline cv::Vec3f rgb(double r, double g, double b) {
   return {static_cast<float>(b), static_cast<float>(g), static_cast<float>(r)};
 }
 
+// No length, angle or speed of an indoor scene comes near this; 1e300 would
+// pass as finite and then overflow the geometry (issue 12, bad-input corpus).
+constexpr double kMaxMagnitude = 1e5;
+
 inline double requireFinite(const json& v, const std::string& where) {
   if (!v.is_number()) throw std::runtime_error(where + " must be a number");
   const double d = v.get<double>();
   if (!std::isfinite(d)) throw std::runtime_error(where + " must be finite");
+  if (std::fabs(d) > kMaxMagnitude) throw std::runtime_error(where + " must be within ±100000");
   return d;
 }
 

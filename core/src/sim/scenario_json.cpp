@@ -342,7 +342,7 @@ std::optional<Scenario> parseScenarioJson(const std::string& text, std::string& 
   detail::json root;
   try {
     root = detail::json::parse(text);
-  } catch (const detail::json::parse_error& e) {
+  } catch (const detail::json::exception& e) {  // parse_error, and out_of_range for a number like 1e999
     error = std::string("not valid JSON: ") + e.what();
     return std::nullopt;
   }
