@@ -1,7 +1,10 @@
 // Clarke (seed 003) ch. 5: the floor colour model learned offline (learn-floor),
 // its colour modes, and its file format.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include <opencv2/imgproc.hpp>
@@ -195,12 +198,37 @@ std::string ColourFloorModel::save(const std::string& path) const {
   return "";
 }
 
+namespace {
+// OpenCV allocates a matrix from its header (rows, cols, dt) before reading the
+// data, so a header of a few bytes could ask for terabytes. Every element takes
+// at least one byte of the file (text or base64), so a matrix that claims more
+// elements than the file has bytes is refused before it is read (issue 12).
+bool matrixFitsTheFile(const cv::FileNode& n, double fileBytes) {
+  if (!n.isMap()) return true;  // not a matrix: the reader rejects it later
+  double elems = 1;
+  if (const cv::FileNode sizes = n["sizes"]; sizes.isSeq()) {  // opencv-nd-matrix
+    for (const auto& d : sizes) elems *= d.real();
+  } else {
+    elems = n["rows"].real() * n["cols"].real();
+  }
+  const std::string dt = n["dt"].isString() ? n["dt"].string() : std::string();
+  const double channels = !dt.empty() && std::isdigit(static_cast<unsigned char>(dt[0])) ? std::atof(dt.c_str()) : 1;
+  elems *= channels;
+  return std::isfinite(elems) && elems >= 0 && elems <= fileBytes;
+}
+}  // namespace
+
 std::string ColourFloorModel::load(const std::string& path) {
   ColourFloorModel m;
   if (!std::ifstream(path).good()) return "cannot read floor model '" + path + "'";
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) return "cannot read floor model '" + path + "'";
+    std::error_code ec;
+    const double fileBytes = static_cast<double>(std::filesystem::file_size(path, ec));
+    for (const char* f : {"mean", "variance", "modes", "mean_map", "variance_map", "learned"})
+      if (!matrixFitsTheFile(fs[f], fileBytes))
+        return "floor model '" + path + "': field '" + f + "' claims more elements than the file holds";
     if (static_cast<std::string>(fs["format"]) != "sightline-floor-model")
       return "floor model '" + path + "': field 'format' is not sightline-floor-model";
     const std::string sp = fs["space"];

@@ -1,0 +1,53 @@
+// Regression tests for the learned floor model loader against the bad-input
+// corpus (issue 12): NaN / Inf in the model, absurd matrix sizes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sightline/perception/detectors.hpp"
+
+using namespace sightline;
+
+namespace {
+std::string model(const std::string& mean, const std::string& var, const std::string& extra = "per_pixel: 0\n") {
+  return "%YAML:1.0\n---\nformat: sightline-floor-model\nspace: rgb\n"
+         "mean: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: f\n   data: [ " + mean + " ]\n"
+         "variance: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: f\n   data: [ " + var + " ]\n" + extra;
+}
+std::string load(const std::string& text, ColourFloorModel& m) {
+  const auto path = (std::filesystem::temp_directory_path() / "sightline_floor_bad.yml").string();
+  std::ofstream(path) << text;
+  const std::string err = m.load(path);
+  std::filesystem::remove(path);
+  return err;
+}
+}  // namespace
+
+TEST(FloorModelBadInput, goodModel_loads) {
+  ColourFloorModel m;
+  EXPECT_EQ(load(model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02"), m), "");
+  EXPECT_TRUE(m.valid);
+}
+
+TEST(FloorModelBadInput, nanOrInf_isRefused_andTheOldModelKept) {
+  ColourFloorModel m;
+  m.mean = {0.1f, 0.2f, 0.3f};
+  for (const auto& [mean, var] : {std::pair{".nan, 0.35, 0.3", "0.01, 0.01, 0.02"},
+                                  std::pair{"0.4, 0.35, 0.3", "0.01, .inf, 0.02"}}) {
+    const std::string err = load(model(mean, var), m);
+    EXPECT_NE(err.find("NaN or Inf"), std::string::npos) << err;
+    EXPECT_FALSE(m.valid);
+    EXPECT_FLOAT_EQ(m.mean[0], 0.1f);
+  }
+}
+
+TEST(FloorModelBadInput, perPixelMapOfAbsurdSize_isAnErrorNotACrash) {
+  ColourFloorModel m;
+  const std::string err = load(model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02",
+                                     "per_pixel: 1\nmean_map: !!opencv-matrix\n   rows: 200000\n   cols: 200000\n"
+                                     "   dt: \"3f\"\n   data: [ 0.1, 0.5, 0.0 ]\n"),
+                               m);
+  EXPECT_NE(err.find("'mean_map' claims more elements than the file holds"), std::string::npos) << err;
+  EXPECT_FALSE(m.valid);
+}
