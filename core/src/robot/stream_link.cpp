@@ -54,8 +54,12 @@ void StreamRobotLink::flush() {
 }
 
 bool StreamRobotLink::reopen(double now, std::string& error) {
-  if (!transport_->open(error)) return false;
+  // Cleared before open(): a peer that closes at once (a robot that serves one
+  // client, a reboot) drops the connection on the I/O thread while open() is
+  // returning; clearing after it lost that drop and the link then sat out the
+  // whole handshake timeout (5 s) instead of retrying (issue 12, link faults).
   dropped_ = false;
+  if (!transport_->open(error)) return false;
   std::lock_guard lk(m_);
   transportOpen_ = true;
   attemptStart_ = now;
