@@ -4,7 +4,8 @@
 # through `process`, scenarios through `run` (a preset also through `run`).
 # Each must give a non-zero exit without a signal, exactly one line on stderr
 # that says "error:" and names the field or the file, and must leave an output
-# folder that already exists untouched (no file written, none overwritten).
+# folder that already exists untouched (no file written, none overwritten),
+# all within 60 s (OpenCV's YAML reader once looped for ever on a NUL byte).
 # Usage: CLI=... SOURCE_DIR=... WORK=... bash bad_input_corpus.sh
 set -u
 fail() { echo "FAIL: $*"; exit 1; }
@@ -50,8 +51,9 @@ while IFS=$'\t' read -r file expect; do
       args=(run --scenario wall-close --minutes 0.01 --preset "$path" --out "$WORK/out")  # the other loader of presets
     fi
     make_out
-    err=$("$CLI" "${args[@]}" 2>&1 >/dev/null); rc=$?
+    err=$(timeout 60 "$CLI" "${args[@]}" 2>&1 >/dev/null); rc=$?
     [ $rc -ne 0 ] || fail "$file: accepted (exit 0)"
+    [ $rc -ne 124 ] || fail "$file: hung (no answer within 60 s)"
     [ $rc -lt 128 ] || fail "$file: crashed (rc=$rc): $err"
     [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] || fail "$file: expected one line on stderr, got: $err"
     case "$err" in *"error:"*) ;; *) fail "$file: no 'error:' in: $err" ;; esac

@@ -4,7 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
+#include <iterator>
 #include <fstream>
 
 #include <opencv2/imgproc.hpp>
@@ -220,12 +220,17 @@ bool matrixFitsTheFile(const cv::FileNode& n, double fileBytes) {
 
 std::string ColourFloorModel::load(const std::string& path) {
   ColourFloorModel m;
-  if (!std::ifstream(path).good()) return "cannot read floor model '" + path + "'";
+  std::ifstream in(path, std::ios::binary);
+  if (!in.good()) return "cannot read floor model '" + path + "'";
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // OpenCV 4.6's YAML reader loops for ever on some inputs with a NUL byte
+  // (found by fuzz_floor_model); a model file is text, so refuse them first.
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    return "floor model '" + path + "' is not a text file (NUL byte at offset " + std::to_string(nul) + ")";
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) return "cannot read floor model '" + path + "'";
-    std::error_code ec;
-    const double fileBytes = static_cast<double>(std::filesystem::file_size(path, ec));
+    const double fileBytes = static_cast<double>(text.size());
     for (const char* f : {"mean", "variance", "modes", "mean_map", "variance_map", "learned"})
       if (!matrixFitsTheFile(fs[f], fileBytes))
         return "floor model '" + path + "': field '" + f + "' claims more elements than the file holds";

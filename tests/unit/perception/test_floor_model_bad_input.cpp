@@ -51,3 +51,16 @@ TEST(FloorModelBadInput, perPixelMapOfAbsurdSize_isAnErrorNotACrash) {
   EXPECT_NE(err.find("'mean_map' claims more elements than the file holds"), std::string::npos) << err;
   EXPECT_FALSE(m.valid);
 }
+
+TEST(FloorModelBadInput, nulBytes_areRefusedBeforeOpenCvLoopsOnThem) {
+  // Found by fuzz_floor_model: OpenCV 4.6's YAML reader never returns on this.
+  std::string text = "%YAML:1.0\n---space: sssss" + std::string(63, '\xff') + "sss";
+  text += std::string(1, '\0') + "%YAML:12.0\n--&&&&&&&&ssssss" + std::string(1, '\0') + "%YAML:12.0\n--&&&&&\n&&-\n-&fot:";
+  ColourFloorModel m;
+  const auto path = (std::filesystem::temp_directory_path() / "sightline_floor_nul.yml").string();
+  std::ofstream(path, std::ios::binary) << text;
+  const std::string err = m.load(path);
+  std::filesystem::remove(path);
+  EXPECT_NE(err.find("NUL byte at offset 91"), std::string::npos) << err;
+  EXPECT_FALSE(m.valid);
+}
