@@ -216,6 +216,19 @@ bool matrixFitsTheFile(const cv::FileNode& n, double fileBytes) {
   elems *= channels;
   return std::isfinite(elems) && elems >= 0 && elems <= fileBytes;
 }
+// 1-based number of the first line that starts with "---" but is not "---", 0 if none.
+int firstDashLine(const std::string& text) {
+  int line = 1;
+  for (std::size_t b = 0; b < text.size(); ++line) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    std::string l = text.substr(b, e - b);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    if (l.rfind("---", 0) == 0 && l != "---") return line;
+    b = e + 1;
+  }
+  return 0;
+}
 }  // namespace
 
 std::string ColourFloorModel::load(const std::string& path) {
@@ -227,6 +240,10 @@ std::string ColourFloorModel::load(const std::string& path) {
   // (found by fuzz_floor_model); a model file is text, so refuse them first.
   if (const auto nul = text.find('\0'); nul != std::string::npos)
     return "floor model '" + path + "' is not a text file (NUL byte at offset " + std::to_string(nul) + ")";
+  // ... and on lines of four dashes ("----x" twice, also found by the fuzzer):
+  // the only line FileStorage writes that starts with "---" is the marker.
+  if (const int bad = firstDashLine(text); bad > 0)
+    return "floor model '" + path + "' line " + std::to_string(bad) + ": only the document marker '---' may start with '---'";
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) return "cannot read floor model '" + path + "'";

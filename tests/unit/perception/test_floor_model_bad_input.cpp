@@ -64,3 +64,12 @@ TEST(FloorModelBadInput, nulBytes_areRefusedBeforeOpenCvLoopsOnThem) {
   EXPECT_NE(err.find("NUL byte at offset 91"), std::string::npos) << err;
   EXPECT_FALSE(m.valid);
 }
+
+TEST(FloorModelBadInput, linesOfFourDashes_areRefusedBeforeOpenCvLoopsOnThem) {
+  // Found by fuzz_floor_model (a second OpenCV 4.6 YAML reader hang).
+  ColourFloorModel m;
+  const std::string err = load("%YAML:1.0\n----for\n----formasightline-floor-model\n", m);
+  EXPECT_NE(err.find("line 2: only the document marker"), std::string::npos) << err;
+  EXPECT_FALSE(m.valid);
+  EXPECT_EQ(load(model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02"), m), "");  // "---" itself is fine
+}

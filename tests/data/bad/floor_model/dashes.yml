@@ -1,0 +1,3 @@
+%YAML:1.0
+----for
+----formasightline-floor-modemasightline-floor-model
