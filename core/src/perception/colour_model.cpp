@@ -1,7 +1,10 @@
 // Clarke (seed 003) ch. 5: the floor colour model learned offline (learn-floor),
 // its colour modes, and its file format.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <iterator>
 #include <fstream>
 
 #include <opencv2/imgproc.hpp>
@@ -195,12 +198,59 @@ std::string ColourFloorModel::save(const std::string& path) const {
   return "";
 }
 
+namespace {
+// OpenCV allocates a matrix from its header (rows, cols, dt) before reading the
+// data, so a header of a few bytes could ask for terabytes. Every element takes
+// at least one byte of the file (text or base64), so a matrix that claims more
+// elements than the file has bytes is refused before it is read (issue 12).
+bool matrixFitsTheFile(const cv::FileNode& n, double fileBytes) {
+  if (!n.isMap()) return true;  // not a matrix: the reader rejects it later
+  double elems = 1;
+  if (const cv::FileNode sizes = n["sizes"]; sizes.isSeq()) {  // opencv-nd-matrix
+    for (const auto& d : sizes) elems *= d.real();
+  } else {
+    elems = n["rows"].real() * n["cols"].real();
+  }
+  const std::string dt = n["dt"].isString() ? n["dt"].string() : std::string();
+  const double channels = !dt.empty() && std::isdigit(static_cast<unsigned char>(dt[0])) ? std::atof(dt.c_str()) : 1;
+  elems *= channels;
+  return std::isfinite(elems) && elems >= 0 && elems <= fileBytes;
+}
+// 1-based number of the first line that starts with "---" but is not "---", 0 if none.
+int firstDashLine(const std::string& text) {
+  int line = 1;
+  for (std::size_t b = 0; b < text.size(); ++line) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    std::string l = text.substr(b, e - b);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    if (l.rfind("---", 0) == 0 && l != "---") return line;
+    b = e + 1;
+  }
+  return 0;
+}
+}  // namespace
+
 std::string ColourFloorModel::load(const std::string& path) {
   ColourFloorModel m;
-  if (!std::ifstream(path).good()) return "cannot read floor model '" + path + "'";
+  std::ifstream in(path, std::ios::binary);
+  if (!in.good()) return "cannot read floor model '" + path + "'";
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // OpenCV 4.6's YAML reader loops for ever on some inputs with a NUL byte
+  // (found by fuzz_floor_model); a model file is text, so refuse them first.
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    return "floor model '" + path + "' is not a text file (NUL byte at offset " + std::to_string(nul) + ")";
+  // ... and on lines of four dashes ("----x" twice, also found by the fuzzer):
+  // the only line FileStorage writes that starts with "---" is the marker.
+  if (const int bad = firstDashLine(text); bad > 0)
+    return "floor model '" + path + "' line " + std::to_string(bad) + ": only the document marker '---' may start with '---'";
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) return "cannot read floor model '" + path + "'";
+    const double fileBytes = static_cast<double>(text.size());
+    for (const char* f : {"mean", "variance", "modes", "mean_map", "variance_map", "learned"})
+      if (!matrixFitsTheFile(fs[f], fileBytes))
+        return "floor model '" + path + "': field '" + f + "' claims more elements than the file holds";
     if (static_cast<std::string>(fs["format"]) != "sightline-floor-model")
       return "floor model '" + path + "': field 'format' is not sightline-floor-model";
     const std::string sp = fs["space"];
@@ -216,6 +266,9 @@ std::string ColourFloorModel::load(const std::string& path) {
       m.mean[k] = mean.at<float>(k);
       m.variance[k] = var.at<float>(k);
     }
+    // NaN or Inf would make every pixel's D NaN: obstacle nowhere, or everywhere.
+    if (!cv::checkRange(mean) || !cv::checkRange(var))
+      return "floor model '" + path + "': field 'mean' or 'variance' holds NaN or Inf";
     if (!fs["modes_k"].empty()) {
       fs["modes_k"] >> m.modesK;
       if (m.modesK < 1 || m.modesK > 4) return "floor model '" + path + "': field 'modes_k' must be 1 to 4";
@@ -235,6 +288,7 @@ std::string ColourFloorModel::load(const std::string& path) {
         }
         if (!std::isfinite(md.weight) || md.weight < 0 || md.weight > 1)
           return "floor model '" + path + "': a mode's weight is not in [0,1]";
+        if (!cv::checkRange(mm.row(j))) return "floor model '" + path + "': field 'modes' holds NaN or Inf";
         m.modes.push_back(md);
       }
     }
@@ -248,9 +302,11 @@ std::string ColourFloorModel::load(const std::string& path) {
       if (m.meanMap.type() != CV_32FC3 || m.varianceMap.type() != CV_32FC3 || l.type() != CV_8UC1 ||
           m.meanMap.size() != m.varianceMap.size() || l.size() != m.meanMap.size())
         return "floor model '" + path + "': fields 'mean_map', 'variance_map', 'learned' are malformed";
+      if (!cv::checkRange(m.meanMap) || !cv::checkRange(m.varianceMap))
+        return "floor model '" + path + "': field 'mean_map' or 'variance_map' holds NaN or Inf";
       m.learned = l;
     }
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, or bad_alloc for a matrix of absurd size
     return "cannot read floor model '" + path + "': " + e.what();
   }
   m.valid = true;
