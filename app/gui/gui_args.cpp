@@ -42,6 +42,8 @@ std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode) {
   const QCommandLineOption preset("preset", "Parameter preset (JSON).", "FILE");
   const QCommandLineOption floorModel("floor-model", "Colour floor model to start from (sightline-cli learn-floor).",
                                       "FILE");
+  const QCommandLineOption groundLut("ground-lut", "Clarke's pixel-to-floor lookup table (sightline-cli calibrate "
+                                                  "lut); sets ground.model=lut.", "FILE");
   const QCommandLineOption set("set", "Override one parameter (repeatable).", "KEY=VALUE");
   const QCommandLineOption record("record", "Record from the start into DIR (images/, camera.yaml, poses.csv, "
                                             "commands.csv, link.jsonl, params.json); Ctrl+R toggles.", "DIR");
@@ -55,7 +57,7 @@ std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode) {
   const QCommandLineOption mode("mode", "Start in drive mode manual|assisted|autonomous.", "MODE", "manual");
   const QCommandLineOption simLink("sim-link", "How the simulated robot is driven: arcos (the ARCOS client over "
                                                "loopback, default) or direct (in-process).", "arcos|direct", "arcos");
-  cli.addOptions({scenario, source, camera, preset, floorModel, set, record, shot, shotFrames, shotCmp, shotDir,
+  cli.addOptions({scenario, source, camera, preset, floorModel, groundLut, set, record, shot, shotFrames, shotCmp, shotDir,
                   quitAfter, mode, simLink});
   exitCode = 0;
   if (!cli.parse(QCoreApplication::arguments())) return exitCode = usageError(cli.errorText()), std::nullopt;
@@ -79,6 +81,8 @@ std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode) {
   opt.floorModel = cli.value(floorModel).toStdString();
   opt.simLink = cli.value(simLink).toStdString();
   for (const QString& s : cli.values(set)) opt.assignments.push_back(s.toStdString());
+  a.groundLut = cli.value(groundLut);
+  if (cli.isSet(groundLut)) opt.assignments.push_back("ground.model=lut");
   a.recordDir = cli.value(record);
   a.screenshot = cli.value(shot);
   a.screenshotComparison = cli.value(shotCmp);

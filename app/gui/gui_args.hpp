@@ -12,6 +12,7 @@ namespace sightline::gui {
 struct GuiArgs {
   SessionOptions session;
   QString screenshot, screenshotComparison, screenshotDir, recordDir;
+  QString groundLut;  // --ground-lut FILE: Clarke's lookup table (main.cpp loads it)
   int screenshotFrames = 40;
   double quitAfter_s = 0;
   DriveMode mode = DriveMode::Manual;

@@ -12,6 +12,8 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "gui_args.hpp"
+#include "sightline/geometry/ground_lut.hpp"
+#include "sightline/geometry/ground_model.hpp"
 #include "sightline/widgets/app_setup.hpp"
 #include "sightline/widgets/main_window.hpp"
 #include "sightline/widgets/record_action.hpp"
@@ -48,8 +50,19 @@ int main(int argc, char** argv) {
   sightline::gui::setupApplication(app);
 
   std::string error;
+  if (!args->groundLut.isEmpty()) {  // before the session builds its ground model from it
+    auto lut = sightline::readGroundLut(args->groundLut.toStdString(), error);
+    if (!lut) return startupError("--ground-lut: " + QString::fromStdString(error));
+    sightline::setGroundLut(std::make_shared<sightline::GroundLut>(std::move(*lut)));
+  }
   auto session = sightline::gui::Session::create(args->session, error);
   if (!session) return startupError(QString::fromStdString(error));
+  if (const auto lut = sightline::groundLut(); lut && !args->groundLut.isEmpty() &&
+      (lut->imageWidth != session->camera().width || lut->imageHeight != session->camera().height))
+    return startupError(QString("--ground-lut: '%1' is for %2x%3 images but the camera is %4x%5 (make it with "
+                                "`sightline-cli calibrate lut --camera` for this camera)")
+                            .arg(args->groundLut).arg(lut->imageWidth).arg(lut->imageHeight)
+                            .arg(session->camera().width).arg(session->camera().height));
 
   sightline::gui::MainWindow window(*session);
   if (!args->screenshotDir.isEmpty()) window.setScreenshotFolder(args->screenshotDir);

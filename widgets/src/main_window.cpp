@@ -20,6 +20,7 @@
 
 #include "sightline/robot/serial_transport.hpp"
 #include "sightline/widgets/banner.hpp"
+#include "sightline/widgets/calibration_wizard.hpp"
 #include "sightline/widgets/camera_pane.hpp"
 #include "sightline/widgets/comparison_figure.hpp"
 #include "sightline/widgets/comparison_pane.hpp"
@@ -221,6 +222,11 @@ void MainWindow::buildToolbar() {
     }
   });
   tb->addAction(folder);
+  auto* calib = new QAction(tr("Calibrate camera…"), this);
+  calib->setObjectName("calibrateCameraAction");
+  calib->setToolTip(tr("Intrinsic calibration from a chessboard shown to the current source"));
+  connect(calib, &QAction::triggered, this, &MainWindow::openCalibrationWizard);
+  tb->addAction(calib);
   for (QAction* a : tb->actions())
     if (auto* w = tb->widgetForAction(a)) w->setFocusPolicy(Qt::NoFocus);
 }
@@ -251,8 +257,19 @@ void MainWindow::showResult(const FrameResultPtr& r) {
   force_->showResult(r);
   occupancy_->showResult(r);
   status_->showResult(*r);
+  if (wizard_) wizard_->setFrame(r->frame.image);
   ++shown_;
   emit resultShown(r->frame.seq);
+}
+
+CalibrationWizard* MainWindow::openCalibrationWizard() {
+  if (!wizard_) {
+    wizard_ = new CalibrationWizard(this);
+    wizard_->setAttribute(Qt::WA_DeleteOnClose);
+  }
+  wizard_->show();
+  wizard_->raise();
+  return wizard_;
 }
 
 void MainWindow::setMode(DriveMode m) {

@@ -27,6 +27,7 @@ class TeleopKeys;
 class Banner;
 class Timeline;
 class RecordAction;
+class CalibrationWizard;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -66,6 +67,8 @@ class MainWindow : public QMainWindow {
   // The method comparison of the latest frame (input, each enabled detector,
   // fused mask) at full resolution as one PNG; timed "-comparison" name if empty.
   QString saveComparisonFigure(const QString& path = {});
+  // "Calibrate camera…": opens (or raises) the calibration wizard, fed the shown frames.
+  CalibrationWizard* openCalibrationWizard();
 
  signals:
   void resultShown(quint64 seq);
@@ -95,6 +98,7 @@ class MainWindow : public QMainWindow {
   QTimer* statusTimer_;
   QString shotDir_;
   FrameResultPtr latest_;
+  QPointer<CalibrationWizard> wizard_;
   std::uint64_t shown_ = 0;
 };
 
