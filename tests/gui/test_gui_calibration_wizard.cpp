@@ -9,7 +9,10 @@
 #include <QTreeWidget>
 #include <QtTest>
 
+#include <cmath>
+
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 
 #include "board_render.hpp"
 #include "sightline/geometry/camera_model.hpp"
