@@ -12,12 +12,14 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QTabWidget>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "sightline/widgets/calibration_mount_page.hpp"
 #include "sightline/widgets/image_convert.hpp"
 
 namespace sightline::gui {
@@ -53,7 +55,16 @@ CalibrationWizard::~CalibrationWizard() {
 }
 
 void CalibrationWizard::buildUi() {
-  auto* top = new QHBoxLayout(this);
+  auto* outer = new QVBoxLayout(this);
+  tabs_ = new QTabWidget;
+  tabs_->setObjectName("calibrationTabs");
+  outer->addWidget(tabs_);
+  auto* intrinsicsPage = new QWidget;
+  tabs_->addTab(intrinsicsPage, tr("Intrinsics"));
+  mount_ = new CalibrationMountPage;
+  mount_->setBoard(board_);
+  tabs_->addTab(mount_, tr("Mount"));
+  auto* top = new QHBoxLayout(intrinsicsPage);
   auto* left = new QVBoxLayout;
   image_ = new QLabel(tr("waiting for frames…"));
   image_->setObjectName("calibrationImage");
@@ -147,6 +158,7 @@ bool CalibrationWizard::setBoard(const QString& colsXRows, double square_m) {
     calibrator_ = std::make_unique<calib::IntrinsicsCalibrator>(board_);
     shown_ = snapshotLocked();
   }
+  mount_->setBoard(board_);
   boardSize_->setText(QString("%1x%2").arg(spec->cols).arg(spec->rows));
   square_mm_->setValue(spec->square_m * 1000);
   result_.reset();
@@ -158,6 +170,8 @@ bool CalibrationWizard::setBoard(const QString& colsXRows, double square_m) {
   setStatus(tr("Board %1x%2, %3 mm squares: views cleared.").arg(spec->cols).arg(spec->rows).arg(spec->square_m * 1000));
   return true;
 }
+
+void CalibrationWizard::setCamera(const CameraModel& camera) { mount_->setCamera(camera); }
 
 void CalibrationWizard::setAutoCapture(bool on) {
   {
@@ -194,6 +208,8 @@ void CalibrationWizard::setStatus(const QString& text, bool error) {
 void CalibrationWizard::setFrame(const cv::Mat& image) {
   if (image.empty()) return;
   latest_ = image;  // frames are immutable once published; sharing is safe
+  mount_->setFrame(image);
+  if (tabs_->currentWidget() == mount_) return;  // no intrinsics detection competing with the mount's
   showImage();
   submit({image, false});
 }
@@ -339,6 +355,9 @@ bool CalibrationWizard::calibrateNow() {
   const cv::Mat D = (cv::Mat_<double>(1, 5) << k.dist[0], k.dist[1], k.dist[2], k.dist[3], k.dist[4]);
   cv::initUndistortRectifyMap(K, D, cv::noArray(), K, cv::Size(k.width, k.height), CV_32FC1, undistortMapX_,
                               undistortMapY_);
+  CameraModel withMount = res.camera;
+  withMount.mount = mount_->camera().mount;
+  mount_->setCamera(withMount);
   result_ = std::move(res);
   refreshViews();
   save_->setEnabled(true);

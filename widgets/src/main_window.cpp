@@ -266,6 +266,7 @@ CalibrationWizard* MainWindow::openCalibrationWizard() {
   if (!wizard_) {
     wizard_ = new CalibrationWizard(this);
     wizard_->setAttribute(Qt::WA_DeleteOnClose);
+    wizard_->setCamera(session_.camera());
   }
   wizard_->show();
   wizard_->raise();

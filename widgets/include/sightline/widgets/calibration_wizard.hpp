@@ -7,6 +7,7 @@
 // every kept view) or with the Capture button; Calibrate runs the core's
 // IntrinsicsCalibrator (the same as `sightline-cli calibrate intrinsics`),
 // Save writes the camera file with writeCameraFile (temp file + rename).
+// A second tab measures the mount (CalibrationMountPage).
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -26,10 +27,13 @@ class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
+class QTabWidget;
 class QPushButton;
 class QTreeWidget;
 
 namespace sightline::gui {
+
+class CalibrationMountPage;
 
 class CalibrationWizard : public QDialog {
   Q_OBJECT
@@ -42,6 +46,10 @@ class CalibrationWizard : public QDialog {
   bool setBoard(const QString& colsXRows, double square_m);
   calib::BoardSpec board() const { return board_; }
   void setAutoCapture(bool on);
+  // The camera the Mount page starts from (the session's); Calibrate replaces its intrinsics.
+  void setCamera(const CameraModel& camera);
+  CalibrationMountPage* mountPage() const { return mount_; }
+  QTabWidget* tabs() const { return tabs_; }
 
   int capturedCount() const;
   bool detectionBusy() const;
@@ -125,6 +133,8 @@ class CalibrationWizard : public QDialog {
   QPushButton* calibrate_ = nullptr;
   QPushButton* save_ = nullptr;
   QTreeWidget* views_ = nullptr;
+  QTabWidget* tabs_ = nullptr;
+  CalibrationMountPage* mount_ = nullptr;
 };
 
 }  // namespace sightline::gui
