@@ -5,6 +5,8 @@
 #include <QDir>
 #include <QFile>
 #include <QLabel>
+#include <QSignalSpy>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTreeWidget>
 #include <QtTest>
@@ -16,9 +18,12 @@
 
 #include "board_render.hpp"
 #include "sightline/geometry/camera_model.hpp"
+#include "sightline/widgets/calibration_mount_page.hpp"
 #include "sightline/widgets/calibration_wizard.hpp"
 
 using sightline::CameraModel;
+using sightline::Mount;
+using sightline::gui::CalibrationMountPage;
 using sightline::calib::BoardSpec;
 using sightline::calib::test::BoardRenderer;
 using sightline::gui::CalibrationWizard;
@@ -147,6 +152,74 @@ class CalibrationWizardTest : public QObject {
     QCoreApplication::processEvents();
     const QString shot = qEnvironmentVariable("SIGHTLINE_WIZARD_SCREENSHOT", "screenshot-calibration-test.png");
     QVERIFY(w.grab().save(shot));
+  }
+
+  // Mount tab: a board flat on the floor at (0.55, 0.05) seen by a camera with a
+  // known mount; Estimate recovers it and the floor grid is drawn over the frame.
+  void mountTab_estimatesTheMount() {
+    const Mount truth{0.25, 20, -2, 3, -0.03, 0.04};
+    const CameraModel cam = CameraModel::withFov(640, 480, 70, truth);
+    const BoardSpec board{8, 5, 0.05};
+    const sightline::calib::BoardPlacement place{0.55, 0.05, 0};
+    // The board's corner-row direction along the robot's y axis, origin at corner (0, 0).
+    Eigen::Matrix3d R;
+    R.col(0) = Eigen::Vector3d(0, 1, 0);
+    R.col(1) = Eigen::Vector3d(1, 0, 0);
+    R.col(2) = R.col(0).cross(R.col(1));
+    const Eigen::Vector3d t =
+        Eigen::Vector3d(place.centre_x_m, place.centre_y_m, 0) -
+        R * Eigen::Vector3d((board.cols - 1) * board.square_m / 2, (board.rows - 1) * board.square_m / 2, 0);
+    const cv::Mat img = BoardRenderer(cam).renderOnFloor(board, R, t);
+
+    CalibrationWizard w;
+    QVERIFY(w.setBoard("8x5", 0.05));
+    CameraModel start = cam;
+    start.mount = Mount{};
+    w.setCamera(start);
+    w.tabs()->setCurrentWidget(w.mountPage());
+    w.show();
+    auto* page = w.mountPage();
+    page->setPlacement(place);
+    const cv::Mat before = page->overlay();
+    QVERIFY(before.empty());
+    w.setFrame(img);
+    QCOMPARE(w.detectionsDone(), std::uint64_t(0));  // the intrinsics detector idles on the Mount tab
+    QSignalSpy done(page, &CalibrationMountPage::estimateFinished);
+    page->estimate();
+    QVERIFY(done.wait(30000));
+    QVERIFY2(done.first().first().toBool(), qPrintable(page->statusText()));
+    const Mount& m = page->camera().mount;
+    QVERIFY2(std::abs(m.height_m - truth.height_m) < 0.005, qPrintable(QString::number(m.height_m)));
+    QVERIFY(std::abs(m.pitch_deg - truth.pitch_deg) < 0.3);
+    QVERIFY(std::abs(m.roll_deg - truth.roll_deg) < 0.3);
+    QVERIFY(std::abs(m.x_m - truth.x_m) < 0.01 && std::abs(m.y_m - truth.y_m) < 0.01);
+    QCOMPARE(page->camera().fx, cam.fx);  // the intrinsics are kept
+    // The grid changes the image (green lines) where the floor is.
+    const cv::Mat drawn = page->overlay();
+    QCOMPARE(drawn.size(), img.size());
+    QCOMPARE(img.type(), CV_8UC3);
+    QVERIFY(cv::norm(drawn, img, cv::NORM_L1) > 0);
+
+    QTemporaryDir dir;
+    const QString path = dir.filePath("mounted.yaml");
+    QVERIFY(page->saveTo(path).isEmpty());
+    const auto back = sightline::readCameraFile(path.toStdString());
+    QVERIFY2(back.camera.has_value(), back.error.c_str());
+    QVERIFY(std::abs(back.camera->mount.height_m - m.height_m) < 1e-4);
+  }
+
+  // A frame with no board: a clear message, no estimate, nothing to save.
+  void mountTab_noBoard_saysSo() {
+    CalibrationWizard w;
+    w.tabs()->setCurrentWidget(w.mountPage());
+    w.setFrame(cv::Mat(480, 640, CV_8UC3, cv::Scalar(128, 128, 128)));
+    QSignalSpy done(w.mountPage(), &CalibrationMountPage::estimateFinished);
+    w.mountPage()->estimate();
+    QVERIFY(done.wait(30000));
+    QVERIFY(!done.first().first().toBool());
+    QVERIFY2(w.mountPage()->statusText().contains("no 9x6 board"), qPrintable(w.mountPage()->statusText()));
+    QVERIFY(!w.mountPage()->saveTo(QDir::temp().filePath("never-mount.yaml")).isEmpty());
+    QVERIFY(!QFile::exists(QDir::temp().filePath("never-mount.yaml")));
   }
 };
 
