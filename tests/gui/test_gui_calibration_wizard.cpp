@@ -69,13 +69,17 @@ std::vector<cv::Mat> renderViews(const BoardSpec& b) {
 }
 
 // Feeds one frame (or presses Capture) and waits for the worker's answer.
-bool feed(CalibrationWizard& w, const cv::Mat& img, bool capture) {
+void feedFrame(CalibrationWizard& w, const cv::Mat& img, bool capture) {
   const std::uint64_t before = w.detectionsDone();
   if (capture) w.captureNow();
   else w.setFrame(img);
   QTRY_VERIFY_WITH_TIMEOUT(w.detectionsDone() > before, 30000);
-  return true;
 }
+#define FEED(w, img, capture)                  \
+  do {                                         \
+    feedFrame(w, img, capture);                \
+    if (QTest::currentTestFailed()) return;    \
+  } while (0)
 
 }  // namespace
 
@@ -101,12 +105,12 @@ class CalibrationWizardTest : public QObject {
     w.show();
 
     // Auto-capture: the first view is kept, the same view again is not.
-    QVERIFY(feed(w, views[0], false));
+    FEED(w, views[0], false);
     QCOMPARE(w.lastCorners().size(), size_t(54));
     QCOMPARE(w.capturedCount(), 1);
-    QVERIFY(feed(w, views[0], false));
+    FEED(w, views[0], false);
     QCOMPARE(w.capturedCount(), 1);
-    for (size_t i = 1; i < views.size(); ++i) QVERIFY(feed(w, views[i], false));
+    for (size_t i = 1; i < views.size(); ++i) FEED(w, views[i], false);
     const int autoKept = w.capturedCount();
     QVERIFY2(autoKept >= 4 && autoKept <= int(views.size()), qPrintable(QString::number(autoKept)));
 
@@ -114,8 +118,8 @@ class CalibrationWizardTest : public QObject {
     // those already kept are refused as duplicates.
     w.setAutoCapture(false);
     for (const cv::Mat& v : views) {
-      QVERIFY(feed(w, v, false));
-      QVERIFY(feed(w, v, true));
+      FEED(w, v, false);
+      FEED(w, v, true);
     }
     QCOMPARE(w.capturedCount(), int(views.size()));
     const auto c = w.coverage();
@@ -148,7 +152,7 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(w.statusText().contains("Not saved"));
 
     // The documentation's screenshot, on a view with its corners drawn.
-    QVERIFY(feed(w, views[5], false));
+    FEED(w, views[5], false);
     QCoreApplication::processEvents();
     const QString shot = qEnvironmentVariable("SIGHTLINE_WIZARD_SCREENSHOT", "screenshot-calibration-test.png");
     QVERIFY(w.grab().save(shot));
