@@ -137,6 +137,13 @@ class CalibrationWizardTest : public QObject {
     bool ok = false;
     QVERIFY(list->topLevelItem(0)->text(2).toDouble(&ok) >= 0 && ok);  // per-view error shown
     QVERIFY(w.findChild<QLabel*>("calibrationRms")->text().contains("RMS"));
+    qInfo("auto-capture kept %d of %zu views; RMS %.3f px, fx %.2f (true %.0f), cx %.2f (true %.0f)", autoKept,
+          views.size(), w.result()->rms_px, w.result()->camera.fx, truth.fx, w.result()->camera.cx, truth.cx);
+    // The documentation's screenshot, on a view with its corners drawn.
+    FEED(w, views[5], false);
+    QCoreApplication::processEvents();
+    const QString shot = qEnvironmentVariable("SIGHTLINE_WIZARD_SCREENSHOT", "screenshot-calibration-test.png");
+    QVERIFY(w.grab().save(shot));
 
     // Save: the loader reads what was written; a path in a missing folder fails, writing nothing.
     QTemporaryDir dir;
@@ -151,11 +158,6 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(!QFile::exists(bad));
     QVERIFY(w.statusText().contains("Not saved"));
 
-    // The documentation's screenshot, on a view with its corners drawn.
-    FEED(w, views[5], false);
-    QCoreApplication::processEvents();
-    const QString shot = qEnvironmentVariable("SIGHTLINE_WIZARD_SCREENSHOT", "screenshot-calibration-test.png");
-    QVERIFY(w.grab().save(shot));
   }
 
   // Mount tab: a board flat on the floor at (0.55, 0.05) seen by a camera with a
@@ -198,6 +200,13 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(std::abs(m.roll_deg - truth.roll_deg) < 0.3);
     QVERIFY(std::abs(m.x_m - truth.x_m) < 0.01 && std::abs(m.y_m - truth.y_m) < 0.01);
     QCOMPARE(page->camera().fx, cam.fx);  // the intrinsics are kept
+    qInfo("mount: height %+.1f mm, pitch %+.2f deg, roll %+.2f deg, yaw %+.2f deg, x %+.1f mm, y %+.1f mm; RMS %.2f px",
+          (m.height_m - truth.height_m) * 1e3, m.pitch_deg - truth.pitch_deg, m.roll_deg - truth.roll_deg,
+          m.yaw_deg - truth.yaw_deg, (m.x_m - truth.x_m) * 1e3, (m.y_m - truth.y_m) * 1e3, page->rms_px());
+    if (const QString s = qEnvironmentVariable("SIGHTLINE_WIZARD_MOUNT_SCREENSHOT"); !s.isEmpty()) {
+      QCoreApplication::processEvents();
+      QVERIFY(w.grab().save(s));
+    }
     // The grid changes the image (green lines) where the floor is.
     const cv::Mat drawn = page->overlay();
     QCOMPARE(drawn.size(), img.size());
