@@ -2,7 +2,10 @@
 // (the calib unit tests' renderer): auto-capture and the Capture button keep
 // views, Calibrate recovers the camera, Save writes a camera file the loader
 // reads, and a failed save changes nothing.
+#include <QAction>
 #include <QDir>
+#include <QSurfaceFormat>
+#include <QVTKOpenGLNativeWidget.h>
 #include <QFile>
 #include <QLabel>
 #include <QSignalSpy>
@@ -19,7 +22,10 @@
 #include "board_render.hpp"
 #include "sightline/geometry/camera_model.hpp"
 #include "sightline/widgets/calibration_mount_page.hpp"
+#include "sightline/widgets/app_setup.hpp"
 #include "sightline/widgets/calibration_wizard.hpp"
+#include "sightline/widgets/main_window.hpp"
+#include "sightline/widgets/session.hpp"
 
 using sightline::CameraModel;
 using sightline::Mount;
@@ -221,6 +227,29 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(std::abs(back.camera->mount.height_m - m.height_m) < 1e-4);
   }
 
+  // "Calibrate camera…" in the main window opens the wizard on the session's
+  // camera, and the frames the window shows reach it.
+  void mainWindowAction_opensTheWizardOnLiveFrames() {
+    std::string err;
+    auto session = sightline::gui::Session::create(sightline::gui::SessionOptions{}, err);
+    QVERIFY2(session, err.c_str());
+    sightline::gui::MainWindow window(*session);
+    window.show();
+    session->start();
+    auto* action = window.findChild<QAction*>("calibrateCameraAction");
+    QVERIFY(action);
+    action->trigger();
+    auto* w = window.findChild<CalibrationWizard*>();
+    QVERIFY(w && w->isVisible());
+    QCOMPARE(w->mountPage()->camera().width, session->camera().width);
+    QCOMPARE(w->mountPage()->camera().fx, session->camera().fx);
+    QTRY_VERIFY_WITH_TIMEOUT(w->detectionsDone() >= 1, 30000);  // simulator frames: no board, nothing kept
+    QCOMPARE(w->capturedCount(), 0);
+    action->trigger();  // a second time: the same dialog raised
+    QCOMPARE(window.findChildren<CalibrationWizard*>().size(), 1);
+    session->stop();
+  }
+
   // A frame with no board: a clear message, no estimate, nothing to save.
   void mountTab_noBoard_saysSo() {
     CalibrationWizard w;
@@ -236,5 +265,11 @@ class CalibrationWizardTest : public QObject {
   }
 };
 
-QTEST_MAIN(CalibrationWizardTest)
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());  // the main window's VTK view
+  QApplication app(argc, argv);
+  sightline::gui::setupApplication(app);
+  CalibrationWizardTest t;
+  return QTest::qExec(&t, argc, argv);
+}
 #include "test_gui_calibration_wizard.moc"
