@@ -78,6 +78,12 @@ void CalibrationWizard::buildUi() {
   left->addWidget(status_);
   top->addLayout(left, 1);
 
+  top->addLayout(buildControls());
+  setStatus(tr("Show the board to the camera: across the image, near and far, tilted."));
+}
+
+// The right-hand column: board fields, coverage bars, capture, views, calibrate, save.
+QLayout* CalibrationWizard::buildControls() {
   auto* right = new QVBoxLayout;
   auto* form = new QFormLayout;
   boardSize_ = new QLineEdit(QString("%1x%2").arg(board_.cols).arg(board_.rows));
@@ -135,8 +141,7 @@ void CalibrationWizard::buildUi() {
   buttons->addWidget(calibrate_);
   buttons->addWidget(save_);
   right->addLayout(buttons);
-  top->addLayout(right);
-  setStatus(tr("Show the board to the camera: across the image, near and far, tilted."));
+  return right;
 }
 
 void CalibrationWizard::applyBoardFields() {

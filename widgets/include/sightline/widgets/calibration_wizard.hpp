@@ -25,6 +25,7 @@
 class QCheckBox;
 class QDoubleSpinBox;
 class QLabel;
+class QLayout;
 class QLineEdit;
 class QProgressBar;
 class QTabWidget;
@@ -91,6 +92,7 @@ class CalibrationWizard : public QDialog {
     std::optional<Snapshot> snapshot;  // when the views changed
   };
   void buildUi();
+  QLayout* buildControls();
   void submit(Job job);
   void workerLoop();
   Outcome process(const Job& job);
