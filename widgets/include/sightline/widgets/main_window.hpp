@@ -30,6 +30,7 @@ class RecordAction;
 class GamepadPanel;
 class PlotsPane;
 class VideoExport;
+class CalibrationWizard;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -78,6 +79,8 @@ class MainWindow : public QMainWindow {
   // Starts recording `target` (the window if null) to MP4 at the current frame
   // rate, or stops a running recording. Returns the file's path, or empty.
   QString toggleVideo(QWidget* target = nullptr, const QString& path = {});
+  // "Calibrate camera…": opens (or raises) the calibration wizard, fed the shown frames.
+  CalibrationWizard* openCalibrationWizard();
 
  signals:
   void resultShown(quint64 seq);
@@ -111,6 +114,7 @@ class MainWindow : public QMainWindow {
   QTimer* statusTimer_;
   QString shotDir_;
   FrameResultPtr latest_;
+  QPointer<CalibrationWizard> wizard_;
   std::uint64_t shown_ = 0;
 };
 
