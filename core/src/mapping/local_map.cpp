@@ -212,16 +212,27 @@ OccupancyGrid LocalMap::toOccupancyGrid() const {
   const double c = std::cos(pose_.theta_rad), sn = std::sin(pose_.theta_rad);
   // View cell (row r, col c) has its centre at robot (a - r·res, a - c·res);
   // this affine map sends it to the internal grid in pixel units (integer =
-  // cell centre, as cv::warpAffine's nearest-neighbour lookup rounds).
+  // cell centre).
   const cv::Matx23d toInternal(sn, -c, (pose_.x_m - ox_) / res + (c - sn) * a / res - 0.5,  //
                                -c, -sn, (pose_.y_m - oy_) / res + (sn + c) * a / res - 0.5);
-  cv::Mat1f view;
-  cv::warpAffine(logOdds_, view, toInternal, cv::Size(n, n), cv::INTER_NEAREST | cv::WARP_INVERSE_MAP,
-                 cv::BORDER_CONSTANT, cv::Scalar(0));
-  // OpenCV's vectorised comparisons: a per-cell loop with branches costs more than the warp.
-  g.cells().setTo(OccupancyGrid::Unknown);
-  g.cells().setTo(OccupancyGrid::Occupied, view >= s_.occupied_logodds);
-  g.cells().setTo(OccupancyGrid::Free, view <= -s_.free_logodds);
+  // Nearest internal cell per view cell, classified in the same pass (no float
+  // view image): the affine steps are added along a row, and rounding adds a
+  // positive offset before truncating (the coordinates stay far above -kOffset).
+  constexpr double kOffset = 1 << 20;
+  const int m = logOdds_.rows;
+  const float occupied = static_cast<float>(s_.occupied_logodds), freeBelow = static_cast<float>(-s_.free_logodds);
+  for (int r = 0; r < n; ++r) {
+    unsigned char* out = g.cells().ptr<unsigned char>(r);
+    double x = toInternal(0, 1) * r + toInternal(0, 2) + 0.5 + kOffset;
+    double y = toInternal(1, 1) * r + toInternal(1, 2) + 0.5 + kOffset;
+    for (int col = 0; col < n; ++col, x += toInternal(0, 0), y += toInternal(1, 0)) {
+      const auto xi = static_cast<unsigned>(static_cast<int>(x) - static_cast<int>(kOffset));
+      const auto yi = static_cast<unsigned>(static_cast<int>(y) - static_cast<int>(kOffset));
+      const bool inside = xi < static_cast<unsigned>(m) && yi < static_cast<unsigned>(m);
+      const float l = inside ? logOdds_(static_cast<int>(yi), static_cast<int>(xi)) : 0.0f;
+      out[col] = l <= freeBelow ? OccupancyGrid::Free : (l >= occupied ? OccupancyGrid::Occupied : OccupancyGrid::Unknown);
+    }
+  }
   return g;
 }
 

@@ -112,14 +112,23 @@ int singleModelEvidence(const cv::Mat& src8, const ColourFloorModel& model, Colo
   if (n == 1) {  // the default: no inner loop over modes
     const float(&l)[3][256] = luts[0];
     const float lo = ramp.lo, inv = ramp.inv;
+    if (inv == 0.0f) {  // hard step (detail::ramp with inv = 0), the branch out of the loop
+      for (int v = 0; v < src8.rows; ++v) {
+        const uchar* q = src8.ptr<uchar>(v);
+        float* e = map.ptr<float>(v);
+        for (int u = 0; u < src8.cols; ++u, q += 3) e[u] = l[0][q[0]] + l[1][q[1]] + l[2][q[2]] > lo ? 1.0f : 0.0f;
+      }
+      return nm;
+    }
+    // The ramp folded into the tables: (D - lo) * inv = sum of (l_k * inv), minus lo * inv in the first.
+    float scaled[3][256];
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 256; ++i) scaled[k][i] = l[k][i] * inv - (k == 0 ? lo * inv : 0.0f);
     for (int v = 0; v < src8.rows; ++v) {
       const uchar* q = src8.ptr<uchar>(v);
       float* e = map.ptr<float>(v);
-      if (inv == 0.0f)  // hard step (detail::ramp with inv = 0), the branch out of the loop
-        for (int u = 0; u < src8.cols; ++u, q += 3) e[u] = l[0][q[0]] + l[1][q[1]] + l[2][q[2]] > lo ? 1.0f : 0.0f;
-      else
-        for (int u = 0; u < src8.cols; ++u, q += 3)
-          e[u] = std::clamp((l[0][q[0]] + l[1][q[1]] + l[2][q[2]] - lo) * inv, 0.0f, 1.0f);
+      for (int u = 0; u < src8.cols; ++u, q += 3)
+        e[u] = std::min(1.0f, std::max(0.0f, scaled[0][q[0]] + scaled[1][q[1]] + scaled[2][q[2]]));
     }
     return nm;
   }

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/perception/detectors.hpp"
@@ -98,9 +99,14 @@ void EdgeDetector::detect(const DetectorInput& in, Evidence& out) {
   }
   // Everything at or above the lowest edge is obstacle.
   out.map.create(h, w);
+  const cv::v_float32x4 one = cv::v_setall_f32(1.0f);
   for (int v = 0; v < h; ++v) {
     float* m = out.map.ptr<float>(v);
-    for (int u = 0; u < w; ++u) m[u] = v <= fillRow_[u] ? 1.0f : 0.0f;
+    const cv::v_int32x4 row = cv::v_setall_s32(v);
+    int u = 0;
+    for (; u + 4 <= w; u += 4)  // 4 columns at a time: all-ones lanes where v <= fillRow
+      cv::v_store(m + u, cv::v_reinterpret_as_f32(cv::v_reinterpret_as_s32(one) & (row <= cv::v_load(fillRow_.data() + u))));
+    for (; u < w; ++u) m[u] = v <= fillRow_[u] ? 1.0f : 0.0f;
   }
   out.diagnostics.clear();
   out.diagnostics["columns_with_edge"] = columnsWithEdge;

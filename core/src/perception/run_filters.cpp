@@ -112,6 +112,11 @@ int removeFlatRunsTransposed(cv::Mat1b& t, const GroundModel& ground, const std:
         continue;
       }
       const int bottom = v;
+      // Obstacle stretches (a wall filling the column) likewise.
+      for (std::uint64_t word; v - 7 >= stop; v -= 8) {
+        std::memcpy(&word, col + v - 7, 8);
+        if (word != ~std::uint64_t{0}) break;
+      }
       while (v >= stop && col[v]) --v;
       if (v < stop) break;  // the run reaches the horizon: it continues into what is not floor
       const int top = v + 1;

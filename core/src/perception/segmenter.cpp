@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/perception/detector_registry.hpp"
@@ -192,13 +194,50 @@ void ObstacleSegmenter::Impl::fuseWeighted(SegmentationResult& out, size_t n, co
   double wsum = 0;
   for (double w : weights) wsum += w;
   const double norm = (params.get(kFusionNormalise) && wsum > 0) ? 1.0 / wsum : 1.0;
-  if (n == 0) out.intensity.setTo(0);
-  for (size_t k = 0; k < n; ++k) {
-    if (k == 0) out.evidence[0].second.map.convertTo(out.intensity, CV_32F, weights[0] * norm);
-    else cv::scaleAdd(out.evidence[k].second.map, weights[k] * norm, out.intensity, out.intensity);
+  const float threshold = static_cast<float>(params.get(kFusionThreshold));
+  if (n == 0) {
+    out.intensity.setTo(0);
+    cv::compare(out.intensity, threshold, out.obstacleMask, cv::CMP_GE);
+    return;
   }
-  if (norm == 1.0 && n > 1) cv::min(out.intensity, 1.0, out.intensity);
-  cv::compare(out.intensity, params.get(kFusionThreshold), out.obstacleMask, cv::CMP_GE);
+  // One pass: the weighted sum (clamped to 1 when not normalised) and the
+  // threshold, sixteen pixels at a time.
+  const cv::Size size = out.evidence[0].second.map.size();
+  out.intensity.create(size);
+  out.obstacleMask.create(size);
+  const bool clampToOne = norm == 1.0 && n > 1;
+  std::vector<float> w(n);
+  std::vector<const float*> src(n);
+  for (size_t k = 0; k < n; ++k) w[k] = static_cast<float>(weights[k] * norm);
+  const cv::v_float32x4 one = cv::v_setall_f32(clampToOne ? 1.0f : std::numeric_limits<float>::infinity());
+  const cv::v_float32x4 thr = cv::v_setall_f32(threshold);
+  auto fused4 = [&](int u) {
+    cv::v_float32x4 acc = cv::v_load(src[0] + u) * cv::v_setall_f32(w[0]);
+    for (size_t k = 1; k < n; ++k) acc = cv::v_muladd(cv::v_load(src[k] + u), cv::v_setall_f32(w[k]), acc);
+    return cv::v_min(acc, one);
+  };
+  for (int v = 0; v < size.height; ++v) {
+    for (size_t k = 0; k < n; ++k) src[k] = out.evidence[k].second.map.ptr<float>(v);
+    float* dst = out.intensity.ptr<float>(v);
+    uchar* mask = out.obstacleMask.ptr<uchar>(v);
+    int u = 0;
+    for (; u + 16 <= size.width; u += 16) {
+      cv::v_float32x4 f[4];
+      for (int j = 0; j < 4; ++j) {
+        f[j] = fused4(u + 4 * j);
+        cv::v_store(dst + u + 4 * j, f[j]);
+      }
+      cv::v_store(mask + u, cv::v_pack_b(cv::v_reinterpret_as_u32(f[0] >= thr), cv::v_reinterpret_as_u32(f[1] >= thr),
+                                         cv::v_reinterpret_as_u32(f[2] >= thr), cv::v_reinterpret_as_u32(f[3] >= thr)));
+    }
+    for (; u < size.width; ++u) {
+      float acc = src[0][u] * w[0];
+      for (size_t k = 1; k < n; ++k) acc += src[k][u] * w[k];
+      if (clampToOne) acc = std::min(acc, 1.0f);
+      dst[u] = acc;
+      mask[u] = acc >= threshold ? 255 : 0;
+    }
+  }
 }
 
 // Column-wise median of the detectors' contact rows (Lorigo et al.): each
