@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <opencv2/imgproc.hpp>
@@ -216,21 +217,27 @@ OccupancyGrid LocalMap::toOccupancyGrid() const {
   const cv::Matx23d toInternal(sn, -c, (pose_.x_m - ox_) / res + (c - sn) * a / res - 0.5,  //
                                -c, -sn, (pose_.y_m - oy_) / res + (sn + c) * a / res - 0.5);
   // Nearest internal cell per view cell, classified in the same pass (no float
-  // view image): the affine steps are added along a row, and rounding adds a
-  // positive offset before truncating (the coordinates stay far above -kOffset).
-  constexpr double kOffset = 1 << 20;
+  // view image). The coordinates step along a row in 16.16 fixed point, offset
+  // so that they stay positive (rounding = adding one half, then truncating).
+  constexpr int kFrac = 16;
+  constexpr std::int64_t kOne = std::int64_t{1} << kFrac, kOffsetCells = std::int64_t{1} << 24;
+  auto fixed = [](double x) { return static_cast<std::int64_t>(std::llround(x * static_cast<double>(kOne))); };
+  const std::int64_t dx = fixed(toInternal(0, 0)), dy = fixed(toInternal(1, 0));
   const int m = logOdds_.rows;
   const float occupied = static_cast<float>(s_.occupied_logodds), freeBelow = static_cast<float>(-s_.free_logodds);
   for (int r = 0; r < n; ++r) {
     unsigned char* out = g.cells().ptr<unsigned char>(r);
-    double x = toInternal(0, 1) * r + toInternal(0, 2) + 0.5 + kOffset;
-    double y = toInternal(1, 1) * r + toInternal(1, 2) + 0.5 + kOffset;
-    for (int col = 0; col < n; ++col, x += toInternal(0, 0), y += toInternal(1, 0)) {
-      const auto xi = static_cast<unsigned>(static_cast<int>(x) - static_cast<int>(kOffset));
-      const auto yi = static_cast<unsigned>(static_cast<int>(y) - static_cast<int>(kOffset));
-      const bool inside = xi < static_cast<unsigned>(m) && yi < static_cast<unsigned>(m);
+    std::int64_t x = fixed(toInternal(0, 1) * r + toInternal(0, 2) + 0.5) + kOffsetCells * kOne;
+    std::int64_t y = fixed(toInternal(1, 1) * r + toInternal(1, 2) + 0.5) + kOffsetCells * kOne;
+    for (int col = 0; col < n; ++col, x += dx, y += dy) {
+      const auto xi = static_cast<std::uint64_t>((x >> kFrac) - kOffsetCells);
+      const auto yi = static_cast<std::uint64_t>((y >> kFrac) - kOffsetCells);
+      const bool inside = xi < static_cast<std::uint64_t>(m) && yi < static_cast<std::uint64_t>(m);
       const float l = inside ? logOdds_(static_cast<int>(yi), static_cast<int>(xi)) : 0.0f;
-      out[col] = l <= freeBelow ? OccupancyGrid::Free : (l >= occupied ? OccupancyGrid::Occupied : OccupancyGrid::Unknown);
+      unsigned char c = OccupancyGrid::Unknown;
+      c = l >= occupied ? static_cast<unsigned char>(OccupancyGrid::Occupied) : c;
+      c = l <= freeBelow ? static_cast<unsigned char>(OccupancyGrid::Free) : c;
+      out[col] = c;
     }
   }
   return g;

@@ -73,7 +73,7 @@ std::vector<float> raisedRowTable(const GroundModel& ground, double height_m) {
       const FloorPoint f = ground.floorAtPixel(u, v);
       const auto px = project({f.x_m, f.y_m, height_m});
       // Points above the camera's height never appear lower than the horizon: -inf means "any run is too short".
-      t[static_cast<size_t>(v) * W + u] = px ? static_cast<float>(px->y()) : -INFINITY;
+      t[static_cast<size_t>(u) * H + v] = px ? static_cast<float>(px->y()) : -INFINITY;
     }
   return t;
 }
@@ -120,7 +120,7 @@ int removeFlatRunsTransposed(cv::Mat1b& t, const GroundModel& ground, const std:
       while (v >= stop && col[v]) --v;
       if (v < stop) break;  // the run reaches the horizon: it continues into what is not floor
       const int top = v + 1;
-      const float need = raisedRow[static_cast<size_t>(bottom) * W + u];
+      const float need = raisedRow[static_cast<size_t>(u) * H + bottom];
       // The run must rise at least to where the raised point appears.
       if (std::isnan(need) || static_cast<float>(top) > need + 0.5f) {
         std::memset(col + top, 0, static_cast<size_t>(bottom - top + 1));

@@ -66,8 +66,9 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
 // Per row, the horizontal pixel width of `width_m` at the floor distance of the
 // row's centre pixel; 0 where the row does not see the floor.
 std::vector<float> minWidthTable(const GroundModel& ground, double width_m);
-// Per pixel (row-major), the image row of the point `height_m` above the
-// pixel's floor point; NaN where the pixel does not see the floor.
+// Per pixel, the image row of the point `height_m` above the pixel's floor
+// point; NaN where the pixel does not see the floor. Column-major (index
+// u * height + v): the flat-run filter reads it down each column.
 std::vector<float> raisedRowTable(const GroundModel& ground, double height_m);
 
 // Parameters of perception: every registered detector's, the fusion weights
