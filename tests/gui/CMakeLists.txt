@@ -11,6 +11,18 @@ function(sightline_gui_test name)
                              SIGHTLINE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 
+# A test that needs a real X display (the main window's VTK/OpenGL pane): under
+# xvfb-run when it exists, else on the offscreen platform.
+function(sightline_xvfb_test test_name target)
+  if(XVFB_RUN)
+    add_test(NAME ${test_name} COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:${target}>)
+  else()
+    add_test(NAME ${test_name} COMMAND ${target})
+    set_tests_properties(${test_name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  endif()
+  set_tests_properties(${test_name} PROPERTIES LABELS gui TIMEOUT 180)
+endfunction()
+
 sightline_gui_test(test_gui_widgets)
 add_test(NAME gui.widgets COMMAND test_gui_widgets)
 set_tests_properties(gui.widgets PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)
@@ -35,44 +47,20 @@ set_tests_properties(gui.mainWindow PROPERTIES LABELS gui TIMEOUT 180)
 
 # Record toggle, replay timeline, errors in the banner (issue 11).
 sightline_gui_test(test_gui_record_replay)
-if(XVFB_RUN)
-  add_test(NAME gui.recordReplay COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_record_replay>)
-else()
-  add_test(NAME gui.recordReplay COMMAND test_gui_record_replay)
-  set_tests_properties(gui.recordReplay PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
-endif()
-set_tests_properties(gui.recordReplay PROPERTIES LABELS gui TIMEOUT 180)
+sightline_xvfb_test(gui.recordReplay test_gui_record_replay)
 
 # Gamepad driving through an SDL virtual controller (issue 11): needs the main window, so Xvfb.
 sightline_gui_test(test_gui_gamepad)
 find_package(SDL2 REQUIRED CONFIG)  # the test plugs in SDL virtual controllers itself
 target_link_libraries(test_gui_gamepad PRIVATE SDL2::SDL2)
-if(XVFB_RUN)
-  add_test(NAME gui.gamepad COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_gamepad>)
-else()
-  add_test(NAME gui.gamepad COMMAND test_gui_gamepad)
-  set_tests_properties(gui.gamepad PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
-endif()
-set_tests_properties(gui.gamepad PROPERTIES LABELS gui TIMEOUT 180)
+sightline_xvfb_test(gui.gamepad test_gui_gamepad)
 
 # Plots over time and the report figure (issue 11); the report grabs the VTK pane, so Xvfb.
 sightline_gui_test(test_gui_report)
-if(XVFB_RUN)
-  add_test(NAME gui.report COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_report>)
-else()
-  add_test(NAME gui.report COMMAND test_gui_report)
-  set_tests_properties(gui.report PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
-endif()
-set_tests_properties(gui.report PROPERTIES LABELS gui TIMEOUT 180)
+sightline_xvfb_test(gui.report test_gui_report)
 
 # Calibration wizard on synthetic chessboard renders (issue 9); reuses the calib unit tests' renderer.
 sightline_gui_test(test_gui_calibration_wizard)
 target_sources(test_gui_calibration_wizard PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit/calib/board_render.cpp)
 target_include_directories(test_gui_calibration_wizard PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit/calib)
-if(XVFB_RUN)
-  add_test(NAME gui.calibrationWizard COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_calibration_wizard>)
-else()
-  add_test(NAME gui.calibrationWizard COMMAND test_gui_calibration_wizard)
-  set_tests_properties(gui.calibrationWizard PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
-endif()
-set_tests_properties(gui.calibrationWizard PROPERTIES LABELS gui TIMEOUT 180)
+sightline_xvfb_test(gui.calibrationWizard test_gui_calibration_wizard)

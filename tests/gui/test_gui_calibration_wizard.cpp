@@ -36,38 +36,13 @@ using sightline::gui::CalibrationWizard;
 
 namespace {
 
-CameraModel truthCamera() {
-  CameraModel c;
-  c.width = 640;
-  c.height = 480;
-  c.fx = 520;
-  c.fy = 518;
-  c.cx = 326;
-  c.cy = 236;
-  c.dist = {-0.22, 0.06, 0.001, -0.0008, 0.0};
-  return c;
-}
-
-// Tilt (ax, ay) degrees about the camera's x and y axes, board centre at (cx, cy, z) m.
-struct Pose {
-  double ax_deg, ay_deg, cx_m, cy_m, z_m;
-};
+CameraModel truthCamera() { return sightline::calib::test::intrinsicsTestCamera(); }
 
 std::vector<cv::Mat> renderViews(const BoardSpec& b) {
-  const std::vector<Pose> poses = {
-      {0, 0, 0, 0, 0.45},          {25, 0, 0, 0, 0.45},         {-25, 0, 0, 0, 0.45},        {0, 25, 0, 0, 0.45},
-      {0, -25, 0, 0, 0.45},        {15, 15, -0.09, -0.06, 0.4}, {-15, 15, 0.09, -0.06, 0.4}, {15, -15, -0.09, 0.06, 0.4},
-      {-15, -15, 0.09, 0.06, 0.4}, {10, -20, 0, 0, 0.3},        {0, 0, 0.12, 0.08, 0.6},     {0, 0, -0.12, -0.08, 0.6},
-  };
   const BoardRenderer r(truthCamera());
   std::vector<cv::Mat> out;
-  const double k = M_PI / 180;
-  for (const Pose& p : poses) {
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(p.ax_deg * k, Eigen::Vector3d::UnitX()) *
-                               Eigen::AngleAxisd(p.ay_deg * k, Eigen::Vector3d::UnitY()))
-                                  .matrix();
-    const Eigen::Vector3d half((b.cols - 1) * b.square_m / 2, (b.rows - 1) * b.square_m / 2, 0);
-    cv::Mat img = r.render(b, R, Eigen::Vector3d(p.cx_m, p.cy_m, p.z_m) - R * half);
+  for (const auto& p : sightline::calib::test::calibrationPoses()) {
+    cv::Mat img = sightline::calib::test::renderPose(r, b, p);
     if (img.channels() == 1) cv::cvtColor(img, img, cv::COLOR_GRAY2BGR);
     out.push_back(img);
   }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -55,6 +57,37 @@ cv::Mat BoardRenderer::renderOnFloor(const BoardSpec& b, const Eigen::Matrix3d& 
   const Eigen::Matrix3d R_rc = cam_.robotFromCamera();
   const Eigen::Vector3d c = cam_.positionInRobot();
   return render(b, R_rc.transpose() * R_rb, R_rc.transpose() * (t_rb - c));
+}
+
+CameraModel intrinsicsTestCamera() {
+  CameraModel c;
+  c.width = 640;
+  c.height = 480;
+  c.fx = 520;
+  c.fy = 518;
+  c.cx = 326;
+  c.cy = 236;
+  c.dist = {-0.22, 0.06, 0.001, -0.0008, 0.0};
+  return c;
+}
+
+const std::vector<BoardPose>& calibrationPoses() {
+  static const std::vector<BoardPose> p = {
+      {0, 0, 0, 0, 0.45},          {25, 0, 0, 0, 0.45},         {-25, 0, 0, 0, 0.45},
+      {0, 25, 0, 0, 0.45},         {0, -25, 0, 0, 0.45},        {15, 15, -0.09, -0.06, 0.4},
+      {-15, 15, 0.09, -0.06, 0.4}, {15, -15, -0.09, 0.06, 0.4}, {-15, -15, 0.09, 0.06, 0.4},
+      {10, -20, 0, 0, 0.3},        {0, 0, 0.12, 0.08, 0.6},     {0, 0, -0.12, -0.08, 0.6},
+  };
+  return p;
+}
+
+cv::Mat renderPose(const BoardRenderer& r, const BoardSpec& b, const BoardPose& p) {
+  const double k = M_PI / 180;
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(p.ax_deg * k, Eigen::Vector3d::UnitX()) *
+                             Eigen::AngleAxisd(p.ay_deg * k, Eigen::Vector3d::UnitY()))
+                                .matrix();
+  const Eigen::Vector3d half((b.cols - 1) * b.square_m / 2, (b.rows - 1) * b.square_m / 2, 0);
+  return r.render(b, R, Eigen::Vector3d(p.cx_m, p.cy_m, p.z_m) - R * half);
 }
 
 }  // namespace sightline::calib::test

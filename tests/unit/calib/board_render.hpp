@@ -26,4 +26,17 @@ class BoardRenderer {
   std::vector<cv::Point2d> rays_;  // normalised camera-frame rays of the super-sampled grid
 };
 
+// The distorted 640x480 camera the intrinsics tests calibrate against.
+CameraModel intrinsicsTestCamera();
+
+// Board pose: tilted by (ax, ay) degrees about the camera's x and y axes, its
+// centre at (cx, cy, z) metres in the camera frame.
+struct BoardPose {
+  double ax_deg, ay_deg, cx_m, cy_m, z_m;
+};
+// Twelve views that cover the image, sizes and tilts (what a calibration needs).
+const std::vector<BoardPose>& calibrationPoses();
+// The board, centred on the pose's centre, as `r`'s camera sees it.
+cv::Mat renderPose(const BoardRenderer& r, const BoardSpec& b, const BoardPose& p);
+
 }  // namespace sightline::calib::test

@@ -15,51 +15,16 @@
 namespace sightline::calib {
 namespace {
 using test::BoardRenderer;
-
-CameraModel truthCamera() {
-  CameraModel c;
-  c.width = 640;
-  c.height = 480;
-  c.fx = 520;
-  c.fy = 518;
-  c.cx = 326;
-  c.cy = 236;
-  c.dist = {-0.22, 0.06, 0.001, -0.0008, 0.0};
-  return c;
-}
-
-// Board pose: tilted by (ax, ay) degrees about the camera's x and y axes, its
-// centre at (cx, cy, z) metres in the camera frame.
-struct Pose {
-  double ax_deg, ay_deg, cx_m, cy_m, z_m;
-};
-
-cv::Mat renderPose(const BoardRenderer& r, const BoardSpec& b, const Pose& p) {
-  const double k = M_PI / 180;
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(p.ax_deg * k, Eigen::Vector3d::UnitX()) *
-                             Eigen::AngleAxisd(p.ay_deg * k, Eigen::Vector3d::UnitY()))
-                                .matrix();
-  const Eigen::Vector3d half((b.cols - 1) * b.square_m / 2, (b.rows - 1) * b.square_m / 2, 0);
-  return r.render(b, R, Eigen::Vector3d(p.cx_m, p.cy_m, p.z_m) - R * half);
-}
-
-const std::vector<Pose>& poses() {
-  static const std::vector<Pose> p = {
-      {0, 0, 0, 0, 0.45},          {25, 0, 0, 0, 0.45},       {-25, 0, 0, 0, 0.45},   {0, 25, 0, 0, 0.45},
-      {0, -25, 0, 0, 0.45},        {15, 15, -0.09, -0.06, 0.4}, {-15, 15, 0.09, -0.06, 0.4},
-      {15, -15, -0.09, 0.06, 0.4}, {-15, -15, 0.09, 0.06, 0.4}, {10, -20, 0, 0, 0.3},
-      {0, 0, 0.12, 0.08, 0.6},     {0, 0, -0.12, -0.08, 0.6},
-  };
-  return p;
-}
+using test::calibrationPoses;
+using test::renderPose;
 
 TEST(Intrinsics, syntheticRenders_recoverTheCamera) {
-  const CameraModel truth = truthCamera();
+  const CameraModel truth = test::intrinsicsTestCamera();
   const BoardSpec board{9, 6, 0.025};
   const BoardRenderer r(truth);
   IntrinsicsCalibrator cal(board);
-  for (size_t i = 0; i < poses().size(); ++i) {
-    const auto& v = cal.addView("view" + std::to_string(i), renderPose(r, board, poses()[i]));
+  for (size_t i = 0; i < calibrationPoses().size(); ++i) {
+    const auto& v = cal.addView("view" + std::to_string(i), renderPose(r, board, calibrationPoses()[i]));
     EXPECT_EQ(v.verdict, ViewVerdict::Kept) << v.name << ": " << toString(v.verdict) << " edge " << v.edgeWidth_px;
   }
   IntrinsicsResult res;
@@ -71,7 +36,7 @@ TEST(Intrinsics, syntheticRenders_recoverTheCamera) {
   EXPECT_NEAR(res.camera.cy, truth.cy, 2.0);
   EXPECT_NEAR(res.camera.dist[0], truth.dist[0], 0.03);
   EXPECT_LT(res.rms_px, 0.2);
-  EXPECT_EQ(res.viewRms_px.size(), poses().size());
+  EXPECT_EQ(res.viewRms_px.size(), calibrationPoses().size());
   const Coverage c = cal.coverage();
   EXPECT_GT(c.skew, 0.3);
   EXPECT_GT(c.x, 0.3);
@@ -79,13 +44,13 @@ TEST(Intrinsics, syntheticRenders_recoverTheCamera) {
 
 TEST(Intrinsics, blurredDuplicateAndEmptyViews_areRefusedWithTheReason) {
   const BoardSpec board{9, 6, 0.025};
-  const BoardRenderer r(truthCamera());
+  const BoardRenderer r(test::intrinsicsTestCamera());
   IntrinsicsCalibrator cal(board);
-  const cv::Mat sharp = renderPose(r, board, poses()[1]);
+  const cv::Mat sharp = renderPose(r, board, calibrationPoses()[1]);
   EXPECT_EQ(cal.addView("sharp", sharp).verdict, ViewVerdict::Kept);
   EXPECT_EQ(cal.addView("again", sharp).verdict, ViewVerdict::Duplicate);
   cv::Mat blurred;
-  cv::GaussianBlur(renderPose(r, board, poses()[3]), blurred, {0, 0}, 3.0);
+  cv::GaussianBlur(renderPose(r, board, calibrationPoses()[3]), blurred, {0, 0}, 3.0);
   const auto& b = cal.addView("blurred", blurred);
   EXPECT_EQ(b.verdict, ViewVerdict::Blurred) << "edge width " << b.edgeWidth_px;
   EXPECT_EQ(cal.addView("grey", cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(128))).verdict, ViewVerdict::NoBoard);
