@@ -79,8 +79,7 @@ std::optional<Eigen::Vector2d> CameraModel::projectCamera(const Eigen::Vector3d&
 }
 
 std::optional<Eigen::Vector2d> CameraModel::projectRobot(const Eigen::Vector3d& pr) const {
-  const Eigen::Vector3d pc = robotFromCamera().transpose() * (pr - positionInRobot());
-  return projectCamera(pc);
+  return RobotProjector(*this)(pr);
 }
 
 Eigen::Vector3d CameraModel::rayInRobot(const Eigen::Vector2d& px) const {
