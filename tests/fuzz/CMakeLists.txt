@@ -37,13 +37,21 @@ function(sightline_fuzz_target t)
 endfunction()
 
 # Decoders (issue 3).
+# The codecs are compiled once, instrumented, and linked into each decoder target
+# (compiling them into every target cost five times the build time in CI).
+add_library(fuzz_codecs OBJECT ${codecs})
+target_include_directories(fuzz_codecs PRIVATE ${CMAKE_SOURCE_DIR}/core/include ${CMAKE_SOURCE_DIR}/core/src)
+target_include_directories(fuzz_codecs SYSTEM PRIVATE ${ASIO_INCLUDE_DIR})
+target_compile_definitions(fuzz_codecs PRIVATE ASIO_STANDALONE)
+target_compile_options(fuzz_codecs PRIVATE ${fuzz_flags})
+target_link_libraries(fuzz_codecs PRIVATE sightline::common nlohmann_json::nlohmann_json)
 foreach(t arcos line rosbridge websocket uri)
   set(extra)
   if(t STREQUAL "uri")
     # link_uri.cpp also builds transports; fuzz only its parser through a small shim.
     set(extra ${codec_dir}/link_uri.cpp ${codec_dir}/asio_transports.cpp ${codec_dir}/serial_transport.cpp)
   endif()
-  sightline_fuzz_target(${t} SOURCES ${codecs} ${extra}
+  sightline_fuzz_target(${t} SOURCES $<TARGET_OBJECTS:fuzz_codecs> ${extra}
                         LIBS sightline::common nlohmann_json::nlohmann_json PkgConfig::SERIALPORT Threads::Threads)
 endforeach()
 
