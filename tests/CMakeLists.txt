@@ -12,6 +12,11 @@ function(sightline_unit_tests module)
     return()
   endif()
   add_executable(test_${module} ${srcs})
+  # perception and sim still hold same-named helpers in several files.
+  if(NOT module MATCHES "^(perception|sim)$")
+    sightline_unity(test_${module})
+  endif()
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_link_libraries(test_${module} PRIVATE sightline::${module} ${ARGN} GTest::gtest GTest::gtest_main
                         sightline_warnings)
   target_compile_definitions(test_${module} PRIVATE

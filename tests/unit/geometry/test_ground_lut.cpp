@@ -11,7 +11,7 @@
 namespace sightline {
 namespace {
 
-CameraModel distortedCamera() {
+CameraModel lutCamera() {
   CameraModel c = CameraModel::withFov(640, 480, 75.0, Mount{0.22, 18, 1.0, -2.0, 0.05, 0.01});
   c.dist = {-0.28, 0.09, 0.001, -0.0007, -0.01};
   return c;
@@ -36,7 +36,7 @@ RangeError compare(const GroundModel& lut, const GroundModel& an, double maxRang
 }
 
 TEST(GroundLut, fromADistortedCamera_rangeWithinTwoPercentOfTheAnalyticModel) {
-  const CameraModel cam = distortedCamera();
+  const CameraModel cam = lutCamera();
   const double maxRange_m = 4.0;
   LutGroundModel lut(cam, std::make_shared<GroundLut>(groundLutFromCamera(cam, 8, maxRange_m)));
   AnalyticGroundModel an(cam);
@@ -60,7 +60,7 @@ TEST(GroundLut, pinholeCamera_isReproducedExactlyByTheRationalInterpolation) {
 }
 
 TEST(GroundLut, floorToPixel_invertsPixelToFloor) {
-  const CameraModel cam = distortedCamera();
+  const CameraModel cam = lutCamera();
   LutGroundModel lut(cam, std::make_shared<GroundLut>(groundLutFromCamera(cam, 8, 4.0)));
   for (const auto& [u, v] : std::vector<std::pair<double, double>>{{320, 400}, {50.5, 470}, {600, 300}, {333, 260}}) {
     const auto f = lut.pixelToFloor(u, v);
@@ -74,7 +74,7 @@ TEST(GroundLut, floorToPixel_invertsPixelToFloor) {
 }
 
 TEST(GroundLut, file_roundTripsAndBadFilesAreNamed) {
-  const CameraModel cam = distortedCamera();
+  const CameraModel cam = lutCamera();
   const GroundLut t = groundLutFromCamera(cam, 16, 3.0);
   std::string err;
   const auto back = parseGroundLut(groundLutToJson(t), err);
@@ -99,7 +99,7 @@ TEST(GroundLut, file_roundTripsAndBadFilesAreNamed) {
 }
 
 TEST(GroundLut, makeGroundModel_lutNeedsATableOfTheCamerasSize) {
-  const CameraModel cam = distortedCamera();
+  const CameraModel cam = lutCamera();
   setGroundLut(nullptr);
   try {
     makeGroundModel(cam, std::string("lut"));

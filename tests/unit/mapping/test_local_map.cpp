@@ -3,18 +3,13 @@
 #include <cmath>
 #include <limits>
 
+#include "contact_rays.hpp"
 #include "sightline/mapping/local_map.hpp"
 
 using namespace sightline;
+using sightline::test::ray;
 
 namespace {
-FloorContact ray(double x0, double y0, double x1, double y1, bool hit) {
-  FloorContact c;
-  c.nearest = {x0, y0};
-  c.point = {x1, y1};
-  c.hit = hit;
-  return c;
-}
 
 // 4 m map of 5 cm cells, no decay: cell centres sit at odd multiples of 2.5 cm,
 // so the points used below never fall on a cell edge.

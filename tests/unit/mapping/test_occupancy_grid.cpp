@@ -2,19 +2,11 @@
 
 #include <limits>
 
+#include "contact_rays.hpp"
 #include "sightline/mapping/occupancy_grid.hpp"
 
 using namespace sightline;
-
-namespace {
-FloorContact ray(double x0, double y0, double x1, double y1, bool hit) {
-  FloorContact c;
-  c.nearest = {x0, y0};
-  c.point = {x1, y1};
-  c.hit = hit;
-  return c;
-}
-}  // namespace
+using sightline::test::ray;
 
 TEST(OccupancyGrid, hitRay_freeUpToContact_occupiedAtIt_unknownBeyondAndBehind) {
   OccupancyGrid g(4.0, 0.05);

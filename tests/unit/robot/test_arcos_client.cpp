@@ -1,31 +1,16 @@
 #include <gtest/gtest.h>
 
+#include "arcos_peer.hpp"
 #include "sightline/robot/arcos_client.hpp"
 
 using namespace sightline;
 using namespace sightline::robot;
 using namespace sightline::robot::arcos;
+using sightline::test::reply;
+using sightline::test::sent;
+using sightline::test::sip;
 
 namespace {
-// Plays the robot: decodes what the client sent.
-std::vector<Packet> sent(ArcosClientSession& s) {
-  std::vector<Packet> out;
-  PacketReceiver r;
-  for (const auto& b : s.takeOutgoing()) r.feed(b.data(), b.size(), out);
-  return out;
-}
-void reply(ArcosClientSession& s, const Packet& p, double t) {
-  const Bytes b = encode(p.type, p.data);
-  s.onBytes(b.data(), b.size(), t);
-}
-void reply(ArcosClientSession& s, std::uint8_t type, double t) { reply(s, Packet{type, {}}, t); }
-Packet sip(std::uint16_t x = 0) {
-  Sip s;
-  s.x = x;
-  s.flags = 1;
-  s.battery_dV = 130;
-  return encodeSip(s);
-}
 void syncUp(ArcosClientSession& s, double t = 0) {
   s.start(t);
   sent(s);

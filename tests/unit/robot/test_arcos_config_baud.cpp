@@ -15,7 +15,9 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include "arcos_peer.hpp"
 #include "sightline/robot/arcos_client.hpp"
+#include "support/wait.hpp"
 #include "sightline/robot/link_factory.hpp"
 #include "sightline/robot/serial_transport.hpp"
 
@@ -23,23 +25,12 @@ using namespace sightline;
 using namespace sightline::robot;
 using namespace sightline::robot::arcos;
 using namespace std::chrono_literals;
+using sightline::test::reply;
+using sightline::test::sent;
+using sightline::test::sip;
+using sightline::test::waitFor;
 
 namespace {
-std::vector<Packet> sent(ArcosClientSession& s) {
-  std::vector<Packet> out;
-  PacketReceiver r;
-  for (const auto& b : s.takeOutgoing()) r.feed(b.data(), b.size(), out);
-  return out;
-}
-void reply(ArcosClientSession& s, const Packet& p, double t) {
-  const Bytes b = encode(p.type, p.data);
-  s.onBytes(b.data(), b.size(), t);
-}
-Packet sip() {
-  Sip s;
-  s.flags = 1;
-  return encodeSip(s);
-}
 std::vector<int> types(const std::vector<Packet>& p) {
   std::vector<int> t;
   for (const auto& k : p) t.push_back(k.type);
@@ -332,15 +323,6 @@ class FakeSerialRobot {
   std::thread thread_;
 };
 
-template <class F>
-bool waitFor(F f, double s) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(s);
-  while (std::chrono::steady_clock::now() < until) {
-    if (f()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return f();
-}
 }  // namespace
 
 TEST(ArcosSerial, hostBaudOverPty_switchesPortAndRobotTo38400) {

@@ -14,6 +14,7 @@
 #include <poll.h>
 #include <nlohmann/json.hpp>
 
+#include "support/wait.hpp"
 #include "sightline/robot/arcos_codec.hpp"
 #include "sightline/robot/link_factory.hpp"
 #include "sightline/robot/websocket_codec.hpp"
@@ -23,18 +24,10 @@ using namespace sightline::robot;
 using namespace std::chrono_literals;
 using asio::ip::tcp;
 using asio::ip::udp;
+using sightline::test::waitFor;
 using nlohmann::json;
 
 namespace {
-template <class F>
-bool waitFor(F f, double s) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(s);
-  while (std::chrono::steady_clock::now() < until) {
-    if (f()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return f();
-}
 
 // nav_msgs/Odometry as rosbridge publishes it, ROS 1 or ROS 2 header form.
 json odometry(bool ros2, int seq, double x, double v) {

@@ -34,7 +34,7 @@ Bytes frameHeader(std::uint64_t len) {
   return h;
 }
 
-std::string odomJson(const std::string& topic) {
+std::string odomMessage(const std::string& topic) {
   return R"({"op":"publish","topic":")" + topic +
          R"(","msg":{"pose":{"pose":{"position":{"x":1.5,"y":-2,"z":0},)"
          R"("orientation":{"x":0,"y":0,"z":0,"w":1}}}}})";
@@ -44,7 +44,7 @@ std::string odomJson(const std::string& topic) {
 std::string odomWithNesting(int levels) {
   std::string extra = std::string(static_cast<std::size_t>(levels), '[') + "1" +
                       std::string(static_cast<std::size_t>(levels), ']');
-  std::string j = odomJson("/odom");
+  std::string j = odomMessage("/odom");
   j.insert(j.size() - 1, R"(,"extra":)" + extra);
   return j;
 }
@@ -192,7 +192,7 @@ TEST(PeerLimits, rosbridgeHundredThousandLevels_areRefusedWithoutBuildingThem) {
 TEST(PeerLimits, rosbridgeMessageOverSizeLimit_isDiscardedAndCounted_thenValidOdometryStillArrives) {
   RosbridgeSession s;
   s.start(0);
-  std::string big = odomJson("/odom");
+  std::string big = odomMessage("/odom");
   big.insert(big.size() - 1, R"(,"pad":")" + std::string(rosbridge::kMaxMessageBytes, ' ') + "\"");
   s.onBytes(bytes(big), big.size(), 0.1);
   EXPECT_FALSE(s.odometry());
@@ -205,12 +205,12 @@ TEST(PeerLimits, rosbridgeMessageOverSizeLimit_isDiscardedAndCounted_thenValidOd
   RobotStatus st;
   s.fillStatus(st);
   EXPECT_NE(st.detail.find("2 messages discarded"), std::string::npos) << st.detail;
-  const std::string ok = odomJson("/odom");
+  const std::string ok = odomMessage("/odom");
   s.onBytes(bytes(ok), ok.size(), 0.2);
   ASSERT_TRUE(s.odometry());
   EXPECT_DOUBLE_EQ(s.odometry()->pose.x_m, 1.5);
   // Another topic is not an error: nothing counted.
-  const std::string other = odomJson("/other");
+  const std::string other = odomMessage("/other");
   s.onBytes(bytes(other), other.size(), 0.3);
   EXPECT_EQ(s.rejectedMessages(), 2u);
 }

@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "support/wait.hpp"
 #include "sightline/session/live_session.hpp"
 #include "sightline/sim/sim_frame_source.hpp"
 #include "sightline/sim/simulation.hpp"
@@ -15,6 +16,7 @@ using namespace sightline;
 using namespace sightline::session;
 
 namespace {
+using sightline::test::waitFor;
 
 SessionOptions steppedOptions(std::uint64_t seed = 1) {
   SessionOptions o;
@@ -27,14 +29,6 @@ SessionOptions steppedOptions(std::uint64_t seed = 1) {
   return o;
 }
 
-bool waitFor(const std::function<bool()>& cond, double timeout_s) {
-  const double t0 = monotonicSeconds();
-  while (!cond()) {
-    if (monotonicSeconds() - t0 > timeout_s) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "support/wait.hpp"
 #include "sightline/common/pose_file.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 #include "sightline/session/live_session.hpp"
@@ -23,6 +24,7 @@ using namespace sightline::session;
 namespace fs = std::filesystem;
 
 namespace {
+using sightline::test::waitFor;
 
 fs::path freshDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("sightline_rec_" + name + "_" + std::to_string(::getpid()));
@@ -55,14 +57,6 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-bool waitFor(const std::function<bool()>& cond, double timeout_s) {
-  const double t0 = monotonicSeconds();
-  while (!cond()) {
-    if (monotonicSeconds() - t0 > timeout_s) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
 
 const ParamSpec& aDoubleParam() {
   for (const auto& s : builtinParamTable().specs())
