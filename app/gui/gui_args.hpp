@@ -13,6 +13,7 @@ struct GuiArgs {
   SessionOptions session;
   QString screenshot, screenshotComparison, screenshotDir, recordDir;
   QString groundLut;  // --ground-lut FILE: Clarke's lookup table (main.cpp loads it)
+  QString statsLog;   // --stats-log FILE: a CSV line every 10 s (stats_log.hpp)
   int screenshotFrames = 40;
   double quitAfter_s = 0;
   DriveMode mode = DriveMode::Manual;

@@ -12,6 +12,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "gui_args.hpp"
+#include "stats_log.hpp"
 #include "sightline/geometry/ground_lut.hpp"
 #include "sightline/geometry/ground_model.hpp"
 #include "sightline/widgets/app_setup.hpp"
@@ -77,6 +78,12 @@ int main(int argc, char** argv) {
   if (!args->screenshot.isEmpty())
     sightline::gui::screenshotAfterFrames(window, args->screenshot, args->screenshotFrames, rc,
                                           args->screenshotComparison);
+  sightline::gui::StatsLog stats;
+  if (!args->statsLog.isEmpty())
+    if (const QString err = stats.open(args->statsLog, *session); !err.isEmpty()) {
+      session->stop();
+      return startupError(err);
+    }
   if (args->quitAfter_s > 0) QTimer::singleShot(static_cast<int>(args->quitAfter_s * 1000), &app, &QApplication::quit);
   const int appRc = app.exec();
   window.recordAction()->stop();  // the recording's last rows and recording.json

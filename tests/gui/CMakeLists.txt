@@ -39,6 +39,10 @@ if(XVFB_RUN)
            COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DEXE=$<TARGET_FILE:sightline>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/screenshot-test.png -P ${CMAKE_CURRENT_SOURCE_DIR}/run_screenshot.cmake)
   set_tests_properties(gui.screenshotCommand PROPERTIES LABELS gui TIMEOUT 180)
+  add_test(NAME gui.statsLog
+           COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DEXE=$<TARGET_FILE:sightline>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stats-log-test.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/run_stats_log.cmake)
+  set_tests_properties(gui.statsLog PROPERTIES LABELS gui TIMEOUT 180)
 else()
   add_test(NAME gui.mainWindow COMMAND test_gui_mainwindow)
   set_tests_properties(gui.mainWindow PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
