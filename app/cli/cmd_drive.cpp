@@ -16,52 +16,9 @@
 namespace sightline::cli {
 namespace {
 
-int run(int argc, char** argv) {
-  CLI::App app{"Drive a robot at a fixed speed for a duration and print its odometry as JSON lines", "drive"};
-  std::string uri, protocolName;
-  double v = 0, w = 0, duration_s = 0, connectTimeout_s = 5.0;
-  int lostMs = 500;
-  robot::ProtocolConfig pc;
-  app.add_option("--link", uri, "serial:/dev/ttyUSB0?baud=38400 | tcp://HOST:PORT | udp://HOST:PORT?bind=N | ws://HOST:PORT")
-      ->required();
-  app.add_option("--protocol", protocolName, "arcos | line | rosbridge")
-      ->required()
-      ->check(CLI::IsMember({"arcos", "line", "rosbridge"}));
-  app.add_option("--v", v, "forward speed, m/s")->check(CLI::Range(-3.0, 3.0));
-  app.add_option("--w", w, "turn rate, rad/s (counter-clockwise +)")->check(CLI::Range(-10.0, 10.0));
-  app.add_option("--duration-s", duration_s, "how long to drive")->required()->check(CLI::Range(0.0, 3600.0));
-  app.add_option("--connect-timeout-s", connectTimeout_s, "give up connecting/syncing after this long")
-      ->check(CLI::Range(0.5, 60.0));
-  app.add_option("--lost-ms", lostMs, "link counts as lost after this long without a packet")
-      ->check(CLI::Range(100, 10000));
-  app.add_flag("--vel2", pc.arcos.useVel2, "ARCOS: send wheel speeds (VEL2) instead of VEL + RVEL");
-  app.add_option("--wheel-radius-m", pc.line.wheelRadius_m, "line: wheel radius")->check(CLI::Range(0.005, 1.0));
-  app.add_option("--track-m", pc.line.trackWidth_m, "line: distance between the wheels")->check(CLI::Range(0.02, 3.0));
-  app.add_option("--ticks-per-rev", pc.line.ticksPerRev, "line: encoder ticks per wheel turn")
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--pid-rate-hz", pc.line.pidRate_hz, "line: the board's PID loop rate")->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--startup-wait-s", pc.line.startupWait_s, "line: wait after opening (board reset)")
-      ->check(CLI::Range(0.0, 10.0));
-  app.add_option("--cmd-topic", pc.rosbridge.cmdTopic, "rosbridge: Twist topic");
-  app.add_option("--odom-topic", pc.rosbridge.odomTopic, "rosbridge: Odometry topic");
-  app.add_flag("--ros2", pc.rosbridge.ros2TypeNames, "rosbridge: ROS 2 type names (geometry_msgs/msg/Twist)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  const auto protocol = robot::parseProtocol(protocolName);
-  robot::LinkOptions opt;
-  opt.connectTimeout_s = connectTimeout_s;
-  opt.lostTimeout_s = lostMs / 1000.0;
-  opt.autoReconnect = false;  // a finite drive reports a loss instead of waiting for the robot
-  std::string err;
-  std::shared_ptr<RobotLink> link = robot::makeRobotLink(uri, *protocol, pc, opt, err);
-  if (!link) return fail("drive", err);
-  if (!link->connect(err)) return fail("drive", err);
-  const auto st0 = link->status();
-  std::fprintf(stderr, "drive: connected to %s on %s\n", st0.robotName.c_str(), st0.link.c_str());
-
+// Drives at (v, w) for the duration through the ControlLoop, then stops and waits for the
+// robot to report standing still; odometry as JSON lines on stdout. 0, or 3 when the link is lost.
+int driveAndStop(const std::shared_ptr<RobotLink>& link, double v, double w, double duration_s) {
   const double t0 = monotonicSeconds();
   double lastPrinted = -1;
   auto printNew = [&] {
@@ -109,6 +66,51 @@ int run(int argc, char** argv) {
   link->disconnect();
   if (still < 2) return fail("drive", "the robot did not report standing still within 3 s of the stop");
   return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Drive a robot at a fixed speed for a duration and print its odometry as JSON lines", "drive"};
+  std::string uri, protocolName;
+  double v = 0, w = 0, duration_s = 0, connectTimeout_s = 5.0;
+  int lostMs = 500;
+  robot::ProtocolConfig pc;
+  app.add_option("--link", uri, "serial:/dev/ttyUSB0?baud=38400 | tcp://HOST:PORT | udp://HOST:PORT?bind=N | ws://HOST:PORT")
+      ->required();
+  app.add_option("--protocol", protocolName, "arcos | line | rosbridge")
+      ->required()
+      ->check(CLI::IsMember({"arcos", "line", "rosbridge"}));
+  app.add_option("--v", v, "forward speed, m/s")->check(CLI::Range(-3.0, 3.0));
+  app.add_option("--w", w, "turn rate, rad/s (counter-clockwise +)")->check(CLI::Range(-10.0, 10.0));
+  app.add_option("--duration-s", duration_s, "how long to drive")->required()->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--connect-timeout-s", connectTimeout_s, "give up connecting/syncing after this long")
+      ->check(CLI::Range(0.5, 60.0));
+  app.add_option("--lost-ms", lostMs, "link counts as lost after this long without a packet")
+      ->check(CLI::Range(100, 10000));
+  app.add_flag("--vel2", pc.arcos.useVel2, "ARCOS: send wheel speeds (VEL2) instead of VEL + RVEL");
+  app.add_option("--wheel-radius-m", pc.line.wheelRadius_m, "line: wheel radius")->check(CLI::Range(0.005, 1.0));
+  app.add_option("--track-m", pc.line.trackWidth_m, "line: distance between the wheels")->check(CLI::Range(0.02, 3.0));
+  app.add_option("--ticks-per-rev", pc.line.ticksPerRev, "line: encoder ticks per wheel turn")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--pid-rate-hz", pc.line.pidRate_hz, "line: the board's PID loop rate")->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--startup-wait-s", pc.line.startupWait_s, "line: wait after opening (board reset)")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--cmd-topic", pc.rosbridge.cmdTopic, "rosbridge: Twist topic");
+  app.add_option("--odom-topic", pc.rosbridge.odomTopic, "rosbridge: Odometry topic");
+  app.add_flag("--ros2", pc.rosbridge.ros2TypeNames, "rosbridge: ROS 2 type names (geometry_msgs/msg/Twist)");
+  if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
+  const auto protocol = robot::parseProtocol(protocolName);
+  robot::LinkOptions opt;
+  opt.connectTimeout_s = connectTimeout_s;
+  opt.lostTimeout_s = lostMs / 1000.0;
+  opt.autoReconnect = false;  // a finite drive reports a loss instead of waiting for the robot
+  std::string err;
+  std::shared_ptr<RobotLink> link = robot::makeRobotLink(uri, *protocol, pc, opt, err);
+  if (!link) return fail("drive", err);
+  if (!link->connect(err)) return fail("drive", err);
+  const auto st0 = link->status();
+  std::fprintf(stderr, "drive: connected to %s on %s\n", st0.robotName.c_str(), st0.link.c_str());
+
+  return driveAndStop(link, v, w, duration_s);
 }
 
 Register reg({"drive", "drive a robot (arcos | line | rosbridge link) at v, w for a duration; odometry as JSON", run});

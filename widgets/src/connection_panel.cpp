@@ -17,6 +17,24 @@ QString ConnectionRequest::uri() const {
   return QStringLiteral("%1://%2:%3").arg(transport, host).arg(port);
 }
 
+// The link status read-outs: state, packet age, battery, flags, the last error.
+QFormLayout* ConnectionPanel::buildStatusForm() {
+  auto* info = new QFormLayout;
+  state_ = new QLabel(this);
+  age_ = new QLabel(this);
+  battery_ = new QLabel(this);
+  flags_ = new QLabel(this);
+  error_ = new QLabel(this);
+  error_->setWordWrap(true);
+  error_->setStyleSheet("color:#e06060;");
+  info->addRow(tr("State"), state_);
+  info->addRow(tr("Last packet"), age_);
+  info->addRow(tr("Battery"), battery_);
+  info->addRow(tr("Flags"), flags_);
+  info->addRow(error_);
+  return info;
+}
+
 ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   setObjectName("connection");
   qRegisterMetaType<sightline::gui::ConnectionRequest>("sightline::gui::ConnectionRequest");
@@ -64,20 +82,7 @@ ConnectionPanel::ConnectionPanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(disconnect_);
   lay->addLayout(buttons);
 
-  auto* info = new QFormLayout;
-  state_ = new QLabel(this);
-  age_ = new QLabel(this);
-  battery_ = new QLabel(this);
-  flags_ = new QLabel(this);
-  error_ = new QLabel(this);
-  error_->setWordWrap(true);
-  error_->setStyleSheet("color:#e06060;");
-  info->addRow(tr("State"), state_);
-  info->addRow(tr("Last packet"), age_);
-  info->addRow(tr("Battery"), battery_);
-  info->addRow(tr("Flags"), flags_);
-  info->addRow(error_);
-  lay->addLayout(info);
+  lay->addLayout(buildStatusForm());
   lay->addStretch(1);
 
   for (QWidget* w : std::initializer_list<QWidget*>{protocol_, transport_, ports_, refresh_, connect_, disconnect_})

@@ -135,6 +135,25 @@ void ForcePane::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), QColor(24, 26, 30));
+  drawTitle(p);
+  // Robot frame -> widget: forward is up, left is left; robot near the bottom centre.
+  const QRectF area(0, kTitle, width(), height() - kTitle);
+  // Leave room behind the robot: a repulsive resultant from obstacles ahead points backwards.
+  const double scale = (area.height() - 10) / (kViewRange_m + 0.6);  // px per metre
+  const QPointF origin(area.center().x(), area.bottom() - 0.55 * scale);
+  auto toW = [&](double x_m, double y_m) { return QPointF(origin.x() - y_m * scale, origin.y() - x_m * scale); };
+  drawRingsAndSpokes(p, toW, origin, scale);
+  if (result_) drawPlannerInternals(p, toW);
+  // Robot footprint.
+  p.setPen(QPen(QColor(220, 220, 230), 1.5));
+  p.setBrush(QColor(60, 64, 74));
+  p.drawEllipse(origin, 0.12 * scale, 0.12 * scale);
+  p.drawLine(origin, toW(0.12, 0));
+  if (result_) drawCommands(p, toW, origin);
+  drawLegend(p);
+}
+
+void ForcePane::drawTitle(QPainter& p) const {
   p.fillRect(QRect(0, 0, width(), kTitle), QColor(44, 48, 56));
   QFont bold = font();
   bold.setBold(true);
@@ -146,14 +165,10 @@ void ForcePane::paintEvent(QPaintEvent*) {
                                 : tr("Planner");
   p.drawText(QRect(8, 0, width() - 16, kTitle), Qt::AlignVCenter | Qt::AlignLeft, title);
   p.setFont(font());
+}
 
-  // Robot frame -> widget: forward is up, left is left; robot near the bottom centre.
-  const QRectF area(0, kTitle, width(), height() - kTitle);
-  // Leave room behind the robot: a repulsive resultant from obstacles ahead points backwards.
-  const double scale = (area.height() - 10) / (kViewRange_m + 0.6);  // px per metre
-  const QPointF origin(area.center().x(), area.bottom() - 0.55 * scale);
-  auto toW = [&](double x_m, double y_m) { return QPointF(origin.x() - y_m * scale, origin.y() - x_m * scale); };
-
+void ForcePane::drawRingsAndSpokes(QPainter& p, const std::function<QPointF(double, double)>& toW,
+                                   const QPointF& origin, double scale) const {
   // Range rings every 0.5 m.
   p.setPen(QPen(QColor(70, 75, 85), 1));
   p.setBrush(Qt::NoBrush);
@@ -168,29 +183,23 @@ void ForcePane::paintEvent(QPaintEvent*) {
 
   // Per-bearing force spokes, log-compressed so that far weak forces stay visible.
   const double maxF = bins_.empty() ? 0 : *std::max_element(bins_.begin(), bins_.end());
-  if (maxF > 0) {
-    const double span = binMax_rad_ - binMin_rad_;
-    for (size_t i = 0; i < bins_.size(); ++i) {
-      if (bins_[i] <= 0) continue;
-      const double t = std::log1p(9 * bins_[i] / maxF) / std::log(10.0);  // 0..1
-      const double b = binMin_rad_ + (i + 0.5) * span / bins_.size();
-      const double len = 0.25 + t * (kViewRange_m - 0.35);
-      QColor col = QColor::fromHsvF(0.08 * (1 - t), 0.85, 0.5 + 0.5 * t);
-      col.setAlpha(150);
-      p.setPen(QPen(col, 2, Qt::SolidLine, Qt::RoundCap));
-      // Spoke from the robot toward the obstacle bearing; length says how hard it pushes back.
-      p.drawLine(toW(0.2 * std::cos(b), 0.2 * std::sin(b)), toW(len * std::cos(b), len * std::sin(b)));
-    }
+  if (maxF <= 0) return;
+  const double span = binMax_rad_ - binMin_rad_;
+  for (size_t i = 0; i < bins_.size(); ++i) {
+    if (bins_[i] <= 0) continue;
+    const double t = std::log1p(9 * bins_[i] / maxF) / std::log(10.0);  // 0..1
+    const double b = binMin_rad_ + (i + 0.5) * span / bins_.size();
+    const double len = 0.25 + t * (kViewRange_m - 0.35);
+    QColor col = QColor::fromHsvF(0.08 * (1 - t), 0.85, 0.5 + 0.5 * t);
+    col.setAlpha(150);
+    p.setPen(QPen(col, 2, Qt::SolidLine, Qt::RoundCap));
+    // Spoke from the robot toward the obstacle bearing; length says how hard it pushes back.
+    p.drawLine(toW(0.2 * std::cos(b), 0.2 * std::sin(b)), toW(len * std::cos(b), len * std::sin(b)));
   }
+}
 
-  if (result_) drawPlannerInternals(p, toW);
-
-  // Robot footprint.
-  p.setPen(QPen(QColor(220, 220, 230), 1.5));
-  p.setBrush(QColor(60, 64, 74));
-  p.drawEllipse(origin, 0.12 * scale, 0.12 * scale);
-  p.drawLine(origin, toW(0.12, 0));
-
+void ForcePane::drawCommands(QPainter& p, const std::function<QPointF(double, double)>& toW,
+                             const QPointF& origin) const {
   auto drawPath = [&](const Twist& c, const QColor& col, Qt::PenStyle st) {
     const auto pts = arcPath(c, 2.0);
     QPainterPath path;
@@ -200,26 +209,25 @@ void ForcePane::paintEvent(QPaintEvent*) {
     p.setBrush(Qt::NoBrush);
     p.drawPath(path);
   };
-  if (result_) {
-    drawPath(result_->plannerCommand, QColor(90, 170, 255), Qt::SolidLine);
-    drawPath(sent_, QColor(255, 255, 255), Qt::DashLine);
-    // Resultant force arrow (repulsive, robot frame), log-scaled length.
-    const double fx = result_->force.fx, fy = result_->force.fy;
-    const double mag = std::hypot(fx, fy);
-    if (mag > 1e-9) {
-      const double len = std::min(1.5, 0.2 + 0.25 * std::log1p(mag));
-      const QPointF tip = toW(len * fx / mag, len * fy / mag);
-      p.setPen(QPen(QColor(255, 80, 200), 3.5, Qt::SolidLine, Qt::RoundCap));
-      p.drawLine(origin, tip);
-      const double a = std::atan2(tip.y() - origin.y(), tip.x() - origin.x());
-      QPolygonF head;
-      head << tip << tip - QPointF(12 * std::cos(a - 0.4), 12 * std::sin(a - 0.4))
-           << tip - QPointF(12 * std::cos(a + 0.4), 12 * std::sin(a + 0.4));
-      p.setBrush(QColor(255, 80, 200));
-      p.drawPolygon(head);
-    }
-  }
+  drawPath(result_->plannerCommand, QColor(90, 170, 255), Qt::SolidLine);
+  drawPath(sent_, QColor(255, 255, 255), Qt::DashLine);
+  // Resultant force arrow (repulsive, robot frame), log-scaled length.
+  const double fx = result_->force.fx, fy = result_->force.fy;
+  const double mag = std::hypot(fx, fy);
+  if (mag <= 1e-9) return;
+  const double len = std::min(1.5, 0.2 + 0.25 * std::log1p(mag));
+  const QPointF tip = toW(len * fx / mag, len * fy / mag);
+  p.setPen(QPen(QColor(255, 80, 200), 3.5, Qt::SolidLine, Qt::RoundCap));
+  p.drawLine(origin, tip);
+  const double a = std::atan2(tip.y() - origin.y(), tip.x() - origin.x());
+  QPolygonF head;
+  head << tip << tip - QPointF(12 * std::cos(a - 0.4), 12 * std::sin(a - 0.4))
+       << tip - QPointF(12 * std::cos(a + 0.4), 12 * std::sin(a + 0.4));
+  p.setBrush(QColor(255, 80, 200));
+  p.drawPolygon(head);
+}
 
+void ForcePane::drawLegend(QPainter& p) const {
   // Legend and figures.
   p.setPen(QColor(215, 218, 225));
   const int lh = fontMetrics().height();

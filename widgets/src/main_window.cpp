@@ -48,14 +48,36 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   setWindowTitle(tr("Sightline — %1").arg(QString::fromStdString(session.sourceDescription())));
   setObjectName("mainWindow");
 
+  buildPanes();
+  buildDocks();
+  status_ = new StatusPanel(statusBar());
+  video_ = new VideoExport(this);
+  teleop_ = new TeleopKeys(this);
+  qApp->installEventFilter(teleop_);
+  buildToolbar();
+  buildRecordReplay();
+
+  buildPaneMenus();
+  connectSignals();
+  statusTimer_ = new QTimer(this);
+  statusTimer_->setInterval(100);
+  connect(statusTimer_, &QTimer::timeout, this, &MainWindow::refreshStatus);
+  statusTimer_->start();
+  setMode(session.control().mode());
+  refreshStatus();
+  resize(1560, 940);
+  camera_->setFocus();
+}
+
+void MainWindow::buildPanes() {
   camera_ = new CameraPane;
   seg_ = new SegmentationPane;
   comparison_ = new ComparisonPane;
   force_ = new ForcePane;
   occupancy_ = new OccupancyView;
-  camera_->setCamera(session.camera());
-  force_->setCamera(session.camera());
-  occupancy_->setRobotRadius(session.robotRadius_m());
+  camera_->setCamera(session_.camera());
+  force_->setCamera(session_.camera());
+  occupancy_->setRobotRadius(session_.robotRadius_m());
 
   auto* top = new QSplitter(Qt::Horizontal);
   top->addWidget(camera_);
@@ -75,8 +97,10 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   rows->addWidget(bottom);
   for (auto* sp : {top, bottom, rows}) sp->setChildrenCollapsible(false);
   setCentralWidget(rows);
+}
 
-  params_ = new ParamPanel(session.paramTable(), session.initialParams());
+void MainWindow::buildDocks() {
+  params_ = new ParamPanel(session_.paramTable(), session_.initialParams());
   auto* pdock = new QDockWidget(tr("Parameters"), this);
   pdock->setObjectName("parametersDock");
   pdock->setWidget(params_);
@@ -99,14 +123,9 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   plotDock->setWidget(plots_);
   tabifyDockWidget(gdock, plotDock);
   pdock->raise();
+}
 
-  status_ = new StatusPanel(statusBar());
-  video_ = new VideoExport(this);
-  teleop_ = new TeleopKeys(this);
-  qApp->installEventFilter(teleop_);
-  buildToolbar();
-  buildRecordReplay();
-
+void MainWindow::buildPaneMenus() {
   // Pane context menus: save one pane as PNG.
   for (QWidget* p : panes()) {
     p->setContextMenuPolicy(Qt::CustomContextMenu);
@@ -124,10 +143,12 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
     menu.addAction(tr("Save occupancy pane as PNG"), this, [this] { savePaneScreenshot(occupancy_); });
     menu.exec(occupancy_->vtkWidget()->mapToGlobal(at));
   });
+}
 
-  connect(&session.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
-  connect(&session.receiver(), &ResultReceiver::resultReady, plots_, &PlotsPane::addResult);
-  plots_->attach(session);
+void MainWindow::connectSignals() {
+  connect(&session_.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
+  connect(&session_.receiver(), &ResultReceiver::resultReady, plots_, &PlotsPane::addResult);
+  plots_->attach(session_);
   connect(video_, &VideoExport::failed, this, [this](const QString& m) {
     videoAction_->setChecked(false);
     status_->showMessage(m, 0);
@@ -167,15 +188,6 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
     }
     refreshStatus();
   });
-
-  statusTimer_ = new QTimer(this);
-  statusTimer_->setInterval(100);
-  connect(statusTimer_, &QTimer::timeout, this, &MainWindow::refreshStatus);
-  statusTimer_->start();
-  setMode(session.control().mode());
-  refreshStatus();
-  resize(1560, 940);
-  camera_->setFocus();
 }
 
 MainWindow::~MainWindow() {
@@ -205,7 +217,7 @@ void MainWindow::buildToolbar() {
     a->setData(static_cast<int>(m));
     a->setToolTip(m == DriveMode::Manual     ? tr("Operator drives (arrows / WASD)")
                   : m == DriveMode::Assisted ? tr("Operator steers, perception brakes before obstacles")
-                                             : tr("The force-field planner drives"));
+                                             : tr("The planner chosen by planner.kind drives"));
     modes_->addAction(a);
     tb->addAction(a);
     connect(a, &QAction::triggered, this, [this, m = m] { setMode(m); });
@@ -226,6 +238,18 @@ void MainWindow::buildToolbar() {
     w->setMinimumWidth(w->fontMetrics().horizontalAdvance("■ Stop recording  0000 s · 00000 frames") + 16);  // no jumps
   }
   tb->addSeparator();
+  addExportActions(tb);
+  auto* calib = new QAction(tr("Calibrate camera…"), this);
+  calib->setObjectName("calibrateCameraAction");
+  calib->setToolTip(tr("Intrinsic calibration from a chessboard shown to the current source"));
+  connect(calib, &QAction::triggered, this, &MainWindow::openCalibrationWizard);
+  tb->addAction(calib);
+  for (QAction* a : tb->actions())
+    if (auto* w = tb->widgetForAction(a)) w->setFocusPolicy(Qt::NoFocus);
+}
+
+// Screenshots, the comparison and report figures, video, the screenshot folder.
+void MainWindow::addExportActions(QToolBar* tb) {
   auto* shot = new QAction(tr("Screenshot (F12)"), this);
   shot->setShortcut(QKeySequence(Qt::Key_F12));
   shot->setToolTip(tr("Save the whole window as PNG into the screenshot folder"));
@@ -266,13 +290,6 @@ void MainWindow::buildToolbar() {
     }
   });
   tb->addAction(folder);
-  auto* calib = new QAction(tr("Calibrate camera…"), this);
-  calib->setObjectName("calibrateCameraAction");
-  calib->setToolTip(tr("Intrinsic calibration from a chessboard shown to the current source"));
-  connect(calib, &QAction::triggered, this, &MainWindow::openCalibrationWizard);
-  tb->addAction(calib);
-  for (QAction* a : tb->actions())
-    if (auto* w = tb->widgetForAction(a)) w->setFocusPolicy(Qt::NoFocus);
 }
 
 void MainWindow::buildRecordReplay() {

@@ -62,6 +62,39 @@ OccupancyView::OccupancyView(QWidget* parent) : QWidget(parent) {
   ringActor->SetPosition(0, 0, 0.01);
   renderer_->AddActor(ringActor);
 
+  addRobotActors();
+
+  contacts_ = vtkSmartPointer<vtkPolyData>::New();
+  auto cMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  cMapper->SetInputData(contacts_);
+  cMapper->SetScalarModeToUsePointData();
+  contactsActor_ = vtkSmartPointer<vtkActor>::New();
+  contactsActor_->SetMapper(cMapper);
+  contactsActor_->GetProperty()->SetPointSize(5);
+  contactsActor_->GetProperty()->SetRenderPointsAsSpheres(true);
+  renderer_->AddActor(contactsActor_);
+
+  // Li et al.'s Hough wall lines on the floor (seed 001 §II.5), magenta like on the camera pane.
+  walls_ = vtkSmartPointer<vtkPolyData>::New();
+  auto wMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  wMapper->SetInputData(walls_);
+  auto wActor = vtkSmartPointer<vtkActor>::New();
+  wActor->SetMapper(wMapper);
+  wActor->GetProperty()->SetColor(1.0, 0.24, 0.86);
+  wActor->GetProperty()->SetLineWidth(3);
+  renderer_->AddActor(wActor);
+
+  vtkCamera* cam = renderer_->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetPosition(0, 1.0, 10);
+  cam->SetFocalPoint(0, 1.0, 0);
+  cam->SetViewUp(0, 1, 0);
+  cam->SetParallelScale(1.6);
+  updateRings(4.0);
+}
+
+// The robot: its footprint disc and a heading tick.
+void OccupancyView::addRobotActors() {
   footprint_ = vtkSmartPointer<vtkRegularPolygonSource>::New();
   footprint_->SetNumberOfSides(40);
   footprint_->SetRadius(0.12);
@@ -92,34 +125,6 @@ OccupancyView::OccupancyView(QWidget* parent) : QWidget(parent) {
   hActor->GetProperty()->SetColor(1, 1, 1);
   hActor->GetProperty()->SetLineWidth(3);
   renderer_->AddActor(hActor);
-
-  contacts_ = vtkSmartPointer<vtkPolyData>::New();
-  auto cMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  cMapper->SetInputData(contacts_);
-  cMapper->SetScalarModeToUsePointData();
-  contactsActor_ = vtkSmartPointer<vtkActor>::New();
-  contactsActor_->SetMapper(cMapper);
-  contactsActor_->GetProperty()->SetPointSize(5);
-  contactsActor_->GetProperty()->SetRenderPointsAsSpheres(true);
-  renderer_->AddActor(contactsActor_);
-
-  // Li et al.'s Hough wall lines on the floor (seed 001 §II.5), magenta like on the camera pane.
-  walls_ = vtkSmartPointer<vtkPolyData>::New();
-  auto wMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  wMapper->SetInputData(walls_);
-  auto wActor = vtkSmartPointer<vtkActor>::New();
-  wActor->SetMapper(wMapper);
-  wActor->GetProperty()->SetColor(1.0, 0.24, 0.86);
-  wActor->GetProperty()->SetLineWidth(3);
-  renderer_->AddActor(wActor);
-
-  vtkCamera* cam = renderer_->GetActiveCamera();
-  cam->ParallelProjectionOn();
-  cam->SetPosition(0, 1.0, 10);
-  cam->SetFocalPoint(0, 1.0, 0);
-  cam->SetViewUp(0, 1, 0);
-  cam->SetParallelScale(1.6);
-  updateRings(4.0);
 }
 
 OccupancyView::~OccupancyView() = default;

@@ -95,62 +95,7 @@ void ParamPanel::build() {
                                  QString::fromStdString(s.help).toHtmlEscaped());
     auto* lab = new QLabel(label, inner);
     lab->setToolTip(tip);
-    Control c;
-    c.spec = &s;
-    const std::string key = s.key;
-    switch (s.type) {
-      case ParamType::Bool: {
-        auto* cb = new QCheckBox(inner);
-        connect(cb, &QCheckBox::toggled, this, [this, key](bool on) { applyFromControl(key, on ? 1.0 : 0.0); });
-        c.main = cb;
-        it->second->addRow(lab, cb);
-        break;
-      }
-      case ParamType::Choice: {
-        auto* combo = new QComboBox(inner);
-        for (const auto& ch : s.choices) combo->addItem(QString::fromStdString(ch));
-        connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this,
-                [this, key](int i) { applyFromControl(key, i); });
-        c.main = combo;
-        it->second->addRow(lab, combo);
-        break;
-      }
-      case ParamType::Int:
-      case ParamType::Double: {
-        auto* row = new QWidget(inner);
-        auto* h = new QHBoxLayout(row);
-        h->setContentsMargins(0, 0, 0, 0);
-        auto* slider = new QSlider(Qt::Horizontal, row);
-        slider->setRange(0, tickCount(s));
-        slider->setMinimumWidth(90);
-        QAbstractSpinBox* spin = nullptr;
-        if (s.type == ParamType::Int) {
-          auto* sb = new QSpinBox(row);
-          sb->setRange(static_cast<int>(s.min), static_cast<int>(s.max));
-          sb->setSingleStep(std::max(1, static_cast<int>(s.step)));
-          connect(sb, qOverload<int>(&QSpinBox::valueChanged), this, [this, key](int v) { applyFromControl(key, v); });
-          spin = sb;
-        } else {
-          auto* sb = new QDoubleSpinBox(row);
-          sb->setDecimals(decimalsFor(s.step));
-          sb->setRange(s.min, s.max);
-          sb->setSingleStep(s.step > 0 ? s.step : 0.01);
-          connect(sb, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
-                  [this, key](double v) { applyFromControl(key, v); });
-          spin = sb;
-        }
-        spin->setKeyboardTracking(false);
-        spin->setMinimumWidth(70);
-        const ParamSpec* sp = &s;
-        connect(slider, &QSlider::valueChanged, this, [this, key, sp](int t) { applyFromControl(key, fromTick(*sp, t)); });
-        h->addWidget(slider, 1);
-        h->addWidget(spin);
-        c.main = slider;
-        c.spin = spin;
-        it->second->addRow(lab, row);
-        break;
-      }
-    }
+    Control c = makeControl(s, inner, lab, it->second);
     c.main->setToolTip(tip);
     c.main->setObjectName(QString::fromStdString("param:" + s.key));
     if (c.spin) c.spin->setToolTip(tip);
@@ -160,6 +105,66 @@ void ParamPanel::build() {
   col->addStretch(1);
   scroll->setWidget(inner);
   outer->addWidget(scroll, 1);
+}
+
+ParamPanel::Control ParamPanel::makeControl(const ParamSpec& s, QWidget* inner, QLabel* lab, QFormLayout* form) {
+  Control c;
+  c.spec = &s;
+  const std::string key = s.key;
+  switch (s.type) {
+    case ParamType::Bool: {
+      auto* cb = new QCheckBox(inner);
+      connect(cb, &QCheckBox::toggled, this, [this, key](bool on) { applyFromControl(key, on ? 1.0 : 0.0); });
+      c.main = cb;
+      form->addRow(lab, cb);
+      break;
+    }
+    case ParamType::Choice: {
+      auto* combo = new QComboBox(inner);
+      for (const auto& ch : s.choices) combo->addItem(QString::fromStdString(ch));
+      connect(combo, qOverload<int>(&QComboBox::currentIndexChanged), this,
+              [this, key](int i) { applyFromControl(key, i); });
+      c.main = combo;
+      form->addRow(lab, combo);
+      break;
+    }
+    case ParamType::Int:
+    case ParamType::Double: {
+      auto* row = new QWidget(inner);
+      auto* h = new QHBoxLayout(row);
+      h->setContentsMargins(0, 0, 0, 0);
+      auto* slider = new QSlider(Qt::Horizontal, row);
+      slider->setRange(0, tickCount(s));
+      slider->setMinimumWidth(90);
+      QAbstractSpinBox* spin = nullptr;
+      if (s.type == ParamType::Int) {
+        auto* sb = new QSpinBox(row);
+        sb->setRange(static_cast<int>(s.min), static_cast<int>(s.max));
+        sb->setSingleStep(std::max(1, static_cast<int>(s.step)));
+        connect(sb, qOverload<int>(&QSpinBox::valueChanged), this, [this, key](int v) { applyFromControl(key, v); });
+        spin = sb;
+      } else {
+        auto* sb = new QDoubleSpinBox(row);
+        sb->setDecimals(decimalsFor(s.step));
+        sb->setRange(s.min, s.max);
+        sb->setSingleStep(s.step > 0 ? s.step : 0.01);
+        connect(sb, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+                [this, key](double v) { applyFromControl(key, v); });
+        spin = sb;
+      }
+      spin->setKeyboardTracking(false);
+      spin->setMinimumWidth(70);
+      const ParamSpec* sp = &s;
+      connect(slider, &QSlider::valueChanged, this, [this, key, sp](int t) { applyFromControl(key, fromTick(*sp, t)); });
+      h->addWidget(slider, 1);
+      h->addWidget(spin);
+      c.main = slider;
+      c.spin = spin;
+      form->addRow(lab, row);
+      break;
+    }
+  }
+  return c;
 }
 
 QWidget* ParamPanel::controlFor(const std::string& key) const {

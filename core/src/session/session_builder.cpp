@@ -78,72 +78,26 @@ std::shared_ptr<sim::Simulation> makeSimulation(const SessionOptions& opt, std::
   return std::make_shared<sim::Simulation>(*sc, opt.seed);
 }
 
+// The options a session cannot start with; empty when they are usable.
+std::string optionsError(const SessionOptions& opt) {
+  if (opt.simLink != "arcos" && opt.simLink != "direct")
+    return "simulator link must be arcos or direct, not '" + opt.simLink + "'";
+  if (!(opt.fps >= 1.0 && opt.fps <= 1000.0)) return "frame rate must be between 1 and 1000 frames per second";
+  if (!(opt.controlRate_hz >= 1.0 && opt.controlRate_hz <= 1000.0)) return "control rate must be between 1 and 1000 Hz";
+  if (opt.stepped && !opt.source.empty())
+    return "stepped (simulated-time) mode needs the simulator, not the source '" + opt.source + "'";
+  return {};
+}
+
 }  // namespace
 
 std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std::string& error) {
+  if (error = optionsError(opt); !error.empty()) return nullptr;
   auto impl = std::make_unique<Impl>(opt);
   Impl& s = *impl;
-  if (opt.simLink != "arcos" && opt.simLink != "direct") {
-    error = "simulator link must be arcos or direct, not '" + opt.simLink + "'";
-    return nullptr;
-  }
-  if (!(opt.fps >= 1.0 && opt.fps <= 1000.0)) {
-    error = "frame rate must be between 1 and 1000 frames per second";
-    return nullptr;
-  }
-  if (!(opt.controlRate_hz >= 1.0 && opt.controlRate_hz <= 1000.0)) {
-    error = "control rate must be between 1 and 1000 Hz";
-    return nullptr;
-  }
-  const bool simulate = opt.source.empty();
-  if (opt.stepped && !simulate) {
-    error = "stepped (simulated-time) mode needs the simulator, not the source '" + opt.source + "'";
-    return nullptr;
-  }
-  std::unique_ptr<FrameSource> source;
-  if (simulate) {
-    s.sim = makeSimulation(opt, error);
-    if (!s.sim) return nullptr;
-    // With the ARCOS server in real time, the server steps the physics; in-process,
-    // the frame source does; in stepped mode, the session itself.
-    if (!opt.stepped) source = sim::openSimulatorSource(s.sim, opt.fps, opt.simLink == "direct");
-  } else {
-    // "sim:NAME" is a self-stepping simulator with no robot link (a moving picture).
-    if (opt.source.rfind("sim:", 0) == 0) {
-      source = sim::openSimulatorSpec(opt.source, error);
-    } else if (std::error_code ec; std::filesystem::is_directory(opt.source, ec)) {
-      // A recording, or a plain image folder: both play with the timeline, never dropping a frame.
-      auto replay = isRecordingFolder(opt.source) ? ReplaySource::open(opt.source, error)
-                                                  : ReplaySource::openImageFolder(opt.source, error);
-      if (replay) {
-        s.replay = replay.get();  // owned by the capture thread, which lives as long as the session
-        if (!replay->recording().warning.empty()) s.warnings.push_back(replay->recording().warning);
-        source = std::move(replay);
-      }
-    } else {
-      source = openFrameSource(opt.source, error);
-    }
-    if (!source) {
-      error = named("source", opt.source, error);
-      return nullptr;
-    }
-  }
-  if (!opt.cameraFile.empty()) {
-    const CameraFileResult cf = readCameraFile(opt.cameraFile);
-    if (!cf.camera) {
-      error = named("camera file", opt.cameraFile, cf.error);
-      return nullptr;
-    }
-    s.camera = *cf.camera;
-  } else if (s.sim) {
-    s.camera = s.sim->camera();
-  } else if (auto cam = source->camera()) {
-    s.camera = *cam;
-  } else {
-    s.warnings.push_back("no camera file given (--camera): a default camera model (" + std::to_string(s.camera.width) +
-                         "x" + std::to_string(s.camera.height) +
-                         ", default mount) is used, so ranges are only rough; pass the camera's calibration file");
-  }
+  std::unique_ptr<FrameSource> source = s.openSource(error);
+  if (!source && !s.sim) return nullptr;
+  if (!s.resolveCamera(source.get(), error)) return nullptr;
   if (!loadParams(opt, s.initialParams, error)) return nullptr;
   s.params = s.initialParams;
   std::optional<ColourFloorModel> floor;
@@ -189,6 +143,61 @@ std::unique_ptr<LiveSession> LiveSession::create(const SessionOptions& opt, std:
     }
   }
   return session;
+}
+
+// The frame source: the simulator (made here), a recording or image folder, a camera or a video.
+std::unique_ptr<FrameSource> LiveSession::Impl::openSource(std::string& error) {
+  std::unique_ptr<FrameSource> source;
+  const bool simulate = opt.source.empty();
+  if (simulate) {
+    sim = makeSimulation(opt, error);
+    if (!sim) return nullptr;
+    // With the ARCOS server in real time, the server steps the physics; in-process,
+    // the frame source does; in stepped mode, the session itself.
+    if (!opt.stepped) source = sim::openSimulatorSource(sim, opt.fps, opt.simLink == "direct");
+  } else {
+    // "sim:NAME" is a self-stepping simulator with no robot link (a moving picture).
+    if (opt.source.rfind("sim:", 0) == 0) {
+      source = sim::openSimulatorSpec(opt.source, error);
+    } else if (std::error_code ec; std::filesystem::is_directory(opt.source, ec)) {
+      // A recording, or a plain image folder: both play with the timeline, never dropping a frame.
+      auto rs = isRecordingFolder(opt.source) ? ReplaySource::open(opt.source, error)
+                                              : ReplaySource::openImageFolder(opt.source, error);
+      if (rs) {
+        replay = rs.get();  // owned by the capture thread, which lives as long as the session
+        if (!rs->recording().warning.empty()) warnings.push_back(rs->recording().warning);
+        source = std::move(rs);
+      }
+    } else {
+      source = openFrameSource(opt.source, error);
+    }
+    if (!source) {
+      error = named("source", opt.source, error);
+      return nullptr;
+    }
+  }
+  return source;
+}
+
+// The camera model: the camera file, else the simulator's or the source's, else a default with a warning.
+bool LiveSession::Impl::resolveCamera(const FrameSource* source, std::string& error) {
+  if (!opt.cameraFile.empty()) {
+    const CameraFileResult cf = readCameraFile(opt.cameraFile);
+    if (!cf.camera) {
+      error = named("camera file", opt.cameraFile, cf.error);
+      return false;
+    }
+    camera = *cf.camera;
+  } else if (sim) {
+    camera = sim->camera();
+  } else if (auto cam = source->camera()) {
+    camera = *cam;
+  } else {
+    warnings.push_back("no camera file given (--camera): a default camera model (" + std::to_string(camera.width) + "x" +
+                       std::to_string(camera.height) +
+                       ", default mount) is used, so ranges are only rough; pass the camera's calibration file");
+  }
+  return true;
 }
 
 std::shared_ptr<RobotLink> LiveSession::Impl::makeSimulatorLink(std::string& error) {

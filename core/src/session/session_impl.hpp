@@ -98,6 +98,8 @@ struct LiveSession::Impl {
   std::uint64_t steppedProcessed = 0;
 
   std::shared_ptr<RobotLink> makeSimulatorLink(std::string& error);
+  std::unique_ptr<FrameSource> openSource(std::string& error);
+  bool resolveCamera(const FrameSource* source, std::string& error);
   void onResult(const FrameResultPtr& r);
   void event(SessionEventKind k, const std::string& msg) {
     if (auto rec = activeRecorder()) rec->addEvent(monotonicSeconds(), toString(k), msg);

@@ -17,6 +17,7 @@ class QSpinBox;
 class QLineEdit;
 class QPushButton;
 class QLabel;
+class QFormLayout;
 
 namespace sightline::gui {
 
@@ -56,6 +57,7 @@ class ConnectionPanel : public QWidget {
   void disconnectRequested();
 
  private:
+  QFormLayout* buildStatusForm();
   void updateEnabled();
   QComboBox *protocol_, *transport_, *ports_;
   QSpinBox *baud_, *tcpPort_;

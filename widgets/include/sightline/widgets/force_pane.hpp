@@ -37,6 +37,11 @@ class ForcePane : public QWidget {
  private:
   void accumulate(const FrameResult& r);
   void drawPlannerInternals(QPainter& p, const std::function<QPointF(double, double)>& toW) const;
+  void drawTitle(QPainter& p) const;
+  void drawRingsAndSpokes(QPainter& p, const std::function<QPointF(double, double)>& toW, const QPointF& origin,
+                          double scale) const;
+  void drawCommands(QPainter& p, const std::function<QPointF(double, double)>& toW, const QPointF& origin) const;
+  void drawLegend(QPainter& p) const;
   std::unique_ptr<AnalyticGroundModel> ground_;
   FrameResultPtr result_;
   std::vector<double> bins_;

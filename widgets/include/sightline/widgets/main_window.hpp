@@ -11,6 +11,7 @@ class QAction;
 class QActionGroup;
 class QTabWidget;
 class QTimer;
+class QToolBar;
 
 namespace sightline::gui {
 
@@ -87,7 +88,12 @@ class MainWindow : public QMainWindow {
   void screenshotSaved(const QString& path);
 
  private:
+  void buildPanes();
+  void buildDocks();
+  void buildPaneMenus();
+  void connectSignals();
   void buildToolbar();
+  void addExportActions(QToolBar* tb);
   void buildRecordReplay();  // notices banner, replay timeline, record messages
   void refreshStatus();
   QString paneName(QWidget* pane) const;

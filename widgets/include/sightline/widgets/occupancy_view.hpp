@@ -35,6 +35,7 @@ class OccupancyView : public QWidget {
   QSize minimumSizeHint() const override { return {200, 150}; }
 
  private:
+  void addRobotActors();
   void updateGrid(const OccupancyGrid& g);
   void updateContacts(const FrameResult& r);
   void updateWalls(const FrameResult& r);

@@ -11,6 +11,9 @@
 #include "sightline/common/params.hpp"
 #include "sightline/widgets/metatypes.hpp"
 
+class QFormLayout;
+class QLabel;
+
 namespace sightline::gui {
 
 class ParamPanel : public QWidget {
@@ -41,6 +44,8 @@ class ParamPanel : public QWidget {
     QWidget* spin = nullptr;  // spin box for numbers
   };
   void build();
+  // One parameter's editor (check box, combo, or slider + spin box), added to the form.
+  Control makeControl(const ParamSpec& s, QWidget* inner, QLabel* lab, QFormLayout* form);
   void applyFromControl(const std::string& key, double value);
   void showValue(const Control& c, double value);
   void askLoad();
