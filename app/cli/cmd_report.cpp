@@ -23,6 +23,7 @@ int run(int argc, char** argv) {
   app.add_option("--real-data", realData,
                  "folder of the real RGB-D frames (with rgbd-frames/); default ../shared/data/real, skipped if absent");
   app.add_option("--scenario", opt.scenarios, "only these scenarios (repeatable; default: every built-in one)");
+  app.add_option("--config", opt.configs, "only these detector configurations (repeatable; default: all)");
   app.add_option("--ranging-frames", opt.rangingFrames, "frames averaged per ranging position")
       ->check(CLI::Range(1, 50));
   app.add_flag("--no-ranging", noRanging, "skip Clarke's ranging experiment");

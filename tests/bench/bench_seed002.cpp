@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "sightline/pipeline/pipeline.hpp"
 #include "sightline/perception/two_frame/region_disparity_detector.hpp"
 #include "sightline/perception/two_frame/region_segmentation.hpp"
 #include "sightline/perception/two_frame/warp_subtract_detector.hpp"
@@ -195,5 +196,63 @@ SEED002_ACCURACY(Accuracy_WarpSubtract, shadows);
 SEED002_ACCURACY(Accuracy_WarpSubtract, camouflage);
 SEED002_ACCURACY(Accuracy_WarpSubtract, carpet);
 SEED002_ACCURACY(Accuracy_WarpSubtract, corridor);
+
+}  // namespace
+
+// ---- The product path (issue 8 budgets): Pipeline::process on 640x480 frames
+// of a forward drive with the simulator's noisy odometry, exactly as `process`
+// and the GUI worker call it, one core. Configurations:
+//   0 the defaults (appearance fusion)     1 the defaults + geometry.verify
+//   2 warp_subtract alone                  3 region_disparity alone (the 002 chain)
+//   4 ipt alone (the 004 chain)
+// Counter "geometry_ms": the verification stage alone; "paired": frames on
+// which the two-frame stage had a pair.
+namespace {
+
+ParamValues productConfig(int which) {
+  ParamValues p(&builtinParamTable());
+  if (which == 1) p.set("geometry.verify", 1);
+  if (which >= 2) {
+    for (const char* d : {"colour", "edge", "temporal", "histogram", "li", "warp_subtract", "region_disparity", "ipt"})
+      p.set(std::string(d) + ".enabled", 0);
+    const char* only = which == 2 ? "warp_subtract" : which == 3 ? "region_disparity" : "ipt";
+    p.set(std::string(only) + ".enabled", 1);
+    p.set(std::string("fusion.w_") + only, 1.0);
+  }
+  return p;
+}
+
+void Speed_ProductPath_640x480(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const Sequence& s = sequence("shadows", 60, 0.3);
+  const ParamValues params = productConfig(static_cast<int>(state.range(0)));
+  Pipeline pipeline(s.cam);
+  // One untimed pass builds the per-camera tables (undistortion maps, ground model).
+  for (const Frame& f : s.frames) pipeline.process(f, params);
+  pipeline.reset();
+  size_t i = 0;
+  double geoMs = 0, paired = 0, n = 0;
+  for (auto _ : state) {
+    if (i == s.frames.size()) {  // start the drive again (the buffers see a new sequence)
+      state.PauseTiming();
+      pipeline.reset();
+      i = 0;
+      state.ResumeTiming();
+    }
+    FrameResultPtr r = pipeline.process(s.frames[i++], params);
+    benchmark::DoNotOptimize(r.get());
+    geoMs += r->timing("geometry");
+    const auto it = r->seg.geometry.find("ran");
+    paired += it != r->seg.geometry.end() && it->second > 0;
+    for (const auto& [name, ev] : r->seg.evidence) {
+      const auto ps = ev.diagnostics.find("pair_status");
+      if (ps != ev.diagnostics.end()) paired += ps->second == 0;
+    }
+    ++n;
+  }
+  state.counters["geometry_ms"] = n > 0 ? geoMs / n : 0;
+  state.counters["paired"] = n > 0 ? paired / n : 0;
+}
+BENCHMARK(Speed_ProductPath_640x480)->ArgNames({"config"})->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 }  // namespace

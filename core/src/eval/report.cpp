@@ -3,6 +3,7 @@
 // (report_markdown.cpp, prose from resources/report/evaluation.md.tpl).
 #include "sightline/eval/report.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -319,6 +320,16 @@ ReportResult generateReport(const ReportOptions& opt) {
   run.eopt.maskMaxRange_m = 3.0;
   run.eopt.contactMaxRange_m = 2.0;
   data.configs = reportConfigurations(builtinParamTable());
+  if (!opt.configs.empty()) {
+    std::vector<DetectorConfig> keep;
+    for (const auto& c : data.configs)
+      if (std::find(opt.configs.begin(), opt.configs.end(), c.name) != opt.configs.end()) keep.push_back(c);
+    if (keep.empty()) {
+      res.error = "none of the requested configurations exists";
+      return res;
+    }
+    data.configs = std::move(keep);
+  }
   data.scenarios = opt.scenarios;
   if (data.scenarios.empty())
     for (const auto& n : sim::perceptionScenarioNames())

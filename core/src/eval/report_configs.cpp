@@ -82,6 +82,17 @@ std::vector<DetectorConfig> reportConfigurations(const ParamTable& table) {
                       paramDiff(med.params, def);
     out.push_back(med);
   }
+  if (table.find("geometry.verify")) {
+    const bool on = def.getBool("geometry.verify");
+    DetectorConfig geo;
+    geo.name = on ? kFusedAppearanceConfig : kFusedGeometryConfig;
+    geo.params = def;
+    geo.params.set("geometry.verify", on ? 0 : 1);
+    geo.description = std::string(on ? "the default detectors without" : "the default detectors with") +
+                      " the geometric verification over two frames (floor homography from odometry, refined; "
+                      "needs a moving robot): " + paramDiff(geo.params, def);
+    out.push_back(geo);
+  }
   return out;
 }
 

@@ -2,6 +2,7 @@
 // fusion weight, and the fusion and floor-contact settings.
 #include "sightline/perception/detector_registry.hpp"
 #include "sightline/perception/segmenter.hpp"
+#include "sightline/perception/two_frame/floor_verifier.hpp"
 
 namespace sightline {
 
@@ -37,6 +38,7 @@ std::vector<ParamSpec> perceptionParams() {
                "width at that row's floor distance (a grout line running toward the horizon) is called floor. "
                "0 = off.",
                g, {}});
+  for (auto& p : two_frame::FloorVerifier::params()) s.push_back(p);
   const std::string gc = "Floor contacts";
   s.push_back({"contacts.max_range_m", "Maximum range", "m", ParamType::Double, 3.0, 0.1, 20.0, 0.1,
                "Contacts farther than this are reported as free rays ending at this range.", gc, {}});

@@ -13,6 +13,7 @@
 
 #include "sightline/perception/detector_registry.hpp"
 #include "sightline/perception/detectors.hpp"
+#include "sightline/perception/two_frame/floor_verifier.hpp"
 
 namespace sightline {
 namespace {
@@ -25,6 +26,7 @@ const ChoiceParam kFusionMode{"fusion.mode"};
 const BoolParam kFusionNormalise{"fusion.normalise"};
 const IntParam kFusionOpenPx{"fusion.open_px"};
 const DoubleParam kFusionThreshold{"fusion.threshold"};
+const BoolParam kGeometryVerify{"geometry.verify"};
 
 
 using Clock = std::chrono::steady_clock;
@@ -72,6 +74,7 @@ struct ObstacleSegmenter::Impl {
   std::vector<float> raisedRow, minWidthPx;
   double raisedHeight = -1, minWidth = -1;
   std::vector<double> weights;
+  two_frame::FloorVerifier verifier;  // geometric verification of the fused mask
 
   // (Re)builds the detectors when the registry changed; a detector that stays
   // keeps its state.
@@ -104,6 +107,7 @@ struct ObstacleSegmenter::Impl {
     if (first) return;
     // A new camera or ground model invalidates what was learned about the image.
     for (auto& s : slots) s.det->reset();
+    verifier.reset();
     havePrevious = false;
   }
 
@@ -112,6 +116,7 @@ struct ObstacleSegmenter::Impl {
   void fuseWeighted(SegmentationResult& out, size_t n, const ParamValues& params);
   void fuseColumnMedian(SegmentationResult& out, size_t n, const GroundModel& ground, const ParamValues& params);
   void cleanMask(cv::Mat1b& mask, const GroundModel& ground, const ParamValues& params);
+  void verify(const DetectorInput& in, SegmentationResult& out);
   void keepAsPrevious(const Frame& cur);
 };
 
@@ -127,6 +132,7 @@ std::vector<std::string> ObstacleSegmenter::detectorNames() const {
 
 void ObstacleSegmenter::reset() {
   for (auto& s : impl_->slots) s.det->reset();
+  impl_->verifier.reset();
   impl_->havePrevious = false;
 }
 
@@ -300,6 +306,22 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
   cv::bitwise_or(maskT, notFloorT, maskT);
 }
 
+// Geometric verification of the fused mask over two frames (floor_verifier.hpp):
+// a no-op without odometry or a usable pair.
+void ObstacleSegmenter::Impl::verify(const DetectorInput& in, SegmentationResult& out) {
+  const auto t0 = Clock::now();
+  const two_frame::VerifyStats st = verifier.apply(in, out.obstacleMask);
+  out.geometry["ran"] = st.ran ? 1 : 0;
+  out.geometry["pair_status"] = static_cast<double>(st.status);
+  out.geometry["refined"] = st.pair.refined ? 1 : 0;
+  out.geometry["consistent_px"] = st.consistentPx;
+  out.geometry["violating_px"] = st.violatingPx;
+  out.geometry["raised_points"] = st.raisedPoints;
+  out.geometry["promoted_px"] = st.promotedPx;
+  out.geometry["demoted_px"] = st.demotedPx;
+  out.timings_ms.emplace_back("geometry", msSince(t0));
+}
+
 // Keep this frame for the time derivative (swap: no copy, no allocation).
 void ObstacleSegmenter::Impl::keepAsPrevious(const Frame& cur) {
   std::swap(previousGray, gray);
@@ -336,8 +358,13 @@ void ObstacleSegmenter::process(const Frame& frame, const GroundModel& ground, c
   out.intensity.create(m.gray.size());
   if (params.index(kFusionMode) == 0) m.fuseWeighted(out, n, params);
   else m.fuseColumnMedian(out, n, ground, params);
+  double fusion_ms = msSince(t0);
+  out.geometry.clear();
+  if (params.get(kGeometryVerify)) m.verify(in, out);  // its own "geometry" timing
+  t0 = Clock::now();
   m.cleanMask(out.obstacleMask, ground, params);
-  out.timings_ms.emplace_back("fusion", msSince(t0));
+  fusion_ms += msSince(t0);
+  out.timings_ms.emplace_back("fusion", fusion_ms);
 
   t0 = Clock::now();
   extractContacts(out.obstacleMask, ground, params.get(kContactsMaxRangeM), params.get(kContactsMinRunPx),

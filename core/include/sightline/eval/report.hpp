@@ -27,6 +27,11 @@ struct DetectorConfig {
 // Names of the fused configurations and of the ranging experiment's geometric limit.
 inline constexpr const char* kFusedDefaultConfig = "fused (default)";
 inline constexpr const char* kFusedMedianConfig = "fused (column median)";
+// The default fusion with the geometric verification switched the other way
+// from the defaults ("geometry.verify"): with it when the default is without,
+// and the other way round — so the report always shows the pair.
+inline constexpr const char* kFusedGeometryConfig = "fused + geometry";
+inline constexpr const char* kFusedAppearanceConfig = "fused, appearance only";
 inline constexpr const char* kGroundTruthRangingMethod = "ground-truth mask";
 
 // The configurations the report evaluates — the one place that lists them:
@@ -69,6 +74,7 @@ struct ReportOptions {
   std::string outDir;                   // writes outDir/evaluation.md and outDir/eval/*.png
   int frames = 20;                      // rendered frames per scenario
   std::vector<std::string> scenarios;   // empty = every built-in scenario except "ranging"
+  std::vector<std::string> configs;     // only these configurations (names as reportConfigurations); empty = all
   std::string realDataDir;              // folder with PROVENANCE.md and rgbd-frames/; empty = skip
   bool ranging = true;
   std::vector<double> rangingDistances_m;  // empty = Clarke's 0.50 .. 0.10 m

@@ -1,6 +1,7 @@
 #pragma once
 // Runs the enabled detectors, fuses them (Clarke ch. 8: I = sum w_k E_k,
 // threshold) and extracts per-column floor contacts.
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -21,6 +22,9 @@ struct SegmentationResult {
   std::vector<std::pair<std::string, double>> timings_ms;  // stage name -> ms
   std::vector<ObstacleBox> boxes;  // every enabled detector's box overlays, with floor points
   std::vector<WallLine> lines;     // every enabled detector's line overlays (e.g. Li's Hough wall lines)
+  // Geometric verification ("geometry.verify"): "ran" 0/1, "pair_status",
+  // "promoted_px", "demoted_px", ...; empty when it is off.
+  std::map<std::string, double> geometry;
 };
 
 class ObstacleSegmenter {

@@ -123,12 +123,16 @@ PairResult TwoFramePair::prepare(const DetectorInput& in, const PairParams& pp, 
   const cv::Matx33d s = scaleMatrix(maps_.scale());
   r.odometryH = s * groundHomography(cam, ref.pose, curPose_) * s.inv();
   r.H = r.odometryH;
+  r.refPose = ref.pose;
+  r.curPose = curPose_;
   r.epipole = s * epipoleInCurrent(cam, ref.pose, curPose_);
   if (rp.mode == Refinement::Planar) {
     cv::Matx33d h;
     double corr = 0;
-    if (refine(cam, r, ref, rp, h, corr)) {
+    Pose2D refined = ref.pose;
+    if (refine(cam, r, ref, rp, h, corr, refined)) {
       r.H = h;
+      r.refPose = refined;
       r.refined = true;
     }
     r.refineCorrection_px = corr;
@@ -145,7 +149,7 @@ double TwoFramePair::alignmentCost(const cv::Matx33d& h, cv::Mat1f& residual) {
 }
 
 bool TwoFramePair::refine(const CameraModel& cam, const PairResult& r, const BufferedFrame& ref,
-                          const RefineParams& rp, cv::Matx33d& h, double& corr) {
+                          const RefineParams& rp, cv::Matx33d& h, double& corr, Pose2D& pose) {
   // Gauss-Newton on the reference pose (x, y, theta) at about 160 px width,
   // blurred to widen the basin; numeric Jacobian of the photometric residual.
   const double f = std::min(1.0, 160.0 / curGray_.cols);
@@ -200,6 +204,7 @@ bool TwoFramePair::refine(const CameraModel& cam, const PairResult& r, const Buf
   if (!(cost < cost0)) return false;
   const cv::Matx33d s = scaleMatrix(maps_.scale());
   const Pose2D p{ref.pose.x_m + d[0], ref.pose.y_m + d[1], ref.pose.theta_rad + d[2]};
+  pose = p;
   h = s * groundHomography(cam, p, curPose_) * s.inv();
   // Largest change of floor points over a grid inside the aligned region, in
   // full-resolution pixels.

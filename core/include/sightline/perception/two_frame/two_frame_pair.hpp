@@ -43,6 +43,7 @@ struct PairResult {
   cv::Matx33d H = cv::Matx33d::eye();  // reference -> current, undistorted working pixels (refined if accepted)
   cv::Matx33d odometryH = cv::Matx33d::eye();
   cv::Vec3d epipole{0, 0, 1};          // current working pixels, homogeneous
+  Pose2D refPose, curPose;             // the poses H is built from (refPose refined if accepted)
   double baseline_m = 0, dtheta_rad = 0;
   bool refined = false;                // refinement ran and was accepted
   double refineCorrection_px = 0;      // full-resolution pixels
@@ -75,7 +76,7 @@ class TwoFramePair {
 
  private:
   bool refine(const CameraModel& cam, const PairResult& r, const BufferedFrame& ref, const RefineParams& rp,
-              cv::Matx33d& h, double& corr);
+              cv::Matx33d& h, double& corr, Pose2D& pose);
   double alignmentCost(const cv::Matx33d& h, cv::Mat1f& residual);
   void updateFloorMask(const CameraModel& cam, double maxRange_m);
 
