@@ -22,6 +22,7 @@ const IntParam kWorkingWidthPx{"geometry.working_width_px"};
 
 constexpr int kMaxPointsPerColumn = 8;
 constexpr int kMargin = 2;  // working rows around a run searched for evidence
+constexpr int kGapRows = 6;  // longest stretch without evidence a demotion crosses (working rows)
 
 cv::Vec3d toVec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -255,11 +256,18 @@ void FloorVerifier::verifyColumn(const Settings& s, int u, Column& c) {
   // Promote: from each corroborated raised point down to its floor contact.
   if (c.base >= 0) mark(promote_, c.pointRow, c.base);
   // The appearance runs of the column, nearest first. A run standing on the
-  // floor at its bottom row b would show parallax growing with height; floor-
-  // consistent structure at a row r where that parallax would be testable
-  // (>= min_parallax_px), with no violation between r and b, says the run is
-  // flat up to r (a shadow cast toward the robot, grout, pattern): [r, b] is
-  // floor. Runs at or above a measured contact belong to that obstacle.
+  // floor at its bottom row b would show parallax growing with height, so
+  // floor-consistent structure at a row r where that parallax would be
+  // testable (>= min_parallax_px), with no violation between r and b, says the
+  // run is flat up to r (a shadow, grout, pattern). Consistent structure proves
+  // little about rows far from it (a low obstacle in between could hide in an
+  // untextured stretch), so:
+  //   a run with floor above it is floor when nothing in it violates and its
+  //     top boundary is consistent (the whole blob moves with the floor);
+  //   a run reaching the horizon is floor from b up to where consistent
+  //     evidence, never more than kGapRows apart, ends;
+  //   in front of a measured contact, a run without violation is floor.
+  // Runs at or above a measured contact belong to that obstacle.
   const int nearLimit = c.base >= 0 ? c.base + kMargin : -1;
   for (int v = h - 1; v >= top;) {
     if (!maskW_(v, u)) {
@@ -270,16 +278,19 @@ void FloorVerifier::verifyColumn(const Settings& s, int u, Column& c) {
     while (v >= top && maskW_(v, u)) --v;
     const int a = v + 1;
     if (b <= nearLimit) break;
-    const int hi = c.base >= 0 ? std::max(a, nearLimit + 1) : std::max(top, a - kMargin);
-    int rc = -1;
-    bool violated = false;
-    for (int r = std::min(h - 1, b + kMargin); r >= hi && !violated; --r) {
+    const bool bounded = c.base < 0 && a > top + kMargin;
+    const int hi = c.base >= 0 ? std::max(a, nearLimit + 1) : bounded ? a - kMargin : a;
+    int rc = -1, last = std::min(h - 1, b + kMargin);
+    bool violated = false, gap = false;
+    for (int r = last; r >= hi && !violated && !gap; --r) {
       violated = support_(r, u) != 0;
-      if (!violated && state_(r, u) == Consistent) rc = r;
+      if (!violated && state_(r, u) == Consistent) rc = last = r;
+      gap = !bounded && c.base < 0 && last - r > kGapRows;
     }
-    if (rc < 0 || standingParallax(u, rc, b) < s.minParallax_px) continue;
-    // In front of a measured contact with nothing violating: all of it is floor.
-    const int from = (c.base >= 0 && !violated) ? hi : std::max(rc, a);
+    if (rc < 0 || (violated && bounded)) continue;
+    if (bounded && rc > a + kMargin) continue;  // its top boundary is not consistent
+    if (standingParallax(u, rc, b) < s.minParallax_px) continue;
+    const int from = bounded || (c.base >= 0 && !violated) ? hi : std::max(rc, a);
     mark(demote_, from, b);
   }
 }
