@@ -31,8 +31,8 @@ cv::Vec3d toVec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 struct FloorVerifier::Settings {
   const CameraModel* cam = nullptr;
   double scale = 1;
-  float minGradient = 6, consistentPx = 0.5f, violationPx = 1.5f, minResidual = 12;
-  double minHeight_m = 0.03, minParallax_px = 2;  // minParallax in working pixels
+  float minGradient = 6, consistentPx = 0.3f, violationPx = 1.5f, minResidual = 12;
+  double minHeight_m = 0.03, minParallax_px = 4;  // minParallax in working pixels
   double maxRange_m = 3.0;
   int search = 10, back = 2;
 };
@@ -59,7 +59,7 @@ std::vector<ParamSpec> FloorVerifier::params() {
       {"geometry.min_gradient", "Structure gradient", "grey/px", ParamType::Double, 6, 1, 100, 0.5,
        "A pixel with a grey-level gradient at least this (after a 3x3 blur) carries evidence for the floor plane.",
        g, {}},
-      {"geometry.consistent_px", "Consistent motion", "px", ParamType::Double, 0.5, 0.05, 5, 0.05,
+      {"geometry.consistent_px", "Consistent motion", "px", ParamType::Double, 0.3, 0.05, 5, 0.05,
        "A structured pixel whose residual against the warped reference is below this many pixels of motion at its "
        "gradient (plus 3 grey levels of noise) moves as the floor.",
        g, {}},
@@ -75,7 +75,7 @@ std::vector<ParamSpec> FloorVerifier::params() {
        "Epipolar search range (working pixels) for measuring the parallax of a violating pixel.", g, {}},
       {"geometry.min_height_m", "Raised point height", "m", ParamType::Double, 0.03, 0.005, 0.5, 0.005,
        "A measured point at least this high above the floor is an obstacle point.", g, {}},
-      {"geometry.min_parallax_px", "Testable parallax", "px", ParamType::Double, 2.0, 0.2, 20, 0.1,
+      {"geometry.min_parallax_px", "Testable parallax", "px", ParamType::Double, 4.0, 0.2, 20, 0.1,
        "An appearance obstacle is called flat only if its top, were it standing up, would move at least this much "
        "(camera pixels) against the floor: too short or too far to test, it keeps its appearance verdict.",
        g, {}},
@@ -370,6 +370,11 @@ VerifyStats FloorVerifier::apply(const DetectorInput& in, cv::Mat1b& mask) {
   st.consistentPx = cv::countNonZero(state_ == Consistent);
   st.violatingPx = cv::countNonZero(support_);
 
+  st.ran = true;
+  if (cv::countNonZero(promote_) == 0 && cv::countNonZero(demote_) == 0) {
+    pair_.commit();
+    return st;
+  }
   // Back to camera pixels: 1 demote, 2 promote.
   tmp_.create(ws, CV_8U);
   tmp_.setTo(0);

@@ -91,7 +91,9 @@ PairResult TwoFramePair::prepare(const DetectorInput& in, const PairParams& pp, 
     cv::cvtColor(curImage_, curGray_, cv::COLOR_BGR2GRAY);
   } else {
     curImage_.release();
-    if (img.channels() == 3) {
+    if (in.gray && in.gray->size() == img.size() && in.gray->type() == CV_8UC1) {
+      maps_.toWorking(*in.gray, curGray_);  // the segmenter's grey: no second conversion
+    } else if (img.channels() == 3) {
       cv::cvtColor(img, fullGray_, cv::COLOR_BGR2GRAY);
       maps_.toWorking(fullGray_, curGray_);
     } else {
