@@ -96,6 +96,25 @@ Source: `PROVENANCE.md` of the real-data folder (Open3D test data, MIT; TUM CC B
 @@ real_figure
 
 ![{{name}}: input, depth, each detector's mask, the fusions, the depth-derived labels]({{path}})
+@@ real_gmrpd
+### gmrpd-corridor — a real robot corridor frame, hand-labelled
+
+One 1280×720 frame from a RealSense D415 on a robotic wheelchair (GMRPD sample 1, MIT), with a bottle standing on the floor. Scored against the **hand label** (drivable floor vs everything else; the bottle is "obstacle on the floor"). One frame: the time derivative and the two-frame detectors see no previous frame and report nothing, so this is the appearance detectors' test. {{note}}
+
+{{table}}
+{{ranking}}
+{{figure}}
+@@ real_sequence
+### nyu-raw-sequence — five real frames with camera poses (two-frame detectors)
+
+Five consecutive hand-held Kinect frames of one room (NYU Depth v2 raw, via slambook2). Each camera pose becomes planar odometry on frame 1's floor plane (camera centre projected on the floor, heading = optical axis on the floor) and the mount comes from that plane, so the two-frame detectors and the geometric verification get a pair; the pair band is widened to 1 m and 45° for every configuration (the hand-held baselines are 0.2–0.7 m, the turns up to 26°, far outside seed 002's 50–100 mm, 5°). Frames 2–5 are scored against labels **derived from depth** (each frame's own plane). The camera is not on a robot: its height changes by 9 cm and it tilts between frames, which a planar floor homography does not model (the unit test measures 18 px median error of the planar homography against the true motion on frame 1→2's floor) — the two-frame evidence here mostly shows that failure mode. {{note}}
+
+{{table}}
+{{ranking}}
+{{figure}}
+@@ real_extra_figure
+
+![{{name}}: input, each configuration's obstacle mask (red; the last frame for the sequence), the labels; grey = not scored]({{path}})
 @@ ranging
 ## Clarke's ranging experiment (seed 003 sec. 9.1), in the simulator
 

@@ -288,6 +288,32 @@ void evaluateRealFrames(Run& run) {
   run.res.realTotal = totals(run.res.real, run.data.configs, "real frames");
 }
 
+// ---- step: the hand-labelled corridor frame and the real sequence ----------------
+
+void evaluateRealExtra(Run& run) {
+  using Fn = report_detail::RealExtraResult (*)(const std::string&, const std::vector<DetectorConfig>&,
+                                                const EvalOptions&);
+  const std::pair<const char*, Fn> sets[] = {{"gmrpd-corridor", report_detail::evaluateGmrpd},
+                                             {"nyu-raw-sequence", report_detail::evaluateNyuSequence}};
+  int step = 0;
+  for (const auto& [folder, fn] : sets) {
+    run.progress("real data", ++step, 2);
+    const std::string dir = run.opt.realDataDir + "/" + folder;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) {
+      run.res.warnings.push_back(std::string("no ") + folder + ": '" + dir + "' is not a folder");
+      continue;
+    }
+    report_detail::RealExtraResult r = fn(dir, run.data.configs, run.eopt);
+    if (!r.error.empty()) {
+      run.res.warnings.push_back(std::string(folder) + ": " + r.error);
+      continue;
+    }
+    run.res.realExtra.insert(run.res.realExtra.end(), r.rows.begin(), r.rows.end());
+    run.data.realExtra.push_back({r.name, r.note, run.writeFigure("real_" + r.name + ".jpg", tileFigure(r.tiles, 4))});
+  }
+}
+
 // ---- step: Clarke's ranging experiment ----------------------------------------
 
 void runRanging(Run& run) {
@@ -338,7 +364,10 @@ ReportResult generateReport(const ReportOptions& opt) {
   for (const auto& name : data.scenarios)
     if (!evaluateScenario(run, name)) return res;
   res.simTotal = totals(res.sim, data.configs, "all scenarios");
-  if (!opt.realDataDir.empty()) evaluateRealFrames(run);
+  if (!opt.realDataDir.empty()) {
+    evaluateRealFrames(run);
+    evaluateRealExtra(run);
+  }
   if (opt.ranging) runRanging(run);
 
   res.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

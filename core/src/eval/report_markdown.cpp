@@ -202,6 +202,20 @@ std::string realSection(const ReportResult& res, const ReportData& data) {
   return out;
 }
 
+std::string realExtraSection(const ReportResult& res, const ReportData& data) {
+  std::string out;
+  for (const auto& e : data.realExtra) {
+    const std::vector<ScoreRow> rows = rowsOf(res.realExtra, e.name);
+    if (rows.empty()) continue;
+    const std::string piece = e.name == "gmrpd-corridor" ? "real_gmrpd" : "real_sequence";
+    out += fillPiece(piece, {{"note", e.note},
+                             {"table", formatScoreTable(rows, false)},
+                             {"ranking", rankingSentence(rows)},
+                             {"figure", e.figure.empty() ? "" : fillPiece("real_extra_figure", {{"name", e.name}, {"path", e.figure}})}});
+  }
+  return out;
+}
+
 // Mean error per distance and method, with a mean row.
 std::string rangingErrorTable(const RangingResult& rr) {
   std::ostringstream md;
@@ -265,7 +279,7 @@ std::string rangingSection(const ReportResult& res, const ReportData& data) {
 
 std::string reportMarkdown(const ReportOptions& opt, const ReportResult& res, const ReportData& data) {
   std::string md = headerSection(opt, data) + headlineSection(opt, res, data) + scenarioSections(res, data) +
-                   realSection(res, data);
+                   realSection(res, data) + realExtraSection(res, data);
   if (opt.ranging) md += rangingSection(res, data);
   if (!res.warnings.empty()) {
     std::string w;

@@ -2,6 +2,7 @@
 // Internal to the report: what the data steps (report.cpp) hand to the
 // Markdown step (report_markdown.cpp) besides the scores in ReportResult.
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -15,11 +16,30 @@ struct RealFrameEntry {
   std::string figure;    // relative path, "" if not written
 };
 
+// A real data set beyond the RGB-D frames (report_real_extra.cpp): its score
+// rows (one per configuration), figure tiles and a sentence of its own figures.
+struct RealExtraResult {
+  std::string name, note, error;
+  std::vector<ScoreRow> rows;
+  std::vector<std::pair<std::string, cv::Mat>> tiles;
+};
+struct RealExtraEntry {
+  std::string name, note, figure;  // figure: relative path, "" if not written
+};
+// gmrpd-corridor: one 1280x720 robot frame scored against its hand label.
+RealExtraResult evaluateGmrpd(const std::string& dir, const std::vector<DetectorConfig>& configs,
+                              const EvalOptions& eopt);
+// nyu-raw-sequence: five frames with camera poses turned into planar odometry;
+// frames 2-5 scored against depth-derived labels.
+RealExtraResult evaluateNyuSequence(const std::string& dir, const std::vector<DetectorConfig>& configs,
+                                    const EvalOptions& eopt);
+
 struct ReportData {
   std::vector<DetectorConfig> configs;
   std::vector<std::string> scenarios;
   std::map<std::string, std::string> scenarioDescription, simFigures;
   std::vector<RealFrameEntry> real;  // frames whose labels could be derived
+  std::vector<RealExtraEntry> realExtra;  // gmrpd-corridor, nyu-raw-sequence (rows in ReportResult::realExtra)
   std::string rangingFigure;
 };
 

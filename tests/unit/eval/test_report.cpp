@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <sstream>
 
@@ -96,6 +98,47 @@ TEST(ReportGeneration, oneScenarioOneFrame_writesMarkdownAndFigures) {
   fs::remove_all(dir);
 }
 
+// The real data beyond the RGB-D frames: the hand-labelled corridor frame is
+// scored per configuration (the bottle counted), and on the real sequence the
+// two-frame configurations get pairs from the camera poses.
+TEST(ReportGeneration, realData_gmrpdFrameAndNyuSequenceAreScoredPerConfiguration) {
+  const char* env = std::getenv("SIGHTLINE_REAL_DATA");
+  const std::string real = env ? env : SIGHTLINE_REAL_DATA_DIR;
+  if (!fs::exists(fs::path(real) / "gmrpd-corridor") || !fs::exists(fs::path(real) / "nyu-raw-sequence"))
+    GTEST_SKIP() << "no real data at " << real;
+  const fs::path dir = fs::temp_directory_path() / "sightline_test_report_real";
+  fs::remove_all(dir);
+  ReportOptions opt;
+  opt.outDir = dir.string();
+  opt.frames = 1;
+  opt.scenarios = {"arena"};
+  opt.ranging = false;
+  opt.realDataDir = real;
+  opt.configs = {"edge", "warp_subtract", kFusedGeometryConfig};
+  const ReportResult r = generateReport(opt);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  std::map<std::string, int> rows;
+  for (const auto& row : r.realExtra) {
+    ++rows[row.dataset];
+    EXPECT_GE(row.summary.floorIoU, 0.0);
+    EXPECT_LE(row.summary.floorIoU, 1.0);
+  }
+  EXPECT_EQ(rows["gmrpd-corridor"], 3);
+  EXPECT_EQ(rows["nyu-raw-sequence"], 3);
+  std::ifstream in(dir / "evaluation.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string md = ss.str();
+  EXPECT_NE(md.find("### gmrpd-corridor"), std::string::npos);
+  EXPECT_NE(md.find("### nyu-raw-sequence"), std::string::npos);
+  // The warp-and-subtract detector and the verification paired frames 2-5; edge never pairs.
+  EXPECT_NE(md.find("warp_subtract 4,"), std::string::npos);
+  EXPECT_NE(md.find("edge 0,"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "eval" / "real_gmrpd-corridor.jpg"));
+  EXPECT_TRUE(fs::exists(dir / "eval" / "real_nyu-raw-sequence.jpg"));
+  fs::remove_all(dir);
+}
+
 TEST(ReportGeneration, unknownScenario_isAnErrorNamingIt) {
   const fs::path dir = fs::temp_directory_path() / "sightline_test_report_bad";
   ReportOptions opt;
@@ -136,7 +179,8 @@ TEST(ReportTemplate, embeddedPiecesExist_andEndInANewline) {
   for (const char* n : {"header", "configuration", "headline", "headline_sim_data", "headline_real_data",
                         "headline_ranging", "headline_pooling", "failures", "scenario", "scenario_why",
                         "scenario_figure", "real_missing", "real", "real_frame", "real_figure", "ranging",
-                        "ranging_figure", "ranging_details", "warnings", "footer"})
+                        "ranging_figure", "ranging_details", "warnings", "footer", "real_gmrpd", "real_sequence",
+                        "real_extra_figure"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   for (const auto& n : names) {
     const std::string p = reportPiece(n);

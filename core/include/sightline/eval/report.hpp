@@ -89,6 +89,7 @@ struct ReportResult {
   std::vector<std::string> warnings;
   std::vector<ScoreRow> sim;    // per scenario and config
   std::vector<ScoreRow> real;   // per real frame and config
+  std::vector<ScoreRow> realExtra;  // gmrpd-corridor (hand label), nyu-raw-sequence (two-frame): per config
   std::vector<ScoreRow> simTotal, realTotal;  // per config, summed over the datasets
   RangingResult ranging;
   std::string markdownPath;
