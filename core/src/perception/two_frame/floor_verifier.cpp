@@ -295,35 +295,11 @@ void FloorVerifier::verifyColumn(const Settings& s, int u, Column& c) {
   }
 }
 
-VerifyStats FloorVerifier::apply(const DetectorInput& in, cv::Mat1b& mask) {
-  const ParamValues& p = *in.params;
-  VerifyStats st;
-  Settings s;
-  const cv::Size full = mask.size();
-  s.scale = workingScale(full.width, p.get(kWorkingWidthPx));
-  last_ = pair_.prepare(in, PairParams::read(p, "geometry"), RefineParams::read(p, "geometry"), s.scale, false);
-  st.status = last_.status;
-  st.pair = last_;
-  if (last_.status != PairStatus::Ok || !in.ground) {
-    pair_.commit();
-    return st;
-  }
-  s.cam = &in.ground->camera();
-  s.minGradient = static_cast<float>(p.get(kMinGradient));
-  s.consistentPx = static_cast<float>(p.get(kConsistentPx));
-  s.violationPx = static_cast<float>(p.get(kViolationPx));
-  s.minResidual = static_cast<float>(p.get(kMinResidual));
-  s.minHeight_m = p.get(kMinHeightM);
-  s.minParallax_px = p.get(kMinParallaxPx) * pair_.maps().scale();
-  s.search = p.get(kSearchPx);
-  s.maxRange_m = p.get(kMaxRangeM);
-  updateGeometry(*s.cam, s.maxRange_m);
-  classifyPixels(s);
+// Raised points per column (a few structured violating pixels, nearest
+// first), kept where a neighbouring column (within 2) has one whose contact
+// agrees (the same object); isolated ones are mismatches.
+std::vector<FloorVerifier::Column> FloorVerifier::raisedColumns(const Settings& s, VerifyStats& st) {
   const cv::Size ws = state_.size();
-  pair_.maps().toWorking(mask, tmp_);
-  cv::compare(tmp_, 127, maskW_, cv::CMP_GT);
-
-  // Raised points per column: a few structured violating pixels, nearest first.
   std::vector<Column> cols(ws.width);
   std::vector<std::pair<int, int>> pts;  // (row of the point, row of its floor contact)
   for (int u = 0; u < ws.width; ++u) {
@@ -349,8 +325,6 @@ VerifyStats FloorVerifier::apply(const DetectorInput& in, cv::Mat1b& mask) {
     for (const auto& [v, br] : pts)
       if (br >= c.base - std::max(3, c.base / 20)) c.pointRow = std::min(c.pointRow, v);
   }
-  // A raised point stands if a neighbouring column (within 2) has one whose
-  // contact agrees (the same object); isolated ones are mismatches.
   std::vector<Column> kept(ws.width);
   for (int u = 0; u < ws.width; ++u) {
     const Column& c = cols[u];
@@ -362,29 +336,21 @@ VerifyStats FloorVerifier::apply(const DetectorInput& in, cv::Mat1b& mask) {
       corroborated = k != u && cols[k].raised > 0 && std::abs(cols[k].base - c.base) <= tol;
     if (corroborated) kept[u] = c;
   }
-  promote_.create(ws);
-  promote_.setTo(0);
-  demote_.create(ws);
-  demote_.setTo(0);
-  for (int u = 0; u < ws.width; ++u) verifyColumn(s, u, kept[u]);
-  st.consistentPx = cv::countNonZero(state_ == Consistent);
-  st.violatingPx = cv::countNonZero(support_);
+  return kept;
+}
 
-  st.ran = true;
-  if (cv::countNonZero(promote_) == 0 && cv::countNonZero(demote_) == 0) {
-    pair_.commit();
-    return st;
-  }
-  // Back to camera pixels: 1 demote, 2 promote.
-  tmp_.create(ws, CV_8U);
+// The working-pixel promotions and demotions onto the camera-pixel mask.
+void FloorVerifier::applyChanges(cv::Mat1b& mask, VerifyStats& st) {
+  if (cv::countNonZero(promote_) == 0 && cv::countNonZero(demote_) == 0) return;
+  tmp_.create(state_.size(), CV_8U);
   tmp_.setTo(0);
   tmp_.setTo(1, demote_);
   tmp_.setTo(2, promote_);
   pair_.maps().toCamera(tmp_, changeCam_, cv::INTER_NEAREST);
-  for (int v = 0; v < full.height; ++v) {
+  for (int v = 0; v < mask.rows; ++v) {
     const uchar* ch = changeCam_.ptr<uchar>(v);
     uchar* m = mask.ptr<uchar>(v);
-    for (int u = 0; u < full.width; ++u) {
+    for (int u = 0; u < mask.cols; ++u) {
       if (ch[u] == 2 && !m[u]) {
         m[u] = 255;
         ++st.promotedPx;
@@ -394,6 +360,42 @@ VerifyStats FloorVerifier::apply(const DetectorInput& in, cv::Mat1b& mask) {
       }
     }
   }
+}
+
+VerifyStats FloorVerifier::apply(const DetectorInput& in, cv::Mat1b& mask) {
+  const ParamValues& p = *in.params;
+  VerifyStats st;
+  Settings s;
+  s.scale = workingScale(mask.cols, p.get(kWorkingWidthPx));
+  last_ = pair_.prepare(in, PairParams::read(p, "geometry"), RefineParams::read(p, "geometry"), s.scale, false);
+  st.status = last_.status;
+  st.pair = last_;
+  if (last_.status != PairStatus::Ok || !in.ground) {
+    pair_.commit();
+    return st;
+  }
+  s.cam = &in.ground->camera();
+  s.minGradient = static_cast<float>(p.get(kMinGradient));
+  s.consistentPx = static_cast<float>(p.get(kConsistentPx));
+  s.violationPx = static_cast<float>(p.get(kViolationPx));
+  s.minResidual = static_cast<float>(p.get(kMinResidual));
+  s.minHeight_m = p.get(kMinHeightM);
+  s.minParallax_px = p.get(kMinParallaxPx) * pair_.maps().scale();
+  s.search = p.get(kSearchPx);
+  s.maxRange_m = p.get(kMaxRangeM);
+  updateGeometry(*s.cam, s.maxRange_m);
+  classifyPixels(s);
+  pair_.maps().toWorking(mask, tmp_);
+  cv::compare(tmp_, 127, maskW_, cv::CMP_GT);
+  std::vector<Column> kept = raisedColumns(s, st);
+  promote_.create(state_.size());
+  promote_.setTo(0);
+  demote_.create(state_.size());
+  demote_.setTo(0);
+  for (int u = 0; u < state_.cols; ++u) verifyColumn(s, u, kept[u]);
+  st.consistentPx = cv::countNonZero(state_ == Consistent);
+  st.violatingPx = cv::countNonZero(support_);
+  applyChanges(mask, st);
   st.ran = true;
   pair_.commit();
   return st;

@@ -70,6 +70,8 @@ class FloorVerifier {
   void updateGeometry(const CameraModel& cam, double maxRange_m);
   bool measurePoint(const Settings& s, int u, int v, cv::Point3d& point, cv::Point2d& base) const;
   void verifyColumn(const Settings& s, int u, Column& c);
+  std::vector<Column> raisedColumns(const Settings& s, VerifyStats& st);
+  void applyChanges(cv::Mat1b& mask, VerifyStats& st);
   double standingParallax(int u, int top, int bottom) const;
 
   TwoFramePair pair_;
