@@ -5,11 +5,13 @@
 // usable pair nothing changes.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "sightline/perception/segmenter.hpp"
 #include "sightline/perception/two_frame/floor_verifier.hpp"
 #include "test_seed002_scene.hpp"
 
@@ -185,4 +187,48 @@ TEST(FloorVerifier, ChangesNothingWithoutAUsablePair) {
     EXPECT_EQ(r.stats.status, two_frame::PairStatus::Stopped);
     EXPECT_EQ(cv::countNonZero(r.before != r.after), 0);
   }
+}
+
+// Through the segmenter with the default detectors: "geometry.verify" demotes
+// the painted shadow the appearance fusion calls obstacle, and leaves a
+// still sequence (no pair) exactly as the appearance fusion has it.
+namespace {
+
+double shadowCalledObstacle(bool verify, double step_m, cv::Mat1b* last = nullptr) {
+  Rig rig;
+  ParamTable table;
+  table.add(perceptionParams());
+  ParamValues params(&table);
+  EXPECT_EQ(params.set("geometry.verify", verify ? 1 : 0), "");
+  ObstacleSegmenter seg;
+  const auto scene = shadowFloor();
+  SegmentationResult out;
+  Pose2D pose;
+  cv::Mat1b label;
+  for (int i = 0; i < 7; ++i) {
+    pose = {step_m * i, 0.002 * i, 0.001 * i};
+    cv::Mat3b img;
+    test2f::render(scene, rig.cam, pose, img, label, 1.5, i + 1);
+    Frame f;
+    f.image = img;
+    f.seq = static_cast<uint64_t>(i);
+    f.t_s = i / 30.0;
+    f.odomPose = pose;
+    seg.process(f, rig.ground, params, out);
+  }
+  if (last) *last = out.obstacleMask.clone();
+  return fraction(out.obstacleMask, shadowPixels(rig, scene, pose));
+}
+
+}  // namespace
+
+TEST(FloorVerifier, SegmenterDemotesTheShadowTheAppearanceFusionCallsObstacle) {
+  const double appearance = shadowCalledObstacle(false, 0.015), verified = shadowCalledObstacle(true, 0.015);
+  std::printf("[verify] shadow pixels called obstacle: %.3f appearance, %.3f verified\n", appearance, verified);
+  ASSERT_GT(appearance, 0.3) << "the default appearance fusion must be fooled by the shadow for this test to mean much";
+  EXPECT_LT(verified, 0.5 * appearance);
+  cv::Mat1b still, stillVerified;
+  shadowCalledObstacle(false, 0.0, &still);
+  shadowCalledObstacle(true, 0.0, &stillVerified);
+  EXPECT_EQ(cv::countNonZero(still != stillVerified), 0) << "a stopped robot gets the appearance result";
 }
