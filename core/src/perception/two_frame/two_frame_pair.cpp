@@ -91,7 +91,9 @@ PairResult TwoFramePair::prepare(const DetectorInput& in, const PairParams& pp, 
     cv::cvtColor(curImage_, curGray_, cv::COLOR_BGR2GRAY);
   } else {
     curImage_.release();
-    if (img.channels() == 3) {
+    if (in.gray && in.gray->size() == img.size() && in.gray->type() == CV_8UC1) {
+      maps_.toWorking(*in.gray, curGray_);  // the segmenter's grey: no second conversion
+    } else if (img.channels() == 3) {
       cv::cvtColor(img, fullGray_, cv::COLOR_BGR2GRAY);
       maps_.toWorking(fullGray_, curGray_);
     } else {
@@ -123,12 +125,16 @@ PairResult TwoFramePair::prepare(const DetectorInput& in, const PairParams& pp, 
   const cv::Matx33d s = scaleMatrix(maps_.scale());
   r.odometryH = s * groundHomography(cam, ref.pose, curPose_) * s.inv();
   r.H = r.odometryH;
+  r.refPose = ref.pose;
+  r.curPose = curPose_;
   r.epipole = s * epipoleInCurrent(cam, ref.pose, curPose_);
   if (rp.mode == Refinement::Planar) {
     cv::Matx33d h;
     double corr = 0;
-    if (refine(cam, r, ref, rp, h, corr)) {
+    Pose2D refined = ref.pose;
+    if (refine(cam, r, ref, rp, h, corr, refined)) {
       r.H = h;
+      r.refPose = refined;
       r.refined = true;
     }
     r.refineCorrection_px = corr;
@@ -145,7 +151,7 @@ double TwoFramePair::alignmentCost(const cv::Matx33d& h, cv::Mat1f& residual) {
 }
 
 bool TwoFramePair::refine(const CameraModel& cam, const PairResult& r, const BufferedFrame& ref,
-                          const RefineParams& rp, cv::Matx33d& h, double& corr) {
+                          const RefineParams& rp, cv::Matx33d& h, double& corr, Pose2D& pose) {
   // Gauss-Newton on the reference pose (x, y, theta) at about 160 px width,
   // blurred to widen the basin; numeric Jacobian of the photometric residual.
   const double f = std::min(1.0, 160.0 / curGray_.cols);
@@ -200,6 +206,7 @@ bool TwoFramePair::refine(const CameraModel& cam, const PairResult& r, const Buf
   if (!(cost < cost0)) return false;
   const cv::Matx33d s = scaleMatrix(maps_.scale());
   const Pose2D p{ref.pose.x_m + d[0], ref.pose.y_m + d[1], ref.pose.theta_rad + d[2]};
+  pose = p;
   h = s * groundHomography(cam, p, curPose_) * s.inv();
   // Largest change of floor points over a grid inside the aligned region, in
   // full-resolution pixels.
