@@ -8,6 +8,7 @@
 #include "colour_stats.hpp"
 #include "perception_util.hpp"
 #include "sightline/perception/detectors.hpp"
+#include "sightline/perception/segmenter.hpp"
 
 namespace sightline {
 namespace {
@@ -23,6 +24,10 @@ const ChoiceParam kColourRegion{"colour.region"};
 const DoubleParam kColourThreshold{"colour.threshold"};
 const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
+const BoolParam kColourRobustLearning{"colour.robust_learning"};
+const BoolParam kColourConnected{"colour.connected"};
+const DoubleParam kFusionMinHeightM{"fusion.min_height_m"};
+const DoubleParam kFusionMinWidthM{"fusion.min_width_m"};
 }  // namespace
 
 using namespace detail;
@@ -68,6 +73,17 @@ std::vector<ParamSpec> ColourDetector::params() {
   s.push_back({"colour.mode_min_weight", "Minimum mode share", "of region", ParamType::Double, 0.05, 0.0, 0.5, 0.01,
                "Modes holding less than this share of the safe region's pixels are dropped (noise, specks).", g,
                {}});
+  s.push_back({"colour.robust_learning", "Learn from the floor-like part", "", ParamType::Bool, 0, 0, 1, 1,
+               "Learn and adapt the model from the safe-region pixels that look like its majority (the band's "
+               "statistics re-estimated from the pixels within the threshold of them, twice), so a wall corner, "
+               "a grout line or an obstacle covering part of the region does not shift the model. Off = "
+               "Clarke's mean over the whole region.",
+               g, {}});
+  s.push_back({"colour.connected", "Floor must reach the safe region", "", ParamType::Bool, 1, 0, 1, 1,
+               "The floor is one surface that reaches the robot: floor-coloured pixels with no path of floor "
+               "pixels to the safe region (a white wall beyond a dark skirting board, a wall framed by door "
+               "edges) are obstacle.",
+               g, {}});
   return s;
 }
 
@@ -184,6 +200,52 @@ void adaptPerPixel(ColourFloorModel& model, const cv::Mat& space, const cv::Mat1
 
 }  // namespace
 
+// The floor reaches the robot: floor pixels (below the horizon) with no
+// 4-connected path of floor pixels to the safe region become obstacle. Flat and
+// narrow obstacle runs (grout, tape, a shadow's edge: the segmenter's filters
+// with the fusion's minimum height and width) do not cut the floor.
+void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) {
+  const ParamValues& p = *in.params;
+  cv::compare(out.map, 0.5, floorMask_, cv::CMP_GE);  // obstacle, first
+  if (in.ground) {
+    const double h = p.get(kFusionMinHeightM), w = p.get(kFusionMinWidthM);
+    if (tablesFor_ != in.ground->id() || tableHeight_ != h || tableWidth_ != w) {
+      raisedRow_ = raisedRowTable(*in.ground, h);
+      minWidthPx_ = minWidthTable(*in.ground, w);
+      tablesFor_ = in.ground->id();
+      tableHeight_ = h;
+      tableWidth_ = w;
+    }
+    if (h > 0) removeFlatRuns(floorMask_, *in.ground, raisedRow_);
+    if (w > 0) removeNarrowRuns(floorMask_, minWidthPx_);
+  }
+  // Close the small gaps of a skirting board or a wall base (corners, far away) before the connectivity.
+  cv::dilate(floorMask_, floorMask_, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  cv::bitwise_not(floorMask_, floorMask_);
+  if (in.floorVisible && in.floorVisible->size() == floorMask_.size()) cv::bitwise_and(floorMask_, *in.floorVisible, floorMask_);
+  const int n = cv::connectedComponents(floorMask_, labels_, 4, CV_32S);
+  if (n <= 2) return;  // background and at most one floor component
+  std::vector<uchar> reaches(static_cast<size_t>(n), 0);
+  for (int v = regionBox_.y; v < regionBox_.y + regionBox_.height; ++v) {
+    const int* l = labels_.ptr<int>(v);
+    const uchar* rg = region_.ptr<uchar>(v);
+    for (int u = regionBox_.x; u < regionBox_.x + regionBox_.width; ++u)
+      if (rg[u]) reaches[static_cast<size_t>(l[u])] = 1;
+  }
+  reaches[0] = 1;  // not floor: left as it is
+  int cleared = 0;
+  for (int v = 0; v < out.map.rows; ++v) {
+    const int* l = labels_.ptr<int>(v);
+    float* e = out.map.ptr<float>(v);
+    for (int u = 0; u < out.map.cols; ++u)
+      if (!reaches[static_cast<size_t>(l[u])]) {
+        e[u] = 1.0f;
+        ++cleared;
+      }
+  }
+  out.diagnostics["unconnected_floor_px"] = cleared;
+}
+
 void ColourDetector::prepareRegion(const DetectorInput& in) {
   const ParamValues& p = *in.params;
   const cv::Size size = in.frame->image.size();
@@ -239,6 +301,15 @@ bool ColourDetector::adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool 
   out.diagnostics["region_obstacle_fraction"] = regionObstacle;
   const bool keep = regionObstacle > p.get(kColourGuardFraction);
   if (rate <= 0 || rs.count == 0 || keep) return keep;
+  RegionStats floorLike = rs;
+  if (p.get(kColourRobustLearning) && !perPixel && obstacleInRegion > 0) {
+    // Adapt toward the region pixels the model calls floor, not toward what covers part of it.
+    cv::compare(out.map, 0.5, inliers_, cv::CMP_LT);
+    cv::bitwise_and(inliers_, region_, inliers_);
+    RegionStats in;
+    regionStats8(src8, inliers_, regionBox_, s, in.mean, in.var, in.count);
+    if (in.count > 0) floorLike = in;
+  }
   const float a = static_cast<float>(rate);
   const bool hs = s == ColourFloorModel::Space::HS;
   if (wantModes > 1) {
@@ -251,8 +322,8 @@ bool ColourDetector::adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool 
       adaptModes(model_.modes, samples_, s, a, maxD);
     }
   }
-  blendTowards(model_.mean, rs.mean, a, hs);
-  for (int k = 0; k < 3; ++k) model_.variance[k] += a * (rs.var[k] - model_.variance[k]);
+  blendTowards(model_.mean, floorLike.mean, a, hs);
+  for (int k = 0; k < 3; ++k) model_.variance[k] += a * (floorLike.var[k] - model_.variance[k]);
   if (perPixel) adaptPerPixel(model_, space_, region_, hs, a);
   return keep;
 }
@@ -284,6 +355,14 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     if (perPixel) regionStats(space_, region_, s, rs.mean, rs.var, rs.count);
     else regionStats8(src8, region_, regionBox_, s, rs.mean, rs.var, rs.count);
   }
+  const bool robust = p.get(kColourRobustLearning) && !perPixel;
+  if (robust && !model_.valid && rs.count > 0) {  // learning afresh: from the region's floor-like majority
+    RegionStats trimmed = rs;
+    trimmedRegionStats8(src8, region_, regionBox_, s, static_cast<float>(t * (1 + r)), 2, trimmed.mean, trimmed.var,
+                        trimmed.count, inliers_);
+    rs.mean = trimmed.mean;
+    rs.var = trimmed.var;
+  }
   const int wantModes = perPixel ? 1 : p.get(kColourModes);
   const double minModeWeight = p.get(kColourModeMinWeight);
   learnIfNeeded(src8, s, perPixel, wantModes, minModeWeight, rs);
@@ -300,6 +379,7 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   else perPixelEvidence(space_, model_, s, ramp, out.map);
 
   const bool keep = adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);
+  if (p.get(kColourConnected)) keepConnectedFloor(in, out);
   out.diagnostics["model_valid"] = 1;
   out.diagnostics["model_kept"] = keep ? 1 : 0;
   for (int k = 0; k < 3; ++k) {

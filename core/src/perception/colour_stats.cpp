@@ -111,6 +111,55 @@ void regionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::Rect& b
   var[1] = static_cast<float>(sq1 / count);
 }
 
+void trimmedRegionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::Rect& box, ColourFloorModel::Space s,
+                         float maxD, int passes, cv::Vec3f& mean, cv::Vec3f& var, int& count, cv::Mat1b& scratch) {
+  if (count == 0 || box.area() == 0) return;
+  if (scratch.size() != region.size()) scratch.create(region.size());
+  scratch.setTo(0);
+  if (s == ColourFloorModel::Space::RGB) {
+    // Start from the per-component median: the majority's colour even when a
+    // third of the region is something else (the mean lies between the two).
+    int hist[3][256] = {};
+    for (int v = box.y; v < box.y + box.height; ++v) {
+      const uchar* p = img.ptr<uchar>(v);
+      const uchar* r = region.ptr<uchar>(v);
+      for (int u = box.x; u < box.x + box.width; ++u)
+        if (r[u])
+          for (int k = 0; k < 3; ++k) ++hist[k][p[3 * u + k]];
+    }
+    for (int k = 0; k < 3; ++k) {
+      int i = 0;
+      for (int acc = 0; i < 255 && (acc += hist[k][i]) * 2 < count; ++i) {
+      }
+      mean[k] = i / 255.0f;
+    }
+  }
+  float lut[3][256];
+  for (int pass = 0; pass < passes; ++pass) {
+    fillLut(lut, mean, var, s);
+    int inliers = 0;
+    for (int v = box.y; v < box.y + box.height; ++v) {
+      const uchar* p = img.ptr<uchar>(v);
+      const uchar* r = region.ptr<uchar>(v);
+      uchar* o = scratch.ptr<uchar>(v);
+      for (int u = box.x; u < box.x + box.width; ++u) {
+        const uchar* q = p + 3 * u;
+        const bool in = r[u] && lut[0][q[0]] + lut[1][q[1]] + lut[2][q[2]] <= maxD;
+        o[u] = in ? 255 : 0;
+        inliers += in;
+      }
+    }
+    if (3 * inliers < count) return;
+    cv::Vec3f m, vv;
+    int c = 0;
+    regionStats8(img, scratch, box, s, m, vv, c);
+    if (c == 0) return;
+    mean = m;
+    var = vv;
+    count = c;
+  }
+}
+
 ColourFloorModel::Space spaceOf(const ParamValues& p) {
   return p.index(kColourSpace) == 1 ? ColourFloorModel::Space::HS : ColourFloorModel::Space::RGB;
 }

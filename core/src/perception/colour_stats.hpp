@@ -46,6 +46,12 @@ void regionStats(const cv::Mat& space32f3, const cv::Mat1b& region, ColourFloorM
 // As regionStats, on an 8-bit BGR (RGB space) or HSV (HS space) image, over `box` only.
 void regionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::Rect& box, ColourFloorModel::Space s,
                   cv::Vec3f& mean, cv::Vec3f& var, int& count);
+// As regionStats8, re-estimated `passes` times from the region pixels whose eq. 5.1
+// against the current estimate is at most `maxD` (the floor-like majority of the
+// region); stops early (keeping the last estimate) when fewer than a third of the
+// region's pixels qualify. `scratch` is a work mask of the image's size.
+void trimmedRegionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::Rect& box, ColourFloorModel::Space s,
+                         float maxD, int passes, cv::Vec3f& mean, cv::Vec3f& var, int& count, cv::Mat1b& scratch);
 ColourFloorModel::Space spaceOf(const ParamValues& p);
 // Eq. 5.1 as one table per component of the 8-bit image: D = lut[0][c0] + lut[1][c1] + lut[2][c2].
 void fillLut(float lut[3][256], const cv::Vec3f& mean, const cv::Vec3f& var, ColourFloorModel::Space s);

@@ -3,6 +3,7 @@
 // parameters ("<name>.<param>") from DetectorInput::params on every frame, so a
 // slider change applies to the next frame; each keeps its buffers between
 // frames so that steady-state processing does not allocate.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -97,8 +98,13 @@ class ColourDetector final : public Detector {
                      double minModeWeight, const RegionStats& rs);
   bool adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes, double minModeWeight,
              const RegionStats& rs, double rate, float maxD, const ParamValues& p, Evidence& out);
+  void keepConnectedFloor(const DetectorInput& in, Evidence& out);
+  std::vector<float> raisedRow_, minWidthPx_;  // the flat / narrow-run tables of the connectivity check
+  std::uint64_t tablesFor_ = 0;
+  double tableHeight_ = -1, tableWidth_ = -1;
   ColourFloorModel model_, prior_;
-  cv::Mat space_, region_, work_, samples_;
+  cv::Mat space_, region_, work_, samples_, labels_;
+  cv::Mat1b inliers_, floorMask_;
   cv::Size regionSize_;
   std::vector<double> regionKey_;
   cv::Rect regionBox_;
