@@ -20,13 +20,15 @@ const DoubleParam kColourModeMinWeight{"colour.mode_min_weight"};
 const ChoiceParam kColourModel{"colour.model"};
 const IntParam kColourModes{"colour.modes"};
 const DoubleParam kColourRamp{"colour.ramp"};
+const DoubleParam kColourShadowRatio{"colour.shadow_ratio"};
+const DoubleParam kColourShadowEvidence{"colour.shadow_evidence"};
 const ChoiceParam kColourRegion{"colour.region"};
 const DoubleParam kColourThreshold{"colour.threshold"};
 const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
 const BoolParam kColourRobustLearning{"colour.robust_learning"};
 const BoolParam kColourConnected{"colour.connected"};
-const DoubleParam kFusionMinHeightM{"fusion.min_height_m"};
+const DoubleParam kColourCutHeightM{"colour.connected_min_height_m"};
 const DoubleParam kFusionMinWidthM{"fusion.min_width_m"};
 }  // namespace
 
@@ -37,9 +39,18 @@ std::vector<ParamSpec> ColourDetector::params() {
   std::vector<ParamSpec> s;
   s.push_back({"colour.enabled", "Colour detector", "", ParamType::Bool, 1, 0, 1, 1,
                "Use the floor colour model (seed 003 ch. 5) in the fusion.", g, {}});
-  s.push_back({"colour.space", "Colour space", "", ParamType::Choice, 0, 0, 1, 1,
-               "RGB, or hue-saturation (ignores brightness; Clarke found it blind to grey/black obstacles).", g,
-               {"rgb", "hs"}});
+  s.push_back({"colour.space", "Colour space", "", ParamType::Choice, 0, 0, 2, 1,
+               "RGB; hue-saturation (ignores brightness; Clarke found it blind to grey/black obstacles); or "
+               "chroma: chromaticity with a brightness term that tolerates shadows down to colour.shadow_ratio "
+               "of the floor's brightness (illumination-tolerant, issue 8; blind to an obstacle of the floor's "
+               "chromaticity within that brightness range).",
+               g, {"rgb", "hs", "chroma"}});
+  s.push_back({"colour.shadow_ratio", "Darkest shadow (chroma)", "of floor brightness", ParamType::Double, 0.3, 0.05,
+               1.0, 0.01,
+               "Chroma space: a pixel of the floor's chromaticity is floor while its brightness is at least this "
+               "fraction of the floor's (a cast shadow keeps the ambient light: about ambient / (ambient + direct)) "
+               "and at most 1.5 times it.",
+               g, {}});
   s.push_back({"colour.model", "Model", "", ParamType::Choice, 0, 0, 1, 1,
                "One mean/variance per component, or one per pixel (Clarke's 2-D model, ch. 5.1).", g,
                {"single", "per_pixel"}});
@@ -73,6 +84,16 @@ std::vector<ParamSpec> ColourDetector::params() {
   s.push_back({"colour.mode_min_weight", "Minimum mode share", "of region", ParamType::Double, 0.05, 0.0, 0.5, 0.01,
                "Modes holding less than this share of the safe region's pixels are dropped (noise, specks).", g,
                {}});
+  s.push_back({"colour.shadow_evidence", "Shadow evidence cap (chroma)", "", ParamType::Double, 0.5, 0.0, 1.0, 0.05,
+               "Chroma space, single model: a pixel of the floor's chromaticity that is darker (or brighter) than "
+               "the RGB model allows gets at most this evidence: a shadow and a floor-coloured obstacle face look "
+               "alike, so with 0.5 the fusion's other detectors decide. 0 = chromaticity alone; 1 = RGB alone.",
+               g, {}});
+  s.push_back({"colour.connected_min_height_m", "Lowest cut of the floor", "m", ParamType::Double, 0.015, 0.0, 0.5,
+               0.005,
+               "For colour.connected: obstacle runs lower than an object of this height standing at their base "
+               "(grout, a cable, a rug's edge) do not cut the floor off; a skirting board or a wall base does.",
+               g, {}});
   s.push_back({"colour.robust_learning", "Learn from the floor-like part", "", ParamType::Bool, 0, 0, 1, 1,
                "Learn and adapt the model from the safe-region pixels that look like its majority (the band's "
                "statistics re-estimated from the pixels within the threshold of them, twice), so a wall corner, "
@@ -113,7 +134,33 @@ namespace {
 struct Ramp {
   double t, r;
   float lo, inv;  // detail::ramp(D, lo, inv)
+  float shadowRatio = 0.3f;  // Chroma space's brightness term
 };
+
+// Chroma space with a cap c < 1 on shadow evidence: a pixel that the
+// chromaticity model calls floor but the RGB model (the same floor colour,
+// brightness included) calls obstacle gets at most c: darker floor of the
+// floor's colour is as likely a shadow as a floor-coloured obstacle face, so
+// the other detectors (the edge's lowest edge) decide it in the fusion.
+void shadowCappedEvidence(const cv::Mat& bgr, const cv::Mat& chroma8, const ColourFloorModel& model, const Ramp& ramp,
+                          float cap, cv::Mat1f& map) {
+  float lc[3][256], lr[3][256];
+  fillLut(lc, model.mean, model.variance, ColourFloorModel::Space::Chroma, ramp.shadowRatio);
+  // The model's colour in RGB: B = 3 b c0, G = 3 b c1, R = 3 b - B - G (components in [0,1]).
+  const float b3 = 3.0f * model.mean[2];
+  const float B = b3 * model.mean[0], G = b3 * model.mean[1];
+  fillLut(lr, cv::Vec3f(B, G, std::max(0.0f, b3 - B - G)), cv::Vec3f(0, 0, 0), ColourFloorModel::Space::RGB);
+  for (int v = 0; v < bgr.rows; ++v) {
+    const uchar* q = bgr.ptr<uchar>(v);
+    const uchar* c = chroma8.ptr<uchar>(v);
+    float* e = map.ptr<float>(v);
+    for (int u = 0; u < bgr.cols; ++u, q += 3, c += 3) {
+      const float ec = detail::ramp(lc[0][c[0]] + lc[1][c[1]] + lc[2][c[2]], ramp.lo, ramp.inv);
+      const float er = detail::ramp(lr[0][q[0]] + lr[1][q[1]] + lr[2][q[2]], ramp.lo, ramp.inv);
+      e[u] = std::max(ec, std::min(er, cap));
+    }
+  }
+}
 
 // Single model: D is a sum of one table lookup per component; multi-modal: one
 // table triple per mode, D = min over the modes. Returns the modes used.
@@ -122,8 +169,8 @@ int singleModelEvidence(const cv::Mat& src8, const ColourFloorModel& model, Colo
   const ColourFloorModel::Mode* active[4];
   const int nm = wantModes > 1 && model.modesK == wantModes ? activeModes(model.modes, minModeWeight, active) : 0;
   float luts[4][3][256];
-  if (nm == 0) fillLut(luts[0], model.mean, model.variance, s);
-  for (int j = 0; j < nm; ++j) fillLut(luts[j], active[j]->mean, active[j]->variance, s);
+  if (nm == 0) fillLut(luts[0], model.mean, model.variance, s, ramp.shadowRatio);
+  for (int j = 0; j < nm; ++j) fillLut(luts[j], active[j]->mean, active[j]->variance, s, ramp.shadowRatio);
   const int n = std::max(nm, 1);
   if (n == 1) {  // the default: no inner loop over modes
     const float(&l)[3][256] = luts[0];
@@ -168,7 +215,7 @@ void perPixelEvidence(const cv::Mat& space, const ColourFloorModel& model, Colou
     const cv::Vec3f* m = model.meanMap.ptr<cv::Vec3f>(v);
     const cv::Vec3f* var = model.varianceMap.ptr<cv::Vec3f>(v);
     float* e = map.ptr<float>(v);
-    for (int u = 0; u < space.cols; ++u) e[u] = detail::ramp(likeness(q[u], m[u], var[u], s), ramp.lo, ramp.inv);
+    for (int u = 0; u < space.cols; ++u) e[u] = detail::ramp(likeness(q[u], m[u], var[u], s, ramp.shadowRatio), ramp.lo, ramp.inv);
   }
 }
 
@@ -201,14 +248,16 @@ void adaptPerPixel(ColourFloorModel& model, const cv::Mat& space, const cv::Mat1
 }  // namespace
 
 // The floor reaches the robot: floor pixels (below the horizon) with no
-// 4-connected path of floor pixels to the safe region become obstacle. Flat and
-// narrow obstacle runs (grout, tape, a shadow's edge: the segmenter's filters
-// with the fusion's minimum height and width) do not cut the floor.
+// 4-connected path of floor pixels to the safe region become obstacle. Low and
+// narrow obstacle runs (grout, tape, a shadow's edge, a cable: the segmenter's
+// filters with colour.connected_min_height_m and the fusion's minimum width) do
+// not cut the floor.
 void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
-  cv::compare(out.map, 0.5, floorMask_, cv::CMP_GE);  // obstacle, first
+  // Obstacle, first (a capped shadow pixel, 0.5, is a cut: a dark skirting board has the floor's chromaticity).
+  cv::compare(out.map, 0.5, floorMask_, cv::CMP_GE);
   if (in.ground) {
-    const double h = p.get(kFusionMinHeightM), w = p.get(kFusionMinWidthM);
+    const double h = p.get(kColourCutHeightM), w = p.get(kFusionMinWidthM);
     if (tablesFor_ != in.ground->id() || tableHeight_ != h || tableWidth_ != w) {
       raisedRow_ = raisedRowTable(*in.ground, h);
       minWidthPx_ = minWidthTable(*in.ground, w);
@@ -223,22 +272,26 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
   cv::dilate(floorMask_, floorMask_, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
   cv::bitwise_not(floorMask_, floorMask_);
   if (in.floorVisible && in.floorVisible->size() == floorMask_.size()) cv::bitwise_and(floorMask_, *in.floorVisible, floorMask_);
-  const int n = cv::connectedComponents(floorMask_, labels_, 4, CV_32S);
+  // The connectivity at half resolution (the dilation above keeps every cut at least two pixels wide).
+  cv::resize(floorMask_, floorHalf_, cv::Size((floorMask_.cols + 1) / 2, (floorMask_.rows + 1) / 2), 0, 0,
+             cv::INTER_NEAREST);
+  const int n = cv::connectedComponents(floorHalf_, labels_, 4, CV_32S);
   if (n <= 2) return;  // background and at most one floor component
   std::vector<uchar> reaches(static_cast<size_t>(n), 0);
   for (int v = regionBox_.y; v < regionBox_.y + regionBox_.height; ++v) {
-    const int* l = labels_.ptr<int>(v);
+    const int* l = labels_.ptr<int>(std::min(v / 2, labels_.rows - 1));
     const uchar* rg = region_.ptr<uchar>(v);
     for (int u = regionBox_.x; u < regionBox_.x + regionBox_.width; ++u)
-      if (rg[u]) reaches[static_cast<size_t>(l[u])] = 1;
+      if (rg[u]) reaches[static_cast<size_t>(l[std::min(u / 2, labels_.cols - 1)])] = 1;
   }
   reaches[0] = 1;  // not floor: left as it is
+  if (std::find(reaches.begin(), reaches.end(), 0) == reaches.end()) return;  // every floor part reaches the region
   int cleared = 0;
   for (int v = 0; v < out.map.rows; ++v) {
-    const int* l = labels_.ptr<int>(v);
+    const int* l = labels_.ptr<int>(std::min(v / 2, labels_.rows - 1));
     float* e = out.map.ptr<float>(v);
     for (int u = 0; u < out.map.cols; ++u)
-      if (!reaches[static_cast<size_t>(l[u])]) {
+      if (e[u] < 0.5f && !reaches[static_cast<size_t>(l[std::min(u / 2, labels_.cols - 1)])]) {
         e[u] = 1.0f;
         ++cleared;
       }
@@ -334,7 +387,8 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const ColourFloorModel::Space s = spaceOf(p);
   const bool perPixel = p.index(kColourModel) == 1;
   const double t = p.get(kColourThreshold), r = p.get(kColourRamp);
-  const Ramp ramp{t, r, static_cast<float>(t * (1 - r)), r > 0 ? static_cast<float>(1.0 / (2 * r * t)) : 0.0f};
+  Ramp ramp{t, r, static_cast<float>(t * (1 - r)), r > 0 ? static_cast<float>(1.0 / (2 * r * t)) : 0.0f};
+  ramp.shadowRatio = static_cast<float>(p.get(kColourShadowRatio));
   prepareRegion(in);
 
   // A model in another space or of another size cannot be used: relearn.
@@ -345,6 +399,9 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   cv::Mat src8 = bgr;
   if (s == ColourFloorModel::Space::HS) {
     cv::cvtColor(bgr, work_, cv::COLOR_BGR2HSV);
+    src8 = work_;
+  } else if (s == ColourFloorModel::Space::Chroma) {
+    toChroma8(bgr, work_);
     src8 = work_;
   }
   if (perPixel) toModelSpace(bgr, s, space_);
@@ -375,7 +432,11 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     return;
   }
   // Eq. 5.1 and the ramp to evidence.
-  if (!perPixel) out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
+  const float cap = static_cast<float>(p.get(kColourShadowEvidence));
+  if (!perPixel && s == ColourFloorModel::Space::Chroma && wantModes == 1 && cap > 0)
+    shadowCappedEvidence(bgr, src8, model_, ramp, cap, out.map);
+  else if (!perPixel)
+    out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
   else perPixelEvidence(space_, model_, s, ramp, out.map);
 
   const bool keep = adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);

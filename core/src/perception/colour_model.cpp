@@ -70,6 +70,12 @@ void toModelSpace(const cv::Mat& bgr, ColourFloorModel::Space s, cv::Mat& out) {
     bgr.convertTo(out, CV_32FC3, 1.0 / 255.0);
     return;
   }
+  if (s == ColourFloorModel::Space::Chroma) {
+    cv::Mat c8;
+    detail::toChroma8(bgr, c8);
+    c8.convertTo(out, CV_32FC3, 1.0 / 255.0);
+    return;
+  }
   cv::Mat hsv;
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);  // 8-bit: H in [0,180), S, V in [0,255]
   out.create(bgr.size(), CV_32FC3);
@@ -176,7 +182,7 @@ std::string ColourFloorModel::save(const std::string& path) const {
     cv::FileStorage fs(path, cv::FileStorage::WRITE);
     if (!fs.isOpened()) return "cannot write floor model '" + path + "'";
     fs << "format" << "sightline-floor-model" << "version" << 1;
-    fs << "space" << (space == Space::HS ? "hs" : "rgb");
+    fs << "space" << (space == Space::HS ? "hs" : (space == Space::Chroma ? "chroma" : "rgb"));
     fs << "mean" << cv::Mat(mean).reshape(1, 1) << "variance" << cv::Mat(variance).reshape(1, 1);
     fs << "modes_k" << modesK;
     if (!modes.empty()) {
@@ -254,8 +260,9 @@ std::string ColourFloorModel::load(const std::string& path) {
     if (static_cast<std::string>(fs["format"]) != "sightline-floor-model")
       return "floor model '" + path + "': field 'format' is not sightline-floor-model";
     const std::string sp = fs["space"];
-    if (sp != "rgb" && sp != "hs") return "floor model '" + path + "': field 'space' must be rgb or hs";
-    m.space = sp == "hs" ? Space::HS : Space::RGB;
+    if (sp != "rgb" && sp != "hs" && sp != "chroma")
+      return "floor model '" + path + "': field 'space' must be rgb, hs or chroma";
+    m.space = sp == "hs" ? Space::HS : (sp == "chroma" ? Space::Chroma : Space::RGB);
     cv::Mat mean, var;
     fs["mean"] >> mean;
     fs["variance"] >> var;

@@ -116,7 +116,7 @@ void trimmedRegionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::
   if (count == 0 || box.area() == 0) return;
   if (scratch.size() != region.size()) scratch.create(region.size());
   scratch.setTo(0);
-  if (s == ColourFloorModel::Space::RGB) {
+  if (s != ColourFloorModel::Space::HS) {
     // Start from the per-component median: the majority's colour even when a
     // third of the region is something else (the mean lies between the two).
     int hist[3][256] = {};
@@ -161,17 +161,50 @@ void trimmedRegionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::
 }
 
 ColourFloorModel::Space spaceOf(const ParamValues& p) {
-  return p.index(kColourSpace) == 1 ? ColourFloorModel::Space::HS : ColourFloorModel::Space::RGB;
+  const int i = p.index(kColourSpace);
+  return i == 1 ? ColourFloorModel::Space::HS : (i == 2 ? ColourFloorModel::Space::Chroma : ColourFloorModel::Space::RGB);
+}
+
+void toChroma8(const cv::Mat& bgr, cv::Mat& out) {
+  out.create(bgr.size(), CV_8UC3);
+  static const std::vector<float> inv = [] {
+    std::vector<float> t(766, 0.0f);
+    for (int i = 1; i < 766; ++i) t[static_cast<size_t>(i)] = 255.0f / static_cast<float>(i);
+    return t;
+  }();
+  for (int v = 0; v < bgr.rows; ++v) {
+    const uchar* p = bgr.ptr<uchar>(v);
+    uchar* o = out.ptr<uchar>(v);
+    for (int u = 0; u < bgr.cols; ++u, p += 3, o += 3) {
+      const int sum = p[0] + p[1] + p[2];
+      if (sum == 0) {
+        o[0] = o[1] = 85;
+        o[2] = 0;
+        continue;
+      }
+      const float r = inv[static_cast<size_t>(sum)];
+      o[0] = static_cast<uchar>(p[0] * r + 0.5f);
+      o[1] = static_cast<uchar>(p[1] * r + 0.5f);
+      o[2] = static_cast<uchar>((sum + 1) / 3);
+    }
+  }
 }
 
 // Eq. 5.1 as one table per component of the 8-bit image (BGR, or HSV for HS):
 // D = lut[0][c0] + lut[1][c1] + lut[2][c2].
-void fillLut(float lut[3][256], const cv::Vec3f& mean, const cv::Vec3f& var, ColourFloorModel::Space s) {
+void fillLut(float lut[3][256], const cv::Vec3f& mean, const cv::Vec3f& var, ColourFloorModel::Space s,
+             float shadowRatio) {
   for (int k = 0; k < 3; ++k) {
     const float w = 1.0f / (2.0f * var[k] * var[k] + 1.0f);
     for (int i = 0; i < 256; ++i) {
       float d;
-      if (s == ColourFloorModel::Space::RGB) d = i / 255.0f - mean[k];
+      if (s == ColourFloorModel::Space::Chroma) {
+        if (k == 2) {
+          lut[k][i] = brightnessTerm(i / 255.0f, mean[2], shadowRatio);
+          continue;
+        }
+        d = kChromaScale * (i / 255.0f - mean[k]);
+      } else if (s == ColourFloorModel::Space::RGB) d = i / 255.0f - mean[k];
       else if (k == 0) d = i < 180 ? hueDelta(i / 180.0f, mean[0]) : 0.0f;
       else if (k == 1) d = i / 255.0f - mean[1];
       else d = 0.0f;

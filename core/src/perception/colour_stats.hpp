@@ -29,9 +29,33 @@ inline float shortHueStep(float d) {
 // The difference of component k from its mean (wrapped for hue in HS space).
 inline float componentDelta(float q, float m, int k, bool hs) { return (k == 0 && hs) ? hueDelta(q, m) : q - m; }
 
-// Eq. 5.1 for one model-space pixel against one mean / variance.
-inline float likeness(const cv::Vec3f& q, const cv::Vec3f& m, const cv::Vec3f& v, ColourFloorModel::Space s) {
+// Chroma space: chromaticity differences count three-fold (a chromaticity
+// step of 0.1 at grey is about an RGB step of 0.3 of the brightness).
+constexpr float kChromaScale = 3.0f;
+// Chroma space, brightness component: 0 while the pixel's brightness is
+// between `shadowRatio` and kBrightRatio times the floor's, beyond that the
+// square of the log of the excess ratio (a factor e^0.17 ~ 1.2 beyond gives
+// about the default threshold 0.03).
+constexpr float kBrightRatio = 1.5f;
+inline float brightnessTerm(float b, float mean, float shadowRatio) {
+  const float q = std::max(b, 0.5f / 255.0f) / std::max(mean, 1.0f / 255.0f);
+  const float e = q < shadowRatio ? std::log(q / shadowRatio) : (q > kBrightRatio ? std::log(q / kBrightRatio) : 0.0f);
+  return e * e;
+}
+
+// Eq. 5.1 for one model-space pixel against one mean / variance (Chroma: the
+// chromaticity terms scaled, the brightness term above).
+inline float likeness(const cv::Vec3f& q, const cv::Vec3f& m, const cv::Vec3f& v, ColourFloorModel::Space s,
+                      float shadowRatio = 0.3f) {
   const bool hs = s == ColourFloorModel::Space::HS;
+  if (s == ColourFloorModel::Space::Chroma) {
+    float D = brightnessTerm(q[2], m[2], shadowRatio);
+    for (int k = 0; k < 2; ++k) {
+      const float d = kChromaScale * (q[k] - m[k]);
+      D += d * d / (2.0f * v[k] * v[k] + 1.0f);
+    }
+    return D;
+  }
   float D = 0;
   for (int k = 0; k < (hs ? 2 : 3); ++k) {
     const float d = componentDelta(q[k], m[k], k, hs);
@@ -54,7 +78,11 @@ void trimmedRegionStats8(const cv::Mat& img, const cv::Mat1b& region, const cv::
                          float maxD, int passes, cv::Vec3f& mean, cv::Vec3f& var, int& count, cv::Mat1b& scratch);
 ColourFloorModel::Space spaceOf(const ParamValues& p);
 // Eq. 5.1 as one table per component of the 8-bit image: D = lut[0][c0] + lut[1][c1] + lut[2][c2].
-void fillLut(float lut[3][256], const cv::Vec3f& mean, const cv::Vec3f& var, ColourFloorModel::Space s);
+// Chroma: `shadowRatio` is the darkest shadow tolerated (brightnessTerm).
+void fillLut(float lut[3][256], const cv::Vec3f& mean, const cv::Vec3f& var, ColourFloorModel::Space s,
+             float shadowRatio = 0.3f);
+// BGR 8UC3 -> Chroma space 8UC3: 255 B/(B+G+R), 255 G/(B+G+R), (B+G+R)/3.
+void toChroma8(const cv::Mat& bgr, cv::Mat& out);
 // Moves `cur` toward `target` by `a`, the short way round for hue (HS component 0).
 void blendTowards(cv::Vec3f& cur, const cv::Vec3f& target, float a, bool hueFirst);
 // The modes used for D: those at or above the minimum weight (at least the largest); at most 4.

@@ -15,10 +15,10 @@ namespace {
 
 struct ColourCase {
   PerceptionParams p;
-  AnalyticGroundModel ground{testCamera()};
+  AnalyticGroundModel ground;
   cv::Mat1b gray, floorVisible;
   Frame frame;
-  ColourCase() {
+  explicit ColourCase(const CameraModel& cam = testCamera()) : ground(cam) {
     floorVisible.create(ground.height(), ground.width());
     for (int v = 0; v < ground.height(); ++v)
       for (int u = 0; u < ground.width(); ++u) floorVisible(v, u) = ground.seesFloor(u, v) ? 255 : 0;
@@ -105,4 +105,87 @@ TEST(ColourRobustLearning, wallCoveringAThirdOfTheSafeRegion_doesNotShiftTheMode
   t.p.set("colour.robust_learning", 0);
   const Evidence plain = t.detect(img);
   EXPECT_GT(std::abs(plain.diagnostics.at("mean1") - kFloor[1] / 255.0), 0.1);
+}
+
+// ---- the illumination-tolerant model (colour.space = chroma) -------------------
+
+#include "sightline/sim/renderer.hpp"
+#include "sightline/sim/world.hpp"
+
+namespace {
+
+// The built-in "shadows" scene at its start pose: floor pixels (by the
+// renderer's label) darker than 60 % of the median floor brightness are cast
+// shadow, the rest of the floor is lit.
+struct ShadowScene {
+  sim::RenderOutput r;
+  cv::Mat1b shadow, lit, colouredObstacle;
+  ShadowScene() {
+    const auto sc = sim::builtinScenario("shadows");
+    if (!sc) throw std::runtime_error("no shadows scenario");
+    sim::Renderer(sc->world, sc->camera).render(sc->start, r, 1);
+    cv::Mat1b grey;
+    cv::cvtColor(r.image, grey, cv::COLOR_BGR2GRAY);
+    std::vector<uchar> floorGrey;
+    for (int v = 0; v < grey.rows; ++v)
+      for (int u = 0; u < grey.cols; ++u)
+        if (r.label(v, u) == 0) floorGrey.push_back(grey(v, u));
+    std::nth_element(floorGrey.begin(), floorGrey.begin() + floorGrey.size() / 2, floorGrey.end());
+    const int median = floorGrey[floorGrey.size() / 2];
+    shadow = (r.label == 0) & (grey < 0.6 * median);
+    lit = (r.label == 0) & (grey >= 0.9 * median);
+    // The saturated obstacles (the blue box, the red bin; the grey room walls have the floor's chromaticity).
+    cv::Mat hsv;
+    cv::cvtColor(r.image, hsv, cv::COLOR_BGR2HSV);
+    cv::Mat1b saturated;
+    cv::extractChannel(hsv, saturated, 1);
+    colouredObstacle = (r.label != 0) & (saturated > 80);
+  }
+};
+
+double shareAtLeast(const cv::Mat1f& e, const cv::Mat1b& where, float level) {
+  return static_cast<double>(cv::countNonZero((e >= level) & where)) / std::max(1, cv::countNonZero(where));
+}
+
+}  // namespace
+
+TEST(ColourChroma, renderedCastShadow_isFloor_whereRgbCallsItObstacle) {
+  ShadowScene s;
+  ASSERT_GT(cv::countNonZero(s.shadow), 2000);  // the scene does cast long shadows
+  ASSERT_GT(cv::countNonZero(s.colouredObstacle), 2000);
+  ColourCase t(sim::builtinScenario("shadows")->camera);
+  t.p.set("colour.connected", 0);
+  t.p.values.setFromString("colour.space", "rgb");
+  const Evidence rgb = t.detect(s.r.image);
+  EXPECT_GT(shareAtLeast(rgb.map, s.shadow, 0.5f), 0.9);  // Clarke fig. 9.5a: the shadow is obstacle
+  t.p.values.setFromString("colour.space", "chroma");
+  t.p.set("colour.shadow_evidence", 0.0);  // chromaticity alone
+  const Evidence chroma = t.detect(s.r.image);
+  EXPECT_LT(shareAtLeast(chroma.map, s.shadow, 0.5f), 0.05);
+  EXPECT_LT(shareAtLeast(chroma.map, s.lit, 0.5f), 0.02);
+  EXPECT_GT(shareAtLeast(chroma.map, s.colouredObstacle, 0.5f), 0.9);  // coloured obstacles stay obstacle
+  // With the default cap, the shadow gets exactly the cap: the fusion's other detectors decide.
+  t.p.set("colour.shadow_evidence", 0.5);
+  const Evidence capped = t.detect(s.r.image);
+  EXPECT_GT(shareAtLeast(capped.map, s.shadow, 0.45f), 0.9);
+  EXPECT_LT(shareAtLeast(capped.map, s.shadow, 0.55f), 0.05);
+}
+
+TEST(ColourChroma, darkObstacleBeyondTheShadowRange_isObstacle_andGreyOnGreyIsNot) {
+  // A grey floor, a black block (5 % of the floor's brightness) and a grey
+  // block at half the floor's brightness: chromaticity cannot tell the second
+  // from a shadow (the documented blind spot), the brightness term catches the first.
+  cv::Mat img = floorImage(320, 240, {150, 150, 150}, 2.0, 9);
+  cv::rectangle(img, cv::Rect(40, 60, 80, 80), cv::Scalar(8, 8, 8), cv::FILLED);
+  cv::rectangle(img, cv::Rect(200, 60, 80, 80), cv::Scalar(75, 75, 75), cv::FILLED);
+  ColourCase t;
+  t.p.set("colour.connected", 0);
+  t.p.values.setFromString("colour.space", "chroma");
+  t.p.set("colour.shadow_evidence", 0.0);
+  const Evidence e = t.detect(img);
+  EXPECT_GT(obstacleShare(e.map, cv::Rect(45, 65, 70, 70)), 0.98);
+  EXPECT_LT(obstacleShare(e.map, cv::Rect(205, 65, 70, 70)), 0.02);
+  t.p.set("colour.shadow_evidence", 0.5);
+  const Evidence capped = t.detect(img);
+  EXPECT_NEAR(cv::mean(capped.map(cv::Rect(205, 65, 70, 70)))[0], 0.5, 0.02);
 }

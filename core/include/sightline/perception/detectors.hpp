@@ -18,7 +18,10 @@ namespace sightline {
 // value per component ("single") or one per pixel ("per-pixel", the 2-D model
 // of ch. 5.1).
 struct ColourFloorModel {
-  enum class Space { RGB, HS };
+  // Chroma (issue 8, illumination-tolerant): chromaticity B/(B+G+R), G/(B+G+R)
+  // and brightness (B+G+R)/3, compared with a brightness term that tolerates
+  // a floor in shadow (see colour.shadow_ratio).
+  enum class Space { RGB, HS, Chroma };
   Space space = Space::RGB;
   // Single model: one mean / variance per component (B,G,R or H,S; unused third = 0).
   cv::Vec3f mean{0, 0, 0}, variance{0, 0, 0};
@@ -54,7 +57,7 @@ struct ColourFloorModel {
 };
 
 // Converts a BGR 8UC3 image to the model's component space as CV_32FC3 in
-// [0,1] (RGB: B,G,R; HS: H/180 (circular), S/255, 0).
+// [0,1] (RGB: B,G,R; HS: H/180 (circular), S/255, 0; Chroma: B/sum, G/sum, sum/765).
 void toModelSpace(const cv::Mat& bgr, ColourFloorModel::Space s, cv::Mat& out32f3);
 
 // k colour modes of the model-space samples (CV_32FC3, one row or column of
@@ -104,7 +107,7 @@ class ColourDetector final : public Detector {
   double tableHeight_ = -1, tableWidth_ = -1;
   ColourFloorModel model_, prior_;
   cv::Mat space_, region_, work_, samples_, labels_;
-  cv::Mat1b inliers_, floorMask_;
+  cv::Mat1b inliers_, floorMask_, floorHalf_;
   cv::Size regionSize_;
   std::vector<double> regionKey_;
   cv::Rect regionBox_;
