@@ -232,23 +232,30 @@ TEST(RunReportCommand, badArguments_areRefusedWithOneLine) {
 
 // Each planner on a closed-loop built-in it must pass (dead-end: a corridor
 // that ends in a wall, boxes along it): 25 simulated seconds at 320x240, no
-// collision, and it keeps moving (not spinning on the spot).
-TEST(ClosedLoopPlanners, eachPlannerOnTheDeadEnd_noCollisionAndMoves) {
-  for (const char* kind : {"force_field", "gap_waypoint", "polar_histogram"}) {
-    sightline::eval::ClosedLoopRunSpec spec;
-    spec.session.scenario = "dead-end";
-    spec.session.simLink = "direct";
-    spec.session.width = 320;
-    spec.session.height = 240;
-    spec.session.assignments = {std::string("planner.kind=") + kind};
-    spec.minutes = 25.0 / 60.0;
-    const sightline::eval::ClosedLoopRun run = sightline::eval::runClosedLoop(spec);
-    ASSERT_EQ(run.error, "") << kind;
-    EXPECT_EQ(run.planner, kind);
-    const sightline::eval::ClosedLoopSummary s = run.summary();
-    EXPECT_EQ(s.collisions, 0) << kind;
-    EXPECT_GT(s.mean_speed_mps, 0.15) << kind;
-    EXPECT_GT(s.coverage_fraction, 0.02) << kind;
-    std::cout << "dead-end " << kind << ": " << s.distance_m << " m, mean " << s.mean_speed_mps << " m/s\n";
-  }
+// collision, and it keeps moving (not spinning on the spot). One test per
+// planner, so that each stays short and a failure names its planner.
+namespace {
+void plannerPassesTheDeadEnd(const char* kind) {
+  sightline::eval::ClosedLoopRunSpec spec;
+  spec.session.scenario = "dead-end";
+  spec.session.simLink = "direct";
+  spec.session.width = 320;
+  spec.session.height = 240;
+  spec.session.assignments = {std::string("planner.kind=") + kind};
+  spec.minutes = 25.0 / 60.0;
+  const sightline::eval::ClosedLoopRun run = sightline::eval::runClosedLoop(spec);
+  ASSERT_EQ(run.error, "") << kind;
+  EXPECT_EQ(run.planner, kind);
+  const sightline::eval::ClosedLoopSummary s = run.summary();
+  EXPECT_EQ(s.collisions, 0) << kind;
+  EXPECT_GT(s.mean_speed_mps, 0.15) << kind;
+  EXPECT_GT(s.coverage_fraction, 0.02) << kind;
+  std::cout << "dead-end " << kind << ": " << s.distance_m << " m, mean " << s.mean_speed_mps << " m/s\n";
+}
+}  // namespace
+
+TEST(ClosedLoopPlanners, forceField_onTheDeadEnd_noCollisionAndMoves) { plannerPassesTheDeadEnd("force_field"); }
+TEST(ClosedLoopPlanners, gapWaypoint_onTheDeadEnd_noCollisionAndMoves) { plannerPassesTheDeadEnd("gap_waypoint"); }
+TEST(ClosedLoopPlanners, polarHistogram_onTheDeadEnd_noCollisionAndMoves) {
+  plannerPassesTheDeadEnd("polar_histogram");
 }

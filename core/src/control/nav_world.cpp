@@ -133,4 +133,21 @@ double NavWorld::knownFreeFraction(const Twist& cmd, double halfWidth_m, double 
   return total ? static_cast<double>(free) / total : 0.0;
 }
 
+double NavWorld::verifiedTravel(const Twist& cmd, double halfWidth_m, double unseen_m, double maxDist_m) const {
+  if (grid_.cells().empty()) return 0;
+  const double step = std::max(0.02, grid_.resolution_m());
+  const auto pts = arcSamples(Twist{cmd.v_mps >= 0 ? 1.0 : -1.0, std::abs(cmd.v_mps) > 1e-6 ? cmd.w_radps / std::abs(cmd.v_mps) : 0.0},
+                              maxDist_m, step);
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const double s = std::min(maxDist_m, static_cast<double>(i) * step);
+    if (s < unseen_m) continue;
+    const Pose2D& p = pts[i];
+    const double nx = -std::sin(p.theta_rad), ny = std::cos(p.theta_rad);
+    int free = 0;
+    for (double o : {-0.5 * halfWidth_m, 0.0, 0.5 * halfWidth_m}) free += isFree(p.x_m + o * nx, p.y_m + o * ny);
+    if (free < 2) return s;
+  }
+  return maxDist_m;
+}
+
 }  // namespace sightline

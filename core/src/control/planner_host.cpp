@@ -16,6 +16,7 @@ namespace {
 const DoubleParam kPlannerCommitS{"planner.commit_s"};
 const DoubleParam kPlannerDecelMps2{"planner.decel_mps2"};
 const ChoiceParam kPlannerKind{"planner.kind"};
+const DoubleParam kPlannerLatencyS{"planner.latency_s"};
 const DoubleParam kPlannerMapMinLogodds{"planner.map_min_logodds"};
 const DoubleParam kPlannerMarginM{"planner.margin_m"};
 const DoubleParam kPlannerMemoryS{"planner.memory_s"};
@@ -29,6 +30,7 @@ const DoubleParam kPlannerStopClearanceM{"planner.stop_clearance_m"};
 
 constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothing to the near-obstacle memory
 constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
+constexpr double kCrawl_mps = 0.05;  // the unverified-floor limit never goes below this (the known-ahead test gates motion)
 constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
 }  // namespace
 
@@ -41,6 +43,7 @@ GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
   g.resumeClearance_m = std::max(g.stopClearance_m, p.get(kPlannerResumeClearanceM));
   g.rotate_radps = p.get(kPlannerRotateSpeedRadps);
   g.decel_mps2 = p.get(kPlannerDecelMps2);
+  g.latency_s = p.get(kPlannerLatencyS);
   g.minKnownFraction = p.get(kPlannerMinKnownFraction);
   g.mapMinLogOdds = p.get(kPlannerMapMinLogodds);
   g.memory_s = p.get(kPlannerMemoryS);
@@ -249,6 +252,14 @@ int freerSide(const NavWorld& w, double radius, double preferW) {
 }  // namespace
 
 namespace {
+// The fastest speed that can still stop within `room_m`: v*latency (travelled
+// before the loop reacts) + v^2 / 2a (braking) <= room.
+double stoppingSpeed(double room_m, double decel_mps2, double latency_s) {
+  if (!(room_m > 0)) return 0;
+  const double a = std::max(1e-3, decel_mps2), at = a * std::max(0.0, latency_s);
+  return -at + std::sqrt(at * at + 2 * a * room_m);
+}
+
 // Nearest floor the camera sees straight ahead (bottom image row, within the
 // footprint's width): anything nearer is in the blind zone.
 double nearestVisibleFloorAhead(const GroundModel& ground, double halfWidth_m) {
@@ -268,7 +279,8 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
   const double radius = g.robotRadius_m + g.margin_m;
   // Stop relative to what the camera can see: an obstacle at (or nearer than)
   // the nearest visible floor always stops the robot, whatever the setting.
-  g.stopClearance_m = std::max(g.stopClearance_m, nearestVisibleFloorAhead(*in.ground, g.robotRadius_m) - radius + 0.02);
+  const double nearestSeen_m = nearestVisibleFloorAhead(*in.ground, g.robotRadius_m);
+  g.stopClearance_m = std::max(g.stopClearance_m, nearestSeen_m - radius + 0.02);
   g.resumeClearance_m = std::max(g.resumeClearance_m, g.stopClearance_m + 0.1);
   g.slowClearance_m = std::max(g.slowClearance_m, g.stopClearance_m + 0.1);
   const Twist want = out.desired;
@@ -304,12 +316,18 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
     out.clearAhead_m = s;
     if (s >= g.stopClearance_m && known) {
       // Slow with the free travel: linear between stop and slow clearance, and
-      // never faster than can stop in it (v^2 = 2 a d).
+      // never faster than can stop in it after the loop's latency. Nor faster
+      // than can stop before the footprint leaves the floor the map holds as
+      // seen free (the blind zone under the camera excepted): no fast drive
+      // into what the camera has not looked at.
       const double room = s - g.stopClearance_m;
       const double scale = std::clamp(room / (g.slowClearance_m - g.stopClearance_m), 0.0, 1.0);
-      const double v = std::min({want.v_mps, want.v_mps * std::max(0.2, scale), std::sqrt(2 * g.decel_mps2 * room)});
+      const double verified = world_.verifiedTravel(want, g.robotRadius_m, nearestSeen_m, g.lookahead_m);
+      const double vSeen = stoppingSpeed(verified - radius, g.decel_mps2, g.latency_s);
+      const double v = std::min({want.v_mps, want.v_mps * std::max(0.2, scale),
+                                 stoppingSpeed(room, g.decel_mps2, g.latency_s), std::max(kCrawl_mps, vSeen)});
       out.command = {v, want.w_radps};
-      out.state = scale < 1 ? "slowing" : "cruise";
+      out.state = v < want.v_mps ? "slowing" : "cruise";
       return;
     }
     // Blocked (obstacle within the stop clearance, or nothing known ahead):

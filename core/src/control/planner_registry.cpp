@@ -49,12 +49,15 @@ std::vector<ParamSpec> plannerParams() {
       {"planner.resume_clearance_m", "Resume clearance", "m", ParamType::Double, 0.4, 0.0, 2.0, 0.01,
        "Rotating on the spot continues, in the same direction, until the straight way ahead has this "
        "much free travel (hysteresis: no back-and-forth).", g, {}},
-      {"planner.slow_clearance_m", "Slow from", "m", ParamType::Double, 0.5, 0.05, 3.0, 0.05,
+      {"planner.slow_clearance_m", "Slow from", "m", ParamType::Double, 0.25, 0.05, 3.0, 0.05,
        "Forward speed falls linearly from cruise at this free travel to a crawl at the stop clearance.", g, {}},
       {"planner.rotate_speed_radps", "Rotate speed", "rad/s", ParamType::Double, 1.6, 0.05, 5.0, 0.05,
        "Turn rate while rotating on the spot.", g, {}},
       {"planner.decel_mps2", "Braking deceleration", "m/s²", ParamType::Double, 0.8, 0.05, 5.0, 0.05,
        "Forward speed never exceeds what can stop within the free travel at this deceleration.", g, {}},
+      {"planner.latency_s", "Loop latency", "s", ParamType::Double, 0.1, 0.0, 1.0, 0.01,
+       "Time from a camera frame to the robot acting on it (frame period + control period + processing): "
+       "the braking laws count the distance travelled meanwhile.", g, {}},
       {"planner.min_known_fraction", "Known ahead", "", ParamType::Double, 0.3, 0.0, 1.0, 0.05,
        "No forward motion unless at least this fraction of the footprint-wide path (first 0.5 m) is "
        "free in the map: an all-unknown way ahead is not driven into.", g, {}},

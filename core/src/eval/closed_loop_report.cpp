@@ -153,6 +153,17 @@ std::string writeClosedLoopMarkdown(const ClosedLoopReportSpec& spec, const std:
      << "- Bonin-Font & Ortiz (004): four scenes traversed at 40 mm/s.\n"
      << "- Li et al. (001): waypoint paths with < 5 % position error on a Pioneer 3-DX (not a collision figure; "
      << "our runs report collisions and coverage instead).\n\n"
+     << "## Speed and the camera's view\n\n"
+     << "Every planner's wish passes the governor, which bounds forward speed by v tau + v^2 / 2a <= room "
+     << "(tau = `planner.latency_s`, 0.1 s: frame, control period, processing; a = `planner.decel_mps2`, "
+     << "0.8 m/s^2, below the robot's 1 m/s^2), once with room = the footprint's free travel to the first obstacle "
+     << "the map holds less the stop clearance, and once with room = the floor the map holds as seen free "
+     << "along the path less the footprint with its margin (0.16 m), so that it never drives fast into what the "
+     << "camera has not looked at. The default camera (0.20 m high, 22 deg pitch) sees the floor from 0.25 m "
+     << "ahead of the robot's centre, 0.09 m beyond footprint and margin: an obstacle first appearing at the "
+     << "bottom edge of the image can be stopped for up to 0.31 m/s. At the 0.5 m/s cruise the loop needs "
+     << "0.05 + 0.16 = 0.21 m to stop, so a static obstacle must be in the map 0.37 m from the centre, 0.12 m "
+     << "inside the view (floor contacts reach 3 m).\n\n"
      << "## Planner x scenario\n\n" << summaryLine(matrix, "runs") << "\n" << tableRows(matrix)
      << "\n## Random clutter (default planner)\n\n" << summaryLine(random, "random scenarios") << "\n"
      << tableRows(random)

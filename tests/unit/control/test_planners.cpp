@@ -112,6 +112,28 @@ TEST(Planners, obstacleOnlyInTheMap_blindZone_isAvoided) {
   }
 }
 
+TEST(Planners, floorSeenFreeOnlyNearby_slowsToWhatCanStopBeforeTheUnseen) {
+  // No obstacle anywhere, but beyond 0.25 m the map has never seen the floor:
+  // the footprint (front at 0.16 m with the margin) must be able to stop before
+  // it reaches the unseen part, so no planner cruises into it.
+  for (const char* kind : kAll) {
+    Scene seen, unseen;
+    seen.setKind(kind);
+    unseen.setKind(kind);
+    unseen.fill(0.25, 2.0, -1.6, 1.6, OccupancyGrid::Unknown);
+    PlannerHost a, b;
+    const PlannerOutput os = a.step(seen.input(), seen.p), ou = b.step(unseen.input(), unseen.p);
+    const double room = 0.25 + 0.02 - 0.16, decel = 0.8, latency = 0.1;  // defaults; one map cell of slack
+    const double vMax = -decel * latency + std::sqrt(decel * decel * latency * latency + 2 * decel * room);
+    EXPECT_GT(os.command.v_mps, ou.command.v_mps + 0.05) << kind << " " << os.state;
+    EXPECT_LE(ou.command.v_mps, vMax + 1e-6) << kind << " " << ou.state;
+    // The polar histogram may turn instead: its sectors need seen floor of their own.
+    if (std::string(kind) != "polar_histogram") {
+      EXPECT_GT(ou.command.v_mps, 0.0) << kind << " " << ou.state;
+    }
+  }
+}
+
 TEST(Planners, allUnknownAhead_noForwardMotion) {
   for (const char* kind : kAll) {
     Scene s;
@@ -273,7 +295,7 @@ TEST(Planners, bumpFlag_remembersAnObstacleAtTheFront) {
 TEST(Planners, nearObstacle_slowsDown) {
   Scene far, near;
   far.wall(1.6, 1.64, -1.6, 1.6);
-  near.wall(0.55, 0.59, -1.6, 1.6);
+  near.wall(0.35, 0.39, -1.6, 1.6);  // ~0.19 m of free travel: within the slow-down band
   PlannerHost a, b;
   const double vFar = a.step(far.input(), far.p).command.v_mps, vNear = b.step(near.input(), near.p).command.v_mps;
   EXPECT_GT(vFar, vNear + 0.1);

@@ -42,6 +42,13 @@ class NavWorld {
   // Fraction of the footprint-wide path of `cmd` over its first `length_m` that the map holds free.
   double knownFreeFraction(const Twist& cmd, double halfWidth_m, double length_m) const;
 
+  // How far (m, arc length from the robot centre) the map has verified the
+  // footprint-wide path of `cmd` as free floor: the first sample at or beyond
+  // `unseen_m` (the blind zone under the camera, allowed to be unknown) where
+  // fewer than two of three points across the path (centre, +-halfWidth/2)
+  // are Free; `maxDist_m` if none.
+  double verifiedTravel(const Twist& cmd, double halfWidth_m, double unseen_m, double maxDist_m) const;
+
   const cv::Mat1b& obstacles() const { return obstacles_; }  // 255 obstacle, grid layout
   const OccupancyGrid& grid() const { return grid_; }
   // Robot-frame centres of the obstacle cells (for planners that list them).

@@ -110,6 +110,7 @@ struct GovernorSettings {
   double robotRadius_m = 0.12, margin_m = 0.04;
   double stopClearance_m = 0.08, slowClearance_m = 0.8, resumeClearance_m = 0.35;
   double rotate_radps = 0.8, decel_mps2 = 0.8, lookahead_m = 1.5;
+  double latency_s = 0.1;  // camera frame + control period + processing: travelled before the loop reacts
   double knownAhead_m = 0.5, minKnownFraction = 0.3;
   double mapMinLogOdds = 1.2, memory_s = 5.0, memoryRange_m = 0.6;
   double commit_s = 3.0;
