@@ -6,10 +6,10 @@
 # for the GUI, the mean frame rate of the first and last 5 minutes (within 10 %).
 #
 #   scripts/soak.sh [--minutes M] [--scenario NAME] [--build DIR] [--out DIR]
-#   defaults: 60 minutes, corridor, build, soak-out
+#   defaults: 60 minutes, corridor, build, build-soak (ignored by git)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-MIN=60; SCEN=corridor; BUILD=build; OUT=soak-out
+MIN=60; SCEN=corridor; BUILD=build; OUT=build-soak
 while [ $# -gt 0 ]; do
   case "$1" in
     --minutes) MIN=$2; shift 2 ;;
