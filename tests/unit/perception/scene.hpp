@@ -6,6 +6,7 @@
 
 #include "sightline/common/params.hpp"
 #include "sightline/geometry/ground_model.hpp"
+#include "sightline/perception/detector.hpp"
 #include "sightline/perception/segmenter.hpp"
 
 namespace sightline::test {
@@ -40,5 +41,41 @@ struct PerceptionParams {
     if (!e.empty()) throw std::runtime_error(e);
   }
 };
+
+// A detector on frames as the segmenter calls it: grey image, ground model and
+// its floor-visible mask, the perception parameters, optionally the previous frame.
+struct DetectorHarness {
+  PerceptionParams p;
+  AnalyticGroundModel ground;
+  cv::Mat1b gray, prevGray, floorVisible;
+  Frame frame, prev;
+  explicit DetectorHarness(const CameraModel& cam = testCamera()) : ground(cam) {
+    floorVisible.create(ground.height(), ground.width());
+    for (int v = 0; v < ground.height(); ++v)
+      for (int u = 0; u < ground.width(); ++u) floorVisible(v, u) = ground.seesFloor(u, v) ? 255 : 0;
+  }
+  Evidence run(Detector& d, const cv::Mat& img, bool withPrevious = false) {
+    frame.image = img;
+    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
+    DetectorInput in;
+    in.frame = &frame;
+    in.gray = &gray;
+    in.previous = withPrevious ? &prev : nullptr;
+    in.previousGray = withPrevious ? &prevGray : nullptr;
+    in.ground = &ground;
+    in.floorVisible = &floorVisible;
+    in.params = &p.values;
+    Evidence e;
+    d.detect(in, e);
+    prev.image = img;
+    prevGray = gray.clone();
+    return e;
+  }
+};
+
+// The share of r that the evidence calls obstacle (>= 0.5).
+inline double obstacleFraction(const cv::Mat1f& e, const cv::Rect& r) {
+  return static_cast<double>(cv::countNonZero(e(r) >= 0.5f)) / r.area();
+}
 
 }  // namespace sightline::test

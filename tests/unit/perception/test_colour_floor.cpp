@@ -13,35 +13,7 @@ using namespace sightline::test;
 
 namespace {
 
-struct ColourRun {
-  PerceptionParams p;
-  AnalyticGroundModel ground{testCamera()};
-  cv::Mat1b gray, floorVisible;
-  Frame frame;
-
-  ColourRun() {
-    floorVisible.create(ground.height(), ground.width());
-    for (int v = 0; v < ground.height(); ++v)
-      for (int u = 0; u < ground.width(); ++u) floorVisible(v, u) = ground.seesFloor(u, v) ? 255 : 0;
-  }
-  Evidence run(Detector& d, const cv::Mat& img) {
-    frame.image = img;
-    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-    DetectorInput in;
-    in.frame = &frame;
-    in.gray = &gray;
-    in.ground = &ground;
-    in.floorVisible = &floorVisible;
-    in.params = &p.values;
-    Evidence e;
-    d.detect(in, e);
-    return e;
-  }
-};
-
-double fractionObstacle(const cv::Mat1f& e, const cv::Rect& r) {
-  return static_cast<double>(cv::countNonZero(e(r) >= 0.5f)) / r.area();
-}
+using ColourRun = DetectorHarness;
 
 // Floor of colour `floorBgr` in the lower half, something else (a wall) above.
 cv::Mat floorBelowWall(cv::Scalar floorBgr, int seed) {
@@ -100,7 +72,7 @@ TEST(ColourDetector, priorModel_wallFillingTheSafeRegionAtTheFirstFrame_isObstac
 
   ColourRun t;  // default adaptation rate and guard
   ColourDetector plain;
-  EXPECT_LT(fractionObstacle(t.run(plain, wall).map, band), 0.01);  // it learns the wall as floor
+  EXPECT_LT(obstacleFraction(t.run(plain, wall).map, band), 0.01);  // it learns the wall as floor
 
   std::vector<cv::Mat> set;
   for (int i = 0; i < 3; ++i) set.push_back(floorImage(320, 240, {60, 120, 180}, 3.0, 20 + i));
@@ -110,9 +82,9 @@ TEST(ColourDetector, priorModel_wallFillingTheSafeRegionAtTheFirstFrame_isObstac
   withPrior.setModel(prior);
   for (int frame = 0; frame < 5; ++frame) {
     const Evidence e = t.run(withPrior, wall);
-    EXPECT_GT(fractionObstacle(e.map, band), 0.99) << "frame " << frame;
+    EXPECT_GT(obstacleFraction(e.map, band), 0.99) << "frame " << frame;
     EXPECT_EQ(e.diagnostics.at("model_kept"), 1);
-    EXPECT_LT(fractionObstacle(e.map, {0, 0, 320, 90}), 0.01);  // the floor beyond is floor
+    EXPECT_LT(obstacleFraction(e.map, {0, 0, 320, 90}), 0.01);  // the floor beyond is floor
   }
   EXPECT_NEAR(withPrior.model().mean[2], prior.mean[2], 1e-6);
 }
@@ -153,17 +125,17 @@ TEST(ColourDetector, twoModes_callBothColoursOfATwoToneFloorFloor_andAThirdColou
   ColourDetector two;
   const Evidence e2 = t.run(two, img);
   EXPECT_EQ(e2.diagnostics.at("modes"), 2);
-  EXPECT_LT(fractionObstacle(e2.map, groutLine), 0.01);
-  EXPECT_LT(fractionObstacle(e2.map, tileArea), 0.01);
-  EXPECT_GT(fractionObstacle(e2.map, obstacle), 0.99);
+  EXPECT_LT(obstacleFraction(e2.map, groutLine), 0.01);
+  EXPECT_LT(obstacleFraction(e2.map, tileArea), 0.01);
+  EXPECT_GT(obstacleFraction(e2.map, obstacle), 0.99);
   ASSERT_EQ(two.model().modes.size(), 2u);
   EXPECT_NEAR(two.model().modes[0].weight, 0.75, 0.05);  // tiles, then grout
 
   t.p.set("colour.modes", 1);  // Clarke's single model calls the grout obstacle
   ColourDetector one;
   const Evidence e1 = t.run(one, img);
-  EXPECT_GT(fractionObstacle(e1.map, groutLine), 0.9);
-  EXPECT_GT(fractionObstacle(e1.map, obstacle), 0.99);
+  EXPECT_GT(obstacleFraction(e1.map, groutLine), 0.9);
+  EXPECT_GT(obstacleFraction(e1.map, obstacle), 0.99);
 }
 
 TEST(ColourDetector, twoModes_followSlowLightingChangeOfBothColours) {
@@ -176,7 +148,7 @@ TEST(ColourDetector, twoModes_followSlowLightingChangeOfBothColours) {
     const double f = 1.0 - 0.02 * i;  // 20 % darker over ten frames
     e = t.run(d, twoToneFloor(cv::Scalar(150, 160, 170) * f, cv::Scalar(70, 75, 80) * f, i));
   }
-  EXPECT_LT(fractionObstacle(e.map, {0, 100, 320, 140}), 0.01);
+  EXPECT_LT(obstacleFraction(e.map, {0, 100, 320, 140}), 0.01);
   ASSERT_EQ(d.model().modes.size(), 2u);
   EXPECT_NEAR(d.model().modes[0].mean[0] * 255, 150 * 0.8, 4.0);
 }

@@ -13,35 +13,13 @@ using namespace sightline::test;
 
 namespace {
 
-struct ColourCase {
-  PerceptionParams p;
-  AnalyticGroundModel ground;
-  cv::Mat1b gray, floorVisible;
-  Frame frame;
-  explicit ColourCase(const CameraModel& cam = testCamera()) : ground(cam) {
-    floorVisible.create(ground.height(), ground.width());
-    for (int v = 0; v < ground.height(); ++v)
-      for (int u = 0; u < ground.width(); ++u) floorVisible(v, u) = ground.seesFloor(u, v) ? 255 : 0;
-  }
+struct ColourCase : DetectorHarness {
+  using DetectorHarness::DetectorHarness;
   Evidence detect(const cv::Mat& img) {
     ColourDetector d;  // a fresh detector: a single frame, learned from its own safe region
-    frame.image = img;
-    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-    DetectorInput in;
-    in.frame = &frame;
-    in.gray = &gray;
-    in.ground = &ground;
-    in.floorVisible = &floorVisible;
-    in.params = &p.values;
-    Evidence e;
-    d.detect(in, e);
-    return e;
+    return run(d, img);
   }
 };
-
-double obstacleShare(const cv::Mat1f& e, const cv::Rect& r) {
-  return static_cast<double>(cv::countNonZero(e(r) >= 0.5f)) / r.area();
-}
 
 const cv::Scalar kFloor{150, 160, 170};
 
@@ -60,12 +38,12 @@ TEST(ColourConnectedFloor, floorColouredWallBeyondASkirtingBoard_isObstacle) {
   const cv::Rect wall(0, 10, 320, 80), nearFloor(0, 140, 320, 60);
   t.p.set("colour.connected", 1);
   const Evidence on = t.detect(wallOnSkirting());
-  EXPECT_GT(obstacleShare(on.map, wall), 0.95);
-  EXPECT_LT(obstacleShare(on.map, nearFloor), 0.02);
+  EXPECT_GT(obstacleFraction(on.map, wall), 0.95);
+  EXPECT_LT(obstacleFraction(on.map, nearFloor), 0.02);
   EXPECT_GT(on.diagnostics.at("unconnected_floor_px"), 0.9 * wall.area());
   // Clarke's colour model alone calls the wall floor: it has the floor's colour.
   t.p.set("colour.connected", 0);
-  EXPECT_LT(obstacleShare(t.detect(wallOnSkirting()).map, wall), 0.05);
+  EXPECT_LT(obstacleFraction(t.detect(wallOnSkirting()).map, wall), 0.05);
 }
 
 TEST(ColourConnectedFloor, thinGroutLinesAcrossTheFloor_doNotCutTheFarFloorOff) {
@@ -74,8 +52,8 @@ TEST(ColourConnectedFloor, thinGroutLinesAcrossTheFloor_doNotCutTheFarFloorOff) 
   cv::Mat img = floorImage(320, 240, kFloor, 2.0, 4);
   for (int v = 30; v < 200; v += 40) img.rowRange(v, v + 2).setTo(cv::Scalar(60, 60, 60));  // lateral grout, 2 px
   const Evidence e = t.detect(img);
-  EXPECT_LT(obstacleShare(e.map, cv::Rect(0, 5, 320, 20)), 0.02);  // the floor beyond every grout line
-  EXPECT_LT(obstacleShare(e.map, cv::Rect(0, 120, 320, 30)), 0.02);
+  EXPECT_LT(obstacleFraction(e.map, cv::Rect(0, 5, 320, 20)), 0.02);  // the floor beyond every grout line
+  EXPECT_LT(obstacleFraction(e.map, cv::Rect(0, 120, 320, 30)), 0.02);
 }
 
 TEST(ColourConnectedFloor, floorAroundAnObstacle_staysFloor) {
@@ -84,8 +62,8 @@ TEST(ColourConnectedFloor, floorAroundAnObstacle_staysFloor) {
   cv::Mat img = floorImage(320, 240, kFloor, 2.0, 5);
   cv::rectangle(img, cv::Rect(100, 60, 120, 80), cv::Scalar(200, 40, 40), cv::FILLED);
   const Evidence e = t.detect(img);
-  EXPECT_LT(obstacleShare(e.map, cv::Rect(130, 10, 60, 40)), 0.02);  // behind the box, reached round its sides
-  EXPECT_GT(obstacleShare(e.map, cv::Rect(110, 70, 100, 60)), 0.98);
+  EXPECT_LT(obstacleFraction(e.map, cv::Rect(130, 10, 60, 40)), 0.02);  // behind the box, reached round its sides
+  EXPECT_GT(obstacleFraction(e.map, cv::Rect(110, 70, 100, 60)), 0.98);
 }
 
 TEST(ColourRobustLearning, wallCoveringAThirdOfTheSafeRegion_doesNotShiftTheModel) {
@@ -98,8 +76,8 @@ TEST(ColourRobustLearning, wallCoveringAThirdOfTheSafeRegion_doesNotShiftTheMode
   t.p.set("colour.connected", 0);
   t.p.set("colour.robust_learning", 1);
   const Evidence robust = t.detect(img);
-  EXPECT_LT(obstacleShare(robust.map, floor), 0.02);
-  EXPECT_GT(obstacleShare(robust.map, wall), 0.98);
+  EXPECT_LT(obstacleFraction(robust.map, floor), 0.02);
+  EXPECT_GT(obstacleFraction(robust.map, wall), 0.98);
   EXPECT_NEAR(robust.diagnostics.at("mean1"), kFloor[1] / 255.0, 0.02);
   // Clarke's mean over the whole band lies between wall and floor.
   t.p.set("colour.robust_learning", 0);
@@ -183,8 +161,8 @@ TEST(ColourChroma, darkObstacleBeyondTheShadowRange_isObstacle_andGreyOnGreyIsNo
   t.p.values.setFromString("colour.space", "chroma");
   t.p.set("colour.shadow_evidence", 0.0);
   const Evidence e = t.detect(img);
-  EXPECT_GT(obstacleShare(e.map, cv::Rect(45, 65, 70, 70)), 0.98);
-  EXPECT_LT(obstacleShare(e.map, cv::Rect(205, 65, 70, 70)), 0.02);
+  EXPECT_GT(obstacleFraction(e.map, cv::Rect(45, 65, 70, 70)), 0.98);
+  EXPECT_LT(obstacleFraction(e.map, cv::Rect(205, 65, 70, 70)), 0.02);
   t.p.set("colour.shadow_evidence", 0.5);
   const Evidence capped = t.detect(img);
   EXPECT_NEAR(cv::mean(capped.map(cv::Rect(205, 65, 70, 70)))[0], 0.5, 0.02);

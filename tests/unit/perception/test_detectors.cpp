@@ -10,35 +10,7 @@ using namespace sightline::test;
 
 namespace {
 
-struct DetectorRun {
-  PerceptionParams p;
-  AnalyticGroundModel ground{testCamera()};
-  cv::Mat1b gray, prevGray, floorVisible;
-  Frame frame, prev;
-
-  DetectorRun() {
-    floorVisible.create(ground.height(), ground.width());
-    for (int v = 0; v < ground.height(); ++v)
-      for (int u = 0; u < ground.width(); ++u) floorVisible(v, u) = ground.seesFloor(u, v) ? 255 : 0;
-  }
-  Evidence run(Detector& d, const cv::Mat& img, bool withPrevious = false) {
-    frame.image = img;
-    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-    DetectorInput in;
-    in.frame = &frame;
-    in.gray = &gray;
-    in.previous = withPrevious ? &prev : nullptr;
-    in.previousGray = withPrevious ? &prevGray : nullptr;
-    in.ground = &ground;
-    in.floorVisible = &floorVisible;
-    in.params = &p.values;
-    Evidence e;
-    d.detect(in, e);
-    prev.image = img;
-    prevGray = gray.clone();
-    return e;
-  }
-};
+using DetectorRun = DetectorHarness;
 
 double meanIn(const cv::Mat1f& m, const cv::Rect& r) { return cv::mean(m(r))[0]; }
 
