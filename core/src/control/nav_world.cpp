@@ -3,12 +3,79 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
 
 namespace sightline {
 namespace {
 constexpr double kFar_m = 100.0;
+
+// Meijster, Roerdink & Hesselink's exact Euclidean distance transform in
+// integer squared distances (cells^2) to the nearest non-zero cell of
+// `obstacles`: a vertical pass per column, then the lower envelope of the
+// parabolas (x - i)^2 + g(i)^2 along each row. Same distances as OpenCV's
+// DIST_MASK_PRECISE, at a fraction of its cost (no floats, no per-row
+// allocation); a cell with no obstacle anywhere gets `inf`^2.
+void exactDistanceSquared(const cv::Mat1b& obstacles, cv::Mat1i& d2, std::vector<int>& scratch) {
+  const int rows = obstacles.rows, cols = obstacles.cols;
+  const int inf = rows + cols;  // larger than any distance in the grid
+  d2.create(rows, cols);
+  // Vertical distance per column, down then up (rows as the outer loop: contiguous).
+  for (int r = 0; r < rows; ++r) {
+    const uchar* o = obstacles.ptr<uchar>(r);
+    int* g = d2.ptr<int>(r);
+    const int* up = r > 0 ? d2.ptr<int>(r - 1) : nullptr;
+    for (int c = 0; c < cols; ++c) g[c] = o[c] ? 0 : (up ? std::min(up[c] + 1, inf) : inf);
+  }
+  for (int r = rows - 2; r >= 0; --r) {
+    int* g = d2.ptr<int>(r);
+    const int* down = d2.ptr<int>(r + 1);
+    for (int c = 0; c < cols; ++c) g[c] = std::min(g[c], down[c] + 1);
+  }
+  // Along each row: the lower envelope of the parabolas rooted at each column.
+  scratch.resize(static_cast<size_t>(3 * cols));
+  int* s = scratch.data();             // roots of the envelope's parabolas
+  int* t = s + cols;                   // where each takes over
+  int* g2 = t + cols;                  // the row's squared vertical distances
+  for (int r = 0; r < rows; ++r) {
+    int* out = d2.ptr<int>(r);
+    int minG = inf;
+    for (int c = 0; c < cols; ++c) {
+      g2[c] = out[c] * out[c];
+      minG = std::min(minG, out[c]);
+    }
+    if (minG >= inf) {  // no obstacle in the grid at all: nothing to do on this row
+      for (int c = 0; c < cols; ++c) out[c] = inf * inf;
+      continue;
+    }
+    const auto f = [&](int x, int i) { return (x - i) * (x - i) + g2[i]; };
+    // First column where parabola u lies below parabola i (i < u).
+    const auto sep = [&](int i, int u) {
+      const int num = u * u - i * i + g2[u] - g2[i], den = 2 * (u - i);
+      return num >= 0 ? num / den : -((-num + den - 1) / den);  // floor division
+    };
+    int q = 0;
+    s[0] = 0;
+    t[0] = 0;
+    for (int u = 1; u < cols; ++u) {
+      while (q >= 0 && f(t[q], s[q]) > f(t[q], u)) --q;
+      if (q < 0) {
+        q = 0;
+        s[0] = u;
+      } else {
+        const int w = 1 + sep(s[q], u);
+        if (w < cols) {
+          ++q;
+          s[q] = u;
+          t[q] = w;
+        }
+      }
+    }
+    for (int u = cols - 1; u >= 0; --u) {
+      out[u] = f(u, s[q]);
+      if (u == t[q]) --q;
+    }
+  }
 }
+}  // namespace
 
 void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double minLogOdds,
                      const std::vector<FloorPoint>& extraObstacles, double clearRadius_m,
@@ -17,9 +84,9 @@ void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double
   points_.clear();
   mapPoints_ = 0;
   const cv::Mat1b& cells = grid.cells();
+  hasObstacles_ = false;
   if (cells.empty()) {
     obstacles_.release();
-    dist_m_.release();
     return;
   }
   obstacles_.create(cells.size());
@@ -46,21 +113,16 @@ void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double
     if (!obstacles_(r, col)) points_.push_back(p);
     obstacles_(r, col) = 255;
   }
-  // Distance (in cells) from every cell to the nearest obstacle cell.
-  if (points_.empty()) {
-    dist_m_ = cv::Mat1f(cells.size(), static_cast<float>(kFar_m));
-    return;
-  }
-  cv::compare(obstacles_, 0, notObstacle_, cv::CMP_EQ);
-  cv::distanceTransform(notObstacle_, distCells_, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  distCells_.convertTo(dist_m_, CV_32F, grid.resolution_m());
+  // Squared distance (in cells) from every cell to the nearest obstacle cell.
+  hasObstacles_ = !points_.empty();
+  if (hasObstacles_) exactDistanceSquared(obstacles_, dist2_, scratch_);
 }
 
 double NavWorld::clearance(double x_m, double y_m) const {
   int r, c;
-  if (dist_m_.empty() || !grid_.cellOf(x_m, y_m, r, c)) return kFar_m;
+  if (!hasObstacles_ || dist2_.empty() || !grid_.cellOf(x_m, y_m, r, c)) return kFar_m;
   // A cell's distance is centre to centre; an obstacle cell reaches half a cell closer.
-  return std::max(0.0, dist_m_(r, c) - 0.5 * grid_.resolution_m());
+  return std::max(0.0, (std::sqrt(static_cast<double>(dist2_(r, c))) - 0.5) * grid_.resolution_m());
 }
 
 bool NavWorld::isFree(double x_m, double y_m) const { return grid_.at(x_m, y_m) == OccupancyGrid::Free; }
@@ -93,7 +155,7 @@ std::vector<Pose2D> arcSamples(const Twist& cmd, double length_m, double step_m)
 }
 
 double NavWorld::sweep(const Twist& cmd, double radius_m, double maxDist_m) const {
-  if (dist_m_.empty()) return maxDist_m;
+  if (obstacles_.empty()) return maxDist_m;
   if (std::abs(cmd.v_mps) < 1e-6) return clearance(0, 0) < radius_m ? 0.0 : maxDist_m;
   const double step = std::max(0.01, grid_.resolution_m());
   // Starting already inside the margin (beside a wall): any motion that does
@@ -107,7 +169,7 @@ double NavWorld::sweep(const Twist& cmd, double radius_m, double maxDist_m) cons
 }
 
 double NavWorld::rayClear(double bearing_rad, double radius_m, double maxDist_m) const {
-  if (dist_m_.empty()) return maxDist_m;
+  if (obstacles_.empty()) return maxDist_m;
   const double step = std::max(0.01, grid_.resolution_m());
   const double c = std::cos(bearing_rad), s = std::sin(bearing_rad);
   const double c0 = clearance(0, 0);

@@ -14,7 +14,7 @@ std::vector<int> contactRowsPerColumn(const cv::Mat1b& mask, const GroundModel& 
   // Columns become contiguous rows of the transposed mask, so the bottom-up
   // scan of a free column skips eight zero bytes at a time.
   thread_local cv::Mat1b t;
-  cv::transpose(mask, t);
+  transposeMask(mask, t);
   return contactRowsPerColumnTransposed(t, ground, minRun_px);
 }
 

@@ -5,10 +5,40 @@
 #include <cstring>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 
 #include "sightline/perception/segmenter.hpp"
 
 namespace sightline {
+
+void transposeMask(const cv::Mat1b& src, cv::Mat1b& dst) {
+  CV_Assert(src.data != dst.data || src.empty());
+  const int rows = src.rows, cols = src.cols;
+  dst.create(cols, rows);
+  int r0 = 0;
+#if CV_SIMD128
+  // 16 x 16 blocks: four rounds of interleaving row k with row k + 8 put
+  // byte (i, j) at (j, i) — a perfect shuffle applied log2(16) times.
+  for (; r0 + 16 <= rows; r0 += 16) {
+    int c0 = 0;
+    for (; c0 + 16 <= cols; c0 += 16) {
+      cv::v_uint8x16 a[16], b[16];
+      for (int k = 0; k < 16; ++k) a[k] = cv::v_load(src.ptr<uchar>(r0 + k) + c0);
+      for (int round = 0; round < 4; ++round) {
+        for (int k = 0; k < 8; ++k) cv::v_zip(a[k], a[k + 8], b[2 * k], b[2 * k + 1]);
+        std::copy(b, b + 16, a);
+      }
+      for (int k = 0; k < 16; ++k) cv::v_store(dst.ptr<uchar>(c0 + k) + r0, a[k]);
+    }
+    for (; c0 < cols; ++c0)
+      for (int k = 0; k < 16; ++k) dst(c0, r0 + k) = src(r0 + k, c0);
+  }
+#endif
+  for (; r0 < rows; ++r0) {
+    const uchar* s = src.ptr<uchar>(r0);
+    for (int c = 0; c < cols; ++c) dst(c, r0) = s[c];
+  }
+}
 
 std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
   const int W = ground.width(), H = ground.height();
@@ -81,9 +111,9 @@ std::vector<float> raisedRowTable(const GroundModel& ground, double height_m) {
 int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector<float>& raisedRow) {
   if (mask.cols != ground.width() || mask.rows != ground.height()) return 0;
   thread_local cv::Mat1b t;
-  cv::transpose(mask, t);
+  transposeMask(mask, t);
   const int cleared = removeFlatRunsTransposed(t, ground, raisedRow);
-  if (cleared) cv::transpose(t, mask);
+  if (cleared) transposeMask(t, mask);
   return cleared;
 }
 

@@ -101,7 +101,7 @@ struct ObstacleSegmenter::Impl {
     const bool first = groundId == 0;
     groundId = ground.id();
     cv::bitwise_not(ground.floorVisible(), notFloor);
-    cv::transpose(notFloor, notFloorT);
+    transposeMask(notFloor, notFloorT);
     raisedHeight = -1;
     minWidth = -1;
     if (first) return;
@@ -285,14 +285,14 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {open, open}));
   // One transpose: the flat-run filter works on it (copied back only if it
   // cleared something), the narrow-run filter keeps it in step, the contact scan reads it.
-  cv::transpose(mask, maskT);
+  transposeMask(mask, maskT);
   const double minHeight = params.get(kFusionMinHeightM);
   if (minHeight > 0) {
     if (raisedHeight != minHeight) {
       raisedRow = raisedRowTable(ground, minHeight);
       raisedHeight = minHeight;
     }
-    if (removeFlatRunsTransposed(maskT, ground, raisedRow) > 0) cv::transpose(maskT, mask);
+    if (removeFlatRunsTransposed(maskT, ground, raisedRow) > 0) transposeMask(maskT, mask);
   }
   const double width = params.get(kFusionMinWidthM);
   if (width > 0) {

@@ -3,6 +3,8 @@
 #include "sightline/control/arbiter.hpp"
 #include "sightline/control/clearance.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 using namespace sightline;
 
 namespace {
@@ -97,4 +99,40 @@ TEST(Arbiter, assistedWithEnvelope_operatorHoldingForwardTowardWallIsStopped) {
   EXPECT_EQ(o.reason, "assisted (braking)");
   a.operatorCommand({0.0, -1.0}, 1.1);  // turning away on the spot is allowed
   EXPECT_DOUBLE_EQ(a.update(1.1).command.w_radps, -1.0);
+}
+
+// The clearance comes from an exact Euclidean distance transform of our own:
+// it must agree with OpenCV's exact one (DIST_MASK_PRECISE) at every cell, on
+// sparse points, walls, a full row and a lone obstacle in a corner.
+TEST(NavWorld, clearanceAgreesWithOpenCvsExactDistanceTransformEverywhere) {
+  cv::RNG rng(7);
+  for (int trial = 0; trial < 6; ++trial) {
+    OccupancyGrid g(2.0, 0.02);  // 100 x 100 cells
+    g.cells().setTo(OccupancyGrid::Free);
+    const int n = g.cellsPerSide();
+    if (trial == 0) g.cells()(0, n - 1) = OccupancyGrid::Occupied;
+    if (trial == 1) g.cells().row(n / 3).setTo(OccupancyGrid::Occupied);
+    for (int k = 0; k < (trial < 2 ? 0 : 5 * trial * trial); ++k)
+      g.cells()(rng.uniform(0, n), rng.uniform(0, n)) = OccupancyGrid::Occupied;
+    if (trial == 5) cv::line(g.cells(), {3, 90}, {80, 10}, OccupancyGrid::Occupied, 2);
+    NavWorld w;
+    w.build(g, nullptr, 0, {}, 0.0);
+    cv::Mat1b notObstacle = g.cells() != OccupancyGrid::Occupied;
+    cv::Mat1f dist;
+    cv::distanceTransform(notObstacle, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    double worst = 0;
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) {
+        double x, y;
+        g.cellCentre(r, c, x, y);
+        const double want = std::max(0.0, (dist(r, c) - 0.5) * g.resolution_m());
+        worst = std::max(worst, std::abs(w.clearance(x, y) - want));
+      }
+    EXPECT_LT(worst, 1e-5) << "trial " << trial;
+  }
+  NavWorld empty;
+  OccupancyGrid g(2.0, 0.02);
+  g.cells().setTo(OccupancyGrid::Free);
+  empty.build(g, nullptr, 0, {}, 0.0);
+  EXPECT_GT(empty.clearance(0.5, 0.5), 10.0);  // no obstacle: far
 }

@@ -128,3 +128,25 @@ TEST(RunFilters, transposedMaskGivesTheSameResult) {
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].row, b[i].row);
 }
+
+// The masks' own transpose (16 x 16 SIMD blocks) equals OpenCV's, on sizes
+// with and without whole blocks.
+TEST(TransposeMask, equalsCvTransposeOnEverySize) {
+  cv::RNG rng(3);
+  for (const cv::Size s : {cv::Size(640, 480), cv::Size(16, 16), cv::Size(37, 53), cv::Size(1, 1), cv::Size(300, 17),
+                           cv::Size(15, 33)}) {
+    cv::Mat1b m(s);
+    rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat1b mine, theirs;
+    sightline::transposeMask(m, mine);
+    cv::transpose(m, theirs);
+    ASSERT_EQ(mine.size(), theirs.size());
+    EXPECT_EQ(cv::norm(mine, theirs, cv::NORM_INF), 0) << s;
+  }
+  cv::Mat1b roi = cv::Mat1b(40, 40, uchar(0))(cv::Rect(3, 5, 20, 18));  // a view with a stride
+  roi(2, 7) = 9;
+  cv::Mat1b t;
+  sightline::transposeMask(roi, t);
+  EXPECT_EQ(t(7, 2), 9);
+  EXPECT_EQ(cv::countNonZero(t), 1);
+}

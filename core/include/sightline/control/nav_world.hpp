@@ -2,7 +2,7 @@
 // The obstacles the planners and the assisted brake steer by, built once per
 // frame from the robot-centred local map: map cells held occupied with enough
 // evidence (persistence), plus extra points (the host's short memory of near
-// obstacles, bumps). A distance transform gives the clearance at any point, so
+// obstacles, bumps). An exact distance transform gives the clearance at any point, so
 // sweeping the circular footprint along an arc is a table read per step.
 #include <functional>
 #include <vector>
@@ -59,8 +59,9 @@ class NavWorld {
  private:
   OccupancyGrid grid_;
   cv::Mat1b obstacles_;
-  cv::Mat1f dist_m_;
-  cv::Mat notObstacle_, distCells_;  // scratch, kept between frames
+  cv::Mat1i dist2_;              // squared distance to the nearest obstacle cell (cells^2)
+  bool hasObstacles_ = false;
+  std::vector<int> scratch_;     // the distance transform's row buffers, kept between frames
   std::vector<FloorPoint> points_;
   size_t mapPoints_ = 0;
 };

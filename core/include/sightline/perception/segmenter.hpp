@@ -50,6 +50,10 @@ class ObstacleSegmenter {
 // detector's name its evidence (32F); nullptr if that detector did not run.
 const cv::Mat* shownEvidence(const SegmentationResult& r, const std::string& view);
 
+// dst = src transposed, for 8-bit masks (16 x 16 SIMD blocks; several times
+// faster than cv::transpose on 8U). `dst` must not share `src`'s data.
+void transposeMask(const cv::Mat1b& src, cv::Mat1b& dst);
+
 // Obstacles stand up from the floor; floor markings (tile grout, tape, the
 // edge of a shadow) lie flat in it. For each column, a run of obstacle pixels
 // that starts at floor row b and ends below the row where a point `minHeight_m`
