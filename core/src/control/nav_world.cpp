@@ -2,79 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 
 namespace sightline {
 namespace {
 constexpr double kFar_m = 100.0;
 
-// Meijster, Roerdink & Hesselink's exact Euclidean distance transform in
-// integer squared distances (cells^2) to the nearest non-zero cell of
-// `obstacles`: a vertical pass per column, then the lower envelope of the
-// parabolas (x - i)^2 + g(i)^2 along each row. Same distances as OpenCV's
-// DIST_MASK_PRECISE, at a fraction of its cost (no floats, no per-row
-// allocation); a cell with no obstacle anywhere gets `inf`^2.
-void exactDistanceSquared(const cv::Mat1b& obstacles, cv::Mat1i& d2, std::vector<int>& scratch) {
-  const int rows = obstacles.rows, cols = obstacles.cols;
-  const int inf = rows + cols;  // larger than any distance in the grid
-  d2.create(rows, cols);
-  // Vertical distance per column, down then up (rows as the outer loop: contiguous).
-  for (int r = 0; r < rows; ++r) {
-    const uchar* o = obstacles.ptr<uchar>(r);
-    int* g = d2.ptr<int>(r);
-    const int* up = r > 0 ? d2.ptr<int>(r - 1) : nullptr;
-    for (int c = 0; c < cols; ++c) g[c] = o[c] ? 0 : (up ? std::min(up[c] + 1, inf) : inf);
-  }
-  for (int r = rows - 2; r >= 0; --r) {
-    int* g = d2.ptr<int>(r);
-    const int* down = d2.ptr<int>(r + 1);
-    for (int c = 0; c < cols; ++c) g[c] = std::min(g[c], down[c] + 1);
-  }
-  // Along each row: the lower envelope of the parabolas rooted at each column.
-  scratch.resize(static_cast<size_t>(3 * cols));
-  int* s = scratch.data();             // roots of the envelope's parabolas
-  int* t = s + cols;                   // where each takes over
-  int* g2 = t + cols;                  // the row's squared vertical distances
-  for (int r = 0; r < rows; ++r) {
-    int* out = d2.ptr<int>(r);
-    int minG = inf;
-    for (int c = 0; c < cols; ++c) {
-      g2[c] = out[c] * out[c];
-      minG = std::min(minG, out[c]);
-    }
-    if (minG >= inf) {  // no obstacle in the grid at all: nothing to do on this row
-      for (int c = 0; c < cols; ++c) out[c] = inf * inf;
-      continue;
-    }
-    const auto f = [&](int x, int i) { return (x - i) * (x - i) + g2[i]; };
-    // First column where parabola u lies below parabola i (i < u).
-    const auto sep = [&](int i, int u) {
-      const int num = u * u - i * i + g2[u] - g2[i], den = 2 * (u - i);
-      return num >= 0 ? num / den : -((-num + den - 1) / den);  // floor division
-    };
-    int q = 0;
-    s[0] = 0;
-    t[0] = 0;
-    for (int u = 1; u < cols; ++u) {
-      while (q >= 0 && f(t[q], s[q]) > f(t[q], u)) --q;
-      if (q < 0) {
-        q = 0;
-        s[0] = u;
-      } else {
-        const int w = 1 + sep(s[q], u);
-        if (w < cols) {
-          ++q;
-          s[q] = u;
-          t[q] = w;
-        }
-      }
-    }
-    for (int u = cols - 1; u >= 0; --u) {
-      out[u] = f(u, s[q]);
-      if (u == t[q]) --q;
-    }
-  }
-}
 }  // namespace
 
 void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double minLogOdds,
@@ -84,9 +18,9 @@ void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double
   points_.clear();
   mapPoints_ = 0;
   const cv::Mat1b& cells = grid.cells();
-  hasObstacles_ = false;
   if (cells.empty()) {
     obstacles_.release();
+    cellsByBucket_.clear();
     return;
   }
   obstacles_.create(cells.size());
@@ -113,16 +47,62 @@ void NavWorld::build(const OccupancyGrid& grid, const LocalMap* localMap, double
     if (!obstacles_(r, col)) points_.push_back(p);
     obstacles_(r, col) = 255;
   }
-  // Squared distance (in cells) from every cell to the nearest obstacle cell.
-  hasObstacles_ = !points_.empty();
-  if (hasObstacles_) exactDistanceSquared(obstacles_, dist2_, scratch_);
+  indexObstacleCells();
 }
 
-double NavWorld::clearance(double x_m, double y_m) const {
+// The obstacle cells sorted into square buckets (counting sort), so that a
+// clearance query looks only at the buckets its search square overlaps.
+void NavWorld::indexObstacleCells() {
+  const int rows = obstacles_.rows, cols = obstacles_.cols;
+  bucketRows_ = (rows + kBucket - 1) / kBucket;
+  bucketCols_ = (cols + kBucket - 1) / kBucket;
+  bucketStart_.assign(static_cast<size_t>(bucketRows_) * bucketCols_ + 1, 0);
+  cellsByBucket_.clear();
+  const auto bucketOf = [&](int r, int c) { return static_cast<size_t>(r / kBucket) * bucketCols_ + c / kBucket; };
+  for (int r = 0; r < rows; ++r) {
+    const uchar* o = obstacles_.ptr<uchar>(r);
+    for (int c = 0; c < cols; ++c)
+      if (o[c]) ++bucketStart_[bucketOf(r, c) + 1];
+  }
+  for (size_t b = 1; b < bucketStart_.size(); ++b) bucketStart_[b] += bucketStart_[b - 1];
+  cellsByBucket_.resize(static_cast<size_t>(bucketStart_.back()));
+  std::vector<int>& next = fillScratch_;
+  next.assign(bucketStart_.begin(), bucketStart_.end() - 1);
+  for (int r = 0; r < rows; ++r) {
+    const uchar* o = obstacles_.ptr<uchar>(r);
+    for (int c = 0; c < cols; ++c)
+      if (o[c]) cellsByBucket_[static_cast<size_t>(next[bucketOf(r, c)]++)] = cv::Point(c, r);
+  }
+}
+
+// Smallest squared centre distance (cells^2) from cell (r, c) to an obstacle
+// cell inside the square of half-size `reach` cells around it; INT_MAX if none.
+int NavWorld::nearestObstacle2(int r, int c, int reach) const {
+  const int r0 = std::max(0, r - reach) / kBucket, r1 = std::min(obstacles_.rows - 1, r + reach) / kBucket;
+  const int c0 = std::max(0, c - reach) / kBucket, c1 = std::min(obstacles_.cols - 1, c + reach) / kBucket;
+  int best = std::numeric_limits<int>::max();
+  for (int br = r0; br <= r1; ++br) {
+    const int* start = bucketStart_.data() + static_cast<size_t>(br) * bucketCols_;
+    for (int k = start[c0]; k < start[c1 + 1]; ++k) {  // buckets c0..c1 of this bucket row are contiguous
+      const cv::Point& q = cellsByBucket_[static_cast<size_t>(k)];
+      best = std::min(best, (q.y - r) * (q.y - r) + (q.x - c) * (q.x - c));
+    }
+  }
+  return best;
+}
+
+double NavWorld::clearance(double x_m, double y_m, double upTo_m) const {
   int r, c;
-  if (!hasObstacles_ || dist2_.empty() || !grid_.cellOf(x_m, y_m, r, c)) return kFar_m;
-  // A cell's distance is centre to centre; an obstacle cell reaches half a cell closer.
-  return std::max(0.0, (std::sqrt(static_cast<double>(dist2_(r, c))) - 0.5) * grid_.resolution_m());
+  if (cellsByBucket_.empty() || !grid_.cellOf(x_m, y_m, r, c)) return std::min(kFar_m, upTo_m);
+  const double res = grid_.resolution_m();
+  // A cell's distance is centre to centre; an obstacle cell reaches half a cell
+  // closer: clearance < upTo exactly when the centre distance is below `limit` cells.
+  const double limit = std::min(upTo_m, kFar_m) / res + 0.5;
+  const int reach = static_cast<int>(std::min(std::ceil(limit), static_cast<double>(obstacles_.rows + obstacles_.cols)));
+  const int best = nearestObstacle2(r, c, reach);
+  if (best == std::numeric_limits<int>::max()) return std::min(kFar_m, upTo_m);
+  const double d = std::sqrt(static_cast<double>(best));
+  return d < limit ? std::max(0.0, (d - 0.5) * res) : std::min(kFar_m, upTo_m);
 }
 
 bool NavWorld::isFree(double x_m, double y_m) const { return grid_.at(x_m, y_m) == OccupancyGrid::Free; }
@@ -156,15 +136,15 @@ std::vector<Pose2D> arcSamples(const Twist& cmd, double length_m, double step_m)
 
 double NavWorld::sweep(const Twist& cmd, double radius_m, double maxDist_m) const {
   if (obstacles_.empty()) return maxDist_m;
-  if (std::abs(cmd.v_mps) < 1e-6) return clearance(0, 0) < radius_m ? 0.0 : maxDist_m;
+  if (std::abs(cmd.v_mps) < 1e-6) return clearance(0, 0, radius_m) < radius_m ? 0.0 : maxDist_m;
   const double step = std::max(0.01, grid_.resolution_m());
   // Starting already inside the margin (beside a wall): any motion that does
   // not bring the footprint closer is allowed, so the robot can leave.
-  const double c0 = clearance(0, 0);
+  const double c0 = clearance(0, 0, radius_m);
   const double limit = c0 < radius_m ? std::max(0.0, c0 - 0.01) : radius_m;
   const auto pts = arcSamples(cmd, maxDist_m, step);
   for (size_t i = 1; i < pts.size(); ++i)
-    if (clearance(pts[i].x_m, pts[i].y_m) < limit) return std::max(0.0, (static_cast<double>(i) - 1) * step);
+    if (clearance(pts[i].x_m, pts[i].y_m, limit) < limit) return std::max(0.0, (static_cast<double>(i) - 1) * step);
   return maxDist_m;
 }
 
@@ -172,10 +152,10 @@ double NavWorld::rayClear(double bearing_rad, double radius_m, double maxDist_m)
   if (obstacles_.empty()) return maxDist_m;
   const double step = std::max(0.01, grid_.resolution_m());
   const double c = std::cos(bearing_rad), s = std::sin(bearing_rad);
-  const double c0 = clearance(0, 0);
+  const double c0 = clearance(0, 0, radius_m);
   const double limit = c0 < radius_m ? std::max(0.0, c0 - 0.01) : radius_m;
   for (double d = step; d <= maxDist_m; d += step)
-    if (clearance(d * c, d * s) < limit) return std::max(0.0, d - step);
+    if (clearance(d * c, d * s, limit) < limit) return std::max(0.0, d - step);
   return maxDist_m;
 }
 

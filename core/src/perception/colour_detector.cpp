@@ -272,29 +272,26 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
   cv::dilate(floorMask_, floorMask_, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
   cv::bitwise_not(floorMask_, floorMask_);
   if (in.floorVisible && in.floorVisible->size() == floorMask_.size()) cv::bitwise_and(floorMask_, *in.floorVisible, floorMask_);
-  // The connectivity at half resolution (the dilation above keeps every cut at least two pixels wide).
+  // The connectivity at half resolution (the dilation above keeps every cut at
+  // least two pixels wide): a flood fill from the safe region's floor.
   cv::resize(floorMask_, floorHalf_, cv::Size((floorMask_.cols + 1) / 2, (floorMask_.rows + 1) / 2), 0, 0,
              cv::INTER_NEAREST);
-  const int n = cv::connectedComponents(floorHalf_, labels_, 4, CV_32S);
-  if (n <= 2) return;  // background and at most one floor component
-  std::vector<uchar> reaches(static_cast<size_t>(n), 0);
-  for (int v = regionBox_.y; v < regionBox_.y + regionBox_.height; ++v) {
-    const int* l = labels_.ptr<int>(std::min(v / 2, labels_.rows - 1));
-    const uchar* rg = region_.ptr<uchar>(v);
-    for (int u = regionBox_.x; u < regionBox_.x + regionBox_.width; ++u)
-      if (rg[u]) reaches[static_cast<size_t>(l[std::min(u / 2, labels_.cols - 1)])] = 1;
-  }
-  reaches[0] = 1;  // not floor: left as it is
-  if (std::find(reaches.begin(), reaches.end(), 0) == reaches.end()) return;  // every floor part reaches the region
+  const int reached = floodFill4(floorHalf_, regionHalf_, regionHalfBox_, reachedHalf_, fillStack_);
+  // No floor in the safe region: nothing to anchor on, left as it is. All floor reached: nothing to do.
+  if (reached == 0 || reached == cv::countNonZero(floorHalf_)) return;
   int cleared = 0;
   for (int v = 0; v < out.map.rows; ++v) {
-    const int* l = labels_.ptr<int>(std::min(v / 2, labels_.rows - 1));
+    const int hv = std::min(v / 2, floorHalf_.rows - 1);
+    const uchar* f = floorHalf_.ptr<uchar>(hv);
+    const uchar* r = reachedHalf_.ptr<uchar>(hv);
     float* e = out.map.ptr<float>(v);
-    for (int u = 0; u < out.map.cols; ++u)
-      if (e[u] < 0.5f && !reaches[static_cast<size_t>(l[std::min(u / 2, labels_.cols - 1)])]) {
+    for (int u = 0; u < out.map.cols; ++u) {
+      const int hu = std::min(u / 2, floorHalf_.cols - 1);
+      if (f[hu] && !r[hu] && e[u] < 0.5f) {
         e[u] = 1.0f;
         ++cleared;
       }
+    }
   }
   out.diagnostics["unconnected_floor_px"] = cleared;
 }
@@ -310,6 +307,16 @@ void ColourDetector::prepareRegion(const DetectorInput& in) {
   regionSize_ = size;
   regionKey_ = key;
   regionBox_ = cv::boundingRect(region_);
+  // The region at half resolution for the connected-floor check: a half pixel
+  // is in it when any of its full-resolution pixels is.
+  regionHalf_ = cv::Mat1b::zeros((size.height + 1) / 2, (size.width + 1) / 2);
+  for (int v = regionBox_.y; v < regionBox_.y + regionBox_.height; ++v) {
+    const uchar* rg = region_.ptr<uchar>(v);
+    uchar* h = regionHalf_.ptr<uchar>(v / 2);
+    for (int u = regionBox_.x; u < regionBox_.x + regionBox_.width; ++u)
+      if (rg[u]) h[u / 2] = 255;
+  }
+  regionHalfBox_ = cv::boundingRect(regionHalf_);
 }
 
 // Learns the model from the safe region when there is none yet (and the

@@ -101,8 +101,8 @@ TEST(Arbiter, assistedWithEnvelope_operatorHoldingForwardTowardWallIsStopped) {
   EXPECT_DOUBLE_EQ(a.update(1.1).command.w_radps, -1.0);
 }
 
-// The clearance comes from an exact Euclidean distance transform of our own:
-// it must agree with OpenCV's exact one (DIST_MASK_PRECISE) at every cell, on
+// The clearance comes from bucketed obstacle cells, not a distance transform:
+// it must agree with OpenCV's exact distance transform (DIST_MASK_PRECISE) at every cell, on
 // sparse points, walls, a full row and a lone obstacle in a corner.
 TEST(NavWorld, clearanceAgreesWithOpenCvsExactDistanceTransformEverywhere) {
   cv::RNG rng(7);
@@ -126,7 +126,10 @@ TEST(NavWorld, clearanceAgreesWithOpenCvsExactDistanceTransformEverywhere) {
         double x, y;
         g.cellCentre(r, c, x, y);
         const double want = std::max(0.0, (dist(r, c) - 0.5) * g.resolution_m());
-        worst = std::max(worst, std::abs(w.clearance(x, y) - want));
+        const double full = w.clearance(x, y);
+        worst = std::max(worst, std::abs(full - want));
+        // Up to a bound: exact below it, the bound above it.
+        worst = std::max(worst, std::abs(w.clearance(x, y, 0.2) - std::min(full, 0.2)));
       }
     EXPECT_LT(worst, 1e-5) << "trial " << trial;
   }

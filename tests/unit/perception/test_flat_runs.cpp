@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "sightline/perception/segmenter.hpp"
 
 using namespace sightline;
@@ -149,4 +151,41 @@ TEST(TransposeMask, equalsCvTransposeOnEverySize) {
   sightline::transposeMask(roi, t);
   EXPECT_EQ(t(7, 2), 9);
   EXPECT_EQ(cv::countNonZero(t), 1);
+}
+
+// The flood fill reaches exactly the components that labelling says touch a
+// seed, on random masks (many small components) and thin nested rings.
+TEST(FloodFill4, reachesExactlyTheComponentsThatTouchASeed) {
+  cv::RNG rng(11);
+  for (int trial = 0; trial < 8; ++trial) {
+    cv::Mat1b pass(60 + trial, 80 - trial);
+    rng.fill(pass, cv::RNG::UNIFORM, 0, 2);
+    pass *= 255;
+    if (trial == 7) {  // nested rectangle outlines: thin rings, two of them in the seed band
+      pass.setTo(0);
+      for (int k = 0; k < 14; k += 2) cv::rectangle(pass, cv::Rect(2 * k, 2 * k, pass.cols - 4 * k, pass.rows - 4 * k), 255, 1);
+    }
+    cv::Mat1b seeds = cv::Mat1b::zeros(pass.size());
+    const cv::Rect box(0, pass.rows - 5, pass.cols, 5);
+    seeds(box).setTo(255);
+    cv::Mat1b reached;
+    std::vector<sightline::FillSpan> stack;
+    const int n = sightline::floodFill4(pass, seeds, box, reached, stack);
+    cv::Mat labels;
+    const int nl = cv::connectedComponents(pass, labels, 4, CV_32S);
+    std::vector<uchar> touches(static_cast<size_t>(nl), 0);
+    for (int v = box.y; v < box.y + box.height; ++v)
+      for (int u = 0; u < pass.cols; ++u)
+        if (pass(v, u)) touches[static_cast<size_t>(labels.at<int>(v, u))] = 1;
+    int want = 0, wrong = 0;
+    for (int v = 0; v < pass.rows; ++v)
+      for (int u = 0; u < pass.cols; ++u) {
+        const bool in = pass(v, u) && touches[static_cast<size_t>(labels.at<int>(v, u))];
+        want += in;
+        wrong += in != (reached(v, u) != 0);
+      }
+    EXPECT_EQ(wrong, 0) << "trial " << trial;
+    EXPECT_EQ(n, want);
+    EXPECT_GT(n, 0);
+  }
 }

@@ -2,8 +2,9 @@
 // The obstacles the planners and the assisted brake steer by, built once per
 // frame from the robot-centred local map: map cells held occupied with enough
 // evidence (persistence), plus extra points (the host's short memory of near
-// obstacles, bumps). An exact distance transform gives the clearance at any point, so
-// sweeping the circular footprint along an arc is a table read per step.
+// obstacles, bumps). The obstacle cells are indexed in square buckets, so the
+// clearance at a point (sweeping the circular footprint along an arc is one
+// per step) looks only at the obstacles near it.
 #include <functional>
 #include <vector>
 
@@ -28,8 +29,11 @@ class NavWorld {
              const std::function<bool(double, double)>& reject = {});
   bool empty() const { return obstacles_.empty(); }
 
-  // Distance (m) from robot-frame point (x, y) to the nearest obstacle; large when none.
-  double clearance(double x_m, double y_m) const;
+  // Distance (m) from robot-frame point (x, y) to the nearest obstacle; large
+  // when none. Exact (cell centre to the nearest obstacle cell's edge) when it
+  // is below `upTo_m`; otherwise `upTo_m` — the cost grows with `upTo_m`, so
+  // threshold tests (sweep, rayClear) pass their threshold.
+  double clearance(double x_m, double y_m, double upTo_m = 1e9) const;
   bool isFree(double x_m, double y_m) const;     // the map has free evidence there
   bool isObstacle(double x_m, double y_m) const;
   // How far (m, arc length) the footprint of `radius_m` can travel along the arc
@@ -59,9 +63,15 @@ class NavWorld {
  private:
   OccupancyGrid grid_;
   cv::Mat1b obstacles_;
-  cv::Mat1i dist2_;              // squared distance to the nearest obstacle cell (cells^2)
-  bool hasObstacles_ = false;
-  std::vector<int> scratch_;     // the distance transform's row buffers, kept between frames
+  // The obstacle cells (x = column, y = row) sorted by square bucket of
+  // kBucket x kBucket cells; bucket b's are cellsByBucket_[bucketStart_[b] ..
+  // bucketStart_[b + 1]), buckets row-major.
+  static constexpr int kBucket = 8;
+  int bucketRows_ = 0, bucketCols_ = 0;
+  std::vector<int> bucketStart_, fillScratch_;
+  std::vector<cv::Point> cellsByBucket_;
+  void indexObstacleCells();
+  int nearestObstacle2(int row, int col, int reach) const;
   std::vector<FloorPoint> points_;
   size_t mapPoints_ = 0;
 };

@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "sightline/perception/detector.hpp"
+#include "sightline/perception/segmenter.hpp"  // FillSpan
 
 namespace sightline {
 
@@ -107,10 +108,11 @@ class ColourDetector final : public Detector {
   double tableHeight_ = -1, tableWidth_ = -1;
   ColourFloorModel model_, prior_;
   cv::Mat space_, region_, work_, samples_, labels_;
-  cv::Mat1b inliers_, floorMask_, floorHalf_;
+  cv::Mat1b inliers_, floorMask_, floorHalf_, regionHalf_, reachedHalf_;
+  std::vector<FillSpan> fillStack_;
   cv::Size regionSize_;
   std::vector<double> regionKey_;
-  cv::Rect regionBox_;
+  cv::Rect regionBox_, regionHalfBox_;
 };
 
 // Clarke ch. 6: N passes of a 3x3 Gaussian blur, Canny, then per column the

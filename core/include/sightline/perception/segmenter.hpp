@@ -54,6 +54,20 @@ const cv::Mat* shownEvidence(const SegmentationResult& r, const std::string& vie
 // faster than cv::transpose on 8U). `dst` must not share `src`'s data.
 void transposeMask(const cv::Mat1b& src, cv::Mat1b& dst);
 
+// One horizontal run of filled pixels, x0..x1 inclusive, in row y.
+struct FillSpan {
+  int y, x0, x1;
+};
+// Marks in `reached` (255, same size as `passable`) every non-zero pixel of
+// `passable` joined by a 4-connected path of non-zero pixels to a pixel that
+// is non-zero in both `passable` and `seeds` (seeds looked for inside
+// `seedBox` only). Returns the number of pixels reached. The cost grows with
+// the area filled, not with the number of components (unlike labelling): each
+// run is filled once and its neighbour rows scanned once from it. `stack` is
+// scratch kept by the caller.
+int floodFill4(const cv::Mat1b& passable, const cv::Mat1b& seeds, const cv::Rect& seedBox, cv::Mat1b& reached,
+               std::vector<FillSpan>& stack);
+
 // Obstacles stand up from the floor; floor markings (tile grout, tape, the
 // edge of a shadow) lie flat in it. For each column, a run of obstacle pixels
 // that starts at floor row b and ends below the row where a point `minHeight_m`
