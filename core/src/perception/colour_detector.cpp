@@ -247,35 +247,72 @@ void adaptPerPixel(ColourFloorModel& model, const cv::Mat& space, const cv::Mat1
 
 }  // namespace
 
+// The half-resolution tables of the connected-floor check, from the
+// full-resolution ones (see raisedRowTable, minWidthTable): a half pixel
+// covers full rows 2v', 2v'+1 and columns 2u', 2u'+1.
+void ColourDetector::halfTables(const GroundModel& g, double height_m, double width_m) {
+  const int W = g.width(), H = g.height(), W2 = (W + 1) / 2, H2 = (H + 1) / 2;
+  const std::vector<float> raised = raisedRowTable(g, height_m);
+  const std::vector<float> minWidth = minWidthTable(g, width_m);
+  const std::vector<int>& horizon = g.horizonRow();
+  horizonHalf_.assign(static_cast<size_t>(W2), H2);
+  raisedHalf_.assign(static_cast<size_t>(W2) * H2, NAN);
+  for (int u2 = 0; u2 < W2; ++u2) {
+    const int u = 2 * u2, uNext = std::min(u + 1, W - 1);
+    // A half row sees the floor when both of its full rows do (in both columns).
+    horizonHalf_[static_cast<size_t>(u2)] = std::min(H2, (std::max(horizon[u], horizon[uNext]) + 1) / 2);
+    for (int v2 = horizonHalf_[static_cast<size_t>(u2)]; v2 < H2; ++v2) {
+      // The run's bottom half row stands for its lower full row; "top > need + 0.5"
+      // in full rows is "top' > (need + 0.5) / 2" in half rows.
+      const float need = raised[static_cast<size_t>(u) * H + std::min(2 * v2 + 1, H - 1)];
+      raisedHalf_[static_cast<size_t>(u2) * H2 + v2] = need / 2 - 0.25f;
+    }
+  }
+  minWidthHalf_.assign(static_cast<size_t>(H2), 0.0f);
+  for (int v2 = 0; v2 < H2; ++v2) minWidthHalf_[static_cast<size_t>(v2)] = minWidth[std::min(2 * v2 + 1, H - 1)] / 2;
+  visibleHalf_ = cv::Mat1b::zeros(H2, W2);
+  for (int u2 = 0; u2 < W2; ++u2)
+    for (int v2 = horizonHalf_[static_cast<size_t>(u2)]; v2 < H2; ++v2) visibleHalf_(v2, u2) = 255;
+}
+
 // The floor reaches the robot: floor pixels (below the horizon) with no
 // 4-connected path of floor pixels to the safe region become obstacle. Low and
 // narrow obstacle runs (grout, tape, a shadow's edge, a cable: the segmenter's
 // filters with colour.connected_min_height_m and the fusion's minimum width) do
-// not cut the floor.
+// not cut the floor. All of it at half resolution, where a half pixel is
+// obstacle when any of its four pixels is (so one-pixel cuts survive).
 void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
-  // Obstacle, first (a capped shadow pixel, 0.5, is a cut: a dark skirting board has the floor's chromaticity).
-  cv::compare(out.map, 0.5, floorMask_, cv::CMP_GE);
-  if (in.ground) {
-    const double h = p.get(kColourCutHeightM), w = p.get(kFusionMinWidthM);
-    if (tablesFor_ != in.ground->id() || tableHeight_ != h || tableWidth_ != w) {
-      raisedRow_ = raisedRowTable(*in.ground, h);
-      minWidthPx_ = minWidthTable(*in.ground, w);
-      tablesFor_ = in.ground->id();
-      tableHeight_ = h;
-      tableWidth_ = w;
-    }
-    if (h > 0) removeFlatRuns(floorMask_, *in.ground, raisedRow_);
-    if (w > 0) removeNarrowRuns(floorMask_, minWidthPx_);
+  const int W = out.map.cols, H = out.map.rows, W2 = (W + 1) / 2, H2 = (H + 1) / 2;
+  const bool filters = in.ground && in.ground->width() == W && in.ground->height() == H;
+  const double h = p.get(kColourCutHeightM), w = p.get(kFusionMinWidthM);
+  if (filters && (tablesFor_ != in.ground->id() || tableHeight_ != h || tableWidth_ != w)) {
+    halfTables(*in.ground, h, w);
+    tablesFor_ = in.ground->id();
+    tableHeight_ = h;
+    tableWidth_ = w;
   }
-  // Close the small gaps of a skirting board or a wall base (corners, far away) before the connectivity.
-  cv::dilate(floorMask_, floorMask_, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
-  cv::bitwise_not(floorMask_, floorMask_);
-  if (in.floorVisible && in.floorVisible->size() == floorMask_.size()) cv::bitwise_and(floorMask_, *in.floorVisible, floorMask_);
-  // The connectivity at half resolution (the dilation above keeps every cut at
-  // least two pixels wide): a flood fill from the safe region's floor.
-  cv::resize(floorMask_, floorHalf_, cv::Size((floorMask_.cols + 1) / 2, (floorMask_.rows + 1) / 2), 0, 0,
-             cv::INTER_NEAREST);
+  // Obstacle (>= 0.5: a capped shadow pixel, 0.5, is a cut — a dark skirting
+  // board has the floor's chromaticity), max-pooled 2 x 2 straight into the
+  // transposed layout that the flat-run filter scans.
+  obstacleHalfT_.create(W2, H2);
+  for (int v2 = 0; v2 < H2; ++v2) {
+    const float* e0 = out.map.ptr<float>(2 * v2);
+    const float* e1 = out.map.ptr<float>(std::min(2 * v2 + 1, H - 1));
+    for (int u2 = 0; u2 < W2; ++u2) {
+      const int u = 2 * u2, uNext = std::min(u + 1, W - 1);
+      const float m = std::max(std::max(e0[u], e0[uNext]), std::max(e1[u], e1[uNext]));
+      obstacleHalfT_(u2, v2) = m >= 0.5f ? 255 : 0;
+    }
+  }
+  if (filters && h > 0) removeFlatRunsTransposed(obstacleHalfT_, horizonHalf_, raisedHalf_);
+  transposeMask(obstacleHalfT_, floorHalf_);
+  if (filters && w > 0) removeNarrowRuns(floorHalf_, minWidthHalf_);
+  // Close the small gaps of a skirting board or a wall base (corners, far away)
+  // before the connectivity: 3 x 3 here is 6 x 6 pixels of the image.
+  cv::dilate(floorHalf_, floorHalf_, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  cv::bitwise_not(floorHalf_, floorHalf_);
+  if (filters) cv::bitwise_and(floorHalf_, visibleHalf_, floorHalf_);
   const int reached = floodFill4(floorHalf_, regionHalf_, regionHalfBox_, reachedHalf_, fillStack_);
   // No floor in the safe region: nothing to anchor on, left as it is. All floor reached: nothing to do.
   if (reached == 0 || reached == cv::countNonZero(floorHalf_)) return;

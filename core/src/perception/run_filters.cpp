@@ -23,12 +23,15 @@ void transposeMask(const cv::Mat1b& src, cv::Mat1b& dst) {
     int c0 = 0;
     for (; c0 + 16 <= cols; c0 += 16) {
       cv::v_uint8x16 a[16], b[16];
-      for (int k = 0; k < 16; ++k) a[k] = cv::v_load(src.ptr<uchar>(r0 + k) + c0);
-      for (int round = 0; round < 4; ++round) {
+      const uchar* in = src.ptr<uchar>(r0) + c0;
+      for (int k = 0; k < 16; ++k) a[k] = cv::v_load(in + k * src.step[0]);
+      // Two rounds a -> b -> a, twice (no copies between the rounds).
+      for (int twice = 0; twice < 2; ++twice) {
         for (int k = 0; k < 8; ++k) cv::v_zip(a[k], a[k + 8], b[2 * k], b[2 * k + 1]);
-        std::copy(b, b + 16, a);
+        for (int k = 0; k < 8; ++k) cv::v_zip(b[k], b[k + 8], a[2 * k], a[2 * k + 1]);
       }
-      for (int k = 0; k < 16; ++k) cv::v_store(dst.ptr<uchar>(c0 + k) + r0, a[k]);
+      uchar* out = dst.ptr<uchar>(c0) + r0;
+      for (int k = 0; k < 16; ++k) cv::v_store(out + k * dst.step[0], a[k]);
     }
     for (; c0 < cols; ++c0)
       for (int k = 0; k < 16; ++k) dst(c0, r0 + k) = src(r0 + k, c0);
@@ -118,9 +121,13 @@ int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector
 }
 
 int removeFlatRunsTransposed(cv::Mat1b& t, const GroundModel& ground, const std::vector<float>& raisedRow) {
+  if (t.rows != ground.width() || t.cols != ground.height()) return 0;
+  return removeFlatRunsTransposed(t, ground.horizonRow(), raisedRow);
+}
+
+int removeFlatRunsTransposed(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<float>& raisedRow) {
   const int W = t.rows, H = t.cols;
-  if (W != ground.width() || H != ground.height() || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
-  const std::vector<int>& horizon = ground.horizonRow();
+  if (horizon.size() != static_cast<size_t>(W) || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
   int cleared = 0;
   for (int u = 0; u < W; ++u) {
     const int stop = horizon[u];

@@ -103,12 +103,16 @@ class ColourDetector final : public Detector {
   bool adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes, double minModeWeight,
              const RegionStats& rs, double rate, float maxD, const ParamValues& p, Evidence& out);
   void keepConnectedFloor(const DetectorInput& in, Evidence& out);
-  std::vector<float> raisedRow_, minWidthPx_;  // the flat / narrow-run tables of the connectivity check
+  void halfTables(const GroundModel& g, double height_m, double width_m);
+  // The connectivity check's half-resolution flat / narrow-run tables, horizon and floor-visible mask.
+  std::vector<float> raisedHalf_, minWidthHalf_;
+  std::vector<int> horizonHalf_;
+  cv::Mat1b visibleHalf_, obstacleHalfT_;
   std::uint64_t tablesFor_ = 0;
   double tableHeight_ = -1, tableWidth_ = -1;
   ColourFloorModel model_, prior_;
   cv::Mat space_, region_, work_, samples_, labels_;
-  cv::Mat1b inliers_, floorMask_, floorHalf_, regionHalf_, reachedHalf_;
+  cv::Mat1b inliers_, floorHalf_, regionHalf_, reachedHalf_;
   std::vector<FillSpan> fillStack_;
   cv::Size regionSize_;
   std::vector<double> regionKey_;

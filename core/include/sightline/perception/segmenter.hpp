@@ -78,6 +78,9 @@ int removeFlatRuns(cv::Mat1b& mask, const GroundModel& ground, const std::vector
 // The same on the transposed mask (row u = image column u), which the
 // segmenter keeps for the narrow-run filter and the contact scan.
 int removeFlatRunsTransposed(cv::Mat1b& maskT, const GroundModel& ground, const std::vector<float>& raisedRow);
+// The same for any transposed mask with its own horizon (per column, the first
+// row that sees the floor) and table (raisedRowTable's layout) — e.g. at half resolution.
+int removeFlatRunsTransposed(cv::Mat1b& maskT, const std::vector<int>& horizonRow, const std::vector<float>& raisedRow);
 // Obstacles have width: per image row, a run of obstacle pixels narrower than
 // an object of `minWidth_m` at that row's floor distance (pixels per metre
 // from `pxPerMetre`, one value per row) is cleared — a grout line running
