@@ -51,6 +51,8 @@ struct Options {
                                                  "pipeline ms, resident MB, collisions, simulated s): for soak runs.",
                                     "FILE"};
   const QCommandLineOption mode{"mode", "Start in drive mode manual|assisted|autonomous.", "MODE", "manual"};
+  const QCommandLineOption noSettings{"no-settings", "Neither read nor write the settings file (last source, camera, "
+                                                    "preset, layout, link; also SIGHTLINE_NO_SETTINGS=1)."};
   const QCommandLineOption simLink{"sim-link", "How the simulated robot is driven: arcos (the ARCOS client over "
                                                "loopback, default) or direct (in-process).", "arcos|direct", "arcos"};
 };
@@ -68,7 +70,7 @@ std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode) {
   const QCommandLineOption version = cli.addVersionOption();
   const Options o;
   cli.addOptions({o.scenario, o.source, o.camera, o.preset, o.floorModel, o.groundLut, o.set, o.record, o.shot,
-                  o.shotFrames, o.shotCmp, o.shotDir, o.quitAfter, o.statsLog, o.mode, o.simLink});
+                  o.shotFrames, o.shotCmp, o.shotDir, o.quitAfter, o.statsLog, o.mode, o.simLink, o.noSettings});
   exitCode = 0;
   if (!cli.parse(QCoreApplication::arguments())) return exitCode = usageError(cli.errorText()), std::nullopt;
   if (cli.isSet(help)) {
@@ -93,6 +95,10 @@ std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode) {
   for (const QString& s : cli.values(o.set)) opt.assignments.push_back(s.toStdString());
   a.groundLut = cli.value(o.groundLut);
   if (cli.isSet(o.groundLut)) opt.assignments.push_back("ground.model=lut");
+  a.sourceGiven = cli.isSet(o.source);
+  a.cameraGiven = cli.isSet(o.camera);
+  a.presetGiven = cli.isSet(o.preset);
+  a.noSettings = cli.isSet(o.noSettings);
   a.recordDir = cli.value(o.record);
   a.screenshot = cli.value(o.shot);
   a.screenshotComparison = cli.value(o.shotCmp);

@@ -17,6 +17,8 @@ struct GuiArgs {
   int screenshotFrames = 40;
   double quitAfter_s = 0;
   DriveMode mode = DriveMode::Manual;
+  // The settings file (session_host.hpp): which options the command line gave, and --no-settings.
+  bool sourceGiven = false, cameraGiven = false, presetGiven = false, noSettings = false;
 };
 
 // The arguments, or the exit code (0 after --help / --version, 2 after a

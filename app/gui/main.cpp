@@ -19,6 +19,7 @@
 #include "sightline/widgets/main_window.hpp"
 #include "sightline/widgets/record_action.hpp"
 #include "sightline/widgets/session.hpp"
+#include "sightline/widgets/session_host.hpp"
 
 namespace {
 
@@ -56,8 +57,16 @@ int main(int argc, char** argv) {
     if (!lut) return startupError("--ground-lut: " + QString::fromStdString(error));
     sightline::setGroundLut(std::make_shared<sightline::GroundLut>(std::move(*lut)));
   }
-  auto session = sightline::gui::Session::create(args->session, error);
-  if (!session) return startupError(QString::fromStdString(error));
+  sightline::gui::HostOptions hopt;
+  hopt.session = args->session;
+  hopt.sourceGiven = args->sourceGiven;
+  hopt.cameraGiven = args->cameraGiven;
+  hopt.presetGiven = args->presetGiven;
+  if (!args->noSettings && !sightline::gui::AppSettings::disabledByEnvironment())
+    hopt.settingsPath = sightline::gui::AppSettings::defaultPath();
+  sightline::gui::SessionHost host(hopt);
+  if (const QString err = host.start(); !err.isEmpty()) return startupError(err);
+  sightline::gui::Session* session = host.session();
   if (const auto lut = sightline::groundLut(); lut && !args->groundLut.isEmpty() &&
       (lut->imageWidth != session->camera().width || lut->imageHeight != session->camera().height))
     return startupError(QString("--ground-lut: '%1' is for %2x%3 images but the camera is %4x%5 (make it with "
@@ -65,28 +74,27 @@ int main(int argc, char** argv) {
                             .arg(args->groundLut).arg(lut->imageWidth).arg(lut->imageHeight)
                             .arg(session->camera().width).arg(session->camera().height));
 
-  sightline::gui::MainWindow window(*session);
+  sightline::gui::MainWindow& window = *host.window();
   if (!args->screenshotDir.isEmpty()) window.setScreenshotFolder(args->screenshotDir);
   window.setMode(args->mode);
-  window.show();
-  session->start();
-  if (!args->recordDir.isEmpty() && !window.recordAction()->startInto(args->recordDir)) {
-    session->stop();
+  if (!args->recordDir.isEmpty() && !window.recordAction()->startInto(args->recordDir))
     return startupError(window.recordAction()->lastError());
-  }
 
   if (!args->screenshot.isEmpty())
     sightline::gui::screenshotAfterFrames(window, args->screenshot, args->screenshotFrames, rc,
                                           args->screenshotComparison);
   sightline::gui::StatsLog stats;
   if (!args->statsLog.isEmpty())
-    if (const QString err = stats.open(args->statsLog, *session); !err.isEmpty()) {
-      session->stop();
-      return startupError(err);
-    }
+    if (const QString err = stats.open(args->statsLog, *session); !err.isEmpty()) return startupError(err);
+  // File → Open recording… replaces the session and the window.
+  QObject::connect(&host, &sightline::gui::SessionHost::windowReplaced, &app, [&](sightline::gui::MainWindow*) {
+    stats.follow(*host.session());
+  });
   if (args->quitAfter_s > 0) QTimer::singleShot(static_cast<int>(args->quitAfter_s * 1000), &app, &QApplication::quit);
   const int appRc = app.exec();
-  window.recordAction()->stop();  // the recording's last rows and recording.json
-  session->stop();
+  host.window()->recordAction()->stop();  // the recording's last rows and recording.json
+  host.session()->stop();
+  if (const QString err = host.saveSettings(); !err.isEmpty())
+    std::fprintf(stderr, "sightline: settings not saved: %s\n", qPrintable(err));
   return rc ? rc : appRc;
 }

@@ -20,6 +20,10 @@ class StatsLog {
  public:
   // Opens (appends to) path; "" or the reason it cannot be written.
   QString open(const QString& path, Session& session, int period_ms = 10000);
+  // Goes on with another session (File → Open recording… replaced it).
+  void follow(Session& session) {
+    if (session_) session_ = &session, lastFrames_ = 0;
+  }
 
  private:
   void writeLine();

@@ -43,6 +43,8 @@ if(XVFB_RUN)
            COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${XVFB_RUN} -DEXE=$<TARGET_FILE:sightline>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/stats-log-test.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/run_stats_log.cmake)
   set_tests_properties(gui.statsLog PROPERTIES LABELS gui TIMEOUT 180)
+  # The binary under test must not read or write the settings file of whoever runs the tests.
+  set_tests_properties(gui.screenshotCommand gui.statsLog PROPERTIES ENVIRONMENT "SIGHTLINE_NO_SETTINGS=1")
 else()
   add_test(NAME gui.mainWindow COMMAND test_gui_mainwindow)
   set_tests_properties(gui.mainWindow PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
@@ -68,3 +70,7 @@ sightline_gui_test(test_gui_calibration_wizard)
 target_sources(test_gui_calibration_wizard PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit/calib/board_render.cpp)
 target_include_directories(test_gui_calibration_wizard PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit/calib)
 sightline_xvfb_test(gui.calibrationWizard test_gui_calibration_wizard)
+
+# The lab bench (issue 11): settings file, File → Open recording…, A/B view, network cameras, camera controls.
+sightline_gui_test(test_gui_lab_bench)
+sightline_xvfb_test(gui.labBench test_gui_lab_bench)

@@ -11,6 +11,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
+#include <QMenuBar>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -54,6 +55,7 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   video_ = new VideoExport(this);
   teleop_ = new TeleopKeys(this);
   qApp->installEventFilter(teleop_);
+  buildFileMenu();
   buildToolbar();
   buildRecordReplay();
 
@@ -290,6 +292,21 @@ void MainWindow::addExportActions(QToolBar* tb) {
     }
   });
   tb->addAction(folder);
+}
+
+void MainWindow::buildFileMenu() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  auto* open = file->addAction(tr("Open recording…"), this, &MainWindow::askOpenRecording, QKeySequence::Open);
+  open->setObjectName("openRecordingAction");
+  open->setToolTip(tr("Play a recording folder (as --source DIR) in place of the current source"));
+  file->addSeparator();
+  file->addAction(tr("Quit"), this, &QWidget::close, QKeySequence::Quit);
+}
+
+void MainWindow::askOpenRecording() {
+  const QString dir = chooseFolder_ ? chooseFolder_()
+                                    : QFileDialog::getExistingDirectory(this, tr("Open recording"), QDir::homePath());
+  if (!dir.isEmpty()) emit openRecordingRequested(dir);
 }
 
 void MainWindow::buildRecordReplay() {

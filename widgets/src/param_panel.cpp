@@ -220,6 +220,7 @@ QString ParamPanel::loadPresetFile(const QString& path) {
   }
   setValues(next);
   emit statusMessage(tr("preset loaded: %1").arg(path));
+  emit presetFileChanged(path);
   return {};
 }
 
@@ -231,6 +232,7 @@ QString ParamPanel::savePresetFile(const QString& path) {
     return msg;
   }
   emit statusMessage(tr("preset saved: %1").arg(path));
+  emit presetFileChanged(path);
   return {};
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Arranges the four panes, the parameter and connection docks, the toolbar and
 // the status bar around one Session. Logic lives in the panes and in core.
+#include <functional>
+
 #include <QMainWindow>
 #include <QPointer>
 
@@ -82,10 +84,18 @@ class MainWindow : public QMainWindow {
   QString toggleVideo(QWidget* target = nullptr, const QString& path = {});
   // "Calibrate camera…": opens (or raises) the calibration wizard, fed the shown frames.
   CalibrationWizard* openCalibrationWizard();
+  // File → Open recording…: asks for a folder (the chooser below), then emits
+  // openRecordingRequested; whoever owns the session replaces it (SessionHost).
+  void askOpenRecording();
+
+ public:
+  // The folder chooser of File → Open recording… (a QFileDialog unless replaced, e.g. by a test).
+  void setFolderChooser(std::function<QString()> chooser) { chooseFolder_ = std::move(chooser); }
 
  signals:
   void resultShown(quint64 seq);
   void screenshotSaved(const QString& path);
+  void openRecordingRequested(const QString& dir);
 
  private:
   void buildPanes();
@@ -95,6 +105,7 @@ class MainWindow : public QMainWindow {
   void buildToolbar();
   void addExportActions(QToolBar* tb);
   void buildRecordReplay();  // notices banner, replay timeline, record messages
+  void buildFileMenu();
   void refreshStatus();
   QString paneName(QWidget* pane) const;
   Session& session_;
@@ -122,6 +133,7 @@ class MainWindow : public QMainWindow {
   FrameResultPtr latest_;
   QPointer<CalibrationWizard> wizard_;
   std::uint64_t shown_ = 0;
+  std::function<QString()> chooseFolder_;
 };
 
 }  // namespace sightline::gui

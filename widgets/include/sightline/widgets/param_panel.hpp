@@ -36,6 +36,8 @@ class ParamPanel : public QWidget {
  signals:
   void paramsChanged(const sightline::ParamValues& values);
   void statusMessage(const QString& text);
+  // A preset file was loaded or saved (the settings file remembers it).
+  void presetFileChanged(const QString& path);
 
  private:
   struct Control {
