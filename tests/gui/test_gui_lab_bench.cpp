@@ -7,11 +7,13 @@
 #include <QDockWidget>
 #include <QFile>
 #include <QSurfaceFormat>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
 
 #include "sightline/session/replay_source.hpp"
+#include "sightline/widgets/ab_view.hpp"
 #include "sightline/widgets/app_settings.hpp"
 #include "sightline/widgets/app_setup.hpp"
 #include "sightline/widgets/banner.hpp"
@@ -207,6 +209,62 @@ class LabBenchTest : public QObject {
     QVERIFY(nw->banner()->text().isEmpty());  // the recording brings its camera
     QTRY_VERIFY_WITH_TIMEOUT(nw->shownCount() >= 2, 20000);
     QCOMPARE(host.session()->live().latestResult()->params.get(key), value);
+  }
+
+  void abView_twoPresetsOnTheSameReplayedFrames_differAndAreLabelled() {
+    SessionOptions o;
+    o.source = recording_.toStdString();
+    std::string err;
+    auto s = Session::create(o, err);
+    QVERIFY2(s, err.c_str());
+    MainWindow w(*s);
+    w.resize(1400, 900);
+    w.show();
+    s->start();
+    AbView* ab = w.abView();
+    QVERIFY(ab);
+    w.segmentationTabs()->setCurrentWidget(ab);
+    session::ReplaySource* replay = s->live().replay();
+    QTRY_VERIFY_WITH_TIMEOUT(replay->state().shown >= 1, 20000);
+    replay->setPlaying(false);
+    replay->seek(replay->frameCount() / 2);
+    QTRY_COMPARE_WITH_TIMEOUT(s->live().latestResult()->frame.name, QString("%1").arg(replay->frameCount() / 2, 6, 10, QChar('0')).toStdString(), 5000);
+    // B: a preset that calls far less obstacle than A's defaults.
+    ParamValues b = s->live().params();
+    QCOMPARE(b.set("fusion.threshold", 0.95), std::string());
+    const QString presetB = tmp_.filePath("preset-b.json");
+    QCOMPARE(b.savePreset(presetB.toStdString()), std::string());
+    QCOMPARE(ab->loadPresetB(presetB), QString());
+    QCOMPARE(ab->nameB(), QString("preset-b.json"));
+    QVERIFY(!ab->loadPresetB(tmp_.filePath("no-such-preset.json")).isEmpty());  // refused, B unchanged
+    QCOMPARE(ab->paramsB().get("fusion.threshold"), 0.95);
+    QTRY_VERIFY_WITH_TIMEOUT(ab->resultB() && ab->resultB()->params.get("fusion.threshold") == 0.95, 10000);
+    const FrameResultPtr ra = ab->resultA(), rb = ab->resultB();
+    QCOMPARE(rb->frame.seq, ra->frame.seq);  // the same frame
+    QCOMPARE(rb->frame.name, ra->frame.name);
+    QVERIFY(ra->params.get("fusion.threshold") != 0.95);  // A: the session's own sliders
+    const AbSummary sa = summarize(*ra), sb = summarize(*rb);
+    qInfo("A obstacle %.3f nearest %.2f; B obstacle %.3f nearest %.2f; differ %.3f", sa.obstacleFraction, sa.nearest_m,
+          sb.obstacleFraction, sb.nearest_m, maskDifference(ra->seg.obstacleMask, rb->seg.obstacleMask));
+    QVERIFY(sb.obstacleFraction < sa.obstacleFraction);
+    QVERIFY(maskDifference(ra->seg.obstacleMask, rb->seg.obstacleMask) > 0.01);
+    QVERIFY2(ab->captionA().startsWith("A: current sliders"), qPrintable(ab->captionA()));
+    QVERIFY(ab->captionA().contains(QString::number(100 * sa.obstacleFraction, 'f', 1) + " %"));
+    QVERIFY2(ab->captionB().startsWith("B: preset-b.json"), qPrintable(ab->captionB()));
+    QVERIFY(ab->captionB().contains(QString::number(100 * sb.obstacleFraction, 'f', 1) + " %"));
+    QVERIFY(ab->captionDiff().contains("differ on"));
+    // B = sliders: the same values on the same frame call (nearly) the same pixels.
+    const double differBefore = maskDifference(ra->seg.obstacleMask, rb->seg.obstacleMask);
+    ab->copySlidersToB();
+    QTRY_VERIFY_WITH_TIMEOUT(ab->resultB()->params == ab->resultA()->params, 10000);
+    QVERIFY(maskDifference(ab->resultA()->seg.obstacleMask, ab->resultB()->seg.obstacleMask) < differBefore / 2);
+    QVERIFY(ab->nameB().startsWith("sliders at"));
+    if (const QByteArray shot = qgetenv("SIGHTLINE_TEST_SHOT_DIR"); !shot.isEmpty()) {
+      ab->loadPresetB(presetB);
+      QTRY_VERIFY_WITH_TIMEOUT(ab->resultB()->params.get("fusion.threshold") == 0.95, 10000);
+      QTest::qWait(300);
+      w.saveWindowScreenshot(QString::fromUtf8(shot) + "/ab-view.png");
+    }
   }
 };
 

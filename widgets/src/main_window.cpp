@@ -20,6 +20,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "sightline/robot/serial_transport.hpp"
+#include "sightline/widgets/ab_view.hpp"
 #include "sightline/widgets/banner.hpp"
 #include "sightline/widgets/calibration_wizard.hpp"
 #include "sightline/widgets/camera_pane.hpp"
@@ -90,6 +91,9 @@ void MainWindow::buildPanes() {
   segTabs_->addTab(seg_, tr("Segmentation"));
   segTabs_->addTab(comparison_, tr("Comparison"));
   segTabs_->setTabToolTip(1, tr("All enabled detectors on the current frame side by side (Ctrl+F12 exports it)"));
+  ab_ = new AbView(session_.camera(), session_.initialParams());
+  segTabs_->addTab(ab_, tr("A/B"));
+  segTabs_->setTabToolTip(2, tr("The current sliders (A) against a second preset (B) on the same frames"));
   top->addWidget(segTabs_);
   auto* bottom = new QSplitter(Qt::Horizontal);
   bottom->addWidget(force_);
@@ -150,6 +154,8 @@ void MainWindow::buildPaneMenus() {
 void MainWindow::connectSignals() {
   connect(&session_.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
   connect(&session_.receiver(), &ResultReceiver::resultReady, plots_, &PlotsPane::addResult);
+  connect(&session_.receiver(), &ResultReceiver::resultReady, ab_, &AbView::showResult);
+  connect(ab_, &AbView::message, status_, [this](const QString& m) { status_->showMessage(m); });
   plots_->attach(session_);
   connect(video_, &VideoExport::failed, this, [this](const QString& m) {
     videoAction_->setChecked(false);

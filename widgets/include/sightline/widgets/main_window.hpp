@@ -34,6 +34,7 @@ class GamepadPanel;
 class PlotsPane;
 class VideoExport;
 class CalibrationWizard;
+class AbView;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -44,6 +45,7 @@ class MainWindow : public QMainWindow {
   CameraPane* cameraPane() const { return camera_; }
   SegmentationPane* segmentationPane() const { return seg_; }
   ComparisonPane* comparisonPane() const { return comparison_; }
+  AbView* abView() const { return ab_; }  // the "A/B" tab: a second preset on the same frames
   // The tabs "Segmentation" | "Comparison" that share the top-right place.
   QTabWidget* segmentationTabs() const { return segTabs_; }
   ForcePane* forcePane() const { return force_; }
@@ -112,6 +114,7 @@ class MainWindow : public QMainWindow {
   CameraPane* camera_;
   SegmentationPane* seg_;
   ComparisonPane* comparison_;
+  AbView* ab_;
   QTabWidget* segTabs_;
   ForcePane* force_;
   OccupancyView* occupancy_;
