@@ -28,7 +28,8 @@ namespace {
 // The options beyond --help and --version.
 struct Options {
   const QCommandLineOption scenario{"scenario", "Simulator scenario: built-in name or JSON file.", "NAME|FILE"};
-  const QCommandLineOption source{"source", "Frame source instead of the simulator: camera:N, /dev/videoN, a folder "
+  const QCommandLineOption source{"source", "Frame source instead of the simulator: camera:N, /dev/videoN, a network "
+                                            "camera (http://… MJPEG, rtsp://…; reconnected when it drops), a folder "
                                             "of images, a video file, or a recording folder (camera.yaml, images/, "
                                             "poses.csv: played with a timeline).", "SPEC"};
   const QCommandLineOption camera{"camera", "Camera file (ROS camera_info YAML with mount).", "FILE"};

@@ -1,7 +1,8 @@
 // QtTest under Xvfb, the lab-bench parts of issue 11: the settings file
 // (changed, closed, reopened, restored; a corrupt file gives the defaults and
 // a warning); File → Open recording… (a recording replaces the simulator in the
-// running window, a bad folder leaves it running with a message).
+// running window, a bad folder leaves it running with a message); the A/B
+// view; network cameras over loopback (an MJPEG server that dies and comes back).
 #include <QAction>
 #include <QApplication>
 #include <QDockWidget>
@@ -12,6 +13,10 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "mjpeg_server.hpp"
+#include "sightline/pipeline/frame_source.hpp"
 #include "sightline/session/replay_source.hpp"
 #include "sightline/widgets/ab_view.hpp"
 #include "sightline/widgets/app_settings.hpp"
@@ -265,6 +270,97 @@ class LabBenchTest : public QObject {
       QTest::qWait(300);
       w.saveWindowScreenshot(QString::fromUtf8(shot) + "/ab-view.png");
     }
+  }
+
+  std::vector<cv::Mat> recordedImages() {
+    std::string err;
+    const auto rec = session::readRecording(recording_.toStdString(), err);
+    std::vector<cv::Mat> out;
+    if (rec)
+      for (const auto& f : rec->images) out.push_back(cv::imread(f));
+    return out;
+  }
+
+  void networkSource_deliversFrames_andReconnects() {
+    test::MjpegServer server(recordedImages());
+    const int port = server.start();
+    QVERIFY(port > 0);
+    NetworkStreamOptions opt;
+    opt.firstRetry_s = 0.1;
+    opt.maxRetry_s = 0.4;
+    std::string err;
+    auto src = openNetworkStream(server.url(), err, opt);
+    QVERIFY2(src, err.c_str());
+    QVERIFY(src->isLive());
+    QVERIFY(QString::fromStdString(src->description()).contains("127.0.0.1"));
+    int frames = 0;
+    for (int i = 0; i < 200 && frames < 5; ++i) {
+      std::string e;
+      if (auto f = src->next(e)) {
+        QCOMPARE(f->image.cols, 160);
+        QCOMPARE(f->image.rows, 120);
+        ++frames;
+      }
+    }
+    QCOMPARE(frames, 5);
+    // The camera goes away: errors that say so, never an end.
+    server.stop();
+    std::vector<std::string> errors;
+    for (int i = 0; i < 100 && errors.size() < 3; ++i) {
+      std::string e;
+      if (src->next(e)) continue;  // frames still buffered
+      if (!e.empty()) errors.push_back(e);
+      QVERIFY(!src->finished());
+    }
+    QVERIFY(errors.size() >= 2);
+    QVERIFY2(QString::fromStdString(errors[0]).contains("lost"), errors[0].c_str());
+    QVERIFY2(QString::fromStdString(errors[1]).contains("attempt"), errors[1].c_str());
+    // ... and comes back on the same port: frames again, and a note that it reconnected.
+    QCOMPARE(server.start(port), port);
+    std::string reconnected;
+    frames = 0;
+    for (int i = 0; i < 400 && frames < 3; ++i) {
+      std::string e;
+      const auto f = src->next(e);
+      if (e.find("reconnected") != std::string::npos) reconnected = e;
+      frames += f ? 1 : 0;
+    }
+    QCOMPARE(frames, 3);
+    QVERIFY2(!reconnected.empty(), "no reconnect message");
+    // Nothing listening: a clear error at once, no source.
+    server.stop();
+    QVERIFY(!openNetworkStream(server.url(), err, opt));
+    QVERIFY2(QString::fromStdString(err).contains("cannot open network stream"), err.c_str());
+    QVERIFY(!openNetworkStream("ftp://127.0.0.1/x", err));
+    QVERIFY(QString::fromStdString(err).contains("no network camera URL"));
+  }
+
+  void networkSource_inTheWindow_showsTheOutageAndRecovers() {
+    test::MjpegServer server(recordedImages());
+    const int port = server.start();
+    QVERIFY(port > 0);
+    SessionOptions o;
+    o.source = server.url();
+    o.cameraFile = (recording_ + "/camera.yaml").toStdString();
+    std::string err;
+    auto s = Session::create(o, err);
+    QVERIFY2(s, err.c_str());
+    MainWindow w(*s);
+    w.resize(1400, 900);
+    w.show();
+    s->start();
+    QTRY_VERIFY_WITH_TIMEOUT(w.shownCount() >= 5, 20000);
+    QVERIFY(w.windowTitle().contains("network stream"));
+    server.stop();
+    QTRY_VERIFY_WITH_TIMEOUT(w.banner()->text().contains("network stream"), 15000);
+    QVERIFY(w.banner()->level() == Banner::Level::Error);
+    if (const QByteArray shot = qgetenv("SIGHTLINE_TEST_SHOT_DIR"); !shot.isEmpty())
+      w.saveWindowScreenshot(QString::fromUtf8(shot) + "/network-outage.png");
+    QCOMPARE(server.start(port), port);
+    QTRY_VERIFY_WITH_TIMEOUT(w.banner()->text().contains("reconnected"), 20000);
+    const quint64 before = w.shownCount();
+    QTRY_VERIFY_WITH_TIMEOUT(w.shownCount() > before + 3, 10000);
+    QVERIFY(server.clientsServed() >= 2);
   }
 };
 

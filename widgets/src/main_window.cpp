@@ -186,7 +186,8 @@ void MainWindow::connectSignals() {
   // A failing source or pipeline says so instead of leaving "waiting for frames…".
   connect(&session_, &Session::sessionError, this, [this](const QString& msg) {
     status_->showMessage(msg, 0);
-    banner_->showNotice(msg, msg.startsWith("source ended") ? Banner::Level::Info : Banner::Level::Error);
+    const bool info = msg.startsWith("source ended") || msg.contains(" reconnected after ");  // a network camera is back
+    banner_->showNotice(msg, info ? Banner::Level::Info : Banner::Level::Error);
   });
   connect(&session_, &Session::linkChanged, this, [this](const QString& err) {
     if (err.isEmpty()) status_->showMessage(tr("robot link: %1").arg(QString::fromStdString(session_.linkDescription())));

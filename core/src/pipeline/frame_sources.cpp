@@ -181,10 +181,11 @@ std::unique_ptr<FrameSource> openFrameSource(const std::string& spec, std::strin
   }
   if (spec.rfind("camera:", 0) == 0) return openCamera(spec.substr(7), error);
   if (spec.rfind("/dev/video", 0) == 0) return openCamera(spec, error);
+  if (isNetworkUrl(spec)) return openNetworkStream(spec, error);
   std::error_code ec;
   if (fs::is_directory(spec, ec)) return openImageFolder(spec, error);
   if (fs::exists(spec, ec)) return openVideoFile(spec, error);
-  error = "no such source '" + spec + "' (expected camera:N, /dev/videoN, a folder or a video file)";
+  error = "no such source '" + spec + "' (expected camera:N, /dev/videoN, an http:// or rtsp:// URL, a folder or a video file)";
   return nullptr;
 }
 

@@ -18,7 +18,19 @@ std::unique_ptr<FrameSource> openVideoFile(const std::string& path, std::string&
 // "0", "1" ... or "/dev/videoN".
 std::unique_ptr<FrameSource> openCamera(const std::string& indexOrDevice, std::string& error);
 
-// "camera:N", "/dev/videoN", a folder, or a video file. "sim:NAME" is refused
+// A network camera by URL (http://, https://, rtsp://, rtsps://: HTTP MJPEG,
+// RTSP) through OpenCV's FFmpeg backend (network_source.cpp). The first
+// connection must succeed (else nullptr and `error`); afterwards a stream that
+// dies is reconnected with back-off, and next() says so in `error`.
+struct NetworkStreamOptions {
+  int openTimeout_ms = 4000, readTimeout_ms = 3000;
+  double firstRetry_s = 0.25, maxRetry_s = 4.0;  // back-off doubles from the first to the max
+};
+bool isNetworkUrl(const std::string& spec);
+std::unique_ptr<FrameSource> openNetworkStream(const std::string& url, std::string& error,
+                                               const NetworkStreamOptions& opt = {});
+
+// "camera:N", "/dev/videoN", a network URL, a folder, or a video file. "sim:NAME" is refused
 // here with a message pointing at the session (session::openSourceSpec).
 std::unique_ptr<FrameSource> openFrameSource(const std::string& spec, std::string& error);
 
