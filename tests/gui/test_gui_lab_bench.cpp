@@ -2,10 +2,14 @@
 // (changed, closed, reopened, restored; a corrupt file gives the defaults and
 // a warning); File → Open recording… (a recording replaces the simulator in the
 // running window, a bad folder leaves it running with a message); the A/B
-// view; network cameras over loopback (an MJPEG server that dies and comes back).
+// view; network cameras over loopback (an MJPEG server that dies and comes back);
+// the camera controls panel on a fake V4L2 device.
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QSurfaceFormat>
 #include <QTabWidget>
@@ -14,6 +18,7 @@
 #include <QtTest>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "mjpeg_server.hpp"
 #include "sightline/pipeline/frame_source.hpp"
@@ -22,6 +27,7 @@
 #include "sightline/widgets/app_settings.hpp"
 #include "sightline/widgets/app_setup.hpp"
 #include "sightline/widgets/banner.hpp"
+#include "sightline/widgets/camera_controls_panel.hpp"
 #include "sightline/widgets/connection_panel.hpp"
 #include "sightline/widgets/main_window.hpp"
 #include "sightline/widgets/param_panel.hpp"
@@ -48,6 +54,27 @@ std::pair<std::string, double> someChange(const ParamTable& t, const ParamValues
     if (s.type == ParamType::Double && s.max > s.min && v.get(s.key) != s.max) return {s.key, s.max};
   return {};
 }
+
+// A V4L2 camera as the panel sees it: some properties, one that rounds, the rest refused.
+class FakeCamera : public CameraControls {
+ public:
+  std::map<int, double> values{{cv::CAP_PROP_AUTO_EXPOSURE, kV4l2ExposureAuto}, {cv::CAP_PROP_EXPOSURE, 300},
+                               {cv::CAP_PROP_AUTO_WB, 1}, {cv::CAP_PROP_WB_TEMPERATURE, 4600},
+                               {cv::CAP_PROP_FRAME_WIDTH, 640}, {cv::CAP_PROP_FRAME_HEIGHT, 480},
+                               {cv::CAP_PROP_FPS, 30}};  // no gain
+  std::vector<std::pair<int, double>> sets;
+  std::string device() const override { return "/dev/video-fake"; }
+  bool set(int p, double v) override {
+    sets.emplace_back(p, v);
+    if (!values.count(p)) return false;
+    values[p] = p == cv::CAP_PROP_EXPOSURE ? std::round(v / 50) * 50 : v;  // the driver's step
+    return true;
+  }
+  std::optional<double> get(int p) const override {
+    const auto it = values.find(p);
+    return it == values.end() ? std::nullopt : std::optional<double>(it->second);
+  }
+};
 
 }  // namespace
 
@@ -361,6 +388,76 @@ class LabBenchTest : public QObject {
     const quint64 before = w.shownCount();
     QTRY_VERIFY_WITH_TIMEOUT(w.shownCount() > before + 3, 10000);
     QVERIFY(server.clientsServed() >= 2);
+  }
+
+  void cameraControls_setAndReadTheFakeDevice_reportUnsupported() {
+    CameraControlsPanel panel;
+    QVERIFY(!panel.hasControls());
+    QVERIFY(!panel.editorFor(cv::CAP_PROP_GAIN)->isEnabled());
+    auto cam = std::make_shared<FakeCamera>();
+    panel.setControls(cam);
+    QVERIFY(panel.hasControls());
+    auto* autoExp = qobject_cast<QCheckBox*>(panel.editorFor(cv::CAP_PROP_AUTO_EXPOSURE));
+    auto* autoWb = qobject_cast<QCheckBox*>(panel.editorFor(cv::CAP_PROP_AUTO_WB));
+    auto* exposure = qobject_cast<QDoubleSpinBox*>(panel.editorFor(cv::CAP_PROP_EXPOSURE));
+    auto* size = qobject_cast<QComboBox*>(panel.editorFor(cv::CAP_PROP_FRAME_WIDTH));
+    QVERIFY(autoExp && autoWb && exposure && size);
+    // Read from the device: the values it has, and the one it does not report.
+    QVERIFY(autoExp->isChecked());
+    QCOMPARE(exposure->value(), 300.0);
+    QCOMPARE(size->currentData().toSize(), QSize(640, 480));
+    QCOMPARE(panel.noteFor(cv::CAP_PROP_GAIN), QString("not reported"));
+    QVERIFY(cam->sets.empty());  // reading sets nothing
+    // Auto exposure off by the check box: V4L2's "manual".
+    QSignalSpy messages(&panel, &CameraControlsPanel::message);
+    autoExp->click();
+    QCOMPARE(cam->sets.back(), std::make_pair(int(cv::CAP_PROP_AUTO_EXPOSURE), kV4l2ExposureManual));
+    QCOMPARE(cam->values[cv::CAP_PROP_AUTO_EXPOSURE], kV4l2ExposureManual);
+    QCOMPARE(panel.noteFor(cv::CAP_PROP_AUTO_EXPOSURE), QString("off"));
+    // A value the driver rounds: the row shows what the camera reports, and says so.
+    exposure->setValue(333);
+    QCOMPARE(cam->sets.back(), std::make_pair(int(cv::CAP_PROP_EXPOSURE), 333.0));
+    QCOMPARE(exposure->value(), 350.0);
+    QVERIFY2(panel.noteFor(cv::CAP_PROP_EXPOSURE).contains("350"), qPrintable(panel.noteFor(cv::CAP_PROP_EXPOSURE)));
+    QVERIFY(messages.last().at(0).toString().contains("asked 333"));
+    // Gain: refused, clearly.
+    const QString gain = panel.apply(cv::CAP_PROP_GAIN, 8);
+    QVERIFY2(gain.contains("gain is not supported"), qPrintable(gain));
+    QVERIFY(gain.contains("/dev/video-fake"));
+    QCOMPARE(panel.noteFor(cv::CAP_PROP_GAIN), QString("not supported"));
+    QCOMPARE(messages.last().at(0).toString(), gain);
+    // Frame size and rate.
+    size->setCurrentIndex(size->findData(QSize(320, 240)));
+    emit size->activated(size->currentIndex());
+    QCOMPARE(cam->values[cv::CAP_PROP_FRAME_WIDTH], 320.0);
+    QCOMPARE(cam->values[cv::CAP_PROP_FRAME_HEIGHT], 240.0);
+    QCOMPARE(panel.applyFrameSize(640, 480), QString());
+    QCOMPARE(panel.apply(cv::CAP_PROP_FPS, 15), QString());
+    QCOMPARE(cam->values[cv::CAP_PROP_FPS], 15.0);
+    // One click for the floor model: both automatic controls off.
+    autoExp->click();
+    QVERIFY(autoExp->isChecked());
+    panel.fixForFloorModel();
+    QCOMPARE(cam->values[cv::CAP_PROP_AUTO_EXPOSURE], kV4l2ExposureManual);
+    QCOMPARE(cam->values[cv::CAP_PROP_AUTO_WB], 0.0);
+    QVERIFY(!autoExp->isChecked() && !autoWb->isChecked());
+    // In the window: the simulator is no local camera, and the panel says so.
+    std::string err;
+    auto s = Session::create(simOptions(), err);
+    QVERIFY2(s, err.c_str());
+    MainWindow w(*s);
+    w.resize(1400, 900);
+    w.show();
+    QVERIFY(w.cameraControls());
+    QVERIFY(!w.cameraControls()->hasControls());
+    QVERIFY(!activeCameraControls());
+    if (const QByteArray shot = qgetenv("SIGHTLINE_TEST_SHOT_DIR"); !shot.isEmpty()) {
+      w.cameraControls()->setControls(cam);
+      w.cameraControls()->apply(cv::CAP_PROP_GAIN, 8);
+      w.findChild<QDockWidget*>("cameraControlsDock")->raise();
+      QTest::qWait(300);
+      w.saveWindowScreenshot(QString::fromUtf8(shot) + "/camera-controls.png");
+    }
   }
 };
 

@@ -23,6 +23,7 @@
 #include "sightline/widgets/ab_view.hpp"
 #include "sightline/widgets/banner.hpp"
 #include "sightline/widgets/calibration_wizard.hpp"
+#include "sightline/widgets/camera_controls_panel.hpp"
 #include "sightline/widgets/camera_pane.hpp"
 #include "sightline/widgets/comparison_figure.hpp"
 #include "sightline/widgets/comparison_pane.hpp"
@@ -128,6 +129,14 @@ void MainWindow::buildDocks() {
   plotDock->setObjectName("plotsDock");
   plotDock->setWidget(plots_);
   tabifyDockWidget(gdock, plotDock);
+  cameraControls_ = new CameraControlsPanel;  // a local camera's exposure, white balance, gain, size, rate
+  const std::string src = session_.sourceDescription();
+  cameraControls_->setControls(src.rfind("camera ", 0) == 0 ? activeCameraControls() : nullptr,
+                               QString::fromStdString(src));
+  auto* camDock = new QDockWidget(tr("Camera"), this);
+  camDock->setObjectName("cameraControlsDock");
+  camDock->setWidget(cameraControls_);
+  tabifyDockWidget(plotDock, camDock);
   pdock->raise();
 }
 
@@ -156,6 +165,7 @@ void MainWindow::connectSignals() {
   connect(&session_.receiver(), &ResultReceiver::resultReady, plots_, &PlotsPane::addResult);
   connect(&session_.receiver(), &ResultReceiver::resultReady, ab_, &AbView::showResult);
   connect(ab_, &AbView::message, status_, [this](const QString& m) { status_->showMessage(m); });
+  connect(cameraControls_, &CameraControlsPanel::message, status_, [this](const QString& m) { status_->showMessage(m); });
   plots_->attach(session_);
   connect(video_, &VideoExport::failed, this, [this](const QString& m) {
     videoAction_->setChecked(false);

@@ -1,12 +1,14 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <mutex>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "sightline/pipeline/frame_source.hpp"
+#include "sightline/pipeline/frame_source_controls.hpp"
 
 namespace fs = std::filesystem;
 
@@ -65,13 +67,68 @@ class ImageFolderSource final : public FrameSource {
   std::uint64_t seq_ = 0;
 };
 
+// A local camera's properties, set between the capture thread's reads; the
+// source detaches it when it closes (then set fails and get gives nothing).
+class V4l2Controls final : public CameraControls {
+ public:
+  V4l2Controls(cv::VideoCapture* cap, std::string device) : cap_(cap), device_(std::move(device)) {}
+  std::string device() const override { return device_; }
+  bool set(int property, double value) override {
+    std::lock_guard lk(m_);
+    try {
+      return cap_ && cap_->set(property, value);
+    } catch (const cv::Exception&) {
+      return false;
+    }
+  }
+  std::optional<double> get(int property) const override {
+    std::lock_guard lk(m_);
+    if (!cap_) return std::nullopt;
+    const double v = cap_->get(property);
+    return v == -1 ? std::nullopt : std::optional<double>(v);  // OpenCV's "not supported"
+  }
+  std::mutex& mutex() const { return m_; }
+  void detach() {
+    std::lock_guard lk(m_);
+    cap_ = nullptr;
+  }
+  bool attached() const {
+    std::lock_guard lk(m_);
+    return cap_ != nullptr;
+  }
+
+ private:
+  mutable std::mutex m_;
+  cv::VideoCapture* cap_;
+  std::string device_;
+};
+
+std::mutex gActiveMutex;
+std::weak_ptr<V4l2Controls> gActive;
+
 class CaptureSource final : public FrameSource {
  public:
   CaptureSource(std::unique_ptr<cv::VideoCapture> cap, std::string desc, bool live, std::string stem)
       : cap_(std::move(cap)), desc_(std::move(desc)), live_(live), stem_(std::move(stem)) {}
+  ~CaptureSource() override {
+    if (controls_) controls_->detach();
+  }
+  // A camera's controls (activeCameraControls) while this source is open.
+  void publishControls(const std::string& device) {
+    controls_ = std::make_shared<V4l2Controls>(cap_.get(), device);
+    std::lock_guard lk(gActiveMutex);
+    gActive = controls_;
+  }
   std::optional<Frame> next(std::string& error) override {
     cv::Mat img;
-    if (!cap_->read(img) || img.empty()) {
+    bool ok = false;
+    if (controls_) {
+      std::lock_guard lk(controls_->mutex());
+      ok = cap_->read(img);
+    } else {
+      ok = cap_->read(img);
+    }
+    if (!ok || img.empty()) {
       if (live_) error = "camera stopped delivering frames: " + desc_;
       ended_ = true;
       return std::nullopt;
@@ -101,6 +158,7 @@ class CaptureSource final : public FrameSource {
   std::string stem_;
   std::uint64_t seq_ = 0;
   bool ended_ = false;
+  std::shared_ptr<V4l2Controls> controls_;
 };
 
 const char* kImageExt[] = {".png", ".jpg", ".jpeg", ".bmp", ".ppm", ".pgm", ".tif", ".tiff"};
@@ -169,7 +227,18 @@ std::unique_ptr<FrameSource> openCamera(const std::string& indexOrDevice, std::s
     error = "cannot open camera '" + indexOrDevice + "' (no such V4L2 device, or busy)";
     return nullptr;
   }
-  return std::make_unique<CaptureSource>(std::move(cap), "camera " + indexOrDevice, true, "camera");
+  auto src = std::make_unique<CaptureSource>(std::move(cap), "camera " + indexOrDevice, true, "camera");
+  src->publishControls(isIndex ? "/dev/video" + indexOrDevice : indexOrDevice);
+  return src;
+}
+
+std::shared_ptr<CameraControls> activeCameraControls() {
+  std::shared_ptr<V4l2Controls> c;
+  {
+    std::lock_guard lk(gActiveMutex);
+    c = gActive.lock();
+  }
+  return c && c->attached() ? c : nullptr;
 }
 
 std::unique_ptr<FrameSource> openFrameSource(const std::string& spec, std::string& error) {

@@ -35,6 +35,7 @@ class PlotsPane;
 class VideoExport;
 class CalibrationWizard;
 class AbView;
+class CameraControlsPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -59,6 +60,7 @@ class MainWindow : public QMainWindow {
   Timeline* timeline() const { return timeline_; }  // nullptr unless the source is a recording or image folder
   GamepadPanel* gamepadPanel() const { return gamepad_; }
   PlotsPane* plotsPane() const { return plots_; }
+  CameraControlsPanel* cameraControls() const { return cameraControls_; }  // V4L2 controls of a local camera
   VideoExport* videoExport() const { return video_; }
   QList<QWidget*> panes() const;
   std::uint64_t shownCount() const { return shown_; }
@@ -127,6 +129,7 @@ class MainWindow : public QMainWindow {
   Timeline* timeline_ = nullptr;
   GamepadPanel* gamepad_;
   PlotsPane* plots_;
+  CameraControlsPanel* cameraControls_;
   VideoExport* video_;
   QAction* videoAction_ = nullptr;
   QActionGroup* modes_ = nullptr;
