@@ -5,7 +5,7 @@ foreach(s ${scripts})
   get_filename_component(name ${s} NAME_WE)
   add_test(NAME e2e.${name} COMMAND bash ${s})
   set_tests_properties(e2e.${name} PROPERTIES LABELS e2e TIMEOUT 600
-    ENVIRONMENT "CLI=$<TARGET_FILE:sightline-cli>;SOURCE_DIR=${CMAKE_SOURCE_DIR};WORK=${CMAKE_CURRENT_BINARY_DIR}/${name}")
+    ENVIRONMENT "CLI=$<TARGET_FILE:sightline-cli>;SOURCE_DIR=${CMAKE_SOURCE_DIR};WORK=${CMAKE_CURRENT_BINARY_DIR}/${name};SIGHTLINE_NO_SETTINGS=1")
 endforeach()
 
 file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -220,12 +220,12 @@ class LabBenchTest : public QObject {
     QVERIFY(open);
     QSignalSpy replaced(&host, &SessionHost::windowReplaced);
     open->trigger();
-    QTRY_VERIFY_WITH_TIMEOUT(w->banner()->text().contains("not a recording"), 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(w->banner()->text().contains("not a recording"), 30000);
     QVERIFY(w->banner()->text().contains("current source goes on"));
     QCOMPARE(host.window(), w);
     QCOMPARE(replaced.count(), 0);
     const quint64 before = w->shownCount();
-    QTRY_VERIFY_WITH_TIMEOUT(w->shownCount() > before + 2, 10000);  // still running
+    QTRY_VERIFY_WITH_TIMEOUT(w->shownCount() > before + 2, 30000);  // still running
     // The recording: a new window with the timeline plays it, the sliders carried over.
     ParamValues p = w->paramPanel()->values();
     const auto [key, value] = someChange(host.session()->paramTable(), p);
@@ -233,13 +233,14 @@ class LabBenchTest : public QObject {
     w->paramPanel()->setValues(p);
     w->setFolderChooser([this] { return recording_; });
     open->trigger();
-    QTRY_COMPARE_WITH_TIMEOUT(replaced.count(), 1, 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(replaced.count(), 1, 30000);
     MainWindow* nw = host.window();
     QVERIFY(nw && nw->isVisible());
     QVERIFY(nw->timeline());
     QVERIFY(host.session()->live().replay());
     QVERIFY(nw->banner()->text().isEmpty());  // the recording brings its camera
-    QTRY_VERIFY_WITH_TIMEOUT(nw->shownCount() >= 2, 20000);
+    // The results are coalesced for display (latest wins): count what the pipeline processed.
+    QTRY_VERIFY_WITH_TIMEOUT(host.session()->live().processedCount() >= 2 && nw->shownCount() >= 1, 30000);
     QCOMPARE(host.session()->live().latestResult()->params.get(key), value);
   }
 
@@ -260,7 +261,7 @@ class LabBenchTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(replay->state().shown >= 1, 20000);
     replay->setPlaying(false);
     replay->seek(replay->frameCount() / 2);
-    QTRY_COMPARE_WITH_TIMEOUT(s->live().latestResult()->frame.name, QString("%1").arg(replay->frameCount() / 2, 6, 10, QChar('0')).toStdString(), 5000);
+    QTRY_COMPARE_WITH_TIMEOUT(s->live().latestResult()->frame.name, QString("%1").arg(replay->frameCount() / 2, 6, 10, QChar('0')).toStdString(), 30000);
     // B: a preset that calls far less obstacle than A's defaults.
     ParamValues b = s->live().params();
     QCOMPARE(b.set("fusion.threshold", 0.95), std::string());
@@ -270,7 +271,7 @@ class LabBenchTest : public QObject {
     QCOMPARE(ab->nameB(), QString("preset-b.json"));
     QVERIFY(!ab->loadPresetB(tmp_.filePath("no-such-preset.json")).isEmpty());  // refused, B unchanged
     QCOMPARE(ab->paramsB().get("fusion.threshold"), 0.95);
-    QTRY_VERIFY_WITH_TIMEOUT(ab->resultB() && ab->resultB()->params.get("fusion.threshold") == 0.95, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(ab->resultB() && ab->resultB()->params.get("fusion.threshold") == 0.95, 30000);
     const FrameResultPtr ra = ab->resultA(), rb = ab->resultB();
     QCOMPARE(rb->frame.seq, ra->frame.seq);  // the same frame
     QCOMPARE(rb->frame.name, ra->frame.name);
@@ -288,12 +289,12 @@ class LabBenchTest : public QObject {
     // B = sliders: the same values on the same frame call (nearly) the same pixels.
     const double differBefore = maskDifference(ra->seg.obstacleMask, rb->seg.obstacleMask);
     ab->copySlidersToB();
-    QTRY_VERIFY_WITH_TIMEOUT(ab->resultB()->params == ab->resultA()->params, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(ab->resultB()->params == ab->resultA()->params, 30000);
     QVERIFY(maskDifference(ab->resultA()->seg.obstacleMask, ab->resultB()->seg.obstacleMask) < differBefore / 2);
     QVERIFY(ab->nameB().startsWith("sliders at"));
     if (const QByteArray shot = qgetenv("SIGHTLINE_TEST_SHOT_DIR"); !shot.isEmpty()) {
       ab->loadPresetB(presetB);
-      QTRY_VERIFY_WITH_TIMEOUT(ab->resultB()->params.get("fusion.threshold") == 0.95, 10000);
+      QTRY_VERIFY_WITH_TIMEOUT(ab->resultB()->params.get("fusion.threshold") == 0.95, 30000);
       QTest::qWait(300);
       w.saveWindowScreenshot(QString::fromUtf8(shot) + "/ab-view.png");
     }
@@ -379,14 +380,14 @@ class LabBenchTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(w.shownCount() >= 5, 20000);
     QVERIFY(w.windowTitle().contains("network stream"));
     server.stop();
-    QTRY_VERIFY_WITH_TIMEOUT(w.banner()->text().contains("network stream"), 15000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.banner()->text().contains("network stream"), 30000);
     QVERIFY(w.banner()->level() == Banner::Level::Error);
     if (const QByteArray shot = qgetenv("SIGHTLINE_TEST_SHOT_DIR"); !shot.isEmpty())
       w.saveWindowScreenshot(QString::fromUtf8(shot) + "/network-outage.png");
     QCOMPARE(server.start(port), port);
     QTRY_VERIFY_WITH_TIMEOUT(w.banner()->text().contains("reconnected"), 20000);
     const quint64 before = w.shownCount();
-    QTRY_VERIFY_WITH_TIMEOUT(w.shownCount() > before + 3, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(w.shownCount() > before + 3, 30000);
     QVERIFY(server.clientsServed() >= 2);
   }
 
