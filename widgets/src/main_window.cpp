@@ -11,6 +11,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
+#include <QMenuBar>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -19,8 +20,10 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include "sightline/robot/serial_transport.hpp"
+#include "sightline/widgets/ab_view.hpp"
 #include "sightline/widgets/banner.hpp"
 #include "sightline/widgets/calibration_wizard.hpp"
+#include "sightline/widgets/camera_controls_panel.hpp"
 #include "sightline/widgets/camera_pane.hpp"
 #include "sightline/widgets/comparison_figure.hpp"
 #include "sightline/widgets/comparison_pane.hpp"
@@ -54,6 +57,7 @@ MainWindow::MainWindow(Session& session, QWidget* parent)
   video_ = new VideoExport(this);
   teleop_ = new TeleopKeys(this);
   qApp->installEventFilter(teleop_);
+  buildFileMenu();
   buildToolbar();
   buildRecordReplay();
 
@@ -88,6 +92,9 @@ void MainWindow::buildPanes() {
   segTabs_->addTab(seg_, tr("Segmentation"));
   segTabs_->addTab(comparison_, tr("Comparison"));
   segTabs_->setTabToolTip(1, tr("All enabled detectors on the current frame side by side (Ctrl+F12 exports it)"));
+  ab_ = new AbView(session_.camera(), session_.initialParams());
+  segTabs_->addTab(ab_, tr("A/B"));
+  segTabs_->setTabToolTip(2, tr("The current sliders (A) against a second preset (B) on the same frames"));
   top->addWidget(segTabs_);
   auto* bottom = new QSplitter(Qt::Horizontal);
   bottom->addWidget(force_);
@@ -122,6 +129,14 @@ void MainWindow::buildDocks() {
   plotDock->setObjectName("plotsDock");
   plotDock->setWidget(plots_);
   tabifyDockWidget(gdock, plotDock);
+  cameraControls_ = new CameraControlsPanel;  // a local camera's exposure, white balance, gain, size, rate
+  const std::string src = session_.sourceDescription();
+  cameraControls_->setControls(src.rfind("camera ", 0) == 0 ? activeCameraControls() : nullptr,
+                               QString::fromStdString(src));
+  auto* camDock = new QDockWidget(tr("Camera"), this);
+  camDock->setObjectName("cameraControlsDock");
+  camDock->setWidget(cameraControls_);
+  tabifyDockWidget(plotDock, camDock);
   pdock->raise();
 }
 
@@ -148,6 +163,9 @@ void MainWindow::buildPaneMenus() {
 void MainWindow::connectSignals() {
   connect(&session_.receiver(), &ResultReceiver::resultReady, this, &MainWindow::showResult);
   connect(&session_.receiver(), &ResultReceiver::resultReady, plots_, &PlotsPane::addResult);
+  connect(&session_.receiver(), &ResultReceiver::resultReady, ab_, &AbView::showResult);
+  connect(ab_, &AbView::message, status_, [this](const QString& m) { status_->showMessage(m); });
+  connect(cameraControls_, &CameraControlsPanel::message, status_, [this](const QString& m) { status_->showMessage(m); });
   plots_->attach(session_);
   connect(video_, &VideoExport::failed, this, [this](const QString& m) {
     videoAction_->setChecked(false);
@@ -178,7 +196,8 @@ void MainWindow::connectSignals() {
   // A failing source or pipeline says so instead of leaving "waiting for frames…".
   connect(&session_, &Session::sessionError, this, [this](const QString& msg) {
     status_->showMessage(msg, 0);
-    banner_->showNotice(msg, msg.startsWith("source ended") ? Banner::Level::Info : Banner::Level::Error);
+    const bool info = msg.startsWith("source ended") || msg.contains(" reconnected after ");  // a network camera is back
+    banner_->showNotice(msg, info ? Banner::Level::Info : Banner::Level::Error);
   });
   connect(&session_, &Session::linkChanged, this, [this](const QString& err) {
     if (err.isEmpty()) status_->showMessage(tr("robot link: %1").arg(QString::fromStdString(session_.linkDescription())));
@@ -290,6 +309,21 @@ void MainWindow::addExportActions(QToolBar* tb) {
     }
   });
   tb->addAction(folder);
+}
+
+void MainWindow::buildFileMenu() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  auto* open = file->addAction(tr("Open recording…"), this, &MainWindow::askOpenRecording, QKeySequence::Open);
+  open->setObjectName("openRecordingAction");
+  open->setToolTip(tr("Play a recording folder (as --source DIR) in place of the current source"));
+  file->addSeparator();
+  file->addAction(tr("Quit"), this, &QWidget::close, QKeySequence::Quit);
+}
+
+void MainWindow::askOpenRecording() {
+  const QString dir = chooseFolder_ ? chooseFolder_()
+                                    : QFileDialog::getExistingDirectory(this, tr("Open recording"), QDir::homePath());
+  if (!dir.isEmpty()) emit openRecordingRequested(dir);
 }
 
 void MainWindow::buildRecordReplay() {

@@ -1,6 +1,8 @@
 #pragma once
 // Arranges the four panes, the parameter and connection docks, the toolbar and
 // the status bar around one Session. Logic lives in the panes and in core.
+#include <functional>
+
 #include <QMainWindow>
 #include <QPointer>
 
@@ -32,6 +34,8 @@ class GamepadPanel;
 class PlotsPane;
 class VideoExport;
 class CalibrationWizard;
+class AbView;
+class CameraControlsPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -42,6 +46,7 @@ class MainWindow : public QMainWindow {
   CameraPane* cameraPane() const { return camera_; }
   SegmentationPane* segmentationPane() const { return seg_; }
   ComparisonPane* comparisonPane() const { return comparison_; }
+  AbView* abView() const { return ab_; }  // the "A/B" tab: a second preset on the same frames
   // The tabs "Segmentation" | "Comparison" that share the top-right place.
   QTabWidget* segmentationTabs() const { return segTabs_; }
   ForcePane* forcePane() const { return force_; }
@@ -55,6 +60,7 @@ class MainWindow : public QMainWindow {
   Timeline* timeline() const { return timeline_; }  // nullptr unless the source is a recording or image folder
   GamepadPanel* gamepadPanel() const { return gamepad_; }
   PlotsPane* plotsPane() const { return plots_; }
+  CameraControlsPanel* cameraControls() const { return cameraControls_; }  // V4L2 controls of a local camera
   VideoExport* videoExport() const { return video_; }
   QList<QWidget*> panes() const;
   std::uint64_t shownCount() const { return shown_; }
@@ -82,10 +88,18 @@ class MainWindow : public QMainWindow {
   QString toggleVideo(QWidget* target = nullptr, const QString& path = {});
   // "Calibrate camera…": opens (or raises) the calibration wizard, fed the shown frames.
   CalibrationWizard* openCalibrationWizard();
+  // File → Open recording…: asks for a folder (the chooser below), then emits
+  // openRecordingRequested; whoever owns the session replaces it (SessionHost).
+  void askOpenRecording();
+
+ public:
+  // The folder chooser of File → Open recording… (a QFileDialog unless replaced, e.g. by a test).
+  void setFolderChooser(std::function<QString()> chooser) { chooseFolder_ = std::move(chooser); }
 
  signals:
   void resultShown(quint64 seq);
   void screenshotSaved(const QString& path);
+  void openRecordingRequested(const QString& dir);
 
  private:
   void buildPanes();
@@ -95,12 +109,14 @@ class MainWindow : public QMainWindow {
   void buildToolbar();
   void addExportActions(QToolBar* tb);
   void buildRecordReplay();  // notices banner, replay timeline, record messages
+  void buildFileMenu();
   void refreshStatus();
   QString paneName(QWidget* pane) const;
   Session& session_;
   CameraPane* camera_;
   SegmentationPane* seg_;
   ComparisonPane* comparison_;
+  AbView* ab_;
   QTabWidget* segTabs_;
   ForcePane* force_;
   OccupancyView* occupancy_;
@@ -113,6 +129,7 @@ class MainWindow : public QMainWindow {
   Timeline* timeline_ = nullptr;
   GamepadPanel* gamepad_;
   PlotsPane* plots_;
+  CameraControlsPanel* cameraControls_;
   VideoExport* video_;
   QAction* videoAction_ = nullptr;
   QActionGroup* modes_ = nullptr;
@@ -122,6 +139,7 @@ class MainWindow : public QMainWindow {
   FrameResultPtr latest_;
   QPointer<CalibrationWizard> wizard_;
   std::uint64_t shown_ = 0;
+  std::function<QString()> chooseFolder_;
 };
 
 }  // namespace sightline::gui
