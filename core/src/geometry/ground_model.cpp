@@ -1,5 +1,7 @@
 #include "sightline/geometry/ground_model.hpp"
 
+#include "sightline/geometry/four_spot_ground.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <limits>
@@ -172,8 +174,9 @@ std::vector<ParamSpec> groundParams() {
   return {{"ground.model", "Ground model", "", ParamType::Choice, 0, 0, 0, 1,
            "How a pixel maps to a floor point: \"analytic\" intersects each pixel's ray (intrinsics, distortion, "
            "mount) with the floor plane; \"lut\" interpolates Clarke's direct lookup table (seed 003 ch. 4) given "
-           "with --ground-lut FILE (sightline-cli calibrate lut).",
-           "Ground model", {"analytic", "lut"}}};
+           "with --ground-lut FILE (sightline-cli calibrate lut); \"four_spot\" is Li's MIBDM (seed 001): the "
+           "floor from the two parallel lines of four laser spots, only in the lower 3/5 of the image.",
+           "Ground model", {"analytic", "lut", "four_spot"}}};
 }
 
 std::unique_ptr<GroundModel> makeGroundModel(const CameraModel& camera, const std::string& kind) {
@@ -182,6 +185,10 @@ std::unique_ptr<GroundModel> makeGroundModel(const CameraModel& camera, const st
     auto lut = groundLut();
     if (!lut) throw std::invalid_argument("ground.model=lut: no lookup table loaded (give --ground-lut FILE)");
     return std::make_unique<LutGroundModel>(camera, std::move(lut));
+  }
+  if (kind == "four_spot") {
+    const auto cal = fourSpotCalibration();
+    return std::make_unique<FourSpotGroundModel>(camera, cal ? *cal : idealFourSpotCalibration(camera));
   }
   throw std::invalid_argument("ground.model: unknown ground model '" + kind + "'");
 }

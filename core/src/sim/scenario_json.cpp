@@ -6,6 +6,7 @@
 #include "sightline/sim/sim_robot.hpp"
 #include "sightline/sim/world.hpp"
 #include "sim/json_reader.hpp"
+#include "sim/scenario_json_li.hpp"
 
 namespace sightline::sim {
 namespace detail {
@@ -280,6 +281,7 @@ Scenario parseScenario(const json& root) {
   parseLight(r, s.world);
   parseCamera(r, s.camera);
   parseRobotAndStart(r, s);
+  parseLiFields(r, s);  // seed 001: laser_rig, overhead_camera
   r.finish();
   return s;
 }
@@ -385,6 +387,7 @@ std::string scenarioToJson(const Scenario& s) {
                 {"max_wacc_radps2", r.maxWAcc_radps2}, {"odom_noise_v", r.odomNoiseV},
                 {"odom_noise_w", r.odomNoiseW}};
   j["start"] = {{"x_m", s.start.x_m}, {"y_m", s.start.y_m}, {"theta_deg", s.start.theta_rad / detail::kDeg}};
+  detail::liFieldsJson(s, j);
   return j.dump(2) + "\n";
 }
 

@@ -1,5 +1,7 @@
 #include "sightline/sim/simulation.hpp"
 
+#include "sightline/sim/laser_rig.hpp"
+
 namespace sightline::sim {
 
 Simulation::Simulation(Scenario scenario, std::uint64_t seed)
@@ -36,10 +38,12 @@ Frame Simulation::renderFrame(RenderOutput* groundTruth) {
   Frame f;
   if (groundTruth) {
     renderer_.render(pose, *groundTruth, seed_ * 1000003ull + seq, movers);
+    drawLaserSpots(groundTruth->image, scenario_.world, scenario_.camera, scenario_.laserRig, pose, movers);
     f.image = groundTruth->image.clone();
   } else {
     cv::Mat3b image;  // the same pixels as with ground truth, less work
     renderer_.renderImage(pose, image, seed_ * 1000003ull + seq, movers);
+    drawLaserSpots(image, scenario_.world, scenario_.camera, scenario_.laserRig, pose, movers);  // seed 001 rig
     f.image = image;
   }
   f.t_s = t;

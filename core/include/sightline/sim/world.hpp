@@ -12,6 +12,8 @@
 
 #include "sightline/common/types.hpp"
 #include "sightline/geometry/camera_model.hpp"
+#include "sightline/geometry/four_spot.hpp"
+#include "sightline/sim/overhead_camera.hpp"
 
 namespace sightline::sim {
 
@@ -105,6 +107,8 @@ struct Scenario {
   CameraModel camera;
   RobotSpec robot;
   Pose2D start;
+  LaserRig laserRig;        // Li's four laser pointers on the robot ("laser_rig"; off by default)
+  OverheadCamera overhead;  // Li's ceiling camera over the arena ("overhead_camera"; off by default)
 };
 
 // Every built-in: the perception scenarios, then the closed-loop ones. Each is a
