@@ -41,10 +41,13 @@ double printRows(const std::vector<eval::LiRow>& rows, bool paper, bool eq7) {
 int run(int argc, char** argv) {
   CLI::App app{"Li et al.'s four-spot ranging and ceiling camera (seed 001 Tables 1, 2) in the simulator", "four-spot"};
   std::string table = "both", rigFile, ceilingFile, writeDir;
+  double drift = 0;
   app.add_option("--table", table, "which table: 1 (ceiling camera), 2 (robot with laser rig) or both")
       ->check(CLI::IsMember({"1", "2", "both"}));
   app.add_option("--rig-scenario", rigFile, "scenario with a laser_rig (default: the built-in li_rig set-up)");
   app.add_option("--ceiling-scenario", ceilingFile, "scenario with an overhead_camera (default: li_ceiling)");
+  app.add_option("--pitch-drift", drift, "Table 2: the camera tilts by DEG after the lines were built (vibration)")
+      ->check(CLI::Range(-10.0, 10.0));
   app.add_option("--write-scenarios", writeDir, "write the two default set-ups as scenario JSON into DIR and stop");
   if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
   if (!writeDir.empty()) {
@@ -65,14 +68,14 @@ int run(int argc, char** argv) {
   if (table != "1") {
     auto s = rigFile.empty() ? std::optional(eval::liRigScenario()) : loadScenario(rigFile, err);
     if (!s) return fail("four-spot", err);
-    const eval::LiRigRun r = eval::runLiTable2(*s);
+    const eval::LiRigRun r = eval::runLiTable2(*s, drift);
     if (!r.error.empty()) return fail("four-spot", r.error);
     std::printf("Table 2 (robot webcam + four laser spots), scenario %s\n", s->name.c_str());
     for (int i = 0; i < 4; ++i)
       std::printf("  spot Ls%d at (%.2f, %.2f) px, projected beam hit (%.2f, %.2f) px\n", i + 1, r.spots.spots->px[i].x(),
                   r.spots.spots->px[i].y(), r.spotTruth[i].x(), r.spotTruth[i].y());
-    std::printf("  pitch from the lines' vanishing point %.2f deg (mount %.2f), lines' heading %.2f deg\n",
-                r.pitchSpots_deg, r.pitchTrue_deg, r.yawSpots_deg);
+    std::printf("  pitch from the lines' vanishing point %.2f deg (mount %.2f), lines' heading %.2f deg; drift %.2f deg\n",
+                r.pitchSpots_deg, r.pitchTrue_deg, r.yawSpots_deg, drift);
     const double worst = printRows(r.rows, true, true);
     std::printf("largest eq-24 error inside the visual domain: %.2f %% (paper: most under 5 %%)\n\n", worst);
     rc |= worst < 5.0 ? 0 : 2;

@@ -113,7 +113,7 @@ sim::Scenario liCeilingScenario() {
 
 std::vector<Eigen::Vector2d> liCeilingRobotPoses() { return {{11.3, 0.45}, {11.8, 1.6}, {12.3, 0.45}, {12.7, 1.7}}; }
 
-LiRigRun runLiTable2(const sim::Scenario& s) {
+LiRigRun runLiTable2(const sim::Scenario& s, double pitchDrift_deg) {
   LiRigRun run;
   const CameraModel& cam = s.camera;
   const LaserRig& rig = s.laserRig;
@@ -142,6 +142,10 @@ LiRigRun runLiTable2(const sim::Scenario& s) {
   run.pitchSpots_deg = m->pitch_rad() * 180 / M_PI;
   run.yawSpots_deg = m->yaw_rad() * 180 / M_PI;
   const double c = std::cos(pose.theta_rad), sn = std::sin(pose.theta_rad);
+  CameraModel seen = cam;
+  seen.mount.pitch_deg += pitchDrift_deg;
+  cv::Mat3b floorSeen = floor;
+  if (pitchDrift_deg != 0) sim::Renderer(s.world, seen).renderImage(pose, floorSeen, 1);
   for (const PaperRow& p : kTable2) {
     LiRow r = paperRow(p);
     sim::World w = s.world;
@@ -152,8 +156,8 @@ LiRigRun runLiTable2(const sim::Scenario& s) {
     b.sx_m = kBagDepth, b.sy_m = kBagWidth, b.sz_m = kBagHeight, b.colour = kBagColour;
     w.boxes.push_back(b);
     cv::Mat3b img;
-    sim::Renderer(w, cam).renderImage(pose, img, 1);
-    const auto feet = sim::changedRegionFeet(img, floor, 40);
+    sim::Renderer(w, seen).renderImage(pose, img, 1);
+    const auto feet = sim::changedRegionFeet(img, floorSeen, 40);
     if (feet.empty()) {
       r.error = "target not found in the image";
       run.rows.push_back(r);

@@ -49,7 +49,9 @@ struct LiCeilingRun {
 sim::Scenario liRigScenario();
 sim::Scenario liCeilingScenario();
 // Table 2 at `s` (a scenario with a laser rig; the robot at its start pose).
-LiRigRun runLiTable2(const sim::Scenario& s);
+// `pitchDrift_deg` tilts the camera by that much after the lines were built
+// (the paper's vibration / load): the targets are seen by the drifted camera.
+LiRigRun runLiTable2(const sim::Scenario& s, double pitchDrift_deg = 0);
 // Table 1 and four robot poses at `s` (a scenario with an overhead camera).
 LiCeilingRun runLiTable1(const sim::Scenario& s);
 // The robot poses (arena coordinates, metres) runLiTable1 fixes.
