@@ -13,6 +13,26 @@ namespace sightline {
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 const char* const kSpotNames[4] = {"Ls1 (left near)", "Ls2 (left far)", "Ls3 (right near)", "Ls4 (right far)"};
+// Per pixel of `r`: the weakest "on" channel minus the strongest "off" one,
+// and the mask of pixels above `minExcess`; returns the count of saturated pixels.
+int excessMap(const cv::Mat3b& image, const cv::Rect& r, const std::vector<int>& on, const std::vector<int>& off,
+              int minExcess, cv::Mat1i& excess, cv::Mat1b& mask) {
+  excess.create(r.height, r.width);
+  mask.create(r.height, r.width);
+  int saturated = 0;
+  for (int y = 0; y < r.height; ++y) {
+    const cv::Vec3b* px = image.ptr<cv::Vec3b>(r.y + y) + r.x;
+    for (int x = 0; x < r.width; ++x) {
+      int lo = 255, hi = 0;
+      for (int c : on) lo = std::min<int>(lo, px[x][c]);
+      for (int c : off) hi = std::max<int>(hi, px[x][c]);
+      excess(y, x) = lo - hi;
+      mask(y, x) = lo - hi > minExcess ? 255 : 0;
+      saturated += (px[x][0] >= 250 && px[x][1] >= 250 && px[x][2] >= 250);
+    }
+  }
+  return saturated;
+}
 }  // namespace
 
 Eigen::Vector3d LaserRig::origin(int i) const {
@@ -58,20 +78,9 @@ SpotResult findSpot(const cv::Mat3b& image, const cv::Rect& roi, const SpotFinde
     res.error = "spot colour must have channels on and off (a hue, not grey)";
     return res;
   }
-  cv::Mat1i excess(r.height, r.width);
-  cv::Mat1b mask(r.height, r.width);
-  int saturated = 0;
-  for (int y = 0; y < r.height; ++y) {
-    const cv::Vec3b* px = image.ptr<cv::Vec3b>(r.y + y) + r.x;
-    for (int x = 0; x < r.width; ++x) {
-      int lo = 255, hi = 0;
-      for (int c : on) lo = std::min<int>(lo, px[x][c]);
-      for (int c : off) hi = std::max<int>(hi, px[x][c]);
-      excess(y, x) = lo - hi;
-      mask(y, x) = lo - hi > opt.minExcess ? 255 : 0;
-      saturated += (px[x][0] >= 250 && px[x][1] >= 250 && px[x][2] >= 250);
-    }
-  }
+  cv::Mat1i excess;
+  cv::Mat1b mask;
+  const int saturated = excessMap(image, r, on, off, opt.minExcess, excess, mask);
   cv::Mat1i labels, stats;
   cv::Mat1d centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
