@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sightline/eval/li_four_spot.hpp"
+#include "sightline/geometry/four_spot_ground.hpp"
 
 using namespace sightline;
 
@@ -77,4 +78,29 @@ TEST(LiFourSpot, TheScenarioFilesInResourcesAreTheBuiltInSetUps) {
     EXPECT_EQ(sim::scenarioToJson(*loaded), sim::scenarioToJson(s)) << path << " (regenerate: sightline-cli four-spot "
                                                                        "--write-scenarios resources/scenarios)";
   }
+}
+
+TEST(LiFourSpot, AGroundModelFromTheFoundSpotsAgreesWithTheTrueCamera) {
+  const sim::Scenario s = eval::liRigScenario();
+  const eval::LiRigRun run = eval::runLiTable2(s);
+  ASSERT_TRUE(run.spots.spots) << run.error;
+  FourSpotCalibration cal;
+  cal.spots = *run.spots.spots;
+  cal.halfSpacing_m = 0.5 * s.laserRig.spacing_m;
+  cal.rigY_m = s.laserRig.y_m;
+  cal.width = s.camera.width, cal.height = s.camera.height;
+  const FourSpotGroundModel model(s.camera, cal);
+  const AnalyticGroundModel exact(s.camera);
+  int compared = 0;
+  double worst = 0;
+  for (int v = 0; v < s.camera.height; v += 5)
+    for (int u = 0; u < s.camera.width; u += 5) {
+      if (!model.seesFloor(u, v)) continue;
+      const FloorPoint a = exact.floorAtPixel(u, v), b = model.floorAtPixel(u, v);
+      worst = std::max(worst, std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) / a.range_m());
+      ++compared;
+    }
+  EXPECT_GT(compared, 5000);
+  RecordProperty("worst_relative", std::to_string(worst));
+  EXPECT_LT(worst, 0.01);  // spots found to ~0.1 px: under 1 % anywhere in the visual domain
 }
