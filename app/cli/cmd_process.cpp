@@ -2,7 +2,6 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
-#include <map>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
@@ -11,7 +10,7 @@
 #include "cli_util.hpp"
 #include "command.hpp"
 #include "sightline/common/pose_file.hpp"
-#include "sightline/common/stats.hpp"
+#include "stage_times.hpp"
 #include "sightline/perception/detectors.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 
@@ -83,8 +82,7 @@ int run(int argc, char** argv) {
 
   Pipeline pipeline(*camera);
   if (floorModel.valid) pipeline.setFloorModel(floorModel);
-  std::map<std::string, std::vector<double>> stageMs;
-  std::vector<std::string> stageOrder;
+  StageTimes stages;
   long long withPose = 0;
   FrameLoop loop;
   err = loop.run("process", *src, [&](Frame& frame) -> std::string {
@@ -96,24 +94,19 @@ int run(int argc, char** argv) {
     if (!cv::imwrite(out + "/masks/" + frame.name + ".png", r->seg.obstacleMask))
       return "cannot write mask for '" + frame.name + "'";
     writeContacts(csv, loop.frames, frame, *r);
-    for (const auto& [stage, ms] : r->timings_ms) {
-      if (!stageMs.count(stage)) stageOrder.push_back(stage);
-      stageMs[stage].push_back(ms);
-    }
+    stages.add(r->timings_ms);
     return {};
   });
   if (!err.empty()) return fail("process", err);
   if (loop.frames == 0) return fail("process", "no frame could be read from '" + input + "'");
   nlohmann::json summary{{"frames_processed", loop.frames}, {"frames_skipped", loop.skipped}, {"input", input}};
   if (!posesFile.empty()) summary["frames_with_pose"] = withPose;
-  nlohmann::json med = nlohmann::json::object();
-  for (const auto& s : stageOrder) med[s] = median(stageMs[s]);
-  summary["median_ms"] = med;
+  summary["median_ms"] = stages.medians();
   summary["threads"] = threads;
   summary["params"] = params.toJson()["values"];
   std::ofstream(out + "/summary.json") << summary.dump(2) << "\n";
   std::printf("processed %lld frames into %s (median total %.2f ms/frame)\n", loop.frames, out.c_str(),
-              median(stageMs["total"]));
+              stages.median("total"));
   return 0;
 }
 

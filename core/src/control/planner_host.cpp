@@ -272,6 +272,21 @@ double nearestVisibleFloorAhead(const GroundModel& ground, double halfWidth_m) {
     }
   return best < 1e9 ? best : 0.0;
 }
+// The forward speed along `want` with free travel `s` (at least the stop
+// clearance): slow with the free travel, linear between stop and slow
+// clearance, and never faster than can stop in it after the loop's latency.
+// Nor faster than can stop before the footprint leaves the floor the map holds
+// as seen free (the blind zone under the camera excepted): no fast drive into
+// what the camera has not looked at.
+double governedSpeed(const NavWorld& world, const Twist& want, double s, double radius, double nearestSeen_m,
+                     const GovernorSettings& g) {
+  const double room = s - g.stopClearance_m;
+  const double scale = std::clamp(room / (g.slowClearance_m - g.stopClearance_m), 0.0, 1.0);
+  const double verified = world.verifiedTravel(want, g.robotRadius_m, nearestSeen_m, g.lookahead_m);
+  const double vSeen = stoppingSpeed(verified - radius, g.decel_mps2, g.latency_s);
+  return std::min({want.v_mps, want.v_mps * std::max(0.2, scale), stoppingSpeed(room, g.decel_mps2, g.latency_s),
+                   std::max(kCrawl_mps, vSeen)});
+}
 }  // namespace
 
 void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, PlannerOutput& out) {
@@ -315,17 +330,7 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
     const bool known = world_.knownFreeFraction(want, g.robotRadius_m, g.knownAhead_m) >= g.minKnownFraction;
     out.clearAhead_m = s;
     if (s >= g.stopClearance_m && known) {
-      // Slow with the free travel: linear between stop and slow clearance, and
-      // never faster than can stop in it after the loop's latency. Nor faster
-      // than can stop before the footprint leaves the floor the map holds as
-      // seen free (the blind zone under the camera excepted): no fast drive
-      // into what the camera has not looked at.
-      const double room = s - g.stopClearance_m;
-      const double scale = std::clamp(room / (g.slowClearance_m - g.stopClearance_m), 0.0, 1.0);
-      const double verified = world_.verifiedTravel(want, g.robotRadius_m, nearestSeen_m, g.lookahead_m);
-      const double vSeen = stoppingSpeed(verified - radius, g.decel_mps2, g.latency_s);
-      const double v = std::min({want.v_mps, want.v_mps * std::max(0.2, scale),
-                                 stoppingSpeed(room, g.decel_mps2, g.latency_s), std::max(kCrawl_mps, vSeen)});
+      const double v = governedSpeed(world_, want, s, radius, nearestSeen_m, g);
       out.command = {v, want.w_radps};
       out.state = v < want.v_mps ? "slowing" : "cruise";
       return;

@@ -235,6 +235,46 @@ int firstDashLine(const std::string& text) {
   }
   return 0;
 }
+// The optional multi-modal part: rows of (weight, mean x3, variance x3).
+std::string readModes(const cv::FileNode& node, const std::string& path, ColourFloorModel& m) {
+  if (node.empty()) return {};
+  cv::Mat mm;
+  node >> mm;
+  if (mm.cols != 7 || mm.rows < 1 || mm.rows > m.modesK || mm.channels() != 1)
+    return "floor model '" + path + "': field 'modes' must be 1 to modes_k rows of 7 numbers";
+  mm.convertTo(mm, CV_32F);
+  for (int j = 0; j < mm.rows; ++j) {
+    ColourFloorModel::Mode md;
+    md.weight = mm.at<float>(j, 0);
+    for (int k = 0; k < 3; ++k) {
+      md.mean[k] = mm.at<float>(j, 1 + k);
+      md.variance[k] = mm.at<float>(j, 4 + k);
+    }
+    if (!std::isfinite(md.weight) || md.weight < 0 || md.weight > 1)
+      return "floor model '" + path + "': a mode's weight is not in [0,1]";
+    if (!cv::checkRange(mm.row(j))) return "floor model '" + path + "': field 'modes' holds NaN or Inf";
+    m.modes.push_back(md);
+  }
+  return {};
+}
+
+// The optional per-pixel maps (Clarke ch. 5.1).
+std::string readPerPixelMaps(const cv::FileStorage& fs, const std::string& path, ColourFloorModel& m) {
+  int perPixel = 0;
+  fs["per_pixel"] >> perPixel;
+  if (!perPixel) return {};
+  fs["mean_map"] >> m.meanMap;
+  fs["variance_map"] >> m.varianceMap;
+  cv::Mat l;
+  fs["learned"] >> l;
+  if (m.meanMap.type() != CV_32FC3 || m.varianceMap.type() != CV_32FC3 || l.type() != CV_8UC1 ||
+      m.meanMap.size() != m.varianceMap.size() || l.size() != m.meanMap.size())
+    return "floor model '" + path + "': fields 'mean_map', 'variance_map', 'learned' are malformed";
+  if (!cv::checkRange(m.meanMap) || !cv::checkRange(m.varianceMap))
+    return "floor model '" + path + "': field 'mean_map' or 'variance_map' holds NaN or Inf";
+  m.learned = l;
+  return {};
+}
 }  // namespace
 
 std::string ColourFloorModel::load(const std::string& path) {
@@ -280,39 +320,8 @@ std::string ColourFloorModel::load(const std::string& path) {
       fs["modes_k"] >> m.modesK;
       if (m.modesK < 1 || m.modesK > 4) return "floor model '" + path + "': field 'modes_k' must be 1 to 4";
     }
-    if (!fs["modes"].empty()) {
-      cv::Mat mm;
-      fs["modes"] >> mm;
-      if (mm.cols != 7 || mm.rows < 1 || mm.rows > m.modesK || mm.channels() != 1)
-        return "floor model '" + path + "': field 'modes' must be 1 to modes_k rows of 7 numbers";
-      mm.convertTo(mm, CV_32F);
-      for (int j = 0; j < mm.rows; ++j) {
-        ColourFloorModel::Mode md;
-        md.weight = mm.at<float>(j, 0);
-        for (int k = 0; k < 3; ++k) {
-          md.mean[k] = mm.at<float>(j, 1 + k);
-          md.variance[k] = mm.at<float>(j, 4 + k);
-        }
-        if (!std::isfinite(md.weight) || md.weight < 0 || md.weight > 1)
-          return "floor model '" + path + "': a mode's weight is not in [0,1]";
-        if (!cv::checkRange(mm.row(j))) return "floor model '" + path + "': field 'modes' holds NaN or Inf";
-        m.modes.push_back(md);
-      }
-    }
-    int perPixel = 0;
-    fs["per_pixel"] >> perPixel;
-    if (perPixel) {
-      fs["mean_map"] >> m.meanMap;
-      fs["variance_map"] >> m.varianceMap;
-      cv::Mat l;
-      fs["learned"] >> l;
-      if (m.meanMap.type() != CV_32FC3 || m.varianceMap.type() != CV_32FC3 || l.type() != CV_8UC1 ||
-          m.meanMap.size() != m.varianceMap.size() || l.size() != m.meanMap.size())
-        return "floor model '" + path + "': fields 'mean_map', 'variance_map', 'learned' are malformed";
-      if (!cv::checkRange(m.meanMap) || !cv::checkRange(m.varianceMap))
-        return "floor model '" + path + "': field 'mean_map' or 'variance_map' holds NaN or Inf";
-      m.learned = l;
-    }
+    if (std::string e = readModes(fs["modes"], path, m); !e.empty()) return e;
+    if (std::string e = readPerPixelMaps(fs, path, m); !e.empty()) return e;
   } catch (const std::exception& e) {  // cv::Exception, or bad_alloc for a matrix of absurd size
     return "cannot read floor model '" + path + "': " + e.what();
   }

@@ -28,6 +28,9 @@ class RegionSegmenter {
 
  private:
   int find(int i);
+  int tryMerge(int ra, int rb, std::int64_t e16);
+  void mergeScan(const cv::Mat& bgr, double E);
+  static void markBorders(Segmentation& out);
   std::vector<int> parent_, n_, compact_;
   std::vector<std::int32_t> sum_;  // B, G, R sums per region root
 };
