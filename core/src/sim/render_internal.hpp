@@ -169,6 +169,7 @@ struct Renderer::Impl {
   const std::vector<std::int8_t>* noiseTable = nullptr;  // fixed Gaussian samples, sd kNoiseTableSigma
   std::uint16_t firstMoverId = 1;   // object id of world.movers[0]
   std::vector<MoverPose> moverStart;  // poses used when render() is given none
+  bool scalarReference = false;       // every pixel through the per-pixel path (tests)
 
   void buildRays();
   void buildTiles(const std::vector<Eigen::Vector3f>& ray3);

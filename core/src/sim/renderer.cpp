@@ -17,85 +17,9 @@
 // Set-up (rays, primitives, light maps, noise tables) is in render_setup.cpp.
 #include "sightline/sim/renderer.hpp"
 
-#include "sim/render_internal.hpp"
-
-#if defined(__GNUC__)
-#define SL_HOT_INLINE inline __attribute__((always_inline))
-#else
-#define SL_HOT_INLINE inline
-#endif
+#include "sim/render_floor.hpp"
 
 namespace sightline::sim {
-
-using namespace render;
-
-SL_HOT_INLINE float Renderer::Impl::floorLight(float x, float y) const {
-  if (!lightData) return lightDefault;
-  const float gx = (x - flx0) * invCell, gy = (y - fly0) * invCell;
-  if (!(gx >= 0 && gy >= 0 && gx < lightMaxGx && gy < lightMaxGy)) return lightDefault;
-  const int i = static_cast<int>(gx), j = static_cast<int>(gy);
-  const float tx = gx - i, ty = gy - j;
-  const float* r0 = lightData + static_cast<std::size_t>(j) * lightStride + i;
-  const float* r1 = r0 + lightStride;
-  const float top = r0[0] + (r0[1] - r0[0]) * tx, bot = r1[0] + (r1[1] - r1[0]) * tx;
-  return top + (bot - top) * ty;
-}
-
-// The texture kind is a template parameter so that the per-pixel loop carries
-// no switch (render() picks the instance once per frame).
-template <FloorTexture T>
-SL_HOT_INLINE cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
-  const Floor& f = world.floor;
-  const float sc = static_cast<float>(f.scale_m), isc = invScale;
-  switch (T) {
-    case FloorTexture::Plain: {
-      // Faint large-scale mottling so that a plain floor is not perfectly uniform.
-      const float m = valueNoise(x * 2.0f, y * 2.0f, 11) - 0.5f;
-      return f.colour * (1.0f + 0.06f * m);
-    }
-    case FloorTexture::Tiles: {
-      const float u = x * isc, v = y * isc, wu = w * isc;
-      const float g = 0.035f;
-      const float gx = filteredPulse(u + 0.5f * g, g, wu), gy = filteredPulse(v + 0.5f * g, g, wu);
-      const float grout = 1 - (1 - gx) * (1 - gy);
-      const float var = 1.0f + 0.08f * (hash01(ifloor(u),
-                                                ifloor(v), 7) - 0.5f);
-      const float fs = fade(w, 1.f / 120.f);
-      const float speck = fs > 0 ? 0.08f * (valueNoise(x * 120.f, y * 120.f, 3) - 0.5f) * fs : 0.f;
-      return mix(f.colour * (var + speck), f.colour2, grout);
-    }
-    case FloorTexture::Checker: {
-      const float u = x * isc, v = y * isc, wu = w * isc;
-      const float a = filteredPulse(u, 0.5f, wu), b = filteredPulse(v, 0.5f, wu);
-      return mix(f.colour, f.colour2, a * (1 - b) + (1 - a) * b);
-    }
-    case FloorTexture::Carpet:
-    case FloorTexture::Pattern: {
-      const float csc = T == FloorTexture::Carpet ? sc : 0.06f;
-      const float icsc = T == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
-      // Octaves that the pixel footprint averages away are skipped.
-      float n = 0;
-      if (const float f1 = fade(w, csc); f1 > 0) n += 0.45f * (valueNoise(x * icsc, y * icsc, 1) - 0.5f) * f1;
-      if (const float f2 = fade(w, csc * 0.25f); f2 > 0)
-        n += 0.30f * (valueNoise(x * 4 * icsc, y * 4 * icsc, 2) - 0.5f) * f2;
-      if (const float f3 = fade(w, 1.f / 600.f); f3 > 0) n += 0.55f * (valueNoise(x * 600.f, y * 600.f, 5) - 0.5f) * f3;
-      if (T == FloorTexture::Carpet) return mix(f.colour, f.colour2, std::clamp(0.5f + 1.6f * n, 0.f, 1.f));
-      const cv::Vec3f base = f.colour * (1.0f + 0.5f * n);
-      // Diamond lattice lines and a dot in each diamond.
-      const float a = (x + y) * isc, b = (x - y) * isc, wu = w * isc;
-      const float g = 0.06f;
-      const float la = filteredPulse(a + 0.5f * g, g, wu), lb = filteredPulse(b + 0.5f * g, g, wu);
-      const float fa = a - ffloor(a) - 0.5f, fb = b - ffloor(b) - 0.5f;
-      const float r = std::sqrt(fa * fa + fb * fb);
-      const float dot = std::clamp((0.14f - r) / std::max(wu, 0.01f) + 0.5f, 0.f, 1.f);
-      const float dotFaded = dot + (0.06f - dot) * std::clamp(wu * 3.f - 0.3f, 0.f, 1.f);
-      const float motif = std::clamp(1 - (1 - la) * (1 - lb) + dotFaded, 0.f, 1.f);
-      return mix(base, f.colour2 * (1.0f + 0.3f * n), motif);
-    }
-  }
-  return f.colour;
-}
-
 
 Renderer::Renderer(const World& world, const CameraModel& camera) : impl_(std::make_unique<Impl>()) {
   impl_->world = world;
@@ -384,6 +308,31 @@ struct PixelShader {
     lab = 255, dep = best * m.kd[i], oid = l.id;
     return l.colour * (f.gain * (f.amb * ao + f.dif * lam) * grain);
   }
+
+  // The floor pixels `idx` (indices into the per-pixel tables) four at a time,
+  // each exactly as shade() colours it, into col[slot[k]].
+  template <FloorTexture T>
+  SL_HOT_INLINE void floor4(const int* idx, const int* slot, int n, cv::Vec3f* col) const {
+    for (int k0 = 0; k0 < n; k0 += 4) {
+      int ii[4];
+      for (int k = 0; k < 4; ++k) ii[k] = idx[std::min(k0 + k, n - 1)];  // the last chunk repeats its last pixel
+      const F4 lx = F4::set(m.fpx[ii[0]], m.fpx[ii[1]], m.fpx[ii[2]], m.fpx[ii[3]]);
+      const F4 ly = F4::set(m.fpy[ii[0]], m.fpy[ii[1]], m.fpy[ii[2]], m.fpy[ii[3]]);
+      const F4 w = F4::set(m.fw[ii[0]], m.fw[ii[1]], m.fw[ii[2]], m.fw[ii[3]]);
+      const F4 wx = F4::splat(f.fcamX) + F4::splat(f.fct) * lx - F4::splat(f.fst) * ly;
+      const F4 wy = F4::splat(f.fcamY) + F4::splat(f.fst) * lx + F4::splat(f.fct) * ly;
+      float ax[4], ay[4], light[4];
+      wx.store(ax), wy.store(ay);
+      for (int k = 0; k < 4; ++k) {
+        light[k] = m.floorLight(ax[k], ay[k]);
+        for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light[k] *= p->at(ax[k], ay[k]);
+      }
+      const C4 c = floorTexture4<T>(m.world.floor, m.invScale, wx, wy, w) * F4::load(light);
+      float c0[4], c1[4], c2[4];
+      c.c[0].store(c0), c.c[1].store(c1), c.c[2].store(c2);
+      for (int k = 0; k < 4 && k0 + k < n; ++k) col[slot[k0 + k]] = cv::Vec3f(c0[k], c1[k], c2[k]);
+    }
+  }
 };
 
 FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t noiseSeed,
@@ -428,6 +377,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
   const std::size_t nIds = list.size();
   const LocalPrim* lp = f.lp.data();
   const float noiseScale = f.noiseScale;
+  const bool lanes = !m.scalarReference;
   for (int v = ty * kTile; v < v1; ++v) {
     // Sensor noise: Gaussian samples from the table, read from a hashed offset per row and frame.
     const std::int8_t* rowNoise =
@@ -442,19 +392,32 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
     float* dep = depRow;
     std::uint16_t* oid = oidRow;
     if constexpr (kTruth) lab = out.label[v] + u0, dep = out.depth_m[v] + u0, oid = out.objectId[v] + u0;
-    for (int u = tx * kTile; u < u1; ++u) {
+    // Shade the row into `col`: objects and background per pixel, the floor
+    // (most of the image) four pixels at a time unless the reference is asked for.
+    cv::Vec3f col[kTile];
+    int floorIdx[kTile], floorSlot[kTile], nFloor = 0;
+    for (int u = u0; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
-      cv::Vec3f c;
+      const int j = u - u0;
+      Ray r{};
+      Hit h;
       if constexpr (kObjects) {
-        const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
-        const Hit h = trace(r, m.hF[i], ids, nIds, lp);
-        c = shader.shade<T>(r, h, i, v, lab[u - u0], dep[u - u0], oid[u - u0]);
+        r = Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
+        h = trace(r, m.hF[i], ids, nIds, lp);
       } else {
-        const Ray r{};
-        Hit h;
         h.best = m.hF[i];
-        c = shader.shade<T>(r, h, i, v, lab[u - u0], dep[u - u0], oid[u - u0]);
       }
+      if (lanes && h.prim < 0 && h.best < kInf) {
+        floorIdx[nFloor] = static_cast<int>(i), floorSlot[nFloor++] = j;
+        lab[j] = 0, dep[j] = h.best * m.kd[i], oid[j] = 0;
+      } else {
+        col[j] = shader.shade<T>(r, h, i, v, lab[j], dep[j], oid[j]);
+      }
+    }
+    if (nFloor > 0) shader.floor4<T>(floorIdx, floorSlot, nFloor, col);
+    for (int u = u0; u < u1; ++u) {
+      const size_t i = static_cast<size_t>(v) * W + u;
+      const cv::Vec3f& c = col[u - u0];
       const std::int8_t* nz = rowNoise + 3 * u;
       const float vg = m.vig[i] * 255.f;
       cv::Vec3b& px = img[u];
@@ -467,23 +430,26 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
 
 template <FloorTexture T, bool kTruth>
 void renderTiles(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) {
-  std::vector<std::uint16_t> all(f.lp.size()), groupList, list;
+  std::vector<std::uint16_t> all(f.lp.size()), list;
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<std::uint16_t>(k);
-  groupList.reserve(all.size());
+  std::vector<std::vector<std::uint16_t>> groupLists(static_cast<size_t>(m.groupsX));
+  for (auto& g : groupLists) g.reserve(all.size());
   list.reserve(all.size());
   // Cull by group of tiles, then each tile from its group's list: the same
-  // per-tile lists as culling every tile against all primitives.
-  for (int gy = 0; gy < m.groupsY; ++gy)
-    for (int gx = 0; gx < m.groupsX; ++gx) {
-      cullCone(m.groups[static_cast<size_t>(gy) * m.groupsX + gx], f.spheres, all, groupList);
-      const int tx1 = std::min(m.tilesX, (gx + 1) * kGroup), ty1 = std::min(m.tilesY, (gy + 1) * kGroup);
-      for (int ty = gy * kGroup; ty < ty1; ++ty)
-        for (int tx = gx * kGroup; tx < tx1; ++tx) {
-          cullCone(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.spheres, groupList, list);
-          if (list.empty()) renderTile<T, false, kTruth>(m, f, tx, ty, list, out);
-          else renderTile<T, true, kTruth>(m, f, tx, ty, list, out);
-        }
-    }
+  // per-tile lists as culling every tile against all primitives. Tiles go in
+  // rows across the image, so that the per-pixel tables and the noise rows are
+  // read in long runs.
+  for (int gy = 0; gy < m.groupsY; ++gy) {
+    for (int gx = 0; gx < m.groupsX; ++gx)
+      cullCone(m.groups[static_cast<size_t>(gy) * m.groupsX + gx], f.spheres, all, groupLists[gx]);
+    const int ty1 = std::min(m.tilesY, (gy + 1) * kGroup);
+    for (int ty = gy * kGroup; ty < ty1; ++ty)
+      for (int tx = 0; tx < m.tilesX; ++tx) {
+        cullCone(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.spheres, groupLists[tx / kGroup], list);
+        if (list.empty()) renderTile<T, false, kTruth>(m, f, tx, ty, list, out);
+        else renderTile<T, true, kTruth>(m, f, tx, ty, list, out);
+      }
+  }
 }
 
 template <bool kTruth>
@@ -508,6 +474,8 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
   out.objectId.create(m.H, m.W);
   renderFrame<true>(m, frameContext(m, robotPose, noiseSeed, movers), out);
 }
+
+void Renderer::setScalarReference(bool on) { impl_->scalarReference = on; }
 
 void Renderer::renderImage(const Pose2D& robotPose, cv::Mat3b& image, std::uint64_t noiseSeed,
                            const std::vector<MoverPose>& movers) const {

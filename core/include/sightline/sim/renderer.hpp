@@ -34,6 +34,10 @@ class Renderer {
   void renderImage(const Pose2D& robotPose, cv::Mat3b& image, std::uint64_t noiseSeed = 0,
                    const std::vector<MoverPose>& movers = {}) const;
 
+  // For tests: shade every pixel with the per-pixel reference path instead of
+  // the floor's four-pixel path (the same image, bit for bit, only slower).
+  void setScalarReference(bool on);
+
   struct Impl;  // render_internal.hpp (public for its helper functions only)
 
  private:

@@ -1,0 +1,198 @@
+#pragma once
+// The renderer's floor shading: the light map lookup and the textures, per pixel
+// (the reference) and for four pixels at once (the same formulas on F4 lanes,
+// bit-identical lane by lane; render_lanes.hpp). Included by renderer.cpp only.
+#include "sim/render_internal.hpp"
+#include "sim/render_lanes.hpp"
+
+#if defined(__GNUC__)
+#define SL_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define SL_HOT_INLINE inline
+#endif
+
+namespace sightline::sim {
+
+using namespace render;
+
+SL_HOT_INLINE float Renderer::Impl::floorLight(float x, float y) const {
+  if (!lightData) return lightDefault;
+  const float gx = (x - flx0) * invCell, gy = (y - fly0) * invCell;
+  if (!(gx >= 0 && gy >= 0 && gx < lightMaxGx && gy < lightMaxGy)) return lightDefault;
+  const int i = static_cast<int>(gx), j = static_cast<int>(gy);
+  const float tx = gx - i, ty = gy - j;
+  const float* r0 = lightData + static_cast<std::size_t>(j) * lightStride + i;
+  const float* r1 = r0 + lightStride;
+  const float top = r0[0] + (r0[1] - r0[0]) * tx, bot = r1[0] + (r1[1] - r1[0]) * tx;
+  return top + (bot - top) * ty;
+}
+
+// The texture kind is a template parameter so that the per-pixel loop carries
+// no switch (render() picks the instance once per frame).
+template <FloorTexture T>
+SL_HOT_INLINE cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
+  const Floor& f = world.floor;
+  const float sc = static_cast<float>(f.scale_m), isc = invScale;
+  switch (T) {
+    case FloorTexture::Plain: {
+      // Faint large-scale mottling so that a plain floor is not perfectly uniform.
+      const float m = valueNoise(x * 2.0f, y * 2.0f, 11) - 0.5f;
+      return f.colour * (1.0f + 0.06f * m);
+    }
+    case FloorTexture::Tiles: {
+      const float u = x * isc, v = y * isc, wu = w * isc;
+      const float g = 0.035f;
+      const float gx = filteredPulse(u + 0.5f * g, g, wu), gy = filteredPulse(v + 0.5f * g, g, wu);
+      const float grout = 1 - (1 - gx) * (1 - gy);
+      const float var = 1.0f + 0.08f * (hash01(ifloor(u),
+                                                ifloor(v), 7) - 0.5f);
+      const float fs = fade(w, 1.f / 120.f);
+      const float speck = fs > 0 ? 0.08f * (valueNoise(x * 120.f, y * 120.f, 3) - 0.5f) * fs : 0.f;
+      return mix(f.colour * (var + speck), f.colour2, grout);
+    }
+    case FloorTexture::Checker: {
+      const float u = x * isc, v = y * isc, wu = w * isc;
+      const float a = filteredPulse(u, 0.5f, wu), b = filteredPulse(v, 0.5f, wu);
+      return mix(f.colour, f.colour2, a * (1 - b) + (1 - a) * b);
+    }
+    case FloorTexture::Carpet:
+    case FloorTexture::Pattern: {
+      const float csc = T == FloorTexture::Carpet ? sc : 0.06f;
+      const float icsc = T == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
+      // Octaves that the pixel footprint averages away are skipped.
+      float n = 0;
+      if (const float f1 = fade(w, csc); f1 > 0) n += 0.45f * (valueNoise(x * icsc, y * icsc, 1) - 0.5f) * f1;
+      if (const float f2 = fade(w, csc * 0.25f); f2 > 0)
+        n += 0.30f * (valueNoise(x * 4 * icsc, y * 4 * icsc, 2) - 0.5f) * f2;
+      if (const float f3 = fade(w, 1.f / 600.f); f3 > 0) n += 0.55f * (valueNoise(x * 600.f, y * 600.f, 5) - 0.5f) * f3;
+      if (T == FloorTexture::Carpet) return mix(f.colour, f.colour2, std::clamp(0.5f + 1.6f * n, 0.f, 1.f));
+      const cv::Vec3f base = f.colour * (1.0f + 0.5f * n);
+      // Diamond lattice lines and a dot in each diamond.
+      const float a = (x + y) * isc, b = (x - y) * isc, wu = w * isc;
+      const float g = 0.06f;
+      const float la = filteredPulse(a + 0.5f * g, g, wu), lb = filteredPulse(b + 0.5f * g, g, wu);
+      const float fa = a - ffloor(a) - 0.5f, fb = b - ffloor(b) - 0.5f;
+      const float r = std::sqrt(fa * fa + fb * fb);
+      const float dot = std::clamp((0.14f - r) / std::max(wu, 0.01f) + 0.5f, 0.f, 1.f);
+      const float dotFaded = dot + (0.06f - dot) * std::clamp(wu * 3.f - 0.3f, 0.f, 1.f);
+      const float motif = std::clamp(1 - (1 - la) * (1 - lb) + dotFaded, 0.f, 1.f);
+      return mix(base, f.colour2 * (1.0f + 0.3f * n), motif);
+    }
+  }
+  return f.colour;
+}
+
+
+namespace render {
+
+// ---- four pixels at once: the formulas above, operation for operation ----
+
+SL_HOT_INLINE I4 hash3x4(I4 x, I4 y, std::uint32_t s) {
+  I4 h = x * I4::splat(static_cast<std::int32_t>(0x8da6b343u)) ^ y * I4::splat(static_cast<std::int32_t>(0xd8163841u)) ^
+         I4::splat(static_cast<std::int32_t>(s * 0xcb1ab31fu));
+  h = h ^ h.shr<16>();
+  h = h * I4::splat(0x7feb352d);
+  h = h ^ h.shr<15>();
+  h = h * I4::splat(static_cast<std::int32_t>(0x846ca68bu));
+  return h ^ h.shr<16>();
+}
+SL_HOT_INLINE F4 hash01x4(I4 x, I4 y, std::uint32_t s) {
+  return toFloat(hash3x4(x, y, s).shr<8>()) * (1.0f / 16777216.0f);
+}
+
+SL_HOT_INLINE F4 valueNoise4(F4 x, F4 y, std::uint32_t seed) {
+  const I4 jx = ifloor4(x), jy = ifloor4(y);
+  const F4 fx = toFloat(jx), fy = toFloat(jy);
+  const I4 ix = jx + I4::splat(static_cast<std::int32_t>(seed * 131u));
+  const I4 iy = jy + I4::splat(static_cast<std::int32_t>(seed * 71u));
+  F4 tx = x - fx, ty = y - fy;
+  tx = tx * tx * (3.0f - 2.0f * tx);
+  ty = ty * ty * (3.0f - 2.0f * ty);
+  const I4 mask = I4::splat(kLattice - 1);
+  alignas(16) std::int32_t c0[4], c1[4], r0[4], r1[4];
+  (ix & mask).store(c0);
+  ((ix + I4::splat(1)) & mask).store(c1);
+  (iy & mask).store(r0);
+  ((iy + I4::splat(1)) & mask).store(r1);
+  const std::uint8_t* lat = kLat;
+  float a[4], b[4], c[4], d[4];
+  for (int k = 0; k < 4; ++k) {
+    const std::uint8_t* row0 = lat + r0[k] * kLattice;
+    const std::uint8_t* row1 = lat + r1[k] * kLattice;
+    a[k] = row0[c0[k]], b[k] = row0[c1[k]], c[k] = row1[c0[k]], d[k] = row1[c1[k]];
+  }
+  const F4 A = F4::load(a), B = F4::load(b), C = F4::load(c), D = F4::load(d);
+  const F4 top = A + (B - A) * tx, bot = C + (D - C) * tx;
+  return (top + (bot - top) * ty) * (1.0f / 255.0f);
+}
+
+SL_HOT_INLINE F4 fade4(F4 w, float scale) { return vclamp(1.5f - 2.0f * w / scale, 0.0f, 1.0f); }
+
+SL_HOT_INLINE F4 pulseIntegral4(F4 x, float g) {
+  const F4 f = toFloat(ifloor4(x));
+  return f * g + vmin(x - f, F4::splat(g));
+}
+SL_HOT_INLINE F4 filteredPulse4(F4 u, float g, F4 w) {
+  const F4 wide = (pulseIntegral4(u + 0.5f * w, g) - pulseIntegral4(u - 0.5f * w, g)) / w;
+  const M4 narrow = w < F4::splat(1e-4f);
+  if (narrow.none()) return wide;
+  const F4 f = u - toFloat(ifloor4(u));
+  return select(narrow, select(f < F4::splat(g), F4::splat(1.0f), F4::splat(0.0f)), wide);
+}
+
+// `fade * 0.xx * (noise - 0.5)` of an octave, computed only when some lane has it.
+template <typename Noise>
+SL_HOT_INLINE F4 octave4(F4 fadeW, float amp, Noise noise) {
+  const M4 on = fadeW > 0.0f;
+  if (on.none()) return F4::splat(0.0f);
+  return select(on, amp * (noise() - 0.5f) * fadeW, F4::splat(0.0f));
+}
+
+template <FloorTexture T>
+SL_HOT_INLINE C4 floorTexture4(const Floor& f, float isc, F4 x, F4 y, F4 w) {
+  const float sc = static_cast<float>(f.scale_m);
+  switch (T) {
+    case FloorTexture::Plain: {
+      const F4 m = valueNoise4(x * 2.0f, y * 2.0f, 11) - 0.5f;
+      return f.colour * (1.0f + 0.06f * m);
+    }
+    case FloorTexture::Tiles: {
+      const F4 u = x * isc, v = y * isc, wu = w * isc;
+      const float g = 0.035f;
+      const F4 gx = filteredPulse4(u + 0.5f * g, g, wu), gy = filteredPulse4(v + 0.5f * g, g, wu);
+      const F4 grout = 1.0f - (1.0f - gx) * (1.0f - gy);
+      const F4 var = 1.0f + 0.08f * (hash01x4(ifloor4(u), ifloor4(v), 7) - 0.5f);
+      const F4 speck = octave4(fade4(w, 1.f / 120.f), 0.08f, [&] { return valueNoise4(x * 120.f, y * 120.f, 3); });
+      return mix4(f.colour * (var + speck), f.colour2, grout);
+    }
+    case FloorTexture::Checker: {
+      const F4 u = x * isc, v = y * isc, wu = w * isc;
+      const F4 a = filteredPulse4(u, 0.5f, wu), b = filteredPulse4(v, 0.5f, wu);
+      return mix4(f.colour, f.colour2, a * (1.0f - b) + (1.0f - a) * b);
+    }
+    case FloorTexture::Carpet:
+    case FloorTexture::Pattern: {
+      const float csc = T == FloorTexture::Carpet ? sc : 0.06f;
+      const float icsc = T == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
+      F4 n = F4::splat(0.0f);
+      n = n + octave4(fade4(w, csc), 0.45f, [&] { return valueNoise4(x * icsc, y * icsc, 1); });
+      n = n + octave4(fade4(w, csc * 0.25f), 0.30f, [&] { return valueNoise4(x * 4.0f * icsc, y * 4.0f * icsc, 2); });
+      n = n + octave4(fade4(w, 1.f / 600.f), 0.55f, [&] { return valueNoise4(x * 600.f, y * 600.f, 5); });
+      if (T == FloorTexture::Carpet) return mix4(f.colour, f.colour2, vclamp(0.5f + 1.6f * n, 0.f, 1.f));
+      const C4 base = f.colour * (1.0f + 0.5f * n);
+      const F4 a = (x + y) * isc, b = (x - y) * isc, wu = w * isc;
+      const float g = 0.06f;
+      const F4 la = filteredPulse4(a + 0.5f * g, g, wu), lb = filteredPulse4(b + 0.5f * g, g, wu);
+      const F4 fa = a - toFloat(ifloor4(a)) - 0.5f, fb = b - toFloat(ifloor4(b)) - 0.5f;
+      const F4 r = vsqrt(fa * fa + fb * fb);
+      const F4 dot = vclamp((0.14f - r) / vmax(wu, 0.01f) + 0.5f, 0.f, 1.f);
+      const F4 dotFaded = dot + (0.06f - dot) * vclamp(wu * 3.f - 0.3f, 0.f, 1.f);
+      const F4 motif = vclamp(1.0f - (1.0f - la) * (1.0f - lb) + dotFaded, 0.f, 1.f);
+      return mix4(base, f.colour2 * (1.0f + 0.3f * n), motif);
+    }
+  }
+  return {{F4::splat(f.colour[0]), F4::splat(f.colour[1]), F4::splat(f.colour[2])}};
+}
+
+}  // namespace render
+}  // namespace sightline::sim
