@@ -5,6 +5,8 @@
 #include "sim/render_internal.hpp"
 #include "sim/render_lanes.hpp"
 
+#include <cstring>
+
 #if defined(__GNUC__)
 #define SL_HOT_INLINE inline __attribute__((always_inline))
 #else
@@ -124,6 +126,71 @@ SL_HOT_INLINE F4 valueNoise4(F4 x, F4 y, std::uint32_t seed) {
   const F4 A = F4::load(a), B = F4::load(b), C = F4::load(c), D = F4::load(d);
   const F4 top = A + (B - A) * tx, bot = C + (D - C) * tx;
   return (top + (bot - top) * ty) * (1.0f / 255.0f);
+}
+
+// The light map for four floor points: floorLight() lane by lane.
+SL_HOT_INLINE F4 floorLight4(const Renderer::Impl& m, F4 x, F4 y) {
+  if (!m.lightData) return F4::splat(m.lightDefault);
+  const F4 gx = (x - m.flx0) * m.invCell, gy = (y - m.fly0) * m.invCell;
+  // !(gx >= 0 && gy >= 0 && gx < max && gy < max), written with < only.
+  const M4 out = gx < F4::splat(0.0f) || gy < F4::splat(0.0f) || !(gx < F4::splat(m.lightMaxGx)) ||
+                 !(gy < F4::splat(m.lightMaxGy));
+  const F4 gxi = select(out, F4::splat(0.0f), gx), gyi = select(out, F4::splat(0.0f), gy);
+  const I4 i = truncate4(gxi), j = truncate4(gyi);
+  const F4 tx = gxi - toFloat(i), ty = gyi - toFloat(j);
+  alignas(16) std::int32_t ii[4], jj[4];
+  i.store(ii), j.store(jj);
+  float a[4], b[4], c[4], d[4];
+  for (int k = 0; k < 4; ++k) {
+    const float* r0 = m.lightData + static_cast<std::size_t>(jj[k]) * m.lightStride + ii[k];
+    const float* r1 = r0 + m.lightStride;
+    a[k] = r0[0], b[k] = r0[1], c[k] = r1[0], d[k] = r1[1];
+  }
+  const F4 A = F4::load(a), B = F4::load(b), C = F4::load(c), D = F4::load(d);
+  const F4 top = A + (B - A) * tx, bot = C + (D - C) * tx;
+  return select(out, F4::splat(m.lightDefault), top + (bot - top) * ty);
+}
+
+// Four pixels' output bytes from their colours (interleaved, col[0..11]), the
+// vignetting and the sensor noise (nz: 12 interleaved samples), exactly as
+// the per-pixel loop computes them: clamp(c * vig * 255 + nz * scale + 0.5) truncated.
+SL_HOT_INLINE void storePixels4(const float* col, const float* vig, const std::int8_t* nz, float noiseScale,
+                                cv::Vec3b* px) {
+#if SL_LANES_SSE2
+  const __m128 vg = _mm_mul_ps(_mm_loadu_ps(vig), _mm_set1_ps(255.f));
+  // Per channel value: vg of pixels 0 0 0 1 | 1 1 2 2 | 2 3 3 3.
+  const __m128 v0 = _mm_shuffle_ps(vg, vg, _MM_SHUFFLE(1, 0, 0, 0));
+  const __m128 v1 = _mm_shuffle_ps(vg, vg, _MM_SHUFFLE(2, 2, 1, 1));
+  const __m128 v2 = _mm_shuffle_ps(vg, vg, _MM_SHUFFLE(3, 3, 3, 2));
+  std::int64_t lo;
+  std::int32_t hi;
+  std::memcpy(&lo, nz, 8), std::memcpy(&hi, nz + 8, 4);
+  const __m128i b8 = _mm_unpacklo_epi64(_mm_cvtsi64_si128(lo), _mm_cvtsi32_si128(hi));
+  const __m128i w16lo = _mm_srai_epi16(_mm_unpacklo_epi8(b8, b8), 8), w16hi = _mm_srai_epi16(_mm_unpackhi_epi8(b8, b8), 8);
+  const __m128 n0 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(w16lo, w16lo), 16));
+  const __m128 n1 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpackhi_epi16(w16lo, w16lo), 16));
+  const __m128 n2 = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(w16hi, w16hi), 16));
+  const float* c = col;
+  const __m128 ns = _mm_set1_ps(noiseScale), half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps(),
+               top = _mm_set1_ps(255.f);
+  auto channel = [&](__m128 cc, __m128 vv, __m128 nn) {
+    const __m128 x = _mm_add_ps(_mm_add_ps(_mm_mul_ps(cc, vv), _mm_mul_ps(nn, ns)), half);
+    return _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(x, zero), top));
+  };
+  const __m128i p0 = channel(_mm_loadu_ps(c), v0, n0), p1 = channel(_mm_loadu_ps(c + 4), v1, n1),
+                p2 = channel(_mm_loadu_ps(c + 8), v2, n2);
+  const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(p0, p1), _mm_packs_epi32(p2, p2));
+  auto* out = reinterpret_cast<std::uint8_t*>(px);
+  const std::int64_t b0 = _mm_cvtsi128_si64(bytes);
+  const std::int32_t b1 = _mm_cvtsi128_si32(_mm_srli_si128(bytes, 8));
+  std::memcpy(out, &b0, 8), std::memcpy(out + 8, &b1, 4);
+#else
+  for (int k = 0; k < 4; ++k) {
+    const float vg = vig[k] * 255.f;
+    for (int ch = 0; ch < 3; ++ch)
+      px[k][ch] = static_cast<std::uint8_t>(std::clamp(col[3 * k + ch] * vg + nz[3 * k + ch] * noiseScale + 0.5f, 0.f, 255.f));
+  }
+#endif
 }
 
 SL_HOT_INLINE F4 fade4(F4 w, float scale) { return vclamp(1.5f - 2.0f * w / scale, 0.0f, 1.0f); }

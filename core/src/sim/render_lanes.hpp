@@ -60,6 +60,9 @@ struct M4 {  // a lane mask from a comparison
   bool none() const { return _mm_movemask_ps(v) == 0; }
 };
 inline M4 operator<(F4 a, F4 b) { return {_mm_cmplt_ps(a.v, b.v)}; }
+inline M4 operator||(M4 a, M4 b) { return {_mm_or_ps(a.v, b.v)}; }
+inline M4 operator!(M4 a) { return {_mm_xor_ps(a.v, _mm_castsi128_ps(_mm_set1_epi32(-1)))}; }
+inline I4 truncate4(F4 x) { return {_mm_cvttps_epi32(x.v)}; }  // static_cast<int>
 inline M4 operator>(F4 a, float b) { return {_mm_cmpgt_ps(a.v, _mm_set1_ps(b))}; }
 inline F4 select(M4 m, F4 a, F4 b) { return {_mm_or_ps(_mm_and_ps(m.v, a.v), _mm_andnot_ps(m.v, b.v))}; }
 // std::min(a, b) is (b < a) ? b : a, std::max(a, b) is (a < b) ? b : a: the same
@@ -121,6 +124,12 @@ struct M4 {
   bool none() const { return !v[0] && !v[1] && !v[2] && !v[3]; }
 };
 inline M4 operator<(F4 a, F4 b) { return {{a.v[0] < b.v[0], a.v[1] < b.v[1], a.v[2] < b.v[2], a.v[3] < b.v[3]}}; }
+inline M4 operator||(M4 a, M4 b) { return {{a.v[0] || b.v[0], a.v[1] || b.v[1], a.v[2] || b.v[2], a.v[3] || b.v[3]}}; }
+inline M4 operator!(M4 a) { return {{!a.v[0], !a.v[1], !a.v[2], !a.v[3]}}; }
+inline I4 truncate4(F4 x) {
+  return {{static_cast<std::int32_t>(x.v[0]), static_cast<std::int32_t>(x.v[1]), static_cast<std::int32_t>(x.v[2]),
+           static_cast<std::int32_t>(x.v[3])}};
+}
 inline M4 operator>(F4 a, float b) { return {{a.v[0] > b, a.v[1] > b, a.v[2] > b, a.v[3] > b}}; }
 inline F4 select(M4 m, F4 a, F4 b) {
   return {{m.v[0] ? a.v[0] : b.v[0], m.v[1] ? a.v[1] : b.v[1], m.v[2] ? a.v[2] : b.v[2], m.v[3] ? a.v[3] : b.v[3]}};

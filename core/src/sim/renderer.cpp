@@ -56,6 +56,7 @@ struct FrameCtx {
   std::uint64_t seedMix;
   std::vector<LocalPrim> lp;
   std::vector<CullSphere> spheres;  // lp's bounding spheres
+  std::vector<float> nearH;         // their horizontal distances (trace())
   std::vector<ShadePatch> shade;  // moving obstacles' shadows
 
   void toLocal(double x, double y, float& lx, float& ly) const {
@@ -155,13 +156,18 @@ struct Hit {
   float nx = 0, ny = 0;
 };
 
+// Is a hit at t on primitive k nearer than h? Equal distances go to the lower
+// index, as when every primitive was tested in index order; the floor (prim -1)
+// keeps its ties.
+SL_HOT_INLINE bool nearer(float t, int k, const Hit& h) { return t < h.best || (t == h.best && k < h.prim); }
+
 SL_HOT_INLINE void hitWall(const LocalPrim& l, const Ray& r, int k, Hit& h) {
   const float den = r.rx * l.p3 - r.ry * l.p2;
   if (std::abs(den) < 1e-9f) return;
   const float inv = 1.0f / den;
   const float t = (l.p0 * l.p3 - l.p1 * l.p2) * inv;
   const float f = (l.p0 * r.ry - l.p1 * r.rx) * inv;
-  if (f < 0 || f > 1 || t <= 1e-4f || t >= h.best) return;
+  if (f < 0 || f > 1 || t <= 1e-4f || !nearer(t, k, h)) return;
   const float z = r.rs * t;
   if (z < l.z0 || z > l.z1) return;
   h.best = t, h.prim = k, h.face = 0;
@@ -207,7 +213,7 @@ SL_HOT_INLINE void hitBall(const LocalPrim& l, const Ray& r, int k, Hit& h) {
   const float disc = B * B - qq * l.p2;
   if (disc < 0) return;
   const float t = (B - std::sqrt(disc)) / qq;
-  if (t <= 1e-4f || t >= h.best) return;
+  if (t <= 1e-4f || !nearer(t, k, h)) return;
   h.best = t, h.prim = k, h.face = 2;
 }
 
@@ -218,7 +224,7 @@ SL_HOT_INLINE void hitPrism(const LocalPrim& l, const Ray& r, int k, float tin, 
   float hz0 = l.z0 * r.ris, hz1 = l.z1 * r.ris;
   if (hz0 > hz1) std::swap(hz0, hz1);
   const float enter = std::max(tin, hz0), exit = std::min(tout, hz1);
-  if (enter > exit || enter <= 1e-4f || enter >= h.best) return;
+  if (enter > exit || enter <= 1e-4f || !nearer(enter, k, h)) return;
   h.best = enter, h.prim = k;
   if (hz0 > tin) {
     h.face = 1;
@@ -229,11 +235,18 @@ SL_HOT_INLINE void hitPrism(const LocalPrim& l, const Ray& r, int k, float tin, 
   }
 }
 
-SL_HOT_INLINE Hit trace(const Ray& r, float floorT, const std::uint16_t* list, std::size_t n, const LocalPrim* lp) {
+// `list` is in order of nearH, the horizontal distance from the camera to each
+// primitive's bounding sphere (-inf inside it). Once that distance is clearly
+// beyond the nearest hit so far (a margin far above float rounding), no further
+// primitive can be hit first, so the loop ends; nearer() keeps ties as in index
+// order, so the result is the same as testing every primitive.
+SL_HOT_INLINE Hit trace(const Ray& r, float floorT, const std::uint16_t* list, std::size_t n, const LocalPrim* lp,
+                        const float* nearH) {
   Hit h;
   h.best = floorT;
   for (std::size_t j = 0; j < n; ++j) {
     const std::uint16_t k = list[j];
+    if (nearH[k] > h.best * 1.001f + 1e-3f) break;
     const LocalPrim& l = lp[k];
     float tin, tout, fnx = 0, fny = 0;
     if (l.kind == Prim::WallK) {
@@ -310,27 +323,45 @@ struct PixelShader {
   }
 
   // The floor pixels `idx` (indices into the per-pixel tables) four at a time,
-  // each exactly as shade() colours it, into col[slot[k]].
+  // each exactly as shade() colours it, into col[3 slot[k] ..] (interleaved).
   template <FloorTexture T>
-  SL_HOT_INLINE void floor4(const int* idx, const int* slot, int n, cv::Vec3f* col) const {
+  SL_HOT_INLINE void floor4(const int* idx, const int* slot, int n, float* col) const {
     for (int k0 = 0; k0 < n; k0 += 4) {
-      int ii[4];
-      for (int k = 0; k < 4; ++k) ii[k] = idx[std::min(k0 + k, n - 1)];  // the last chunk repeats its last pixel
-      const F4 lx = F4::set(m.fpx[ii[0]], m.fpx[ii[1]], m.fpx[ii[2]], m.fpx[ii[3]]);
-      const F4 ly = F4::set(m.fpy[ii[0]], m.fpy[ii[1]], m.fpy[ii[2]], m.fpy[ii[3]]);
-      const F4 w = F4::set(m.fw[ii[0]], m.fw[ii[1]], m.fw[ii[2]], m.fw[ii[3]]);
+      // Four neighbours (the usual case) load at once; otherwise gather (the
+      // last chunk repeats its last pixel).
+      const bool run = k0 + 3 < n && idx[k0 + 3] == idx[k0] + 3 && slot[k0 + 3] == slot[k0] + 3;
+      F4 lx, ly, w;
+      if (run) {
+        lx = F4::load(&m.fpx[idx[k0]]), ly = F4::load(&m.fpy[idx[k0]]), w = F4::load(&m.fw[idx[k0]]);
+      } else {
+        int ii[4];
+        for (int k = 0; k < 4; ++k) ii[k] = idx[std::min(k0 + k, n - 1)];
+        lx = F4::set(m.fpx[ii[0]], m.fpx[ii[1]], m.fpx[ii[2]], m.fpx[ii[3]]);
+        ly = F4::set(m.fpy[ii[0]], m.fpy[ii[1]], m.fpy[ii[2]], m.fpy[ii[3]]);
+        w = F4::set(m.fw[ii[0]], m.fw[ii[1]], m.fw[ii[2]], m.fw[ii[3]]);
+      }
       const F4 wx = F4::splat(f.fcamX) + F4::splat(f.fct) * lx - F4::splat(f.fst) * ly;
       const F4 wy = F4::splat(f.fcamY) + F4::splat(f.fst) * lx + F4::splat(f.fct) * ly;
-      float ax[4], ay[4], light[4];
-      wx.store(ax), wy.store(ay);
-      for (int k = 0; k < 4; ++k) {
-        light[k] = m.floorLight(ax[k], ay[k]);
-        for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light[k] *= p->at(ax[k], ay[k]);
+      F4 light4 = floorLight4(m, wx, wy);
+      if (shadeBegin != shadeEnd) {  // moving obstacles' shadows: per lane
+        float ax[4], ay[4], light[4];
+        wx.store(ax), wy.store(ay), light4.store(light);
+        for (int k = 0; k < 4; ++k)
+          for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light[k] *= p->at(ax[k], ay[k]);
+        light4 = F4::load(light);
       }
-      const C4 c = floorTexture4<T>(m.world.floor, m.invScale, wx, wy, w) * F4::load(light);
+      const C4 c = floorTexture4<T>(m.world.floor, m.invScale, wx, wy, w) * light4;
       float c0[4], c1[4], c2[4];
       c.c[0].store(c0), c.c[1].store(c1), c.c[2].store(c2);
-      for (int k = 0; k < 4 && k0 + k < n; ++k) col[slot[k0 + k]] = cv::Vec3f(c0[k], c1[k], c2[k]);
+      if (run) {
+        float* out = col + 3 * slot[k0];
+        for (int k = 0; k < 4; ++k) out[3 * k] = c0[k], out[3 * k + 1] = c1[k], out[3 * k + 2] = c2[k];
+      } else {
+        for (int k = 0; k < 4 && k0 + k < n; ++k) {
+          float* out = col + 3 * slot[k0 + k];
+          out[0] = c0[k], out[1] = c1[k], out[2] = c2[k];
+        }
+      }
     }
   }
 };
@@ -348,6 +379,7 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
   for (const Prim& p : moving) f.lp.push_back(toLocalPrim(p, f, pose.theta_rad));
   f.spheres.reserve(f.lp.size());
   for (const LocalPrim& l : f.lp) f.spheres.push_back(cullSphere(l));
+  for (const CullSphere& c : f.spheres) f.nearH.push_back(c.inside ? -kInf : c.horizGap);
   f.shade = m.moverShade(moving);
   // Light direction in the robot frame, pointing toward the light.
   Eigen::Vector3d Ld = m.world.light.direction;
@@ -376,6 +408,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
   const std::uint16_t* ids = list.data();
   const std::size_t nIds = list.size();
   const LocalPrim* lp = f.lp.data();
+  const float* nearH = f.nearH.data();
   const float noiseScale = f.noiseScale;
   const bool lanes = !m.scalarReference;
   for (int v = ty * kTile; v < v1; ++v) {
@@ -394,7 +427,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
     if constexpr (kTruth) lab = out.label[v] + u0, dep = out.depth_m[v] + u0, oid = out.objectId[v] + u0;
     // Shade the row into `col`: objects and background per pixel, the floor
     // (most of the image) four pixels at a time unless the reference is asked for.
-    cv::Vec3f col[kTile];
+    alignas(16) float col[3 * kTile];  // the row's colours, interleaved; each pixel is written below
     int floorIdx[kTile], floorSlot[kTile], nFloor = 0;
     for (int u = u0; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
@@ -403,7 +436,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
       Hit h;
       if constexpr (kObjects) {
         r = Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
-        h = trace(r, m.hF[i], ids, nIds, lp);
+        h = trace(r, m.hF[i], ids, nIds, lp, nearH);
       } else {
         h.best = m.hF[i];
       }
@@ -411,13 +444,18 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
         floorIdx[nFloor] = static_cast<int>(i), floorSlot[nFloor++] = j;
         lab[j] = 0, dep[j] = h.best * m.kd[i], oid[j] = 0;
       } else {
-        col[j] = shader.shade<T>(r, h, i, v, lab[j], dep[j], oid[j]);
+        const cv::Vec3f c = shader.shade<T>(r, h, i, v, lab[j], dep[j], oid[j]);
+        col[3 * j] = c[0], col[3 * j + 1] = c[1], col[3 * j + 2] = c[2];
       }
     }
     if (nFloor > 0) shader.floor4<T>(floorIdx, floorSlot, nFloor, col);
-    for (int u = u0; u < u1; ++u) {
+    int u = u0;
+    if (lanes)
+      for (; u + 4 <= u1; u += 4)
+        storePixels4(col + 3 * (u - u0), &m.vig[static_cast<size_t>(v) * W + u], rowNoise + 3 * u, noiseScale, img + u);
+    for (; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
-      const cv::Vec3f& c = col[u - u0];
+      const float* c = col + 3 * (u - u0);
       const std::int8_t* nz = rowNoise + 3 * u;
       const float vg = m.vig[i] * 255.f;
       cv::Vec3b& px = img[u];
@@ -432,6 +470,10 @@ template <FloorTexture T, bool kTruth>
 void renderTiles(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) {
   std::vector<std::uint16_t> all(f.lp.size()), list;
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<std::uint16_t>(k);
+  // Near to far (trace() stops at the first primitive beyond its hit); culling keeps the order.
+  std::sort(all.begin(), all.end(), [&f](std::uint16_t a, std::uint16_t b) {
+    return f.nearH[a] < f.nearH[b] || (f.nearH[a] == f.nearH[b] && a < b);
+  });
   std::vector<std::vector<std::uint16_t>> groupLists(static_cast<size_t>(m.groupsX));
   for (auto& g : groupLists) g.reserve(all.size());
   list.reserve(all.size());
