@@ -151,6 +151,29 @@ SL_HOT_INLINE F4 floorLight4(const Renderer::Impl& m, F4 x, F4 y) {
   return select(out, F4::splat(m.lightDefault), top + (bot - top) * ty);
 }
 
+// Bytes of n interleaved channel values from their noise-free values (colour x
+// vignetting x 255) and noise samples: what the tile loop computes per channel.
+inline void exposeRow(const float* rad, const std::int8_t* nz, float noiseScale, int n, std::uint8_t* out) {
+  int k = 0;
+#if SL_LANES_SSE2
+  const __m128 ns = _mm_set1_ps(noiseScale), half = _mm_set1_ps(0.5f), zero = _mm_setzero_ps(),
+               top = _mm_set1_ps(255.f);
+  for (; k + 4 <= n; k += 4) {
+    std::int32_t raw;
+    std::memcpy(&raw, nz + k, 4);
+    const __m128i b = _mm_cvtsi32_si128(raw);
+    const __m128i w = _mm_srai_epi16(_mm_unpacklo_epi8(b, b), 8);
+    const __m128 nn = _mm_cvtepi32_ps(_mm_srai_epi32(_mm_unpacklo_epi16(w, w), 16));
+    const __m128 x = _mm_add_ps(_mm_add_ps(_mm_loadu_ps(rad + k), _mm_mul_ps(nn, ns)), half);
+    const __m128i q = _mm_cvttps_epi32(_mm_min_ps(_mm_max_ps(x, zero), top));
+    const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(q, q), _mm_packs_epi32(q, q));
+    const std::int32_t o = _mm_cvtsi128_si32(bytes);
+    std::memcpy(out + k, &o, 4);
+  }
+#endif
+  for (; k < n; ++k) out[k] = static_cast<std::uint8_t>(std::clamp(rad[k] + nz[k] * noiseScale + 0.5f, 0.f, 255.f));
+}
+
 // Four pixels' output bytes from their colours (interleaved, col[0..11]), the
 // vignetting and the sensor noise (nz: 12 interleaved samples), exactly as
 // the per-pixel loop computes them: clamp(c * vig * 255 + nz * scale + 0.5) truncated.

@@ -19,6 +19,8 @@
 
 #include "sim/render_floor.hpp"
 
+#include <stdexcept>
+
 namespace sightline::sim {
 
 Renderer::Renderer(const World& world, const CameraModel& camera) : impl_(std::make_unique<Impl>()) {
@@ -57,6 +59,7 @@ struct FrameCtx {
   std::vector<LocalPrim> lp;
   std::vector<CullSphere> spheres;  // lp's bounding spheres
   std::vector<float> nearH;         // their horizontal distances (trace())
+  cv::Mat3f* radiance = nullptr;    // renderRadiance(): colour x vignetting x 255 instead of bytes
   std::vector<ShadePatch> shade;  // moving obstacles' shadows
 
   void toLocal(double x, double y, float& lx, float& ly) const {
@@ -449,6 +452,11 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
       }
     }
     if (nFloor > 0) shader.floor4<T>(floorIdx, floorSlot, nFloor, col);
+    if (f.radiance) {  // the noise-free values the bytes are made from (expose())
+      float* rad = &(*f.radiance)(v, u0)[0];
+      for (int j = 0; j < 3 * (u1 - u0); ++j) rad[j] = col[j] * (m.vig[static_cast<size_t>(v) * W + u0 + j / 3] * 255.f);
+      continue;
+    }
     int u = u0;
     if (lanes)
       for (; u + 4 <= u1; u += 4)
@@ -515,6 +523,30 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
   out.depth_m.create(m.H, m.W);
   out.objectId.create(m.H, m.W);
   renderFrame<true>(m, frameContext(m, robotPose, noiseSeed, movers), out);
+}
+
+void Renderer::renderRadiance(const Pose2D& robotPose, cv::Mat3f& radiance, const std::vector<MoverPose>& movers) const {
+  const Impl& m = *impl_;
+  RenderOutput out;
+  out.image.create(m.H, m.W);  // written only by the tile loop's byte path: untouched here
+  radiance.create(m.H, m.W);
+  FrameCtx f = frameContext(m, robotPose, 0, movers);
+  f.radiance = &radiance;
+  renderFrame<false>(m, f, out);
+}
+
+void Renderer::expose(const cv::Mat3f& radiance, cv::Mat3b& image, std::uint64_t noiseSeed) const {
+  const Impl& m = *impl_;
+  if (radiance.rows != m.H || radiance.cols != m.W)
+    throw std::invalid_argument("Renderer::expose: radiance of another size than the camera's");
+  image.create(m.H, m.W);
+  const float noiseScale = static_cast<float>(m.world.noiseSigma / kNoiseTableSigma);
+  const std::uint64_t seedMix = splitmix64(noiseSeed * 0x9e3779b97f4a7c15ull + 12345);
+  for (int v = 0; v < m.H; ++v) {
+    const std::int8_t* rowNoise =
+        m.noiseTable->data() + (splitmix64(seedMix ^ static_cast<std::uint64_t>(v)) % (m.noiseTable->size() - 3 * m.W));
+    exposeRow(&radiance(v, 0)[0], rowNoise, noiseScale, 3 * m.W, &image(v, 0)[0]);
+  }
 }
 
 void Renderer::setScalarReference(bool on) { impl_->scalarReference = on; }

@@ -39,13 +39,40 @@ Frame Simulation::renderFrame(RenderOutput* groundTruth) {
     f.image = groundTruth->image.clone();
   } else {
     cv::Mat3b image;  // the same pixels as with ground truth, less work
-    renderer_.renderImage(pose, image, seed_ * 1000003ull + seq, movers);
+    renderStill(pose, movers, seed_ * 1000003ull + seq, image);
     f.image = image;
   }
   f.t_s = t;
   f.seq = seq;
   f.odomPose = odom;
   return f;
+}
+
+namespace {
+bool samePoses(const std::vector<MoverPose>& a, const std::vector<MoverPose>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].centre != b[i].centre || a[i].heading_rad != b[i].heading_rad || a[i].gait_rad != b[i].gait_rad)
+      return false;
+  return true;
+}
+}  // namespace
+
+// A camera that has not moved since the last frame (and no mover either) sees
+// the same noise-free image: it is rendered once and only the sensor noise is
+// redone per frame (Renderer::expose, the same pixels as renderImage).
+void Simulation::renderStill(const Pose2D& pose, const std::vector<MoverPose>& movers, std::uint64_t noiseSeed,
+                             cv::Mat3b& image) {
+  std::lock_guard<std::mutex> lock(stillM_);
+  const bool still = stillValid_ && pose == stillPose_ && samePoses(movers, stillMovers_);
+  stillPose_ = pose, stillMovers_ = movers, stillValid_ = true;
+  if (!still) {
+    radiance_.release();
+    renderer_.renderImage(pose, image, noiseSeed, movers);
+    return;
+  }
+  if (radiance_.empty()) renderer_.renderRadiance(pose, radiance_, movers);
+  renderer_.expose(radiance_, image, noiseSeed);
 }
 
 Pose2D Simulation::truePose() const {

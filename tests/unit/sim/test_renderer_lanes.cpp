@@ -74,3 +74,30 @@ TEST(RendererLanes, randomRooms_fourPixelFloorEqualsPerPixelReference) {
     expectSameBothWays(s.world, smallCamera(s.camera), s.start, "random:" + std::to_string(seed));
   }
 }
+
+// A camera standing still: the noise-free image once, then only the noise per
+// frame. The two steps must give renderImage()'s pixels for any seed.
+TEST(RendererLanes, radianceThenExpose_equalsRenderImage_forEverySeed) {
+  for (const char* name : {"corridor", "carpet", "walker", "dim"}) {
+    const auto s = builtinScenario(name);
+    ASSERT_TRUE(s.has_value()) << name;
+    const CameraModel cam = smallCamera(s->camera);
+    Renderer r(s->world, cam);
+    std::vector<MoverPose> movers = MovingObstacles(s->world).poses();
+    for (auto& p : movers) p.centre.x() += 0.2;
+    cv::Mat3f radiance;
+    r.renderRadiance(s->start, radiance, movers);
+    ASSERT_EQ(radiance.rows, cam.height);
+    for (std::uint64_t seed : {1u, 2u, 977u}) {
+      cv::Mat3b direct, exposed;
+      r.renderImage(s->start, direct, seed, movers);
+      r.expose(radiance, exposed, seed);
+      EXPECT_EQ(cv::norm(direct, exposed, cv::NORM_INF), 0.0) << name << " seed " << seed;
+    }
+  }
+  const auto s = builtinScenario("corridor");
+  Renderer r(s->world, s->camera);
+  cv::Mat3f wrong(10, 10);
+  cv::Mat3b image;
+  EXPECT_THROW(r.expose(wrong, image, 1), std::invalid_argument);
+}

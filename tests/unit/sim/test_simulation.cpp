@@ -60,3 +60,25 @@ TEST(Simulation, steppingAndRendering_onTwoThreads_staysConsistent) {
   sim.resetOdometry();
   EXPECT_EQ(sim.odometry().pose, sim.truePose());
 }
+
+// Frames of a robot standing still reuse its noise-free image (only the noise is
+// redone): each must still be the frame a fresh render gives, and moving again
+// (or a mover moving) must not show a stale view.
+TEST(Simulation, standingStill_framesEqualFreshRenders_andMovingInvalidatesThem) {
+  for (const char* name : {"corridor", "walker"}) {
+    Simulation sim(*builtinScenario(name), 5);
+    Renderer fresh(sim.scenario().world, sim.camera());
+    auto expectFresh = [&](const Frame& f, const std::string& what) {
+      cv::Mat3b ref;
+      fresh.renderImage(sim.truePose(), ref, 5 * 1000003ull + f.seq, sim.moverPoses());
+      EXPECT_EQ(cv::norm(f.image, ref, cv::NORM_INF), 0.0) << name << ": " << what << " frame " << f.seq;
+    };
+    for (int k = 0; k < 3; ++k) expectFresh(sim.renderFrame(), "still");
+    sim.setCommand({0.3, 0.2});
+    sim.step(0.05);
+    expectFresh(sim.renderFrame(), "moved");
+    sim.setCommand({0.0, 0.0});
+    for (int k = 0; k < 40; ++k) sim.step(0.01);  // come to rest (the walker keeps walking)
+    for (int k = 0; k < 3; ++k) expectFresh(sim.renderFrame(), "at rest again");
+  }
+}

@@ -34,6 +34,13 @@ class Renderer {
   void renderImage(const Pose2D& robotPose, cv::Mat3b& image, std::uint64_t noiseSeed = 0,
                    const std::vector<MoverPose>& movers = {}) const;
 
+  // The image in two steps, for a camera standing still: renderRadiance() gives
+  // each channel's noise-free value (colour x vignetting x 255, before sensor
+  // noise and rounding), expose() the image from it with the noise of
+  // `noiseSeed` — together the very pixels renderImage() gives, and expose()
+  // costs a small fraction of a render.
+  void renderRadiance(const Pose2D& robotPose, cv::Mat3f& radiance, const std::vector<MoverPose>& movers = {}) const;
+  void expose(const cv::Mat3f& radiance, cv::Mat3b& image, std::uint64_t noiseSeed) const;
   // For tests: shade every pixel with the per-pixel reference path instead of
   // the floor's four-pixel path (the same image, bit for bit, only slower).
   void setScalarReference(bool on);

@@ -39,6 +39,13 @@ class Simulation {
   Renderer renderer_;
   std::uint64_t frameSeq_ = 0;
   std::uint64_t seed_ = 1;  // selects the sensor-noise sequence of the frames
+  // The last image-only frame's pose, and its noise-free image once the camera stood still.
+  void renderStill(const Pose2D& pose, const std::vector<MoverPose>& movers, std::uint64_t noiseSeed, cv::Mat3b& image);
+  std::mutex stillM_;
+  bool stillValid_ = false;
+  Pose2D stillPose_;
+  std::vector<MoverPose> stillMovers_;
+  cv::Mat3f radiance_;
 };
 
 }  // namespace sightline::sim
