@@ -4,6 +4,7 @@
 // eval/closed_loop.hpp for what each metric means).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <opencv2/core.hpp>
 #include <optional>
 
 #include "cli_util.hpp"
@@ -26,6 +27,7 @@ int run(int argc, char** argv) {
   opt.stepped = true;
   opt.simLink = "direct";
   double minutes = 0;
+  int threads = 1;
   std::string planner, modeName = "autonomous", out, groundLutFile;
   app.add_option("--scenario", opt.scenario, "built-in scenario name or JSON scenario file")->required();
   app.add_option("--minutes", minutes, "simulated minutes to run")->required()->check(CLI::Range(0.001, 1440.0));
@@ -40,6 +42,8 @@ int run(int argc, char** argv) {
   app.add_option("--height", opt.height, "camera height, pixels (with --width)")->check(CLI::Range(24, 4096));
   app.add_option("--fps", opt.fps, "camera frames per simulated second")->check(CLI::Range(1.0, 240.0));
   app.add_option("--ground-lut", groundLutFile, "Clarke's lookup table (calibrate lut); sets ground.model=lut");
+  app.add_option("--threads", threads, "OpenCV worker threads (1 = one core, as bench_run measures; 0 = OpenCV's default)")
+      ->check(CLI::Range(0, 64));
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--record", opt.recordDir,
                  "also record the run into DIR (images/, camera.yaml, poses.csv, commands.csv, link.jsonl, "
@@ -52,6 +56,7 @@ int run(int argc, char** argv) {
     return fail("run", e.what()), 2;  // one line, not CLI11's two
   }
   if ((opt.width == 0) != (opt.height == 0)) return fail("run", "--width and --height go together"), 2;
+  cv::setNumThreads(threads == 0 ? -1 : threads);
   const bool hasPlannerKey = builtinParamTable().find("planner.kind") != nullptr;
   if (!planner.empty()) {
     if (!hasPlannerKey)

@@ -1,5 +1,6 @@
 // Speed of `sightline-cli run`: simulated seconds per wall second of the
-// stepped closed loop (render + pipeline + control + physics, one thread) on the
+// stepped closed loop (render + pipeline + control + physics, one thread, OpenCV
+// pinned to one thread as `run` does by default) on the
 // corridor at 320x240 and 640x480, default parameters, autonomous mode.
 // Issue 10 asks for >= 10x real time at 320x240 and >= 5x at 640x480 on one core.
 //   build/tests/bench/bench_run --benchmark_min_time=5
@@ -9,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <ctime>
+#include <opencv2/core.hpp>
 
 #include "sightline/session/live_session.hpp"
 
@@ -23,6 +25,7 @@ double cpuSeconds() {
 }
 
 void runClosedLoop(benchmark::State& state, int width, int height) {
+  cv::setNumThreads(1);  // one core, as `run --threads 1` (its default)
   session::SessionOptions opt;
   opt.scenario = "corridor";
   opt.stepped = true;

@@ -55,6 +55,24 @@ void BM_RenderImage640x480Corridor(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderImage640x480Corridor)->Unit(benchmark::kMillisecond);
 
+// The same at 320x240 (`run --width 320 --height 240`; intrinsics halved).
+void BM_RenderImage320x240Corridor(benchmark::State& state) {
+  Scenario s = *builtinScenario("corridor");
+  CameraModel& c = s.camera;
+  c.width /= 2, c.height /= 2, c.fx /= 2, c.fy /= 2, c.cx = (c.cx + 0.5) / 2 - 0.5, c.cy = (c.cy + 0.5) / 2 - 0.5;
+  Renderer renderer(s.world, c);
+  cv::Mat3b image;
+  std::uint64_t seed = 0;
+  Pose2D pose = s.start;
+  for (auto _ : state) {
+    pose.theta_rad = s.start.theta_rad + 0.05 * static_cast<double>(seed % 5);
+    renderer.renderImage(pose, image, ++seed);
+    benchmark::DoNotOptimize(image.data);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderImage320x240Corridor)->Unit(benchmark::kMillisecond);
+
 void BM_RendererConstruct(benchmark::State& state) {
   const Scenario s = *builtinScenario("corridor");
   for (auto _ : state) {

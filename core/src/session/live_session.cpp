@@ -149,11 +149,13 @@ void LiveSession::Impl::processSteppedFrame() {
   const Frame frame = sim->renderFrame();  // simulated time, odometry pose: what a robot's camera gives
   const auto [bumped, stalled] = linkContact();
   pipeline->setRobotContact(bumped, stalled);
-  ParamValues snapshot;
   {
+    // A copy for this thread only when the parameters changed (a map copy per
+    // frame was a measurable share of a 320x240 step).
     std::lock_guard lk(m);
-    snapshot = params;
+    if (steppedParamsVersion != paramsVersion) steppedParams = params, steppedParamsVersion = paramsVersion;
   }
+  const ParamValues& snapshot = steppedParams;
   std::string err;
   FrameResultPtr r;
   try {
@@ -273,6 +275,7 @@ void LiveSession::setParams(const ParamValues& p) {
   {
     std::lock_guard lk(impl_->m);
     impl_->params = p;
+    ++impl_->paramsVersion;
   }
   if (auto rec = impl_->activeRecorder()) rec->paramsChanged(monotonicSeconds(), p);
   if (impl_->replay) impl_->replay->refresh();  // a paused frame shows the new parameters

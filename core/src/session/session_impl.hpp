@@ -63,6 +63,7 @@ struct LiveSession::Impl {
 
   mutable std::mutex m;  // guards the members below
   ParamValues params;                // stepped mode's current parameters
+  std::uint64_t paramsVersion = 1;   // counts setParams() calls
   FrameResultPtr latest;
   std::string linkDescription = "none";
   std::string lastSourceError, lastWorkerError;
@@ -96,6 +97,8 @@ struct LiveSession::Impl {
   std::uint64_t frameIndex = 0, tickIndex = 0;
   double physicsNow_s = 0;
   std::uint64_t steppedProcessed = 0;
+  ParamValues steppedParams;               // the stepping thread's copy of params
+  std::uint64_t steppedParamsVersion = 0;  // the paramsVersion it was copied at
 
   std::shared_ptr<RobotLink> makeSimulatorLink(std::string& error);
   std::unique_ptr<FrameSource> openSource(std::string& error);
