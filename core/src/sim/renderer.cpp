@@ -17,85 +17,11 @@
 // Set-up (rays, primitives, light maps, noise tables) is in render_setup.cpp.
 #include "sightline/sim/renderer.hpp"
 
-#include "sim/render_internal.hpp"
+#include "sim/render_floor.hpp"
 
-#if defined(__GNUC__)
-#define SL_HOT_INLINE inline __attribute__((always_inline))
-#else
-#define SL_HOT_INLINE inline
-#endif
+#include <stdexcept>
 
 namespace sightline::sim {
-
-using namespace render;
-
-SL_HOT_INLINE float Renderer::Impl::floorLight(float x, float y) const {
-  if (!lightData) return lightDefault;
-  const float gx = (x - flx0) * invCell, gy = (y - fly0) * invCell;
-  if (!(gx >= 0 && gy >= 0 && gx < lightMaxGx && gy < lightMaxGy)) return lightDefault;
-  const int i = static_cast<int>(gx), j = static_cast<int>(gy);
-  const float tx = gx - i, ty = gy - j;
-  const float* r0 = lightData + static_cast<std::size_t>(j) * lightStride + i;
-  const float* r1 = r0 + lightStride;
-  const float top = r0[0] + (r0[1] - r0[0]) * tx, bot = r1[0] + (r1[1] - r1[0]) * tx;
-  return top + (bot - top) * ty;
-}
-
-// The texture kind is a template parameter so that the per-pixel loop carries
-// no switch (render() picks the instance once per frame).
-template <FloorTexture T>
-SL_HOT_INLINE cv::Vec3f Renderer::Impl::floorTexture(float x, float y, float w) const {
-  const Floor& f = world.floor;
-  const float sc = static_cast<float>(f.scale_m), isc = invScale;
-  switch (T) {
-    case FloorTexture::Plain: {
-      // Faint large-scale mottling so that a plain floor is not perfectly uniform.
-      const float m = valueNoise(x * 2.0f, y * 2.0f, 11) - 0.5f;
-      return f.colour * (1.0f + 0.06f * m);
-    }
-    case FloorTexture::Tiles: {
-      const float u = x * isc, v = y * isc, wu = w * isc;
-      const float g = 0.035f;
-      const float gx = filteredPulse(u + 0.5f * g, g, wu), gy = filteredPulse(v + 0.5f * g, g, wu);
-      const float grout = 1 - (1 - gx) * (1 - gy);
-      const float var = 1.0f + 0.08f * (hash01(ifloor(u),
-                                                ifloor(v), 7) - 0.5f);
-      const float fs = fade(w, 1.f / 120.f);
-      const float speck = fs > 0 ? 0.08f * (valueNoise(x * 120.f, y * 120.f, 3) - 0.5f) * fs : 0.f;
-      return mix(f.colour * (var + speck), f.colour2, grout);
-    }
-    case FloorTexture::Checker: {
-      const float u = x * isc, v = y * isc, wu = w * isc;
-      const float a = filteredPulse(u, 0.5f, wu), b = filteredPulse(v, 0.5f, wu);
-      return mix(f.colour, f.colour2, a * (1 - b) + (1 - a) * b);
-    }
-    case FloorTexture::Carpet:
-    case FloorTexture::Pattern: {
-      const float csc = T == FloorTexture::Carpet ? sc : 0.06f;
-      const float icsc = T == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
-      // Octaves that the pixel footprint averages away are skipped.
-      float n = 0;
-      if (const float f1 = fade(w, csc); f1 > 0) n += 0.45f * (valueNoise(x * icsc, y * icsc, 1) - 0.5f) * f1;
-      if (const float f2 = fade(w, csc * 0.25f); f2 > 0)
-        n += 0.30f * (valueNoise(x * 4 * icsc, y * 4 * icsc, 2) - 0.5f) * f2;
-      if (const float f3 = fade(w, 1.f / 600.f); f3 > 0) n += 0.55f * (valueNoise(x * 600.f, y * 600.f, 5) - 0.5f) * f3;
-      if (T == FloorTexture::Carpet) return mix(f.colour, f.colour2, std::clamp(0.5f + 1.6f * n, 0.f, 1.f));
-      const cv::Vec3f base = f.colour * (1.0f + 0.5f * n);
-      // Diamond lattice lines and a dot in each diamond.
-      const float a = (x + y) * isc, b = (x - y) * isc, wu = w * isc;
-      const float g = 0.06f;
-      const float la = filteredPulse(a + 0.5f * g, g, wu), lb = filteredPulse(b + 0.5f * g, g, wu);
-      const float fa = a - ffloor(a) - 0.5f, fb = b - ffloor(b) - 0.5f;
-      const float r = std::sqrt(fa * fa + fb * fb);
-      const float dot = std::clamp((0.14f - r) / std::max(wu, 0.01f) + 0.5f, 0.f, 1.f);
-      const float dotFaded = dot + (0.06f - dot) * std::clamp(wu * 3.f - 0.3f, 0.f, 1.f);
-      const float motif = std::clamp(1 - (1 - la) * (1 - lb) + dotFaded, 0.f, 1.f);
-      return mix(base, f.colour2 * (1.0f + 0.3f * n), motif);
-    }
-  }
-  return f.colour;
-}
-
 
 Renderer::Renderer(const World& world, const CameraModel& camera) : impl_(std::make_unique<Impl>()) {
   impl_->world = world;
@@ -132,6 +58,8 @@ struct FrameCtx {
   std::uint64_t seedMix;
   std::vector<LocalPrim> lp;
   std::vector<CullSphere> spheres;  // lp's bounding spheres
+  std::vector<float> nearH;         // their horizontal distances (trace())
+  cv::Mat3f* radiance = nullptr;    // renderRadiance(): colour x vignetting x 255 instead of bytes
   std::vector<ShadePatch> shade;  // moving obstacles' shadows
 
   void toLocal(double x, double y, float& lx, float& ly) const {
@@ -231,13 +159,18 @@ struct Hit {
   float nx = 0, ny = 0;
 };
 
+// Is a hit at t on primitive k nearer than h? Equal distances go to the lower
+// index, as when every primitive was tested in index order; the floor (prim -1)
+// keeps its ties.
+SL_HOT_INLINE bool nearer(float t, int k, const Hit& h) { return t < h.best || (t == h.best && k < h.prim); }
+
 SL_HOT_INLINE void hitWall(const LocalPrim& l, const Ray& r, int k, Hit& h) {
   const float den = r.rx * l.p3 - r.ry * l.p2;
   if (std::abs(den) < 1e-9f) return;
   const float inv = 1.0f / den;
   const float t = (l.p0 * l.p3 - l.p1 * l.p2) * inv;
   const float f = (l.p0 * r.ry - l.p1 * r.rx) * inv;
-  if (f < 0 || f > 1 || t <= 1e-4f || t >= h.best) return;
+  if (f < 0 || f > 1 || t <= 1e-4f || !nearer(t, k, h)) return;
   const float z = r.rs * t;
   if (z < l.z0 || z > l.z1) return;
   h.best = t, h.prim = k, h.face = 0;
@@ -283,7 +216,7 @@ SL_HOT_INLINE void hitBall(const LocalPrim& l, const Ray& r, int k, Hit& h) {
   const float disc = B * B - qq * l.p2;
   if (disc < 0) return;
   const float t = (B - std::sqrt(disc)) / qq;
-  if (t <= 1e-4f || t >= h.best) return;
+  if (t <= 1e-4f || !nearer(t, k, h)) return;
   h.best = t, h.prim = k, h.face = 2;
 }
 
@@ -294,7 +227,7 @@ SL_HOT_INLINE void hitPrism(const LocalPrim& l, const Ray& r, int k, float tin, 
   float hz0 = l.z0 * r.ris, hz1 = l.z1 * r.ris;
   if (hz0 > hz1) std::swap(hz0, hz1);
   const float enter = std::max(tin, hz0), exit = std::min(tout, hz1);
-  if (enter > exit || enter <= 1e-4f || enter >= h.best) return;
+  if (enter > exit || enter <= 1e-4f || !nearer(enter, k, h)) return;
   h.best = enter, h.prim = k;
   if (hz0 > tin) {
     h.face = 1;
@@ -305,11 +238,18 @@ SL_HOT_INLINE void hitPrism(const LocalPrim& l, const Ray& r, int k, float tin, 
   }
 }
 
-SL_HOT_INLINE Hit trace(const Ray& r, float floorT, const std::uint16_t* list, std::size_t n, const LocalPrim* lp) {
+// `list` is in order of nearH, the horizontal distance from the camera to each
+// primitive's bounding sphere (-inf inside it). Once that distance is clearly
+// beyond the nearest hit so far (a margin far above float rounding), no further
+// primitive can be hit first, so the loop ends; nearer() keeps ties as in index
+// order, so the result is the same as testing every primitive.
+SL_HOT_INLINE Hit trace(const Ray& r, float floorT, const std::uint16_t* list, std::size_t n, const LocalPrim* lp,
+                        const float* nearH) {
   Hit h;
   h.best = floorT;
   for (std::size_t j = 0; j < n; ++j) {
     const std::uint16_t k = list[j];
+    if (nearH[k] > h.best * 1.001f + 1e-3f) break;
     const LocalPrim& l = lp[k];
     float tin, tout, fnx = 0, fny = 0;
     if (l.kind == Prim::WallK) {
@@ -384,6 +324,49 @@ struct PixelShader {
     lab = 255, dep = best * m.kd[i], oid = l.id;
     return l.colour * (f.gain * (f.amb * ao + f.dif * lam) * grain);
   }
+
+  // The floor pixels `idx` (indices into the per-pixel tables) four at a time,
+  // each exactly as shade() colours it, into col[3 slot[k] ..] (interleaved).
+  template <FloorTexture T>
+  SL_HOT_INLINE void floor4(const int* idx, const int* slot, int n, float* col) const {
+    for (int k0 = 0; k0 < n; k0 += 4) {
+      // Four neighbours (the usual case) load at once; otherwise gather (the
+      // last chunk repeats its last pixel).
+      const bool run = k0 + 3 < n && idx[k0 + 3] == idx[k0] + 3 && slot[k0 + 3] == slot[k0] + 3;
+      F4 lx, ly, w;
+      if (run) {
+        lx = F4::load(&m.fpx[idx[k0]]), ly = F4::load(&m.fpy[idx[k0]]), w = F4::load(&m.fw[idx[k0]]);
+      } else {
+        int ii[4];
+        for (int k = 0; k < 4; ++k) ii[k] = idx[std::min(k0 + k, n - 1)];
+        lx = F4::set(m.fpx[ii[0]], m.fpx[ii[1]], m.fpx[ii[2]], m.fpx[ii[3]]);
+        ly = F4::set(m.fpy[ii[0]], m.fpy[ii[1]], m.fpy[ii[2]], m.fpy[ii[3]]);
+        w = F4::set(m.fw[ii[0]], m.fw[ii[1]], m.fw[ii[2]], m.fw[ii[3]]);
+      }
+      const F4 wx = F4::splat(f.fcamX) + F4::splat(f.fct) * lx - F4::splat(f.fst) * ly;
+      const F4 wy = F4::splat(f.fcamY) + F4::splat(f.fst) * lx + F4::splat(f.fct) * ly;
+      F4 light4 = floorLight4(m, wx, wy);
+      if (shadeBegin != shadeEnd) {  // moving obstacles' shadows: per lane
+        float ax[4], ay[4], light[4];
+        wx.store(ax), wy.store(ay), light4.store(light);
+        for (int k = 0; k < 4; ++k)
+          for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light[k] *= p->at(ax[k], ay[k]);
+        light4 = F4::load(light);
+      }
+      const C4 c = floorTexture4<T>(m.world.floor, m.invScale, wx, wy, w) * light4;
+      float c0[4], c1[4], c2[4];
+      c.c[0].store(c0), c.c[1].store(c1), c.c[2].store(c2);
+      if (run) {
+        float* out = col + 3 * slot[k0];
+        for (int k = 0; k < 4; ++k) out[3 * k] = c0[k], out[3 * k + 1] = c1[k], out[3 * k + 2] = c2[k];
+      } else {
+        for (int k = 0; k < 4 && k0 + k < n; ++k) {
+          float* out = col + 3 * slot[k0 + k];
+          out[0] = c0[k], out[1] = c1[k], out[2] = c2[k];
+        }
+      }
+    }
+  }
 };
 
 FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t noiseSeed,
@@ -399,6 +382,7 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
   for (const Prim& p : moving) f.lp.push_back(toLocalPrim(p, f, pose.theta_rad));
   f.spheres.reserve(f.lp.size());
   for (const LocalPrim& l : f.lp) f.spheres.push_back(cullSphere(l));
+  for (const CullSphere& c : f.spheres) f.nearH.push_back(c.inside ? -kInf : c.horizGap);
   f.shade = m.moverShade(moving);
   // Light direction in the robot frame, pointing toward the light.
   Eigen::Vector3d Ld = m.world.light.direction;
@@ -427,7 +411,9 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
   const std::uint16_t* ids = list.data();
   const std::size_t nIds = list.size();
   const LocalPrim* lp = f.lp.data();
+  const float* nearH = f.nearH.data();
   const float noiseScale = f.noiseScale;
+  const bool lanes = !m.scalarReference;
   for (int v = ty * kTile; v < v1; ++v) {
     // Sensor noise: Gaussian samples from the table, read from a hashed offset per row and frame.
     const std::int8_t* rowNoise =
@@ -442,19 +428,42 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
     float* dep = depRow;
     std::uint16_t* oid = oidRow;
     if constexpr (kTruth) lab = out.label[v] + u0, dep = out.depth_m[v] + u0, oid = out.objectId[v] + u0;
-    for (int u = tx * kTile; u < u1; ++u) {
+    // Shade the row into `col`: objects and background per pixel, the floor
+    // (most of the image) four pixels at a time unless the reference is asked for.
+    alignas(16) float col[3 * kTile];  // the row's colours, interleaved; each pixel is written below
+    int floorIdx[kTile], floorSlot[kTile], nFloor = 0;
+    for (int u = u0; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
-      cv::Vec3f c;
+      const int j = u - u0;
+      Ray r{};
+      Hit h;
       if constexpr (kObjects) {
-        const Ray r{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
-        const Hit h = trace(r, m.hF[i], ids, nIds, lp);
-        c = shader.shade<T>(r, h, i, v, lab[u - u0], dep[u - u0], oid[u - u0]);
+        r = Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
+        h = trace(r, m.hF[i], ids, nIds, lp, nearH);
       } else {
-        const Ray r{};
-        Hit h;
         h.best = m.hF[i];
-        c = shader.shade<T>(r, h, i, v, lab[u - u0], dep[u - u0], oid[u - u0]);
       }
+      if (lanes && h.prim < 0 && h.best < kInf) {
+        floorIdx[nFloor] = static_cast<int>(i), floorSlot[nFloor++] = j;
+        lab[j] = 0, dep[j] = h.best * m.kd[i], oid[j] = 0;
+      } else {
+        const cv::Vec3f c = shader.shade<T>(r, h, i, v, lab[j], dep[j], oid[j]);
+        col[3 * j] = c[0], col[3 * j + 1] = c[1], col[3 * j + 2] = c[2];
+      }
+    }
+    if (nFloor > 0) shader.floor4<T>(floorIdx, floorSlot, nFloor, col);
+    if (f.radiance) {  // the noise-free values the bytes are made from (expose())
+      float* rad = &(*f.radiance)(v, u0)[0];
+      for (int j = 0; j < 3 * (u1 - u0); ++j) rad[j] = col[j] * (m.vig[static_cast<size_t>(v) * W + u0 + j / 3] * 255.f);
+      continue;
+    }
+    int u = u0;
+    if (lanes)
+      for (; u + 4 <= u1; u += 4)
+        storePixels4(col + 3 * (u - u0), &m.vig[static_cast<size_t>(v) * W + u], rowNoise + 3 * u, noiseScale, img + u);
+    for (; u < u1; ++u) {
+      const size_t i = static_cast<size_t>(v) * W + u;
+      const float* c = col + 3 * (u - u0);
       const std::int8_t* nz = rowNoise + 3 * u;
       const float vg = m.vig[i] * 255.f;
       cv::Vec3b& px = img[u];
@@ -467,23 +476,30 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
 
 template <FloorTexture T, bool kTruth>
 void renderTiles(const Renderer::Impl& m, const FrameCtx& f, RenderOutput& out) {
-  std::vector<std::uint16_t> all(f.lp.size()), groupList, list;
+  std::vector<std::uint16_t> all(f.lp.size()), list;
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<std::uint16_t>(k);
-  groupList.reserve(all.size());
+  // Near to far (trace() stops at the first primitive beyond its hit); culling keeps the order.
+  std::sort(all.begin(), all.end(), [&f](std::uint16_t a, std::uint16_t b) {
+    return f.nearH[a] < f.nearH[b] || (f.nearH[a] == f.nearH[b] && a < b);
+  });
+  std::vector<std::vector<std::uint16_t>> groupLists(static_cast<size_t>(m.groupsX));
+  for (auto& g : groupLists) g.reserve(all.size());
   list.reserve(all.size());
   // Cull by group of tiles, then each tile from its group's list: the same
-  // per-tile lists as culling every tile against all primitives.
-  for (int gy = 0; gy < m.groupsY; ++gy)
-    for (int gx = 0; gx < m.groupsX; ++gx) {
-      cullCone(m.groups[static_cast<size_t>(gy) * m.groupsX + gx], f.spheres, all, groupList);
-      const int tx1 = std::min(m.tilesX, (gx + 1) * kGroup), ty1 = std::min(m.tilesY, (gy + 1) * kGroup);
-      for (int ty = gy * kGroup; ty < ty1; ++ty)
-        for (int tx = gx * kGroup; tx < tx1; ++tx) {
-          cullCone(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.spheres, groupList, list);
-          if (list.empty()) renderTile<T, false, kTruth>(m, f, tx, ty, list, out);
-          else renderTile<T, true, kTruth>(m, f, tx, ty, list, out);
-        }
-    }
+  // per-tile lists as culling every tile against all primitives. Tiles go in
+  // rows across the image, so that the per-pixel tables and the noise rows are
+  // read in long runs.
+  for (int gy = 0; gy < m.groupsY; ++gy) {
+    for (int gx = 0; gx < m.groupsX; ++gx)
+      cullCone(m.groups[static_cast<size_t>(gy) * m.groupsX + gx], f.spheres, all, groupLists[gx]);
+    const int ty1 = std::min(m.tilesY, (gy + 1) * kGroup);
+    for (int ty = gy * kGroup; ty < ty1; ++ty)
+      for (int tx = 0; tx < m.tilesX; ++tx) {
+        cullCone(m.tiles[static_cast<size_t>(ty) * m.tilesX + tx], f.spheres, groupLists[tx / kGroup], list);
+        if (list.empty()) renderTile<T, false, kTruth>(m, f, tx, ty, list, out);
+        else renderTile<T, true, kTruth>(m, f, tx, ty, list, out);
+      }
+  }
 }
 
 template <bool kTruth>
@@ -508,6 +524,32 @@ void Renderer::render(const Pose2D& robotPose, RenderOutput& out, std::uint64_t 
   out.objectId.create(m.H, m.W);
   renderFrame<true>(m, frameContext(m, robotPose, noiseSeed, movers), out);
 }
+
+void Renderer::renderRadiance(const Pose2D& robotPose, cv::Mat3f& radiance, const std::vector<MoverPose>& movers) const {
+  const Impl& m = *impl_;
+  RenderOutput out;
+  out.image.create(m.H, m.W);  // written only by the tile loop's byte path: untouched here
+  radiance.create(m.H, m.W);
+  FrameCtx f = frameContext(m, robotPose, 0, movers);
+  f.radiance = &radiance;
+  renderFrame<false>(m, f, out);
+}
+
+void Renderer::expose(const cv::Mat3f& radiance, cv::Mat3b& image, std::uint64_t noiseSeed) const {
+  const Impl& m = *impl_;
+  if (radiance.rows != m.H || radiance.cols != m.W)
+    throw std::invalid_argument("Renderer::expose: radiance of another size than the camera's");
+  image.create(m.H, m.W);
+  const float noiseScale = static_cast<float>(m.world.noiseSigma / kNoiseTableSigma);
+  const std::uint64_t seedMix = splitmix64(noiseSeed * 0x9e3779b97f4a7c15ull + 12345);
+  for (int v = 0; v < m.H; ++v) {
+    const std::int8_t* rowNoise =
+        m.noiseTable->data() + (splitmix64(seedMix ^ static_cast<std::uint64_t>(v)) % (m.noiseTable->size() - 3 * m.W));
+    exposeRow(&radiance(v, 0)[0], rowNoise, noiseScale, 3 * m.W, &image(v, 0)[0]);
+  }
+}
+
+void Renderer::setScalarReference(bool on) { impl_->scalarReference = on; }
 
 void Renderer::renderImage(const Pose2D& robotPose, cv::Mat3b& image, std::uint64_t noiseSeed,
                            const std::vector<MoverPose>& movers) const {
