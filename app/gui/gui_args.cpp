@@ -46,6 +46,9 @@ struct Options {
   const QCommandLineOption shotFrames{"screenshot-frames", "Frames to show before --screenshot (default 40).", "N", "40"};
   const QCommandLineOption shotCmp{"screenshot-comparison", "With --screenshot: also save the method comparison figure "
                                                             "(input, each enabled detector, fused mask) to PATH.", "PATH"};
+  const QCommandLineOption shotReport{"screenshot-report", "With --screenshot: also save the report figure (four "
+                                                           "panes, parameters; PNG and PDF) to PATH.", "PATH"};
+  const QCommandLineOption shotPlots{"screenshot-plots", "With --screenshot: also save the Plots pane to PATH.", "PATH"};
   const QCommandLineOption shotDir{"screenshot-dir", "Folder for F12 / Shift+F12 screenshots.", "DIR"};
   const QCommandLineOption quitAfter{"quit-after-s", "Quit after N seconds.", "N"};
   const QCommandLineOption statsLog{"stats-log", "Append a CSV line every 10 s to FILE (run time, fps, median "
@@ -71,7 +74,7 @@ std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode) {
   const QCommandLineOption version = cli.addVersionOption();
   const Options o;
   cli.addOptions({o.scenario, o.source, o.camera, o.preset, o.floorModel, o.groundLut, o.set, o.record, o.shot,
-                  o.shotFrames, o.shotCmp, o.shotDir, o.quitAfter, o.statsLog, o.mode, o.simLink, o.noSettings});
+                  o.shotFrames, o.shotCmp, o.shotReport, o.shotPlots, o.shotDir, o.quitAfter, o.statsLog, o.mode, o.simLink, o.noSettings});
   exitCode = 0;
   if (!cli.parse(QCoreApplication::arguments())) return exitCode = usageError(cli.errorText()), std::nullopt;
   if (cli.isSet(help)) {
@@ -103,6 +106,8 @@ std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode) {
   a.recordDir = cli.value(o.record);
   a.screenshot = cli.value(o.shot);
   a.screenshotComparison = cli.value(o.shotCmp);
+  a.screenshotReport = cli.value(o.shotReport);
+  a.screenshotPlots = cli.value(o.shotPlots);
   a.screenshotDir = cli.value(o.shotDir);
   a.statsLog = cli.value(o.statsLog);
   bool ok = true;
@@ -113,8 +118,9 @@ std::optional<GuiArgs> parseGuiArgs(int argc, char** argv, int& exitCode) {
     a.quitAfter_s = cli.value(o.quitAfter).toDouble(&ok);
     if (!ok || a.quitAfter_s <= 0) return exitCode = usageError("--quit-after-s needs a positive number"), std::nullopt;
   }
-  if (cli.isSet(o.shotCmp) && !cli.isSet(o.shot))
-    return exitCode = usageError("--screenshot-comparison needs --screenshot"), std::nullopt;
+  for (const QCommandLineOption* extra : {&o.shotCmp, &o.shotReport, &o.shotPlots})
+    if (cli.isSet(*extra) && !cli.isSet(o.shot))
+      return exitCode = usageError("--" + extra->names().first() + " needs --screenshot"), std::nullopt;
   const auto m = parseDriveMode(cli.value(o.mode));
   if (!m) return exitCode = usageError("--mode must be manual, assisted or autonomous"), std::nullopt;
   a.mode = *m;

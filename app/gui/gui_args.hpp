@@ -11,7 +11,7 @@ namespace sightline::gui {
 
 struct GuiArgs {
   SessionOptions session;
-  QString screenshot, screenshotComparison, screenshotDir, recordDir;
+  QString screenshot, screenshotComparison, screenshotReport, screenshotPlots, screenshotDir, recordDir;
   QString groundLut;  // --ground-lut FILE: Clarke's lookup table (main.cpp loads it)
   QString statsLog;   // --stats-log FILE: a CSV line every 10 s (stats_log.hpp)
   int screenshotFrames = 40;

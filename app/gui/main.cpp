@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
 
   if (!args->screenshot.isEmpty())
     sightline::gui::screenshotAfterFrames(window, args->screenshot, args->screenshotFrames, rc,
-                                          args->screenshotComparison);
+                                          {args->screenshotComparison, args->screenshotReport, args->screenshotPlots});
   sightline::gui::StatsLog stats;
   if (!args->statsLog.isEmpty())
     if (const QString err = stats.open(args->statsLog, *session); !err.isEmpty()) return startupError(err);

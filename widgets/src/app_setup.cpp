@@ -10,6 +10,7 @@
 #include <QTimer>
 
 #include "sightline/widgets/main_window.hpp"
+#include "sightline/widgets/plots_pane.hpp"
 
 static void initSightlineResources() { Q_INIT_RESOURCE(sightline); }
 
@@ -45,26 +46,27 @@ std::optional<DriveMode> parseDriveMode(const QString& text) {
   return std::nullopt;
 }
 
-void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, int& rc,
-                           const QString& comparisonPath) {
+void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, int& rc, const ExtraShots& extra) {
   auto done = std::make_shared<bool>(false);
-  QObject::connect(&window, &MainWindow::resultShown, &window, [&window, path, frames, &rc, done, comparisonPath](quint64) {
+  QObject::connect(&window, &MainWindow::resultShown, &window, [&window, path, frames, &rc, done, extra](quint64) {
     if (*done || window.shownCount() < static_cast<std::uint64_t>(frames)) return;
     *done = true;
-    if (window.saveWindowScreenshot(path).isEmpty()) {
-      std::fprintf(stderr, "sightline: could not save the screenshot to %s\n", qPrintable(path));
-      rc = 1;
-    } else {
-      std::printf("%s\n", qPrintable(path));
-    }
-    if (!comparisonPath.isEmpty()) {
-      if (window.saveComparisonFigure(comparisonPath).isEmpty()) {
-        std::fprintf(stderr, "sightline: could not save the comparison figure to %s\n", qPrintable(comparisonPath));
-        rc = 1;
-      } else {
-        std::printf("%s\n", qPrintable(comparisonPath));
+    // Each figure: its path on stdout, or a message and rc = 1.
+    const auto report = [&rc](const QString& file, const QString& what, bool saved) {
+      if (saved) {
+        std::printf("%s\n", qPrintable(file));
+        return;
       }
-    }
+      std::fprintf(stderr, "sightline: could not save the %s to %s\n", qPrintable(what), qPrintable(file));
+      rc = 1;
+    };
+    report(path, "screenshot", !window.saveWindowScreenshot(path).isEmpty());
+    if (!extra.comparison.isEmpty())
+      report(extra.comparison, "comparison figure", !window.saveComparisonFigure(extra.comparison).isEmpty());
+    if (!extra.report.isEmpty())
+      report(extra.report, "report figure", !window.saveReportFigure(extra.report).isEmpty());
+    if (!extra.plots.isEmpty())
+      report(extra.plots, "plots pane", window.plotsPane() && window.plotsPane()->savePng(extra.plots).isEmpty());
     QTimer::singleShot(0, qApp, &QApplication::quit);
   });
   QTimer::singleShot(60000, &window, [done, &rc] {

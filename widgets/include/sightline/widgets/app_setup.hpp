@@ -20,10 +20,14 @@ void setupApplication(QApplication& app);
 std::optional<DriveMode> parseDriveMode(const QString& text);
 
 // After `frames` results were shown, save a window screenshot to `path` and quit
-// the application (and, if `comparisonPath` is not empty, the method comparison
-// figure of that frame there); `rc` becomes non-zero if saving failed or no frame
+// the application (and the extra figures of that frame that are asked for); `rc` becomes non-zero if saving failed or no frame
 // came within 60 s.
-void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, int& rc,
-                           const QString& comparisonPath = {});
+// Figures saved beside the window screenshot, from the same frame (empty = not wanted).
+struct ExtraShots {
+  QString comparison;  // the method comparison figure
+  QString report;      // the report figure (PNG; its PDF beside it)
+  QString plots;       // the Plots pane
+};
+void screenshotAfterFrames(MainWindow& window, const QString& path, int frames, int& rc, const ExtraShots& extra = {});
 
 }  // namespace sightline::gui
