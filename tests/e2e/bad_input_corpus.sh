@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The bad-input corpus (issue 12, tests/data/bad/MANIFEST.tsv): every file goes
 # through the CLI loader that reads it — camera, preset, floor model and poses
-# through `process`, scenarios through `run` (a preset also through `run`).
+# through `process`, scenarios through `run` (a preset also through `run`),
+# corrupt videos through `process --input`.
 # Each must give a non-zero exit without a signal, exactly one line on stderr
 # that says "error:" and names the field or the file, and must leave an output
 # folder that already exists untouched (no file written, none overwritten),
@@ -43,6 +44,7 @@ while IFS=$'\t' read -r file expect; do
     floor_model) args=(process --camera "$good/camera.yaml" --floor-model "$path" --input "$WORK/input" --out "$WORK/out") ;;
     poses) args=(process --camera "$good/camera.yaml" --poses "$path" --input "$WORK/input" --out "$WORK/out") ;;
     scenario) args=(run --scenario "$path" --minutes 0.01 --out "$WORK/out") ;;
+    video) args=(process --camera "$good/camera.yaml" --input "$path" --out "$WORK/out") ;;  # no codec-library noise either
     *) fail "unknown kind '$kind' in the manifest" ;;
   esac
   for attempt in 1 2; do

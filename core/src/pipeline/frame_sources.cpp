@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "quiet_video.hpp"
 #include "sightline/pipeline/frame_source.hpp"
 #include "sightline/pipeline/frame_source_controls.hpp"
 
@@ -199,6 +200,7 @@ std::unique_ptr<FrameSource> openVideoFile(const std::string& path, std::string&
     return nullptr;
   }
   auto cap = std::make_unique<cv::VideoCapture>();
+  const detail::QuietVideoLibraries quiet;
   try {
     cap->open(path, cv::CAP_FFMPEG);
     if (!cap->isOpened()) cap->open(path);

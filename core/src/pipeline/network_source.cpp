@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "quiet_video.hpp"
 #include "sightline/pipeline/frame_source.hpp"
 
 namespace sightline {
@@ -21,6 +22,7 @@ std::string secondsText(double s) {
 // Opens the URL with both timeouts so that neither a dead host nor a stalled stream blocks for long.
 std::unique_ptr<cv::VideoCapture> openUrl(const std::string& url, const NetworkStreamOptions& o, std::string& why) {
   auto cap = std::make_unique<cv::VideoCapture>();
+  const detail::QuietVideoLibraries quiet;
   try {
     cap->open(url, cv::CAP_FFMPEG,
               {cv::CAP_PROP_OPEN_TIMEOUT_MSEC, o.openTimeout_ms, cv::CAP_PROP_READ_TIMEOUT_MSEC, o.readTimeout_ms});
