@@ -2,6 +2,7 @@
 // the loopback ARCOS link, the GUI's default) are shown, keys drive the control
 // loop, slider changes reach the pipeline, and screenshots are written.
 #include <QApplication>
+#include <QLabel>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTabWidget>
@@ -147,6 +148,31 @@ class MainWindowTest : public QObject {
     r->seg.lines.clear();
     window_->occupancyView()->showResult(r);
     QCOMPARE(window_->occupancyView()->wallLinesShown(), 0);
+  }
+
+  // Issue 11: the bird's-eye rings are labelled, inside the pane, nearer rings
+  // lower on screen; the legend names every colour and fits in the pane.
+  void occupancyView_ringsAreLabelledAndTheLegendFits() {
+    OccupancyView* v = window_->occupancyView();
+    QTRY_VERIFY_WITH_TIMEOUT(v->renderedFrames() >= 2, 5000);
+    const QList<QLabel*>& labels = v->ringLabels();
+    QVERIFY(labels.size() >= 4);  // a 6 m map: rings every 0.5 m out to 3 m
+    QCOMPARE(labels[0]->text(), QString("0.5 m"));
+    QCOMPARE(labels[1]->text(), QString("1 m"));
+    int shown = 0, lastY = 1 << 30;
+    const QRect pane = v->vtkWidget()->rect();
+    for (QLabel* l : labels) {
+      if (!l->isVisible()) continue;
+      ++shown;
+      QVERIFY2(pane.contains(l->geometry()), qPrintable(l->text() + " outside the pane"));
+      QVERIFY2(l->y() < lastY, qPrintable(l->text() + " not above the nearer ring's label"));
+      lastY = l->y();
+    }
+    QVERIFY(shown >= 3);
+    QVERIFY(v->legend()->isVisible());
+    QVERIFY(pane.contains(v->legend()->geometry()));
+    for (const char* word : {"free", "obstacle", "unknown", "contacts", "robot"})
+      QVERIFY2(v->legend()->text().contains(word), word);
   }
 
   void screenshots_areWrittenWithTheWindowAndPaneSize() {

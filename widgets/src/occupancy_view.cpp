@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <QEvent>
 #include <QLabel>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
@@ -86,11 +87,53 @@ OccupancyView::OccupancyView(QWidget* parent) : QWidget(parent) {
 
   vtkCamera* cam = renderer_->GetActiveCamera();
   cam->ParallelProjectionOn();
-  cam->SetPosition(0, 1.0, 10);
-  cam->SetFocalPoint(0, 1.0, 0);
+  cam->SetPosition(0, viewCentre_m_, 10);
+  cam->SetFocalPoint(0, viewCentre_m_, 0);
   cam->SetViewUp(0, 1, 0);
-  cam->SetParallelScale(1.6);
+  cam->SetParallelScale(viewHalfHeight_m_);
+
+  // What the colours mean, over the bottom-left corner of the view.
+  legend_ = new QLabel(vtk_);
+  legend_->setObjectName("occupancyLegend");
+  legend_->setTextFormat(Qt::RichText);
+  const auto swatch = [](const char* colour, const QString& text) {
+    return QString("<span style='color:%1'>&#9632;</span>&nbsp;%2").arg(colour, text);
+  };
+  legend_->setText(swatch("#c4cec8", tr("free")) + "&nbsp;&nbsp;" + swatch("#d23232", tr("obstacle")) +
+                   "&nbsp;&nbsp;" + swatch("#424650", tr("unknown")) + "<br>" +
+                   swatch("#ff8c28", tr("contacts (near red, far green)")) + "&nbsp;&nbsp;" +
+                   swatch("#408cff", tr("robot")));
+  legend_->setStyleSheet("QLabel{background:rgba(24,26,30,200);color:#e6e8ec;padding:2px 6px;font-size:11px;}");
+  legend_->adjustSize();
+  vtk_->installEventFilter(this);
   updateRings(4.0);
+}
+
+bool OccupancyView::eventFilter(QObject* watched, QEvent* e) {
+  if (watched == vtk_ && e->type() == QEvent::Resize) placeRingLabels();
+  return QWidget::eventFilter(watched, e);
+}
+
+// Ring labels where each ring crosses the 30° line right of straight ahead
+// (orthographic view: metres to pixels by the camera's parallel scale), and
+// the legend in the bottom-left corner.
+void OccupancyView::placeRingLabels() {
+  const double w = vtk_->width(), h = vtk_->height();
+  const double pxPerM = h / (2 * viewHalfHeight_m_);
+  for (int k = 0; k < ringLabels_.size(); ++k) {
+    QLabel* l = ringLabels_[k];
+    const double r = 0.5 * (k + 1);
+    const double X = r * std::sin(M_PI / 6), Y = r * std::cos(M_PI / 6);
+    const int px = static_cast<int>(std::lround(w / 2 + X * pxPerM)) + 2;
+    const int py = static_cast<int>(std::lround(h / 2 - (Y - viewCentre_m_) * pxPerM)) - l->height() / 2;
+    l->move(px, py);
+    l->setVisible(px >= 0 && py >= 0 && px + l->width() <= w && py + l->height() <= h);
+  }
+  if (legend_) {
+    legend_->adjustSize();
+    legend_->move(4, static_cast<int>(h) - legend_->height() - 4);
+    legend_->setVisible(legend_->width() + 8 <= w);  // a very narrow pane: no legend rather than a cut one
+  }
 }
 
 // The robot: its footprint disc and a heading tick.
@@ -149,6 +192,15 @@ void OccupancyView::updateRings(double size_m) {
   rings_->SetPoints(pts);
   rings_->SetLines(lines);
   rings_->Modified();
+  const int rings = static_cast<int>(std::floor(size_m / 2 / 0.5 + 1e-9));
+  while (ringLabels_.size() > rings) delete ringLabels_.takeLast();
+  while (ringLabels_.size() < rings) {
+    auto* l = new QLabel(QString("%1 m").arg(0.5 * (ringLabels_.size() + 1), 0, 'g', 3), vtk_);
+    l->setStyleSheet("QLabel{background:transparent;color:#8fb4dc;font-size:10px;}");
+    l->adjustSize();
+    ringLabels_.append(l);
+  }
+  placeRingLabels();
 }
 
 void OccupancyView::updateGrid(const OccupancyGrid& g) {
@@ -167,11 +219,14 @@ void OccupancyView::updateGrid(const OccupancyGrid& g) {
     gridImage_->SetOrigin(-g.size_m() / 2 + g.resolution_m() / 2, -g.size_m() / 2 + g.resolution_m() / 2, 0);
     gridImage_->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
     updateRings(g.size_m());
+    // Show more of what is ahead than behind, and no empty band past the map's far edge.
+    viewHalfHeight_m_ = g.size_m() / 4 + 0.3;
+    viewCentre_m_ = std::max(0.0, g.size_m() / 2 - viewHalfHeight_m_);
     vtkCamera* cam = renderer_->GetActiveCamera();
-    const double fwd = g.size_m() / 4;  // show more of what is ahead than behind
-    cam->SetPosition(0, fwd, 10);
-    cam->SetFocalPoint(0, fwd, 0);
-    cam->SetParallelScale(g.size_m() / 4 + 0.3);
+    cam->SetPosition(0, viewCentre_m_, 10);
+    cam->SetFocalPoint(0, viewCentre_m_, 0);
+    cam->SetParallelScale(viewHalfHeight_m_);
+    placeRingLabels();
   }
   auto* dst = static_cast<unsigned char*>(gridImage_->GetScalarPointer());
   for (int j = 0; j < n; ++j) {

@@ -1,13 +1,15 @@
 #pragma once
 // Pane 4: the robot-centred bird's-eye occupancy grid drawn with VTK — the grid
-// as a coloured image plane, range rings, the robot footprint, the contacts
-// and Li et al.'s wall lines on the floor.
+// as a coloured image plane, labelled range rings, the robot footprint, the
+// contacts and Li et al.'s wall lines on the floor, with a colour legend.
+#include <QList>
 #include <QWidget>
 
 #include <vtkSmartPointer.h>
 
 #include "sightline/pipeline/frame_result.hpp"
 
+class QLabel;
 class QVTKOpenGLNativeWidget;
 class vtkGenericOpenGLRenderWindow;
 class vtkRenderer;
@@ -31,11 +33,18 @@ class OccupancyView : public QWidget {
   // Wall lines (Li et al.) drawn on the floor in the last frame: those with both ends on the floor.
   int wallLinesShown() const { return wallCount_; }
   QVTKOpenGLNativeWidget* vtkWidget() const { return vtk_; }
+  // The range-ring labels ("0.5 m", ...) and the colour legend drawn over the view.
+  const QList<QLabel*>& ringLabels() const { return ringLabels_; }
+  QLabel* legend() const { return legend_; }
   QSize sizeHint() const override { return {480, 360}; }
   QSize minimumSizeHint() const override { return {200, 150}; }
 
+ protected:
+  bool eventFilter(QObject* watched, QEvent* e) override;
+
  private:
   void addRobotActors();
+  void placeRingLabels();
   void updateGrid(const OccupancyGrid& g);
   void updateContacts(const FrameResult& r);
   void updateWalls(const FrameResult& r);
@@ -52,6 +61,9 @@ class OccupancyView : public QWidget {
   vtkSmartPointer<vtkRegularPolygonSource> footprint_;
   double far_m_ = 3.0;
   double gridSize_m_ = -1, gridRes_m_ = -1;
+  double viewCentre_m_ = 1.0, viewHalfHeight_m_ = 1.6;  // the camera's forward centre and parallel scale
+  QList<QLabel*> ringLabels_;
+  QLabel* legend_ = nullptr;
   int rendered_ = 0;
   int wallCount_ = 0;
 };
