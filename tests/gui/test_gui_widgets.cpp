@@ -8,6 +8,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QStatusBar>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -22,6 +23,7 @@
 #include "sightline/widgets/param_panel.hpp"
 #include "sightline/widgets/screenshot.hpp"
 #include "sightline/widgets/segmentation_pane.hpp"
+#include "sightline/widgets/status_panel.hpp"
 #include "sightline/widgets/force_pane.hpp"
 #include "sightline/widgets/teleop_keys.hpp"
 
@@ -451,6 +453,42 @@ class WidgetsTest : public QObject {
     QCOMPARE(img.size(), QSize(50, 40) * kScreenshotScale);  // screenshots are written at 2x
     QVERIFY(saveWidgetPng(&w, p, 1.0).isEmpty());
     QCOMPARE(QImage(p).size(), QSize(50, 40));
+  }
+
+  // Issue 11: the status bar lists the same stages frame after frame (a stage
+  // that once took >= 0.5 ms stays while it is reported), never narrows, and
+  // shows a bump or stall as a badge of its own.
+  void statusPanel_stableStages_andABumpBadge() {
+    QStatusBar bar;
+    StatusPanel panel(&bar);
+    FrameResult r;
+    r.timings_ms = {{"colour", 0.9}, {"edge", 0.6}, {"temporal", 0.1}, {"total", 1.7}};
+    panel.showResult(r);
+    QCOMPARE(panel.stageText(), QString("colour 0.9 · edge 0.6 · total 1.7 ms"));
+    const int width = bar.findChild<QLabel*>("status.stages")->minimumWidth();
+    r.timings_ms = {{"colour", 0.8}, {"edge", 0.3}, {"temporal", 0.1}, {"total", 1.3}};  // edge now below 0.5
+    panel.showResult(r);
+    QCOMPARE(panel.stageText(), QString("colour 0.8 · edge 0.3 · total 1.3 ms"));
+    QVERIFY(bar.findChild<QLabel*>("status.stages")->minimumWidth() >= width);
+    r.timings_ms = {{"colour", 0.8}, {"total", 0.9}};  // edge switched off: it leaves the list
+    panel.showResult(r);
+    QCOMPARE(panel.stageText(), QString("colour 0.8 · total 0.9 ms"));
+
+    QLabel* badge = bar.findChild<QLabel*>("status.badge");
+    QVERIFY(badge);
+    QVERIFY(panel.badgeText().isEmpty());
+    RobotStatus st;
+    st.state = LinkState::Connected;
+    st.bumped = true;
+    st.stalled = true;
+    panel.setLink(st);
+    QCOMPARE(panel.badgeText(), QString("BUMP STALL"));
+    QVERIFY(!badge->isHidden());
+    QVERIFY(!bar.findChild<QLabel*>("status.link")->text().contains("BUMP"));  // not plain text after the battery
+    st.bumped = st.stalled = false;
+    panel.setLink(st);
+    QVERIFY(panel.badgeText().isEmpty());
+    QVERIFY(badge->isHidden());
   }
 };
 

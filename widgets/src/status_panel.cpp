@@ -1,5 +1,7 @@
 #include "sightline/widgets/status_panel.hpp"
 
+#include <algorithm>
+
 #include <QLabel>
 #include <QStatusBar>
 
@@ -19,8 +21,13 @@ StatusPanel::StatusPanel(QStatusBar* bar) : QObject(bar), bar_(bar) {
   mode_l_ = make("status.mode", tr("Drive mode (1 manual, 2 assisted, 3 autonomous)"));
   estop_l_ = make("status.estop", tr("Emergency stop (space toggles)"));
   link_l_ = make("status.link", tr("Robot link state"));
+  badge_l_ = make("status.badge", tr("The robot reports a bump or a stall"));
+  badge_l_->setStyleSheet("QLabel{background:#c62828;color:white;font-weight:bold;}");
+  badge_l_->hide();
   coll_l_ = make("status.collisions", tr("Collisions in the simulator"));
   fps_l_->setText(tr("— fps"));
+  // Fixed widths: the fields right of them do not move as the digits change.
+  fps_l_->setMinimumWidth(fps_l_->fontMetrics().horizontalAdvance(QStringLiteral("000.0 fps")) + 12);
   setEstop(false);
   setCollisions(-1);
   setLink(RobotStatus{});
@@ -33,20 +40,30 @@ void StatusPanel::showResult(const FrameResult& r) {
   if (times_.size() >= 2 && times_.back() > times_.front())
     fps_ = (times_.size() - 1) / (times_.back() - times_.front());
   fps_l_->setText(tr("%1 fps").arg(fps_, 0, 'f', 1));
-  // The label names the stages that take time (>= 0.5 ms) so it fits the status bar
-  // with every detector on; the tooltip lists all of them.
-  QStringList parts, all;
+  // The label names the stages that take time (>= 0.5 ms once) so it fits the
+  // status bar with every detector on; the tooltip lists all of them. A listed
+  // stage stays listed while the pipeline reports it (a stable layout).
+  QStringList parts, all, reported;
+  for (const auto& [name, ms] : r.timings_ms) {
+    const QString n = QString::fromStdString(name);
+    reported << n;
+    if ((ms >= 0.5 || name == "total") && !shownStages_.contains(n)) shownStages_ << n;
+  }
+  for (int i = shownStages_.size() - 1; i >= 0; --i)
+    if (!reported.contains(shownStages_[i])) shownStages_.removeAt(i);  // a detector switched off
   for (const auto& [name, ms] : r.timings_ms) {
     const QString item = QStringLiteral("%1 %2").arg(QString::fromStdString(name)).arg(ms, 0, 'f', 1);
     all << item;
-    if (ms >= 0.5 || name == "total") parts << item;
+    if (shownStages_.contains(QString::fromStdString(name))) parts << item;
   }
   stages_l_->setText(parts.isEmpty() ? tr("no timings") : parts.join(" · ") + " ms");
-  stages_l_->setMinimumWidth(stages_l_->sizeHint().width());  // else the status bar clips it
+  // Only ever wider (else the status bar clips it, and shorter digits would shift the fields to its right).
+  stages_l_->setMinimumWidth(std::max(stages_l_->minimumWidth(), stages_l_->sizeHint().width()));
   stages_l_->setToolTip(all.isEmpty() ? QString() : tr("per-stage time: %1 ms").arg(all.join(" · ")));
 }
 
 QString StatusPanel::stageText() const { return stages_l_->text(); }
+QString StatusPanel::badgeText() const { return badge_l_->text().trimmed(); }
 
 void StatusPanel::setMode(DriveMode m) { mode_l_->setText(tr("mode: %1").arg(QString::fromUtf8(toString(m)))); }
 
@@ -60,9 +77,12 @@ void StatusPanel::setLink(const RobotStatus& s, const QString& description) {
   QString t = tr("link: %1").arg(QString::fromUtf8(toString(s.state)));
   if (s.state == LinkState::Connected && s.lastPacketAge_s >= 0) t += tr(" (%1 ms)").arg(s.lastPacketAge_s * 1e3, 0, 'f', 0);
   if (s.battery_v > 0) t += tr(" %1 V").arg(s.battery_v, 0, 'f', 1);
-  if (s.bumped) t += tr(" BUMP");
-  if (s.stalled) t += tr(" STALL");
   link_l_->setText(t);
+  QStringList badge;
+  if (s.bumped) badge << tr("BUMP");
+  if (s.stalled) badge << tr("STALL");
+  badge_l_->setText(badge.isEmpty() ? QString() : " " + badge.join(" ") + " ");
+  badge_l_->setVisible(!badge.isEmpty());
   link_l_->setStyleSheet(s.state == LinkState::Lost ? "QLabel{color:#e06060;font-weight:bold;}" : "");
 }
 
