@@ -12,11 +12,10 @@
 #include "sightline/common/types.hpp"
 #include "sightline/geometry/camera_model.hpp"
 #include "sightline/geometry/four_spot.hpp"
+#include "sightline/sim/movers.hpp"  // MoverPose complete: the default arguments below build a vector of it
 
 namespace sightline::sim {
 
-struct World;
-struct MoverPose;
 
 struct SurfaceHit {
   double t = 0;             // along the ray (metres for a unit direction)
