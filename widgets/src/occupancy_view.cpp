@@ -196,7 +196,7 @@ void OccupancyView::updateRings(double size_m) {
   while (ringLabels_.size() > rings) delete ringLabels_.takeLast();
   while (ringLabels_.size() < rings) {
     auto* l = new QLabel(QString("%1 m").arg(0.5 * (ringLabels_.size() + 1), 0, 'g', 3), vtk_);
-    l->setStyleSheet("QLabel{background:transparent;color:#8fb4dc;font-size:10px;}");
+    l->setStyleSheet("QLabel{background:rgba(24,26,30,150);color:#a9c8ea;font-size:10px;padding:0 2px;}");
     l->adjustSize();
     ringLabels_.append(l);
   }
