@@ -16,6 +16,7 @@
 #include "sightline/widgets/camera_pane.hpp"
 #include "sightline/widgets/comparison_figure.hpp"
 #include "sightline/widgets/comparison_pane.hpp"
+#include "sightline/widgets/connection_panel.hpp"
 #include "sightline/widgets/main_window.hpp"
 #include "sightline/widgets/occupancy_view.hpp"
 #include "sightline/widgets/param_panel.hpp"
@@ -58,6 +59,10 @@ class MainWindowTest : public QObject {
     QVERIFY(window_->occupancyView()->renderedFrames() >= 5);
     QVERIFY(window_->segmentationPane()->viewIds().size() >= 3);  // mask, intensity, >= 1 detector
     QCOMPARE(QString::fromStdString(session_->link()->status().robotName).isEmpty(), false);
+    // The connection panel says what the session drives: ARCOS over loopback, not "direct".
+    auto* link = window_->connectionPanel()->findChild<QLabel*>("connection.link");
+    QVERIFY(link);
+    QTRY_VERIFY_WITH_TIMEOUT(link->text().contains("ARCOS") && link->text().contains("127.0.0.1"), 5000);
     QVERIFY(session_->link()->status().state == LinkState::Connected);
   }
 

@@ -21,6 +21,9 @@ QString ConnectionRequest::uri() const {
 QFormLayout* ConnectionPanel::buildStatusForm() {
   auto* info = new QFormLayout;
   state_ = new QLabel(this);
+  link_ = new QLabel(tr("—"), this);
+  link_->setObjectName("connection.link");
+  link_->setWordWrap(true);
   age_ = new QLabel(this);
   battery_ = new QLabel(this);
   flags_ = new QLabel(this);
@@ -28,6 +31,7 @@ QFormLayout* ConnectionPanel::buildStatusForm() {
   error_->setWordWrap(true);
   error_->setStyleSheet("color:#e06060;");
   info->addRow(tr("State"), state_);
+  info->addRow(tr("Link"), link_);
   info->addRow(tr("Last packet"), age_);
   info->addRow(tr("Battery"), battery_);
   info->addRow(tr("Flags"), flags_);
@@ -164,8 +168,9 @@ void ConnectionPanel::updateEnabled() {
   disconnect_->setEnabled(up);
 }
 
-void ConnectionPanel::showStatus(const RobotStatus& s) {
+void ConnectionPanel::showStatus(const RobotStatus& s, const QString& link) {
   status_ = s;
+  link_->setText(link.isEmpty() ? tr("—") : link);
   QString st = QString::fromUtf8(toString(s.state));
   if (!s.robotName.empty()) st += " — " + QString::fromStdString(s.robotName);
   state_->setText(st);

@@ -401,7 +401,7 @@ void MainWindow::refreshStatus() {
   if (auto l = c.link()) {
     const RobotStatus s = l->status();
     status_->setLink(s, QString::fromStdString(session_.linkDescription()));
-    connection_->showStatus(s);
+    connection_->showStatus(s, QString::fromStdString(session_.linkDescription()));
   } else {
     RobotStatus none;
     none.error = "no robot connected";

@@ -49,7 +49,9 @@ class ConnectionPanel : public QWidget {
   RobotStatus shownStatus() const { return status_; }
 
  public slots:
-  void showStatus(const sightline::RobotStatus& s);
+  // `link`: what the session actually drives ("arcos tcp://127.0.0.1:PORT" for
+  // the built-in simulator over loopback), shown beside the state.
+  void showStatus(const sightline::RobotStatus& s, const QString& link = {});
   void refreshPorts();
 
  signals:
@@ -63,7 +65,7 @@ class ConnectionPanel : public QWidget {
   QSpinBox *baud_, *tcpPort_;
   QLineEdit* host_;
   QPushButton *refresh_, *connect_, *disconnect_;
-  QLabel *state_, *age_, *battery_, *flags_, *error_;
+  QLabel *state_, *link_, *age_, *battery_, *flags_, *error_;
   std::function<std::vector<SerialPortEntry>()> lister_;
   RobotStatus status_;
 };
