@@ -39,27 +39,14 @@ const bool registered = [] {
   return true;
 }();
 
-// The image alone (what the closed loop renders): the same pixels, no ground truth.
-void BM_RenderImage640x480Corridor(benchmark::State& state) {
-  const Scenario s = *builtinScenario("corridor");
-  Renderer renderer(s.world, s.camera);
-  cv::Mat3b image;
-  std::uint64_t seed = 0;
-  Pose2D pose = s.start;
-  for (auto _ : state) {
-    pose.theta_rad = s.start.theta_rad + 0.05 * static_cast<double>(seed % 5);
-    renderer.renderImage(pose, image, ++seed);
-    benchmark::DoNotOptimize(image.data);
-  }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_RenderImage640x480Corridor)->Unit(benchmark::kMillisecond);
-
-// The same at 320x240 (`run --width 320 --height 240`; intrinsics halved).
-void BM_RenderImage320x240Corridor(benchmark::State& state) {
+// The image alone (what the closed loop renders): the same pixels, no ground
+// truth; at 640x480 and at 320x240 (`run --width 320 --height 240`: intrinsics
+// halved about the pixel grid). The names stay those the README quotes.
+void renderImageCorridor(benchmark::State& state, int divisor) {
   Scenario s = *builtinScenario("corridor");
   CameraModel& c = s.camera;
-  c.width /= 2, c.height /= 2, c.fx /= 2, c.fy /= 2, c.cx = (c.cx + 0.5) / 2 - 0.5, c.cy = (c.cy + 0.5) / 2 - 0.5;
+  c.width /= divisor, c.height /= divisor, c.fx /= divisor, c.fy /= divisor;
+  c.cx = (c.cx + 0.5) / divisor - 0.5, c.cy = (c.cy + 0.5) / divisor - 0.5;
   Renderer renderer(s.world, c);
   cv::Mat3b image;
   std::uint64_t seed = 0;
@@ -71,6 +58,9 @@ void BM_RenderImage320x240Corridor(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+void BM_RenderImage640x480Corridor(benchmark::State& state) { renderImageCorridor(state, 1); }
+void BM_RenderImage320x240Corridor(benchmark::State& state) { renderImageCorridor(state, 2); }
+BENCHMARK(BM_RenderImage640x480Corridor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderImage320x240Corridor)->Unit(benchmark::kMillisecond);
 
 void BM_RendererConstruct(benchmark::State& state) {

@@ -34,19 +34,12 @@
 #include "sightline/widgets/session.hpp"
 #include "sightline/widgets/session_host.hpp"
 #include "sightline/widgets/timeline.hpp"
+#include "small_sim.hpp"
 
 using namespace sightline;
 using namespace sightline::gui;
 
 namespace {
-
-SessionOptions simOptions() {
-  SessionOptions o;
-  o.simLink = "direct";
-  o.width = 160;
-  o.height = 120;
-  return o;
-}
 
 // A double parameter and a value for it that is not its default.
 std::pair<std::string, double> someChange(const ParamTable& t, const ParamValues& v) {
@@ -90,7 +83,7 @@ class LabBenchTest : public QObject {
     qputenv("XDG_CONFIG_HOME", tmp_.filePath("config").toUtf8());  // never the settings of whoever runs this
     // A short recording of the simulator for the replay parts.
     std::string err;
-    auto s = Session::create(simOptions(), err);
+    auto s = Session::create(test::smallSimOptions(), err);
     QVERIFY2(s, err.c_str());
     recording_ = tmp_.filePath("rec");
     QCOMPARE(s->live().startRecording(recording_.toStdString()), std::string());
@@ -107,7 +100,7 @@ class LabBenchTest : public QObject {
     QVERIFY(!QFile::exists(path));
     const QString preset = tmp_.filePath("tuned.json");
     HostOptions ho;
-    ho.session = simOptions();
+    ho.session = test::smallSimOptions();
     ho.settingsPath = path;
     std::string key;
     double value = 0;
@@ -158,7 +151,7 @@ class LabBenchTest : public QObject {
     QVERIFY(w->findChild<QDockWidget*>("plotsDock")->isFloating());
     // The command line wins over the settings file.
     HostOptions cli = ho;
-    cli.session = simOptions();
+    cli.session = test::smallSimOptions();
     cli.sourceGiven = true;
     SessionHost given(cli);
     QCOMPARE(given.start(), QString());
@@ -169,7 +162,7 @@ class LabBenchTest : public QObject {
     const QString path = tmp_.filePath("bad/settings.json");
     QDir().mkpath(tmp_.filePath("bad"));
     HostOptions ho;
-    ho.session = simOptions();
+    ho.session = test::smallSimOptions();
     ho.settingsPath = path;
     {
       QFile f(path);
@@ -207,7 +200,7 @@ class LabBenchTest : public QObject {
 
   void openRecording_replacesTheSource_badFolderKeepsIt() {
     HostOptions ho;
-    ho.session = simOptions();
+    ho.session = test::smallSimOptions();
     SessionHost host(ho);
     QCOMPARE(host.start(), QString());
     QVERIFY(!host.window()->timeline());
@@ -444,7 +437,7 @@ class LabBenchTest : public QObject {
     QVERIFY(!autoExp->isChecked() && !autoWb->isChecked());
     // In the window: the simulator is no local camera, and the panel says so.
     std::string err;
-    auto s = Session::create(simOptions(), err);
+    auto s = Session::create(test::smallSimOptions(), err);
     QVERIFY2(s, err.c_str());
     MainWindow w(*s);
     w.resize(1400, 900);

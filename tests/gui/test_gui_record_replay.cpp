@@ -24,6 +24,7 @@
 #include "sightline/widgets/record_action.hpp"
 #include "sightline/widgets/session.hpp"
 #include "sightline/widgets/timeline.hpp"
+#include "small_sim.hpp"
 
 using namespace sightline;
 using namespace sightline::gui;
@@ -46,14 +47,6 @@ Window openWindow(const SessionOptions& opt, std::string& err) {
   return w;
 }
 
-SessionOptions simOptions() {
-  SessionOptions o;
-  o.simLink = "direct";
-  o.width = 160;
-  o.height = 120;
-  return o;
-}
-
 // The index of the frame the window shows (recording frames are named by index).
 long long shownIndex(Session& s) {
   const auto r = s.live().latestResult();
@@ -70,7 +63,7 @@ class RecordReplayTest : public QObject {
  private slots:
   void recordToggle_writesARecordingThatReadsBack() {
     std::string err;
-    Window w = openWindow(simOptions(), err);
+    Window w = openWindow(test::smallSimOptions(), err);
     QVERIFY2(w.session, err.c_str());
     RecordAction* rec = w.window->recordAction();
     QVERIFY(rec);

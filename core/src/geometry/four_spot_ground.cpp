@@ -2,8 +2,9 @@
 
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
+
+#include "sightline/common/shared_slot.hpp"
 
 namespace sightline {
 
@@ -79,24 +80,13 @@ std::optional<Eigen::Vector2d> FourSpotGroundModel::floorToPixel(double x_m, dou
 }
 
 namespace {
-std::mutex& calMutex() {
-  static std::mutex m;
-  return m;
-}
-std::shared_ptr<const FourSpotCalibration>& calSlot() {
-  static std::shared_ptr<const FourSpotCalibration> c;
-  return c;
+SharedSlot<FourSpotCalibration>& calSlot() {
+  static SharedSlot<FourSpotCalibration> slot;
+  return slot;
 }
 }  // namespace
 
-void setFourSpotCalibration(std::shared_ptr<const FourSpotCalibration> cal) {
-  std::lock_guard lk(calMutex());
-  calSlot() = std::move(cal);
-}
-
-std::shared_ptr<const FourSpotCalibration> fourSpotCalibration() {
-  std::lock_guard lk(calMutex());
-  return calSlot();
-}
+void setFourSpotCalibration(std::shared_ptr<const FourSpotCalibration> cal) { calSlot().set(std::move(cal)); }
+std::shared_ptr<const FourSpotCalibration> fourSpotCalibration() { return calSlot().get(); }
 
 }  // namespace sightline

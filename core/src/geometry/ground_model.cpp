@@ -1,11 +1,12 @@
 #include "sightline/geometry/ground_model.hpp"
 
+#include "sightline/common/shared_slot.hpp"
+
 #include "sightline/geometry/four_spot_ground.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
 
 namespace sightline {
@@ -150,25 +151,14 @@ std::optional<Eigen::Vector2d> LutGroundModel::floorToPixel(double x_m, double y
 }
 
 namespace {
-std::mutex& lutMutex() {
-  static std::mutex m;
-  return m;
-}
-std::shared_ptr<const GroundLut>& lutSlot() {
-  static std::shared_ptr<const GroundLut> lut;
-  return lut;
+SharedSlot<GroundLut>& lutSlot() {
+  static SharedSlot<GroundLut> slot;
+  return slot;
 }
 }  // namespace
 
-void setGroundLut(std::shared_ptr<const GroundLut> lut) {
-  std::lock_guard lk(lutMutex());
-  lutSlot() = std::move(lut);
-}
-
-std::shared_ptr<const GroundLut> groundLut() {
-  std::lock_guard lk(lutMutex());
-  return lutSlot();
-}
+void setGroundLut(std::shared_ptr<const GroundLut> lut) { lutSlot().set(std::move(lut)); }
+std::shared_ptr<const GroundLut> groundLut() { return lutSlot().get(); }
 
 std::vector<ParamSpec> groundParams() {
   return {{"ground.model", "Ground model", "", ParamType::Choice, 0, 0, 0, 1,
