@@ -235,6 +235,26 @@ int firstDashLine(const std::string& text) {
   }
   return 0;
 }
+// The line of the first key when it is indented (0 if not): FileStorage writes
+// a YAML file's top-level keys at the start of the line, and OpenCV 4.6's
+// reader loops for ever on indented top-level matrix fields followed by a
+// dedented line (found by fuzz_floor_model). Directives, comments, "---" and
+// JSON files (which start with '{') are not keys.
+int firstKeyIndentedLine(const std::string& text) {
+  int line = 1;
+  for (std::size_t b = 0; b < text.size(); ++line) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    const std::string l = text.substr(b, e - b);
+    b = e + 1;
+    const std::size_t first = l.find_first_not_of(" \t\r");
+    if (first == std::string::npos || l[first] == '#' || l[first] == '%' || l.rfind("---", 0) == 0) continue;
+    if (l[first] == '{') return 0;
+    return first > 0 ? line : 0;
+  }
+  return 0;
+}
+
 // The optional multi-modal part: rows of (weight, mean x3, variance x3).
 std::string readModes(const cv::FileNode& node, const std::string& path, ColourFloorModel& m) {
   if (node.empty()) return {};
@@ -290,6 +310,8 @@ std::string ColourFloorModel::load(const std::string& path) {
   // the only line FileStorage writes that starts with "---" is the marker.
   if (const int bad = firstDashLine(text); bad > 0)
     return "floor model '" + path + "' line " + std::to_string(bad) + ": only the document marker '---' may start with '---'";
+  if (const int bad = firstKeyIndentedLine(text); bad > 0)
+    return "floor model '" + path + "' line " + std::to_string(bad) + ": the first key is indented (top-level keys start the line)";
   try {
     cv::FileStorage fs(path, cv::FileStorage::READ);
     if (!fs.isOpened()) return "cannot read floor model '" + path + "'";

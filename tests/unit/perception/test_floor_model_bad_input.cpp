@@ -65,6 +65,16 @@ TEST(FloorModelBadInput, nulBytes_areRefusedBeforeOpenCvLoopsOnThem) {
   EXPECT_FALSE(m.valid);
 }
 
+TEST(FloorModelBadInput, anIndentedFirstKey_isRefusedBeforeOpenCvLoopsOnIt) {
+  // Found by fuzz_floor_model in CI (a third OpenCV 4.6 YAML reader hang):
+  // indented top-level matrix fields, then a dedented line.
+  ColourFloorModel m;
+  const std::string err = load("%YAML:1.0\n   rows: 3\n   cols: 1\n   dt: f\nncv-matri 0gb\n", m);
+  EXPECT_NE(err.find("line 2: the first key is indented"), std::string::npos) << err;
+  EXPECT_FALSE(m.valid);
+  EXPECT_EQ(load(model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02"), m), "");  // indented matrix fields under a key are fine
+}
+
 TEST(FloorModelBadInput, linesOfFourDashes_areRefusedBeforeOpenCvLoopsOnThem) {
   // Found by fuzz_floor_model (a second OpenCV 4.6 YAML reader hang).
   ColourFloorModel m;
