@@ -26,6 +26,7 @@ int run(int argc, char** argv) {
   app.add_option("--config", opt.configs, "only these detector configurations (repeatable; default: all)");
   app.add_option("--ranging-frames", opt.rangingFrames, "frames averaged per ranging position")
       ->check(CLI::Range(1, 50));
+  app.add_option("--set", opt.sets, "key=value for every configuration (repeatable; e.g. a changed default)");
   app.add_flag("--no-ranging", noRanging, "skip Clarke's ranging experiment");
   app.add_flag("--no-real", noReal, "skip the real RGB-D frames");
   if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;

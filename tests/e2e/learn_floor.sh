@@ -63,7 +63,9 @@ echo "not a model" > "$WORK/bad_model.yml"
 expect_error "floor model" process --camera "$WORK/floor/camera.yaml" --input "$WORK/floor/images" --out "$WORK/p" \
   --floor-model "$WORK/bad_model.yml"
 
-# Wall-close with and without the learned model: the wall must not be called floor.
+# Wall-close with and without the learned model: the wall must not be called floor
+# (without a model the safe-region check finds it; with one it is not floor-coloured),
+# and without the check or a model it is learned as floor.
 "$CLI" render --scenario wall-close --frames 3 --fps 2 --out "$WORK/wc" >/dev/null || fail "render wall-close"
 "$CLI" process --camera "$WORK/wc/camera.yaml" --input "$WORK/wc/images" --out "$WORK/p0" >/dev/null 2>&1 \
   || fail "process without model"
@@ -72,6 +74,9 @@ expect_error "floor model" process --camera "$WORK/floor/camera.yaml" --input "$
 ocf() { "$CLI" eval --pred "$1" --gt "$WORK/wc" | sed -n 's/^obstacle called floor *//p'; }
 without=$(ocf "$WORK/p0"); with=$(ocf "$WORK/p1")
 [ -n "$without" ] && [ -n "$with" ] || fail "eval gave no obstacle-called-floor rate"
-awk -v a="$with" -v b="$without" 'BEGIN { exit !(a < 0.5 * b) }' \
-  || fail "with the floor model the wall should be found: obstacle called floor $with (without: $without)"
+"$CLI" process --camera "$WORK/wc/camera.yaml" --input "$WORK/wc/images" --out "$WORK/p2" \
+  --set colour.region_check=0 >/dev/null 2>&1 || fail "process without the check"
+unchecked=$(ocf "$WORK/p2")
+awk -v a="$with" -v b="$without" -v c="$unchecked" 'BEGIN { exit !(a < 0.05 && b < 0.05 && c > 0.5) }' \
+  || fail "the wall should be found with the model ($with) and by the check ($without), not without both ($unchecked)"
 echo "PASS (wall-close obstacle called floor: without model $without, with model $with)"

@@ -356,6 +356,14 @@ ReportResult generateReport(const ReportOptions& opt) {
     }
     data.configs = std::move(keep);
   }
+  for (auto& c : data.configs)
+    for (const auto& a : opt.sets) {
+      const std::string err = c.params.applyAssignment(a);
+      if (!err.empty()) {
+        res.error = "--set " + a + ": " + err;
+        return res;
+      }
+    }
   data.scenarios = opt.scenarios;
   if (data.scenarios.empty())
     for (const auto& n : sim::perceptionScenarioNames())

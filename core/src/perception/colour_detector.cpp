@@ -24,6 +24,8 @@ const DoubleParam kColourShadowRatio{"colour.shadow_ratio"};
 const DoubleParam kColourShadowEvidence{"colour.shadow_evidence"};
 const ChoiceParam kColourRegion{"colour.region"};
 const DoubleParam kColourThreshold{"colour.threshold"};
+const DoubleParam kColourAutoQuantile{"colour.auto_quantile"};
+const DoubleParam kColourThresholdMax{"colour.threshold_max"};
 const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
 const BoolParam kColourRobustLearning{"colour.robust_learning"};
@@ -68,6 +70,15 @@ std::vector<ParamSpec> ColourDetector::params() {
                "Threshold on D = sum (p-m)^2/(2v^2+1) (eq. 5.1, components in [0,1]); above it a pixel is "
                "not floor. 0.03 is about 0.1 per RGB component.",
                g, {}});
+  s.push_back({"colour.auto_quantile", "Threshold from the safe region", "quantile", ParamType::Double, 0.0, 0.0,
+               0.999, 0.005,
+               "When above 0: the likeness threshold is at least this quantile of D over the safe region against "
+               "its own model (0.99: 1 % of the region's own pixels lie above it), so a textured or unevenly lit "
+               "real floor (stains, carpet, a light gradient) stays floor where a plain floor keeps "
+               "colour.threshold. 0 = the fixed threshold (Clarke).",
+               g, {}});
+  s.push_back({"colour.threshold_max", "Largest threshold", "", ParamType::Double, 0.12, 0.0005, 1.5, 0.0005,
+               "Upper bound of the threshold taken from the safe region (colour.auto_quantile).", g, {}});
   s.push_back({"colour.ramp", "Soft ramp", "of threshold", ParamType::Double, 0.5, 0.0, 0.95, 0.05,
                "Evidence rises linearly from 0 at D = t(1-r) to 1 at D = t(1+r); 0 = hard threshold.", g, {}});
   s.push_back({"colour.adapt_rate", "Adaptation rate", "per frame", ParamType::Double, 0.1, 0.0, 1.0, 0.01,
@@ -105,6 +116,17 @@ std::vector<ParamSpec> ColourDetector::params() {
                "pixels to the safe region (a white wall beyond a dark skirting board, a wall framed by door "
                "edges) are obstacle.",
                g, {}});
+  s.push_back({"colour.region_check", "Check the safe region", "", ParamType::Bool, 1, 0, 1, 1,
+               "A straight step edge across most of the image near the safe region (the top of a wall or box "
+               "that fills it, against what lies beyond) means the region is not floor: it is reported as an "
+               "obstacle ahead and not learned; the model is learned from the floor beyond the edge when that "
+               "surface ends below the horizon. Grout and tape lines are ridges, not steps.",
+               g, {}});
+  s.push_back({"colour.region_check_step", "Blocking edge step", "grey levels", ParamType::Double, 20, 4, 120, 1,
+               "Smallest brightness difference between the four rows above and the four rows below the edge.", g,
+               {}});
+  s.push_back({"colour.region_check_coverage", "Blocking edge width", "of image", ParamType::Double, 0.7, 0.3, 1.0,
+               0.05, "Fraction of the columns that must lie on the one straight edge.", g, {}});
   return s;
 }
 
@@ -243,6 +265,26 @@ void adaptPerPixel(ColourFloorModel& model, const cv::Mat& space, const cv::Mat1
   cv::bitwise_not(model.learned, notLearned);
   model.meanMap.setTo(cv::Scalar(model.mean[0], model.mean[1], model.mean[2]), notLearned);
   model.varianceMap.setTo(cv::Scalar(model.variance[0], model.variance[1], model.variance[2]), notLearned);
+}
+
+// The q-quantile of eq. 5.1 over the safe region (every other row and column)
+// against the model, clamped to [t, tMax]: the floor's own spread.
+double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::Rect& box, const ColourFloorModel& model,
+                       ColourFloorModel::Space s, float shadowRatio, double q, double t, double tMax,
+                       std::vector<float>& scratch) {
+  float l[3][256];
+  fillLut(l, model.mean, model.variance, s, shadowRatio);
+  scratch.clear();
+  for (int v = box.y; v < box.y + box.height; v += 2) {
+    const uchar* rg = region.ptr<uchar>(v);
+    const uchar* px = src8.ptr<uchar>(v);
+    for (int u = box.x; u < box.x + box.width; u += 2)
+      if (rg[u]) scratch.push_back(l[0][px[3 * u]] + l[1][px[3 * u + 1]] + l[2][px[3 * u + 2]]);
+  }
+  if (scratch.empty()) return t;
+  const size_t k = std::min(scratch.size() - 1, static_cast<size_t>(q * static_cast<double>(scratch.size())));
+  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k), scratch.end());
+  return std::clamp(static_cast<double>(scratch[k]), t, std::max(t, tMax));
 }
 
 }  // namespace
@@ -430,9 +472,9 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const cv::Mat& bgr = in.frame->image;
   const ColourFloorModel::Space s = spaceOf(p);
   const bool perPixel = p.index(kColourModel) == 1;
-  const double t = p.get(kColourThreshold), r = p.get(kColourRamp);
-  Ramp ramp{t, r, static_cast<float>(t * (1 - r)), r > 0 ? static_cast<float>(1.0 / (2 * r * t)) : 0.0f};
-  ramp.shadowRatio = static_cast<float>(p.get(kColourShadowRatio));
+  double t = p.get(kColourThreshold);
+  const double r = p.get(kColourRamp);
+  const float shadowRatio = static_cast<float>(p.get(kColourShadowRatio));
   prepareRegion(in);
 
   // A model in another space or of another size cannot be used: relearn.
@@ -466,12 +508,24 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   }
   const int wantModes = perPixel ? 1 : p.get(kColourModes);
   const double minModeWeight = p.get(kColourModeMinWeight);
+  RegionStats beyond;
+  const bool blocked = checkRegion(in, src8, s, static_cast<float>(t * (1 + r)), beyond);
+  if (blocked) rs = perPixel || wantModes > 1 ? RegionStats{} : beyond;  // never learn the blocking object
   learnIfNeeded(src8, s, perPixel, wantModes, minModeWeight, rs);
 
   out.map.create(bgr.size());
   out.diagnostics.clear();
+  out.diagnostics["region_blocked"] = blocked ? 1 : 0;
+  if (model_.valid && !blocked && !perPixel && wantModes == 1 && p.get(kColourAutoQuantile) > 0) {
+    t = regionThreshold(src8, region_, regionBox_, model_, s, shadowRatio, p.get(kColourAutoQuantile), t,
+                        p.get(kColourThresholdMax), thresholdScratch_);
+    out.diagnostics["threshold"] = t;
+  }
+  Ramp ramp{t, r, static_cast<float>(t * (1 - r)), r > 0 ? static_cast<float>(1.0 / (2 * r * t)) : 0.0f};
+  ramp.shadowRatio = shadowRatio;
   if (!model_.valid) {  // empty safe region (e.g. all above the horizon): no opinion
     out.map.setTo(0);
+    if (blocked) markBlockedBand(in, out);
     out.diagnostics["model_valid"] = 0;
     return;
   }
@@ -483,7 +537,9 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
   else perPixelEvidence(space_, model_, s, ramp, out.map);
 
-  const bool keep = adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);
+  const bool keep =
+      blocked || adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);
+  if (blocked) markBlockedBand(in, out);
   if (p.get(kColourConnected)) keepConnectedFloor(in, out);
   out.diagnostics["model_valid"] = 1;
   out.diagnostics["model_kept"] = keep ? 1 : 0;

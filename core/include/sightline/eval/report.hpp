@@ -75,6 +75,9 @@ struct ReportOptions {
   int frames = 20;                      // rendered frames per scenario
   std::vector<std::string> scenarios;   // empty = every built-in scenario except "ranging"
   std::vector<std::string> configs;     // only these configurations (names as reportConfigurations); empty = all
+  // key=value assignments applied to every configuration after it is built
+  // (evaluate a preset or a changed default on the same data).
+  std::vector<std::string> sets;
   std::string realDataDir;              // folder with PROVENANCE.md and rgbd-frames/; empty = skip
   bool ranging = true;
   std::vector<double> rangingDistances_m;  // empty = Clarke's 0.50 .. 0.10 m

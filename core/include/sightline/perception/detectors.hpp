@@ -103,6 +103,12 @@ class ColourDetector final : public Detector {
   bool adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes, double minModeWeight,
              const RegionStats& rs, double rate, float maxD, const ParamValues& p, Evidence& out);
   void keepConnectedFloor(const DetectorInput& in, Evidence& out);
+  // The safe-region check: true when a straight step edge near the band says
+  // an object fills it; `beyond` then holds the statistics of the floor-like
+  // strip beyond that edge (count 0 when there is none to trust).
+  bool checkRegion(const DetectorInput& in, const cv::Mat& src8, ColourFloorModel::Space s, float maxD,
+                   RegionStats& beyond);
+  void markBlockedBand(const DetectorInput& in, Evidence& out) const;
   void halfTables(const GroundModel& g, double height_m, double width_m);
   // The connectivity check's half-resolution flat / narrow-run tables, horizon and floor-visible mask.
   std::vector<float> raisedHalf_, minWidthHalf_;
@@ -112,6 +118,11 @@ class ColourDetector final : public Detector {
   double tableHeight_ = -1, tableWidth_ = -1;
   ColourFloorModel model_, prior_;
   cv::Mat space_, region_, work_, samples_, labels_;
+  std::vector<float> thresholdScratch_;  // regionThreshold's D values
+  std::vector<int> checkSums_;
+  cv::Mat1b checkSmooth_, checkTmp_;
+  cv::Mat1b strip_;
+  double lineA_ = 0, lineB_ = 0;  // the blocking edge: row a + b u
   cv::Mat1b inliers_, floorHalf_, regionHalf_, reachedHalf_;
   std::vector<FillSpan> fillStack_;
   cv::Size regionSize_;

@@ -1,0 +1,193 @@
+#include "safe_region_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+
+#include <opencv2/imgproc.hpp>
+
+#include "colour_stats.hpp"
+#include "sightline/perception/detectors.hpp"
+
+namespace sightline::detail {
+namespace {
+
+constexpr int kHalf = 4;       // rows averaged on each side of a step
+constexpr int kColumnStep = 2; // every other column
+constexpr int kTolerance = 3;  // rows between a column's step and the line
+constexpr int kRidge = 13;     // lines thinner than this (rows) are not steps
+
+struct ColumnStep {
+  int u, v, sign;
+};
+
+// Per searched column, the row of the strongest step between the kHalf rows
+// above and the kHalf rows below (a ridge — grout, tape — has the same surface
+// on both sides and no step); only steps of at least minStep grey levels.
+void columnSteps(const cv::Mat1b& gray, const std::vector<int>& horizonRow, const SafeRegionCheckOptions& opt,
+                 std::vector<ColumnStep>& steps, int& searched, SafeRegionScratch scratch) {
+  const int top = std::max(opt.searchTop, 0), bottom = std::min(opt.searchBottom, gray.rows);
+  const int n = bottom - top;
+  steps.clear();
+  searched = 0;
+  if (n < 2 * kHalf + 2) return;
+  // Thin dark lines (grout) closed, thin bright ones opened away.
+  const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, {1, kRidge});
+  cv::morphologyEx(gray.rowRange(top, bottom), scratch.tmp, cv::MORPH_CLOSE, k, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::morphologyEx(scratch.tmp, scratch.smooth, cv::MORPH_OPEN, k, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  const cv::Mat1b& img = scratch.smooth;
+  std::vector<int>& colSum = scratch.colSum;
+  colSum.assign(static_cast<size_t>(n) + 1, 0);
+  const int minD = static_cast<int>(std::ceil(opt.minStep * kHalf));
+  for (int u = 0; u < gray.cols; u += kColumnStep) {
+    if (!horizonRow.empty() && horizonRow[static_cast<size_t>(u)] >= top) continue;
+    ++searched;
+    for (int i = 0; i < n; ++i) colSum[static_cast<size_t>(i) + 1] = colSum[static_cast<size_t>(i)] + img(i, u);
+    int best = 0, bestV = -1;
+    for (int i = kHalf; i + kHalf < n; ++i) {
+      const int above = colSum[static_cast<size_t>(i)] - colSum[static_cast<size_t>(i - kHalf)];
+      const int below = colSum[static_cast<size_t>(i + kHalf + 1)] - colSum[static_cast<size_t>(i + 1)];
+      const int d = above - below;
+      if (std::abs(d) > std::abs(best)) {
+        best = d;
+        bestV = top + i;
+      }
+    }
+    if (bestV >= 0 && std::abs(best) >= minD) steps.push_back({u, bestV, best > 0 ? 1 : -1});
+  }
+}
+
+int countInliers(const std::vector<ColumnStep>& steps, double a, double b, int sign) {
+  int c = 0;
+  for (const auto& s : steps) c += s.sign == sign && std::fabs(a + b * s.u - s.v) <= kTolerance;
+  return c;
+}
+
+}  // namespace
+
+SafeRegionLine findSafeRegionLine(const cv::Mat1b& gray, const std::vector<int>& horizonRow,
+                                  const SafeRegionCheckOptions& opt, SafeRegionScratch scratch) {
+  SafeRegionLine line;
+  std::vector<ColumnStep> steps;
+  int searched = 0;
+  columnSteps(gray, horizonRow, opt, steps, searched, scratch);
+  if (searched == 0 || steps.size() < static_cast<size_t>(opt.minCoverage * searched)) return line;
+  // Two-point hypotheses from a fixed sequence of pairs (deterministic), the
+  // one with the most same-signed columns within kTolerance rows kept.
+  std::uint32_t state = 0x9e3779b9u;
+  auto next = [&state](size_t n) {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<size_t>((state >> 8) % n);
+  };
+  int bestCount = 0;
+  double bestA = 0, bestB = 0;
+  int bestSign = 1;
+  for (int it = 0; it < 64; ++it) {
+    const ColumnStep& p = steps[next(steps.size())];
+    const ColumnStep& q = steps[next(steps.size())];
+    if (p.u == q.u || p.sign != q.sign) continue;
+    const double b = static_cast<double>(q.v - p.v) / (q.u - p.u);
+    if (std::fabs(b) > opt.maxSlope) continue;
+    const double a = p.v - b * p.u;
+    const int c = countInliers(steps, a, b, p.sign);
+    if (c > bestCount) {
+      bestCount = c;
+      bestA = a;
+      bestB = b;
+      bestSign = p.sign;
+    }
+  }
+  if (bestCount < opt.minCoverage * searched) return line;
+  // Least squares over the inliers.
+  double su = 0, sv = 0, suu = 0, suv = 0;
+  int m = 0;
+  for (const auto& s : steps) {
+    if (s.sign != bestSign || std::fabs(bestA + bestB * s.u - s.v) > kTolerance) continue;
+    su += s.u;
+    sv += s.v;
+    suu += static_cast<double>(s.u) * s.u;
+    suv += static_cast<double>(s.u) * s.v;
+    ++m;
+  }
+  const double den = m * suu - su * su;
+  line.b = den > 0 ? (m * suv - su * sv) / den : 0.0;
+  line.a = (sv - line.b * su) / m;
+  line.coverage = static_cast<double>(m) / searched;
+  line.found = std::fabs(line.b) <= opt.maxSlope;
+  return line;
+}
+
+}  // namespace sightline::detail
+
+namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const BoolParam kColourRegionCheck{"colour.region_check"};
+const DoubleParam kColourRegionCheckStep{"colour.region_check_step"};
+const DoubleParam kColourRegionCheckCoverage{"colour.region_check_coverage"};
+const DoubleParam kColourShadowRatio{"colour.shadow_ratio"};
+}  // namespace
+
+using namespace detail;
+
+bool ColourDetector::checkRegion(const DetectorInput& in, const cv::Mat& src8, ColourFloorModel::Space s, float maxD,
+                                 RegionStats& beyond) {
+  const ParamValues& p = *in.params;
+  beyond = RegionStats{};
+  if (!p.get(kColourRegionCheck) || !in.gray || in.gray->type() != CV_8UC1 || regionBox_.empty()) return false;
+  const int W = src8.cols, H = src8.rows;
+  static const std::vector<int> kNoHorizon;
+  const bool g = in.ground && in.ground->width() == W && in.ground->height() == H;
+  const std::vector<int>& horizon = g ? in.ground->horizonRow() : kNoHorizon;
+  detail::SafeRegionCheckOptions o;
+  o.searchTop = std::max(0, regionBox_.y - 2 * regionBox_.height);
+  o.searchBottom = regionBox_.y + regionBox_.height - 2;
+  o.minStep = p.get(kColourRegionCheckStep);
+  o.minCoverage = p.get(kColourRegionCheckCoverage);
+  const detail::SafeRegionLine line = detail::findSafeRegionLine(*in.gray, horizon, o, {checkSums_, checkSmooth_, checkTmp_});
+  if (!line.found) return false;
+  lineA_ = line.a;
+  lineB_ = line.b;
+  // The strip beyond the edge, as high as the band, kept below the horizon.
+  strip_.create(H, W);
+  strip_.setTo(0);
+  int top = H, bottom = 0;
+  for (int u = 0; u < W; ++u) {
+    const int end = std::min(line.rowAt(u) - 6, H);
+    const int h0 = horizon.empty() ? 0 : horizon[static_cast<size_t>(u)] + 4;
+    const int begin = std::max({end - regionBox_.height, h0, 0});
+    for (int v = begin; v < end; ++v) strip_(v, u) = 255;
+    if (begin < end) top = std::min(top, begin), bottom = std::max(bottom, end);
+  }
+  if (top >= bottom || horizon.empty()) return true;  // nothing beyond, or no horizon to test it against
+  const cv::Rect box(0, top, W, bottom - top);
+  regionStats8(src8, strip_, box, s, beyond.mean, beyond.var, beyond.count);
+  // A surface that reaches above the horizon is upright (the wall beyond a
+  // floor band), not floor: then nothing is learned from it.
+  float l[3][256];
+  fillLut(l, beyond.mean, beyond.var, s, static_cast<float>(p.get(kColourShadowRatio)));
+  int tested = 0, same = 0;
+  for (int u = 0; u < W; u += 2) {
+    const int h = horizon[static_cast<size_t>(u)];
+    for (int v = std::max(0, h - 12); v < std::min(h - 4, H); ++v, ++tested) {
+      const uchar* q = src8.ptr<uchar>(v) + 3 * u;
+      same += l[0][q[0]] + l[1][q[1]] + l[2][q[2]] <= maxD;
+    }
+  }
+  if (tested == 0 || same > 0.3 * tested || beyond.count < regionBox_.area() / 5) beyond.count = 0;
+  return true;
+}
+
+// Rows from the blocking edge down, where the floor could be seen: obstacle.
+void ColourDetector::markBlockedBand(const DetectorInput& in, Evidence& out) const {
+  const int W = out.map.cols, H = out.map.rows;
+  const bool g = in.ground && in.ground->width() == W && in.ground->height() == H;
+  for (int u = 0; u < W; ++u) {
+    const int h = g ? in.ground->horizonRow()[static_cast<size_t>(u)] : 0;
+    const int v0 = std::clamp(std::max(static_cast<int>(lineA_ + lineB_ * u + 0.5), h), 0, H);
+    for (int v = v0; v < H; ++v) out.map(v, u) = 1.0f;
+  }
+}
+
+}  // namespace sightline

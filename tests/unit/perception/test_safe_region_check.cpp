@@ -1,0 +1,153 @@
+// The check of the colour detector's safe region (issue 8): a wall or box that
+// fills the bottom band is reported as an obstacle ahead instead of being
+// learned as floor; grout lines are not taken for its top edge.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "../../../core/src/perception/safe_region_check.hpp"
+#include "scene.hpp"
+#include "sightline/perception/detectors.hpp"
+#include "sightline/sim/renderer.hpp"
+#include "sightline/sim/world.hpp"
+
+using namespace sightline;
+using namespace sightline::test;
+
+namespace {
+
+detail::SafeRegionLine find(const cv::Mat1b& g, int top, int bottom) {
+  std::vector<int> sums;
+  cv::Mat1b a, b;
+  detail::SafeRegionCheckOptions o;
+  o.searchTop = top;
+  o.searchBottom = bottom;
+  return detail::findSafeRegionLine(g, {}, o, {sums, a, b});
+}
+
+// A light floor with dark grout lines `groutPx` thick every 30 rows.
+cv::Mat1b groutFloor(int groutPx) {
+  cv::Mat img = floorImage(320, 240, {180, 180, 180}, 2.0, 11);
+  for (int v = 20; v + groutPx <= 240; v += 30) img.rowRange(v, v + groutPx).setTo(cv::Scalar(70, 70, 70));
+  cv::Mat1b g;
+  cv::cvtColor(img, g, cv::COLOR_BGR2GRAY);
+  return g;
+}
+
+// Rows from the line v = a + b u down, over the columns [u0, u1), set to `grey`.
+void fillBelow(cv::Mat1b& g, double a, double b, int u0, int u1, uchar grey) {
+  for (int u = u0; u < u1; ++u)
+    for (int v = std::max(0, static_cast<int>(a + b * u)); v < g.rows; ++v) g(v, u) = grey;
+}
+
+double fractionAtLeast(const cv::Mat1f& e, const cv::Mat1b& where, float level) {
+  return static_cast<double>(cv::countNonZero((e >= level) & where)) / std::max(1, cv::countNonZero(where));
+}
+
+struct Rendered {
+  sim::Scenario sc;
+  sim::RenderOutput r;
+  explicit Rendered(const std::string& name) : sc(*sim::builtinScenario(name)) {
+    sim::Renderer(sc.world, sc.camera).render(sc.start, r, 1);
+  }
+};
+
+}  // namespace
+
+TEST(SafeRegionLine, tiltedStepAcrossTheView_isFound) {
+  cv::Mat1b g = groutFloor(5);
+  fillBelow(g, 170, 0.1, 0, 320, 80);  // the top of a box close in front, seen a little askew
+  const auto line = find(g, 100, 238);
+  ASSERT_TRUE(line.found) << line.coverage;
+  EXPECT_GT(line.coverage, 0.9);
+  EXPECT_NEAR(line.rowAt(0), 170, 4);  // within the four rows averaged on each side
+  EXPECT_NEAR(line.rowAt(319), 202, 4);
+}
+
+TEST(SafeRegionLine, groutLinesUpToTwelveRowsThick_areRidgesNotSteps) {
+  for (int px : {2, 5, 8, 12}) EXPECT_FALSE(find(groutFloor(px), 60, 238).found) << px << " px grout";
+}
+
+TEST(SafeRegionLine, stepAcrossHalfTheWidth_isAnObstacleNotABlockedBand) {
+  cv::Mat1b g = groutFloor(3);
+  fillBelow(g, 180, 0.0, 0, 160, 80);
+  EXPECT_FALSE(find(g, 100, 238).found);
+  fillBelow(g, 180, 0.0, 160, 260, 80);  // now 81 % of the width
+  EXPECT_TRUE(find(g, 100, 238).found);
+}
+
+TEST(SafeRegionLine, weakStep_isBelowTheThreshold) {
+  cv::Mat1b g = groutFloor(3);
+  fillBelow(g, 180, 0.0, 0, 320, 168);  // 12 grey levels darker than the floor
+  EXPECT_FALSE(find(g, 100, 238).found);
+}
+
+TEST(SafeRegionCheck, boxFillingTheBand_isObstacle_andTheFloorBeyondIsLearned) {
+  Rendered s("wall-close");
+  const cv::Mat1b obstacle = s.r.label != 0, floor = s.r.label == 0;
+  const int H = s.r.image.rows;
+  // The scene's premise: an object fills the whole bottom band.
+  ASSERT_GT(cv::countNonZero(obstacle.rowRange(H - 60, H)), 0.95 * 60 * s.r.image.cols);
+  DetectorHarness h(s.sc.camera);
+  ColourDetector d;
+  const Evidence on = h.run(d, s.r.image);
+  EXPECT_EQ(on.diagnostics.at("region_blocked"), 1);
+  const cv::Mat1b nearObstacle = obstacle & h.floorVisible;
+  cv::Mat1b band = cv::Mat1b::zeros(obstacle.size());
+  band.rowRange(H - 60, H).setTo(255);
+  EXPECT_GT(fractionAtLeast(on.map, nearObstacle & band, 0.5f), 0.99);
+  EXPECT_LT(fractionAtLeast(on.map, floor & h.floorVisible, 0.5f), 0.1);
+
+  // Without the check the object is learned as floor and the real floor is obstacle.
+  h.p.set("colour.region_check", 0);
+  ColourDetector plain;
+  const Evidence off = h.run(plain, s.r.image);
+  EXPECT_LT(fractionAtLeast(off.map, nearObstacle & band, 0.5f), 0.05);
+  EXPECT_GT(fractionAtLeast(off.map, floor & h.floorVisible, 0.5f), 0.5);
+}
+
+TEST(SafeRegionCheck, tiledCorridorAndCarpet_areNotBlocked) {
+  for (const char* name : {"corridor", "carpet", "office", "shadows"}) {
+    Rendered s(name);
+    DetectorHarness h(s.sc.camera);
+    ColourDetector d;
+    EXPECT_EQ(h.run(d, s.r.image).diagnostics.at("region_blocked"), 0) << name;
+  }
+}
+
+TEST(SafeRegionCheck, floorBandBeforeAnUprightWall_learnsNothingFromTheWall) {
+  // A lit floor band, and right beyond it a darker wall that rises above the
+  // horizon: the band is reported blocked (an obstacle very near either way),
+  // and the wall, which reaches above the horizon, is not learned as floor.
+  DetectorHarness h(sim::builtinScenario("corridor")->camera);
+  const int H = h.ground.height(), W = h.ground.width();
+  const int horizon = *std::max_element(h.ground.horizonRow().begin(), h.ground.horizonRow().end());
+  ASSERT_GT(horizon, 12);  // the test camera sees its horizon
+  cv::Mat img = floorImage(W, H, {90, 100, 110}, 2.0, 12);
+  img.rowRange(H - H * 15 / 100, H).setTo(cv::Scalar(170, 175, 180));
+  ColourDetector d;
+  const Evidence e = h.run(d, img);
+  EXPECT_EQ(e.diagnostics.at("region_blocked"), 1);
+  EXPECT_EQ(e.diagnostics.at("model_valid"), 0);
+  EXPECT_GT(obstacleFraction(e.map, cv::Rect(0, H - 30, W, 30)), 0.99);
+}
+
+TEST(ColourAutoThreshold, stronglyTexturedFloor_staysFloor_andASaturatedBoxStaysObstacle) {
+  // A real floor's stains and grain: noise of 20 grey levels, far beyond the
+  // fixed threshold's ~0.1 per component.
+  cv::Mat img = floorImage(320, 240, {120, 125, 130}, 20.0, 13);
+  cv::rectangle(img, cv::Rect(120, 60, 80, 60), cv::Scalar(30, 40, 210), cv::FILLED);
+  const cv::Rect farFloor(0, 20, 100, 100), box(125, 65, 70, 50);
+  DetectorHarness h;
+  h.p.set("colour.connected", 0);
+  ColourDetector fixed;
+  const Evidence e0 = h.run(fixed, img);
+  EXPECT_GT(obstacleFraction(e0.map, farFloor), 0.05);  // the grain alone breaks the fixed threshold
+  h.p.set("colour.auto_quantile", 0.99);  // 1 % of the safe region above the threshold
+  ColourDetector adaptive;
+  const Evidence e1 = h.run(adaptive, img);
+  EXPECT_LT(obstacleFraction(e1.map, farFloor), 0.02);
+  EXPECT_GT(obstacleFraction(e1.map, box), 0.98);
+  EXPECT_GT(e1.diagnostics.at("threshold"), 0.03);
+  EXPECT_LE(e1.diagnostics.at("threshold"), 0.12);
+}
