@@ -7,6 +7,7 @@
 
 #include "colour_stats.hpp"
 #include "perception_util.hpp"
+#include "safe_region_check.hpp"
 #include "sightline/perception/detectors.hpp"
 #include "sightline/perception/segmenter.hpp"
 
@@ -30,6 +31,8 @@ const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
 const BoolParam kColourRobustLearning{"colour.robust_learning"};
 const BoolParam kColourConnected{"colour.connected"};
+const BoolParam kColourRegionCheck{"colour.region_check"};
+const BoolParam kColourWallLines{"colour.wall_lines"};
 const DoubleParam kColourCutHeightM{"colour.connected_min_height_m"};
 const DoubleParam kFusionMinWidthM{"fusion.min_width_m"};
 }  // namespace
@@ -127,6 +130,15 @@ std::vector<ParamSpec> ColourDetector::params() {
                {}});
   s.push_back({"colour.region_check_coverage", "Blocking edge width", "of image", ParamType::Double, 0.7, 0.3, 1.0,
                0.05, "Fraction of the columns that must lie on the one straight edge.", g, {}});
+  s.push_back({"colour.wall_lines", "Wall bases from lines", "", ParamType::Bool, 1, 0, 1, 1,
+               "A long straight step edge below the horizon (a wall meeting the floor: the wall gets other light, "
+               "Li et al.'s wall lines) makes what lies above it obstacle, even when the wall has the floor's "
+               "colour. Grout, tape and carpet lines are ridges and are removed first.",
+               g, {}});
+  s.push_back({"colour.wall_line_step", "Wall base step", "grey levels", ParamType::Double, 4, 2, 100, 1,
+               "Smallest median brightness difference across a wall base.", g, {}});
+  s.push_back({"colour.wall_line_length", "Wall base length", "of image width", ParamType::Double, 0.1, 0.05, 1.0,
+               0.01, "Shortest straight segment taken for a wall base.", g, {}});
   return s;
 }
 
@@ -375,6 +387,17 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
   out.diagnostics["unconnected_floor_px"] = cleared;
 }
 
+// The ridge-free half-resolution grey image of the region and wall-base checks,
+// made once per frame when either is on (empty otherwise).
+void ColourDetector::prepareRidgeFree(const DetectorInput& in) {
+  const ParamValues& p = *in.params;
+  ridgeHalf_.release();
+  if (!(p.get(kColourRegionCheck) || p.get(kColourWallLines)) || !in.gray || in.gray->type() != CV_8UC1) return;
+  const bool g = in.ground && in.ground->width() == in.gray->cols && in.ground->height() == in.gray->rows;
+  static const std::vector<int> kNoHorizon;
+  ridgeTop_ = detail::ridgeFreeHalf(*in.gray, g ? in.ground->horizonRow() : kNoHorizon, ridgeHalf_, ridgeTmp_);
+}
+
 void ColourDetector::prepareRegion(const DetectorInput& in) {
   const ParamValues& p = *in.params;
   const cv::Size size = in.frame->image.size();
@@ -476,6 +499,7 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const double r = p.get(kColourRamp);
   const float shadowRatio = static_cast<float>(p.get(kColourShadowRatio));
   prepareRegion(in);
+  prepareRidgeFree(in);
 
   // A model in another space or of another size cannot be used: relearn.
   if (model_.valid && (model_.space != s || (!model_.meanMap.empty() && model_.meanMap.size() != bgr.size())))
@@ -540,6 +564,7 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const bool keep =
       blocked || adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);
   if (blocked) markBlockedBand(in, out);
+  markWallBases(in, out);
   if (p.get(kColourConnected)) keepConnectedFloor(in, out);
   out.diagnostics["model_valid"] = 1;
   out.diagnostics["model_kept"] = keep ? 1 : 0;

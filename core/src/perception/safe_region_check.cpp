@@ -13,37 +13,28 @@
 namespace sightline::detail {
 namespace {
 
-constexpr int kHalf = 4;       // rows averaged on each side of a step
-constexpr int kColumnStep = 2; // every other column
-constexpr int kTolerance = 3;  // rows between a column's step and the line
-constexpr int kRidge = 13;     // lines thinner than this (rows) are not steps
+constexpr int kHalf = 2;       // half-resolution rows averaged on each side of a step
+constexpr int kTolerance = 2;  // half-resolution rows between a column's step and the line
 
 struct ColumnStep {
   int u, v, sign;
 };
 
-// Per searched column, the row of the strongest step between the kHalf rows
-// above and the kHalf rows below (a ridge — grout, tape — has the same surface
-// on both sides and no step); only steps of at least minStep grey levels.
-void columnSteps(const cv::Mat1b& gray, const std::vector<int>& horizonRow, const SafeRegionCheckOptions& opt,
-                 std::vector<ColumnStep>& steps, int& searched, SafeRegionScratch scratch) {
-  const int top = std::max(opt.searchTop, 0), bottom = std::min(opt.searchBottom, gray.rows);
-  const int n = bottom - top;
+// Per searched half column, the row of the strongest step between the kHalf
+// rows above and the kHalf rows below (a ridge — grout, tape — has the same
+// surface on both sides and no step); only steps of at least minStep grey levels.
+void columnSteps(const cv::Mat1b& img, int r0, int r1, const std::vector<int>& colTop, double minStep,
+                 std::vector<ColumnStep>& steps, int& searched, std::vector<int>& colSum) {
+  const int n = r1 - r0;
   steps.clear();
   searched = 0;
   if (n < 2 * kHalf + 2) return;
-  // Thin dark lines (grout) closed, thin bright ones opened away.
-  const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, {1, kRidge});
-  cv::morphologyEx(gray.rowRange(top, bottom), scratch.tmp, cv::MORPH_CLOSE, k, {-1, -1}, 1, cv::BORDER_REPLICATE);
-  cv::morphologyEx(scratch.tmp, scratch.smooth, cv::MORPH_OPEN, k, {-1, -1}, 1, cv::BORDER_REPLICATE);
-  const cv::Mat1b& img = scratch.smooth;
-  std::vector<int>& colSum = scratch.colSum;
   colSum.assign(static_cast<size_t>(n) + 1, 0);
-  const int minD = static_cast<int>(std::ceil(opt.minStep * kHalf));
-  for (int u = 0; u < gray.cols; u += kColumnStep) {
-    if (!horizonRow.empty() && horizonRow[static_cast<size_t>(u)] >= top) continue;
+  const int minD = static_cast<int>(std::ceil(minStep * kHalf));
+  for (int u = 0; u < img.cols; ++u) {
+    if (colTop[static_cast<size_t>(u)] > r0) continue;  // the horizon lies inside the searched rows
     ++searched;
-    for (int i = 0; i < n; ++i) colSum[static_cast<size_t>(i) + 1] = colSum[static_cast<size_t>(i)] + img(i, u);
+    for (int i = 0; i < n; ++i) colSum[static_cast<size_t>(i) + 1] = colSum[static_cast<size_t>(i)] + img(r0 + i, u);
     int best = 0, bestV = -1;
     for (int i = kHalf; i + kHalf < n; ++i) {
       const int above = colSum[static_cast<size_t>(i)] - colSum[static_cast<size_t>(i - kHalf)];
@@ -51,7 +42,7 @@ void columnSteps(const cv::Mat1b& gray, const std::vector<int>& horizonRow, cons
       const int d = above - below;
       if (std::abs(d) > std::abs(best)) {
         best = d;
-        bestV = top + i;
+        bestV = r0 + i;
       }
     }
     if (bestV >= 0 && std::abs(best) >= minD) steps.push_back({u, bestV, best > 0 ? 1 : -1});
@@ -66,12 +57,32 @@ int countInliers(const std::vector<ColumnStep>& steps, double a, double b, int s
 
 }  // namespace
 
-SafeRegionLine findSafeRegionLine(const cv::Mat1b& gray, const std::vector<int>& horizonRow,
-                                  const SafeRegionCheckOptions& opt, SafeRegionScratch scratch) {
+int ridgeFreeHalf(const cv::Mat1b& gray, const std::vector<int>& horizonRow, cv::Mat1b& half, cv::Mat1b& tmp) {
+  int top = gray.rows;
+  for (int u = 0; u < gray.cols; ++u) top = std::min(top, horizonRow.empty() ? 0 : std::max(0, horizonRow[u]));
+  top = std::min(top, std::max(0, gray.rows - 2)) & ~1;
+  cv::resize(gray.rowRange(top, gray.rows), half, {}, 0.5, 0.5, cv::INTER_AREA);
+  const cv::Mat kv = cv::getStructuringElement(cv::MORPH_RECT, {1, kRidgeHalf});
+  const cv::Mat kh = cv::getStructuringElement(cv::MORPH_RECT, {kRidgeHalf, 1});
+  cv::morphologyEx(half, tmp, cv::MORPH_CLOSE, kv, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::morphologyEx(tmp, half, cv::MORPH_CLOSE, kh, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::morphologyEx(half, tmp, cv::MORPH_OPEN, kv, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::morphologyEx(tmp, half, cv::MORPH_OPEN, kh, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  return top;
+}
+
+SafeRegionLine findSafeRegionLine(const cv::Mat1b& half, int top, const std::vector<int>& horizonRow,
+                                  const SafeRegionCheckOptions& opt, std::vector<int>& sums) {
   SafeRegionLine line;
   std::vector<ColumnStep> steps;
   int searched = 0;
-  columnSteps(gray, horizonRow, opt, steps, searched, scratch);
+  std::vector<int> colTop(static_cast<size_t>(half.cols), 0);
+  for (int u = 0; u < half.cols && !horizonRow.empty(); ++u) {
+    const size_t uf = static_cast<size_t>(std::min(2 * u + 1, static_cast<int>(horizonRow.size()) - 1));
+    colTop[static_cast<size_t>(u)] = std::max(0, (std::max(horizonRow[uf], horizonRow[uf - (uf > 0)]) - top + 1) / 2);
+  }
+  const int r0 = std::clamp((opt.searchTop - top) / 2, 0, half.rows), r1 = std::clamp((opt.searchBottom - top) / 2, 0, half.rows);
+  columnSteps(half, r0, r1, colTop, opt.minStep, steps, searched, sums);
   if (searched == 0 || steps.size() < static_cast<size_t>(opt.minCoverage * searched)) return line;
   // Two-point hypotheses from a fixed sequence of pairs (deterministic), the
   // one with the most same-signed columns within kTolerance rows kept.
@@ -111,8 +122,10 @@ SafeRegionLine findSafeRegionLine(const cv::Mat1b& gray, const std::vector<int>&
     ++m;
   }
   const double den = m * suu - su * su;
-  line.b = den > 0 ? (m * suv - su * sv) / den : 0.0;
-  line.a = (sv - line.b * su) / m;
+  const double bh = den > 0 ? (m * suv - su * sv) / den : 0.0, ah = (sv - bh * su) / m;
+  // Half (u', v') to full: u = 2 u' (+ 0.5), v = 2 v' + top (+ 0.5).
+  line.b = bh;
+  line.a = 2 * ah + top + 0.5 - 0.5 * bh;
   line.coverage = static_cast<double>(m) / searched;
   line.found = std::fabs(line.b) <= opt.maxSlope;
   return line;
@@ -135,7 +148,7 @@ bool ColourDetector::checkRegion(const DetectorInput& in, const cv::Mat& src8, C
                                  RegionStats& beyond) {
   const ParamValues& p = *in.params;
   beyond = RegionStats{};
-  if (!p.get(kColourRegionCheck) || !in.gray || in.gray->type() != CV_8UC1 || regionBox_.empty()) return false;
+  if (!p.get(kColourRegionCheck) || ridgeHalf_.empty() || regionBox_.empty()) return false;
   const int W = src8.cols, H = src8.rows;
   static const std::vector<int> kNoHorizon;
   const bool g = in.ground && in.ground->width() == W && in.ground->height() == H;
@@ -145,7 +158,7 @@ bool ColourDetector::checkRegion(const DetectorInput& in, const cv::Mat& src8, C
   o.searchBottom = regionBox_.y + regionBox_.height - 2;
   o.minStep = p.get(kColourRegionCheckStep);
   o.minCoverage = p.get(kColourRegionCheckCoverage);
-  const detail::SafeRegionLine line = detail::findSafeRegionLine(*in.gray, horizon, o, {checkSums_, checkSmooth_, checkTmp_});
+  const detail::SafeRegionLine line = detail::findSafeRegionLine(ridgeHalf_, ridgeTop_, horizon, o, checkSums_);
   if (!line.found) return false;
   lineA_ = line.a;
   lineB_ = line.b;

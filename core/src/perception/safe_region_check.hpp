@@ -6,8 +6,8 @@
 // such a scene away in one frame is its top: a straight step edge (the
 // object's top against what lies beyond) across most of the image's width,
 // near the band. Grout lines and tape are ridges (the same surface on both
-// sides), not steps: lines thinner than kRidge rows are removed (a vertical
-// closing then opening) before the steps are measured.
+// sides), not steps: lines thinner than 14 pixels are removed (ridgeFreeHalf)
+// before the steps are measured.
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -29,16 +29,20 @@ struct SafeRegionCheckOptions {
   double maxSlope = 0.5;      // rows per column
 };
 
-// Work buffers, kept by the caller between frames.
-struct SafeRegionScratch {
-  std::vector<int>& colSum;
-  cv::Mat1b &smooth, &tmp;
-};
+// The image both checks work on: rows [top, H) of the 8-bit grey image at half
+// resolution, with thin dark lines closed and thin bright lines opened away in
+// both directions (lines thinner than kRidgeHalf half pixels: grout, tape,
+// carpet lines). Returns top, the full-resolution row of its row 0 (even; the
+// highest horizon row, 0 without one).
+constexpr int kRidgeHalf = 7;
+int ridgeFreeHalf(const cv::Mat1b& gray, const std::vector<int>& horizonRow, cv::Mat1b& half, cv::Mat1b& tmp);
 
-// The straight step edge across the rows [searchTop, searchBottom) of an 8-bit
-// grey image, or found = false. Columns whose horizon (horizonRow, per column;
-// may be empty) lies below searchTop are not searched.
-SafeRegionLine findSafeRegionLine(const cv::Mat1b& gray, const std::vector<int>& horizonRow,
-                                  const SafeRegionCheckOptions& opt, SafeRegionScratch scratch);
+// The straight step edge across the full-resolution rows [searchTop,
+// searchBottom), found on the ridge-free half image (ridgeFreeHalf, its row 0
+// at full row `top`), or found = false; the line is in full-resolution
+// coordinates. Columns whose horizon (horizonRow, per full column; may be
+// empty) lies below searchTop are not searched.
+SafeRegionLine findSafeRegionLine(const cv::Mat1b& half, int top, const std::vector<int>& horizonRow,
+                                  const SafeRegionCheckOptions& opt, std::vector<int>& sums);
 
 }  // namespace sightline::detail

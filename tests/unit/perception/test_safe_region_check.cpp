@@ -18,11 +18,12 @@ namespace {
 
 detail::SafeRegionLine find(const cv::Mat1b& g, int top, int bottom) {
   std::vector<int> sums;
-  cv::Mat1b a, b;
+  cv::Mat1b half, tmp;
+  const int row0 = detail::ridgeFreeHalf(g, {}, half, tmp);
   detail::SafeRegionCheckOptions o;
   o.searchTop = top;
   o.searchBottom = bottom;
-  return detail::findSafeRegionLine(g, {}, o, {sums, a, b});
+  return detail::findSafeRegionLine(half, row0, {}, o, sums);
 }
 
 // A light floor with dark grout lines `groutPx` thick every 30 rows.
@@ -47,8 +48,14 @@ double fractionAtLeast(const cv::Mat1f& e, const cv::Mat1b& where, float level) 
 struct Rendered {
   sim::Scenario sc;
   sim::RenderOutput r;
-  explicit Rendered(const std::string& name) : sc(*sim::builtinScenario(name)) {
-    sim::Renderer(sc.world, sc.camera).render(sc.start, r, 1);
+  // At the start pose, or `forward_m` ahead of it turned by `turn_rad`.
+  explicit Rendered(const std::string& name, double forward_m = 0, double turn_rad = 0)
+      : sc(*sim::builtinScenario(name)) {
+    Pose2D p = sc.start;
+    p.x_m += forward_m * std::cos(p.theta_rad);
+    p.y_m += forward_m * std::sin(p.theta_rad);
+    p.theta_rad += turn_rad;
+    sim::Renderer(sc.world, sc.camera).render(p, r, 1);
   }
 };
 
@@ -150,4 +157,71 @@ TEST(ColourAutoThreshold, stronglyTexturedFloor_staysFloor_andASaturatedBoxStays
   EXPECT_GT(obstacleFraction(e1.map, box), 0.98);
   EXPECT_GT(e1.diagnostics.at("threshold"), 0.03);
   EXPECT_LE(e1.diagnostics.at("threshold"), 0.12);
+}
+
+// ---- wall bases from line structure (colour.wall_lines) ------------------------
+
+#include "../../../core/src/perception/wall_base_lines.hpp"
+
+namespace {
+
+std::vector<detail::WallBase> bases(const cv::Mat1b& g, const std::vector<int>& horizon) {
+  cv::Mat1b half, tmp;
+  std::vector<int> sums;
+  const int top = detail::ridgeFreeHalf(g, horizon, half, tmp);
+  return detail::findWallBases(half, top, horizon, g.cols, detail::WallBaseOptions{}, sums);
+}
+
+// A floor (grey 120) with 3-px grout lines across it and, on the left, a wall
+// of nearly the floor's brightness (112) standing on the line from (0, 200) to
+// (200, 100) and rising to the horizon at row 40.
+cv::Mat1b leftWallScene(uchar wallGrey) {
+  cv::Mat img = floorImage(320, 240, {120, 120, 120}, 1.5, 21);
+  for (int v = 60; v < 240; v += 35) img.rowRange(v, v + 3).setTo(cv::Scalar(70, 70, 70));
+  for (int u = 0; u < 200; ++u)
+    for (int v = 40; v < 200 - u / 2; ++v) img.at<cv::Vec3b>(v, u) = cv::Vec3b(wallGrey, wallGrey, wallGrey);
+  cv::Mat1b g;
+  cv::cvtColor(img, g, cv::COLOR_BGR2GRAY);
+  return g;
+}
+
+}  // namespace
+
+TEST(WallBases, floorColouredWallsBase_isFoundAlongItsLength) {
+  const std::vector<int> horizon(320, 40);
+  const auto b = bases(leftWallScene(112), horizon);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_LT(b[0].step, 0);  // the wall is darker than the floor below it
+  EXPECT_LT(b[0].a.x, 30);
+  EXPECT_GT(b[0].b.x, 170);
+  EXPECT_NEAR(b[0].a.y, 200 - b[0].a.x / 2.0, 4);
+  EXPECT_NEAR(b[0].b.y, 200 - b[0].b.x / 2.0, 4);
+  // No step (the wall exactly the floor's grey): nothing to find.
+  EXPECT_TRUE(bases(leftWallScene(120), horizon).empty());
+}
+
+TEST(WallBases, seamBetweenTilesOfTwoShades_withTheFarWallAboveIt_isNotAWallBase) {
+  // Lighter tiles below row 150 than above; the far wall's base at row 70.
+  cv::Mat img = floorImage(320, 240, {120, 120, 120}, 1.5, 22);
+  img.rowRange(150, 240).setTo(cv::Scalar(135, 135, 135));
+  img.rowRange(40, 70).setTo(cv::Scalar(60, 60, 60));
+  cv::Mat1b g;
+  cv::cvtColor(img, g, cv::COLOR_BGR2GRAY);
+  for (const auto& b : bases(g, std::vector<int>(320, 40))) EXPECT_LT(std::max(b.a.y, b.b.y), 80) << b.a << b.b;
+}
+
+TEST(WallBases, dimCorridorsGreyWalls_becomeObstacle) {
+  Rendered s("dim", 0.14, 0.07);  // where `render --scenario dim` is after one second
+  DetectorHarness h(s.sc.camera);
+  const cv::Mat1b wall = (s.r.label != 0) & h.floorVisible;
+  h.p.set("colour.wall_lines", 0);
+  ColourDetector off;
+  const double missedOff = 1.0 - fractionAtLeast(h.run(off, s.r.image).map, wall, 0.5f);
+  h.p.set("colour.wall_lines", 1);
+  ColourDetector on;
+  const Evidence e = h.run(on, s.r.image);
+  const double missedOn = 1.0 - fractionAtLeast(e.map, wall, 0.5f);
+  EXPECT_GT(e.diagnostics.at("wall_bases"), 0);
+  EXPECT_LT(missedOn, 0.6 * missedOff) << "obstacle called floor, wall lines on " << missedOn << " off " << missedOff;
+  EXPECT_LT(fractionAtLeast(e.map, (s.r.label == 0) & h.floorVisible, 0.5f), 0.03);
 }

@@ -98,6 +98,7 @@ class ColourDetector final : public Detector {
     int count = 0;
   };
   void prepareRegion(const DetectorInput& in);
+  void prepareRidgeFree(const DetectorInput& in);
   void learnIfNeeded(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes,
                      double minModeWeight, const RegionStats& rs);
   bool adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes, double minModeWeight,
@@ -109,6 +110,8 @@ class ColourDetector final : public Detector {
   bool checkRegion(const DetectorInput& in, const cv::Mat& src8, ColourFloorModel::Space s, float maxD,
                    RegionStats& beyond);
   void markBlockedBand(const DetectorInput& in, Evidence& out) const;
+  // Long straight step edges (wall bases, colour.wall_lines): what lies above them is obstacle.
+  void markWallBases(const DetectorInput& in, Evidence& out);
   void halfTables(const GroundModel& g, double height_m, double width_m);
   // The connectivity check's half-resolution flat / narrow-run tables, horizon and floor-visible mask.
   std::vector<float> raisedHalf_, minWidthHalf_;
@@ -120,7 +123,8 @@ class ColourDetector final : public Detector {
   cv::Mat space_, region_, work_, samples_, labels_;
   std::vector<float> thresholdScratch_;  // regionThreshold's D values
   std::vector<int> checkSums_;
-  cv::Mat1b checkSmooth_, checkTmp_;
+  cv::Mat1b ridgeHalf_, ridgeTmp_;  // the grey image at half resolution without thin lines (both checks)
+  int ridgeTop_ = 0;
   cv::Mat1b strip_;
   double lineA_ = 0, lineB_ = 0;  // the blocking edge: row a + b u
   cv::Mat1b inliers_, floorHalf_, regionHalf_, reachedHalf_;

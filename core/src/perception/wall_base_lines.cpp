@@ -1,0 +1,197 @@
+#include "wall_base_lines.hpp"
+
+#include "safe_region_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <opencv2/imgproc.hpp>
+
+#include "sightline/perception/detectors.hpp"
+
+namespace sightline::detail {
+namespace {
+
+constexpr int kHalf = 3;        // half-resolution rows averaged on each side of a step
+constexpr int kTolerance = 2;   // half-resolution rows between a column's step and a line
+constexpr int kMaxLines = 3;
+constexpr int kSamples = 24;    // points along a line where the step is measured
+
+struct Candidate {
+  int u, v, sign;  // half-resolution column, row of the step, sign of (upper - lower)
+};
+
+// Per half-resolution column: its steps (local maxima of |upper - lower| of at
+// least minD, kHalf rows each side) from the horizon down; a column whose
+// lowest step is its only one — one surface from the step up to the horizon,
+// as a wall above its base — gives a candidate.
+void columnCandidates(const cv::Mat1b& img, const std::vector<int>& top, int minD, std::vector<int>& sums,
+                      std::vector<Candidate>& out) {
+  out.clear();
+  const int n = img.rows;
+  sums.assign(static_cast<size_t>(n) + 1, 0);
+  for (int u = 0; u < img.cols; ++u) {
+    for (int i = 0; i < n; ++i) sums[static_cast<size_t>(i) + 1] = sums[static_cast<size_t>(i)] + img(i, u);
+    const int first = std::max(top[static_cast<size_t>(u)], 0) + kHalf;
+    int count = 0, lowV = -1, lowD = 0, prevV = -100;
+    for (int i = first; i + kHalf < n; ++i) {
+      const int above = sums[static_cast<size_t>(i)] - sums[static_cast<size_t>(i - kHalf)];
+      const int below = sums[static_cast<size_t>(i + kHalf + 1)] - sums[static_cast<size_t>(i + 1)];
+      const int d = above - below;
+      if (std::abs(d) < minD) continue;
+      if (i - prevV > kHalf) ++count;  // a new step, not the same one a row further
+      if (i - prevV > kHalf || std::abs(d) > std::abs(lowD)) lowV = i, lowD = d;
+      prevV = i;
+    }
+    if (count == 1) out.push_back({u, lowV, lowD > 0 ? 1 : -1});
+  }
+}
+
+// Straight lines through the candidates (a fixed sequence of two-point
+// hypotheses, best first, its inliers removed before the next), each with at
+// least minCount same-signed inliers within kTolerance rows.
+std::vector<std::pair<Candidate, Candidate>> fitLines(std::vector<Candidate> c, int minCount, double maxSlope) {
+  std::vector<std::pair<Candidate, Candidate>> lines;
+  std::uint32_t state = 0x2545f491u;
+  auto next = [&state](size_t n) {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<size_t>((state >> 8) % n);
+  };
+  while (lines.size() < static_cast<size_t>(kMaxLines) && c.size() >= static_cast<size_t>(minCount)) {
+    int best = 0;
+    double ba = 0, bb = 0;
+    int bs = 1;
+    for (int it = 0; it < 96; ++it) {
+      const Candidate& p = c[next(c.size())];
+      const Candidate& q = c[next(c.size())];
+      if (p.u == q.u || p.sign != q.sign) continue;
+      const double b = static_cast<double>(q.v - p.v) / (q.u - p.u);
+      if (std::fabs(b) > maxSlope) continue;
+      const double a = p.v - b * p.u;
+      int k = 0;
+      for (const auto& x : c) k += x.sign == p.sign && std::fabs(a + b * x.u - x.v) <= kTolerance;
+      if (k > best) best = k, ba = a, bb = b, bs = p.sign;
+    }
+    if (best < minCount) break;
+    Candidate lo{1 << 30, 0, bs}, hi{-1, 0, bs};
+    std::vector<Candidate> rest;
+    for (const auto& x : c) {
+      if (x.sign == bs && std::fabs(ba + bb * x.u - x.v) <= kTolerance) {
+        if (x.u < lo.u) lo = {x.u, static_cast<int>(std::lround(ba + bb * x.u)), bs};
+        if (x.u > hi.u) hi = {x.u, static_cast<int>(std::lround(ba + bb * x.u)), bs};
+      } else {
+        rest.push_back(x);
+      }
+    }
+    lines.push_back({lo, hi});
+    c = std::move(rest);
+  }
+  return lines;
+}
+
+// Mean of the 3 x 3 patch at (x, y), or -1 outside the image.
+float patchMean(const cv::Mat1b& img, int x, int y) {
+  if (x < 1 || y < 1 || x >= img.cols - 1 || y >= img.rows - 1) return -1.0f;
+  int s = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    const uchar* r = img.ptr<uchar>(y + dy);
+    s += r[x - 1] + r[x] + r[x + 1];
+  }
+  return s / 9.0f;
+}
+
+// The step across the segment (upper side minus lower side), its median over
+// the samples, or 0 when fewer than 80 % of them agree in sign.
+double stepAt(const cv::Mat1b& img, const cv::Vec4i& s, int offset) {
+  const double dx = s[2] - s[0], dy = s[3] - s[1], len = std::hypot(dx, dy);
+  // The normal pointing up the image (smaller rows).
+  double nx = dy / len, ny = -dx / len;
+  if (ny > 0) nx = -nx, ny = -ny;
+  std::vector<float> d;
+  d.reserve(kSamples);
+  for (int i = 0; i < kSamples; ++i) {
+    const double t = (i + 0.5) / kSamples;
+    const double x = s[0] + t * dx, y = s[1] + t * dy;
+    const float up = patchMean(img, static_cast<int>(std::lround(x + offset * nx)),
+                               static_cast<int>(std::lround(y + offset * ny)));
+    const float down = patchMean(img, static_cast<int>(std::lround(x - offset * nx)),
+                                 static_cast<int>(std::lround(y - offset * ny)));
+    if (up >= 0 && down >= 0) d.push_back(up - down);
+  }
+  if (d.size() < kSamples / 2) return 0;
+  const auto pos = std::count_if(d.begin(), d.end(), [](float v) { return v > 0; });
+  const auto neg = static_cast<long>(d.size()) - pos;
+  if (std::max<long>(pos, neg) < 0.8 * static_cast<double>(d.size())) return 0;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+// The step across s both near (offset) and far (beyond any ridge the
+// morphology left: a thick grout line's edge is a step near it, not far from
+// it); 0 unless both agree in sign, else the smaller of the two.
+double stepAcross(const cv::Mat1b& img, const cv::Vec4i& s, int offset) {
+  const double near = stepAt(img, s, offset), far = stepAt(img, s, 3 * offset + kRidgeHalf);
+  if (near * far <= 0) return 0;
+  return std::fabs(near) < std::fabs(far) ? near : far;
+}
+
+}  // namespace
+
+std::vector<WallBase> findWallBases(const cv::Mat1b& img, int top, const std::vector<int>& horizonRow, int fullWidth,
+                                    const WallBaseOptions& opt, std::vector<int>& sums) {
+  std::vector<WallBase> out;
+  if (img.rows < 8 * kHalf) return out;
+  std::vector<int> colTop(static_cast<size_t>(img.cols), 0);
+  for (int u = 0; u < img.cols && !horizonRow.empty(); ++u) {
+    const int h = horizonRow[static_cast<size_t>(std::min(2 * u + 1, fullWidth - 1))];
+    colTop[static_cast<size_t>(u)] = std::max(0, (h - top) / 2 + 2);
+  }
+  std::vector<Candidate> cand;
+  columnCandidates(img, colTop, static_cast<int>(std::ceil(opt.minStep * kHalf)), sums, cand);
+  const int minCount = std::max(8, static_cast<int>(opt.minLength * img.cols));
+  for (const auto& [lo, hi] : fitLines(std::move(cand), minCount, std::tan(opt.maxAngleDeg * CV_PI / 180.0))) {
+    const cv::Vec4i s(lo.u, lo.v, hi.u, hi.v);
+    const double step = stepAcross(img, s, opt.offset);
+    if (std::fabs(step) < opt.minStep) continue;
+    out.push_back({{2 * lo.u, 2 * lo.v + top}, {2 * hi.u + 1, 2 * hi.v + top}, step});
+  }
+  return out;
+}
+
+}  // namespace sightline::detail
+
+namespace sightline {
+namespace {
+// Parameters read here (checked against the table by a test).
+const BoolParam kColourWallLines{"colour.wall_lines"};
+const DoubleParam kColourWallLineStep{"colour.wall_line_step"};
+const DoubleParam kColourWallLineLength{"colour.wall_line_length"};
+}  // namespace
+
+void ColourDetector::markWallBases(const DetectorInput& in, Evidence& out) {
+  const ParamValues& p = *in.params;
+  if (!p.get(kColourWallLines) || ridgeHalf_.empty()) return;
+  const int W = out.map.cols, H = out.map.rows;
+  if (!in.ground || in.ground->width() != W || in.ground->height() != H) return;
+  const std::vector<int>& horizon = in.ground->horizonRow();
+  detail::WallBaseOptions o;
+  o.minStep = p.get(kColourWallLineStep);
+  o.minLength = p.get(kColourWallLineLength);
+  const auto bases = detail::findWallBases(ridgeHalf_, ridgeTop_, horizon, W, o, checkSums_);
+  int marked = 0;
+  for (const auto& b : bases) {
+    for (int u = b.a.x; u <= b.b.x; ++u) {
+      const double t = b.b.x > b.a.x ? static_cast<double>(u - b.a.x) / (b.b.x - b.a.x) : 0.0;
+      const int line = static_cast<int>(std::lround(b.a.y + t * (b.b.y - b.a.y)));
+      for (int v = std::max(horizon[static_cast<size_t>(u)], 0); v < std::min(line, H); ++v) {
+        marked += out.map(v, u) < 0.5f;
+        out.map(v, u) = 1.0f;
+      }
+    }
+  }
+  out.diagnostics["wall_bases"] = static_cast<double>(bases.size());
+  out.diagnostics["wall_base_px"] = marked;
+}
+
+}  // namespace sightline
