@@ -59,8 +59,8 @@ int countInliers(const std::vector<ColumnStep>& steps, double a, double b, int s
 
 int ridgeFreeHalf(const cv::Mat1b& gray, const std::vector<int>& horizonRow, cv::Mat1b& half, cv::Mat1b& tmp) {
   int top = gray.rows;
-  for (int u = 0; u < gray.cols; ++u) top = std::min(top, horizonRow.empty() ? 0 : std::max(0, horizonRow[u]));
-  top = std::min(top, std::max(0, gray.rows - 2)) & ~1;
+  for (int u = 0; u < gray.cols; ++u) top = std::min(top, horizonRow.empty() ? 0 : horizonRow[u] - kAboveHorizon);
+  top = std::clamp(top, 0, std::max(0, gray.rows - 2)) & ~1;
   cv::resize(gray.rowRange(top, gray.rows), half, {}, 0.5, 0.5, cv::INTER_AREA);
   const cv::Mat kv = cv::getStructuringElement(cv::MORPH_RECT, {1, kRidgeHalf});
   const cv::Mat kh = cv::getStructuringElement(cv::MORPH_RECT, {kRidgeHalf, 1});

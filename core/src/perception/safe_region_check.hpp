@@ -32,9 +32,10 @@ struct SafeRegionCheckOptions {
 // The image both checks work on: rows [top, H) of the 8-bit grey image at half
 // resolution, with thin dark lines closed and thin bright lines opened away in
 // both directions (lines thinner than kRidgeHalf half pixels: grout, tape,
-// carpet lines). Returns top, the full-resolution row of its row 0 (even; the
-// highest horizon row, 0 without one).
+// carpet lines). Returns top, the full-resolution row of its row 0 (even;
+// kAboveHorizon rows above the highest horizon row, 0 without one).
 constexpr int kRidgeHalf = 7;
+constexpr int kAboveHorizon = 16;
 int ridgeFreeHalf(const cv::Mat1b& gray, const std::vector<int>& horizonRow, cv::Mat1b& half, cv::Mat1b& tmp);
 
 // The straight step edge across the full-resolution rows [searchTop,

@@ -33,6 +33,7 @@ void columnCandidates(const cv::Mat1b& img, const std::vector<int>& top, int min
   sums.assign(static_cast<size_t>(n) + 1, 0);
   for (int u = 0; u < img.cols; ++u) {
     for (int i = 0; i < n; ++i) sums[static_cast<size_t>(i) + 1] = sums[static_cast<size_t>(i)] + img(i, u);
+    if (top[static_cast<size_t>(u)] >= n) continue;
     const int first = std::max(top[static_cast<size_t>(u)], 0) + kHalf;
     int count = 0, lowV = -1, lowD = 0, prevV = -100;
     for (int i = first; i + kHalf < n; ++i) {
@@ -142,10 +143,14 @@ std::vector<WallBase> findWallBases(const cv::Mat1b& img, int top, const std::ve
                                     const WallBaseOptions& opt, std::vector<int>& sums) {
   std::vector<WallBase> out;
   if (img.rows < 8 * kHalf) return out;
-  std::vector<int> colTop(static_cast<size_t>(img.cols), 0);
-  for (int u = 0; u < img.cols && !horizonRow.empty(); ++u) {
+  // A wall rises above the horizon: each column is scanned from 6 rows above
+  // its horizon; a column whose horizon is not that far inside the image (a
+  // camera looking steeply down) gives no candidate.
+  if (horizonRow.empty()) return out;
+  std::vector<int> colTop(static_cast<size_t>(img.cols), img.rows);
+  for (int u = 0; u < img.cols; ++u) {
     const int h = horizonRow[static_cast<size_t>(std::min(2 * u + 1, fullWidth - 1))];
-    colTop[static_cast<size_t>(u)] = std::max(0, (h - top) / 2 + 2);
+    if (h - 6 >= top) colTop[static_cast<size_t>(u)] = (h - 6 - top) / 2;
   }
   std::vector<Candidate> cand;
   columnCandidates(img, colTop, static_cast<int>(std::ceil(opt.minStep * kHalf)), sums, cand);

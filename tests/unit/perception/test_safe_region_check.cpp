@@ -174,12 +174,12 @@ std::vector<detail::WallBase> bases(const cv::Mat1b& g, const std::vector<int>& 
 
 // A floor (grey 120) with 3-px grout lines across it and, on the left, a wall
 // of nearly the floor's brightness (112) standing on the line from (0, 200) to
-// (200, 100) and rising to the horizon at row 40.
+// (200, 100) and rising above the horizon (row 40) to the top of the image.
 cv::Mat1b leftWallScene(uchar wallGrey) {
   cv::Mat img = floorImage(320, 240, {120, 120, 120}, 1.5, 21);
   for (int v = 60; v < 240; v += 35) img.rowRange(v, v + 3).setTo(cv::Scalar(70, 70, 70));
   for (int u = 0; u < 200; ++u)
-    for (int v = 40; v < 200 - u / 2; ++v) img.at<cv::Vec3b>(v, u) = cv::Vec3b(wallGrey, wallGrey, wallGrey);
+    for (int v = 0; v < 200 - u / 2; ++v) img.at<cv::Vec3b>(v, u) = cv::Vec3b(wallGrey, wallGrey, wallGrey);
   cv::Mat1b g;
   cv::cvtColor(img, g, cv::COLOR_BGR2GRAY);
   return g;
@@ -198,6 +198,9 @@ TEST(WallBases, floorColouredWallsBase_isFoundAlongItsLength) {
   EXPECT_NEAR(b[0].b.y, 200 - b[0].b.x / 2.0, 4);
   // No step (the wall exactly the floor's grey): nothing to find.
   EXPECT_TRUE(bases(leftWallScene(120), horizon).empty());
+  // A camera looking steeply down (its horizon above the image) cannot tell a
+  // wall from more floor: no base is claimed.
+  EXPECT_TRUE(bases(leftWallScene(112), std::vector<int>(320, -50)).empty());
 }
 
 TEST(WallBases, seamBetweenTilesOfTwoShades_withTheFarWallAboveIt_isNotAWallBase) {
@@ -211,17 +214,25 @@ TEST(WallBases, seamBetweenTilesOfTwoShades_withTheFarWallAboveIt_isNotAWallBase
 }
 
 TEST(WallBases, dimCorridorsGreyWalls_becomeObstacle) {
-  Rendered s("dim", 0.14, 0.07);  // where `render --scenario dim` is after one second
-  DetectorHarness h(s.sc.camera);
-  const cv::Mat1b wall = (s.r.label != 0) & h.floorVisible;
-  h.p.set("colour.wall_lines", 0);
-  ColourDetector off;
-  const double missedOff = 1.0 - fractionAtLeast(h.run(off, s.r.image).map, wall, 0.5f);
-  h.p.set("colour.wall_lines", 1);
-  ColourDetector on;
-  const Evidence e = h.run(on, s.r.image);
-  const double missedOn = 1.0 - fractionAtLeast(e.map, wall, 0.5f);
-  EXPECT_GT(e.diagnostics.at("wall_bases"), 0);
-  EXPECT_LT(missedOn, 0.6 * missedOff) << "obstacle called floor, wall lines on " << missedOn << " off " << missedOff;
-  EXPECT_LT(fractionAtLeast(e.map, (s.r.label == 0) & h.floorVisible, 0.5f), 0.03);
+  // Three views down the dim corridor, as `render --scenario dim` drives it
+  // (frames 7, 10 and 15): wall pixels called floor, summed.
+  double missedOff = 0, missedOn = 0, floorHit = 0;
+  int found = 0;
+  for (const auto& [fwd, turn] : {std::pair{0.094, 0.034}, std::pair{0.139, 0.068}, std::pair{0.21, 0.15}}) {
+    Rendered s("dim", fwd, turn);
+    DetectorHarness h(s.sc.camera);
+    const cv::Mat1b wall = (s.r.label != 0) & h.floorVisible;
+    h.p.set("colour.wall_lines", 0);
+    ColourDetector off;
+    missedOff += 1.0 - fractionAtLeast(h.run(off, s.r.image).map, wall, 0.5f);
+    h.p.set("colour.wall_lines", 1);
+    ColourDetector on;
+    const Evidence e = h.run(on, s.r.image);
+    missedOn += 1.0 - fractionAtLeast(e.map, wall, 0.5f);
+    found += e.diagnostics.at("wall_bases") > 0;
+    floorHit = std::max(floorHit, fractionAtLeast(e.map, (s.r.label == 0) & h.floorVisible, 0.5f));
+  }
+  EXPECT_GE(found, 2);
+  EXPECT_LT(missedOn, 0.6 * missedOff) << "wall called floor, wall lines on " << missedOn << " off " << missedOff;
+  EXPECT_LT(floorHit, 0.03);
 }
