@@ -555,8 +555,10 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   }
   // Eq. 5.1 and the ramp to evidence.
   const float cap = static_cast<float>(p.get(kColourShadowEvidence));
-  if (!perPixel && s == ColourFloorModel::Space::Chroma && wantModes == 1 && cap > 0)
+  if (!perPixel && s == ColourFloorModel::Space::Chroma && wantModes == 1 && cap > 0) {
     shadowCappedEvidence(bgr, src8, model_, ramp, cap, out.map);
+    promoteUprightShadows(in, cap, out);
+  }
   else if (!perPixel)
     out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
   else perPixelEvidence(space_, model_, s, ramp, out.map);

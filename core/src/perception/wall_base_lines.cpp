@@ -199,4 +199,28 @@ void ColourDetector::markWallBases(const DetectorInput& in, Evidence& out) {
   out.diagnostics["wall_base_px"] = marked;
 }
 
+// Chroma space with the shadow cap: a pixel of the floor's chromaticity but
+// another brightness gets the cap (a shadow or a floor-coloured face). A cast
+// shadow lies on the floor and never reaches the horizon; a face that rises
+// from the floor to the horizon is upright. Per column, the run of capped or
+// obstacle pixels that starts at the horizon: when mostly capped, its capped
+// pixels become obstacle.
+void ColourDetector::promoteUprightShadows(const DetectorInput& in, float cap, Evidence& out) const {
+  const int W = out.map.cols, H = out.map.rows;
+  if (cap <= 0 || cap >= 1 || !in.ground || in.ground->width() != W || in.ground->height() != H) return;
+  const std::vector<int>& horizon = in.ground->horizonRow();
+  constexpr float kEps = 1e-4f;
+  int promoted = 0;
+  for (int u = 0; u < W; ++u) {
+    const int h = horizon[static_cast<size_t>(u)];
+    if (h <= 0 || h >= H) continue;  // a camera looking down past its horizon: nothing is known to rise
+    int end = h, capped = 0;
+    while (end < H && out.map(end, u) >= cap - kEps) capped += std::fabs(out.map(end++, u) - cap) < kEps;
+    if (end - h < 3 || capped < 0.6 * (end - h)) continue;
+    for (int v = h; v < end; ++v)
+      if (std::fabs(out.map(v, u) - cap) < kEps) out.map(v, u) = 1.0f, ++promoted;
+  }
+  out.diagnostics["upright_shadow_px"] = promoted;
+}
+
 }  // namespace sightline

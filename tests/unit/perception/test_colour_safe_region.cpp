@@ -142,11 +142,14 @@ TEST(ColourChroma, renderedCastShadow_isFloor_whereRgbCallsItObstacle) {
   EXPECT_LT(shareAtLeast(chroma.map, s.shadow, 0.5f), 0.05);
   EXPECT_LT(shareAtLeast(chroma.map, s.lit, 0.5f), 0.02);
   EXPECT_GT(shareAtLeast(chroma.map, s.colouredObstacle, 0.5f), 0.9);  // coloured obstacles stay obstacle
-  // With the default cap, the shadow gets exactly the cap: the fusion's other detectors decide.
+  // With the default cap, the shadow gets the cap: the fusion's other detectors
+  // decide. Where a shadow joins the room's grey walls (the floor's
+  // chromaticity, darker) the run reaches the horizon and is taken as upright
+  // (promoteUprightShadows): about a tenth of the shadow here.
   t.p.set("colour.shadow_evidence", 0.5);
   const Evidence capped = t.detect(s.r.image);
   EXPECT_GT(shareAtLeast(capped.map, s.shadow, 0.45f), 0.9);
-  EXPECT_LT(shareAtLeast(capped.map, s.shadow, 0.55f), 0.05);
+  EXPECT_LT(shareAtLeast(capped.map, s.shadow, 0.55f), 0.15);
 }
 
 TEST(ColourChroma, darkObstacleBeyondTheShadowRange_isObstacle_andGreyOnGreyIsNot) {

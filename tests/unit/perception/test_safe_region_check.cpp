@@ -236,3 +236,25 @@ TEST(WallBases, dimCorridorsGreyWalls_becomeObstacle) {
   EXPECT_LT(missedOn, 0.6 * missedOff) << "wall called floor, wall lines on " << missedOn << " off " << missedOff;
   EXPECT_LT(floorHit, 0.03);
 }
+
+TEST(ColourChroma, floorColouredFaceRisingAboveTheHorizon_isObstacle_aShadowOnTheFloorIsNot) {
+  // Grey floor; a grey face at half the floor's brightness from row 170 up to
+  // the top of the image (above the horizon), and a patch of the same
+  // darkness lying on the floor (rows 150-200), bounded above by lit floor.
+  DetectorHarness h(sim::builtinScenario("corridor")->camera);
+  const int W = h.ground.width(), H = h.ground.height();
+  const int horizon = *std::max_element(h.ground.horizonRow().begin(), h.ground.horizonRow().end());
+  ASSERT_GT(horizon, 10);
+  ASSERT_LT(horizon, 140);
+  cv::Mat img = floorImage(W, H, {150, 150, 150}, 2.0, 31);
+  img(cv::Rect(40, 0, 100, 170)).setTo(cv::Scalar(75, 75, 75));
+  img(cv::Rect(400, 150, 120, 50)).setTo(cv::Scalar(75, 75, 75));
+  h.p.set("colour.connected", 0);
+  h.p.set("colour.wall_lines", 0);
+  h.p.values.setFromString("colour.space", "chroma");
+  ColourDetector d;
+  const Evidence e = h.run(d, img);
+  EXPECT_GT(obstacleFraction(e.map, cv::Rect(45, horizon + 2, 90, 160 - horizon)), 0.98);
+  EXPECT_NEAR(cv::mean(e.map(cv::Rect(405, 155, 110, 40)))[0], 0.5, 0.02);  // the shadow keeps the cap
+  EXPECT_GT(e.diagnostics.at("upright_shadow_px"), 0.9 * 100 * (170 - horizon));
+}

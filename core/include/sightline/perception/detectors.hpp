@@ -112,6 +112,8 @@ class ColourDetector final : public Detector {
   void markBlockedBand(const DetectorInput& in, Evidence& out) const;
   // Long straight step edges (wall bases, colour.wall_lines): what lies above them is obstacle.
   void markWallBases(const DetectorInput& in, Evidence& out);
+  // Chroma space: capped (shadow-like) runs that reach up to the horizon are upright faces: obstacle.
+  void promoteUprightShadows(const DetectorInput& in, float cap, Evidence& out) const;
   void halfTables(const GroundModel& g, double height_m, double width_m);
   // The connectivity check's half-resolution flat / narrow-run tables, horizon and floor-visible mask.
   std::vector<float> raisedHalf_, minWidthHalf_;
