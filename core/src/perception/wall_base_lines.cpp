@@ -199,6 +199,41 @@ void ColourDetector::markWallBases(const DetectorInput& in, Evidence& out) {
   out.diagnostics["wall_base_px"] = marked;
 }
 
+namespace {
+
+float columnMean(const cv::Mat1b& g, int u, int v0, int v1) {  // rows [v0, v1), columns u-1..u+1
+  int s = 0, n = 0;
+  for (int v = std::max(v0, 0); v < std::min(v1, g.rows); ++v)
+    for (int x = std::max(u - 1, 0); x <= std::min(u + 1, g.cols - 1); ++x) s += g(v, x), ++n;
+  return n ? static_cast<float>(s) / n : 0.0f;
+}
+
+}  // namespace
+
+// Below the horizon run: each run of capped pixels whose top meets lit floor
+// (evidence under the cap) across a sharp step is the top of a low face of the
+// floor's colour (a cast shadow ends in a soft penumbra, or at its caster);
+// its pixels become obstacle. Returns how many.
+int ColourDetector::promoteSharpTopped(const cv::Mat1b& gray, int u, int from, float cap, cv::Mat1f& map) {
+  constexpr float kEps = 1e-4f;
+  int promoted = 0;
+  for (int v = from; v < map.rows;) {
+    if (std::fabs(map(v, u) - cap) >= kEps) {
+      ++v;
+      continue;
+    }
+    const int top = v;
+    while (v < map.rows && std::fabs(map(v, u) - cap) < kEps) ++v;
+    if (v - top < 4 || top < 8 || map(top - 1, u) >= cap - kEps) continue;
+    const float wide = std::fabs(columnMean(gray, u, top - 8, top - 4) - columnMean(gray, u, top + 3, top + 7));
+    const float near = std::fabs(columnMean(gray, u, top - 2, top) - columnMean(gray, u, top, top + 2));
+    if (wide < 10 || near < 0.6f * wide) continue;
+    for (int k = top; k < v; ++k) map(k, u) = 1.0f;
+    promoted += v - top;
+  }
+  return promoted;
+}
+
 // Chroma space with the shadow cap: a pixel of the floor's chromaticity but
 // another brightness gets the cap (a shadow or a floor-coloured face). A cast
 // shadow lies on the floor and never reaches the horizon; a face that rises
@@ -216,9 +251,11 @@ void ColourDetector::promoteUprightShadows(const DetectorInput& in, float cap, E
     if (h <= 0 || h >= H) continue;  // a camera looking down past its horizon: nothing is known to rise
     int end = h, capped = 0;
     while (end < H && out.map(end, u) >= cap - kEps) capped += std::fabs(out.map(end++, u) - cap) < kEps;
-    if (end - h < 3 || capped < 0.6 * (end - h)) continue;
-    for (int v = h; v < end; ++v)
-      if (std::fabs(out.map(v, u) - cap) < kEps) out.map(v, u) = 1.0f, ++promoted;
+    if (end - h >= 3 && capped >= 0.6 * (end - h)) {
+      for (int v = h; v < end; ++v)
+        if (std::fabs(out.map(v, u) - cap) < kEps) out.map(v, u) = 1.0f, ++promoted;
+    }
+    if (in.gray && in.gray->type() == CV_8UC1) promoted += promoteSharpTopped(*in.gray, u, end, cap, out.map);
   }
   out.diagnostics["upright_shadow_px"] = promoted;
 }

@@ -144,12 +144,13 @@ TEST(ColourChroma, renderedCastShadow_isFloor_whereRgbCallsItObstacle) {
   EXPECT_GT(shareAtLeast(chroma.map, s.colouredObstacle, 0.5f), 0.9);  // coloured obstacles stay obstacle
   // With the default cap, the shadow gets the cap: the fusion's other detectors
   // decide. Where a shadow joins the room's grey walls (the floor's
-  // chromaticity, darker) the run reaches the horizon and is taken as upright
-  // (promoteUprightShadows): about a tenth of the shadow here.
+  // chromaticity, darker) the run reaches the horizon and is taken as upright,
+  // and where a shadow ends in a sharp edge it is taken for a low face
+  // (promoteUprightShadows): about a sixth of the shadow here.
   t.p.set("colour.shadow_evidence", 0.5);
   const Evidence capped = t.detect(s.r.image);
   EXPECT_GT(shareAtLeast(capped.map, s.shadow, 0.45f), 0.9);
-  EXPECT_LT(shareAtLeast(capped.map, s.shadow, 0.55f), 0.15);
+  EXPECT_LT(shareAtLeast(capped.map, s.shadow, 0.55f), 0.2);
 }
 
 TEST(ColourChroma, darkObstacleBeyondTheShadowRange_isObstacle_andGreyOnGreyIsNot) {

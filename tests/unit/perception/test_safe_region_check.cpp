@@ -239,8 +239,9 @@ TEST(WallBases, dimCorridorsGreyWalls_becomeObstacle) {
 
 TEST(ColourChroma, floorColouredFaceRisingAboveTheHorizon_isObstacle_aShadowOnTheFloorIsNot) {
   // Grey floor; a grey face at half the floor's brightness from row 170 up to
-  // the top of the image (above the horizon), and a patch of the same
-  // darkness lying on the floor (rows 150-200), bounded above by lit floor.
+  // the top of the image (above the horizon); a soft-edged patch of the same
+  // darkness lying on the floor (rows 150-200), bounded above by lit floor; and
+  // a low face of that darkness with a sharp top.
   DetectorHarness h(sim::builtinScenario("corridor")->camera);
   const int W = h.ground.width(), H = h.ground.height();
   const int horizon = *std::max_element(h.ground.horizonRow().begin(), h.ground.horizonRow().end());
@@ -248,13 +249,20 @@ TEST(ColourChroma, floorColouredFaceRisingAboveTheHorizon_isObstacle_aShadowOnTh
   ASSERT_LT(horizon, 140);
   cv::Mat img = floorImage(W, H, {150, 150, 150}, 2.0, 31);
   img(cv::Rect(40, 0, 100, 170)).setTo(cv::Scalar(75, 75, 75));
-  img(cv::Rect(400, 150, 120, 50)).setTo(cv::Scalar(75, 75, 75));
+  // The shadow's edges are soft (a penumbra); a low box of the same darkness has a sharp top.
+  cv::Mat1f shade(H, W, 1.0f);
+  shade(cv::Rect(400, 150, 120, 50)).setTo(0.5f);
+  cv::GaussianBlur(shade, shade, {0, 0}, 4.0);
+  for (int v = 0; v < H; ++v)
+    for (int u = 300; u < W; ++u) img.at<cv::Vec3b>(v, u) *= shade(v, u);
+  img(cv::Rect(200, 180, 60, 40)).setTo(cv::Scalar(75, 75, 75));
   h.p.set("colour.connected", 0);
   h.p.set("colour.wall_lines", 0);
   h.p.values.setFromString("colour.space", "chroma");
   ColourDetector d;
   const Evidence e = h.run(d, img);
   EXPECT_GT(obstacleFraction(e.map, cv::Rect(45, horizon + 2, 90, 160 - horizon)), 0.98);
-  EXPECT_NEAR(cv::mean(e.map(cv::Rect(405, 155, 110, 40)))[0], 0.5, 0.02);  // the shadow keeps the cap
+  EXPECT_NEAR(cv::mean(e.map(cv::Rect(410, 160, 100, 30)))[0], 0.5, 0.02);  // the shadow keeps the cap
+  EXPECT_GT(obstacleFraction(e.map, cv::Rect(205, 182, 50, 36)), 0.98);   // the low box's face does not
   EXPECT_GT(e.diagnostics.at("upright_shadow_px"), 0.9 * 100 * (170 - horizon));
 }

@@ -114,6 +114,7 @@ class ColourDetector final : public Detector {
   void markWallBases(const DetectorInput& in, Evidence& out);
   // Chroma space: capped (shadow-like) runs that reach up to the horizon are upright faces: obstacle.
   void promoteUprightShadows(const DetectorInput& in, float cap, Evidence& out) const;
+  static int promoteSharpTopped(const cv::Mat1b& gray, int u, int from, float cap, cv::Mat1f& map);
   void halfTables(const GroundModel& g, double height_m, double width_m);
   // The connectivity check's half-resolution flat / narrow-run tables, horizon and floor-visible mask.
   std::vector<float> raisedHalf_, minWidthHalf_;
