@@ -196,3 +196,27 @@ TEST(ReportTemplate, embeddedPiecesExist_andEndInANewline) {
     }
   EXPECT_NE(reportPiece("header").find("## How it is measured"), std::string::npos);
 }
+
+// --set changes every configuration: the wall-close scene without the
+// safe-region check loses its floor, and a bad assignment is refused by name.
+TEST(ReportGeneration, setAssignments_applyToEveryConfiguration_andABadOneIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "sightline_test_report_set";
+  ReportOptions opt;
+  opt.outDir = dir.string();
+  opt.frames = 2;
+  opt.scenarios = {"wall-close"};
+  opt.ranging = false;
+  opt.configs = {kFusedDefaultConfig};
+  const ReportResult checked = generateReport(opt);
+  ASSERT_TRUE(checked.error.empty()) << checked.error;
+  opt.sets = {"colour.region_check=0"};
+  const ReportResult unchecked = generateReport(opt);
+  ASSERT_TRUE(unchecked.error.empty()) << unchecked.error;
+  ASSERT_EQ(checked.sim.size(), 1u);
+  ASSERT_EQ(unchecked.sim.size(), 1u);
+  EXPECT_GT(checked.sim[0].summary.floorIoU, 0.9);
+  EXPECT_LT(unchecked.sim[0].summary.floorIoU, 0.5);
+  opt.sets = {"colour.no_such_key=1"};
+  EXPECT_NE(generateReport(opt).error.find("colour.no_such_key"), std::string::npos);
+  fs::remove_all(dir);
+}
