@@ -5,10 +5,13 @@
 //   build-*/tests/bench/bench_perception --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/control/force_field.hpp"
+#include "sightline/eval/scripted_drive.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 #include "sightline/sim/simulation.hpp"
 #include "sightline/perception/detectors.hpp"
@@ -138,11 +141,34 @@ void BM_ForceField(benchmark::State& state) {
   }
 }
 
-// The product path: distinct rendered textured frames (with their odometry
-// poses) through Pipeline::process exactly as `sightline-cli process` and the
-// GUI's worker call it — detectors, fusion, contacts, local map, force — one
-// result held at a time. Its median should match summary.json's "total".
+// The product path: distinct rendered textured frames through Pipeline::process
+// exactly as `sightline-cli process` and the GUI's worker call it — detectors,
+// fusion, contacts, local map, force — one result held at a time. The frames
+// are the ones `sightline-cli render --scenario <name>` writes (same seed,
+// scripted drive and 10 fps), with the true pose as odometry as `process
+// --poses` reads it; the sequence starts again (pipeline reset, untimed) after
+// its last frame. Its median should match summary.json's "total".
 const char* const kProductScenarios[] = {"carpet", "corridor"};
+constexpr int kProductFrames = 100;
+
+std::vector<Frame> renderedSequence(const sim::Scenario& sc) {
+  sim::Simulation simulation(sc, 1);  // render's default seed
+  ScriptedDrive drive(sc);
+  const double dt = 1.0 / 10.0, steps = std::ceil(dt / 0.01);  // render's default --fps and its steps
+  std::vector<Frame> frames;
+  for (int i = 0; i < kProductFrames; ++i) {
+    Frame f = simulation.renderFrame();
+    f.odomPose = simulation.truePose();
+    f.t_s = simulation.time_s();
+    f.seq = static_cast<std::uint64_t>(i);
+    frames.push_back(std::move(f));
+    for (int k = 0; k < steps; ++k) {
+      simulation.setCommand(drive.command(simulation.time_s(), simulation.truePose(), simulation.inCollision()));
+      simulation.step(dt / steps);
+    }
+  }
+  return frames;
+}
 
 void BM_ProductPath(benchmark::State& state) {
   cv::setNumThreads(1);
@@ -153,18 +179,18 @@ void BM_ProductPath(benchmark::State& state) {
     state.SkipWithError(err.c_str());
     return;
   }
-  sim::Simulation simulation(*sc, 1);
-  std::vector<Frame> frames;
-  for (int i = 0; i < 32; ++i) {
-    frames.push_back(simulation.renderFrame());
-    simulation.setCommand({0.25, 0.15});
-    for (int k = 0; k < 5; ++k) simulation.step(0.01);  // 20 fps: 0.05 s between frames
-  }
+  const std::vector<Frame> frames = renderedSequence(*sc);
   const ParamValues params(&builtinParamTable());
   Pipeline pipeline(sc->camera);
   size_t i = 0;
   for (auto _ : state) {
-    FrameResultPtr r = pipeline.process(frames[i % frames.size()], params);
+    if (i == frames.size()) {
+      state.PauseTiming();
+      pipeline.reset();
+      i = 0;
+      state.ResumeTiming();
+    }
+    FrameResultPtr r = pipeline.process(frames[i], params);
     benchmark::DoNotOptimize(r.get());
     ++i;
   }
