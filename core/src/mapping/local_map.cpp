@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ray_trace.hpp"
@@ -41,6 +42,65 @@ namespace {
 // Odometry beyond a thousand kilometres is a glitch, not a place to map.
 bool usablePose(const Pose2D& p) {
   return std::abs(p.x_m) < 1e6 && std::abs(p.y_m) < 1e6 && std::isfinite(p.theta_rad);
+}
+
+// row[col] = grid(Y >> 16, X >> 16) for X = x + col dx, Y = y + col dy (16.16
+// fixed point, every cell known to lie inside the grid, side at most 4096).
+// Four cells at a time the index Y' * step + X' is one multiply-add of 16-bit
+// halves; the loads stay scalar (no gather in SSE2).
+void gatherInside(const cv::Mat1f& grid, std::int64_t x, std::int64_t y, std::int64_t dx, std::int64_t dy, int n,
+                  float* row) {
+  const float* base = grid.ptr<float>();
+  const int step = static_cast<int>(grid.step1());
+  int col = 0;
+#if CV_SIMD128
+  const auto at = [](std::int64_t v0, std::int64_t d, int k) { return static_cast<int>(v0 + k * d); };
+  cv::v_int32x4 X(at(x, dx, 0), at(x, dx, 1), at(x, dx, 2), at(x, dx, 3));
+  cv::v_int32x4 Y(at(y, dy, 0), at(y, dy, 1), at(y, dy, 2), at(y, dy, 3));
+  const cv::v_int32x4 dX = cv::v_setall_s32(static_cast<int>(4 * dx)), dY = cv::v_setall_s32(static_cast<int>(4 * dy));
+  const cv::v_uint32x4 high = cv::v_setall_u32(0xFFFF0000u);
+  const cv::v_int16x8 coeff = cv::v_reinterpret_as_s16(cv::v_setall_s32(step * 65536 + 1));  // (1, step) pairs
+  int idx[4];
+  for (; col + 4 <= n; col += 4) {
+    const cv::v_uint32x4 pairs = (cv::v_reinterpret_as_u32(Y) & high) | cv::v_shr<16>(cv::v_reinterpret_as_u32(X));
+    cv::v_store(idx, cv::v_dotprod(cv::v_reinterpret_as_s16(pairs), coeff));
+    for (int k = 0; k < 4; ++k) row[col + k] = base[idx[k]];
+    X += dX;
+    Y += dY;
+  }
+  x += col * dx;
+  y += col * dy;
+#endif
+  for (; col < n; ++col, x += dx, y += dy)
+    row[col] = base[static_cast<size_t>(y >> 16) * static_cast<size_t>(step) + static_cast<size_t>(x >> 16)];
+}
+
+// Occupied at or above `occupied`, free at or below `freeBelow` (which wins),
+// unknown between (and for NaN), sixteen cells at a time.
+void classifyCells(const float* l, int n, float occupied, float freeBelow, unsigned char* out) {
+  int i = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 occ = cv::v_setall_f32(occupied), fb = cv::v_setall_f32(freeBelow);
+  const cv::v_uint8x16 unknown = cv::v_setall_u8(OccupancyGrid::Unknown);
+  for (; i + 16 <= n; i += 16) {
+    cv::v_uint32x4 ge[4], le[4];
+    for (int k = 0; k < 4; ++k) {
+      const cv::v_float32x4 v = cv::v_load(l + i + 4 * k);
+      ge[k] = cv::v_reinterpret_as_u32(v >= occ);
+      le[k] = cv::v_reinterpret_as_u32(v <= fb);
+    }
+    const cv::v_uint8x16 isOcc = cv::v_pack_b(ge[0], ge[1], ge[2], ge[3]);
+    const cv::v_uint8x16 isFree = cv::v_pack_b(le[0], le[1], le[2], le[3]);
+    // Free = 0, Unknown = 128, Occupied = 255: (occupied | 128) & ~free.
+    cv::v_store(out + i, (isOcc | unknown) & ~isFree);
+  }
+#endif
+  for (; i < n; ++i) {
+    unsigned char c = OccupancyGrid::Unknown;
+    c = l[i] >= occupied ? static_cast<unsigned char>(OccupancyGrid::Occupied) : c;
+    c = l[i] <= freeBelow ? static_cast<unsigned char>(OccupancyGrid::Free) : c;
+    out[i] = c;
+  }
 }
 }  // namespace
 
@@ -225,20 +285,31 @@ OccupancyGrid LocalMap::toOccupancyGrid() const {
   const std::int64_t dx = fixed(toInternal(0, 0)), dy = fixed(toInternal(1, 0));
   const int m = logOdds_.rows;
   const float occupied = static_cast<float>(s_.occupied_logodds), freeBelow = static_cast<float>(-s_.free_logodds);
+  const std::int64_t lastCol = n - 1;
+  const auto insideFixed = [&](std::int64_t x) {
+    const auto xi = static_cast<std::uint64_t>((x >> kFrac) - kOffsetCells);
+    return xi < static_cast<std::uint64_t>(m);
+  };
+  thread_local std::vector<float> rowLogOdds;  // one view row's log-odds, reused
+  rowLogOdds.resize(static_cast<size_t>(n));
+  float* row = rowLogOdds.data();
   for (int r = 0; r < n; ++r) {
-    unsigned char* out = g.cells().ptr<unsigned char>(r);
     std::int64_t x = fixed(toInternal(0, 1) * r + toInternal(0, 2) + 0.5) + kOffsetCells * kOne;
     std::int64_t y = fixed(toInternal(1, 1) * r + toInternal(1, 2) + 0.5) + kOffsetCells * kOne;
-    for (int col = 0; col < n; ++col, x += dx, y += dy) {
-      const auto xi = static_cast<std::uint64_t>((x >> kFrac) - kOffsetCells);
-      const auto yi = static_cast<std::uint64_t>((y >> kFrac) - kOffsetCells);
-      const bool inside = xi < static_cast<std::uint64_t>(m) && yi < static_cast<std::uint64_t>(m);
-      const float l = inside ? logOdds_(static_cast<int>(yi), static_cast<int>(xi)) : 0.0f;
-      unsigned char c = OccupancyGrid::Unknown;
-      c = l >= occupied ? static_cast<unsigned char>(OccupancyGrid::Occupied) : c;
-      c = l <= freeBelow ? static_cast<unsigned char>(OccupancyGrid::Free) : c;
-      out[col] = c;
+    // The coordinates are linear in the column: when both ends of the row are
+    // inside the internal grid, every cell between is (the usual case: the grid
+    // holds the view by construction), and the loop needs no bounds test.
+    if (insideFixed(x) && insideFixed(y) && insideFixed(x + lastCol * dx) && insideFixed(y + lastCol * dy)) {
+      gatherInside(logOdds_, x - kOffsetCells * kOne, y - kOffsetCells * kOne, dx, dy, n, row);
+    } else {
+      for (int col = 0; col < n; ++col, x += dx, y += dy) {
+        const auto xi = static_cast<std::uint64_t>((x >> kFrac) - kOffsetCells);
+        const auto yi = static_cast<std::uint64_t>((y >> kFrac) - kOffsetCells);
+        const bool inside = xi < static_cast<std::uint64_t>(m) && yi < static_cast<std::uint64_t>(m);
+        row[col] = inside ? logOdds_(static_cast<int>(yi), static_cast<int>(xi)) : 0.0f;
+      }
     }
+    classifyCells(row, n, occupied, freeBelow, g.cells().ptr<unsigned char>(r));
   }
   return g;
 }
