@@ -8,6 +8,7 @@
 #include "colour_stats.hpp"
 #include "perception_util.hpp"
 #include "sightline/perception/detectors.hpp"
+#include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/segmenter.hpp"
 
 namespace sightline {
@@ -283,7 +284,7 @@ void ColourDetector::halfTables(const GroundModel& g, double height_m, double wi
 // obstacle when any of its four pixels is (so one-pixel cuts survive).
 void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
-  const int W = out.map.cols, H = out.map.rows, W2 = (W + 1) / 2, H2 = (H + 1) / 2;
+  const int W = out.map.cols, H = out.map.rows;
   const bool filters = in.ground && in.ground->width() == W && in.ground->height() == H;
   const double h = p.get(kColourCutHeightM), w = p.get(kFusionMinWidthM);
   if (filters && (tablesFor_ != in.ground->id() || tableHeight_ != h || tableWidth_ != w)) {
@@ -293,20 +294,13 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
     tableWidth_ = w;
   }
   // Obstacle (>= 0.5: a capped shadow pixel, 0.5, is a cut — a dark skirting
-  // board has the floor's chromaticity), max-pooled 2 x 2 straight into the
-  // transposed layout that the flat-run filter scans.
-  obstacleHalfT_.create(W2, H2);
-  for (int v2 = 0; v2 < H2; ++v2) {
-    const float* e0 = out.map.ptr<float>(2 * v2);
-    const float* e1 = out.map.ptr<float>(std::min(2 * v2 + 1, H - 1));
-    for (int u2 = 0; u2 < W2; ++u2) {
-      const int u = 2 * u2, uNext = std::min(u + 1, W - 1);
-      const float m = std::max(std::max(e0[u], e0[uNext]), std::max(e1[u], e1[uNext]));
-      obstacleHalfT_(u2, v2) = m >= 0.5f ? 255 : 0;
-    }
+  // board has the floor's chromaticity), max-pooled 2 x 2; the flat-run filter
+  // scans it transposed.
+  maxPoolAtLeast2x2(out.map, 0.5f, floorHalf_);
+  if (filters && h > 0) {
+    transposeMask(floorHalf_, obstacleHalfT_);
+    if (removeFlatRunsTransposed(obstacleHalfT_, horizonHalf_, raisedHalf_) > 0) transposeMask(obstacleHalfT_, floorHalf_);
   }
-  if (filters && h > 0) removeFlatRunsTransposed(obstacleHalfT_, horizonHalf_, raisedHalf_);
-  transposeMask(obstacleHalfT_, floorHalf_);
   if (filters && w > 0) removeNarrowRuns(floorHalf_, minWidthHalf_);
   // Close the small gaps of a skirting board or a wall base (corners, far away)
   // before the connectivity: 3 x 3 here is 6 x 6 pixels of the image.
@@ -316,20 +310,7 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
   const int reached = floodFill4(floorHalf_, regionHalf_, regionHalfBox_, reachedHalf_, fillStack_);
   // No floor in the safe region: nothing to anchor on, left as it is. All floor reached: nothing to do.
   if (reached == 0 || reached == cv::countNonZero(floorHalf_)) return;
-  int cleared = 0;
-  for (int v = 0; v < out.map.rows; ++v) {
-    const int hv = std::min(v / 2, floorHalf_.rows - 1);
-    const uchar* f = floorHalf_.ptr<uchar>(hv);
-    const uchar* r = reachedHalf_.ptr<uchar>(hv);
-    float* e = out.map.ptr<float>(v);
-    for (int u = 0; u < out.map.cols; ++u) {
-      const int hu = std::min(u / 2, floorHalf_.cols - 1);
-      if (f[hu] && !r[hu] && e[u] < 0.5f) {
-        e[u] = 1.0f;
-        ++cleared;
-      }
-    }
-  }
+  const int cleared = raiseUnreachedFloor(floorHalf_, reachedHalf_, 0.5f, out.map);
   out.diagnostics["unconnected_floor_px"] = cleared;
 }
 

@@ -1,0 +1,119 @@
+// The connected-floor check's full-resolution passes (mask_kernels.hpp).
+#include "sightline/perception/mask_kernels.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <vector>
+
+#include <opencv2/core/hal/intrin.hpp>
+
+namespace sightline {
+
+void maxPoolAtLeast2x2(const cv::Mat1f& src, float thr, cv::Mat1b& dst) {
+  const int W = src.cols, H = src.rows, W2 = (W + 1) / 2, H2 = (H + 1) / 2;
+  dst.create(H2, W2);
+  for (int v2 = 0; v2 < H2; ++v2) {
+    const float* e0 = src.ptr<float>(2 * v2);
+    const float* e1 = src.ptr<float>(std::min(2 * v2 + 1, H - 1));
+    uchar* d = dst.ptr<uchar>(v2);
+    int u2 = 0;
+#if CV_SIMD128
+    // std::max(a, b) is (a < b ? b : a), which is _mm_max_ps(b, a) (b > a ? b : a)
+    // for every input, NaN and signed zeros included: hence v_max(second, first).
+    const cv::v_float32x4 t = cv::v_setall_f32(thr);
+    for (; 2 * u2 + 32 <= W; u2 += 16) {
+      cv::v_uint32x4 at[4];
+      for (int k = 0; k < 4; ++k) {
+        cv::v_float32x4 a0, b0, a1, b1;  // even and odd columns of both rows
+        cv::v_load_deinterleave(e0 + 2 * u2 + 8 * k, a0, b0);
+        cv::v_load_deinterleave(e1 + 2 * u2 + 8 * k, a1, b1);
+        const cv::v_float32x4 m = cv::v_max(cv::v_max(b1, a1), cv::v_max(b0, a0));
+        at[k] = cv::v_reinterpret_as_u32(m >= t);
+      }
+      cv::v_store(d + u2, cv::v_pack_b(at[0], at[1], at[2], at[3]));
+    }
+#endif
+    for (; u2 < W2; ++u2) {
+      const int u = 2 * u2, uNext = std::min(u + 1, W - 1);
+      const float m = std::max(std::max(e0[u], e0[uNext]), std::max(e1[u], e1[uNext]));
+      d[u2] = m >= thr ? 255 : 0;
+    }
+  }
+}
+
+namespace {
+
+// One full-resolution row against its half row's selection (0 / 0xFF per half
+// column); returns how many it set.
+int raiseRow(const uchar* sel, int halfCols, float thr, float* e, int W) {
+  int n = 0, u = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 t = cv::v_setall_f32(thr), one = cv::v_setall_f32(1.0f);
+  for (; u + 16 <= W && u / 2 + 8 <= halfCols; u += 16) {
+    const cv::v_uint8x16 s = cv::v_load_low(sel + u / 2);
+    cv::v_uint8x16 twice, unused;
+    cv::v_zip(s, s, twice, unused);  // each half column for its two columns
+    cv::v_uint16x8 w0, w1;
+    cv::v_expand(twice, w0, w1);
+    cv::v_uint32x4 q[4];
+    cv::v_expand(w0, q[0], q[1]);
+    cv::v_expand(w1, q[2], q[3]);
+    for (int k = 0; k < 4; ++k) {
+      const cv::v_float32x4 x = cv::v_load(e + u + 4 * k);
+      const cv::v_float32x4 set = cv::v_reinterpret_as_f32(q[k] != cv::v_setzero_u32()) & (x < t);
+      n += std::popcount(static_cast<unsigned>(cv::v_signmask(set)));
+      cv::v_store(e + u + 4 * k, cv::v_select(set, one, x));
+    }
+  }
+#endif
+  for (; u < W; ++u) {
+    const int hu = std::min(u / 2, halfCols - 1);
+    if (sel[hu] && e[u] < thr) {
+      e[u] = 1.0f;
+      ++n;
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+int raiseUnreachedFloor(const cv::Mat1b& floorHalf, const cv::Mat1b& reachedHalf, float thr, cv::Mat1f& map) {
+  CV_Assert(floorHalf.size() == reachedHalf.size());
+  if (floorHalf.empty()) return 0;
+  const int Wh = floorHalf.cols;
+  thread_local std::vector<uchar> sel;
+  sel.resize(static_cast<size_t>(Wh));
+  int n = 0, selRow = -1;
+  bool any = false;
+  for (int v = 0; v < map.rows; ++v) {
+    const int hv = std::min(v / 2, floorHalf.rows - 1);
+    if (hv != selRow) {  // floor not reached, per half column of this half row
+      const uchar* f = floorHalf.ptr<uchar>(hv);
+      const uchar* r = reachedHalf.ptr<uchar>(hv);
+      uchar* s = sel.data();
+      int k = 0;
+      unsigned acc = 0;
+#if CV_SIMD128
+      const cv::v_uint8x16 zero = cv::v_setzero_u8();
+      cv::v_uint8x16 vacc = zero;
+      for (; k + 16 <= Wh; k += 16) {
+        const cv::v_uint8x16 x = ~(cv::v_load(f + k) == zero) & (cv::v_load(r + k) == zero);
+        cv::v_store(s + k, x);
+        vacc |= x;
+      }
+      acc = static_cast<unsigned>(cv::v_signmask(vacc));
+#endif
+      for (; k < Wh; ++k) {
+        s[k] = (f[k] && !r[k]) ? 0xFF : 0;
+        acc |= s[k];
+      }
+      any = acc != 0;
+      selRow = hv;
+    }
+    if (any) n += raiseRow(sel.data(), Wh, thr, map.ptr<float>(v), map.cols);
+  }
+  return n;
+}
+
+}  // namespace sightline
