@@ -1,6 +1,7 @@
 // Scanline flood fill over a binary mask (the connected-floor check).
 #include <cstring>
 
+#include "row_bits.hpp"
 #include "sightline/perception/segmenter.hpp"
 
 namespace sightline {
@@ -12,15 +13,29 @@ int floodFill4(const cv::Mat1b& passable, const cv::Mat1b& seeds, const cv::Rect
   reached.create(passable.size());
   reached.setTo(0);
   stack.clear();
+  // Per row, passable and reached as bits: the ends of a run and the next open
+  // pixel of a neighbour row are found a word at a time. `open` = passable and
+  // not yet reached, for the row being scanned.
+  const int words = detail::bitWords(W);
+  thread_local std::vector<std::uint64_t> pass, done, open;
+  pass.resize(static_cast<size_t>(words) * H);
+  done.assign(static_cast<size_t>(words) * H, 0);
+  open.resize(static_cast<size_t>(words));
+  for (int y = 0; y < H; ++y) detail::nonzeroBits(passable.ptr<uchar>(y), W, pass.data() + static_cast<size_t>(y) * words);
+  const auto openRow = [&](int y) {
+    const std::uint64_t* p = pass.data() + static_cast<size_t>(y) * words;
+    const std::uint64_t* d = done.data() + static_cast<size_t>(y) * words;
+    for (int w = 0; w < words; ++w) open[w] = p[w] & ~d[w];
+  };
   int count = 0;
-  // Fills the whole run of passable, unreached pixels through (x, y) and queues it.
+  // Fills the whole run of passable, unreached pixels through (x, y) of the row
+  // in `open` and queues it; returns the run's last pixel.
   const auto fillRun = [&](int y, int x) {
-    const uchar* p = passable.ptr<uchar>(y);
-    uchar* r = reached.ptr<uchar>(y);
-    int a = x, b = x;
-    while (a > 0 && p[a - 1] && !r[a - 1]) --a;
-    while (b + 1 < W && p[b + 1] && !r[b + 1]) ++b;
-    std::memset(r + a, 255, static_cast<size_t>(b - a + 1));
+    const int a = detail::prevBit(open.data(), x, false) + 1;
+    const int b = detail::nextBit(open.data(), W, x, false) - 1;
+    std::memset(reached.ptr<uchar>(y) + a, 255, static_cast<size_t>(b - a + 1));
+    detail::setBits(done.data() + static_cast<size_t>(y) * words, a, b);
+    detail::clearBits(open.data(), a, b);
     count += b - a + 1;
     stack.push_back({y, a, b});
     return b;
@@ -30,6 +45,7 @@ int floodFill4(const cv::Mat1b& passable, const cv::Mat1b& seeds, const cv::Rect
     const uchar* p = passable.ptr<uchar>(y);
     const uchar* s = seeds.ptr<uchar>(y);
     const uchar* r = reached.ptr<uchar>(y);
+    openRow(y);
     for (int x = box.x; x < box.x + box.width; ++x)
       if (p[x] && s[x] && !r[x]) x = fillRun(y, x);
   }
@@ -38,10 +54,12 @@ int floodFill4(const cv::Mat1b& passable, const cv::Mat1b& seeds, const cv::Rect
     stack.pop_back();
     for (const int ny : {sp.y - 1, sp.y + 1}) {
       if (ny < 0 || ny >= H) continue;
-      const uchar* p = passable.ptr<uchar>(ny);
-      const uchar* r = reached.ptr<uchar>(ny);
-      for (int x = sp.x0; x <= sp.x1; ++x)
-        if (p[x] && !r[x]) x = fillRun(ny, x);
+      openRow(ny);
+      for (int x = sp.x0;;) {
+        x = detail::nextBit(open.data(), sp.x1 + 1, x, true);
+        if (x > sp.x1) break;
+        x = fillRun(ny, x) + 1;
+      }
     }
   }
   return count;

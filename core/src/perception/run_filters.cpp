@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/intrin.hpp>
 
+#include "row_bits.hpp"
 #include "sightline/perception/segmenter.hpp"
 
 namespace sightline {
@@ -17,24 +18,29 @@ void transposeMask(const cv::Mat1b& src, cv::Mat1b& dst) {
   dst.create(cols, rows);
   int r0 = 0;
 #if CV_SIMD128
-  // 16 x 16 blocks: four rounds of interleaving row k with row k + 8 put
-  // byte (i, j) at (j, i) — a perfect shuffle applied log2(16) times.
-  for (; r0 + 16 <= rows; r0 += 16) {
+  // 8 x 8 blocks in eight registers: interleaving bytes, then 16-bit and
+  // 32-bit lanes of row pairs puts byte (i, j) at (j, i), two output rows per register.
+  const size_t in = src.step[0], out = dst.step[0];
+  for (; r0 + 8 <= rows; r0 += 8) {
     int c0 = 0;
-    for (; c0 + 16 <= cols; c0 += 16) {
-      cv::v_uint8x16 a[16], b[16];
-      const uchar* in = src.ptr<uchar>(r0) + c0;
-      for (int k = 0; k < 16; ++k) a[k] = cv::v_load(in + k * src.step[0]);
-      // Two rounds a -> b -> a, twice (no copies between the rounds).
-      for (int twice = 0; twice < 2; ++twice) {
-        for (int k = 0; k < 8; ++k) cv::v_zip(a[k], a[k + 8], b[2 * k], b[2 * k + 1]);
-        for (int k = 0; k < 8; ++k) cv::v_zip(b[k], b[k + 8], a[2 * k], a[2 * k + 1]);
+    for (; c0 + 8 <= cols; c0 += 8) {
+      const uchar* s = src.ptr<uchar>(r0) + c0;
+      cv::v_uint8x16 a[4], unused;
+      for (int k = 0; k < 4; ++k) cv::v_zip(cv::v_load_low(s + 2 * k * in), cv::v_load_low(s + (2 * k + 1) * in), a[k], unused);
+      cv::v_uint16x8 b[4];
+      cv::v_zip(cv::v_reinterpret_as_u16(a[0]), cv::v_reinterpret_as_u16(a[1]), b[0], b[1]);
+      cv::v_zip(cv::v_reinterpret_as_u16(a[2]), cv::v_reinterpret_as_u16(a[3]), b[2], b[3]);
+      cv::v_uint32x4 c[4];
+      cv::v_zip(cv::v_reinterpret_as_u32(b[0]), cv::v_reinterpret_as_u32(b[2]), c[0], c[1]);
+      cv::v_zip(cv::v_reinterpret_as_u32(b[1]), cv::v_reinterpret_as_u32(b[3]), c[2], c[3]);
+      uchar* d = dst.ptr<uchar>(c0) + r0;
+      for (int k = 0; k < 4; ++k) {
+        cv::v_store_low(d + 2 * k * out, cv::v_reinterpret_as_u8(c[k]));
+        cv::v_store_high(d + (2 * k + 1) * out, cv::v_reinterpret_as_u8(c[k]));
       }
-      uchar* out = dst.ptr<uchar>(c0) + r0;
-      for (int k = 0; k < 16; ++k) cv::v_store(out + k * dst.step[0], a[k]);
     }
     for (; c0 < cols; ++c0)
-      for (int k = 0; k < 16; ++k) dst(c0, r0 + k) = src(r0 + k, c0);
+      for (int k = 0; k < 8; ++k) dst(c0, r0 + k) = src(r0 + k, c0);
   }
 #endif
   for (; r0 < rows; ++r0) {
@@ -63,29 +69,22 @@ std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
 int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT) {
   if (static_cast<int>(minWidthPx.size()) != mask.rows) return 0;
   if (maskT && (maskT->rows != mask.cols || maskT->cols != mask.rows)) maskT = nullptr;
+  const int W = mask.cols;
+  thread_local std::vector<std::uint64_t> bits;
+  bits.resize(static_cast<size_t>(detail::bitWords(W)));
   int cleared = 0;
   for (int v = 0; v < mask.rows; ++v) {
     const float need = minWidthPx[v];
     if (need <= 1.0f) continue;  // a one-pixel obstacle is still an obstacle
     uchar* row = mask.ptr<uchar>(v);
-    int u = 0;
-    while (u < mask.cols) {
-      if (u + 8 <= mask.cols) {  // free stretches eight bytes at a time
-        std::uint64_t word;
-        std::memcpy(&word, row + u, 8);
-        if (word == 0) {
-          u += 8;
-          continue;
-        }
-      }
-      if (!row[u]) {
-        ++u;
-        continue;
-      }
-      const int start = u;
-      while (u < mask.cols && row[u]) ++u;
+    detail::nonzeroBits(row, W, bits.data());
+    // Each run of obstacle pixels, its ends found a word at a time.
+    for (int u = 0;;) {
+      const int start = detail::nextBit(bits.data(), W, u, true);
+      if (start >= W) break;
+      u = detail::nextBit(bits.data(), W, start, false);  // one past the run's end
       // Runs touching the image border may continue outside it: keep them.
-      if (start > 0 && u < mask.cols && static_cast<float>(u - start) < need) {
+      if (start > 0 && u < W && static_cast<float>(u - start) < need) {
         std::memset(row + start, 0, static_cast<size_t>(u - start));
         if (maskT)
           for (int k = start; k < u; ++k) (*maskT)(k, v) = 0;
@@ -128,33 +127,19 @@ int removeFlatRunsTransposed(cv::Mat1b& t, const GroundModel& ground, const std:
 int removeFlatRunsTransposed(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<float>& raisedRow) {
   const int W = t.rows, H = t.cols;
   if (horizon.size() != static_cast<size_t>(W) || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
+  thread_local std::vector<std::uint64_t> bits;
+  bits.resize(static_cast<size_t>(detail::bitWords(H)));
   int cleared = 0;
   for (int u = 0; u < W; ++u) {
     const int stop = horizon[u];
     if (stop >= H) continue;
     uchar* col = t.ptr<uchar>(u);
-    int v = H - 1;
-    while (v >= stop) {
-      // Free stretches (most of a column) are skipped eight bytes at a time.
-      if (v - 7 >= stop) {
-        std::uint64_t word;
-        std::memcpy(&word, col + v - 7, 8);
-        if (word == 0) {
-          v -= 8;
-          continue;
-        }
-      }
-      if (!col[v]) {
-        --v;
-        continue;
-      }
-      const int bottom = v;
-      // Obstacle stretches (a wall filling the column) likewise.
-      for (std::uint64_t word; v - 7 >= stop; v -= 8) {
-        std::memcpy(&word, col + v - 7, 8);
-        if (word != ~std::uint64_t{0}) break;
-      }
-      while (v >= stop && col[v]) --v;
+    detail::nonzeroBits(col, H, bits.data());
+    // Each run from the bottom up, its ends found a word at a time.
+    for (int v = H - 1;;) {
+      const int bottom = detail::prevBit(bits.data(), v, true);
+      if (bottom < stop) break;
+      v = detail::prevBit(bits.data(), bottom, false);  // the free pixel above the run
       if (v < stop) break;  // the run reaches the horizon: it continues into what is not floor
       const int top = v + 1;
       const float need = raisedRow[static_cast<size_t>(u) * H + bottom];
