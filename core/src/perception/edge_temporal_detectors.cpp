@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/perception/detectors.hpp"
+#include "sightline/perception/mask_kernels.hpp"
 
 namespace sightline {
 namespace {
@@ -132,11 +133,10 @@ void TemporalDetector::detect(const DetectorInput& in, Evidence& out) {
     out.diagnostics["first_frame"] = 1;
     return;
   }
-  cv::absdiff(gray, *in.previousGray, diff_);
-  cv::threshold(diff_, diff_, in.params->get("temporal.threshold"), 255, cv::THRESH_BINARY);
-  diff_.convertTo(out.map, CV_32F, 1.0 / 255.0);
+  // absdiff, threshold and the conversion to [0,1] in one pass (mask_kernels.hpp).
+  const int changed = changedPixels(gray, *in.previousGray, in.params->get("temporal.threshold"), out.map);
   out.diagnostics["first_frame"] = 0;
-  out.diagnostics["changed_fraction"] = static_cast<double>(cv::countNonZero(diff_)) / static_cast<double>(diff_.total());
+  out.diagnostics["changed_fraction"] = static_cast<double>(changed) / static_cast<double>(gray.total());
 }
 
 }  // namespace sightline

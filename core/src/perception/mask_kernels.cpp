@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 #include <vector>
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -112,6 +113,49 @@ int raiseUnreachedFloor(const cv::Mat1b& floorHalf, const cv::Mat1b& reachedHalf
       selRow = hv;
     }
     if (any) n += raiseRow(sel.data(), Wh, thr, map.ptr<float>(v), map.cols);
+  }
+  return n;
+}
+
+}  // namespace sightline
+
+namespace sightline {
+
+int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::Mat1f& out) {
+  CV_Assert(a.size() == b.size());
+  out.create(a.size());
+  const int t = cvFloor(threshold);
+  if (t < 0 || t >= 255) {  // threshold's own special case: every pixel, or none
+    out.setTo(t < 0 ? 1.0f : 0.0f);
+    return t < 0 ? static_cast<int>(a.total()) : 0;
+  }
+  int n = 0;
+  for (int v = 0; v < a.rows; ++v) {
+    const uchar* p = a.ptr<uchar>(v);
+    const uchar* q = b.ptr<uchar>(v);
+    float* o = out.ptr<float>(v);
+    int u = 0;
+#if CV_SIMD128
+    const cv::v_uint8x16 tv = cv::v_setall_u8(static_cast<uchar>(t));
+    const cv::v_uint32x4 one = cv::v_reinterpret_as_u32(cv::v_setall_f32(1.0f));
+    for (; u + 16 <= a.cols; u += 16) {
+      const cv::v_uint8x16 x = cv::v_load(p + u), y = cv::v_load(q + u);
+      const cv::v_uint8x16 changed = cv::v_absdiff(x, y) > tv;
+      n += std::popcount(static_cast<unsigned>(cv::v_signmask(changed)));
+      cv::v_uint16x8 w0, w1;
+      cv::v_expand(changed, w0, w1);
+      cv::v_uint32x4 q4[4];
+      cv::v_expand(w0, q4[0], q4[1]);
+      cv::v_expand(w1, q4[2], q4[3]);
+      for (int k = 0; k < 4; ++k)
+        cv::v_store(o + u + 4 * k, cv::v_reinterpret_as_f32((q4[k] != cv::v_setzero_u32()) & one));
+    }
+#endif
+    for (; u < a.cols; ++u) {
+      const bool changed = std::abs(p[u] - q[u]) > t;
+      o[u] = changed ? 1.0f : 0.0f;
+      n += changed;
+    }
   }
   return n;
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <opencv2/imgproc.hpp>
+
 #include "sightline/perception/mask_kernels.hpp"
 
 using namespace sightline;
@@ -94,4 +96,26 @@ TEST(MaskKernels, raiseUnreachedFloor_equalsThePlainLoop_andCountsWhatItSet) {
   cv::Mat1f e(9, 9, 0.0f);
   EXPECT_EQ(raiseUnreachedFloor(floor, reached, 0.5f, e), 81);
   EXPECT_EQ(cv::countNonZero(e == 1.0f), 81);
+}
+
+TEST(MaskKernels, changedPixels_equalsAbsdiffThresholdConvert_forEveryThreshold) {
+  cv::RNG rng(13);
+  for (const cv::Size s : kSizes) {
+    cv::Mat1b a(s), b(s);
+    rng.fill(a, cv::RNG::UNIFORM, 0, 256);
+    b = a.clone();
+    cv::Mat1b noise(s);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 60);
+    cv::add(b, noise, b);  // differences of every size up to 59, and saturated ones
+    for (const double t : {-3.0, 0.0, 0.5, 25.0, 25.7, 58.0, 254.0, 255.0, 300.0}) {
+      cv::Mat1b d;
+      cv::absdiff(a, b, d);
+      cv::threshold(d, d, t, 255, cv::THRESH_BINARY);
+      cv::Mat1f want, mine;
+      d.convertTo(want, CV_32F, 1.0 / 255.0);
+      const int n = changedPixels(a, b, t, mine);
+      EXPECT_TRUE(sameBits(mine, want)) << s << " t " << t;
+      EXPECT_EQ(n, cv::countNonZero(d)) << s << " t " << t;
+    }
+  }
 }

@@ -16,3 +16,12 @@ void maxPoolAtLeast2x2(const cv::Mat1f& src, float thr, cv::Mat1b& dst);
 int raiseUnreachedFloor(const cv::Mat1b& floorHalf, const cv::Mat1b& reachedHalf, float thr, cv::Mat1f& map);
 
 }  // namespace sightline
+
+namespace sightline {
+
+// The time derivative's evidence in one pass: out = 1 where |a - b| > threshold
+// (8-bit, OpenCV's THRESH_BINARY on floor(threshold)), else 0; returns how many
+// pixels changed. The same as absdiff, threshold and convertTo(1/255).
+int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::Mat1f& out);
+
+}  // namespace sightline
