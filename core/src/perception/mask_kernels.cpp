@@ -2,7 +2,6 @@
 #include "sightline/perception/mask_kernels.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cstdlib>
 #include <vector>
 
@@ -50,6 +49,7 @@ int raiseRow(const uchar* sel, int halfCols, float thr, float* e, int W) {
   int n = 0, u = 0;
 #if CV_SIMD128
   const cv::v_float32x4 t = cv::v_setall_f32(thr), one = cv::v_setall_f32(1.0f);
+  cv::v_uint32x4 count = cv::v_setzero_u32();
   for (; u + 16 <= W && u / 2 + 8 <= halfCols; u += 16) {
     const cv::v_uint8x16 s = cv::v_load_low(sel + u / 2);
     cv::v_uint8x16 twice, unused;
@@ -62,10 +62,11 @@ int raiseRow(const uchar* sel, int halfCols, float thr, float* e, int W) {
     for (int k = 0; k < 4; ++k) {
       const cv::v_float32x4 x = cv::v_load(e + u + 4 * k);
       const cv::v_float32x4 set = cv::v_reinterpret_as_f32(q[k] != cv::v_setzero_u32()) & (x < t);
-      n += std::popcount(static_cast<unsigned>(cv::v_signmask(set)));
+      count += cv::v_shr<31>(cv::v_reinterpret_as_u32(set));
       cv::v_store(e + u + 4 * k, cv::v_select(set, one, x));
     }
   }
+  n = static_cast<int>(cv::v_reduce_sum(count));
 #endif
   for (; u < W; ++u) {
     const int hu = std::min(u / 2, halfCols - 1);
@@ -138,18 +139,22 @@ int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::
 #if CV_SIMD128
     const cv::v_uint8x16 tv = cv::v_setall_u8(static_cast<uchar>(t));
     const cv::v_uint32x4 one = cv::v_reinterpret_as_u32(cv::v_setall_f32(1.0f));
-    for (; u + 16 <= a.cols; u += 16) {
+    // Changed pixels counted in 16-bit lanes, at most 2 a lane per 16 pixels:
+    // 500 000 pixels of a row before a lane could overflow (the rest, if ever, in the plain loop).
+    cv::v_uint16x8 count = cv::v_setzero_u16();
+    for (; u + 16 <= a.cols && u < 16 * 32000; u += 16) {
       const cv::v_uint8x16 x = cv::v_load(p + u), y = cv::v_load(q + u);
       const cv::v_uint8x16 changed = cv::v_absdiff(x, y) > tv;
-      n += std::popcount(static_cast<unsigned>(cv::v_signmask(changed)));
       cv::v_uint16x8 w0, w1;
-      cv::v_expand(changed, w0, w1);
+      cv::v_expand(changed, w0, w1);  // 0xFF or 0 a lane
+      count += cv::v_shr<7>(w0) + cv::v_shr<7>(w1);
       cv::v_uint32x4 q4[4];
       cv::v_expand(w0, q4[0], q4[1]);
       cv::v_expand(w1, q4[2], q4[3]);
       for (int k = 0; k < 4; ++k)
         cv::v_store(o + u + 4 * k, cv::v_reinterpret_as_f32((q4[k] != cv::v_setzero_u32()) & one));
     }
+    n += static_cast<int>(cv::v_reduce_sum(count));
 #endif
     for (; u < a.cols; ++u) {
       const bool changed = std::abs(p[u] - q[u]) > t;
