@@ -139,22 +139,26 @@ int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::
 #if CV_SIMD128
     const cv::v_uint8x16 tv = cv::v_setall_u8(static_cast<uchar>(t));
     const cv::v_uint32x4 one = cv::v_reinterpret_as_u32(cv::v_setall_f32(1.0f));
-    // Changed pixels counted in 16-bit lanes, at most 2 a lane per 16 pixels:
-    // 500 000 pixels of a row before a lane could overflow (the rest, if ever, in the plain loop).
-    cv::v_uint16x8 count = cv::v_setzero_u16();
-    for (; u + 16 <= a.cols && u < 16 * 32000; u += 16) {
-      const cv::v_uint8x16 x = cv::v_load(p + u), y = cv::v_load(q + u);
-      const cv::v_uint8x16 changed = cv::v_absdiff(x, y) > tv;
-      cv::v_uint16x8 w0, w1;
-      cv::v_expand(changed, w0, w1);  // 0xFF or 0 a lane
-      count += cv::v_shr<7>(w0) + cv::v_shr<7>(w1);
-      cv::v_uint32x4 q4[4];
-      cv::v_expand(w0, q4[0], q4[1]);
-      cv::v_expand(w1, q4[2], q4[3]);
-      for (int k = 0; k < 4; ++k)
-        cv::v_store(o + u + 4 * k, cv::v_reinterpret_as_f32((q4[k] != cv::v_setzero_u32()) & one));
+    // Changed pixels counted in 8-bit lanes (subtracting 0xFF wraps to adding one), emptied every 240 steps.
+    cv::v_uint8x16 count = cv::v_setzero_u8();
+    for (int steps = 0; u + 16 <= a.cols; u += 16) {
+      const cv::v_uint8x16 changed = cv::v_absdiff(cv::v_load(p + u), cv::v_load(q + u)) > tv;  // 0xFF or 0
+      count = cv::v_sub_wrap(count, changed);
+      // Widen the 0xFF / 0 bytes to 32-bit lane masks by interleaving them with themselves.
+      cv::v_uint8x16 b0, b1;
+      cv::v_zip(changed, changed, b0, b1);
+      cv::v_uint16x8 w[4];
+      cv::v_zip(cv::v_reinterpret_as_u16(b0), cv::v_reinterpret_as_u16(b0), w[0], w[1]);
+      cv::v_zip(cv::v_reinterpret_as_u16(b1), cv::v_reinterpret_as_u16(b1), w[2], w[3]);
+      for (int k = 0; k < 4; ++k) cv::v_store(o + u + 4 * k, cv::v_reinterpret_as_f32(cv::v_reinterpret_as_u32(w[k]) & one));
+      if (++steps == 240 || u + 32 > a.cols) {
+        cv::v_uint16x8 c0, c1;
+        cv::v_expand(count, c0, c1);
+        n += static_cast<int>(cv::v_reduce_sum(c0 + c1));
+        count = cv::v_setzero_u8();
+        steps = 0;
+      }
     }
-    n += static_cast<int>(cv::v_reduce_sum(count));
 #endif
     for (; u < a.cols; ++u) {
       const bool changed = std::abs(p[u] - q[u]) > t;
