@@ -10,6 +10,7 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
+#include <opencv2/core/utility.hpp>
 
 #include "gui_args.hpp"
 #include "stats_log.hpp"
@@ -50,6 +51,11 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName("sightline");
   QApplication::setApplicationVersion(SIGHTLINE_VERSION);
   sightline::gui::setupApplication(app);
+  // One OpenCV thread, as `process` and `run` default to: the pipeline worker,
+  // the simulator's renderer and the painting already share the cores, and
+  // OpenCV's pool splitting each blur and Canny across them made every frame
+  // wait for a worker the renderer held (status-bar total up by half, fewer fps).
+  cv::setNumThreads(1);
 
   std::string error;
   if (!args->groundLut.isEmpty()) {  // before the session builds its ground model from it
