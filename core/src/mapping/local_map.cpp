@@ -64,7 +64,10 @@ void gatherInside(const cv::Mat1f& grid, std::int64_t x, std::int64_t y, std::in
   for (; col + 4 <= n; col += 4) {
     const cv::v_uint32x4 pairs = (cv::v_reinterpret_as_u32(Y) & high) | cv::v_shr<16>(cv::v_reinterpret_as_u32(X));
     cv::v_store(idx, cv::v_dotprod(cv::v_reinterpret_as_s16(pairs), coeff));
-    for (int k = 0; k < 4; ++k) row[col + k] = base[idx[k]];
+    row[col] = base[idx[0]];
+    row[col + 1] = base[idx[1]];
+    row[col + 2] = base[idx[2]];
+    row[col + 3] = base[idx[3]];
     X += dX;
     Y += dY;
   }
@@ -82,15 +85,13 @@ void classifyCells(const float* l, int n, float occupied, float freeBelow, unsig
 #if CV_SIMD128
   const cv::v_float32x4 occ = cv::v_setall_f32(occupied), fb = cv::v_setall_f32(freeBelow);
   const cv::v_uint8x16 unknown = cv::v_setall_u8(OccupancyGrid::Unknown);
+  // (No arrays of registers: GCC -O2 keeps those on the stack.)
+  const auto ge = [&](const float* x) { return cv::v_reinterpret_as_u32(cv::v_load(x) >= occ); };
+  const auto le = [&](const float* x) { return cv::v_reinterpret_as_u32(cv::v_load(x) <= fb); };
   for (; i + 16 <= n; i += 16) {
-    cv::v_uint32x4 ge[4], le[4];
-    for (int k = 0; k < 4; ++k) {
-      const cv::v_float32x4 v = cv::v_load(l + i + 4 * k);
-      ge[k] = cv::v_reinterpret_as_u32(v >= occ);
-      le[k] = cv::v_reinterpret_as_u32(v <= fb);
-    }
-    const cv::v_uint8x16 isOcc = cv::v_pack_b(ge[0], ge[1], ge[2], ge[3]);
-    const cv::v_uint8x16 isFree = cv::v_pack_b(le[0], le[1], le[2], le[3]);
+    const float* x = l + i;
+    const cv::v_uint8x16 isOcc = cv::v_pack_b(ge(x), ge(x + 4), ge(x + 8), ge(x + 12));
+    const cv::v_uint8x16 isFree = cv::v_pack_b(le(x), le(x + 4), le(x + 8), le(x + 12));
     // Free = 0, Unknown = 128, Occupied = 255: (occupied | 128) & ~free.
     cv::v_store(out + i, (isOcc | unknown) & ~isFree);
   }

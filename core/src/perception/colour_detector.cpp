@@ -299,7 +299,7 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
   maxPoolAtLeast2x2(out.map, 0.5f, floorHalf_);
   if (filters && h > 0) {
     transposeMask(floorHalf_, obstacleHalfT_);
-    if (removeFlatRunsTransposed(obstacleHalfT_, horizonHalf_, raisedHalf_) > 0) transposeMask(obstacleHalfT_, floorHalf_);
+    removeFlatRunsMirrored(obstacleHalfT_, horizonHalf_, raisedHalf_, &floorHalf_);
   }
   if (filters && w > 0) removeNarrowRuns(floorHalf_, minWidthHalf_);
   // Close the small gaps of a skirting board or a wall base (corners, far away)

@@ -21,17 +21,15 @@ void maxPoolAtLeast2x2(const cv::Mat1f& src, float thr, cv::Mat1b& dst) {
     // std::max(a, b) is (a < b ? b : a), which is _mm_max_ps(b, a) (b > a ? b : a)
     // for every input, NaN and signed zeros included: hence v_max(second, first).
     const cv::v_float32x4 t = cv::v_setall_f32(thr);
-    for (; 2 * u2 + 32 <= W; u2 += 16) {
-      cv::v_uint32x4 at[4];
-      for (int k = 0; k < 4; ++k) {
-        cv::v_float32x4 a0, b0, a1, b1;  // even and odd columns of both rows
-        cv::v_load_deinterleave(e0 + 2 * u2 + 8 * k, a0, b0);
-        cv::v_load_deinterleave(e1 + 2 * u2 + 8 * k, a1, b1);
-        const cv::v_float32x4 m = cv::v_max(cv::v_max(b1, a1), cv::v_max(b0, a0));
-        at[k] = cv::v_reinterpret_as_u32(m >= t);
-      }
-      cv::v_store(d + u2, cv::v_pack_b(at[0], at[1], at[2], at[3]));
-    }
+    // Four outputs of columns from u (no arrays of registers: GCC -O2 keeps those on the stack).
+    const auto pool4 = [&](int u) {
+      cv::v_float32x4 a0, b0, a1, b1;  // even and odd columns of both rows
+      cv::v_load_deinterleave(e0 + u, a0, b0);
+      cv::v_load_deinterleave(e1 + u, a1, b1);
+      return cv::v_reinterpret_as_u32(cv::v_max(cv::v_max(b1, a1), cv::v_max(b0, a0)) >= t);
+    };
+    for (; 2 * u2 + 32 <= W; u2 += 16)
+      cv::v_store(d + u2, cv::v_pack_b(pool4(2 * u2), pool4(2 * u2 + 8), pool4(2 * u2 + 16), pool4(2 * u2 + 24)));
 #endif
     for (; u2 < W2; ++u2) {
       const int u = 2 * u2, uNext = std::min(u + 1, W - 1);
@@ -56,15 +54,19 @@ int raiseRow(const uchar* sel, int halfCols, float thr, float* e, int W) {
     cv::v_zip(s, s, twice, unused);  // each half column for its two columns
     cv::v_uint16x8 w0, w1;
     cv::v_expand(twice, w0, w1);
-    cv::v_uint32x4 q[4];
-    cv::v_expand(w0, q[0], q[1]);
-    cv::v_expand(w1, q[2], q[3]);
-    for (int k = 0; k < 4; ++k) {
-      const cv::v_float32x4 x = cv::v_load(e + u + 4 * k);
-      const cv::v_float32x4 set = cv::v_reinterpret_as_f32(q[k] != cv::v_setzero_u32()) & (x < t);
+    cv::v_uint32x4 q0, q1, q2, q3;
+    cv::v_expand(w0, q0, q1);
+    cv::v_expand(w1, q2, q3);
+    const auto raise4 = [&](float* x4, const cv::v_uint32x4& q) {
+      const cv::v_float32x4 x = cv::v_load(x4);
+      const cv::v_float32x4 set = cv::v_reinterpret_as_f32(q != cv::v_setzero_u32()) & (x < t);
       count += cv::v_shr<31>(cv::v_reinterpret_as_u32(set));
-      cv::v_store(e + u + 4 * k, cv::v_select(set, one, x));
-    }
+      cv::v_store(x4, cv::v_select(set, one, x));
+    };
+    raise4(e + u, q0);
+    raise4(e + u + 4, q1);
+    raise4(e + u + 8, q2);
+    raise4(e + u + 12, q3);
   }
   n = static_cast<int>(cv::v_reduce_sum(count));
 #endif
@@ -147,10 +149,13 @@ int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::
       // Widen the 0xFF / 0 bytes to 32-bit lane masks by interleaving them with themselves.
       cv::v_uint8x16 b0, b1;
       cv::v_zip(changed, changed, b0, b1);
-      cv::v_uint16x8 w[4];
-      cv::v_zip(cv::v_reinterpret_as_u16(b0), cv::v_reinterpret_as_u16(b0), w[0], w[1]);
-      cv::v_zip(cv::v_reinterpret_as_u16(b1), cv::v_reinterpret_as_u16(b1), w[2], w[3]);
-      for (int k = 0; k < 4; ++k) cv::v_store(o + u + 4 * k, cv::v_reinterpret_as_f32(cv::v_reinterpret_as_u32(w[k]) & one));
+      cv::v_uint16x8 w0, w1, w2, w3;
+      cv::v_zip(cv::v_reinterpret_as_u16(b0), cv::v_reinterpret_as_u16(b0), w0, w1);
+      cv::v_zip(cv::v_reinterpret_as_u16(b1), cv::v_reinterpret_as_u16(b1), w2, w3);
+      cv::v_store(o + u, cv::v_reinterpret_as_f32(cv::v_reinterpret_as_u32(w0) & one));
+      cv::v_store(o + u + 4, cv::v_reinterpret_as_f32(cv::v_reinterpret_as_u32(w1) & one));
+      cv::v_store(o + u + 8, cv::v_reinterpret_as_f32(cv::v_reinterpret_as_u32(w2) & one));
+      cv::v_store(o + u + 12, cv::v_reinterpret_as_f32(cv::v_reinterpret_as_u32(w3) & one));
       if (++steps == 240 || u + 32 > a.cols) {
         cv::v_uint16x8 c0, c1;
         cv::v_expand(count, c0, c1);

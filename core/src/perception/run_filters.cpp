@@ -8,6 +8,7 @@
 #include <opencv2/core/hal/intrin.hpp>
 
 #include "row_bits.hpp"
+#include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/segmenter.hpp"
 
 namespace sightline {
@@ -20,24 +21,38 @@ void transposeMask(const cv::Mat1b& src, cv::Mat1b& dst) {
 #if CV_SIMD128
   // 8 x 8 blocks in eight registers: interleaving bytes, then 16-bit and
   // 32-bit lanes of row pairs puts byte (i, j) at (j, i), two output rows per register.
-  const size_t in = src.step[0], out = dst.step[0];
+  // (Written out without arrays or loops over the registers: GCC -O2 keeps
+  // such arrays on the stack.)
+  const size_t out = dst.step[0];
+  using cv::v_reinterpret_as_u16;
+  using cv::v_reinterpret_as_u32;
+  using cv::v_reinterpret_as_u8;
   for (; r0 + 8 <= rows; r0 += 8) {
+    const uchar *p0 = src.ptr<uchar>(r0), *p1 = src.ptr<uchar>(r0 + 1), *p2 = src.ptr<uchar>(r0 + 2),
+                *p3 = src.ptr<uchar>(r0 + 3), *p4 = src.ptr<uchar>(r0 + 4), *p5 = src.ptr<uchar>(r0 + 5),
+                *p6 = src.ptr<uchar>(r0 + 6), *p7 = src.ptr<uchar>(r0 + 7);
     int c0 = 0;
     for (; c0 + 8 <= cols; c0 += 8) {
-      const uchar* s = src.ptr<uchar>(r0) + c0;
-      cv::v_uint8x16 a[4], unused;
-      for (int k = 0; k < 4; ++k) cv::v_zip(cv::v_load_low(s + 2 * k * in), cv::v_load_low(s + (2 * k + 1) * in), a[k], unused);
-      cv::v_uint16x8 b[4];
-      cv::v_zip(cv::v_reinterpret_as_u16(a[0]), cv::v_reinterpret_as_u16(a[1]), b[0], b[1]);
-      cv::v_zip(cv::v_reinterpret_as_u16(a[2]), cv::v_reinterpret_as_u16(a[3]), b[2], b[3]);
-      cv::v_uint32x4 c[4];
-      cv::v_zip(cv::v_reinterpret_as_u32(b[0]), cv::v_reinterpret_as_u32(b[2]), c[0], c[1]);
-      cv::v_zip(cv::v_reinterpret_as_u32(b[1]), cv::v_reinterpret_as_u32(b[3]), c[2], c[3]);
-      uchar* d = dst.ptr<uchar>(c0) + r0;
-      for (int k = 0; k < 4; ++k) {
-        cv::v_store_low(d + 2 * k * out, cv::v_reinterpret_as_u8(c[k]));
-        cv::v_store_high(d + (2 * k + 1) * out, cv::v_reinterpret_as_u8(c[k]));
-      }
+      cv::v_uint8x16 a0, a1, a2, a3, unused;
+      cv::v_zip(cv::v_load_low(p0 + c0), cv::v_load_low(p1 + c0), a0, unused);
+      cv::v_zip(cv::v_load_low(p2 + c0), cv::v_load_low(p3 + c0), a1, unused);
+      cv::v_zip(cv::v_load_low(p4 + c0), cv::v_load_low(p5 + c0), a2, unused);
+      cv::v_zip(cv::v_load_low(p6 + c0), cv::v_load_low(p7 + c0), a3, unused);
+      cv::v_uint16x8 b0, b1, b2, b3;
+      cv::v_zip(v_reinterpret_as_u16(a0), v_reinterpret_as_u16(a1), b0, b1);
+      cv::v_zip(v_reinterpret_as_u16(a2), v_reinterpret_as_u16(a3), b2, b3);
+      cv::v_uint32x4 c0r, c1r, c2r, c3r;  // output rows (0, 1), (2, 3), (4, 5), (6, 7)
+      cv::v_zip(v_reinterpret_as_u32(b0), v_reinterpret_as_u32(b2), c0r, c1r);
+      cv::v_zip(v_reinterpret_as_u32(b1), v_reinterpret_as_u32(b3), c2r, c3r);
+      uchar* d = dst.data + static_cast<size_t>(c0) * out + r0;
+      cv::v_store_low(d, v_reinterpret_as_u8(c0r));
+      cv::v_store_high(d + out, v_reinterpret_as_u8(c0r));
+      cv::v_store_low(d + 2 * out, v_reinterpret_as_u8(c1r));
+      cv::v_store_high(d + 3 * out, v_reinterpret_as_u8(c1r));
+      cv::v_store_low(d + 4 * out, v_reinterpret_as_u8(c2r));
+      cv::v_store_high(d + 5 * out, v_reinterpret_as_u8(c2r));
+      cv::v_store_low(d + 6 * out, v_reinterpret_as_u8(c3r));
+      cv::v_store_high(d + 7 * out, v_reinterpret_as_u8(c3r));
     }
     for (; c0 < cols; ++c0)
       for (int k = 0; k < 8; ++k) dst(c0, r0 + k) = src(r0 + k, c0);
@@ -125,8 +140,14 @@ int removeFlatRunsTransposed(cv::Mat1b& t, const GroundModel& ground, const std:
 }
 
 int removeFlatRunsTransposed(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<float>& raisedRow) {
+  return removeFlatRunsMirrored(t, horizon, raisedRow, nullptr);
+}
+
+int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<float>& raisedRow,
+                           cv::Mat1b* mask) {
   const int W = t.rows, H = t.cols;
   if (horizon.size() != static_cast<size_t>(W) || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
+  if (mask && (mask->rows != H || mask->cols != W)) mask = nullptr;
   thread_local std::vector<std::uint64_t> bits;
   bits.resize(static_cast<size_t>(detail::bitWords(H)));
   int cleared = 0;
@@ -146,6 +167,8 @@ int removeFlatRunsTransposed(cv::Mat1b& t, const std::vector<int>& horizon, cons
       // The run must rise at least to where the raised point appears.
       if (std::isnan(need) || static_cast<float>(top) > need + 0.5f) {
         std::memset(col + top, 0, static_cast<size_t>(bottom - top + 1));
+        if (mask)
+          for (int k = top; k <= bottom; ++k) (*mask)(k, u) = 0;
         cleared += bottom - top + 1;
       }
     }

@@ -13,6 +13,7 @@
 
 #include "sightline/perception/detector_registry.hpp"
 #include "sightline/perception/detectors.hpp"
+#include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/two_frame/floor_verifier.hpp"
 
 namespace sightline {
@@ -283,16 +284,16 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
   const int open = params.get(kFusionOpenPx);
   if (open > 1)
     cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {open, open}));
-  // One transpose: the flat-run filter works on it (copied back only if it
-  // cleared something), the narrow-run filter keeps it in step, the contact scan reads it.
+  // One transpose: the flat-run filter works on it (clearing the mask in step),
+  // the narrow-run filter keeps it in step, the contact scan reads it.
   transposeMask(mask, maskT);
   const double minHeight = params.get(kFusionMinHeightM);
-  if (minHeight > 0) {
+  if (minHeight > 0 && mask.cols == ground.width() && mask.rows == ground.height()) {
     if (raisedHeight != minHeight) {
       raisedRow = raisedRowTable(ground, minHeight);
       raisedHeight = minHeight;
     }
-    if (removeFlatRunsTransposed(maskT, ground, raisedRow) > 0) transposeMask(maskT, mask);
+    removeFlatRunsMirrored(maskT, ground.horizonRow(), raisedRow, &mask);
   }
   const double width = params.get(kFusionMinWidthM);
   if (width > 0) {

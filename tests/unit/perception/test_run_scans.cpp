@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/segmenter.hpp"
 
 using namespace sightline;
@@ -105,6 +106,13 @@ TEST(RunScans, flatRunsTransposed_equalThePlainLoop) {
     const int n = removeFlatRunsTransposed(mine, horizon, raised);
     EXPECT_EQ(n, plainFlatT(want, horizon, raised)) << s;
     EXPECT_EQ(cv::norm(mine, want, cv::NORM_INF), 0) << s;
+    // The mirrored form clears the same and keeps the untransposed mask in step.
+    cv::Mat1b mirroredT = t.clone(), plain, wantPlain;
+    cv::transpose(t, plain);
+    EXPECT_EQ(removeFlatRunsMirrored(mirroredT, horizon, raised, &plain), n) << s;
+    EXPECT_EQ(cv::norm(mirroredT, want, cv::NORM_INF), 0) << s;
+    cv::transpose(want, wantPlain);
+    EXPECT_EQ(cv::norm(plain, wantPlain, cv::NORM_INF), 0) << s;
     if (s.area() > 1000) {
       EXPECT_GT(n, 0) << s;
     }

@@ -1,6 +1,8 @@
 #pragma once
 // Image kernels of the connected-floor check at half resolution (SIMD where
 // the platform has it; the same results as the plain loops they replace).
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace sightline {
@@ -23,5 +25,16 @@ namespace sightline {
 // (8-bit, OpenCV's THRESH_BINARY on floor(threshold)), else 0; returns how many
 // pixels changed. The same as absdiff, threshold and convertTo(1/255).
 int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::Mat1f& out);
+
+}  // namespace sightline
+
+namespace sightline {
+
+// removeFlatRunsTransposed (segmenter.hpp) on the transposed mask `maskT`
+// that also clears what it clears in `mask` (the same mask, not transposed;
+// ignored when null or of another size), so that the two stay in step
+// without transposing back.
+int removeFlatRunsMirrored(cv::Mat1b& maskT, const std::vector<int>& horizonRow, const std::vector<float>& raisedRow,
+                           cv::Mat1b* mask);
 
 }  // namespace sightline
