@@ -22,10 +22,10 @@ inline void nonzeroBits(const uchar* p, int n, std::uint64_t* bits) {
   for (; i + 64 <= n; i += 64)  // a word from four 16-byte compares
     bits[i >> 6] = ~(zeros16(i) | zeros16(i + 16) << 16 | zeros16(i + 32) << 32 | zeros16(i + 48) << 48);
 #endif
-  if (i < n) {
-    std::uint64_t last = 0;
-    for (int k = i; k < n; ++k) last |= static_cast<std::uint64_t>(p[k] != 0) << (k - i);
-    bits[i >> 6] = last;
+  for (; i < n; i += 64) {  // the last, partial word (every word without SIMD)
+    std::uint64_t word = 0;
+    for (int k = i; k < std::min(n, i + 64); ++k) word |= static_cast<std::uint64_t>(p[k] != 0) << (k - i);
+    bits[i >> 6] = word;
   }
 }
 
