@@ -9,6 +9,7 @@
 #include "perception_util.hpp"
 #include "safe_region_check.hpp"
 #include "sightline/perception/detectors.hpp"
+#include "sightline/perception/lut_sum.hpp"
 #include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/segmenter.hpp"
 
@@ -222,12 +223,7 @@ int singleModelEvidence(const cv::Mat& src8, const ColourFloorModel& model, Colo
     float scaled[3][256];
     for (int k = 0; k < 3; ++k)
       for (int i = 0; i < 256; ++i) scaled[k][i] = l[k][i] * inv - (k == 0 ? lo * inv : 0.0f);
-    for (int v = 0; v < src8.rows; ++v) {
-      const uchar* q = src8.ptr<uchar>(v);
-      float* e = map.ptr<float>(v);
-      for (int u = 0; u < src8.cols; ++u, q += 3)
-        e[u] = std::min(1.0f, std::max(0.0f, scaled[0][q[0]] + scaled[1][q[1]] + scaled[2][q[2]]));
-    }
+    clampedLutSum3(src8, scaled, map);  // min(1, max(0, sum)) per pixel; AVX2 gathers where the CPU has them
     return nm;
   }
   for (int v = 0; v < src8.rows; ++v) {
