@@ -17,3 +17,14 @@ if(srcs)
   add_dependencies(test_e2e sightline-cli)
   gtest_discover_tests(test_e2e PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)
 endif()
+
+# Serial link faults over ptys (issue 12): a program of its own, because it
+# interposes ioctl (for libserialport's modem-line calls on a pty) and moves
+# into a private mount namespace.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/serial/serial_faults.cpp)
+  add_executable(test_serial_faults serial/serial_faults.cpp)
+  target_link_libraries(test_serial_faults PRIVATE sightline::core GTest::gtest GTest::gtest_main
+                        sightline_warnings ${CMAKE_DL_LIBS} util)
+  target_link_options(test_serial_faults PRIVATE -Wl,--export-dynamic-symbol=ioctl)
+  gtest_discover_tests(test_serial_faults PROPERTIES LABELS e2e DISCOVERY_TIMEOUT 60)
+endif()

@@ -51,9 +51,22 @@ class LibSerialPortDevice : public SerialDevice {
     sp_close(p_);
     sp_free_port(p_);
   }
+  // Not sp_blocking_read: on a hung-up port (adapter pulled, pty closed) read()
+  // returns 0 at once, and libserialport 0.1.1 takes that for "no data yet" and
+  // spins until the timeout, so the hang-up was never reported (issue 12:
+  // noticed only by the link's lost timeout, 0.57 s, at 100 % CPU meanwhile).
+  // A port that polls readable and then reads nothing is at its end.
   int read(std::uint8_t* buf, std::size_t n, int timeout_ms) override {
-    const auto r = sp_blocking_read(p_, buf, n, static_cast<unsigned>(timeout_ms));
-    return r < 0 ? -1 : static_cast<int>(r);
+    int fd = -1;
+    if (sp_get_port_handle(p_, &fd) != SP_OK || fd < 0) return -1;
+    pollfd pfd{fd, POLLIN, 0};
+    const int r = ::poll(&pfd, 1, timeout_ms);
+    if (r < 0) return errno == EINTR ? 0 : -1;
+    if (r == 0) return 0;
+    if (pfd.revents & (POLLERR | POLLNVAL)) return -1;
+    const auto k = sp_nonblocking_read(p_, buf, n);
+    if (k > 0) return static_cast<int>(k);
+    return -1;  // an error, or readable with nothing to read: hung up
   }
   int write(const std::uint8_t* buf, std::size_t n, int timeout_ms) override {
     const auto r = sp_blocking_write(p_, buf, n, static_cast<unsigned>(timeout_ms));
