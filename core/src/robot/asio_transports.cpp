@@ -1,6 +1,7 @@
 // TCP, WebSocket and UDP transports over standalone Asio. Each open() connects
 // synchronously with a deadline on the calling thread; once connected, one
 // I/O thread per transport runs the reads and the queued writes.
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -23,6 +24,7 @@ using asio::ip::udp;
 
 namespace {
 
+constexpr double kHandshakeReplyTimeout_s = 1.0;  // WebSocket upgrade reply, once connected
 constexpr std::size_t kMaxQueued = 1 << 20;  // bytes waiting to be written; beyond it writes are refused
 
 // Runs handlers on the calling thread until `done` or the deadline.
@@ -112,14 +114,14 @@ struct StreamCore {
     }
     return result ? "write failed: " + result.message() : "";
   }
-  std::string readUntilSync(asio::streambuf& sb, const std::string& delim) {
+  std::string readUntilSync(asio::streambuf& sb, const std::string& delim, double wait_s) {
     bool done = false;
     std::error_code result;
     asio::async_read_until(*sock, sb, delim, [&](const std::error_code& ec, std::size_t) {
       result = ec;
       done = true;
     });
-    if (!runUntil(*io, done, timeout_s)) {
+    if (!runUntil(*io, done, wait_s)) {
       abandon(*io, *sock);
       return "timed out waiting for the server's reply from " + endpointText(host, port);
     }
@@ -332,7 +334,12 @@ bool WebSocketTransport::open(std::string& error) {
   const std::string key = ws::base64(nonce.data(), nonce.size());
   if (auto e = c.writeAllSync(ws::handshakeRequest(c.host, c.port, impl_->path, key)); !e.empty()) return failWith(e);
   asio::streambuf sb(ws::kMaxHandshakeBytes);  // a reply head that never ends cannot grow without bound
-  if (auto e = c.readUntilSync(sb, "\r\n\r\n"); !e.empty()) return failWith(e);
+  // The upgrade reply is one small HTTP head: a server that has not sent it
+  // within a second is not going to, and the attempt must not hold the link's
+  // next try back for the whole connect timeout (issue 12: bytes lost while
+  // the request went out delayed the reconnection to 2.3 s after the loss).
+  if (auto e = c.readUntilSync(sb, "\r\n\r\n", std::min(c.timeout_s, kHandshakeReplyTimeout_s)); !e.empty())
+    return failWith(e);
   std::string all(asio::buffers_begin(sb.data()), asio::buffers_end(sb.data()));
   const auto end = all.find("\r\n\r\n") + 4;
   if (auto e = ws::checkHandshakeResponse(all.substr(0, end), key); !e.empty()) {

@@ -20,7 +20,10 @@ struct LinkOptions {
   double lostTimeout_s = 0.5;     // no packet for this long → Lost
   double connectTimeout_s = 5.0;  // connect(): transport open + handshake
   double tick_s = 0.02;           // session tick period (keep-alive, polling)
-  double reconnectMin_s = 0.1, reconnectMax_s = 2.0;  // backoff between reopen attempts
+  // Backoff between reopen attempts. The longest wait bounds how late a peer
+  // that comes back is found again: 1 s plus the handshake keeps that within
+  // 2 s (issue 12; at 2 s it took 2.05 s after a refused attempt).
+  double reconnectMin_s = 0.1, reconnectMax_s = 1.0;
   bool autoReconnect = true;
   double closeGrace_s = 0.1;      // between beginClose and finishClose (ARCOS: ENABLE 0, ~100 ms, CLOSE)
 };
