@@ -47,7 +47,7 @@ summarise() {
 echo "soak: GUI, $SCEN, autonomous, $MIN min (stats in $OUT/gui_stats.csv)"
 rm -f "$OUT/gui_stats.csv"
 SIGHTLINE_NO_DIALOGS=1 xvfb-run -a -s "-screen 0 1600x1000x24" "$BUILD/app/sightline" --scenario "$SCEN" \
-  --mode autonomous --quit-after-s "$secs" --stats-log "$OUT/gui_stats.csv" >"$OUT/gui.log" 2>&1 || {
+  --no-settings --mode autonomous --quit-after-s "$secs" --stats-log "$OUT/gui_stats.csv" >"$OUT/gui.log" 2>&1 || {
   echo "soak: the GUI exited with status $?" >&2; status=1; }
 read -r first last growth < <(summarise "$OUT/gui_stats.csv" 4)
 fps=$(awk -F, -v end="$secs" 'NR > 1 && $1 <= 300 { a += $2; na++ } NR > 1 && $1 > end - 300 { b += $2; nb++ }

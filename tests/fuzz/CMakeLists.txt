@@ -64,3 +64,10 @@ sightline_fuzz_target(preset SOURCES ${src}/common/params.cpp LIBS sightline::co
 sightline_fuzz_target(pose_file SOURCES ${src}/common/pose_file.cpp LIBS sightline::common)
 sightline_fuzz_target(scenario SOURCES ${src}/sim/scenario_json.cpp LIBS sightline::sim)
 sightline_fuzz_target(floor_model SOURCES ${src}/perception/colour_model.cpp LIBS sightline::perception)
+sightline_fuzz_target(ground_lut SOURCES ${src}/geometry/ground_lut.cpp LIBS sightline::geometry)
+# Not sightline::session: that pulls in the control module, which clang 14
+# (the fuzz compiler) does not build; the reader needs only what is below
+# (pose_file.cpp compiled in too, so that the index is fuzzed with coverage).
+sightline_fuzz_target(recording_index SOURCES ${src}/session/replay_source.cpp ${src}/pipeline/frame_sources.cpp
+                      ${src}/pipeline/network_source.cpp ${src}/common/pose_file.cpp
+                      LIBS sightline::geometry ${OpenCV_LIBS})
