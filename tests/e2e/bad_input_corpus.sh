@@ -7,8 +7,16 @@
 # that says "error:" and names the field or the file, and must leave an output
 # folder that already exists untouched (no file written, none overwritten),
 # all within 60 s (OpenCV's YAML reader once looped for ever on a NUL byte).
-# Usage: CLI=... SOURCE_DIR=... WORK=... bash bad_input_corpus.sh
+# The GUI's loaders (LOADERS=gui, CTest e2e.bad_input_corpus_gui): the same
+# files through `sightline --camera/--preset/--floor-model/--scenario`, videos
+# through --source, pose files as the poses.csv of a recording folder given to
+# --source, under xvfb-run with SIGHTLINE_NO_DIALOGS=1 and --no-settings. Each
+# must exit non-zero without a signal within 60 s with one line on stderr,
+# "sightline: ...", naming the field or the file.
+# Usage: CLI=... SOURCE_DIR=... WORK=... [LOADERS="cli gui"] bash bad_input_corpus.sh
+#   LOADERS: cli (default), gui, or both; GUI=path (default: sightline beside CLI)
 set -u
+LOADERS=${LOADERS:-cli}
 fail() { echo "FAIL: $*"; exit 1; }
 BAD="$SOURCE_DIR/tests/data/bad"
 rm -rf "$WORK"; mkdir -p "$WORK/input"
@@ -29,6 +37,8 @@ check_out() {
 
 # The good files pass the same loaders (so a failure below is the bad file's).
 "$CLI" render --scenario wall-close --frames 2 --out "$WORK/render" >/dev/null 2>&1 || fail "render"
+case " $LOADERS " in *" gui "*) . "$(dirname "$0")/bad_input_gui.bash" ;; esac
+case " $LOADERS " in *" cli "*) ;; *) exit 0 ;; esac
 out=$("$CLI" process --camera "$good/camera.yaml" --preset "$good/preset.json" --floor-model "$good/floor_model.yml" \
       --poses "$good/poses.csv" --input "$WORK/render/images" --out "$WORK/good_out" 2>&1) || fail "good files refused: $out"
 
