@@ -25,6 +25,7 @@
 #include <sys/socket.h>
 
 #include "sightline/common/types.hpp"
+#include "sightline/robot/arcos_codec.hpp"
 
 namespace sightline::test {
 
@@ -65,6 +66,31 @@ struct MotionEvent {
   bool zero = false;       // ... that stops the robot
   bool keepsAlive = true;  // a non-motion packet that keeps the last command alive (ARCOS PULSE)
 };
+// An ARCOS robot's commanded velocity, packet by packet: VEL sets the speed,
+// RVEL the turn rate, VEL2 both, STOP / ESTOP zero both. Each motion packet
+// gives an event that stops the robot when both are zero afterwards; any
+// other valid packet (PULSE included) feeds its watchdog and keeps it going.
+struct ArcosMotionState {
+  long v = 0, w = 0;
+  MotionEvent apply(const robot::arcos::Packet& k, double t) {
+    using namespace robot::arcos;
+    MotionEvent e{t, false, false, true};
+    if (k.type == VEL || k.type == RVEL || k.type == VEL2 || k.type == STOP || k.type == ESTOP) {
+      e.motion = true;
+      if (k.type == VEL) v = decodeIntArg(k).value_or(v);
+      if (k.type == RVEL) w = decodeIntArg(k).value_or(w);
+      if (k.type == VEL2) {
+        const auto lr = decodeVel2Arg(k);
+        v = lr ? lr->first + lr->second : 0;
+        w = lr ? lr->first - lr->second : 0;
+      }
+      if (k.type == STOP || k.type == ESTOP) v = w = 0;
+      e.zero = v == 0 && w == 0;
+    }
+    return e;
+  }
+};
+
 // Feeds bytes going to the robot; appends the commands decoded from them.
 using MotionDecoder = std::function<void(const std::uint8_t*, std::size_t, double t_s, std::vector<MotionEvent>&)>;
 using DecoderFactory = std::function<MotionDecoder()>;  // a fresh decoder per connection
@@ -128,8 +154,9 @@ class FaultProxy {
     double stop = t0_s;
     for (const auto& e : events_) {
       if (e.t_s < t0_s) continue;
+      const bool was = moving;
       if (e.motion) moving = !e.zero;
-      if ((moving && (e.motion || e.keepsAlive)) || (e.motion && e.zero)) stop = e.t_s;
+      if ((moving && (e.motion || e.keepsAlive)) || (was && !moving)) stop = e.t_s;  // kept going, or stopped by it
     }
     return stop;
   }

@@ -35,28 +35,15 @@ using namespace std::chrono_literals;
 namespace {
 double nowS() { return monotonicSeconds(); }
 
-// ARCOS to the robot: VEL, RVEL, VEL2, STOP, ESTOP are motion; every other
-// valid packet (PULSE included) keeps the last velocity alive.
+// ARCOS to the robot, decoded into the robot's commanded velocity.
 DecoderFactory arcosDecoder() {
   return [] {
     auto rx = std::make_shared<robot::arcos::PacketReceiver>();
-    return [rx](const std::uint8_t* p, std::size_t n, double t, std::vector<MotionEvent>& out) {
-      using namespace robot::arcos;
-      std::vector<Packet> pk;
+    auto robotState = std::make_shared<ArcosMotionState>();
+    return [rx, robotState](const std::uint8_t* p, std::size_t n, double t, std::vector<MotionEvent>& out) {
+      std::vector<robot::arcos::Packet> pk;
       rx->feed(p, n, pk);
-      for (const auto& k : pk) {
-        MotionEvent e{t, false, false, true};
-        if (k.type == VEL || k.type == RVEL || k.type == VEL2 || k.type == STOP || k.type == ESTOP) {
-          e.motion = true;
-          if (k.type == VEL2) {
-            const auto v = decodeVel2Arg(k);
-            e.zero = !v || (v->first == 0 && v->second == 0);
-          } else {
-            e.zero = k.type == STOP || k.type == ESTOP || decodeIntArg(k).value_or(0) == 0;
-          }
-        }
-        out.push_back(e);
-      }
+      for (const auto& k : pk) out.push_back(robotState->apply(k, t));
     };
   };
 }

@@ -4,6 +4,9 @@
 #include <utility>
 
 namespace sightline::robot {
+namespace {
+constexpr double kStopRepeat_s = 0.5, kStopRepeatPeriod_s = 0.1;  // a new stop, sent again (see tick)
+}
 
 using namespace arcos;
 
@@ -36,6 +39,7 @@ void ArcosClientSession::start(double now_s) {
   info_ = {};
   cmd_ = {};
   sentMotion_ = false;
+  stopRepeatUntil_ = -1;
   lastPacket_ = -1;
   restarts_ = 0;
   config_.reset();
@@ -159,7 +163,9 @@ void ArcosClientSession::setCommand(const Twist& cmd, double now_s) {
   if (!std::isfinite(cmd.v_mps) || !std::isfinite(cmd.w_radps)) return;
   const bool changed = !(cmd == cmd_) || !sentMotion_;
   cmd_ = cmd;
-  if (changed) sendMotion(now_s);
+  if (!changed) return;
+  sendMotion(now_s);
+  if (cmd_.v_mps == 0 && cmd_.w_radps == 0) stopRepeatUntil_ = now_s + kStopRepeat_s;
 }
 
 void ArcosClientSession::estop(double now_s) {
@@ -183,8 +189,13 @@ void ArcosClientSession::tick(double now_s) {
         baudStep_ = BaudStep::Reverting;
         return;
       }
-      if (now_s - lastSent_ >= cfg_.keepAlive_s) {
-        // ARIA repeats the motion command while moving and sends PULSE otherwise.
+      // ARIA repeats the motion command while moving and sends PULSE otherwise.
+      // A stop is repeated too, every 0.1 s for its first 0.5 s: over UDP a
+      // lost VEL 0 left the robot driving on the PULSEs that followed (issue
+      // 12, link faults on datagrams); the robot's watchdog never fired.
+      if (now_s < stopRepeatUntil_ && now_s - lastSent_ >= kStopRepeatPeriod_s)
+        sendMotion(now_s);
+      else if (now_s - lastSent_ >= cfg_.keepAlive_s) {
         if (cmd_.v_mps != 0 || cmd_.w_radps != 0)
           sendMotion(now_s);
         else

@@ -74,6 +74,7 @@ class ArcosClientSession : public ProtocolSession {
   std::vector<Bytes> out_;
   Twist cmd_;
   bool sentMotion_ = false;
+  double stopRepeatUntil_ = -1;  // a stop is sent again every 0.1 s until then (a datagram may be lost)
   double phaseStart_ = 0, lastSent_ = -1e9, lastPacket_ = -1;
   int restarts_ = 0;
   std::optional<arcos::RobotConfig> config_;
