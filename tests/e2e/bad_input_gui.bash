@@ -6,10 +6,12 @@ if ! [ -x "$GUI" ] || ! command -v xvfb-run >/dev/null; then
   echo "(GUI loaders skipped: no $GUI or no xvfb-run)"
   return 0 2>/dev/null || exit 0
 fi
+# On the display the test already has (CTest under xvfb-run), else one X server
+# per run: xvfb-run -a run by several tests at once can race for a display.
+if [ -n "${DISPLAY:-}" ]; then xrun=(); else xrun=(xvfb-run -a -s "-screen 0 1280x800x24"); fi
 gui() {  # a GUI run: its stderr in $err (less Mesa / Qt noise that is not the program's), its status in $rc
   local e
-  e=$(SIGHTLINE_NO_DIALOGS=1 timeout 60 xvfb-run -a -s "-screen 0 1280x800x24" "$GUI" --no-settings "$@" \
-        --quit-after-s 4 2>&1 >/dev/null); rc=$?
+  e=$(SIGHTLINE_NO_DIALOGS=1 timeout 60 "${xrun[@]}" "$GUI" --no-settings "$@" --quit-after-s 4 2>&1 >/dev/null); rc=$?
   err=$(printf '%s\n' "$e" | grep -v -e '^libEGL warning' -e '^MESA' -e '^QStandardPaths' -e '^$' || true)
 }
 # A recording folder whose poses.csv is the corpus file.

@@ -155,7 +155,11 @@ class UdpBridge {
       for (;;) {
         std::error_code e2;
         const std::size_t n = s->read_some(asio::buffer(b), e2);
-        if (e2) return;
+        if (e2) {  // the server closed it (it refuses a second client while it still sees the first):
+          std::lock_guard lk(m_);  // the next datagram connects again
+          if (server_sock_ == s) server_sock_.reset();
+          return;
+        }
         std::vector<arcos::Packet> pk;
         rx.feed(b.data(), n, pk);
         std::lock_guard lk(m_);
