@@ -46,7 +46,8 @@ if(SIGHTLINE_TSAN)
 endif()
 
 find_package(Threads REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui calib3d features2d video)
+# aruco: ChArUco calibration boards (contrib; libopencv-dev depends on libopencv-contrib-dev on Debian 12).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui calib3d features2d video aruco)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)

@@ -43,12 +43,15 @@ std::string forEachInputImage(const std::string& input,
 }
 
 int calibrateIntrinsics(int argc, char** argv) {
-  CLI::App app{"Intrinsic calibration from chessboard views: writes a camera file (camera_info YAML, plumb_bob)",
+  CLI::App app{"Intrinsic calibration from chessboard or ChArUco views: writes a camera file "
+               "(camera_info YAML, plumb_bob)",
                "calibrate intrinsics"};
   std::string input, boardText, out, name = "sightline_camera";
   calib::IntrinsicsOptions opt;
   app.add_option("--input", input, "image folder (sorted by name), video file or one image")->required();
-  app.add_option("--board", boardText, "chessboard:COLSxROWS:SQUARE_M (inner corners, square side in metres)")
+  app.add_option("--board", boardText,
+                 "chessboard:COLSxROWS:SQUARE_M (inner corners) or charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT "
+                 "(squares; sides in metres)")
       ->required();
   app.add_option("--out", out, "camera file to write (replaced only when calibration succeeds)")->required();
   app.add_option("--camera-name", name, "camera_name written in the file");
@@ -58,7 +61,7 @@ int calibrateIntrinsics(int argc, char** argv) {
   if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
   const char* cmd = "calibrate intrinsics";
   std::string err;
-  const auto board = calib::parseBoardSpec(boardText, err);
+  const auto board = calib::parseBoardSpec(boardText, err, calib::BoardKinds::Any);
   if (!board) return fail(cmd, err);
   calib::IntrinsicsCalibrator cal(*board, opt);
   err = forEachInputImage(input, [&](const std::string& n, const cv::Mat& img) {
@@ -96,7 +99,7 @@ namespace {
 int run(int argc, char** argv) {
   const auto usage = [] {
     std::printf("Usage: sightline-cli calibrate <intrinsics|mount|lut> [options]   (... <what> --help)\n"
-                "  intrinsics  chessboard views -> camera file (fx, fy, cx, cy, distortion)\n"
+                "  intrinsics  chessboard or ChArUco views -> camera file (fx, fy, cx, cy, distortion)\n"
                 "  mount       a chessboard flat on the floor at a known place -> the camera's mount\n"
                 "  lut         a calibrated camera -> Clarke's pixel-to-floor lookup table\n");
   };

@@ -26,6 +26,15 @@ expect_error "does not exist" calibrate intrinsics --input "$WORK/none" --board 
 kept "missing input"
 expect_error "COLSxROWS" calibrate intrinsics --input "$WORK/r/images" --board chessboard:9x6 --out "$WORK/keep.yaml"
 kept "bad board"
+expect_error "unknown ArUco dictionary" calibrate intrinsics --input "$WORK/r/images" \
+  --board charuco:8x6:0.03:0.022:DICT_9X9_1 --out "$WORK/keep.yaml"
+expect_error "must be smaller than the square" calibrate intrinsics --input "$WORK/r/images" \
+  --board charuco:8x6:0.03:0.03:DICT_4X4_50 --out "$WORK/keep.yaml"
+expect_error "intrinsics only" calibrate mount --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" \
+  --board charuco:8x6:0.03:0.022:DICT_4X4_50 --board-centre 0.5,0 --out "$WORK/keep.yaml"
+expect_error "only 0 usable board view" calibrate intrinsics --input "$WORK/r/images" \
+  --board charuco:8x6:0.03:0.022:DICT_4X4_50 --out "$WORK/keep.yaml"
+kept "bad or absent ChArUco board"
 expect_error "only 0 usable board view" calibrate intrinsics --input "$WORK/r/images" --board chessboard:9x6:0.025 \
   --out "$WORK/keep.yaml"
 kept "no board"

@@ -3,25 +3,51 @@
 #include <algorithm>
 #include <cmath>
 #include <regex>
+#include <sstream>
+
+#include "charuco_internal.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace sightline::calib {
 
+cv::Size BoardSpec::patternSize() const {
+  return kind == BoardKind::Charuco ? cv::Size(cols - 1, rows - 1) : cv::Size(cols, rows);
+}
+
 std::vector<cv::Point3f> BoardSpec::objectPoints() const {
+  const cv::Size n = patternSize();
   std::vector<cv::Point3f> p;
-  p.reserve(static_cast<size_t>(cols) * rows);
-  for (int j = 0; j < rows; ++j)
-    for (int i = 0; i < cols; ++i)
+  p.reserve(static_cast<size_t>(n.area()));
+  for (int j = 0; j < n.height; ++j)
+    for (int i = 0; i < n.width; ++i)
       p.emplace_back(static_cast<float>(i * square_m), static_cast<float>(j * square_m), 0.f);
   return p;
 }
 
-std::optional<BoardSpec> parseBoardSpec(const std::string& text, std::string& error) {
+std::string BoardSpec::text() const {
+  std::ostringstream s;
+  s << (kind == BoardKind::Charuco ? "charuco:" : "chessboard:") << cols << 'x' << rows << ':' << square_m;
+  if (kind == BoardKind::Charuco) s << ':' << marker_m << ':' << dictionaryName;
+  return s.str();
+}
+
+std::optional<BoardSpec> parseBoardSpec(const std::string& text, std::string& error, BoardKinds accept) {
+  if (text.rfind("charuco:", 0) == 0) {
+    if (accept == BoardKinds::Any) return parseCharucoSpec(text, error);
+    error = "--board '" + text + "': a ChArUco board is for intrinsics only; this needs chessboard:COLSxROWS:SQUARE_M";
+    return std::nullopt;
+  }
   static const std::regex re(R"(chessboard:(\d+)[xX](\d+):([0-9]*\.?[0-9]+(?:[eE][-+]?\d+)?))");
   std::smatch m;
   if (!std::regex_match(text, m, re)) {
+    if (accept == BoardKinds::Any) {
+      error = "--board '" + text +
+              "' is neither chessboard:COLSxROWS:SQUARE_M (e.g. chessboard:9x6:0.025) nor "
+              "charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT (e.g. charuco:8x6:0.03:0.022:DICT_4X4_50)";
+      return std::nullopt;
+    }
     error = "--board '" + text + "' is not chessboard:COLSxROWS:SQUARE_M (e.g. chessboard:9x6:0.025)";
     return std::nullopt;
   }
@@ -85,6 +111,13 @@ std::optional<std::vector<cv::Point2f>> findSectorBased(const cv::Mat& grey, con
 std::optional<std::vector<cv::Point2f>> findBoard(const cv::Mat& image, const BoardSpec& board,
                                                   BoardDetector first) {
   if (image.empty()) return std::nullopt;
+  if (board.kind == BoardKind::Charuco) {  // whole or not at all, in id order
+    const auto d = detectBoard(image, board, first);
+    if (!d || !d->complete(board)) return std::nullopt;
+    std::vector<cv::Point2f> corners(d->corners.size());
+    for (size_t k = 0; k < d->ids.size(); ++k) corners[static_cast<size_t>(d->ids[k])] = d->corners[k];
+    return corners;
+  }
   const cv::Mat grey = toGrey(image);
   if (first == BoardDetector::SectorBased) {
     if (auto c = findSectorBased(grey, board)) return c;
@@ -108,7 +141,8 @@ double angleAt(cv::Point2f a, cv::Point2f b, cv::Point2f c) {
 }  // namespace
 
 ViewParams viewParams(const std::vector<cv::Point2f>& corners, const BoardSpec& board, cv::Size image) {
-  const cv::Point2f ul = corners[0], ur = corners[board.cols - 1], dl = corners[(board.rows - 1) * board.cols],
+  const cv::Size n = board.patternSize();
+  const cv::Point2f ul = corners[0], ur = corners[n.width - 1], dl = corners[(n.height - 1) * n.width],
                     dr = corners.back();
   // Quadrilateral area from its two diagonals' cross product.
   const cv::Point2f p = dr - ul, q = dl - ur;

@@ -36,7 +36,10 @@ double meanCornerShift_px(const std::vector<cv::Point2f>& a, const std::vector<c
 IntrinsicsCalibrator::IntrinsicsCalibrator(BoardSpec board, IntrinsicsOptions opt) : board_(board), opt_(opt) {}
 
 void IntrinsicsCalibrator::addUnreadable(const std::string& name) {
-  views_.push_back({name, ViewVerdict::Unreadable, 0, {}, {}});
+  ViewRecord r;
+  r.name = name;
+  r.verdict = ViewVerdict::Unreadable;
+  views_.push_back(std::move(r));
 }
 
 const ViewRecord& IntrinsicsCalibrator::addView(const std::string& name, const cv::Mat& image) {
@@ -51,21 +54,23 @@ const ViewRecord& IntrinsicsCalibrator::addView(const std::string& name, const c
     r.verdict = ViewVerdict::WrongSize;
     return views_.emplace_back(std::move(r));
   }
-  const auto corners = findBoard(image, board_);
-  if (!corners) {
+  auto found = detectBoard(image, board_);
+  if (found) r.grid = fullGridCorners(*found, board_);
+  if (!found || r.grid.empty()) {
     r.verdict = ViewVerdict::NoBoard;
     return views_.emplace_back(std::move(r));
   }
-  r.corners = *corners;
-  r.params = viewParams(r.corners, board_, size_);
-  r.edgeWidth_px = boardEdgeWidth_px(image, board_, r.corners);
+  r.corners = std::move(found->corners);
+  r.ids = std::move(found->ids);
+  r.params = viewParams(r.grid, board_, size_);
+  r.edgeWidth_px = boardEdgeWidth_px(image, board_, r.grid);
   r.verdict = ViewVerdict::Kept;
   if (!(r.edgeWidth_px <= opt_.maxEdgeWidth_px)) {
     r.verdict = ViewVerdict::Blurred;
   } else {
     const double minShift_px = opt_.minCornerShift * std::hypot(size_.width, size_.height);
     for (const auto& k : views_)
-      if (k.verdict == ViewVerdict::Kept && meanCornerShift_px(k.corners, r.corners) < minShift_px) {
+      if (k.verdict == ViewVerdict::Kept && meanCornerShift_px(k.grid, r.grid) < minShift_px) {
         r.verdict = ViewVerdict::Duplicate;
         break;
       }
@@ -104,9 +109,11 @@ bool IntrinsicsCalibrator::calibrate(const std::string& cameraName, IntrinsicsRe
   std::vector<std::vector<cv::Point3f>> obj;
   std::vector<std::vector<cv::Point2f>> img;
   std::vector<std::string> names;
+  const std::vector<cv::Point3f> all = board_.objectPoints();
   for (const auto& v : views_) {
     if (v.verdict != ViewVerdict::Kept) continue;
-    obj.push_back(board_.objectPoints());
+    auto& o = obj.emplace_back();
+    for (const int id : v.ids) o.push_back(all[static_cast<size_t>(id)]);
     img.push_back(v.corners);
     names.push_back(v.name);
   }

@@ -53,6 +53,34 @@ cv::Mat BoardRenderer::render(const BoardSpec& b, const Eigen::Matrix3d& R, cons
   return bgr;
 }
 
+cv::Mat BoardRenderer::renderPicture(const BoardSpec& b, const cv::Mat& picture, int pxPerSquare,
+                                     const Eigen::Matrix3d& R, const Eigen::Vector3d& t) const {
+  const int W = cam_.width * ss_, H = cam_.height * ss_;
+  cv::Mat1f u(H, W, -1.f), v(H, W, -1.f);
+  const Eigen::Vector3d n = R.col(2);
+  const double nt = n.dot(t);
+  // Inner corner (0, 0) sits two squares in (margin + first square); a
+  // texel's centre is at +0.5.
+  const double texelsPerM = pxPerSquare / b.square_m, origin = 2.0 * pxPerSquare - 0.5;
+  for (int V = 0; V < H; ++V)
+    for (int U = 0; U < W; ++U) {
+      const cv::Point2d& r = rays_[static_cast<size_t>(V) * W + U];
+      const Eigen::Vector3d d(r.x, r.y, 1.0);
+      const double nd = n.dot(d);
+      if (std::abs(nd) < 1e-12 || nt / nd <= 0) continue;
+      const Eigen::Vector3d p = R.transpose() * ((nt / nd) * d - t);
+      u(V, U) = static_cast<float>(origin + p.x() * texelsPerM);
+      v(V, U) = static_cast<float>(origin + p.y() * texelsPerM);
+    }
+  cv::Mat grey = picture.channels() == 1 ? picture : cv::Mat();
+  if (grey.empty()) cv::cvtColor(picture, grey, cv::COLOR_BGR2GRAY);
+  cv::Mat fine, out, bgr;
+  cv::remap(grey, fine, u, v, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(128));
+  cv::resize(fine, out, {cam_.width, cam_.height}, 0, 0, cv::INTER_AREA);
+  cv::cvtColor(out, bgr, cv::COLOR_GRAY2BGR);
+  return bgr;
+}
+
 cv::Mat BoardRenderer::renderOnFloor(const BoardSpec& b, const Eigen::Matrix3d& R_rb, const Eigen::Vector3d& t_rb) const {
   const Eigen::Matrix3d R_rc = cam_.robotFromCamera();
   const Eigen::Vector3d c = cam_.positionInRobot();
@@ -86,8 +114,17 @@ cv::Mat renderPose(const BoardRenderer& r, const BoardSpec& b, const BoardPose& 
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(p.ax_deg * k, Eigen::Vector3d::UnitX()) *
                              Eigen::AngleAxisd(p.ay_deg * k, Eigen::Vector3d::UnitY()))
                                 .matrix();
-  const Eigen::Vector3d half((b.cols - 1) * b.square_m / 2, (b.rows - 1) * b.square_m / 2, 0);
-  return r.render(b, R, Eigen::Vector3d(p.cx_m, p.cy_m, p.z_m) - R * half);
+  const cv::Size n = b.patternSize();
+  const Eigen::Vector3d half((n.width - 1) * b.square_m / 2, (n.height - 1) * b.square_m / 2, 0);
+  const Eigen::Vector3d t = Eigen::Vector3d(p.cx_m, p.cy_m, p.z_m) - R * half;
+  if (b.kind == BoardKind::Charuco) {
+    constexpr int kPxPerSquare = 64;
+    static thread_local std::string drawnFor;
+    static thread_local cv::Mat picture;
+    if (drawnFor != b.text()) picture = drawBoard(b, kPxPerSquare), drawnFor = b.text();
+    return r.renderPicture(b, picture, kPxPerSquare, R, t);
+  }
+  return r.render(b, R, t);
 }
 
 }  // namespace sightline::calib::test

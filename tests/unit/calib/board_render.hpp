@@ -16,6 +16,11 @@ class BoardRenderer {
   explicit BoardRenderer(const CameraModel& cam, int supersample = 3);
   // Board points (object points, metres) map into the camera frame as R * p + t.
   cv::Mat render(const BoardSpec& board, const Eigen::Matrix3d& R_cam_board, const Eigen::Vector3d& t_cam_board) const;
+  // A flat picture of the board (drawBoard: a square is `px_per_square`
+  // texels, a one-square white margin) mapped onto the board plane and cast
+  // the same way, sampled bilinearly: how a ChArUco board is rendered.
+  cv::Mat renderPicture(const BoardSpec& board, const cv::Mat& picture, int px_per_square,
+                        const Eigen::Matrix3d& R_cam_board, const Eigen::Vector3d& t_cam_board) const;
   // The board flat on the floor: robot-frame point = R_robot_board * p + t_robot_board.
   cv::Mat renderOnFloor(const BoardSpec& board, const Eigen::Matrix3d& R_robot_board,
                         const Eigen::Vector3d& t_robot_board) const;
@@ -36,7 +41,8 @@ struct BoardPose {
 };
 // Twelve views that cover the image, sizes and tilts (what a calibration needs).
 const std::vector<BoardPose>& calibrationPoses();
-// The board, centred on the pose's centre, as `r`'s camera sees it.
+// The board, centred on the pose's centre, as `r`'s camera sees it (a
+// ChArUco board through drawBoard and renderPicture).
 cv::Mat renderPose(const BoardRenderer& r, const BoardSpec& b, const BoardPose& p);
 
 }  // namespace sightline::calib::test

@@ -1,5 +1,5 @@
 #pragma once
-// Intrinsic calibration from views of a chessboard (Zhang's method through
+// Intrinsic calibration from views of a chessboard or a ChArUco board (Zhang's method through
 // cv::calibrateCamera, plumb_bob distortion). Views are screened as they are
 // added: no board, a blurred board, a view too like one already kept, or an
 // image of another size are refused with the reason.
@@ -29,7 +29,9 @@ struct ViewRecord {
   ViewVerdict verdict = ViewVerdict::NoBoard;
   double edgeWidth_px = 0;  // when a board was found
   ViewParams params;        // when a board was found
-  std::vector<cv::Point2f> corners;
+  std::vector<cv::Point2f> corners;  // the corners found (a ChArUco view may show part of the board)
+  std::vector<int> ids;              // corners[k] is the board's inner corner ids[k]
+  std::vector<cv::Point2f> grid;     // every inner corner, extended from the found ones (fullGridCorners)
 };
 
 // How much of each figure's useful range the kept views span, 0..1 (ROS's
