@@ -35,6 +35,13 @@ expect_error "intrinsics only" calibrate mount --camera "$WORK/r/camera.yaml" --
 expect_error "only 0 usable board view" calibrate intrinsics --input "$WORK/r/images" \
   --board charuco:8x6:0.03:0.022:DICT_4X4_50 --out "$WORK/keep.yaml"
 kept "bad or absent ChArUco board"
+# No camera is attached here: a live input that cannot be opened is one message, nothing written.
+expect_error "cannot open camera '99'" calibrate intrinsics --input camera:99 --board chessboard:9x6:0.025 \
+  --out "$WORK/keep.yaml"
+kept "absent camera"
+[ "$(echo "$out" | wc -l)" -eq 1 ] || fail "absent camera: more than one line: $out"
+expect_error "a live camera is an input of" calibrate mount --camera "$WORK/r/camera.yaml" --input camera:0 \
+  --board chessboard:8x5:0.05 --board-centre 0.5,0 --out "$WORK/keep.yaml"
 expect_error "only 0 usable board view" calibrate intrinsics --input "$WORK/r/images" --board chessboard:9x6:0.025 \
   --out "$WORK/keep.yaml"
 kept "no board"
@@ -73,6 +80,11 @@ if [ -f "$SAMPLES/left01.jpg" ]; then
   fx=$(echo "$out" | sed -n 's/^RMS .* fx \([0-9.]*\) .*/\1/p')
   awk -v f="$fx" 'BEGIN { exit !(f > 530.56 && f < 541.28) }' || fail "fx '$fx' not within 1 % of 535.92: $out"
   grep -q "camera_name: left" "$WORK/left.yaml" || fail "camera file: $(cat "$WORK/left.yaml")"
+  # --views K stops the same capture loop a camera uses once K views are kept.
+  out=$("$CLI" calibrate intrinsics --input "$WORK/left" --board chessboard:9x6:0.025 --views 6 \
+        --out "$WORK/left6.yaml" 2>&1) || fail "intrinsics --views 6: $out"
+  echo "$out" | grep -q "enough views kept: kept 6," || fail "--views 6 did not stop at 6 kept views: $out"
+  echo "$out" | grep -q "RMS .* over 6 views" || fail "--views 6 did not calibrate from 6 views: $out"
   "$CLI" calibrate lut --camera "$WORK/left.yaml" --out "$WORK/left_lut.json" >/dev/null || fail "lut from left.yaml"
 else
   echo "note: $SAMPLES/left01.jpg not found (Debian opencv-doc); intrinsics on real views not run"

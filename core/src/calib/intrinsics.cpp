@@ -43,39 +43,50 @@ void IntrinsicsCalibrator::addUnreadable(const std::string& name) {
 }
 
 const ViewRecord& IntrinsicsCalibrator::addView(const std::string& name, const cv::Mat& image) {
+  return record(screenView(name, image));
+}
+
+const ViewRecord& IntrinsicsCalibrator::record(ViewRecord view) {
+  // The first readable image fixes the size every later view must have.
+  if (size_.empty() && !view.imageSize.empty() && view.verdict != ViewVerdict::WrongSize) size_ = view.imageSize;
+  return views_.emplace_back(std::move(view));
+}
+
+ViewRecord IntrinsicsCalibrator::screenView(const std::string& name, const cv::Mat& image) const {
   ViewRecord r;
   r.name = name;
   if (image.empty()) {
     r.verdict = ViewVerdict::Unreadable;
-    return views_.emplace_back(std::move(r));
+    return r;
   }
-  if (size_.empty()) size_ = image.size();
-  if (image.size() != size_) {
+  r.imageSize = image.size();
+  const cv::Size size = size_.empty() ? image.size() : size_;
+  if (image.size() != size) {
     r.verdict = ViewVerdict::WrongSize;
-    return views_.emplace_back(std::move(r));
+    return r;
   }
   auto found = detectBoard(image, board_);
   if (found) r.grid = fullGridCorners(*found, board_);
   if (!found || r.grid.empty()) {
     r.verdict = ViewVerdict::NoBoard;
-    return views_.emplace_back(std::move(r));
+    return r;
   }
   r.corners = std::move(found->corners);
   r.ids = std::move(found->ids);
-  r.params = viewParams(r.grid, board_, size_);
+  r.params = viewParams(r.grid, board_, size);
   r.edgeWidth_px = boardEdgeWidth_px(image, board_, r.grid);
   r.verdict = ViewVerdict::Kept;
   if (!(r.edgeWidth_px <= opt_.maxEdgeWidth_px)) {
     r.verdict = ViewVerdict::Blurred;
   } else {
-    const double minShift_px = opt_.minCornerShift * std::hypot(size_.width, size_.height);
+    const double minShift_px = opt_.minCornerShift * std::hypot(size.width, size.height);
     for (const auto& k : views_)
       if (k.verdict == ViewVerdict::Kept && meanCornerShift_px(k.grid, r.grid) < minShift_px) {
         r.verdict = ViewVerdict::Duplicate;
         break;
       }
   }
-  return views_.emplace_back(std::move(r));
+  return r;
 }
 
 int IntrinsicsCalibrator::keptCount() const {

@@ -32,6 +32,7 @@ struct ViewRecord {
   std::vector<cv::Point2f> corners;  // the corners found (a ChArUco view may show part of the board)
   std::vector<int> ids;              // corners[k] is the board's inner corner ids[k]
   std::vector<cv::Point2f> grid;     // every inner corner, extended from the found ones (fullGridCorners)
+  cv::Size imageSize;                // of the image screened (empty when unreadable)
 };
 
 // How much of each figure's useful range the kept views span, 0..1 (ROS's
@@ -53,6 +54,10 @@ class IntrinsicsCalibrator {
   IntrinsicsCalibrator(BoardSpec board, IntrinsicsOptions opt = {});
   // Screens and, when it passes, keeps the view. The record says why not.
   const ViewRecord& addView(const std::string& name, const cv::Mat& image);
+  // addView in two steps, for a live source whose refused frames are only
+  // counted: screen against the views recorded so far, then (perhaps) record.
+  ViewRecord screenView(const std::string& name, const cv::Mat& image) const;
+  const ViewRecord& record(ViewRecord view);
   void addUnreadable(const std::string& name);
   const std::vector<ViewRecord>& views() const { return views_; }
   int keptCount() const;
