@@ -8,6 +8,7 @@
 #include "sightline/mapping/local_map.hpp"
 #include "sightline/perception/detectors.hpp"
 #include "sightline/pipeline/assist.hpp"
+#include "sightline/pipeline/undistort_stage.hpp"
 
 namespace sightline {
 
@@ -19,6 +20,7 @@ const ParamTable& builtinParamTable() {
     t.add(mappingParams());
     t.add(controlParams());
     t.add(assistParams());
+    t.add(undistortParams());
     addControlRenames(t);
     for (const auto& k : retiredPerceptionKeys()) t.addRetired(k);
     return t;
@@ -83,6 +85,8 @@ struct Pipeline::Impl {
   LocalMap localMap;  // evidence kept between frames by odometry
   PlannerHost planner;  // the chosen planner and its safety governor (stateful)
   bool bumped = false, stalled = false;  // the link's contact flags (setRobotContact)
+  UndistortStage undistort;               // optional (undistort.enabled)
+  bool undistorting = false;              // whether the last frame was undistorted
 };
 
 Pipeline::Pipeline(const CameraModel& camera) : impl_(std::make_unique<Impl>()) { setCamera(camera); }
@@ -95,12 +99,15 @@ void Pipeline::setRobotContact(bool bumped, bool stalled) {
 void Pipeline::setCamera(const CameraModel& camera) {
   impl_->camera = camera;
   impl_->ground = makeGroundModel(camera, impl_->groundKind);
+  impl_->undistort.reset();
   impl_->segmenter.reset();
   impl_->localMap.reset();
   impl_->planner.reset();
 }
 const CameraModel& Pipeline::camera() const { return impl_->camera; }
-const GroundModel& Pipeline::ground() const { return *impl_->ground; }
+const GroundModel& Pipeline::ground() const {
+  return impl_->undistorting ? impl_->undistort.ground(*impl_->ground) : *impl_->ground;
+}
 void Pipeline::reset() {
   impl_->segmenter.reset();
   impl_->localMap.reset();
@@ -129,6 +136,7 @@ FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, 
       // Another ground model: the per-pixel table and everything learned in image
       // coordinates start again.
       impl_->ground = makeGroundModel(impl_->camera, kind);
+      impl_->undistort.reset();
       impl_->groundKind = kind;
       impl_->segmenter.reset();
       impl_->localMap.reset();
@@ -136,14 +144,24 @@ FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, 
   }
   const std::shared_ptr<FrameResult> r = ResultPool::acquire(impl_->pool);
   const auto t0 = clock::now();
-  r->frame = frame;
+  // Optional undistortion (issue 9): everything after it sees the undistorted
+  // image and camera; what was learned in the other image coordinates restarts.
+  if (const bool on = UndistortStage::enabled(params); on != impl_->undistorting) {
+    impl_->undistorting = on;
+    impl_->segmenter.reset();
+    impl_->localMap.reset();
+  }
+  const Frame in = impl_->undistorting ? impl_->undistort.apply(frame, impl_->camera) : frame;
+  const GroundModel& gm = ground();
+  const auto tu = clock::now();
+  r->frame = in;
   r->params = params;
-  impl_->segmenter.process(frame, *impl_->ground, params, r->seg);
+  impl_->segmenter.process(in, gm, params, r->seg);
   const auto t1 = clock::now();
   impl_->localMap.update(r->seg.contacts, frame.odomPose, frame.t_s, LocalMapSettings::fromParams(params));
   r->grid = impl_->localMap.toOccupancyGrid();
   const auto t2 = clock::now();
-  r->planner = impl_->planner.step({&r->seg.contacts, &r->seg.intensity, &r->seg.obstacleMask, impl_->ground.get(),
+  r->planner = impl_->planner.step({&r->seg.contacts, &r->seg.intensity, &r->seg.obstacleMask, &gm,
                                      &r->grid, &impl_->localMap,
                                      RobotState{impl_->bumped, impl_->stalled, std::nullopt, frame.odomPose, frame.t_s}},
                                     params);
@@ -153,6 +171,7 @@ FrameResultPtr Pipeline::process(const Frame& frame, const ParamValues& params, 
   r->brakeScale = assistBrakeScale(r->assist, params);
   const auto t3 = clock::now();
   r->timings_ms = r->seg.timings_ms;
+  if (impl_->undistorting) r->timings_ms.emplace_back("undistort", ms(t0, tu));
   r->timings_ms.emplace_back("map", ms(t1, t2));
   r->timings_ms.emplace_back("control", ms(t2, t3));
   r->timings_ms.emplace_back("total", ms(t0, t3));
