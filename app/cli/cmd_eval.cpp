@@ -36,6 +36,9 @@ int run(int argc, char** argv) {
   std::printf("contacts scored (<= %.1f m)    %lld (recall %.3f)\n", opt.contactMaxRange_m, s.contacts, s.contactRecall);
   std::printf("range error median / p90     %.4f m / %.4f m\n", s.medianAbs_m, s.p90Abs_m);
   std::printf("relative error median / p90  %.2f %% / %.2f %%\n", 100 * s.medianRel, 100 * s.p90Rel);
+  std::printf("Li eq 23 median / p90        %.2f cm / %.2f cm\n", s.liEq23Median_cm, s.liEq23P90_cm);
+  std::printf("Li eq 24 median / p90        %.2f %% / %.2f %% (%.1f %% of contacts under 5 %%)\n",
+              100 * s.liEq24Median, 100 * s.liEq24P90, 100 * s.liEq24Under5);
   return 0;
 }
 

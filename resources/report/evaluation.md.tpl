@@ -134,6 +134,16 @@ Perceived distance per ball (mm; – = not detected):
 {{table}}
 </details>
 
+@@ li_metrics
+## Li et al.'s error metrics (seed 001 eqs 23, 24), simulator contacts
+
+Each true floor contact (within the contact range) that got a predicted contact in its image column, pooled over the simulator scenarios: eq 23 is |‖m‖ − ‖r‖|, the range error in cm; eq 24 is ‖m − r‖ / ‖r‖, the position error relative to the true distance (m = predicted floor point, r = true one, robot frame). Li et al. report most errors under 5 % inside their visual domain (Table 2); the last column is the share of contacts that meet that.
+
+| configuration | contacts | eq 23 median | eq 23 p90 | eq 24 median | eq 24 p90 | eq 24 < 5 % |
+|---|---:|---:|---:|---:|---:|---:|
+{{rows}}
+@@ li_metrics_row
+| {{config}} | {{contacts}} | {{e23}} | {{e23p90}} | {{e24}} | {{e24p90}} | {{under5}} |
 @@ warnings
 ## Warnings of this run
 

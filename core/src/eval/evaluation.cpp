@@ -12,6 +12,7 @@
 
 #include "sightline/common/stats.hpp"
 #include "sightline/geometry/floor_mask.hpp"
+#include "sightline/geometry/four_spot.hpp"
 #include "sightline/perception/segmenter.hpp"
 #include "sightline/pipeline/frame_source.hpp"
 
@@ -27,6 +28,7 @@ void EvalCounts::add(const EvalCounts& o) {
   floorCalledObstacle += o.floorCalledObstacle;
   rangeAbs_m.insert(rangeAbs_m.end(), o.rangeAbs_m.begin(), o.rangeAbs_m.end());
   rangeRel.insert(rangeRel.end(), o.rangeRel.begin(), o.rangeRel.end());
+  positionRel.insert(positionRel.end(), o.positionRel.begin(), o.positionRel.end());
   gtContacts += o.gtContacts;
   matchedContacts += o.matchedContacts;
   frames += o.frames;
@@ -44,8 +46,39 @@ EvalSummary summarize(const EvalCounts& c) {
   s.p90Abs_m = quantile(c.rangeAbs_m, 0.9);
   s.medianRel = quantile(c.rangeRel, 0.5);
   s.p90Rel = quantile(c.rangeRel, 0.9);
+  if (!c.rangeAbs_m.empty()) {
+    s.liEq23Median_cm = 100 * s.medianAbs_m;
+    s.liEq23P90_cm = 100 * s.p90Abs_m;
+  }
+  if (!c.positionRel.empty()) {
+    s.liEq24Median = quantile(c.positionRel, 0.5);
+    s.liEq24P90 = quantile(c.positionRel, 0.9);
+    s.liEq24Under5 = static_cast<double>(std::count_if(c.positionRel.begin(), c.positionRel.end(),
+                                                       [](double e) { return e < 0.05; })) /
+                     static_cast<double>(c.positionRel.size());
+  }
   return s;
 }
+
+namespace {
+// The floor point of `column` whose range is nearest `range_m`: where the
+// predicted contact of that column lies (contacts are table lookups of the
+// same ground model), for Li's eq 24. Below the horizon a column's range
+// grows upwards, so the walk from the true contact's row goes one way.
+std::optional<Eigen::Vector2d> floorPointAtRange(const GroundModel& g, int column, int startRow, double range_m) {
+  const int top = g.horizonRow()[column];
+  int v = std::clamp(startRow, top, g.height() - 1);
+  if (top >= g.height() || !std::isfinite(g.rangeAtPixel(column, v))) return std::nullopt;
+  const int step = g.rangeAtPixel(column, v) < range_m ? -1 : 1;
+  while (v + step >= top && v + step < g.height()) {
+    const double here = g.rangeAtPixel(column, v), next = g.rangeAtPixel(column, v + step);
+    if (!std::isfinite(next) || std::abs(next - range_m) >= std::abs(here - range_m)) break;
+    v += step;
+  }
+  const FloorPoint p = g.floorAtPixel(column, v);
+  return Eigen::Vector2d(p.x_m, p.y_m);
+}
+}  // namespace
 
 EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vector<double>& predRanges,
                          const GroundModel& g, const EvalOptions& opt, const cv::Mat& scored) {
@@ -83,6 +116,8 @@ EvalCounts evaluateFrame(const cv::Mat& pred, const cv::Mat& gt, const std::vect
     const double tr = t.range_m();
     c.rangeAbs_m.push_back(std::abs(p - tr));
     c.rangeRel.push_back(std::abs(p - tr) / std::max(tr, 1e-6));
+    if (const auto m = floorPointAtRange(g, t.column, t.row, p))
+      c.positionRel.push_back(liRelativeError(*m, {t.point.x_m, t.point.y_m}));
   }
   return c;
 }
@@ -168,7 +203,12 @@ std::string summaryToJson(const EvalSummary& s) {
                    {"range_abs_median_m", num(s.medianAbs_m)},
                    {"range_abs_p90_m", num(s.p90Abs_m)},
                    {"range_rel_median", num(s.medianRel)},
-                   {"range_rel_p90", num(s.p90Rel)}};
+                   {"range_rel_p90", num(s.p90Rel)},
+                   {"li_eq23_median_cm", num(s.liEq23Median_cm)},
+                   {"li_eq23_p90_cm", num(s.liEq23P90_cm)},
+                   {"li_eq24_median", num(s.liEq24Median)},
+                   {"li_eq24_p90", num(s.liEq24P90)},
+                   {"li_eq24_under_5pct", num(s.liEq24Under5)}};
   return j.dump(2);
 }
 

@@ -275,11 +275,27 @@ std::string rangingSection(const ReportResult& res, const ReportData& data) {
   return out;
 }
 
+// Li et al.'s eqs 23, 24 per configuration, pooled over the simulator scenarios.
+std::string liMetricsSection(const ReportResult& res) {
+  std::string rows;
+  for (const auto& r : res.simTotal) {
+    const EvalSummary& s = r.summary;
+    rows += fillPiece("li_metrics_row", {{"config", r.config},
+                                         {"contacts", std::to_string(s.contacts)},
+                                         {"e23", fmt("%.1f cm", s.liEq23Median_cm)},
+                                         {"e23p90", fmt("%.1f cm", s.liEq23P90_cm)},
+                                         {"e24", fmt("%.1f %%", 100 * s.liEq24Median)},
+                                         {"e24p90", fmt("%.1f %%", 100 * s.liEq24P90)},
+                                         {"under5", fmt("%.0f %%", 100 * s.liEq24Under5)}});
+  }
+  return rows.empty() ? "" : fillPiece("li_metrics", {{"rows", rows}});
+}
+
 }  // namespace
 
 std::string reportMarkdown(const ReportOptions& opt, const ReportResult& res, const ReportData& data) {
   std::string md = headerSection(opt, data) + headlineSection(opt, res, data) + scenarioSections(res, data) +
-                   realSection(res, data) + realExtraSection(res, data);
+                   realSection(res, data) + realExtraSection(res, data) + liMetricsSection(res);
   if (opt.ranging) md += rangingSection(res, data);
   if (!res.warnings.empty()) {
     std::string w;

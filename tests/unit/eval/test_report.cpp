@@ -87,6 +87,7 @@ TEST(ReportGeneration, oneScenarioOneFrame_writesMarkdownAndFigures) {
   EXPECT_NE(md.find("fused (default)"), std::string::npos);
   EXPECT_NE(md.find("Not evaluated in this run"), std::string::npos);  // no real data given
   EXPECT_NE(md.find("eval/ranging.png"), std::string::npos);
+  EXPECT_NE(md.find("## Li et al.'s error metrics (seed 001 eqs 23, 24)"), std::string::npos);
   // The scores are in range and the figures can be read back.
   ASSERT_FALSE(r.sim.empty());
   for (const auto& row : r.sim) {

@@ -21,6 +21,9 @@ struct EvalCounts {
   long long gtObstacle = 0, obstacleCalledFloor = 0;
   long long gtFloor = 0, floorCalledObstacle = 0;
   std::vector<double> rangeAbs_m, rangeRel;  // per matched contact
+  // Li et al. (seed 001) eq 24 per matched contact: |m - r| / |r| for the
+  // predicted and true floor points (eq 23, |‖m‖ - ‖r‖|, is rangeAbs_m).
+  std::vector<double> positionRel;
   long long gtContacts = 0, matchedContacts = 0;
   int frames = 0;
   void add(const EvalCounts& o);
@@ -34,6 +37,10 @@ struct EvalSummary {
   long long contacts = 0;
   double contactRecall = 0;  // true contacts (within range) that got a predicted contact in the same column
   double medianAbs_m = 0, p90Abs_m = 0, medianRel = 0, p90Rel = 0;
+  // Li et al.'s metrics (seed 001 eqs 23, 24): eq 23 in cm (the range error),
+  // eq 24 as a fraction, and the share of contacts with eq 24 under 5 % (the
+  // paper: "most of the error is under 5 %").
+  double liEq23Median_cm = NAN, liEq23P90_cm = NAN, liEq24Median = NAN, liEq24P90 = NAN, liEq24Under5 = NAN;
 };
 
 EvalSummary summarize(const EvalCounts& c);
