@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "sightline/common/types.hpp"
+#include "sightline/geometry/four_spot_file.hpp"
 #include "sightline/geometry/ground_model.hpp"
 #include "sightline/pipeline/frame_source.hpp"
 #include "sightline/pipeline/pipeline.hpp"
@@ -89,6 +90,20 @@ std::string useGroundLut(const std::string& file, int width, int height, std::ve
            std::to_string(height) + " (make it with `calibrate lut --camera` for this camera)";
   setGroundLut(std::make_shared<GroundLut>(std::move(*lut)));
   assignments.push_back("ground.model=lut");
+  return {};
+}
+
+std::string useFourSpotFile(const std::string& file, const CameraModel& camera, std::vector<std::string>& assignments) {
+  std::string err;
+  auto cal = readFourSpotCalibration(file, err);
+  if (!cal) return err;
+  try {
+    FourSpotGroundModel check(camera, *cal);  // the size and the lines, before any frame
+  } catch (const std::invalid_argument& e) {
+    return file + ": " + e.what();
+  }
+  setFourSpotCalibration(std::make_shared<FourSpotCalibration>(std::move(*cal)));
+  assignments.push_back("ground.model=four_spot");
   return {};
 }
 

@@ -57,6 +57,11 @@ std::optional<CameraModel> loadCamera(const std::string& file, std::string& erro
 // that assignment; "" or the message.
 std::string useGroundLut(const std::string& file, int width, int height, std::vector<std::string>& assignments);
 
+// --four-spot FILE: loads measured four-spot positions (four_spot_file.hpp),
+// checks they define Li's lines for this camera, makes them the calibration of
+// ground.model=four_spot and adds that assignment; "" or the message.
+std::string useFourSpotFile(const std::string& file, const CameraModel& camera, std::vector<std::string>& assignments);
+
 // --scenario NAME|FILE (required) and its loading.
 void addScenarioOption(CLI::App& app, std::string& scenario);
 std::optional<sim::Scenario> loadScenario(const std::string& nameOrFile, std::string& error);

@@ -39,7 +39,7 @@ std::string attachPose(const std::vector<TimedPose>& poses, const std::string& f
 
 int run(int argc, char** argv) {
   CLI::App app{"Detect obstacles in every frame of a folder or video: masks, floor contacts, timings", "process"};
-  std::string cameraFile, input, out, floorModelFile, posesFile, groundLutFile;
+  std::string cameraFile, input, out, floorModelFile, posesFile, groundLutFile, fourSpotFile;
   ParamArgs paramArgs;
   int threads = 1;
   app.add_option("--camera", cameraFile, "camera file (ROS camera_info YAML with a mount: map)")->required();
@@ -51,6 +51,7 @@ int run(int argc, char** argv) {
   app.add_option("--poses", posesFile,
                  "odometry per frame (poses.csv of `render`: frame,t_s,x_m,y_m,theta_rad; matched to frames in order)");
   app.add_option("--ground-lut", groundLutFile, "Clarke's lookup table (calibrate lut); sets ground.model=lut");
+  app.add_option("--four-spot", fourSpotFile, "measured four-spot positions (JSON); sets ground.model=four_spot");
   app.add_option("--threads", threads,
                  "OpenCV worker threads (1 = one core, the figure the benchmark gives; 0 = OpenCV's default)")
       ->check(CLI::Range(0, 256));
@@ -61,6 +62,8 @@ int run(int argc, char** argv) {
   const auto camera = loadCamera(cameraFile, err);
   if (!camera) return fail("process", err);
   if (!groundLutFile.empty() && !(err = useGroundLut(groundLutFile, camera->width, camera->height, paramArgs.sets)).empty())
+    return fail("process", err);
+  if (!fourSpotFile.empty() && !(err = useFourSpotFile(fourSpotFile, *camera, paramArgs.sets)).empty())
     return fail("process", err);
   ParamValues params;
   if (err = loadParams(paramArgs, params); !err.empty()) return fail("process", err);

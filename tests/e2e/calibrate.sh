@@ -109,4 +109,21 @@ expect_error "not a ground lookup table" process --camera "$WORK/r/camera.yaml" 
 "$CLI" run --scenario corridor --minutes 0.01 --ground-lut "$WORK/lut.json" --out "$WORK/run" >/dev/null 2>&1 ||
   fail "run --ground-lut"
 expect_error "is for 320x" run --scenario corridor --minutes 0.01 --ground-lut "$WORK/narrow_lut.json" --out "$WORK/run2"
+# Li's four spots on file: written by `four-spot`, read back by it and by `process --four-spot`;
+# a bad file is one line and leaves the output folder unmade.
+out=$("$CLI" four-spot --table 2 --write-spots "$WORK/spots.json" 2>&1) || fail "four-spot --write-spots: $out"
+grep -q '"format": "sightline-four-spot"' "$WORK/spots.json" || fail "spots file: $(cat "$WORK/spots.json")"
+out=$("$CLI" four-spot --table 2 --spots "$WORK/spots.json" 2>&1) || fail "four-spot --spots: $out"
+echo "$out" | grep -q "(from file)" || fail "four-spot --spots did not use the file: $out"
+"$CLI" four-spot --write-scenarios "$WORK/li" >/dev/null || fail "four-spot --write-scenarios"
+"$CLI" render --scenario "$WORK/li/li_rig.json" --frames 2 --out "$WORK/li/r" >/dev/null 2>&1 || fail "render li_rig"
+"$CLI" process --camera "$WORK/li/r/camera.yaml" --input "$WORK/li/r/images" --out "$WORK/li/p" \
+  --four-spot "$WORK/spots.json" >/dev/null || fail "process --four-spot"
+grep -q '"ground.model": "four_spot"' "$WORK/li/p/summary.json" || fail "ground.model is not four_spot"
+printf '{"format": "sightline-four-spot", "version": 1}\n' > "$WORK/short_spots.json"
+expect_error "short_spots.json: field 'image_width'" process --camera "$WORK/li/r/camera.yaml" \
+  --input "$WORK/li/r/images" --out "$WORK/li/p2" --four-spot "$WORK/short_spots.json"
+[ "$(echo "$out" | wc -l)" -eq 1 ] || fail "bad four-spot file: more than one line: $out"
+[ ! -e "$WORK/li/p2" ] || fail "a bad four-spot file still made the output folder"
+expect_error "cannot open four-spot file" four-spot --table 2 --spots "$WORK/none.json"
 echo "PASS"

@@ -113,7 +113,7 @@ sim::Scenario liCeilingScenario() {
 
 std::vector<Eigen::Vector2d> liCeilingRobotPoses() { return {{11.3, 0.45}, {11.8, 1.6}, {12.3, 0.45}, {12.7, 1.7}}; }
 
-LiRigRun runLiTable2(const sim::Scenario& s, double pitchDrift_deg) {
+LiRigRun runLiTable2(const sim::Scenario& s, double pitchDrift_deg, const std::optional<FourSpots>& measured) {
   LiRigRun run;
   const CameraModel& cam = s.camera;
   const LaserRig& rig = s.laserRig;
@@ -127,7 +127,12 @@ LiRigRun runLiTable2(const sim::Scenario& s, double pitchDrift_deg) {
   cv::Mat3b lit = floor.clone();
   sim::drawLaserSpots(lit, s.world, cam, rig, pose);
   // The paper builds the lines once, on the empty floor, before the robot moves.
-  run.spots = findFourSpots(lit, rigRois(cam, rig));
+  if (measured) {
+    run.spots.spots = measured;
+    run.spotsMeasured = true;
+  } else {
+    run.spots = findFourSpots(lit, rigRois(cam, rig));
+  }
   const auto truth = sim::laserSpots(s.world, cam, rig, pose);
   for (int i = 0; i < 4; ++i) run.spotTruth[i] = truth[i].pixel;
   if (!run.spots.spots) {

@@ -31,7 +31,8 @@ struct LiRow {
 
 struct LiRigRun {
   std::vector<LiRow> rows;
-  FourSpotSearch spots;                       // on the empty floor
+  FourSpotSearch spots;                       // on the empty floor (or the measured ones given)
+  bool spotsMeasured = false;                 // the spots came from the caller, not the spot finder
   std::array<Eigen::Vector2d, 4> spotTruth{};  // projected beam hits
   double pitchTrue_deg = 0, pitchSpots_deg = 0, yawSpots_deg = 0;
   std::string error;  // "" when the spots were found
@@ -51,7 +52,10 @@ sim::Scenario liCeilingScenario();
 // Table 2 at `s` (a scenario with a laser rig; the robot at its start pose).
 // `pitchDrift_deg` tilts the camera by that much after the lines were built
 // (the paper's vibration / load): the targets are seen by the drifted camera.
-LiRigRun runLiTable2(const sim::Scenario& s, double pitchDrift_deg = 0);
+// `measured`: spot positions (pixels as seen) to build the lines from instead
+// of finding them (a four-spot file: measured on a real rig, or by hand).
+LiRigRun runLiTable2(const sim::Scenario& s, double pitchDrift_deg = 0,
+                     const std::optional<FourSpots>& measured = std::nullopt);
 // Table 1 and four robot poses at `s` (a scenario with an overhead camera).
 LiCeilingRun runLiTable1(const sim::Scenario& s);
 // The robot poses (arena coordinates, metres) runLiTable1 fixes.
