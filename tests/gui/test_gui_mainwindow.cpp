@@ -155,6 +155,24 @@ class MainWindowTest : public QObject {
     QCOMPARE(window_->occupancyView()->wallLinesShown(), 0);
   }
 
+  // Issue 9: the nearest contact's map coordinates by Li et al.'s eqs 12-15,
+  // from the frame's odometry pose (robot at (1, 2) facing +y: 1 m ahead is (1, 3)).
+  void occupancyView_showsTheNearestObstacleOnTheMapFromOdometry() {
+    auto r = std::make_shared<FrameResult>(*session_->worker().latest());
+    FloorContact near, far;
+    near.hit = far.hit = true;
+    near.point = {1.0, 0.0};
+    far.point = {2.5, 0.4};
+    r->seg.contacts = {far, near};
+    r->frame.odomPose = Pose2D{1.0, 2.0, M_PI / 2};
+    OccupancyView* v = window_->occupancyView();
+    v->showResult(r);
+    QVERIFY2(v->mapReadout()->text().contains("X 1.00 m, Y 3.00 m"), qPrintable(v->mapReadout()->text()));
+    r->frame.odomPose.reset();
+    v->showResult(r);
+    QVERIFY2(v->mapReadout()->text().contains("no odometry"), qPrintable(v->mapReadout()->text()));
+  }
+
   // Issue 11: the bird's-eye rings are labelled, inside the pane, nearer rings
   // lower on screen; the legend names every colour and fits in the pane.
   void occupancyView_ringsAreLabelledAndTheLegendFits() {

@@ -22,6 +22,7 @@
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "sightline/geometry/four_spot.hpp"
 #include "sightline/widgets/image_convert.hpp"
 
 // View coordinates: VTK X = -y (robot's right is screen right), VTK Y = x (forward is up).
@@ -105,6 +106,12 @@ OccupancyView::OccupancyView(QWidget* parent) : QWidget(parent) {
                    swatch("#408cff", tr("robot")));
   legend_->setStyleSheet("QLabel{background:rgba(24,26,30,200);color:#e6e8ec;padding:2px 6px;font-size:11px;}");
   legend_->adjustSize();
+  mapReadout_ = new QLabel(vtk_);
+  mapReadout_->setObjectName("occupancyMapReadout");
+  mapReadout_->setStyleSheet(legend_->styleSheet());
+  mapReadout_->setToolTip(tr("Li et al. (seed 001) eqs 12-15: the obstacle's map coordinates from the robot's "
+                             "odometry pose and the obstacle's distance ahead and to the side"));
+  mapReadout_->move(4, 4);
   vtk_->installEventFilter(this);
   updateRings(4.0);
 }
@@ -283,8 +290,28 @@ void OccupancyView::updateWalls(const FrameResult& r) {
   walls_->Modified();
 }
 
+// Li et al.'s robot-camera mode: the nearest contact on the map (eqs 12-15).
+void OccupancyView::updateMapReadout(const FrameResult& r) {
+  const FloorContact* nearest = nullptr;
+  for (const auto& c : r.seg.contacts)
+    if (c.hit && (!nearest || c.range_m() < nearest->range_m())) nearest = &c;
+  QString text;
+  if (!r.frame.odomPose) {
+    text = tr("map (eqs 12-15): no odometry");
+  } else if (!nearest) {
+    text = tr("map (eqs 12-15): no obstacle");
+  } else {
+    const Eigen::Vector2d m = mapPointFromOdometry(*r.frame.odomPose, nearest->point.x_m, nearest->point.y_m);
+    text = tr("nearest obstacle on the map (eqs 12-15): X %1 m, Y %2 m").arg(m.x(), 0, 'f', 2).arg(m.y(), 0, 'f', 2);
+  }
+  mapReadout_->setText(text);
+  mapReadout_->adjustSize();
+  mapReadout_->setVisible(mapReadout_->width() + 8 <= vtk_->width());
+}
+
 void OccupancyView::showResult(const FrameResultPtr& r) {
   if (!r) return;
+  updateMapReadout(*r);
   updateGrid(r->grid);
   updateContacts(*r);
   updateWalls(*r);

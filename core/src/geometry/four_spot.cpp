@@ -108,6 +108,10 @@ Eigen::Vector2d mapFromOdometry(double ho_m, double dx_m, double theta_rad, doub
   return {xr_m + xo, yr_m + yo};                                               // eqs 14, 15
 }
 
+Eigen::Vector2d mapPointFromOdometry(const Pose2D& robot, double x_m, double y_m) {
+  return mapFromOdometry(x_m, -y_m, M_PI / 2 - robot.theta_rad, robot.x_m, robot.y_m);
+}
+
 double liRangeError(const Eigen::Vector2d& measured, const Eigen::Vector2d& truth) {
   return std::abs(measured.norm() - truth.norm());
 }

@@ -153,6 +153,18 @@ TEST(FourSpot, MapCoordinatesFromOdometryRotateThePoint) {
     EXPECT_NEAR((mapFromOdometry(2.0, 0.5, th, 0, 0)).norm(), std::hypot(2.0, 0.5), 1e-12);
 }
 
+// Eqs 12-15 through Sightline's frames agree with the plain rigid transform
+// of a robot-frame point by the odometry pose.
+TEST(FourSpot, MapPointFromOdometry_isTheRobotPoseApplied) {
+  for (const Pose2D pose : {Pose2D{0, 0, 0}, Pose2D{1.5, -2.0, 0.7}, Pose2D{-3.0, 4.0, -2.6}, Pose2D{0.2, 0.1, M_PI}})
+    for (const auto& [x, y] : std::vector<std::pair<double, double>>{{1.0, 0.0}, {2.0, 0.5}, {0.6, -0.8}}) {
+      const Eigen::Vector2d m = mapPointFromOdometry(pose, x, y);
+      const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
+      EXPECT_NEAR(m.x(), pose.x_m + c * x - s * y, 1e-12) << pose.theta_rad << " " << x << "," << y;
+      EXPECT_NEAR(m.y(), pose.y_m + s * x + c * y, 1e-12) << pose.theta_rad << " " << x << "," << y;
+    }
+}
+
 TEST(SpotFinder, FindsASubpixelSpotAndSaysWhyWhenItCannot) {
   cv::Mat3b img = fsNoisyGrey(200, 150, 3);
   fsDrawSpot(img, 123.3, 77.8, 1.6);

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "sightline/common/types.hpp"
 #include "sightline/geometry/camera_model.hpp"
 
 namespace sightline {
@@ -141,6 +142,11 @@ Eigen::Vector2d ceilingArenaPoint(const Mibdm& m, const CeilingFrame& f, double 
 // (Xr, Yr) with heading theta (from the map's Y axis, clockwise positive, as
 // the paper's fig. 8). Eq 13 is printed with "+ d_x sin"; a rotation needs "-".
 Eigen::Vector2d mapFromOdometry(double ho_m, double dx_m, double theta_rad, double xr_m, double yr_m);
+// Eqs 12-15 in Sightline's frames: a robot-frame floor point (x forward, y
+// left) seen from the odometry pose `robot` (x, y, heading CCW from the map's
+// x axis) -> map (odometry) coordinates. h_o = x, d_x = -y (to the right),
+// and Li's heading, from the map's Y axis clockwise, is pi/2 - theta.
+Eigen::Vector2d mapPointFromOdometry(const Pose2D& robot, double x_m, double y_m);
 
 // The paper's error metrics: eq 23 |‖m‖ - ‖r‖| and eq 24 ‖m - r‖ / ‖r‖
 // (a fraction; r = truth). Eq 24 is NaN for a truth at the origin.

@@ -36,6 +36,9 @@ class OccupancyView : public QWidget {
   // The range-ring labels ("0.5 m", ...) and the colour legend drawn over the view.
   const QList<QLabel*>& ringLabels() const { return ringLabels_; }
   QLabel* legend() const { return legend_; }
+  // The nearest obstacle contact in map (odometry) coordinates, by Li et al.'s
+  // eqs 12-15 from the frame's odometry pose (top-left of the view).
+  QLabel* mapReadout() const { return mapReadout_; }
   QSize sizeHint() const override { return {480, 360}; }
   QSize minimumSizeHint() const override { return {200, 150}; }
 
@@ -49,6 +52,7 @@ class OccupancyView : public QWidget {
   void updateContacts(const FrameResult& r);
   void updateWalls(const FrameResult& r);
   void updateRings(double size_m);
+  void updateMapReadout(const FrameResult& r);
   QVTKOpenGLNativeWidget* vtk_;
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkRenderer> renderer_;
@@ -64,6 +68,7 @@ class OccupancyView : public QWidget {
   double viewCentre_m_ = 1.0, viewHalfHeight_m_ = 1.6;  // the camera's forward centre and parallel scale
   QList<QLabel*> ringLabels_;
   QLabel* legend_ = nullptr;
+  QLabel* mapReadout_ = nullptr;
   int rendered_ = 0;
   int wallCount_ = 0;
 };
