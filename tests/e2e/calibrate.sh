@@ -26,6 +26,22 @@ expect_error "does not exist" calibrate intrinsics --input "$WORK/none" --board 
 kept "missing input"
 expect_error "COLSxROWS" calibrate intrinsics --input "$WORK/r/images" --board chessboard:9x6 --out "$WORK/keep.yaml"
 kept "bad board"
+expect_error "unknown ArUco dictionary" calibrate intrinsics --input "$WORK/r/images" \
+  --board charuco:8x6:0.03:0.022:DICT_9X9_1 --out "$WORK/keep.yaml"
+expect_error "must be smaller than the square" calibrate intrinsics --input "$WORK/r/images" \
+  --board charuco:8x6:0.03:0.03:DICT_4X4_50 --out "$WORK/keep.yaml"
+expect_error "intrinsics only" calibrate mount --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" \
+  --board charuco:8x6:0.03:0.022:DICT_4X4_50 --board-centre 0.5,0 --out "$WORK/keep.yaml"
+expect_error "only 0 usable board view" calibrate intrinsics --input "$WORK/r/images" \
+  --board charuco:8x6:0.03:0.022:DICT_4X4_50 --out "$WORK/keep.yaml"
+kept "bad or absent ChArUco board"
+# No camera is attached here: a live input that cannot be opened is one message, nothing written.
+expect_error "cannot open camera '99'" calibrate intrinsics --input camera:99 --board chessboard:9x6:0.025 \
+  --out "$WORK/keep.yaml"
+kept "absent camera"
+[ "$(echo "$out" | wc -l)" -eq 1 ] || fail "absent camera: more than one line: $out"
+expect_error "a live camera is an input of" calibrate mount --camera "$WORK/r/camera.yaml" --input camera:0 \
+  --board chessboard:8x5:0.05 --board-centre 0.5,0 --out "$WORK/keep.yaml"
 expect_error "only 0 usable board view" calibrate intrinsics --input "$WORK/r/images" --board chessboard:9x6:0.025 \
   --out "$WORK/keep.yaml"
 kept "no board"
@@ -64,6 +80,11 @@ if [ -f "$SAMPLES/left01.jpg" ]; then
   fx=$(echo "$out" | sed -n 's/^RMS .* fx \([0-9.]*\) .*/\1/p')
   awk -v f="$fx" 'BEGIN { exit !(f > 530.56 && f < 541.28) }' || fail "fx '$fx' not within 1 % of 535.92: $out"
   grep -q "camera_name: left" "$WORK/left.yaml" || fail "camera file: $(cat "$WORK/left.yaml")"
+  # --views K stops the same capture loop a camera uses once K views are kept.
+  out=$("$CLI" calibrate intrinsics --input "$WORK/left" --board chessboard:9x6:0.025 --views 6 \
+        --out "$WORK/left6.yaml" 2>&1) || fail "intrinsics --views 6: $out"
+  echo "$out" | grep -q "enough views kept: kept 6," || fail "--views 6 did not stop at 6 kept views: $out"
+  echo "$out" | grep -q "RMS .* over 6 views" || fail "--views 6 did not calibrate from 6 views: $out"
   "$CLI" calibrate lut --camera "$WORK/left.yaml" --out "$WORK/left_lut.json" >/dev/null || fail "lut from left.yaml"
 else
   echo "note: $SAMPLES/left01.jpg not found (Debian opencv-doc); intrinsics on real views not run"
@@ -88,4 +109,21 @@ expect_error "not a ground lookup table" process --camera "$WORK/r/camera.yaml" 
 "$CLI" run --scenario corridor --minutes 0.01 --ground-lut "$WORK/lut.json" --out "$WORK/run" >/dev/null 2>&1 ||
   fail "run --ground-lut"
 expect_error "is for 320x" run --scenario corridor --minutes 0.01 --ground-lut "$WORK/narrow_lut.json" --out "$WORK/run2"
+# Li's four spots on file: written by `four-spot`, read back by it and by `process --four-spot`;
+# a bad file is one line and leaves the output folder unmade.
+out=$("$CLI" four-spot --table 2 --write-spots "$WORK/spots.json" 2>&1) || fail "four-spot --write-spots: $out"
+grep -q '"format": "sightline-four-spot"' "$WORK/spots.json" || fail "spots file: $(cat "$WORK/spots.json")"
+out=$("$CLI" four-spot --table 2 --spots "$WORK/spots.json" 2>&1) || fail "four-spot --spots: $out"
+echo "$out" | grep -q "(from file)" || fail "four-spot --spots did not use the file: $out"
+"$CLI" four-spot --write-scenarios "$WORK/li" >/dev/null || fail "four-spot --write-scenarios"
+"$CLI" render --scenario "$WORK/li/li_rig.json" --frames 2 --out "$WORK/li/r" >/dev/null 2>&1 || fail "render li_rig"
+"$CLI" process --camera "$WORK/li/r/camera.yaml" --input "$WORK/li/r/images" --out "$WORK/li/p" \
+  --four-spot "$WORK/spots.json" >/dev/null || fail "process --four-spot"
+grep -q '"ground.model": "four_spot"' "$WORK/li/p/summary.json" || fail "ground.model is not four_spot"
+printf '{"format": "sightline-four-spot", "version": 1}\n' > "$WORK/short_spots.json"
+expect_error "short_spots.json: field 'image_width'" process --camera "$WORK/li/r/camera.yaml" \
+  --input "$WORK/li/r/images" --out "$WORK/li/p2" --four-spot "$WORK/short_spots.json"
+[ "$(echo "$out" | wc -l)" -eq 1 ] || fail "bad four-spot file: more than one line: $out"
+[ ! -e "$WORK/li/p2" ] || fail "a bad four-spot file still made the output folder"
+expect_error "cannot open four-spot file" four-spot --table 2 --spots "$WORK/none.json"
 echo "PASS"
