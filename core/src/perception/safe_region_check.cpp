@@ -31,10 +31,13 @@ void columnSteps(const cv::Mat1b& img, int r0, int r1, const std::vector<int>& c
   if (n < 2 * kHalf + 2) return;
   colSum.assign(static_cast<size_t>(n) + 1, 0);
   const int minD = static_cast<int>(std::ceil(minStep * kHalf));
+  thread_local cv::Mat1b columns;  // the searched rows transposed: a column is a contiguous row
+  cv::transpose(img.rowRange(r0, r1), columns);
   for (int u = 0; u < img.cols; ++u) {
     if (colTop[static_cast<size_t>(u)] > r0) continue;  // the horizon lies inside the searched rows
     ++searched;
-    for (int i = 0; i < n; ++i) colSum[static_cast<size_t>(i) + 1] = colSum[static_cast<size_t>(i)] + img(r0 + i, u);
+    const uchar* c = columns.ptr<uchar>(u);
+    for (int i = 0; i < n; ++i) colSum[static_cast<size_t>(i) + 1] = colSum[static_cast<size_t>(i)] + c[i];
     int best = 0, bestV = -1;
     for (int i = kHalf; i + kHalf < n; ++i) {
       const int above = colSum[static_cast<size_t>(i)] - colSum[static_cast<size_t>(i - kHalf)];

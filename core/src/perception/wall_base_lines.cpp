@@ -16,6 +16,7 @@ namespace {
 constexpr int kHalf = 3;        // half-resolution rows averaged on each side of a step
 constexpr int kTolerance = 2;   // half-resolution rows between a column's step and a line
 constexpr int kMaxLines = 3;
+constexpr int kColumnStep = 2;  // every other half-resolution column (every fourth pixel) gives a candidate
 constexpr int kSamples = 24;    // points along a line where the step is measured
 
 struct Candidate {
@@ -31,8 +32,11 @@ void columnCandidates(const cv::Mat1b& img, const std::vector<int>& top, int min
   out.clear();
   const int n = img.rows;
   sums.assign(static_cast<size_t>(n) + 1, 0);
-  for (int u = 0; u < img.cols; ++u) {
-    for (int i = 0; i < n; ++i) sums[static_cast<size_t>(i) + 1] = sums[static_cast<size_t>(i)] + img(i, u);
+  thread_local cv::Mat1b columns;  // the image transposed: a column is a contiguous row
+  cv::transpose(img, columns);
+  for (int u = 0; u < img.cols; u += kColumnStep) {
+    const uchar* c = columns.ptr<uchar>(u);
+    for (int i = 0; i < n; ++i) sums[static_cast<size_t>(i) + 1] = sums[static_cast<size_t>(i)] + c[i];
     if (top[static_cast<size_t>(u)] >= n) continue;
     const int first = std::max(top[static_cast<size_t>(u)], 0) + kHalf;
     int count = 0, lowV = -1, lowD = 0, prevV = -100;
@@ -154,7 +158,7 @@ std::vector<WallBase> findWallBases(const cv::Mat1b& img, int top, const std::ve
   }
   std::vector<Candidate> cand;
   columnCandidates(img, colTop, static_cast<int>(std::ceil(opt.minStep * kHalf)), sums, cand);
-  const int minCount = std::max(8, static_cast<int>(opt.minLength * img.cols));
+  const int minCount = std::max(6, static_cast<int>(opt.minLength * img.cols / kColumnStep));
   for (const auto& [lo, hi] : fitLines(std::move(cand), minCount, std::tan(opt.maxAngleDeg * CV_PI / 180.0))) {
     const cv::Vec4i s(lo.u, lo.v, hi.u, hi.v);
     const double step = stepAcross(img, s, opt.offset);
