@@ -190,7 +190,7 @@ void ColourDetector::markWallBases(const DetectorInput& in, Evidence& out) {
   const auto bases = detail::findWallBases(ridgeHalf_, ridgeTop_, horizon, W, o, checkSums_);
   int marked = 0;
   for (const auto& b : bases) {
-    for (int u = b.a.x; u <= b.b.x; ++u) {
+    for (int u = std::max(b.a.x, 0); u <= std::min(b.b.x, W - 1); ++u) {  // an odd width: the half image rounds up
       const double t = b.b.x > b.a.x ? static_cast<double>(u - b.a.x) / (b.b.x - b.a.x) : 0.0;
       const int line = static_cast<int>(std::lround(b.a.y + t * (b.b.y - b.a.y)));
       for (int v = std::max(horizon[static_cast<size_t>(u)], 0); v < std::min(line, H); ++v) {

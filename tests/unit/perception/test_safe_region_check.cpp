@@ -266,3 +266,21 @@ TEST(ColourChroma, floorColouredFaceRisingAboveTheHorizon_isObstacle_aShadowOnTh
   EXPECT_GT(obstacleFraction(e.map, cv::Rect(205, 182, 50, 36)), 0.98);   // the low box's face does not
   EXPECT_GT(e.diagnostics.at("upright_shadow_px"), 0.9 * 100 * (170 - horizon));
 }
+
+TEST(SafeRegionCheck, oddImageSizesAndASteepOrShallowCamera_runWithinBounds) {
+  // The half images round odd sizes up; every mark must stay inside the frame.
+  for (const auto& [w, h, pitch] : {std::tuple{321, 241, 10.0}, std::tuple{641, 479, 25.0}, std::tuple{97, 63, 60.0}}) {
+    DetectorHarness t(testCamera(w, h, pitch));
+    cv::Mat img = floorImage(w, h, {150, 150, 150}, 2.0, 41);
+    img(cv::Rect(0, 0, w / 3, h * 2 / 3)).setTo(cv::Scalar(120, 120, 120));  // a wall on the left
+    img.rowRange(h * 4 / 5, h).setTo(cv::Scalar(60, 60, 60));                 // and something in the band
+    t.p.values.setFromString("colour.space", "chroma");
+    ColourDetector d;
+    const Evidence e = t.run(d, img);
+    ASSERT_EQ(e.map.size(), img.size());
+    double lo, hi;
+    cv::minMaxLoc(e.map, &lo, &hi);
+    EXPECT_GE(lo, 0.0);
+    EXPECT_LE(hi, 1.0);
+  }
+}
