@@ -77,6 +77,30 @@ class CalibrationWizardTest : public QObject {
     QVERIFY(!w.saveTo(QDir::temp().filePath("never.yaml")).isEmpty());
   }
 
+  void charucoBoard_capturesAndCalibrates() {
+    std::string err;
+    const auto board = sightline::calib::parseBoardSpec("charuco:8x6:0.03:0.022:DICT_4X4_50", err,
+                                                        sightline::calib::BoardKinds::Any);
+    QVERIFY2(board.has_value(), err.c_str());
+    const std::vector<cv::Mat> views = renderViews(*board);
+    CalibrationWizard w;
+    QVERIFY2(w.setBoard("charuco:8x6:0.03:0.022:DICT_4X4_50", 0.0), qPrintable(w.statusText()));
+    QCOMPARE(w.board().kind, sightline::calib::BoardKind::Charuco);
+    QVERIFY(!w.setBoard("charuco:8x6:0.03:0.04:DICT_4X4_50", 0.0));  // marker larger than the square
+    QVERIFY2(w.statusText().contains("smaller than the square"), qPrintable(w.statusText()));
+    w.setAutoCapture(false);
+    for (const cv::Mat& v : views) {
+      FEED(w, v, false);
+      FEED(w, v, true);
+    }
+    QVERIFY2(w.capturedCount() >= 6, qPrintable(QString::number(w.capturedCount())));
+    QCOMPARE(w.lastCorners().size(), size_t(7 * 5));  // the inner corners of 8 x 6 squares
+    QVERIFY2(w.calibrateNow(), qPrintable(w.statusText()));
+    const CameraModel truth = truthCamera();
+    QVERIFY(std::abs(w.result()->camera.fx - truth.fx) < 0.01 * truth.fx);
+    QVERIFY(std::abs(w.result()->camera.cx - truth.cx) < 3);
+  }
+
   void liveViews_calibrate_andSave() {
     const BoardSpec board{9, 6, 0.025};
     const std::vector<cv::Mat> views = renderViews(board);

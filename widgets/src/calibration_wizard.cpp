@@ -87,7 +87,8 @@ QLayout* CalibrationWizard::buildControls() {
   auto* right = new QVBoxLayout;
   auto* form = new QFormLayout;
   boardSize_ = new QLineEdit(QString("%1x%2").arg(board_.cols).arg(board_.rows));
-  boardSize_->setToolTip(tr("Inner corners of the chessboard, COLSxROWS (OpenCV's count)"));
+  boardSize_->setToolTip(tr("Inner corners of the chessboard, COLSxROWS (OpenCV's count); or a whole ChArUco "
+                            "spec, charuco:COLSxROWS:SQUARE_M:MARKER_M:DICT (squares; the Square field is then unused)"));
   square_mm_ = new QDoubleSpinBox;
   square_mm_->setRange(1, 1000);
   square_mm_->setDecimals(1);
@@ -150,8 +151,10 @@ void CalibrationWizard::applyBoardFields() {
 
 bool CalibrationWizard::setBoard(const QString& colsXRows, double square_m) {
   std::string err;
-  const auto spec = calib::parseBoardSpec(
-      "chessboard:" + colsXRows.trimmed().toStdString() + ":" + std::to_string(square_m), err);
+  const std::string text = colsXRows.trimmed().toStdString();
+  const bool charuco = text.rfind("charuco:", 0) == 0;  // a whole ChArUco spec
+  const auto spec = charuco ? calib::parseBoardSpec(text, err, calib::BoardKinds::Any)
+                            : calib::parseBoardSpec("chessboard:" + text + ":" + std::to_string(square_m), err);
   if (!spec) {
     setStatus(tr("Board: %1").arg(QString::fromStdString(err)), true);
     return false;
@@ -265,7 +268,14 @@ CalibrationWizard::Outcome CalibrationWizard::process(const Job& job) {
     board = board_;
     autoCapture = autoCapture_;
   }
-  const auto corners = calib::findBoard(job.image, board);
+  // ChArUco: the identified corners, the missing ones filled in by the board's
+  // homography for the overlay and the coverage (the calibrator re-detects).
+  std::optional<std::vector<cv::Point2f>> corners;
+  if (board.kind == calib::BoardKind::Charuco) {
+    if (const auto d = calib::detectBoard(job.image, board)) corners = calib::fullGridCorners(*d, board);
+  } else {
+    corners = calib::findBoard(job.image, board);
+  }
   if (!corners) {
     if (job.capture) o.message = tr("View not kept: %1.").arg(calib::toString(calib::ViewVerdict::NoBoard));
     return o;
