@@ -143,6 +143,7 @@ const BoolParam kColourRegionCheck{"colour.region_check"};
 const DoubleParam kColourRegionCheckStep{"colour.region_check_step"};
 const DoubleParam kColourRegionCheckCoverage{"colour.region_check_coverage"};
 const DoubleParam kColourShadowRatio{"colour.shadow_ratio"};
+const DoubleParam kColourGuardFraction{"colour.guard_fraction"};
 }  // namespace
 
 using namespace detail;
@@ -153,12 +154,30 @@ bool ColourDetector::checkRegion(const DetectorInput& in, const cv::Mat& src8, C
   beyond = RegionStats{};
   if (!p.get(kColourRegionCheck) || ridgeHalf_.empty() || regionBox_.empty()) return false;
   const int W = src8.cols, H = src8.rows;
+  // A band that still looks like the floor learned before is floor (a seam
+  // between tiles of two shades is a step too): the check is for the first
+  // frames, and for a band that has stopped looking like the floor.
+  if (model_.valid && model_.space == s && model_.meanMap.empty()) {
+    float l[3][256];
+    fillLut(l, model_.mean, model_.variance, s, static_cast<float>(p.get(kColourShadowRatio)));
+    int n = 0, unlike = 0;
+    for (int v = regionBox_.y; v < regionBox_.y + regionBox_.height; v += 2) {
+      const uchar* rg = region_.ptr<uchar>(v);
+      const uchar* q = src8.ptr<uchar>(v);
+      for (int u = regionBox_.x; u < regionBox_.x + regionBox_.width; u += 2, ++n)
+        unlike += rg[u] && l[0][q[3 * u]] + l[1][q[3 * u + 1]] + l[2][q[3 * u + 2]] > maxD;
+    }
+    if (unlike <= p.get(kColourGuardFraction) * n) return false;
+  }
   static const std::vector<int> kNoHorizon;
   const bool g = in.ground && in.ground->width() == W && in.ground->height() == H;
   const std::vector<int>& horizon = g ? in.ground->horizonRow() : kNoHorizon;
   detail::SafeRegionCheckOptions o;
   o.searchTop = std::max(0, regionBox_.y - 2 * regionBox_.height);
-  o.searchBottom = regionBox_.y + regionBox_.height - 2;
+  // Down to the middle of the band: an edge lower than that is the base of
+  // something beyond a sliver of floor (a wall beside the robot), not the top
+  // of what fills the band.
+  o.searchBottom = regionBox_.y + regionBox_.height / 2;
   o.minStep = p.get(kColourRegionCheckStep);
   o.minCoverage = p.get(kColourRegionCheckCoverage);
   const detail::SafeRegionLine line = detail::findSafeRegionLine(ridgeHalf_, ridgeTop_, horizon, o, checkSums_);
@@ -176,7 +195,8 @@ bool ColourDetector::checkRegion(const DetectorInput& in, const cv::Mat& src8, C
     for (int v = begin; v < end; ++v) strip_(v, u) = 255;
     if (begin < end) top = std::min(top, begin), bottom = std::max(bottom, end);
   }
-  if (top >= bottom || horizon.empty()) return true;  // nothing beyond, or no horizon to test it against
+  // Nothing beyond, or no horizon to test it against: not known to be blocked.
+  if (top >= bottom || horizon.empty()) return false;
   const cv::Rect box(0, top, W, bottom - top);
   regionStats8(src8, strip_, box, s, beyond.mean, beyond.var, beyond.count);
   // A surface that reaches above the horizon is upright (the wall beyond a
@@ -191,7 +211,13 @@ bool ColourDetector::checkRegion(const DetectorInput& in, const cv::Mat& src8, C
       same += l[0][q[0]] + l[1][q[1]] + l[2][q[2]] <= maxD;
     }
   }
-  if (tested == 0 || same > 0.3 * tested || beyond.count < regionBox_.area() / 5) beyond.count = 0;
+  // Blocked only when the surface beyond the edge is floor: when it rises above
+  // the horizon it is a wall standing just beyond a floor band (an obstacle
+  // close ahead, found as such by the detectors), and the band is left as it is.
+  if (tested == 0 || same > 0.3 * tested || beyond.count < regionBox_.area() / 5) {
+    beyond.count = 0;
+    return false;
+  }
   return true;
 }
 

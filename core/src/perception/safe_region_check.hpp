@@ -26,7 +26,7 @@ struct SafeRegionCheckOptions {
   int searchBottom = 0;       // lowest row searched (exclusive)
   double minStep = 20;        // grey-level difference of the rows above and below
   double minCoverage = 0.7;   // fraction of the columns on one straight line
-  double maxSlope = 0.5;      // rows per column
+  double maxSlope = 0.12;     // rows per column: the top of what faces the robot, not a side wall's base
 };
 
 // The image both checks work on: rows [top, H) of the 8-bit grey image at half

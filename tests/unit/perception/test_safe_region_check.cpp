@@ -122,21 +122,24 @@ TEST(SafeRegionCheck, tiledCorridorAndCarpet_areNotBlocked) {
   }
 }
 
-TEST(SafeRegionCheck, floorBandBeforeAnUprightWall_learnsNothingFromTheWall) {
+TEST(SafeRegionCheck, floorBandBeforeAnUprightWall_isFloor_andTheWallObstacle) {
   // A lit floor band, and right beyond it a darker wall that rises above the
-  // horizon: the band is reported blocked (an obstacle very near either way),
-  // and the wall, which reaches above the horizon, is not learned as floor.
+  // horizon: the step is found, but the surface beyond it is upright, so the
+  // band is floor as Clarke learns it and the wall is the obstacle close ahead
+  // (a robot turning beside walls must not see an obstacle in its own band).
   DetectorHarness h(sim::builtinScenario("corridor")->camera);
   const int H = h.ground.height(), W = h.ground.width();
   const int horizon = *std::max_element(h.ground.horizonRow().begin(), h.ground.horizonRow().end());
   ASSERT_GT(horizon, 12);  // the test camera sees its horizon
+  const int bandTop = H - H * 15 / 100;
   cv::Mat img = floorImage(W, H, {90, 100, 110}, 2.0, 12);
-  img.rowRange(H - H * 15 / 100, H).setTo(cv::Scalar(170, 175, 180));
+  img.rowRange(bandTop, H).setTo(cv::Scalar(170, 175, 180));
   ColourDetector d;
   const Evidence e = h.run(d, img);
-  EXPECT_EQ(e.diagnostics.at("region_blocked"), 1);
-  EXPECT_EQ(e.diagnostics.at("model_valid"), 0);
-  EXPECT_GT(obstacleFraction(e.map, cv::Rect(0, H - 30, W, 30)), 0.99);
+  EXPECT_EQ(e.diagnostics.at("region_blocked"), 0);
+  EXPECT_EQ(e.diagnostics.at("model_valid"), 1);
+  EXPECT_LT(obstacleFraction(e.map, cv::Rect(0, bandTop + 6, W, H - bandTop - 6)), 0.01);
+  EXPECT_GT(obstacleFraction(e.map, cv::Rect(0, horizon + 2, W, bandTop - horizon - 8)), 0.99);
 }
 
 TEST(ColourAutoThreshold, stronglyTexturedFloor_staysFloor_andASaturatedBoxStaysObstacle) {
@@ -283,4 +286,25 @@ TEST(SafeRegionCheck, oddImageSizesAndASteepOrShallowCamera_runWithinBounds) {
     EXPECT_GE(lo, 0.0);
     EXPECT_LE(hi, 1.0);
   }
+}
+
+TEST(SafeRegionCheck, aSeamBetweenTileShadesInTheBand_isNotABlockOnceTheFloorIsKnown) {
+  // Rows of lighter and darker tiles meet in a straight step across the band.
+  // A robot that has learned this floor sees its band still matching the model:
+  // no block (a turning robot would otherwise stop at every seam). On the very
+  // first frame nothing is known yet and the step is taken for a block.
+  DetectorHarness h(sim::builtinScenario("corridor")->camera);
+  const int W = h.ground.width(), H = h.ground.height();
+  const int horizon = *std::max_element(h.ground.horizonRow().begin(), h.ground.horizonRow().end());
+  cv::Mat plain = floorImage(W, H, {150, 150, 150}, 2.0, 51);
+  plain.rowRange(0, horizon + 4).setTo(cv::Scalar(60, 70, 80));  // the far wall
+  cv::Mat seam = plain.clone();
+  seam.rowRange(H * 9 / 10, H) += cv::Scalar(22, 22, 22);  // a lighter tile row at the bottom
+  ColourDetector known;
+  h.run(known, plain);
+  const Evidence e = h.run(known, seam);
+  EXPECT_EQ(e.diagnostics.at("region_blocked"), 0);
+  EXPECT_LT(obstacleFraction(e.map, cv::Rect(0, H * 9 / 10 + 4, W, H / 10 - 4)), 0.02);
+  ColourDetector fresh;
+  EXPECT_EQ(h.run(fresh, seam).diagnostics.at("region_blocked"), 1);
 }

@@ -105,8 +105,8 @@ class ColourDetector final : public Detector {
              const RegionStats& rs, double rate, float maxD, const ParamValues& p, Evidence& out);
   void keepConnectedFloor(const DetectorInput& in, Evidence& out);
   // The safe-region check: true when a straight step edge near the band says
-  // an object fills it; `beyond` then holds the statistics of the floor-like
-  // strip beyond that edge (count 0 when there is none to trust).
+  // an object fills it and the surface beyond the edge is floor (it ends below
+  // the horizon); `beyond` then holds that strip's statistics.
   bool checkRegion(const DetectorInput& in, const cv::Mat& src8, ColourFloorModel::Space s, float maxD,
                    RegionStats& beyond);
   void markBlockedBand(const DetectorInput& in, Evidence& out) const;
