@@ -93,7 +93,13 @@ OccupancyView::OccupancyView(QWidget* parent) : QWidget(parent) {
   cam->SetViewUp(0, 1, 0);
   cam->SetParallelScale(viewHalfHeight_m_);
 
-  // What the colours mean, over the bottom-left corner of the view.
+  addOverlayLabels();
+  vtk_->installEventFilter(this);
+  updateRings(4.0);
+}
+
+// The legend over the bottom-left corner and the map-coordinate readout top left.
+void OccupancyView::addOverlayLabels() {
   legend_ = new QLabel(vtk_);
   legend_->setObjectName("occupancyLegend");
   legend_->setTextFormat(Qt::RichText);
@@ -112,8 +118,6 @@ OccupancyView::OccupancyView(QWidget* parent) : QWidget(parent) {
   mapReadout_->setToolTip(tr("Li et al. (seed 001) eqs 12-15: the obstacle's map coordinates from the robot's "
                              "odometry pose and the obstacle's distance ahead and to the side"));
   mapReadout_->move(4, 4);
-  vtk_->installEventFilter(this);
-  updateRings(4.0);
 }
 
 bool OccupancyView::eventFilter(QObject* watched, QEvent* e) {

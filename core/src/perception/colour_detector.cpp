@@ -41,6 +41,44 @@ const DoubleParam kFusionMinWidthM{"fusion.min_width_m"};
 
 using namespace detail;
 
+namespace {
+// Single-frame robustness (issue 8): a threshold from the floor's own spread,
+// the check of the safe region itself, and wall bases from line structure.
+std::vector<ParamSpec> robustnessParams(const std::string& g) {
+  std::vector<ParamSpec> s;
+  s.push_back({"colour.auto_quantile", "Threshold from the safe region", "quantile", ParamType::Double, 0.0, 0.0,
+               0.999, 0.005,
+               "When above 0: the likeness threshold is at least this quantile of D over the safe region against "
+               "its own model (0.99: 1 % of the region's own pixels lie above it), so a textured or unevenly lit "
+               "real floor (stains, carpet, a light gradient) stays floor where a plain floor keeps "
+               "colour.threshold. 0 = the fixed threshold (Clarke).",
+               g, {}});
+  s.push_back({"colour.threshold_max", "Largest threshold", "", ParamType::Double, 0.12, 0.0005, 1.5, 0.0005,
+               "Upper bound of the threshold taken from the safe region (colour.auto_quantile).", g, {}});
+  s.push_back({"colour.region_check", "Check the safe region", "", ParamType::Bool, 1, 0, 1, 1,
+               "A straight step edge across most of the image near the safe region (the top of a wall or box "
+               "that fills it, against what lies beyond) means the region is not floor: it is reported as an "
+               "obstacle ahead and not learned; the model is learned from the floor beyond the edge when that "
+               "surface ends below the horizon. Grout and tape lines are ridges, not steps.",
+               g, {}});
+  s.push_back({"colour.region_check_step", "Blocking edge step", "grey levels", ParamType::Double, 20, 4, 120, 1,
+               "Smallest brightness difference between the four rows above and the four rows below the edge.", g,
+               {}});
+  s.push_back({"colour.region_check_coverage", "Blocking edge width", "of image", ParamType::Double, 0.7, 0.3, 1.0,
+               0.05, "Fraction of the columns that must lie on the one straight edge.", g, {}});
+  s.push_back({"colour.wall_lines", "Wall bases from lines", "", ParamType::Bool, 1, 0, 1, 1,
+               "A long straight step edge below the horizon (a wall meeting the floor: the wall gets other light, "
+               "Li et al.'s wall lines) makes what lies above it obstacle, even when the wall has the floor's "
+               "colour. Grout, tape and carpet lines are ridges and are removed first.",
+               g, {}});
+  s.push_back({"colour.wall_line_step", "Wall base step", "grey levels", ParamType::Double, 4, 2, 100, 1,
+               "Smallest median brightness difference across a wall base.", g, {}});
+  s.push_back({"colour.wall_line_length", "Wall base length", "of image width", ParamType::Double, 0.1, 0.05, 1.0,
+               0.01, "Shortest straight segment taken for a wall base.", g, {}});
+  return s;
+}
+}  // namespace
+
 std::vector<ParamSpec> ColourDetector::params() {
   const std::string g = "Colour floor model (Clarke ch. 5)";
   std::vector<ParamSpec> s;
@@ -75,15 +113,6 @@ std::vector<ParamSpec> ColourDetector::params() {
                "Threshold on D = sum (p-m)^2/(2v^2+1) (eq. 5.1, components in [0,1]); above it a pixel is "
                "not floor. 0.03 is about 0.1 per RGB component.",
                g, {}});
-  s.push_back({"colour.auto_quantile", "Threshold from the safe region", "quantile", ParamType::Double, 0.0, 0.0,
-               0.999, 0.005,
-               "When above 0: the likeness threshold is at least this quantile of D over the safe region against "
-               "its own model (0.99: 1 % of the region's own pixels lie above it), so a textured or unevenly lit "
-               "real floor (stains, carpet, a light gradient) stays floor where a plain floor keeps "
-               "colour.threshold. 0 = the fixed threshold (Clarke).",
-               g, {}});
-  s.push_back({"colour.threshold_max", "Largest threshold", "", ParamType::Double, 0.12, 0.0005, 1.5, 0.0005,
-               "Upper bound of the threshold taken from the safe region (colour.auto_quantile).", g, {}});
   s.push_back({"colour.ramp", "Soft ramp", "of threshold", ParamType::Double, 0.5, 0.0, 0.95, 0.05,
                "Evidence rises linearly from 0 at D = t(1-r) to 1 at D = t(1+r); 0 = hard threshold.", g, {}});
   s.push_back({"colour.adapt_rate", "Adaptation rate", "per frame", ParamType::Double, 0.1, 0.0, 1.0, 0.01,
@@ -121,26 +150,7 @@ std::vector<ParamSpec> ColourDetector::params() {
                "pixels to the safe region (a white wall beyond a dark skirting board, a wall framed by door "
                "edges) are obstacle.",
                g, {}});
-  s.push_back({"colour.region_check", "Check the safe region", "", ParamType::Bool, 1, 0, 1, 1,
-               "A straight step edge across most of the image near the safe region (the top of a wall or box "
-               "that fills it, against what lies beyond) means the region is not floor: it is reported as an "
-               "obstacle ahead and not learned; the model is learned from the floor beyond the edge when that "
-               "surface ends below the horizon. Grout and tape lines are ridges, not steps.",
-               g, {}});
-  s.push_back({"colour.region_check_step", "Blocking edge step", "grey levels", ParamType::Double, 20, 4, 120, 1,
-               "Smallest brightness difference between the four rows above and the four rows below the edge.", g,
-               {}});
-  s.push_back({"colour.region_check_coverage", "Blocking edge width", "of image", ParamType::Double, 0.7, 0.3, 1.0,
-               0.05, "Fraction of the columns that must lie on the one straight edge.", g, {}});
-  s.push_back({"colour.wall_lines", "Wall bases from lines", "", ParamType::Bool, 1, 0, 1, 1,
-               "A long straight step edge below the horizon (a wall meeting the floor: the wall gets other light, "
-               "Li et al.'s wall lines) makes what lies above it obstacle, even when the wall has the floor's "
-               "colour. Grout, tape and carpet lines are ridges and are removed first.",
-               g, {}});
-  s.push_back({"colour.wall_line_step", "Wall base step", "grey levels", ParamType::Double, 4, 2, 100, 1,
-               "Smallest median brightness difference across a wall base.", g, {}});
-  s.push_back({"colour.wall_line_length", "Wall base length", "of image width", ParamType::Double, 0.1, 0.05, 1.0,
-               0.01, "Shortest straight segment taken for a wall base.", g, {}});
+  for (ParamSpec& spec : robustnessParams(g)) s.push_back(std::move(spec));
   return s;
 }
 
@@ -467,6 +477,24 @@ bool ColourDetector::adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool 
   return keep;
 }
 
+// The safe region's statistics when they are needed (no model yet, or
+// adapting); with robust learning and no model, from its floor-like majority.
+ColourDetector::RegionStats ColourDetector::safeRegionStats(const cv::Mat& src8, ColourFloorModel::Space s,
+                                                            bool perPixel, float maxD, const ParamValues& p) {
+  RegionStats rs;
+  if (!model_.valid || p.get(kColourAdaptRate) > 0) {
+    if (perPixel) regionStats(space_, region_, s, rs.mean, rs.var, rs.count);
+    else regionStats8(src8, region_, regionBox_, s, rs.mean, rs.var, rs.count);
+  }
+  if (p.get(kColourRobustLearning) && !perPixel && !model_.valid && rs.count > 0) {
+    RegionStats trimmed = rs;
+    trimmedRegionStats8(src8, region_, regionBox_, s, maxD, 2, trimmed.mean, trimmed.var, trimmed.count, inliers_);
+    rs.mean = trimmed.mean;
+    rs.var = trimmed.var;
+  }
+  return rs;
+}
+
 void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const ParamValues& p = *in.params;
   const cv::Mat& bgr = in.frame->image;
@@ -493,20 +521,8 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   }
   if (perPixel) toModelSpace(bgr, s, space_);
 
-  RegionStats rs;
   const double rate = p.get(kColourAdaptRate);
-  if (!model_.valid || rate > 0) {
-    if (perPixel) regionStats(space_, region_, s, rs.mean, rs.var, rs.count);
-    else regionStats8(src8, region_, regionBox_, s, rs.mean, rs.var, rs.count);
-  }
-  const bool robust = p.get(kColourRobustLearning) && !perPixel;
-  if (robust && !model_.valid && rs.count > 0) {  // learning afresh: from the region's floor-like majority
-    RegionStats trimmed = rs;
-    trimmedRegionStats8(src8, region_, regionBox_, s, static_cast<float>(t * (1 + r)), 2, trimmed.mean, trimmed.var,
-                        trimmed.count, inliers_);
-    rs.mean = trimmed.mean;
-    rs.var = trimmed.var;
-  }
+  RegionStats rs = safeRegionStats(src8, s, perPixel, static_cast<float>(t * (1 + r)), p);
   const int wantModes = perPixel ? 1 : p.get(kColourModes);
   const double minModeWeight = p.get(kColourModeMinWeight);
   RegionStats beyond;

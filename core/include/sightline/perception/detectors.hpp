@@ -98,6 +98,8 @@ class ColourDetector final : public Detector {
     int count = 0;
   };
   void prepareRegion(const DetectorInput& in);
+  RegionStats safeRegionStats(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, float maxD,
+                              const ParamValues& p);
   void prepareRidgeFree(const DetectorInput& in);
   void learnIfNeeded(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes,
                      double minModeWeight, const RegionStats& rs);

@@ -46,6 +46,7 @@ class OccupancyView : public QWidget {
   bool eventFilter(QObject* watched, QEvent* e) override;
 
  private:
+  void addOverlayLabels();
   void addRobotActors();
   void placeRingLabels();
   void updateGrid(const OccupancyGrid& g);
