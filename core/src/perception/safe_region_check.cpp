@@ -164,8 +164,11 @@ bool ColourDetector::checkRegion(const DetectorInput& in, const cv::Mat& src8, C
     for (int v = regionBox_.y; v < regionBox_.y + regionBox_.height; v += 2) {
       const uchar* rg = region_.ptr<uchar>(v);
       const uchar* q = src8.ptr<uchar>(v);
-      for (int u = regionBox_.x; u < regionBox_.x + regionBox_.width; u += 2, ++n)
-        unlike += rg[u] && l[0][q[3 * u]] + l[1][q[3 * u + 1]] + l[2][q[3 * u + 2]] > maxD;
+      for (int u = regionBox_.x; u < regionBox_.x + regionBox_.width; u += 2) {
+        if (!rg[u]) continue;  // a trapezoid's box holds pixels outside it
+        ++n;
+        unlike += l[0][q[3 * u]] + l[1][q[3 * u + 1]] + l[2][q[3 * u + 2]] > maxD;
+      }
     }
     if (unlike <= p.get(kColourGuardFraction) * n) return false;
   }
