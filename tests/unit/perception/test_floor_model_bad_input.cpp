@@ -1,6 +1,7 @@
 // Regression tests for the learned floor model loader against the bad-input
 // corpus (issue 12): NaN / Inf in the model, absurd matrix sizes.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -15,8 +16,15 @@ std::string model(const std::string& mean, const std::string& var, const std::st
          "mean: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: f\n   data: [ " + mean + " ]\n"
          "variance: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: f\n   data: [ " + var + " ]\n" + extra;
 }
+// A file of this test's own: ctest runs the cases of this suite side by side.
+std::string tempModelPath(const char* tag) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return (std::filesystem::temp_directory_path() /
+          ("sightline_floor_" + std::string(tag) + "_" + info->name() + "_" + std::to_string(::getpid()) + ".yml"))
+      .string();
+}
 std::string load(const std::string& text, ColourFloorModel& m) {
-  const auto path = (std::filesystem::temp_directory_path() / "sightline_floor_bad.yml").string();
+  const auto path = tempModelPath("bad");
   std::ofstream(path) << text;
   const std::string err = m.load(path);
   std::filesystem::remove(path);
@@ -57,7 +65,7 @@ TEST(FloorModelBadInput, nulBytes_areRefusedBeforeOpenCvLoopsOnThem) {
   std::string text = "%YAML:1.0\n---space: sssss" + std::string(63, '\xff') + "sss";
   text += std::string(1, '\0') + "%YAML:12.0\n--&&&&&&&&ssssss" + std::string(1, '\0') + "%YAML:12.0\n--&&&&&\n&&-\n-&fot:";
   ColourFloorModel m;
-  const auto path = (std::filesystem::temp_directory_path() / "sightline_floor_nul.yml").string();
+  const auto path = tempModelPath("nul");
   std::ofstream(path, std::ios::binary) << text;
   const std::string err = m.load(path);
   std::filesystem::remove(path);
