@@ -12,9 +12,10 @@
 // epoch).
 //
 // Bound on the stop for corruption: a fault that still lets some bytes through
-// used to be noticed only by the lost timeout, counted from the last SIP (one
-// SIP period before the fault at worst), plus one link tick: lostTimeout_s +
-// sipPeriod_s + 2 tick_s = 0.64 s with the defaults. The figures are in
+// is noticed only by the silence, counted from the last SIP (one SIP period
+// before the fault at worst), plus one link tick: the command is held at zero
+// after holdTimeout_s, so holdTimeout_s + sipPeriod_s + 2 tick_s = 0.44 s
+// with the defaults (the connection is restarted later, at lostTimeout_s). The figures are in
 // docs/reliability.md.
 #include <gtest/gtest.h>
 
@@ -143,7 +144,7 @@ TEST_P(LinkFaults, robotStopsInTime_andIsDrivenAgainWithin2s) {
   const sim::ArcosServerConfig s;
   const test::FaultSettings fs;
   // What each fault may add to the stop, on top of a 0.1 s slack for a loaded machine.
-  double bound = d.lostTimeout_s + s.sipPeriod_s + 2 * d.tick_s;  // breaking faults: noticed by the lost timeout
+  double bound = d.holdTimeout_s + s.sipPeriod_s + 2 * d.tick_s;  // breaking faults: held at zero by the hold timeout
   if (f == Fault::Delay) bound = fs.delay_s + 0.1;
   if (f == Fault::Burst) bound = fs.burstHold_s + 0.1;
   if (f == Fault::Duplicate) bound = 0.1;

@@ -319,8 +319,9 @@ TEST_P(RosbridgeFaults, robotStopsInTime_andIsDrivenAgainWithin2s) {
               "cleared\n",
               name(f), toZero_s, degradesOnly(f) ? "stick release" : "fault", back_s);
   const robot::LinkOptions o;
-  // Breaking faults: noticed by the lost timeout after the last odometry (20 Hz), plus two ticks.
-  double bound = o.lostTimeout_s + 0.05 + 2 * o.tick_s;
+  // Breaking faults: the command is held at zero by the hold timeout after the last odometry (20 Hz), plus two
+  // ticks.
+  double bound = o.holdTimeout_s + 0.05 + 2 * o.tick_s;
   if (f == Fault::Delay) bound = fs.delay_s + 0.1;
   if (f == Fault::Burst) bound = fs.burstHold_s + 0.1;
   if (f == Fault::Duplicate) bound = 0.1;

@@ -117,6 +117,12 @@ void StreamRobotLink::run() {
       const bool ready = session_->ready();
       const double last = session_->lastPacket_s();
       const bool silent = last >= 0 && now - last > opt_.lostTimeout_s;
+      if (state_ == LinkState::Connected && quiet(now)) {
+        if (!holding_) session_->setCommand(Twist{}, now);  // it may be moving on our last command
+        holding_ = true;
+      } else {
+        holding_ = false;
+      }
       if (ready && !silent && state_ != LinkState::Connected) {
         state_ = LinkState::Connected;
         ++epoch_;
@@ -210,9 +216,16 @@ void StreamRobotLink::sendVelocity(const Twist& cmd) {
   {
     std::lock_guard lk(m_);
     if (state_ != LinkState::Connected) return;  // while lost: hold zero, never queue
-    session_->setCommand(cmd, monotonicSeconds());
+    const double now = monotonicSeconds();
+    if (quiet(now)) return;                       // the zero set when it went quiet stays
+    session_->setCommand(cmd, now);
   }
   flush();
+}
+
+bool StreamRobotLink::quiet(double now) const {
+  const double last = session_->lastPacket_s();
+  return last >= 0 && now - last > std::min(opt_.holdTimeout_s, opt_.lostTimeout_s);
 }
 
 void StreamRobotLink::estop() {

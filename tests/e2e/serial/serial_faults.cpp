@@ -353,7 +353,7 @@ TEST_P(SerialFaults, muteBoard_isToldToStopWithinTheLostTimeout_andReconnects) {
               GetParam().c_str(), stop_s, back_s);
   EXPECT_TRUE(toldZero) << "no \"m 0 0\" reached the board";
   // The last reply came at most one poll period (50 ms) before the mute, plus a link tick.
-  EXPECT_LE(stop_s, LinkOptions{}.lostTimeout_s + 0.05 + 2 * LinkOptions{}.tick_s);
+  EXPECT_LE(stop_s, LinkOptions{}.holdTimeout_s + 0.05 + 2 * LinkOptions{}.tick_s);
   EXPECT_GE(back_s, 0.0);
   EXPECT_LE(back_s, 2.0);
 }

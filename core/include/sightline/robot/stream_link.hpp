@@ -1,6 +1,7 @@
 #pragma once
 // A RobotLink made of a protocol session over a transport, with link health:
-// "lost" after `lostTimeout_s` without a packet, reconnection by itself with
+// the command held at zero after `holdTimeout_s` without a packet and the link
+// "lost" after `lostTimeout_s`, reconnection by itself with
 // backoff, zero velocity held while lost, and nothing moving after a
 // reconnection until commanded again.
 #include <atomic>
@@ -18,6 +19,11 @@ namespace sightline::robot {
 
 struct LinkOptions {
   double lostTimeout_s = 0.5;     // no packet for this long → Lost
+  // No packet for this long → the command is held at zero (the connection is
+  // kept): a robot that went quiet is stopped within 0.5 s of its last report
+  // (3 SIP periods, 6 line-protocol polls) without the cost of a reconnection
+  // if it was only a hiccup. The next sendVelocity after a packet drives again.
+  double holdTimeout_s = 0.3;
   double connectTimeout_s = 5.0;  // connect(): transport open + handshake
   double tick_s = 0.02;           // session tick period (keep-alive, polling)
   // Backoff between reopen attempts. The longest wait bounds how late a peer
@@ -49,6 +55,7 @@ class StreamRobotLink : public RobotLink {
   void run();
   void flush();
   bool reopen(double now, std::string& error);
+  bool quiet(double now) const;  // no packet for holdTimeout_s (m_ held)
 
   std::unique_ptr<Transport> transport_;
   std::unique_ptr<ProtocolSession> session_;
@@ -69,6 +76,7 @@ class StreamRobotLink : public RobotLink {
   bool everConnected_ = false;
   bool failed_ = false;  // gave up (autoReconnect off)
   bool transportOpen_ = false;
+  bool holding_ = false;  // quiet: the command is held at zero
   double nextAttempt_ = 0, backoff_ = 0, attemptStart_ = 0;
 };
 
