@@ -40,7 +40,7 @@ check_out() {
 case " $LOADERS " in *" gui "*) . "$(dirname "$0")/bad_input_gui.bash" ;; esac
 case " $LOADERS " in *" cli "*) ;; *) exit 0 ;; esac
 out=$("$CLI" process --camera "$good/camera.yaml" --preset "$good/preset.json" --floor-model "$good/floor_model.yml" \
-      --poses "$good/poses.csv" --input "$WORK/render/images" --out "$WORK/good_out" 2>&1) || fail "good files refused: $out"
+      --ground-lut "$good/ground_lut.json" --poses "$good/poses.csv" --input "$WORK/render/images" --out "$WORK/good_out" 2>&1) || fail "good files refused: $out"
 
 n=0
 while IFS=$'\t' read -r file expect; do
@@ -52,6 +52,7 @@ while IFS=$'\t' read -r file expect; do
     camera) args=(process --camera "$path" --input "$WORK/input" --out "$WORK/out") ;;
     preset) args=(process --camera "$good/camera.yaml" --preset "$path" --input "$WORK/input" --out "$WORK/out") ;;
     floor_model) args=(process --camera "$good/camera.yaml" --floor-model "$path" --input "$WORK/input" --out "$WORK/out") ;;
+    ground_lut) args=(process --camera "$good/camera.yaml" --ground-lut "$path" --input "$WORK/input" --out "$WORK/out") ;;
     poses) args=(process --camera "$good/camera.yaml" --poses "$path" --input "$WORK/input" --out "$WORK/out") ;;
     scenario) args=(run --scenario "$path" --minutes 0.01 --out "$WORK/out") ;;
     video) args=(process --camera "$good/camera.yaml" --input "$path" --out "$WORK/out") ;;  # no codec-library noise either

@@ -22,7 +22,8 @@ recording() {
   cp "$1" "$WORK/rec/poses.csv"
 }
 recording "$good/poses.csv"
-gui --camera "$good/camera.yaml" --preset "$good/preset.json" --floor-model "$good/floor_model.yml"
+gui --camera "$good/camera.yaml" --preset "$good/preset.json" --floor-model "$good/floor_model.yml" \
+    --ground-lut "$good/ground_lut.json"
 [ $rc -eq 0 ] || fail "GUI: the good files were refused (rc=$rc): $err"
 gui --source "$WORK/rec"
 [ $rc -eq 0 ] || fail "GUI: the good recording was refused (rc=$rc): $err"
@@ -35,6 +36,7 @@ while IFS=$'\t' read -r file expect; do
     camera) args=(--camera "$path") ;;
     preset) args=(--preset "$path") ;;
     floor_model) args=(--floor-model "$path") ;;
+    ground_lut) args=(--camera "$good/camera.yaml" --ground-lut "$path") ;;
     scenario) args=(--scenario "$path") ;;
     video) args=(--source "$path") ;;
     poses) recording "$path"; args=(--source "$WORK/rec")

@@ -1,5 +1,6 @@
 #include "sightline/geometry/ground_lut.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -128,6 +129,11 @@ std::optional<GroundLut> parseGroundLut(const std::string& text, std::string& er
     if (!j.is_object() || j.value("format", std::string()) != "sightline-ground-lut")
       throw LutError{"not a ground lookup table (field 'format' must be \"sightline-ground-lut\")"};
     if (intField(j, "version", 1, 1000) != 1) throw LutError{"field 'version': only version 1 is understood"};
+    static const char* const kKnown[] = {"format", "version", "image_width", "image_height", "step_px", "node_cols",
+                                         "node_rows", "x_m", "y_m", "w", "max_range_m", "source"};
+    for (const auto& [key, value] : j.items())  // a misspelt key must not be silently ignored
+      if (std::find(std::begin(kKnown), std::end(kKnown), key) == std::end(kKnown))
+        throw LutError{"unknown field '" + key + "'"};
     GroundLut t;
     t.imageWidth = intField(j, "image_width", 2, 20000);
     t.imageHeight = intField(j, "image_height", 2, 20000);
@@ -146,8 +152,16 @@ std::optional<GroundLut> parseGroundLut(const std::string& text, std::string& er
         throw LutError{"node " + std::to_string(i) + ": x_m, y_m and w must be all numbers or all null"};
       if (!std::isnan(t.w[i]) && !(t.w[i] > 0)) throw LutError{"field 'w[" + std::to_string(i) + "]' must be positive"};
     }
-    if (j.contains("max_range_m") && j["max_range_m"].is_number()) t.maxRange_m = j["max_range_m"].get<double>();
-    if (j.contains("source") && j["source"].is_string()) t.source = j["source"].get<std::string>();
+    if (j.contains("max_range_m")) {
+      const auto& r = j["max_range_m"];
+      if (!r.is_number() || !(r.get<double>() >= 0) || r.get<double>() > 1e6)
+        throw LutError{"field 'max_range_m' must be a number of metres, 0 or more"};
+      t.maxRange_m = r.get<double>();
+    }
+    if (j.contains("source")) {
+      if (!j["source"].is_string()) throw LutError{"field 'source' must be a string"};
+      t.source = j["source"].get<std::string>();
+    }
     return t;
   } catch (const LutError& e) {
     error = e.msg;

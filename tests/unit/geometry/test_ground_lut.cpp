@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "sightline/geometry/ground_model.hpp"
 
 namespace sightline {
@@ -96,6 +98,27 @@ TEST(GroundLut, file_roundTripsAndBadFilesAreNamed) {
   EXPECT_NE(err.find("node_cols"), std::string::npos) << err;
   EXPECT_FALSE(readGroundLut("/nonexistent/lut.json", err));
   EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
+}
+
+TEST(GroundLut, unknownOrBadOptionalFields_areRefusedByName) {
+  const GroundLut t = groundLutFromCamera(lutCamera(), 64, 3.0);
+  const nlohmann::json good = nlohmann::json::parse(groundLutToJson(t));
+  std::string err;
+  ASSERT_TRUE(parseGroundLut(good.dump(), err)) << err;
+  auto refused = [&](const char* key, const nlohmann::json& value) {
+    nlohmann::json j = good;
+    j[key] = value;
+    return !parseGroundLut(j.dump(), err);
+  };
+  EXPECT_TRUE(refused("max_rang_m", 3.0));  // a misspelling is not ignored
+  EXPECT_NE(err.find("unknown field 'max_rang_m'"), std::string::npos) << err;
+  EXPECT_TRUE(refused("max_range_m", -1.0));
+  EXPECT_NE(err.find("max_range_m"), std::string::npos) << err;
+  EXPECT_TRUE(refused("max_range_m", "far"));
+  EXPECT_NE(err.find("max_range_m"), std::string::npos) << err;
+  EXPECT_TRUE(refused("source", 7));
+  EXPECT_NE(err.find("'source'"), std::string::npos) << err;
+  EXPECT_FALSE(refused("max_range_m", 0.0)) << err;  // 0 = no limit
 }
 
 TEST(GroundLut, makeGroundModel_lutNeedsATableOfTheCamerasSize) {
