@@ -29,6 +29,8 @@ const ChoiceParam kColourRegion{"colour.region"};
 const DoubleParam kColourThreshold{"colour.threshold"};
 const DoubleParam kColourAutoQuantile{"colour.auto_quantile"};
 const DoubleParam kColourThresholdMax{"colour.threshold_max"};
+const DoubleParam kColourSpreadFactor{"colour.spread_factor"};
+const DoubleParam kColourSpreadMax{"colour.spread_max"};
 const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
 const BoolParam kColourRobustLearning{"colour.robust_learning"};
@@ -52,6 +54,19 @@ std::vector<ParamSpec> robustnessParams(const std::string& g) {
                "its own model (0.99: 1 % of the region's own pixels lie above it), so a textured or unevenly lit "
                "real floor (stains, carpet, a light gradient) stays floor where a plain floor keeps "
                "colour.threshold. 0 = the fixed threshold (Clarke).",
+               g, {}});
+  s.push_back({"colour.spread_factor", "Threshold from the floor's spread", "x median D", ParamType::Double, 4.8,
+               0.0, 20.0, 0.1,
+               "When above 0: the likeness threshold is at least this multiple of the median D of the safe region "
+               "against its own model, up to colour.spread_max. A floor whose components scatter with sigma "
+               "(grain, stains, a real camera's noise) gives D ~ sigma^2 chi^2(3), median 2.37 sigma^2, 99th "
+               "percentile 11.3 sigma^2: 4.8 keeps 99 % of such a floor floor. The median ignores what covers up "
+               "to half of the region (a wall corner, a chair leg), which a quantile follows. A plain floor "
+               "keeps colour.threshold. 0 = the fixed threshold (Clarke).",
+               g, {}});
+  s.push_back({"colour.spread_max", "Largest spread threshold", "", ParamType::Double, 0.06, 0.0005, 1.5, 0.0005,
+               "Upper bound of the threshold from colour.spread_factor: beyond it the floor's spread would also "
+               "take in obstacles of a nearby colour (a wall close ahead).",
                g, {}});
   s.push_back({"colour.threshold_max", "Largest threshold", "", ParamType::Double, 0.12, 0.0005, 1.5, 0.0005,
                "Upper bound of the threshold taken from the safe region (colour.auto_quantile).", g, {}});
@@ -286,26 +301,6 @@ void adaptPerPixel(ColourFloorModel& model, const cv::Mat& space, const cv::Mat1
   model.varianceMap.setTo(cv::Scalar(model.variance[0], model.variance[1], model.variance[2]), notLearned);
 }
 
-// The q-quantile of eq. 5.1 over the safe region (every other row and column)
-// against the model, clamped to [t, tMax]: the floor's own spread.
-double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::Rect& box, const ColourFloorModel& model,
-                       ColourFloorModel::Space s, float shadowRatio, double q, double t, double tMax,
-                       std::vector<float>& scratch) {
-  float l[3][256];
-  fillLut(l, model.mean, model.variance, s, shadowRatio);
-  scratch.clear();
-  for (int v = box.y; v < box.y + box.height; v += 2) {
-    const uchar* rg = region.ptr<uchar>(v);
-    const uchar* px = src8.ptr<uchar>(v);
-    for (int u = box.x; u < box.x + box.width; u += 2)
-      if (rg[u]) scratch.push_back(l[0][px[3 * u]] + l[1][px[3 * u + 1]] + l[2][px[3 * u + 2]]);
-  }
-  if (scratch.empty()) return t;
-  const size_t k = std::min(scratch.size() - 1, static_cast<size_t>(q * static_cast<double>(scratch.size())));
-  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k), scratch.end());
-  return std::clamp(static_cast<double>(scratch[k]), t, std::max(t, tMax));
-}
-
 }  // namespace
 
 // The half-resolution tables of the connected-floor check, from the
@@ -533,9 +528,11 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   out.map.create(bgr.size());
   out.diagnostics.clear();
   out.diagnostics["region_blocked"] = blocked ? 1 : 0;
-  if (model_.valid && !blocked && !perPixel && wantModes == 1 && p.get(kColourAutoQuantile) > 0) {
-    t = regionThreshold(src8, region_, regionBox_, model_, s, shadowRatio, p.get(kColourAutoQuantile), t,
-                        p.get(kColourThresholdMax), thresholdScratch_);
+  if (model_.valid && !blocked && !perPixel && wantModes == 1 &&
+      (p.get(kColourAutoQuantile) > 0 || p.get(kColourSpreadFactor) > 0)) {
+    const SpreadRule rule{p.get(kColourAutoQuantile), p.get(kColourThresholdMax), p.get(kColourSpreadFactor),
+                          p.get(kColourSpreadMax)};
+    t = regionThreshold(src8, region_, regionBox_, model_, s, shadowRatio, rule, t, thresholdScratch_);
     out.diagnostics["threshold"] = t;
   }
   Ramp ramp{t, r, static_cast<float>(t * (1 - r)), r > 0 ? static_cast<float>(1.0 / (2 * r * t)) : 0.0f};

@@ -295,4 +295,29 @@ void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& sampl
   }
 }
 
+double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::Rect& box, const ColourFloorModel& model,
+                       ColourFloorModel::Space s, float shadowRatio, const SpreadRule& rule, double t,
+                       std::vector<float>& scratch) {
+  float l[3][256];
+  fillLut(l, model.mean, model.variance, s, shadowRatio);
+  scratch.clear();
+  for (int v = box.y; v < box.y + box.height; v += 2) {
+    const uchar* rg = region.ptr<uchar>(v);
+    const uchar* px = src8.ptr<uchar>(v);
+    for (int u = box.x; u < box.x + box.width; u += 2)
+      if (rg[u]) scratch.push_back(l[0][px[3 * u]] + l[1][px[3 * u + 1]] + l[2][px[3 * u + 2]]);
+  }
+  if (scratch.empty()) return t;
+  auto quantile = [&](double f) {
+    const size_t k = std::min(scratch.size() - 1, static_cast<size_t>(f * static_cast<double>(scratch.size())));
+    std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k), scratch.end());
+    return static_cast<double>(scratch[k]);
+  };
+  double out = t;
+  const double median = rule.factor > 0 ? quantile(0.5) : 0.0;
+  if (rule.factor > 0 && median <= rule.fMax) out = std::max(out, std::min(rule.factor * median, rule.fMax));
+  if (rule.quantile > 0) out = std::max(out, std::min(quantile(rule.quantile), rule.qMax));
+  return out;
+}
+
 }  // namespace sightline::detail

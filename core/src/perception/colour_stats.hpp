@@ -95,4 +95,19 @@ void subsampleRegion(const cv::Mat& img8, const cv::Mat1b& region, const cv::Rec
 void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& samples, ColourFloorModel::Space s, float a,
                 float maxD);
 
+// The threshold rule of the colour detector's floor spread: colour.auto_quantile
+// (up to colour.threshold_max) and colour.spread_factor (up to colour.spread_max).
+struct SpreadRule {
+  double quantile = 0, qMax = 0;
+  double factor = 0, fMax = 0;
+};
+// The threshold from the floor's own spread: eq. 5.1 over the safe region
+// (every other row and column of `box`) against the model; the larger of its
+// quantile (up to qMax) and `factor` times its median (up to fMax), each when
+// on, and never below t. A median beyond fMax means most of the region is not
+// the model's floor (an obstacle fills it): its spread says nothing of the floor.
+double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::Rect& box, const ColourFloorModel& model,
+                       ColourFloorModel::Space s, float shadowRatio, const SpreadRule& rule, double t,
+                       std::vector<float>& scratch);
+
 }  // namespace sightline::detail

@@ -150,6 +150,7 @@ TEST(ColourAutoThreshold, stronglyTexturedFloor_staysFloor_andASaturatedBoxStays
   const cv::Rect farFloor(0, 20, 100, 100), box(125, 65, 70, 50);
   DetectorHarness h;
   h.p.set("colour.connected", 0);
+  h.p.set("colour.spread_factor", 0);  // the fixed threshold alone
   ColourDetector fixed;
   const Evidence e0 = h.run(fixed, img);
   EXPECT_GT(obstacleFraction(e0.map, farFloor), 0.05);  // the grain alone breaks the fixed threshold

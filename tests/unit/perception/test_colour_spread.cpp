@@ -1,0 +1,71 @@
+// The colour detector's threshold from the floor's own spread
+// (colour.spread_factor): a real floor's grain and a real camera's noise stay
+// floor, a plain floor keeps Clarke's fixed threshold (seed 003 ch. 5), and
+// what covers part of the safe region does not widen the threshold.
+#include <gtest/gtest.h>
+
+#include "scene.hpp"
+#include "sightline/perception/detectors.hpp"
+
+using namespace sightline;
+using namespace sightline::test;
+
+namespace {
+// The floor beyond the safe region (the band is the lower 15 %), clear of the box.
+const cv::Rect kFarFloor(0, 20, 100, 150);
+const cv::Rect kBox(125, 65, 70, 50);
+}  // namespace
+
+TEST(ColourSpreadThreshold, grainyFloor_staysFloorWithTheDefaults_whereTheFixedThresholdBreaksIt) {
+  // Grain of 18 grey levels per component: D ~ 0.005 chi^2(3), so the fixed
+  // 0.03 leaves about 11 % of such a floor above it.
+  cv::Mat img = floorImage(320, 240, {120, 125, 130}, 18.0, 21);
+  cv::rectangle(img, kBox, cv::Scalar(30, 40, 210), cv::FILLED);
+  DetectorHarness h;
+  h.p.set("colour.connected", 0);
+  ColourDetector withSpread;
+  const Evidence e1 = h.run(withSpread, img);
+  EXPECT_LT(obstacleFraction(e1.map, kFarFloor), 0.025);
+  EXPECT_GT(obstacleFraction(e1.map, kBox), 0.98);
+  EXPECT_GT(e1.diagnostics.at("threshold"), 0.04);
+  EXPECT_LE(e1.diagnostics.at("threshold"), 0.06);
+
+  h.p.set("colour.spread_factor", 0);  // Clarke's fixed threshold
+  ColourDetector fixed;
+  const Evidence e0 = h.run(fixed, img);
+  EXPECT_GT(obstacleFraction(e0.map, kFarFloor), 0.06);
+  EXPECT_GT(obstacleFraction(e0.map, kBox), 0.98);
+}
+
+TEST(ColourSpreadThreshold, plainFloor_keepsTheFixedThreshold) {
+  // A simulator-like floor (noise of 2 grey levels): nothing to widen.
+  const cv::Mat img = floorImage(320, 240, {120, 125, 130}, 2.0, 22);
+  DetectorHarness h;
+  ColourDetector d;
+  const Evidence e = h.run(d, img);
+  EXPECT_DOUBLE_EQ(e.diagnostics.at("threshold"), h.p.values.get("colour.threshold"));
+}
+
+TEST(ColourSpreadThreshold, anObjectCoveringAFifthOfTheSafeRegion_doesNotWidenIt_whereAQuantileDoes) {
+  // A plain floor; a grey object 60 grey levels brighter covers the left fifth
+  // of the safe region (the learned mean moves 12 levels toward it), and one
+  // 45 levels brighter stands farther away.
+  cv::Mat img = floorImage(320, 240, {90, 95, 100}, 3.0, 23);
+  const int bandTop = 240 - 36;
+  img(cv::Rect(0, bandTop, 64, 36)).setTo(cv::Scalar(150, 155, 160));
+  img(kBox).setTo(cv::Scalar(135, 140, 145));
+  DetectorHarness h;
+  h.p.set("colour.connected", 0);
+  ColourDetector spread;
+  const Evidence es = h.run(spread, img);
+  EXPECT_LT(es.diagnostics.at("threshold"), 0.045);
+  EXPECT_GT(obstacleFraction(es.map, kBox), 0.98);
+  EXPECT_LT(obstacleFraction(es.map, kFarFloor), 0.01);
+
+  h.p.set("colour.spread_factor", 0);
+  h.p.set("colour.auto_quantile", 0.99);  // the quantile follows the object
+  ColourDetector quantile;
+  const Evidence eq = h.run(quantile, img);
+  EXPECT_GT(eq.diagnostics.at("threshold"), 0.09);
+  EXPECT_LT(obstacleFraction(eq.map, kBox), 0.02);
+}
