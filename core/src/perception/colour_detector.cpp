@@ -31,6 +31,7 @@ const DoubleParam kColourAutoQuantile{"colour.auto_quantile"};
 const DoubleParam kColourThresholdMax{"colour.threshold_max"};
 const DoubleParam kColourSpreadFactor{"colour.spread_factor"};
 const DoubleParam kColourSpreadMax{"colour.spread_max"};
+const DoubleParam kColourBrightnessWeight{"colour.brightness_weight"};
 const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
 const BoolParam kColourRobustLearning{"colour.robust_learning"};
@@ -67,6 +68,11 @@ std::vector<ParamSpec> robustnessParams(const std::string& g) {
   s.push_back({"colour.spread_max", "Largest spread threshold", "", ParamType::Double, 0.06, 0.0005, 1.5, 0.0005,
                "Upper bound of the threshold from colour.spread_factor: beyond it the floor's spread would also "
                "take in obstacles of a nearby colour (a wall close ahead).",
+               g, {}});
+  s.push_back({"colour.brightness_weight", "Weight of brightness steps", "", ParamType::Double, 1.0, 0.0, 1.0, 0.05,
+               "RGB, single model: D counts a step along the line from black through the floor colour (the same "
+               "floor in a shadow, farther from the lamp, at the image's dim edge) this much, a step off it (another "
+               "material) fully. 1 = Clarke's RGB distance; 0.25 counts a brightness step half as far.",
                g, {}});
   s.push_back({"colour.threshold_max", "Largest threshold", "", ParamType::Double, 0.12, 0.0005, 1.5, 0.0005,
                "Upper bound of the threshold taken from the safe region (colour.auto_quantile).", g, {}});
@@ -261,6 +267,15 @@ int singleModelEvidence(const cv::Mat& src8, const ColourFloorModel& model, Colo
     }
   }
   return nm;
+}
+
+// RGB single model with colour.brightness_weight < 1: D per pixel (brightnessTolerantD).
+void brightnessTolerantEvidence(const cv::Mat& bgr, const cv::Vec3f& mean, float w, const Ramp& ramp, cv::Mat1f& map) {
+  for (int v = 0; v < bgr.rows; ++v) {
+    const uchar* q = bgr.ptr<uchar>(v);
+    float* e = map.ptr<float>(v);
+    for (int u = 0; u < bgr.cols; ++u, q += 3) e[u] = detail::ramp(brightnessTolerantD(q, mean, w), ramp.lo, ramp.inv);
+  }
 }
 
 // Per-pixel model (Clarke ch. 5.1): eq. 5.1 against each pixel's own mean / variance.
@@ -519,6 +534,8 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const double rate = p.get(kColourAdaptRate);
   RegionStats rs = safeRegionStats(src8, s, perPixel, static_cast<float>(t * (1 + r)), p);
   const int wantModes = perPixel ? 1 : p.get(kColourModes);
+  const float bw = static_cast<float>(p.get(kColourBrightnessWeight));
+  const bool tolerant = !perPixel && s == ColourFloorModel::Space::RGB && wantModes == 1 && bw < 1;
   const double minModeWeight = p.get(kColourModeMinWeight);
   RegionStats beyond;
   const bool blocked = checkRegion(in, src8, s, static_cast<float>(t * (1 + r)), beyond);
@@ -531,7 +548,7 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   if (model_.valid && !blocked && !perPixel && wantModes == 1 &&
       (p.get(kColourAutoQuantile) > 0 || p.get(kColourSpreadFactor) > 0)) {
     const SpreadRule rule{p.get(kColourAutoQuantile), p.get(kColourThresholdMax), p.get(kColourSpreadFactor),
-                          p.get(kColourSpreadMax)};
+                          p.get(kColourSpreadMax), tolerant ? bw : 1.0f};
     t = regionThreshold(src8, region_, regionBox_, model_, s, shadowRatio, rule, t, thresholdScratch_);
     out.diagnostics["threshold"] = t;
   }
@@ -549,6 +566,7 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     shadowCappedEvidence(bgr, src8, model_, ramp, cap, out.map);
     promoteUprightShadows(in, cap, out);
   }
+  else if (!perPixel && tolerant) brightnessTolerantEvidence(src8, model_.mean, bw, ramp, out.map);
   else if (!perPixel)
     out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
   else perPixelEvidence(space_, model_, s, ramp, out.map);

@@ -300,12 +300,15 @@ double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::R
                        std::vector<float>& scratch) {
   float l[3][256];
   fillLut(l, model.mean, model.variance, s, shadowRatio);
+  const bool tolerant = s == ColourFloorModel::Space::RGB && rule.brightnessWeight < 1;
   scratch.clear();
   for (int v = box.y; v < box.y + box.height; v += 2) {
     const uchar* rg = region.ptr<uchar>(v);
     const uchar* px = src8.ptr<uchar>(v);
     for (int u = box.x; u < box.x + box.width; u += 2)
-      if (rg[u]) scratch.push_back(l[0][px[3 * u]] + l[1][px[3 * u + 1]] + l[2][px[3 * u + 2]]);
+      if (rg[u])
+        scratch.push_back(tolerant ? brightnessTolerantD(px + 3 * u, model.mean, rule.brightnessWeight)
+                                   : l[0][px[3 * u]] + l[1][px[3 * u + 1]] + l[2][px[3 * u + 2]]);
   }
   if (scratch.empty()) return t;
   auto quantile = [&](double f) {

@@ -2,6 +2,7 @@
 // Statistics of Clarke's floor colour model (seed 003 ch. 5) shared by the
 // model learner and the colour detector (not public API). Components are in
 // [0,1]; in HS space component 0 is hue on a circle of circumference 1.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -64,6 +65,21 @@ inline float likeness(const cv::Vec3f& q, const cv::Vec3f& m, const cv::Vec3f& v
   return D;
 }
 
+// RGB, brightness-tolerant (colour.brightness_weight w < 1): a change of the
+// light (a shadow, the fall-off with distance, vignetting) scales the three
+// components together and moves a pixel along the line from black through the
+// floor colour m; another material moves it off that line. D is the squared
+// distance off the line plus w times the squared step along it (w = 1: the
+// squared RGB distance, eq. 5.1 without its denominators, which are ~1 here).
+// `bgr` is one 8-bit pixel (B, G, R); m in the same order, in [0,1].
+inline float brightnessTolerantD(const uchar* bgr, const cv::Vec3f& m, float w) {
+  const float p0 = bgr[0] / 255.0f, p1 = bgr[1] / 255.0f, p2 = bgr[2] / 255.0f;
+  const float mm = std::max(m.dot(m), 1e-6f);
+  const float s = (p0 * m[0] + p1 * m[1] + p2 * m[2]) / mm;  // the brightness scale of p against m
+  const float r0 = p0 - s * m[0], r1 = p1 - s * m[1], r2 = p2 - s * m[2];
+  return r0 * r0 + r1 * r1 + r2 * r2 + w * (s - 1.0f) * (s - 1.0f) * mm;
+}
+
 // Mean / variance of the region pixels of a model-space image, single model.
 void regionStats(const cv::Mat& space32f3, const cv::Mat1b& region, ColourFloorModel::Space s, cv::Vec3f& mean,
                  cv::Vec3f& var, int& count);
@@ -100,6 +116,7 @@ void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& sampl
 struct SpreadRule {
   double quantile = 0, qMax = 0;
   double factor = 0, fMax = 0;
+  float brightnessWeight = 1;  // < 1 (RGB): D is brightnessTolerantD
 };
 // The threshold from the floor's own spread: eq. 5.1 over the safe region
 // (every other row and column of `box`) against the model; the larger of its

@@ -69,3 +69,29 @@ TEST(ColourSpreadThreshold, anObjectCoveringAFifthOfTheSafeRegion_doesNotWidenIt
   EXPECT_GT(eq.diagnostics.at("threshold"), 0.09);
   EXPECT_LT(obstacleFraction(eq.map, kBox), 0.02);
 }
+
+TEST(ColourBrightnessWeight, shadowOfTheFloorColour_isFloorWithAQuarterWeight_andBlackAndRedBoxesStayObstacle) {
+  // The floor at 70 % of its light (a cast shadow, the far floor under a desk)
+  // in the upper left; a black and a red box. Clarke's RGB distance calls the
+  // shadow obstacle: all three components drop together, the step is along the
+  // line through black and the floor colour.
+  const cv::Scalar floor(120, 125, 130);
+  cv::Mat img = floorImage(320, 240, floor, 2.0, 24);
+  const cv::Rect shadow(0, 20, 110, 130), black(130, 40, 60, 50), red(220, 40, 60, 50);
+  floorImage(320, 240, floor * 0.7, 2.0, 25)(shadow).copyTo(img(shadow));
+  img(black).setTo(cv::Scalar(30, 30, 30));
+  img(red).setTo(cv::Scalar(30, 40, 210));
+  DetectorHarness h;
+  h.p.set("colour.connected", 0);
+  ColourDetector clarke;
+  const Evidence e1 = h.run(clarke, img);
+  EXPECT_GT(obstacleFraction(e1.map, shadow), 0.99);
+
+  h.p.set("colour.brightness_weight", 0.25);
+  ColourDetector tolerant;
+  const Evidence e = h.run(tolerant, img);
+  EXPECT_LT(obstacleFraction(e.map, shadow), 0.01);
+  EXPECT_GT(obstacleFraction(e.map, black), 0.99);
+  EXPECT_GT(obstacleFraction(e.map, red), 0.99);
+  EXPECT_LT(obstacleFraction(e.map, {120, 120, 200, 80}), 0.01);  // the lit floor
+}
