@@ -181,6 +181,18 @@ bool evaluateScenario(Run& run, const std::string& name) {
 
 // ---- step: the real RGB-D frames --------------------------------------------
 
+}  // namespace
+
+cv::Mat1b report_detail::contactLabel(const cv::Mat1b& label, const cv::Mat1b& valid) {
+  cv::Mat1b out = label.clone();
+  if (valid.size() != label.size()) return out;
+  for (int u = 0; u < label.cols; ++u)
+    for (int v = label.rows - 1; v >= 0 && !valid(v, u); --v) out(v, u) = 0;
+  return out;
+}
+
+namespace {
+
 struct RealFrameSpec {
   std::string name, colour, depth;
   DepthEncoding enc;
@@ -242,6 +254,7 @@ void evaluateRealFrame(Run& run, const std::string& dir, const RealFrameSpec& rf
     return;
   }
   RealFrameEntry entry{rf.name, rf.origin, planeRow(rf, labels), ""};
+  const cv::Mat1b contactGt = report_detail::contactLabel(labels.label, labels.valid);
   Frame f;
   f.image = colour;
   f.name = rf.name;
@@ -261,7 +274,7 @@ void evaluateRealFrame(Run& run, const std::string& dir, const RealFrameSpec& rf
     row.dataset = rf.name;
     row.config = c.name;
     row.single = c.single;
-    row.counts = evaluateFrame(r->seg.obstacleMask, labels.label, rangesPerColumn(r->seg.contacts, colour.cols),
+    row.counts = evaluateFrame(r->seg.obstacleMask, contactGt, rangesPerColumn(r->seg.contacts, colour.cols),
                                pipeline.ground(), run.eopt, labels.valid);
     row.summary = summarize(row.counts);
     row.medianTotal_ms = r->timing("total");

@@ -204,8 +204,9 @@ RealExtraResult evaluateNyuSequence(const std::string& dir, const std::vector<De
         pair = pair || (ev.diagnostics.count("pair_status") && ev.diagnostics.at("pair_status") == 0);
       paired += pair;
       if (i == 0) continue;  // frame 1 never has a pair: scored from frame 2 on
-      counts.add(evaluateFrame(r->seg.obstacleMask, s.labels[i].label, columnRanges(r->seg.contacts, s.cam.width),
-                               pipeline.ground(), eopt, s.labels[i].valid));
+      counts.add(evaluateFrame(r->seg.obstacleMask, contactLabel(s.labels[i].label, s.labels[i].valid),
+                               columnRanges(r->seg.contacts, s.cam.width), pipeline.ground(), eopt,
+                               s.labels[i].valid));
       ms.push_back(r->timing("total"));
       if (i == last) lastMask = r->seg.obstacleMask.clone();
     }

@@ -43,6 +43,15 @@ struct ReportData {
   std::string rangingFigure;
 };
 
+// The depth-derived label for the true floor contacts: `label` (0 floor, 255
+// obstacle, also where depth is missing) with each column's run of pixels
+// without depth at the image bottom made floor. A depth camera's field of view
+// often misses the colour image's bottom rows (TUM, SUN: the last rows have no
+// depth at all); taken as obstacle, every column's true contact would be the
+// image bottom. Missing depth elsewhere (a black chair leg) stays obstacle.
+// Pixel scores are unaffected: those pixels are not scored.
+cv::Mat1b contactLabel(const cv::Mat1b& label, const cv::Mat1b& valid);
+
 // "–" for NaN, else printf of `f`.
 std::string fmt(const char* f, double v);
 

@@ -221,3 +221,43 @@ TEST(ReportGeneration, setAssignments_applyToEveryConfiguration_andABadOneIsRefu
   EXPECT_NE(generateReport(opt).error.find("colour.no_such_key"), std::string::npos);
   fs::remove_all(dir);
 }
+
+// ---- true contacts on depth-derived labels ---------------------------------------
+
+#include "sightline/eval/evaluation.hpp"
+#include "sightline/geometry/ground_model.hpp"
+#include "../../../core/src/eval/report_steps.hpp"
+
+TEST(ReportRealLabels, noDepthInTheBottomRows_isNoTrueContact_theObstacleAboveIs) {
+  // A depth camera that misses the colour image's last 6 rows (TUM, SUN), a box
+  // from row 150 to 180 in the columns 100-199, floor elsewhere.
+  Mount m;
+  m.height_m = 0.3;
+  m.pitch_deg = 30;
+  const CameraModel cam = CameraModel::withFov(320, 240, 60.0, m);
+  const AnalyticGroundModel ground(cam);
+  cv::Mat1b label(240, 320, uchar(0)), valid(240, 320, uchar(255));
+  label.rowRange(234, 240).setTo(255);  // no depth: labelled obstacle
+  valid.rowRange(234, 240).setTo(0);
+  label(cv::Rect(100, 150, 100, 30)).setTo(255);
+  label(cv::Rect(260, 200, 4, 10)).setTo(255);  // a black leg without depth
+  valid(cv::Rect(260, 200, 4, 10)).setTo(0);
+  EvalOptions opt;
+  opt.contactMaxRange_m = 5.0;
+  // The prediction: the box, at the ranges of its own bottom row.
+  std::vector<double> pred(320, NAN);
+  for (int u = 100; u < 200; ++u) pred[u] = ground.rangeAtPixel(u, 179);
+
+  const EvalCounts raw = evaluateFrame(label, label, pred, ground, opt, valid);
+  ASSERT_FALSE(raw.rangeAbs_m.empty());
+  EXPECT_GT(*std::max_element(raw.rangeAbs_m.begin(), raw.rangeAbs_m.end()), 0.1);  // truth at the image bottom
+
+  const cv::Mat1b gt = report_detail::contactLabel(label, valid);
+  EXPECT_EQ(gt(237, 10), 0);
+  EXPECT_EQ(gt(205, 261), 255);  // missing depth above the border stays obstacle
+  const EvalCounts fixed = evaluateFrame(label, gt, pred, ground, opt, valid);
+  ASSERT_EQ(fixed.rangeAbs_m.size(), 100u);
+  EXPECT_LT(*std::max_element(fixed.rangeAbs_m.begin(), fixed.rangeAbs_m.end()), 0.05);
+  EXPECT_EQ(fixed.floorInter, raw.floorInter);  // the pixel scores do not change
+  EXPECT_EQ(fixed.obstacleCalledFloor, raw.obstacleCalledFloor);
+}
