@@ -65,7 +65,7 @@ std::vector<ParamSpec> robustnessParams(const std::string& g) {
                "to half of the region (a wall corner, a chair leg), which a quantile follows. A plain floor "
                "keeps colour.threshold. 0 = the fixed threshold (Clarke).",
                g, {}});
-  s.push_back({"colour.spread_max", "Largest spread threshold", "", ParamType::Double, 0.06, 0.0005, 1.5, 0.0005,
+  s.push_back({"colour.spread_max", "Largest spread threshold", "", ParamType::Double, 0.1, 0.0005, 1.5, 0.0005,
                "Upper bound of the threshold from colour.spread_factor: beyond it the floor's spread would also "
                "take in obstacles of a nearby colour (a wall close ahead).",
                g, {}});
@@ -120,9 +120,10 @@ std::vector<ParamSpec> ColourDetector::params() {
   s.push_back({"colour.model", "Model", "", ParamType::Choice, 0, 0, 1, 1,
                "One mean/variance per component, or one per pixel (Clarke's 2-D model, ch. 5.1).", g,
                {"single", "per_pixel"}});
-  s.push_back({"colour.region", "Safe region", "", ParamType::Choice, 0, 0, 1, 1,
+  s.push_back({"colour.region", "Safe region", "", ParamType::Choice, 1, 0, 1, 1,
                "Region assumed to be floor for run-time learning: a band at the bottom of the image or a "
-               "trapezoid in front of the robot (Lorigo; Ulrich & Nourbakhsh).",
+               "trapezoid in front of the robot (Lorigo; Ulrich & Nourbakhsh). The trapezoid leaves out the band's "
+               "lower corners, where a wall, a door or furniture beside the robot stands in real rooms.",
                g, {"bottom_band", "trapezoid"}});
   s.push_back({"colour.band_fraction", "Safe region height", "of image", ParamType::Double, 0.15, 0.02, 0.6, 0.01,
                "Height of the safe region as a fraction of the image height.", g, {}});

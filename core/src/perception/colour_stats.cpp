@@ -295,31 +295,66 @@ void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& sampl
   }
 }
 
+// regionThreshold: the share of the median D about the model that the region's
+// offset from the model may be before the region counts as another surface.
+constexpr double kOffsetShare = 0.5;
+
 double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::Rect& box, const ColourFloorModel& model,
                        ColourFloorModel::Space s, float shadowRatio, const SpreadRule& rule, double t,
                        std::vector<float>& scratch) {
-  float l[3][256];
-  fillLut(l, model.mean, model.variance, s, shadowRatio);
   const bool tolerant = s == ColourFloorModel::Space::RGB && rule.brightnessWeight < 1;
-  scratch.clear();
-  for (int v = box.y; v < box.y + box.height; v += 2) {
-    const uchar* rg = region.ptr<uchar>(v);
-    const uchar* px = src8.ptr<uchar>(v);
-    for (int u = box.x; u < box.x + box.width; u += 2)
-      if (rg[u])
-        scratch.push_back(tolerant ? brightnessTolerantD(px + 3 * u, model.mean, rule.brightnessWeight)
-                                   : l[0][px[3 * u]] + l[1][px[3 * u + 1]] + l[2][px[3 * u + 2]]);
-  }
-  if (scratch.empty()) return t;
+  // Eq. 5.1 (or brightnessTolerantD) of the region's pixels, every other row and column, against `centre`.
+  auto collect = [&](const cv::Vec3f& centre) {
+    float l[3][256];
+    fillLut(l, centre, model.variance, s, shadowRatio);
+    scratch.clear();
+    for (int v = box.y; v < box.y + box.height; v += 2) {
+      const uchar* rg = region.ptr<uchar>(v);
+      const uchar* px = src8.ptr<uchar>(v);
+      for (int u = box.x; u < box.x + box.width; u += 2)
+        if (rg[u])
+          scratch.push_back(tolerant ? brightnessTolerantD(px + 3 * u, centre, rule.brightnessWeight)
+                                     : l[0][px[3 * u]] + l[1][px[3 * u + 1]] + l[2][px[3 * u + 2]]);
+    }
+  };
   auto quantile = [&](double f) {
     const size_t k = std::min(scratch.size() - 1, static_cast<size_t>(f * static_cast<double>(scratch.size())));
     std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k), scratch.end());
     return static_cast<double>(scratch[k]);
   };
   double out = t;
-  const double median = rule.factor > 0 ? quantile(0.5) : 0.0;
-  if (rule.factor > 0 && median <= rule.fMax) out = std::max(out, std::min(rule.factor * median, rule.fMax));
-  if (rule.quantile > 0) out = std::max(out, std::min(quantile(rule.quantile), rule.qMax));
+  if (rule.factor > 0) {
+    // The median D about the model is the region's spread plus its offset from
+    // the model (the squared distance of the region's mean colour). When the
+    // offset is most of it (a wall filling the region against a prior or older
+    // model), the region is another surface: its spread says nothing of the
+    // floor, and the guard decides it. So does a median beyond fMax.
+    cv::Vec3d sum(0, 0, 0);
+    int count = 0;
+    for (int v = box.y; v < box.y + box.height; v += 2) {
+      const uchar* rg = region.ptr<uchar>(v);
+      const uchar* px = src8.ptr<uchar>(v);
+      for (int u = box.x; u < box.x + box.width; u += 2)
+        if (rg[u]) {
+          ++count;
+          for (int k = 0; k < 3; ++k) sum[k] += px[3 * u + k];
+        }
+    }
+    if (count == 0) return t;
+    cv::Vec3f centre;
+    for (int k = 0; k < 3; ++k)
+      centre[k] = static_cast<float>(sum[k] / count / (k == 0 && s == ColourFloorModel::Space::HS ? 180.0 : 255.0));
+    collect(model.mean);
+    const double median = quantile(0.5);
+    const double offset = tolerant ? static_cast<double>(brightnessTolerantD(centre, model.mean, rule.brightnessWeight))
+                                   : static_cast<double>(likeness(centre, model.mean, model.variance, s, shadowRatio));
+    if (median <= rule.fMax && offset <= kOffsetShare * median)
+      out = std::max(out, std::min(rule.factor * median, rule.fMax));
+  }
+  if (rule.quantile > 0) {
+    if (rule.factor <= 0) collect(model.mean);
+    if (!scratch.empty()) out = std::max(out, std::min(quantile(rule.quantile), rule.qMax));
+  }
   return out;
 }
 

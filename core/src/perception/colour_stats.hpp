@@ -72,12 +72,15 @@ inline float likeness(const cv::Vec3f& q, const cv::Vec3f& m, const cv::Vec3f& v
 // distance off the line plus w times the squared step along it (w = 1: the
 // squared RGB distance, eq. 5.1 without its denominators, which are ~1 here).
 // `bgr` is one 8-bit pixel (B, G, R); m in the same order, in [0,1].
-inline float brightnessTolerantD(const uchar* bgr, const cv::Vec3f& m, float w) {
-  const float p0 = bgr[0] / 255.0f, p1 = bgr[1] / 255.0f, p2 = bgr[2] / 255.0f;
+inline float brightnessTolerantD(const cv::Vec3f& p, const cv::Vec3f& m, float w) {
+  const float p0 = p[0], p1 = p[1], p2 = p[2];
   const float mm = std::max(m.dot(m), 1e-6f);
   const float s = (p0 * m[0] + p1 * m[1] + p2 * m[2]) / mm;  // the brightness scale of p against m
   const float r0 = p0 - s * m[0], r1 = p1 - s * m[1], r2 = p2 - s * m[2];
   return r0 * r0 + r1 * r1 + r2 * r2 + w * (s - 1.0f) * (s - 1.0f) * mm;
+}
+inline float brightnessTolerantD(const uchar* bgr, const cv::Vec3f& m, float w) {
+  return brightnessTolerantD(cv::Vec3f(bgr[0] / 255.0f, bgr[1] / 255.0f, bgr[2] / 255.0f), m, w);
 }
 
 // Mean / variance of the region pixels of a model-space image, single model.
@@ -121,8 +124,9 @@ struct SpreadRule {
 // The threshold from the floor's own spread: eq. 5.1 over the safe region
 // (every other row and column of `box`) against the model; the larger of its
 // quantile (up to qMax) and `factor` times its median (up to fMax), each when
-// on, and never below t. A median beyond fMax means most of the region is not
-// the model's floor (an obstacle fills it): its spread says nothing of the floor.
+// on, and never below t. No widening by the median when it exceeds fMax or is
+// mostly the region's offset from the model rather than its spread (then the
+// region is another surface than the model's floor: a wall filling it).
 double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::Rect& box, const ColourFloorModel& model,
                        ColourFloorModel::Space s, float shadowRatio, const SpreadRule& rule, double t,
                        std::vector<float>& scratch);

@@ -74,6 +74,7 @@ TEST(ColourRobustLearning, wallCoveringAThirdOfTheSafeRegion_doesNotShiftTheMode
   const cv::Rect floor(140, 20, 180, 200), wall(0, 20, 90, 200);
   ColourCase t;
   t.p.set("colour.connected", 0);
+  t.p.set("colour.region", 0);  // the whole bottom band: the wall is a third of it
   t.p.set("colour.robust_learning", 1);
   const Evidence robust = t.detect(img);
   EXPECT_LT(obstacleFraction(robust.map, floor), 0.02);

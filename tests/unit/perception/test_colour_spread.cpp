@@ -4,6 +4,8 @@
 // what covers part of the safe region does not widen the threshold.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "scene.hpp"
 #include "sightline/perception/detectors.hpp"
 
@@ -94,4 +96,30 @@ TEST(ColourBrightnessWeight, shadowOfTheFloorColour_isFloorWithAQuarterWeight_an
   EXPECT_GT(obstacleFraction(e.map, black), 0.99);
   EXPECT_GT(obstacleFraction(e.map, red), 0.99);
   EXPECT_LT(obstacleFraction(e.map, {120, 120, 200, 80}), 0.01);  // the lit floor
+}
+
+TEST(ColourSafeRegion, defaultTrapezoid_leavesOutADoorAndACabinetBesideTheRobot_thatTheBandLearns) {
+  // SUN's corridor: a door and a cabinet stand in the band's lower corners
+  // (the outer 20 % of its width on each side), a dark patterned carpet between.
+  cv::Mat img = floorImage(320, 240, {60, 64, 72}, 8.0, 26);
+  const cv::Rect door(0, 0, 64, 240), cabinet(256, 0, 64, 240);
+  img(door).setTo(cv::Scalar(40, 90, 150));
+  img(cabinet).setTo(cv::Scalar(105, 105, 100));
+  const cv::Rect farFloor(100, 100, 120, 80), doorAbove(5, 100, 50, 80), cabinetAbove(262, 100, 50, 80);
+  DetectorHarness h;
+  h.p.set("colour.connected", 0);
+  h.p.set("colour.wall_lines", 0);
+  ColourDetector trapezoid;
+  const Evidence e = h.run(trapezoid, img);
+  EXPECT_LT(obstacleFraction(e.map, farFloor), 0.02);
+  EXPECT_GT(obstacleFraction(e.map, doorAbove), 0.98);
+  EXPECT_GT(obstacleFraction(e.map, cabinetAbove), 0.98);
+
+  const double carpetRed = 72 / 255.0;
+  EXPECT_LT(std::abs(e.diagnostics.at("mean2") - carpetRed), 0.025);
+
+  h.p.set("colour.region", 0);  // the whole band: the door and the cabinet are 40 % of it
+  ColourDetector band;
+  const Evidence b = h.run(band, img);
+  EXPECT_GT(std::abs(b.diagnostics.at("mean2") - carpetRed), 0.06);  // the model is part door, part cabinet
 }
