@@ -29,6 +29,9 @@ const ChoiceParam kColourRegion{"colour.region"};
 const DoubleParam kColourThreshold{"colour.threshold"};
 const DoubleParam kColourAutoQuantile{"colour.auto_quantile"};
 const DoubleParam kColourThresholdMax{"colour.threshold_max"};
+const DoubleParam kColourSpreadFactor{"colour.spread_factor"};
+const DoubleParam kColourSpreadMax{"colour.spread_max"};
+const DoubleParam kColourBrightnessWeight{"colour.brightness_weight"};
 const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
 const BoolParam kColourRobustLearning{"colour.robust_learning"};
@@ -52,6 +55,24 @@ std::vector<ParamSpec> robustnessParams(const std::string& g) {
                "its own model (0.99: 1 % of the region's own pixels lie above it), so a textured or unevenly lit "
                "real floor (stains, carpet, a light gradient) stays floor where a plain floor keeps "
                "colour.threshold. 0 = the fixed threshold (Clarke).",
+               g, {}});
+  s.push_back({"colour.spread_factor", "Threshold from the floor's spread", "x median D", ParamType::Double, 4.8,
+               0.0, 20.0, 0.1,
+               "When above 0: the likeness threshold is at least this multiple of the median D of the safe region "
+               "against its own model, up to colour.spread_max. A floor whose components scatter with sigma "
+               "(grain, stains, a real camera's noise) gives D ~ sigma^2 chi^2(3), median 2.37 sigma^2, 99th "
+               "percentile 11.3 sigma^2: 4.8 keeps 99 % of such a floor floor. The median ignores what covers up "
+               "to half of the region (a wall corner, a chair leg), which a quantile follows. A plain floor "
+               "keeps colour.threshold. 0 = the fixed threshold (Clarke).",
+               g, {}});
+  s.push_back({"colour.spread_max", "Largest spread threshold", "", ParamType::Double, 0.1, 0.0005, 1.5, 0.0005,
+               "Upper bound of the threshold from colour.spread_factor: beyond it the floor's spread would also "
+               "take in obstacles of a nearby colour (a wall close ahead).",
+               g, {}});
+  s.push_back({"colour.brightness_weight", "Weight of brightness steps", "", ParamType::Double, 1.0, 0.0, 1.0, 0.05,
+               "RGB, single model: D counts a step along the line from black through the floor colour (the same "
+               "floor in a shadow, farther from the lamp, at the image's dim edge) this much, a step off it (another "
+               "material) fully. 1 = Clarke's RGB distance; 0.25 counts a brightness step half as far.",
                g, {}});
   s.push_back({"colour.threshold_max", "Largest threshold", "", ParamType::Double, 0.12, 0.0005, 1.5, 0.0005,
                "Upper bound of the threshold taken from the safe region (colour.auto_quantile).", g, {}});
@@ -99,9 +120,10 @@ std::vector<ParamSpec> ColourDetector::params() {
   s.push_back({"colour.model", "Model", "", ParamType::Choice, 0, 0, 1, 1,
                "One mean/variance per component, or one per pixel (Clarke's 2-D model, ch. 5.1).", g,
                {"single", "per_pixel"}});
-  s.push_back({"colour.region", "Safe region", "", ParamType::Choice, 0, 0, 1, 1,
+  s.push_back({"colour.region", "Safe region", "", ParamType::Choice, 1, 0, 1, 1,
                "Region assumed to be floor for run-time learning: a band at the bottom of the image or a "
-               "trapezoid in front of the robot (Lorigo; Ulrich & Nourbakhsh).",
+               "trapezoid in front of the robot (Lorigo; Ulrich & Nourbakhsh). The trapezoid leaves out the band's "
+               "lower corners, where a wall, a door or furniture beside the robot stands in real rooms.",
                g, {"bottom_band", "trapezoid"}});
   s.push_back({"colour.band_fraction", "Safe region height", "of image", ParamType::Double, 0.15, 0.02, 0.6, 0.01,
                "Height of the safe region as a fraction of the image height.", g, {}});
@@ -248,6 +270,15 @@ int singleModelEvidence(const cv::Mat& src8, const ColourFloorModel& model, Colo
   return nm;
 }
 
+// RGB single model with colour.brightness_weight < 1: D per pixel (brightnessTolerantD).
+void brightnessTolerantEvidence(const cv::Mat& bgr, const cv::Vec3f& mean, float w, const Ramp& ramp, cv::Mat1f& map) {
+  for (int v = 0; v < bgr.rows; ++v) {
+    const uchar* q = bgr.ptr<uchar>(v);
+    float* e = map.ptr<float>(v);
+    for (int u = 0; u < bgr.cols; ++u, q += 3) e[u] = detail::ramp(brightnessTolerantD(q, mean, w), ramp.lo, ramp.inv);
+  }
+}
+
 // Per-pixel model (Clarke ch. 5.1): eq. 5.1 against each pixel's own mean / variance.
 void perPixelEvidence(const cv::Mat& space, const ColourFloorModel& model, ColourFloorModel::Space s,
                       const Ramp& ramp, cv::Mat1f& map) {
@@ -284,26 +315,6 @@ void adaptPerPixel(ColourFloorModel& model, const cv::Mat& space, const cv::Mat1
   cv::bitwise_not(model.learned, notLearned);
   model.meanMap.setTo(cv::Scalar(model.mean[0], model.mean[1], model.mean[2]), notLearned);
   model.varianceMap.setTo(cv::Scalar(model.variance[0], model.variance[1], model.variance[2]), notLearned);
-}
-
-// The q-quantile of eq. 5.1 over the safe region (every other row and column)
-// against the model, clamped to [t, tMax]: the floor's own spread.
-double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::Rect& box, const ColourFloorModel& model,
-                       ColourFloorModel::Space s, float shadowRatio, double q, double t, double tMax,
-                       std::vector<float>& scratch) {
-  float l[3][256];
-  fillLut(l, model.mean, model.variance, s, shadowRatio);
-  scratch.clear();
-  for (int v = box.y; v < box.y + box.height; v += 2) {
-    const uchar* rg = region.ptr<uchar>(v);
-    const uchar* px = src8.ptr<uchar>(v);
-    for (int u = box.x; u < box.x + box.width; u += 2)
-      if (rg[u]) scratch.push_back(l[0][px[3 * u]] + l[1][px[3 * u + 1]] + l[2][px[3 * u + 2]]);
-  }
-  if (scratch.empty()) return t;
-  const size_t k = std::min(scratch.size() - 1, static_cast<size_t>(q * static_cast<double>(scratch.size())));
-  std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k), scratch.end());
-  return std::clamp(static_cast<double>(scratch[k]), t, std::max(t, tMax));
 }
 
 }  // namespace
@@ -524,6 +535,8 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const double rate = p.get(kColourAdaptRate);
   RegionStats rs = safeRegionStats(src8, s, perPixel, static_cast<float>(t * (1 + r)), p);
   const int wantModes = perPixel ? 1 : p.get(kColourModes);
+  const float bw = static_cast<float>(p.get(kColourBrightnessWeight));
+  const bool tolerant = !perPixel && s == ColourFloorModel::Space::RGB && wantModes == 1 && bw < 1;
   const double minModeWeight = p.get(kColourModeMinWeight);
   RegionStats beyond;
   const bool blocked = checkRegion(in, src8, s, static_cast<float>(t * (1 + r)), beyond);
@@ -533,9 +546,11 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   out.map.create(bgr.size());
   out.diagnostics.clear();
   out.diagnostics["region_blocked"] = blocked ? 1 : 0;
-  if (model_.valid && !blocked && !perPixel && wantModes == 1 && p.get(kColourAutoQuantile) > 0) {
-    t = regionThreshold(src8, region_, regionBox_, model_, s, shadowRatio, p.get(kColourAutoQuantile), t,
-                        p.get(kColourThresholdMax), thresholdScratch_);
+  if (model_.valid && !blocked && !perPixel && wantModes == 1 &&
+      (p.get(kColourAutoQuantile) > 0 || p.get(kColourSpreadFactor) > 0)) {
+    const SpreadRule rule{p.get(kColourAutoQuantile), p.get(kColourThresholdMax), p.get(kColourSpreadFactor),
+                          p.get(kColourSpreadMax), tolerant ? bw : 1.0f};
+    t = regionThreshold(src8, region_, regionBox_, model_, s, shadowRatio, rule, t, thresholdScratch_);
     out.diagnostics["threshold"] = t;
   }
   Ramp ramp{t, r, static_cast<float>(t * (1 - r)), r > 0 ? static_cast<float>(1.0 / (2 * r * t)) : 0.0f};
@@ -552,6 +567,7 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     shadowCappedEvidence(bgr, src8, model_, ramp, cap, out.map);
     promoteUprightShadows(in, cap, out);
   }
+  else if (!perPixel && tolerant) brightnessTolerantEvidence(src8, model_.mean, bw, ramp, out.map);
   else if (!perPixel)
     out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
   else perPixelEvidence(space_, model_, s, ramp, out.map);

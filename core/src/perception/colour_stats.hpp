@@ -2,6 +2,7 @@
 // Statistics of Clarke's floor colour model (seed 003 ch. 5) shared by the
 // model learner and the colour detector (not public API). Components are in
 // [0,1]; in HS space component 0 is hue on a circle of circumference 1.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -64,6 +65,24 @@ inline float likeness(const cv::Vec3f& q, const cv::Vec3f& m, const cv::Vec3f& v
   return D;
 }
 
+// RGB, brightness-tolerant (colour.brightness_weight w < 1): a change of the
+// light (a shadow, the fall-off with distance, vignetting) scales the three
+// components together and moves a pixel along the line from black through the
+// floor colour m; another material moves it off that line. D is the squared
+// distance off the line plus w times the squared step along it (w = 1: the
+// squared RGB distance, eq. 5.1 without its denominators, which are ~1 here).
+// `bgr` is one 8-bit pixel (B, G, R); m in the same order, in [0,1].
+inline float brightnessTolerantD(const cv::Vec3f& p, const cv::Vec3f& m, float w) {
+  const float p0 = p[0], p1 = p[1], p2 = p[2];
+  const float mm = std::max(m.dot(m), 1e-6f);
+  const float s = (p0 * m[0] + p1 * m[1] + p2 * m[2]) / mm;  // the brightness scale of p against m
+  const float r0 = p0 - s * m[0], r1 = p1 - s * m[1], r2 = p2 - s * m[2];
+  return r0 * r0 + r1 * r1 + r2 * r2 + w * (s - 1.0f) * (s - 1.0f) * mm;
+}
+inline float brightnessTolerantD(const uchar* bgr, const cv::Vec3f& m, float w) {
+  return brightnessTolerantD(cv::Vec3f(bgr[0] / 255.0f, bgr[1] / 255.0f, bgr[2] / 255.0f), m, w);
+}
+
 // Mean / variance of the region pixels of a model-space image, single model.
 void regionStats(const cv::Mat& space32f3, const cv::Mat1b& region, ColourFloorModel::Space s, cv::Vec3f& mean,
                  cv::Vec3f& var, int& count);
@@ -94,5 +113,22 @@ void subsampleRegion(const cv::Mat& img8, const cv::Mat1b& region, const cv::Rec
 // One step of online k-means (hard assignment by eq. 5.1) toward the samples.
 void adaptModes(std::vector<ColourFloorModel::Mode>& modes, const cv::Mat& samples, ColourFloorModel::Space s, float a,
                 float maxD);
+
+// The threshold rule of the colour detector's floor spread: colour.auto_quantile
+// (up to colour.threshold_max) and colour.spread_factor (up to colour.spread_max).
+struct SpreadRule {
+  double quantile = 0, qMax = 0;
+  double factor = 0, fMax = 0;
+  float brightnessWeight = 1;  // < 1 (RGB): D is brightnessTolerantD
+};
+// The threshold from the floor's own spread: eq. 5.1 over the safe region
+// (every other row and column of `box`) against the model; the larger of its
+// quantile (up to qMax) and `factor` times its median (up to fMax), each when
+// on, and never below t. No widening by the median when it exceeds fMax or is
+// mostly the region's offset from the model rather than its spread (then the
+// region is another surface than the model's floor: a wall filling it).
+double regionThreshold(const cv::Mat& src8, const cv::Mat1b& region, const cv::Rect& box, const ColourFloorModel& model,
+                       ColourFloorModel::Space s, float shadowRatio, const SpreadRule& rule, double t,
+                       std::vector<float>& scratch);
 
 }  // namespace sightline::detail
