@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "colour_stats.hpp"
@@ -52,6 +54,90 @@ void columnSteps(const cv::Mat1b& img, int r0, int r1, const std::vector<int>& c
   }
 }
 
+// Grey-level morphology with a line of kRidgeHalf pixels, the window clamped
+// to the image (what OpenCV's erode / dilate give with BORDER_REPLICATE, to
+// the bit), without its filter engine: at half resolution a frame's eight
+// passes cost less than one OpenCV call's set-up and border copies.
+constexpr int kReach = kRidgeHalf / 2;
+
+template <bool kMax>
+uchar pick(uchar a, uchar b) {
+  return kMax ? std::max(a, b) : std::min(a, b);
+}
+#if CV_SIMD128
+template <bool kMax>
+cv::v_uint8x16 pick(const cv::v_uint8x16& a, const cv::v_uint8x16& b) {
+  return kMax ? cv::v_max(a, b) : cv::v_min(a, b);
+}
+#endif
+
+// dst(v, u) = max (or min) of src(v - kReach .. v + kReach, u), rows clamped.
+template <bool kMax>
+void slideAlongColumns(const cv::Mat1b& src, cv::Mat1b& dst) {
+  const int R = src.rows, C = src.cols;
+  dst.create(R, C);
+  for (int v = 0; v < R; ++v) {
+    const int lo = std::max(0, v - kReach), n = std::min(R - 1, v + kReach) - lo + 1;
+    const uchar* rows[kRidgeHalf];
+    for (int k = 0; k < n; ++k) rows[k] = src.ptr<uchar>(lo + k);
+    uchar* d = dst.ptr<uchar>(v);
+    int u = 0;
+#if CV_SIMD128
+    if (n == kRidgeHalf) {  // every row but the first and last kReach: the window unrolled
+      for (; u + 16 <= C; u += 16) {
+        const cv::v_uint8x16 a = pick<kMax>(cv::v_load(rows[0] + u), cv::v_load(rows[1] + u));
+        const cv::v_uint8x16 b = pick<kMax>(cv::v_load(rows[2] + u), cv::v_load(rows[3] + u));
+        const cv::v_uint8x16 c = pick<kMax>(cv::v_load(rows[4] + u), cv::v_load(rows[5] + u));
+        cv::v_store(d + u, pick<kMax>(pick<kMax>(a, b), pick<kMax>(c, cv::v_load(rows[6] + u))));
+      }
+    } else {
+      for (; u + 16 <= C; u += 16) {
+        cv::v_uint8x16 a = cv::v_load(rows[0] + u);
+        for (int k = 1; k < n; ++k) a = pick<kMax>(a, cv::v_load(rows[k] + u));
+        cv::v_store(d + u, a);
+      }
+    }
+#endif
+    for (; u < C; ++u) {
+      uchar a = rows[0][u];
+      for (int k = 1; k < n; ++k) a = pick<kMax>(a, rows[k][u]);
+      d[u] = a;
+    }
+  }
+}
+
+// dst(v, u) = max (or min) of src(v, u - kReach .. u + kReach), columns clamped.
+template <bool kMax>
+void slideAlongRows(const cv::Mat1b& src, cv::Mat1b& dst) {
+  const int R = src.rows, C = src.cols;
+  dst.create(R, C);
+  if (C == 0) return;
+  thread_local std::vector<uchar> padded;  // a row with kReach copies of its end pixels on each side
+  padded.resize(static_cast<size_t>(C) + 2 * kReach);
+  uchar* p = padded.data();
+  for (int v = 0; v < R; ++v) {
+    const uchar* s = src.ptr<uchar>(v);
+    std::memset(p, s[0], kReach);
+    std::memcpy(p + kReach, s, static_cast<size_t>(C));
+    std::memset(p + kReach + C, s[C - 1], kReach);
+    uchar* d = dst.ptr<uchar>(v);
+    int u = 0;
+#if CV_SIMD128
+    for (; u + 16 <= C; u += 16) {
+      const cv::v_uint8x16 a = pick<kMax>(cv::v_load(p + u), cv::v_load(p + u + 1));
+      const cv::v_uint8x16 b = pick<kMax>(cv::v_load(p + u + 2), cv::v_load(p + u + 3));
+      const cv::v_uint8x16 c = pick<kMax>(cv::v_load(p + u + 4), cv::v_load(p + u + 5));
+      cv::v_store(d + u, pick<kMax>(pick<kMax>(a, b), pick<kMax>(c, cv::v_load(p + u + 6))));
+    }
+#endif
+    for (; u < C; ++u) {
+      uchar a = p[u];
+      for (int k = 1; k < kRidgeHalf; ++k) a = pick<kMax>(a, p[u + k]);
+      d[u] = a;
+    }
+  }
+}
+
 int countInliers(const std::vector<ColumnStep>& steps, double a, double b, int sign) {
   int c = 0;
   for (const auto& s : steps) c += s.sign == sign && std::fabs(a + b * s.u - s.v) <= kTolerance;
@@ -65,12 +151,16 @@ int ridgeFreeHalf(const cv::Mat1b& gray, const std::vector<int>& horizonRow, cv:
   for (int u = 0; u < gray.cols; ++u) top = std::min(top, horizonRow.empty() ? 0 : horizonRow[u] - kAboveHorizon);
   top = std::clamp(top, 0, std::max(0, gray.rows - 2)) & ~1;
   cv::resize(gray.rowRange(top, gray.rows), half, {}, 0.5, 0.5, cv::INTER_AREA);
-  const cv::Mat kv = cv::getStructuringElement(cv::MORPH_RECT, {1, kRidgeHalf});
-  const cv::Mat kh = cv::getStructuringElement(cv::MORPH_RECT, {kRidgeHalf, 1});
-  cv::morphologyEx(half, tmp, cv::MORPH_CLOSE, kv, {-1, -1}, 1, cv::BORDER_REPLICATE);
-  cv::morphologyEx(tmp, half, cv::MORPH_CLOSE, kh, {-1, -1}, 1, cv::BORDER_REPLICATE);
-  cv::morphologyEx(half, tmp, cv::MORPH_OPEN, kv, {-1, -1}, 1, cv::BORDER_REPLICATE);
-  cv::morphologyEx(tmp, half, cv::MORPH_OPEN, kh, {-1, -1}, 1, cv::BORDER_REPLICATE);
+  // Closings (dilate, erode) then openings (erode, dilate) with a 1 x 7 and a
+  // 7 x 1 line: morphologyEx(MORPH_CLOSE / MORPH_OPEN, BORDER_REPLICATE).
+  slideAlongColumns<true>(half, tmp);
+  slideAlongColumns<false>(tmp, half);
+  slideAlongRows<true>(half, tmp);
+  slideAlongRows<false>(tmp, half);
+  slideAlongColumns<false>(half, tmp);
+  slideAlongColumns<true>(tmp, half);
+  slideAlongRows<false>(half, tmp);
+  slideAlongRows<true>(tmp, half);
   return top;
 }
 
