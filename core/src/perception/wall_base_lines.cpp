@@ -3,9 +3,12 @@
 #include "safe_region_check.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/perception/detectors.hpp"
@@ -23,33 +26,76 @@ struct Candidate {
   int u, v, sign;  // half-resolution column, row of the step, sign of (upper - lower)
 };
 
+// A column's state, kState ints in `state`: the first row scanned (INT_MAX:
+// none), the steps so far, the lowest step's row and difference, the last row
+// over the threshold.
+constexpr int kState = 5;
+enum { kFirst, kCount, kLowV, kLowD, kPrevV };
+
+inline void stepEvent(int* c, int i, int d) {
+  if (i < c[kFirst]) return;
+  const bool fresh = i - c[kPrevV] > kHalf;  // a new step, not the same one a row further
+  c[kCount] += fresh;
+  if (fresh || std::abs(d) > std::abs(c[kLowD])) c[kLowV] = i, c[kLowD] = d;
+  c[kPrevV] = i;
+}
+
+// The steps of row i (kHalf <= i < rows - kHalf) in every kColumnStep-th column, to their column states.
+void rowSteps(const cv::Mat1b& img, int i, int minD, int* state) {
+  const uchar* r[2 * kHalf + 1];
+  for (int k = 0; k <= 2 * kHalf; ++k) r[k] = img.ptr<uchar>(i - kHalf + k);
+  const int C = img.cols;
+  int u = 0;
+  static_assert(kHalf == 3 && kColumnStep == 2, "the vector loop sums three rows of even columns");
+#if CV_SIMD128
+  const cv::v_uint16x8 even = cv::v_setall_u16(0x00FF);
+  const cv::v_int16x8 minDv = cv::v_setall_s16(static_cast<short>(std::clamp(minD, 0, 32767)));
+  const auto col = [&](int k, int at) { return cv::v_reinterpret_as_u16(cv::v_load(r[k] + at)) & even; };
+  for (; u + 16 <= C; u += 16) {  // the even columns of 16: the low bytes of 8 16-bit lanes
+    const cv::v_int16x8 above = cv::v_reinterpret_as_s16(col(0, u) + col(1, u) + col(2, u));
+    const cv::v_int16x8 below = cv::v_reinterpret_as_s16(col(4, u) + col(5, u) + col(6, u));
+    const cv::v_int16x8 d = above - below;  // |d| <= 765
+    unsigned bits = static_cast<unsigned>(cv::v_signmask(cv::v_reinterpret_as_s16(cv::v_abs(d)) >= minDv));
+    if (bits == 0) continue;
+    short dv[8];
+    cv::v_store(dv, d);
+    for (; bits; bits &= bits - 1) {
+      const int k = std::countr_zero(bits);
+      stepEvent(state + kState * ((u >> 1) + k), i, dv[k]);
+    }
+  }
+#endif
+  for (; u < C; u += kColumnStep) {
+    const int d = r[0][u] + r[1][u] + r[2][u] - r[4][u] - r[5][u] - r[6][u];
+    if (std::abs(d) >= minD) stepEvent(state + kState * (u / kColumnStep), i, d);
+  }
+}
+
 // Per half-resolution column: its steps (local maxima of |upper - lower| of at
 // least minD, kHalf rows each side) from the horizon down; a column whose
 // lowest step is its only one — one surface from the step up to the horizon,
-// as a wall above its base — gives a candidate.
-void columnCandidates(const cv::Mat1b& img, const std::vector<int>& top, int minD, std::vector<int>& sums,
+// as a wall above its base — gives a candidate. The image is walked row by
+// row (the differences of 8 columns a step, in 16-bit lanes; no transpose),
+// each column's steps followed in its own state in row order, as a scan down
+// the column would.
+void columnCandidates(const cv::Mat1b& img, const std::vector<int>& top, int minD, std::vector<int>& state,
                       std::vector<Candidate>& out) {
   out.clear();
-  const int n = img.rows;
-  sums.assign(static_cast<size_t>(n) + 1, 0);
-  thread_local cv::Mat1b columns;  // the image transposed: a column is a contiguous row
-  cv::transpose(img, columns);
-  for (int u = 0; u < img.cols; u += kColumnStep) {
-    const uchar* c = columns.ptr<uchar>(u);
-    for (int i = 0; i < n; ++i) sums[static_cast<size_t>(i) + 1] = sums[static_cast<size_t>(i)] + c[i];
-    if (top[static_cast<size_t>(u)] >= n) continue;
-    const int first = std::max(top[static_cast<size_t>(u)], 0) + kHalf;
-    int count = 0, lowV = -1, lowD = 0, prevV = -100;
-    for (int i = first; i + kHalf < n; ++i) {
-      const int above = sums[static_cast<size_t>(i)] - sums[static_cast<size_t>(i - kHalf)];
-      const int below = sums[static_cast<size_t>(i + kHalf + 1)] - sums[static_cast<size_t>(i + 1)];
-      const int d = above - below;
-      if (std::abs(d) < minD) continue;
-      if (i - prevV > kHalf) ++count;  // a new step, not the same one a row further
-      if (i - prevV > kHalf || std::abs(d) > std::abs(lowD)) lowV = i, lowD = d;
-      prevV = i;
-    }
-    if (count == 1) out.push_back({u, lowV, lowD > 0 ? 1 : -1});
+  const int n = img.rows, m = (img.cols + kColumnStep - 1) / kColumnStep;
+  state.assign(static_cast<size_t>(kState) * m, 0);
+  int from = n;
+  for (int j = 0; j < m; ++j) {
+    int* c = state.data() + kState * j;
+    const int t = top[static_cast<size_t>(j * kColumnStep)];
+    c[kFirst] = t >= n ? std::numeric_limits<int>::max() : std::max(t, 0) + kHalf;
+    c[kLowV] = -1;
+    c[kPrevV] = -100;
+    from = std::min(from, c[kFirst]);
+  }
+  for (int i = from; i + kHalf < n; ++i) rowSteps(img, i, minD, state.data());
+  for (int j = 0; j < m; ++j) {
+    const int* c = state.data() + kState * j;
+    if (c[kCount] == 1) out.push_back({j * kColumnStep, c[kLowV], c[kLowD] > 0 ? 1 : -1});
   }
 }
 
