@@ -1,6 +1,9 @@
 // Clarke (seed 003) ch. 6 (edge method) and ch. 7 (time derivative).
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -22,6 +25,183 @@ const IntParam kEdgeAnalysisWidth{"edge.analysis_width_px"};
 double passVariance(int level) { return 0.5 * static_cast<double>(1 << (2 * level)); }
 double pyrDownVariance(int level) { return static_cast<double>(1 << (2 * level)); }
 constexpr double kLevelGradientGain = 1.5;
+
+// Canny with a 3 x 3 Sobel and the L1 gradient, the edge pixels of
+// cv::Canny(src, edges, lo, hi, 3, false) to the bit, on one core and with
+// buffers kept between frames (cv::Canny allocates its map, gradient images
+// and a deque every call; here that cost as much as the work).
+//   gradient: Sobel with replicated borders; m = |dx| + |dy|, 0 outside the image;
+//   candidates: m > floor(lo) and not smaller than its two neighbours across the
+//     gradient (horizontal, vertical or diagonal by tan 22.5 / 67.5, ties
+//     broken as OpenCV does); strong when also m > floor(hi);
+//   edges: the candidates 8-connected to a strong one.
+struct CannyScratch {
+  std::vector<short> v, d;       // one row's vertical [1 2 1] sum and difference, one column of border each side
+  std::vector<short> rows[3];    // ring of dx, dy, m rows (m with a zero column each side)
+  std::vector<short> zeros;      // the m row above the first and below the last
+  std::vector<uchar> map;        // 1 no edge, 0 candidate, 2 edge; a border of 1s
+  std::vector<uchar*> stack;
+};
+
+constexpr int kTg22 = 13573;  // tan(22.5 deg) * 2^15, rounded
+
+// dx, dy (columns 0..W-1) and m (columns -1..W, offset 1) of row i.
+void sobelRow(const cv::Mat1b& src, int i, CannyScratch& s, short* dx, short* dy, short* mag) {
+  const int W = src.cols, H = src.rows;
+  const uchar* a = src.ptr<uchar>(std::max(i - 1, 0));
+  const uchar* b = src.ptr<uchar>(i);
+  const uchar* c = src.ptr<uchar>(std::min(i + 1, H - 1));
+  short* v = s.v.data() + 1;
+  short* d = s.d.data() + 1;
+  int j = 0;
+#if CV_SIMD128
+  for (; j + 16 <= W; j += 16) {
+    cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
+    cv::v_expand(cv::v_load(a + j), a0, a1);
+    cv::v_expand(cv::v_load(b + j), b0, b1);
+    cv::v_expand(cv::v_load(c + j), c0, c1);
+    cv::v_store(v + j, cv::v_reinterpret_as_s16(a0 + b0 + b0 + c0));
+    cv::v_store(v + j + 8, cv::v_reinterpret_as_s16(a1 + b1 + b1 + c1));
+    cv::v_store(d + j, cv::v_reinterpret_as_s16(c0) - cv::v_reinterpret_as_s16(a0));
+    cv::v_store(d + j + 8, cv::v_reinterpret_as_s16(c1) - cv::v_reinterpret_as_s16(a1));
+  }
+#endif
+  for (; j < W; ++j) {
+    v[j] = static_cast<short>(a[j] + 2 * b[j] + c[j]);
+    d[j] = static_cast<short>(c[j] - a[j]);
+  }
+  v[-1] = v[0], v[W] = v[W - 1];  // replicated columns
+  d[-1] = d[0], d[W] = d[W - 1];
+  mag[0] = mag[W + 1] = 0;
+  j = 0;
+#if CV_SIMD128
+  for (; j + 8 <= W; j += 8) {
+    const cv::v_int16x8 gx = cv::v_load(v + j + 1) - cv::v_load(v + j - 1);
+    const cv::v_int16x8 dc = cv::v_load(d + j);
+    const cv::v_int16x8 gy = cv::v_load(d + j - 1) + dc + dc + cv::v_load(d + j + 1);
+    cv::v_store(dx + j, gx);
+    cv::v_store(dy + j, gy);
+    cv::v_store(mag + 1 + j, cv::v_reinterpret_as_s16(cv::v_abs(gx) + cv::v_abs(gy)));  // <= 2040
+  }
+#endif
+  for (; j < W; ++j) {
+    dx[j] = static_cast<short>(v[j + 1] - v[j - 1]);
+    dy[j] = static_cast<short>(d[j - 1] + 2 * d[j] + d[j + 1]);
+    mag[1 + j] = static_cast<short>(std::abs(dx[j]) + std::abs(dy[j]));
+  }
+}
+
+// Non-maximum suppression of pixel k of a row (m its magnitude above low; p,
+// a, n the m rows above, at and below, offset 1): whether it is a local maximum.
+inline bool localMax(int m, int xs, int ys, const short* p, const short* a, const short* n, int k) {
+  const int x = std::abs(xs), y = std::abs(ys) << 15, tg22x = x * kTg22;
+  if (y < tg22x) return m > a[k - 1] && m >= a[k + 1];
+  if (y > tg22x + (x << 16)) return m > p[k] && m >= n[k];
+  const int sgn = (xs ^ ys) < 0 ? -1 : 1;
+  return m > p[k - sgn] && m > n[k + sgn];
+}
+
+#if CV_SIMD128
+// localMax and the thresholds for 8 pixels from column j: the map entries (1,
+// 0 or 2) and the strong pixels pushed.
+inline void suppress8(int j, const cv::v_int16x8& lowv, const cv::v_int16x8& highv, const short* dx, const short* dy,
+                      const short* p, const short* a, const short* n, uchar* map, std::vector<uchar*>& stack) {
+  const cv::v_int16x8 m = cv::v_load(a + j);
+  const cv::v_int16x8 one = cv::v_setall_s16(1);
+  const cv::v_int16x8 above = m > lowv;
+  if (cv::v_signmask(above) == 0) {
+    cv::v_pack_u_store(map + j, one);
+    return;
+  }
+  const cv::v_int16x8 gx = cv::v_load(dx + j), gy = cv::v_load(dy + j);
+  const cv::v_uint16x8 ax = cv::v_abs(gx);
+  cv::v_uint32x4 x0, x1, y0, y1, t0, t1;
+  cv::v_expand(ax, x0, x1);
+  cv::v_expand(cv::v_abs(gy), y0, y1);
+  cv::v_mul_expand(ax, cv::v_setall_u16(static_cast<ushort>(kTg22)), t0, t1);  // tg22x
+  const auto s32 = [](const cv::v_uint32x4& v) { return cv::v_reinterpret_as_s32(v); };  // all below 2^31
+  const cv::v_int32x4 ys0 = s32(y0 << 15), ys1 = s32(y1 << 15);
+  const cv::v_int16x8 horizontal = cv::v_pack(ys0 < s32(t0), ys1 < s32(t1));
+  const cv::v_int16x8 vertical = cv::v_pack(ys0 > s32(t0 + (x0 << 16)), ys1 > s32(t1 + (x1 << 16)));
+  const cv::v_int16x8 negative = (gx ^ gy) < cv::v_setzero_s16();  // s = -1
+  const cv::v_int16x8 alongH = (m > cv::v_load(a + j - 1)) & ~(cv::v_load(a + j + 1) > m);
+  const cv::v_int16x8 alongV = (m > cv::v_load(p + j)) & ~(cv::v_load(n + j) > m);
+  const cv::v_int16x8 diagPos = (m > cv::v_load(p + j - 1)) & (m > cv::v_load(n + j + 1));
+  const cv::v_int16x8 diagNeg = (m > cv::v_load(p + j + 1)) & (m > cv::v_load(n + j - 1));
+  const cv::v_int16x8 peak =
+      cv::v_select(horizontal, alongH, cv::v_select(vertical, alongV, cv::v_select(negative, diagNeg, diagPos)));
+  const cv::v_int16x8 cand = above & peak, strong = cand & (m > highv);
+  cv::v_pack_u_store(map + j, (~cand & one) | (strong & cv::v_setall_s16(2)));
+  for (unsigned bits = static_cast<unsigned>(cv::v_signmask(strong)); bits; bits &= bits - 1)
+    stack.push_back(map + j + std::countr_zero(bits));
+}
+#endif
+
+// Row r's map entries from its gradient (dx, dy) and the three m rows
+// (offset 1: p[-1], a[-1], n[-1] are the zero border).
+void suppressRow(int W, int low, int high, const short* dx, const short* dy, const short* p, const short* a,
+                 const short* n, uchar* map, std::vector<uchar*>& stack) {
+  int j = 0;
+#if CV_SIMD128
+  const cv::v_int16x8 lowv = cv::v_setall_s16(static_cast<short>(std::clamp(low, -32768, 32767)));
+  const cv::v_int16x8 highv = cv::v_setall_s16(static_cast<short>(std::clamp(high, -32768, 32767)));
+  for (; j + 8 <= W; j += 8) suppress8(j, lowv, highv, dx, dy, p, a, n, map, stack);
+#endif
+  for (; j < W; ++j) {
+    const int m = a[j];
+    map[j] = 1;
+    if (m <= low || !localMax(m, dx[j], dy[j], p, a, n, j)) continue;
+    map[j] = m > high ? 2 : 0;
+    if (m > high) stack.push_back(map + j);
+  }
+}
+
+void cannyL1(const cv::Mat1b& src, double lo, double hi, cv::Mat1b& edges, CannyScratch& s) {
+  if (lo > hi) std::swap(lo, hi);
+  const int low = cvFloor(lo), high = cvFloor(hi);
+  const int W = src.cols, H = src.rows;
+  edges.create(H, W);
+  if (W == 0 || H == 0) return;
+  const size_t step = static_cast<size_t>(W) + 2;
+  s.v.resize(step);
+  s.d.resize(step);
+  for (auto& r : s.rows) r.resize(4 * step);  // dx, dy (W each), m (W + 2)
+  s.zeros.assign(step, 0);
+  s.map.resize(step * (H + 2));
+  std::memset(s.map.data(), 1, step);
+  std::memset(s.map.data() + step * (H + 1), 1, step);
+  s.stack.clear();
+  const auto dxOf = [&](int r) { return s.rows[r % 3].data(); };
+  const auto dyOf = [&](int r) { return s.rows[r % 3].data() + step; };
+  const auto magOf = [&](int r) { return r < 0 || r >= H ? s.zeros.data() : s.rows[r % 3].data() + 2 * step; };
+  for (int i = 0; i <= H; ++i) {
+    if (i < H) sobelRow(src, i, s, dxOf(i), dyOf(i), magOf(i));
+    if (i == 0) continue;
+    const int r = i - 1;  // all three m rows of r are known
+    uchar* row = s.map.data() + step * (r + 1);
+    row[0] = row[W + 1] = 1;
+    suppressRow(W, low, high, dxOf(r), dyOf(r), magOf(r - 1) + 1, magOf(r) + 1, magOf(r + 1) + 1, row + 1, s.stack);
+  }
+  // Hysteresis: candidates reached from a strong pixel become edges.
+  const std::ptrdiff_t ms = static_cast<std::ptrdiff_t>(step);
+  const std::ptrdiff_t around[8] = {-ms - 1, -ms, -ms + 1, -1, 1, ms - 1, ms, ms + 1};
+  while (!s.stack.empty()) {
+    uchar* m = s.stack.back();
+    s.stack.pop_back();
+    for (const std::ptrdiff_t o : around)
+      if (!m[o]) m[o] = 2, s.stack.push_back(m + o);
+  }
+  for (int r = 0; r < H; ++r) {
+    const uchar* m = s.map.data() + step * (r + 1) + 1;
+    uchar* e = edges.ptr<uchar>(r);
+    int j = 0;
+#if CV_SIMD128
+    for (; j + 16 <= W; j += 16) cv::v_store(e + j, cv::v_load(m + j) == cv::v_setall_u8(2));
+#endif
+    for (; j < W; ++j) e[j] = m[j] == 2 ? 255 : 0;
+  }
+}
+
 }  // namespace
 
 std::vector<ParamSpec> EdgeDetector::params() {
@@ -73,7 +253,8 @@ void EdgeDetector::detect(const DetectorInput& in, Evidence& out) {
   const double gain = std::pow(kLevelGradientGain, level);
   double lo = p.get(kEdgeCannyLow) * gain, hi = p.get(kEdgeCannyHigh) * gain;
   if (lo > hi) std::swap(lo, hi);
-  cv::Canny(*src, edges_, lo, hi, 3, false);
+  thread_local CannyScratch canny;
+  cannyL1(*src, lo, hi, edges_, canny);
 
   // Lowest edge row per column at the analysis level, then per full-resolution
   // column the nearer (lower) of the two level columns it lies between, mapped
