@@ -9,6 +9,10 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
+
 #include "colour_stats.hpp"
 #include "sightline/perception/detectors.hpp"
 
@@ -71,6 +75,47 @@ cv::v_uint8x16 pick(const cv::v_uint8x16& a, const cv::v_uint8x16& b) {
 }
 #endif
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SIGHTLINE_RIDGE_AVX2 1
+bool cpuHasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+template <bool kMax>
+__attribute__((target("avx2"))) inline __m256i pick32(__m256i a, __m256i b) {
+  return kMax ? _mm256_max_epu8(a, b) : _mm256_min_epu8(a, b);
+}
+__attribute__((target("avx2"))) inline __m256i at32(const uchar* p) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+}
+// 32 columns a step of a full window of rows (kRidgeHalf pointers); returns the first column left.
+template <bool kMax>
+__attribute__((target("avx2"))) int columnsAvx2(const uchar* const* rows, uchar* d, int C) {
+  int u = 0;
+  for (; u + 32 <= C; u += 32) {
+    const __m256i a = pick32<kMax>(at32(rows[0] + u), at32(rows[1] + u));
+    const __m256i b = pick32<kMax>(at32(rows[2] + u), at32(rows[3] + u));
+    const __m256i c = pick32<kMax>(at32(rows[4] + u), at32(rows[5] + u));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + u),
+                        pick32<kMax>(pick32<kMax>(a, b), pick32<kMax>(c, at32(rows[6] + u))));
+  }
+  return u;
+}
+// 32 columns a step along a padded row (kReach extra pixels each side); returns the first column left.
+template <bool kMax>
+__attribute__((target("avx2"))) int rowAvx2(const uchar* p, uchar* d, int C) {
+  int u = 0;
+  for (; u + 32 <= C; u += 32) {
+    const __m256i a = pick32<kMax>(at32(p + u), at32(p + u + 1));
+    const __m256i b = pick32<kMax>(at32(p + u + 2), at32(p + u + 3));
+    const __m256i c = pick32<kMax>(at32(p + u + 4), at32(p + u + 5));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + u),
+                        pick32<kMax>(pick32<kMax>(a, b), pick32<kMax>(c, at32(p + u + 6))));
+  }
+  return u;
+}
+#endif
+
 // dst(v, u) = max (or min) of src(v - kReach .. v + kReach, u), rows clamped.
 template <bool kMax>
 void slideAlongColumns(const cv::Mat1b& src, cv::Mat1b& dst) {
@@ -82,6 +127,9 @@ void slideAlongColumns(const cv::Mat1b& src, cv::Mat1b& dst) {
     for (int k = 0; k < n; ++k) rows[k] = src.ptr<uchar>(lo + k);
     uchar* d = dst.ptr<uchar>(v);
     int u = 0;
+#ifdef SIGHTLINE_RIDGE_AVX2
+    if (n == kRidgeHalf && cpuHasAvx2()) u = columnsAvx2<kMax>(rows, d, C);
+#endif
 #if CV_SIMD128
     if (n == kRidgeHalf) {  // every row but the first and last kReach: the window unrolled
       for (; u + 16 <= C; u += 16) {
@@ -122,6 +170,9 @@ void slideAlongRows(const cv::Mat1b& src, cv::Mat1b& dst) {
     std::memset(p + kReach + C, s[C - 1], kReach);
     uchar* d = dst.ptr<uchar>(v);
     int u = 0;
+#ifdef SIGHTLINE_RIDGE_AVX2
+    if (cpuHasAvx2()) u = rowAvx2<kMax>(p, d, C);
+#endif
 #if CV_SIMD128
     for (; u + 16 <= C; u += 16) {
       const cv::v_uint8x16 a = pick<kMax>(cv::v_load(p + u), cv::v_load(p + u + 1));
