@@ -43,6 +43,70 @@ struct CannyScratch {
   std::vector<uchar*> stack;
 };
 
+// cv::pyrDown of an 8-bit image of even width and height to the bit
+// ([1 4 6 4 1] / 16 both ways, BORDER_REFLECT_101, (sum + 128) >> 8), with
+// the row sums in 16-bit lanes (at most 16 * 16 * 255 + 128 < 2^16) and its
+// buffers kept; other sizes go to cv::pyrDown.
+struct PyrScratch {
+  std::vector<uchar> padded;            // a source row, 2 reflected pixels each side (and slack for the vector loads)
+  std::vector<ushort> sums[5];          // ring of horizontal sums, per source row
+};
+
+void pyrRowSums(const uchar* s, int W, PyrScratch& ps, ushort* out) {
+  uchar* p = ps.padded.data() + 2;
+  std::memcpy(p, s, static_cast<size_t>(W));
+  p[-2] = s[2], p[-1] = s[1], p[W] = s[W - 2], p[W + 1] = s[W - 3];
+  const int W2 = W / 2;
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_uint16x8 low = cv::v_setall_u16(0x00FF);
+  for (; x + 8 <= W2; x += 8) {  // 8 outputs: the even and odd pixels are the low and high bytes of 16-bit lanes
+    const cv::v_uint16x8 l = cv::v_reinterpret_as_u16(cv::v_load(p + 2 * x - 2));
+    const cv::v_uint16x8 c = cv::v_reinterpret_as_u16(cv::v_load(p + 2 * x));
+    const cv::v_uint16x8 r = cv::v_reinterpret_as_u16(cv::v_load(p + 2 * x + 2));
+    const cv::v_uint16x8 e0 = c & low, o0 = c >> 8, o1 = l >> 8;
+    cv::v_store(out + x, (l & low) + (r & low) + ((o1 + o0) << 2) + (e0 << 2) + (e0 << 1));
+  }
+#endif
+  for (; x < W2; ++x)
+    out[x] = static_cast<ushort>(p[2 * x - 2] + p[2 * x + 2] + 4 * (p[2 * x - 1] + p[2 * x + 1]) + 6 * p[2 * x]);
+}
+
+void pyrDownEven(const cv::Mat& src, cv::Mat& dst, PyrScratch& ps) {
+  const int W = src.cols, H = src.rows;
+  if (src.type() != CV_8UC1 || W % 2 || H % 2 || W < 4 || H < 4) {
+    cv::pyrDown(src, dst);
+    return;
+  }
+  const int W2 = W / 2, H2 = H / 2;
+  dst.create(H2, W2, CV_8UC1);
+  ps.padded.resize(static_cast<size_t>(W) + 32);
+  for (auto& r : ps.sums) r.resize(static_cast<size_t>(W2));
+  const auto reflect = [H](int v) { return v < 0 ? -v : v >= H ? 2 * H - 2 - v : v; };
+  int have = -3;  // highest source row whose sums are in the ring (row v in sums[(v + 2) % 5])
+  for (int y = 0; y < H2; ++y) {
+    for (int v = std::max(have + 1, 2 * y - 2); v <= 2 * y + 2; ++v)
+      pyrRowSums(src.ptr<uchar>(reflect(v)), W, ps, ps.sums[(v + 2) % 5].data());
+    have = 2 * y + 2;
+    const ushort* r[5];
+    for (int k = 0; k < 5; ++k) r[k] = ps.sums[(2 * y + k) % 5].data();  // source rows 2y - 2 .. 2y + 2
+    uchar* d = dst.ptr<uchar>(y);
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 half = cv::v_setall_u16(128);
+    for (; x + 16 <= W2; x += 16) {
+      const auto col = [&](int at) {
+        const cv::v_uint16x8 c = cv::v_load(r[2] + at);
+        return (cv::v_load(r[0] + at) + cv::v_load(r[4] + at) + ((cv::v_load(r[1] + at) + cv::v_load(r[3] + at)) << 2) +
+                (c << 2) + (c << 1) + half) >> 8;
+      };
+      cv::v_store(d + x, cv::v_pack(col(x), col(x + 8)));
+    }
+#endif
+    for (; x < W2; ++x) d[x] = static_cast<uchar>((r[0][x] + r[4][x] + 4 * (r[1][x] + r[3][x]) + 6 * r[2][x] + 128) >> 8);
+  }
+}
+
 constexpr int kTg22 = 13573;  // tan(22.5 deg) * 2^15, rounded
 
 // dx, dy (columns 0..W-1) and m (columns -1..W, offset 1) of row i.
@@ -233,7 +297,8 @@ void EdgeDetector::detect(const DetectorInput& in, Evidence& out) {
   double variance = 0;  // of the smoothing so far, in full-resolution px^2
   while (maxWidth > 0 && src->cols > maxWidth && src->cols >= 32 && src->rows >= 32) {
     cv::Mat& dst = pyramid_[level % 2];
-    cv::pyrDown(*src, dst);
+    thread_local PyrScratch pyr;
+    pyrDownEven(*src, dst, pyr);
     variance += pyrDownVariance(level);
     src = &dst;
     ++level;
