@@ -7,6 +7,10 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
+
 namespace sightline {
 
 void maxPoolAtLeast2x2(const cv::Mat1f& src, float thr, cv::Mat1b& dst) {
@@ -123,6 +127,37 @@ int raiseUnreachedFloor(const cv::Mat1b& floorHalf, const cv::Mat1b& reachedHalf
 }  // namespace sightline
 
 namespace sightline {
+namespace {
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SIGHTLINE_CHANGED_AVX2 1
+// 32 pixels a step: |p - q| > t as 0xFF bytes (both saturating differences
+// below t), widened to 1.0f / 0.0f eight at a time. Adds the changed pixels to
+// n; returns the first pixel left to do.
+__attribute__((target("avx2"))) int changedRowAvx2(const uchar* p, const uchar* q, int W, int t, float* o, int& n) {
+  const __m256i tv = _mm256_set1_epi8(static_cast<char>(t)), zero = _mm256_setzero_si256();
+  const __m256i one = _mm256_castps_si256(_mm256_set1_ps(1.0f));
+  int u = 0;
+  for (; u + 32 <= W; u += 32) {
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u));
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + u));
+    const __m256i d = _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));  // |a - b|
+    const __m256i same = _mm256_cmpeq_epi8(_mm256_subs_epu8(d, tv), zero);             // |a - b| <= t
+    n += 32 - __builtin_popcount(static_cast<unsigned>(_mm256_movemask_epi8(same)));
+    const __m128i lo = _mm256_castsi256_si128(same), hi = _mm256_extracti128_si256(same, 1);
+    const __m128i parts[4] = {lo, _mm_srli_si128(lo, 8), hi, _mm_srli_si128(hi, 8)};
+    for (int k = 0; k < 4; ++k)
+      _mm256_storeu_ps(o + u + 8 * k, _mm256_castsi256_ps(_mm256_andnot_si256(_mm256_cvtepi8_epi32(parts[k]), one)));
+  }
+  return u;
+}
+bool cpuHasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+#endif
+
+}  // namespace
 
 int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::Mat1f& out) {
   CV_Assert(a.size() == b.size());
@@ -138,6 +173,9 @@ int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::
     const uchar* q = b.ptr<uchar>(v);
     float* o = out.ptr<float>(v);
     int u = 0;
+#ifdef SIGHTLINE_CHANGED_AVX2
+    if (cpuHasAvx2()) u = changedRowAvx2(p, q, a.cols, t, o, n);
+#endif
 #if CV_SIMD128
     const cv::v_uint8x16 tv = cv::v_setall_u8(static_cast<uchar>(t));
     const cv::v_uint32x4 one = cv::v_reinterpret_as_u32(cv::v_setall_f32(1.0f));
