@@ -8,6 +8,10 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
+
 #include "sightline/perception/detectors.hpp"
 #include "sightline/perception/mask_kernels.hpp"
 
@@ -106,6 +110,24 @@ void pyrDownEven(const cv::Mat& src, cv::Mat& dst, PyrScratch& ps) {
     for (; x < W2; ++x) d[x] = static_cast<uchar>((r[0][x] + r[4][x] + 4 * (r[1][x] + r[3][x]) + 6 * r[2][x] + 128) >> 8);
   }
 }
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SIGHTLINE_EDGE_AVX2 1
+bool cpuHasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+// Row v of the evidence, 8 columns a step: 1.0f where v <= fillRow; returns the first column left.
+__attribute__((target("avx2"))) int fillRowAvx2(int v, const int* fillRow, int w, float* m) {
+  const __m256i row = _mm256_set1_epi32(v), one = _mm256_castps_si256(_mm256_set1_ps(1.0f));
+  int u = 0;
+  for (; u + 8 <= w; u += 8) {
+    const __m256i below = _mm256_cmpgt_epi32(row, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(fillRow + u)));
+    _mm256_storeu_ps(m + u, _mm256_castsi256_ps(_mm256_andnot_si256(below, one)));
+  }
+  return u;
+}
+#endif
 
 constexpr int kTg22 = 13573;  // tan(22.5 deg) * 2^15, rounded
 
@@ -351,6 +373,9 @@ void EdgeDetector::detect(const DetectorInput& in, Evidence& out) {
     float* m = out.map.ptr<float>(v);
     const cv::v_int32x4 row = cv::v_setall_s32(v);
     int u = 0;
+#ifdef SIGHTLINE_EDGE_AVX2
+    if (cpuHasAvx2()) u = fillRowAvx2(v, fillRow_.data(), w, m);
+#endif
     for (; u + 4 <= w; u += 4)  // 4 columns at a time: all-ones lanes where v <= fillRow
       cv::v_store(m + u, cv::v_reinterpret_as_f32(cv::v_reinterpret_as_s32(one) & (row <= cv::v_load(fillRow_.data() + u))));
     for (; u < w; ++u) m[u] = v <= fillRow_[u] ? 1.0f : 0.0f;
