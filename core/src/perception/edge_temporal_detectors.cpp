@@ -129,6 +129,48 @@ __attribute__((target("avx2"))) int fillRowAvx2(int v, const int* fillRow, int w
 }
 #endif
 
+// cv::GaussianBlur(src, dst, {3, 3}, 0, 0, BORDER_REPLICATE) of an 8-bit
+// image to the bit: OpenCV's fixed-point [1 2 1] / 4 both ways rounds once,
+// (S + 8) >> 4 of the integer sum S; here in 16-bit lanes (S <= 16 * 255),
+// with its row buffer kept.
+void blur3(const cv::Mat& src, cv::Mat& dst, std::vector<ushort>& vbuf) {
+  const int W = src.cols, H = src.rows;
+  dst.create(H, W, CV_8UC1);
+  vbuf.resize(static_cast<size_t>(W) + 2);
+  ushort* vs = vbuf.data() + 1;
+  for (int i = 0; i < H; ++i) {
+    const uchar* a = src.ptr<uchar>(std::max(i - 1, 0));
+    const uchar* b = src.ptr<uchar>(i);
+    const uchar* c = src.ptr<uchar>(std::min(i + 1, H - 1));
+    int j = 0;
+#if CV_SIMD128
+    for (; j + 16 <= W; j += 16) {
+      cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
+      cv::v_expand(cv::v_load(a + j), a0, a1);
+      cv::v_expand(cv::v_load(b + j), b0, b1);
+      cv::v_expand(cv::v_load(c + j), c0, c1);
+      cv::v_store(vs + j, a0 + b0 + b0 + c0);
+      cv::v_store(vs + j + 8, a1 + b1 + b1 + c1);
+    }
+#endif
+    for (; j < W; ++j) vs[j] = static_cast<ushort>(a[j] + 2 * b[j] + c[j]);
+    vs[-1] = vs[0], vs[W] = vs[W - 1];
+    uchar* d = dst.ptr<uchar>(i);
+    j = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 eight = cv::v_setall_u16(8);
+    for (; j + 16 <= W; j += 16) {
+      const auto px = [&](int at) {
+        const cv::v_uint16x8 m = cv::v_load(vs + at);
+        return (cv::v_load(vs + at - 1) + m + m + cv::v_load(vs + at + 1) + eight) >> 4;
+      };
+      cv::v_store(d + j, cv::v_pack(px(j), px(j + 8)));
+    }
+#endif
+    for (; j < W; ++j) d[j] = static_cast<uchar>((vs[j - 1] + 2 * vs[j] + vs[j + 1] + 8) >> 4);
+  }
+}
+
 constexpr int kTg22 = 13573;  // tan(22.5 deg) * 2^15, rounded
 
 // dx, dy (columns 0..W-1) and m (columns -1..W, offset 1) of row i.
@@ -330,7 +372,9 @@ void EdgeDetector::detect(const DetectorInput& in, Evidence& out) {
   const int passes = std::max(0, static_cast<int>(std::lround((wanted - variance) / passVariance(level))));
   for (int i = 0; i < passes; ++i) {  // ping-pong: the passes do not allocate
     cv::Mat& dst = (i % 2 == 0) ? blurA_ : blurB_;
-    cv::GaussianBlur(*src, dst, cv::Size(3, 3), 0, 0, cv::BORDER_REPLICATE);
+    thread_local std::vector<ushort> rowSums;
+    if (src->type() == CV_8UC1 && !src->empty()) blur3(*src, dst, rowSums);
+    else cv::GaussianBlur(*src, dst, cv::Size(3, 3), 0, 0, cv::BORDER_REPLICATE);
     src = &dst;
   }
   // The thresholds are given for full resolution. Halving the image doubles a
