@@ -12,6 +12,62 @@
 #endif
 
 namespace sightline {
+namespace {
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SIGHTLINE_KERNELS_AVX2 1
+// 32 pixels a step: |p - q| > t as 0xFF bytes (both saturating differences
+// below t), widened to 1.0f / 0.0f eight at a time. Adds the changed pixels to
+// n; returns the first pixel left to do.
+__attribute__((target("avx2"))) int changedRowAvx2(const uchar* p, const uchar* q, int W, int t, float* o, int& n) {
+  const __m256i tv = _mm256_set1_epi8(static_cast<char>(t)), zero = _mm256_setzero_si256();
+  const __m256i one = _mm256_castps_si256(_mm256_set1_ps(1.0f));
+  int u = 0;
+  for (; u + 32 <= W; u += 32) {
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u));
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + u));
+    const __m256i d = _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));  // |a - b|
+    const __m256i same = _mm256_cmpeq_epi8(_mm256_subs_epu8(d, tv), zero);             // |a - b| <= t
+    n += 32 - __builtin_popcount(static_cast<unsigned>(_mm256_movemask_epi8(same)));
+    const __m128i lo = _mm256_castsi256_si128(same), hi = _mm256_extracti128_si256(same, 1);
+    const __m128i parts[4] = {lo, _mm_srli_si128(lo, 8), hi, _mm_srli_si128(hi, 8)};
+    for (int k = 0; k < 4; ++k)
+      _mm256_storeu_ps(o + u + 8 * k, _mm256_castsi256_ps(_mm256_andnot_si256(_mm256_cvtepi8_epi32(parts[k]), one)));
+  }
+  return u;
+}
+bool cpuHasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+
+// Half columns u/2 .. u/2 + 7 of maxPoolAtLeast2x2 as 32-bit masks, in order:
+// the same max order as the 4-lane loop (std::max(a, b) is max_ps(b, a)).
+__attribute__((target("avx2"))) inline __m256i pool8Avx2(const float* e0, const float* e1, __m256 t, int u) {
+  const __m256 a0 = _mm256_loadu_ps(e0 + u), b0 = _mm256_loadu_ps(e0 + u + 8);
+  const __m256 a1 = _mm256_loadu_ps(e1 + u), b1 = _mm256_loadu_ps(e1 + u + 8);
+  // Odd and even columns, lanes in the order 0 1 4 5 | 2 3 6 7 of the half columns.
+  const __m256 m0 = _mm256_max_ps(_mm256_shuffle_ps(a0, b0, 0xDD), _mm256_shuffle_ps(a0, b0, 0x88));
+  const __m256 m1 = _mm256_max_ps(_mm256_shuffle_ps(a1, b1, 0xDD), _mm256_shuffle_ps(a1, b1, 0x88));
+  const __m256i at = _mm256_castps_si256(_mm256_cmp_ps(_mm256_max_ps(m1, m0), t, _CMP_GE_OQ));
+  return _mm256_permute4x64_epi64(at, 0xD8);
+}
+
+// A row of maxPoolAtLeast2x2, 16 half columns a step; returns the first half column left.
+__attribute__((target("avx2"))) int poolRowAvx2(const float* e0, const float* e1, float thr, int W, uchar* d) {
+  const __m256 t = _mm256_set1_ps(thr);
+  int u2 = 0;
+  for (; 2 * u2 + 32 <= W; u2 += 16) {
+    const __m256i w = _mm256_permute4x64_epi64(
+        _mm256_packs_epi32(pool8Avx2(e0, e1, t, 2 * u2), pool8Avx2(e0, e1, t, 2 * u2 + 16)), 0xD8);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(d + u2),
+                     _mm_packs_epi16(_mm256_castsi256_si128(w), _mm256_extracti128_si256(w, 1)));
+  }
+  return u2;
+}
+#endif
+
+}  // namespace
 
 void maxPoolAtLeast2x2(const cv::Mat1f& src, float thr, cv::Mat1b& dst) {
   const int W = src.cols, H = src.rows, W2 = (W + 1) / 2, H2 = (H + 1) / 2;
@@ -21,6 +77,9 @@ void maxPoolAtLeast2x2(const cv::Mat1f& src, float thr, cv::Mat1b& dst) {
     const float* e1 = src.ptr<float>(std::min(2 * v2 + 1, H - 1));
     uchar* d = dst.ptr<uchar>(v2);
     int u2 = 0;
+#ifdef SIGHTLINE_KERNELS_AVX2
+    if (cpuHasAvx2()) u2 = poolRowAvx2(e0, e1, thr, W, d);
+#endif
 #if CV_SIMD128
     // std::max(a, b) is (a < b ? b : a), which is _mm_max_ps(b, a) (b > a ? b : a)
     // for every input, NaN and signed zeros included: hence v_max(second, first).
@@ -127,37 +186,6 @@ int raiseUnreachedFloor(const cv::Mat1b& floorHalf, const cv::Mat1b& reachedHalf
 }  // namespace sightline
 
 namespace sightline {
-namespace {
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SIGHTLINE_CHANGED_AVX2 1
-// 32 pixels a step: |p - q| > t as 0xFF bytes (both saturating differences
-// below t), widened to 1.0f / 0.0f eight at a time. Adds the changed pixels to
-// n; returns the first pixel left to do.
-__attribute__((target("avx2"))) int changedRowAvx2(const uchar* p, const uchar* q, int W, int t, float* o, int& n) {
-  const __m256i tv = _mm256_set1_epi8(static_cast<char>(t)), zero = _mm256_setzero_si256();
-  const __m256i one = _mm256_castps_si256(_mm256_set1_ps(1.0f));
-  int u = 0;
-  for (; u + 32 <= W; u += 32) {
-    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + u));
-    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + u));
-    const __m256i d = _mm256_or_si256(_mm256_subs_epu8(a, b), _mm256_subs_epu8(b, a));  // |a - b|
-    const __m256i same = _mm256_cmpeq_epi8(_mm256_subs_epu8(d, tv), zero);             // |a - b| <= t
-    n += 32 - __builtin_popcount(static_cast<unsigned>(_mm256_movemask_epi8(same)));
-    const __m128i lo = _mm256_castsi256_si128(same), hi = _mm256_extracti128_si256(same, 1);
-    const __m128i parts[4] = {lo, _mm_srli_si128(lo, 8), hi, _mm_srli_si128(hi, 8)};
-    for (int k = 0; k < 4; ++k)
-      _mm256_storeu_ps(o + u + 8 * k, _mm256_castsi256_ps(_mm256_andnot_si256(_mm256_cvtepi8_epi32(parts[k]), one)));
-  }
-  return u;
-}
-bool cpuHasAvx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
-}
-#endif
-
-}  // namespace
 
 int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::Mat1f& out) {
   CV_Assert(a.size() == b.size());
@@ -173,7 +201,7 @@ int changedPixels(const cv::Mat1b& a, const cv::Mat1b& b, double threshold, cv::
     const uchar* q = b.ptr<uchar>(v);
     float* o = out.ptr<float>(v);
     int u = 0;
-#ifdef SIGHTLINE_CHANGED_AVX2
+#ifdef SIGHTLINE_KERNELS_AVX2
     if (cpuHasAvx2()) u = changedRowAvx2(p, q, a.cols, t, o, n);
 #endif
 #if CV_SIMD128
