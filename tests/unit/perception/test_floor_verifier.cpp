@@ -50,7 +50,7 @@ struct Outcome {
 // only fill the buffer). `appearance` makes the mask from the image.
 template <class F>
 Outcome drive(FloorVerifier& ver, Rig& rig, const test2f::Scene& scene, int frames, F appearance, bool withPose = true,
-          double step_m = 0.015, double noise_m = 0) {
+          double step_m = 0.015, double noise_m = 0, double odomScale = 1.0) {
   Outcome r;
   cv::RNG rng(5);
   for (int i = 0; i < frames; ++i) {
@@ -62,7 +62,7 @@ Outcome drive(FloorVerifier& ver, Rig& rig, const test2f::Scene& scene, int fram
     f.seq = static_cast<uint64_t>(i);
     f.t_s = i / 30.0;
     if (withPose)
-      f.odomPose = Pose2D{truth.x_m + rng.gaussian(noise_m + 1e-12), truth.y_m + rng.gaussian(noise_m + 1e-12),
+      f.odomPose = Pose2D{odomScale * truth.x_m + rng.gaussian(noise_m + 1e-12), truth.y_m + rng.gaussian(noise_m + 1e-12),
                           truth.theta_rad};
     DetectorInput in;
     in.frame = &f;
@@ -123,6 +123,14 @@ test2f::Scene shadowFloor() {
   return s;
 }
 
+// A plain floor (no grout) with the painted shadow: its soft edge is the only
+// structure the refinement can align.
+test2f::Scene plainShadowFloor() {
+  test2f::Scene s = shadowFloor();
+  s.floor.grout = false;
+  return s;
+}
+
 }  // namespace
 
 TEST(FloorVerifier, ShadowAndGroutOnTheFloorAreDemoted) {
@@ -141,6 +149,38 @@ TEST(FloorVerifier, ShadowAndGroutOnTheFloorAreDemoted) {
   const cv::Mat1b floorNear = near(rig, r.label == test2f::kLabelFloor);
   EXPECT_LT(r.stats.promotedPx, 0.01 * cv::countNonZero(floorNear)) << r.stats.promotedPx;
   EXPECT_LE(fraction(r.after, floorNear), fraction(r.before, floorNear));
+}
+
+// Odometry that reads 10 % long (a worn wheel): over one pair baseline the
+// reference pose is a few millimetres off, which at the near corners of the
+// floor region is more than ten pixels. The refinement finds the small pose
+// correction; it must be used (bounded in the pose, where odometry errs), or
+// the shadow's edges are misaligned and the shadow stays obstacle.
+TEST(FloorVerifier, SmallPoseCorrectionWithLargeNearFieldShiftIsUsed) {
+  Rig rig;
+  FloorVerifier ver;
+  const auto scene = plainShadowFloor();
+  const Outcome r = drive(ver, rig, scene, 7, darkIsObstacle, true, 0.015, 0.0, 1.10);
+  ASSERT_TRUE(r.stats.ran);
+  std::printf("[verify] refined %d, correction %.1f px\n", int(r.stats.pair.refined), r.stats.pair.refineCorrection_px);
+  EXPECT_TRUE(r.stats.pair.refined) << "correction " << r.stats.pair.refineCorrection_px << " px";
+  const cv::Mat1b shadow = shadowPixels(rig, scene, r.pose);
+  ASSERT_GT(cv::countNonZero(shadow), 500);
+  const double before = fraction(r.before, shadow), after = fraction(r.after, shadow);
+  ASSERT_GT(before, 0.9);
+  EXPECT_LT(after, 0.25) << "shadow still obstacle: before " << before << " after " << after;
+}
+
+// The same correction beyond the pose bound: the refinement is not trusted and
+// the odometry homography is used (as a rejected refinement).
+TEST(FloorVerifier, PoseCorrectionBeyondTheBoundFallsBackToOdometry) {
+  Rig rig;
+  ASSERT_EQ(rig.values->set("geometry.refine_max_shift_m", 0.001), "");
+  FloorVerifier ver;
+  const Outcome r = drive(ver, rig, plainShadowFloor(), 7, darkIsObstacle, true, 0.015, 0.0, 1.10);
+  ASSERT_TRUE(r.stats.ran);
+  EXPECT_FALSE(r.stats.pair.refined);
+  EXPECT_EQ(r.stats.pair.H, r.stats.pair.odometryH);
 }
 
 TEST(FloorVerifier, BoxWearingTheFloorsTextureIsPromotedToItsContact) {

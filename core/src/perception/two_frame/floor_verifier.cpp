@@ -16,6 +16,8 @@ const DoubleParam kMinGradient{"geometry.min_gradient"};
 const DoubleParam kMinHeightM{"geometry.min_height_m"};
 const DoubleParam kMinParallaxPx{"geometry.min_parallax_px"};
 const DoubleParam kMinResidual{"geometry.min_residual"};
+const DoubleParam kRefineMaxShiftM{"geometry.refine_max_shift_m"};
+const DoubleParam kRefineMaxTurnDeg{"geometry.refine_max_turn_deg"};
 const IntParam kSearchPx{"geometry.search_px"};
 const DoubleParam kViolationPx{"geometry.violation_px"};
 const IntParam kWorkingWidthPx{"geometry.working_width_px"};
@@ -81,7 +83,21 @@ std::vector<ParamSpec> FloorVerifier::params() {
        g, {}},
   };
   for (auto& p : pairParamSpecs("geometry", g)) s.push_back(p);
-  for (auto& p : refineParamSpecs("geometry", g, Refinement::Planar)) s.push_back(p);
+  // The pixel cap of the refinement is measured at the corners of the aligned
+  // floor region, where a few millimetres of odometry error near the robot are
+  // ten pixels and more: the verifier bounds the correction where odometry
+  // errs, in the pose, and lets the pixel cap only catch a runaway.
+  for (auto& p : refineParamSpecs("geometry", g, Refinement::Planar)) {
+    if (p.key == "geometry.refine_max_correction_px") p.def = 30;
+    s.push_back(p);
+  }
+  s.push_back({"geometry.refine_max_shift_m", "Largest pose correction", "m", ParamType::Double, 0.008, 0, 0.1, 0.001,
+               "A refinement that moves the reference pose farther than this from its odometry (more than odometry "
+               "errs over one pair baseline) has aligned to something else than the floor (a table, a wall): the "
+               "odometry homography is used instead.",
+               g, {}});
+  s.push_back({"geometry.refine_max_turn_deg", "Largest heading correction", "deg", ParamType::Double, 0.5, 0, 10,
+               0.1, "... or turns it by more than this.", g, {}});
   return s;
 }
 
@@ -362,12 +378,26 @@ void FloorVerifier::applyChanges(cv::Mat1b& mask, VerifyStats& st) {
   }
 }
 
+// The refined reference pose must stay within what odometry errs over one
+// pair: a larger correction aligned the image to something else than the
+// floor, so the odometry homography (the pair's own) stands.
+void FloorVerifier::rejectImplausibleRefinement(const ParamValues& p) {
+  const Pose2D& odo = pair_.reference(last_).pose;
+  const double shift = std::hypot(last_.refPose.x_m - odo.x_m, last_.refPose.y_m - odo.y_m);
+  const double turn = std::abs(std::remainder(last_.refPose.theta_rad - odo.theta_rad, 2 * M_PI)) * 180 / M_PI;
+  if (shift <= p.get(kRefineMaxShiftM) && turn <= p.get(kRefineMaxTurnDeg)) return;
+  last_.H = last_.odometryH;
+  last_.refPose = odo;
+  last_.refined = false;
+}
+
 VerifyStats FloorVerifier::apply(const DetectorInput& in, cv::Mat1b& mask) {
   const ParamValues& p = *in.params;
   VerifyStats st;
   Settings s;
   s.scale = workingScale(mask.cols, p.get(kWorkingWidthPx));
   last_ = pair_.prepare(in, PairParams::read(p, "geometry"), RefineParams::read(p, "geometry"), s.scale, false);
+  if (last_.status == PairStatus::Ok && last_.refined) rejectImplausibleRefinement(p);
   st.status = last_.status;
   st.pair = last_;
   if (last_.status != PairStatus::Ok || !in.ground) {

@@ -66,6 +66,7 @@ class FloorVerifier {
  private:
   struct Settings;
   struct Column;
+  void rejectImplausibleRefinement(const ParamValues& p);
   void classifyPixels(const Settings& s);
   void updateGeometry(const CameraModel& cam, double maxRange_m);
   bool measurePoint(const Settings& s, int u, int v, cv::Point3d& point, cv::Point2d& base) const;
