@@ -24,6 +24,7 @@ const IntParam kWorkingWidthPx{"geometry.working_width_px"};
 
 constexpr int kMaxPointsPerColumn = 8;
 constexpr int kMargin = 2;  // working rows around a run searched for evidence
+constexpr double kResolvablePx = 1.0;  // working pixels of motion the consistency test resolves
 constexpr int kGapRows = 6;  // longest stretch without evidence a demotion crosses (working rows)
 
 cv::Vec3d toVec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -306,7 +307,13 @@ void FloorVerifier::verifyColumn(const Settings& s, int u, Column& c) {
     if (rc < 0 || (violated && bounded)) continue;
     if (bounded && rc > a + kMargin) continue;  // its top boundary is not consistent
     if (standingParallax(u, rc, b) < s.minParallax_px) continue;
-    const int from = bounded || (c.base >= 0 && !violated) ? hi : std::max(rc, a);
+    int from = bounded || (c.base >= 0 && !violated) ? hi : std::max(rc, a);
+    // Evidence at the top of a stretch open above says that row is on the
+    // plane, or on a face standing so little below it that it barely moved: an
+    // obstacle whose base is there. The rows down to where such a face would
+    // have moved it by a resolvable kResolvablePx stay as appearance has them.
+    if (from == rc)
+      while (from < b && standingParallax(u, rc, from) < kResolvablePx) ++from;
     mark(demote_, from, b);
   }
 }
