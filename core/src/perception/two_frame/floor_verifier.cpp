@@ -97,7 +97,7 @@ std::vector<ParamSpec> FloorVerifier::params() {
                "errs over one pair baseline) has aligned to something else than the floor (a table, a wall): the "
                "odometry homography is used instead.",
                g, {}});
-  s.push_back({"geometry.refine_max_turn_deg", "Largest heading correction", "deg", ParamType::Double, 0.5, 0, 10,
+  s.push_back({"geometry.refine_max_turn_deg", "Largest heading correction", "deg", ParamType::Double, 0.3, 0, 10,
                0.1, "... or turns it by more than this.", g, {}});
   return s;
 }
