@@ -9,7 +9,11 @@
 // over the planar motion, so odometry noise is absorbed). Everything that lies
 // in the floor plane (a cast shadow, tile grout, a carpet pattern, a painted
 // line) then coincides with the current image; everything that stands up from
-// it shows parallax along the epipolar line. Per working pixel:
+// it shows parallax along the epipolar line. The refinement's correction is
+// bounded in the pose (geometry.refine_max_shift_m, _turn_deg: what odometry
+// errs over one pair), not by its pixel shift near the robot; beyond the bound
+// it aligned to something else than the floor and the odometry homography is
+// used. Per working pixel:
 //   consistent  the image has structure (gradient >= min_gradient) and the
 //               warped reference agrees to better than consistent_px of motion;
 //   violating   the residual exceeds both min_residual and violation_px of
