@@ -16,12 +16,15 @@ const DoubleParam kMinGradient{"geometry.min_gradient"};
 const DoubleParam kMinHeightM{"geometry.min_height_m"};
 const DoubleParam kMinParallaxPx{"geometry.min_parallax_px"};
 const DoubleParam kMinResidual{"geometry.min_residual"};
+const DoubleParam kRefineMaxShiftM{"geometry.refine_max_shift_m"};
+const DoubleParam kRefineMaxTurnDeg{"geometry.refine_max_turn_deg"};
 const IntParam kSearchPx{"geometry.search_px"};
 const DoubleParam kViolationPx{"geometry.violation_px"};
 const IntParam kWorkingWidthPx{"geometry.working_width_px"};
 
 constexpr int kMaxPointsPerColumn = 8;
 constexpr int kMargin = 2;  // working rows around a run searched for evidence
+constexpr double kResolvablePx = 1.0;  // working pixels of motion the consistency test resolves
 constexpr int kGapRows = 6;  // longest stretch without evidence a demotion crosses (working rows)
 
 cv::Vec3d toVec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -81,7 +84,21 @@ std::vector<ParamSpec> FloorVerifier::params() {
        g, {}},
   };
   for (auto& p : pairParamSpecs("geometry", g)) s.push_back(p);
-  for (auto& p : refineParamSpecs("geometry", g, Refinement::Planar)) s.push_back(p);
+  // The pixel cap of the refinement is measured at the corners of the aligned
+  // floor region, where a few millimetres of odometry error near the robot are
+  // ten pixels and more: the verifier bounds the correction where odometry
+  // errs, in the pose, and lets the pixel cap only catch a runaway.
+  for (auto& p : refineParamSpecs("geometry", g, Refinement::Planar)) {
+    if (p.key == "geometry.refine_max_correction_px") p.def = 30;
+    s.push_back(p);
+  }
+  s.push_back({"geometry.refine_max_shift_m", "Largest pose correction", "m", ParamType::Double, 0.008, 0, 0.1, 0.001,
+               "A refinement that moves the reference pose farther than this from its odometry (more than odometry "
+               "errs over one pair baseline) has aligned to something else than the floor (a table, a wall): the "
+               "odometry homography is used instead.",
+               g, {}});
+  s.push_back({"geometry.refine_max_turn_deg", "Largest heading correction", "deg", ParamType::Double, 0.3, 0, 10,
+               0.1, "... or turns it by more than this.", g, {}});
   return s;
 }
 
@@ -290,7 +307,13 @@ void FloorVerifier::verifyColumn(const Settings& s, int u, Column& c) {
     if (rc < 0 || (violated && bounded)) continue;
     if (bounded && rc > a + kMargin) continue;  // its top boundary is not consistent
     if (standingParallax(u, rc, b) < s.minParallax_px) continue;
-    const int from = bounded || (c.base >= 0 && !violated) ? hi : std::max(rc, a);
+    int from = bounded || (c.base >= 0 && !violated) ? hi : std::max(rc, a);
+    // Evidence at the top of a stretch open above says that row is on the
+    // plane, or on a face standing so little below it that it barely moved: an
+    // obstacle whose base is there. The rows down to where such a face would
+    // have moved it by a resolvable kResolvablePx stay as appearance has them.
+    if (from == rc)
+      while (from < b && standingParallax(u, rc, from) < kResolvablePx) ++from;
     mark(demote_, from, b);
   }
 }
@@ -362,12 +385,26 @@ void FloorVerifier::applyChanges(cv::Mat1b& mask, VerifyStats& st) {
   }
 }
 
+// The refined reference pose must stay within what odometry errs over one
+// pair: a larger correction aligned the image to something else than the
+// floor, so the odometry homography (the pair's own) stands.
+void FloorVerifier::rejectImplausibleRefinement(const ParamValues& p) {
+  const Pose2D& odo = pair_.reference(last_).pose;
+  const double shift = std::hypot(last_.refPose.x_m - odo.x_m, last_.refPose.y_m - odo.y_m);
+  const double turn = std::abs(std::remainder(last_.refPose.theta_rad - odo.theta_rad, 2 * M_PI)) * 180 / M_PI;
+  if (shift <= p.get(kRefineMaxShiftM) && turn <= p.get(kRefineMaxTurnDeg)) return;
+  last_.H = last_.odometryH;
+  last_.refPose = odo;
+  last_.refined = false;
+}
+
 VerifyStats FloorVerifier::apply(const DetectorInput& in, cv::Mat1b& mask) {
   const ParamValues& p = *in.params;
   VerifyStats st;
   Settings s;
   s.scale = workingScale(mask.cols, p.get(kWorkingWidthPx));
   last_ = pair_.prepare(in, PairParams::read(p, "geometry"), RefineParams::read(p, "geometry"), s.scale, false);
+  if (last_.status == PairStatus::Ok && last_.refined) rejectImplausibleRefinement(p);
   st.status = last_.status;
   st.pair = last_;
   if (last_.status != PairStatus::Ok || !in.ground) {

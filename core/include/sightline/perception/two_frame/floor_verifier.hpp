@@ -9,7 +9,11 @@
 // over the planar motion, so odometry noise is absorbed). Everything that lies
 // in the floor plane (a cast shadow, tile grout, a carpet pattern, a painted
 // line) then coincides with the current image; everything that stands up from
-// it shows parallax along the epipolar line. Per working pixel:
+// it shows parallax along the epipolar line. The refinement's correction is
+// bounded in the pose (geometry.refine_max_shift_m, _turn_deg: what odometry
+// errs over one pair), not by its pixel shift near the robot; beyond the bound
+// it aligned to something else than the floor and the odometry homography is
+// used. Per working pixel:
 //   consistent  the image has structure (gradient >= min_gradient) and the
 //               warped reference agrees to better than consistent_px of motion;
 //   violating   the residual exceeds both min_residual and violation_px of
@@ -66,6 +70,7 @@ class FloorVerifier {
  private:
   struct Settings;
   struct Column;
+  void rejectImplausibleRefinement(const ParamValues& p);
   void classifyPixels(const Settings& s);
   void updateGeometry(const CameraModel& cam, double maxRange_m);
   bool measurePoint(const Settings& s, int u, int v, cv::Point3d& point, cv::Point2d& base) const;
