@@ -32,6 +32,9 @@ constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothi
 constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
 constexpr double kCrawl_mps = 0.05;  // the unverified-floor limit never goes below this (the known-ahead test gates motion)
 constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
+// A bump is kept until the robot has driven this far since (odometry drifts
+// with distance, about 2 % of it: a few centimetres to 0.2 m by then).
+constexpr double kBumpMemory_m = 10.0;
 }  // namespace
 
 GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
@@ -61,6 +64,11 @@ struct PlannerHost::Memory {
     double x, y, t;
   };
   std::map<long long, Entry> points;
+  // Bumps: odometry points where the robot touched something. Kept by distance
+  // driven (entry t = odometer at the bump), not by time: the camera did not
+  // see what was touched, so it will not see it on the next approach either.
+  std::map<long long, Entry> bumps;
+  double odometer_m = 0;            // path length of the odometry poses seen
   std::optional<Pose2D> lastPose;  // the previous frame's odometry, for the turn rate
   double lastT = 0;
   static long long key(double x, double y) {
@@ -68,6 +76,11 @@ struct PlannerHost::Memory {
     return i * 1000003LL + j;
   }
   void add(double x, double y, double t) { points[key(x, y)] = {x, y, t}; }
+  void addBump(double x, double y) { bumps[key(x, y)] = {x, y, odometer_m}; }
+  void expireBumps() {
+    for (auto it = bumps.begin(); it != bumps.end();)
+      it = odometer_m - it->second.t > kBumpMemory_m ? bumps.erase(it) : std::next(it);
+  }
   void expire(double t, double maxAge_s, const Pose2D& at) {
     for (auto it = points.begin(); it != points.end();) {
       const bool old = t - it->second.t > maxAge_s || t < it->second.t - 1.0;  // also a clock jump back
@@ -101,6 +114,8 @@ PlannerHost::~PlannerHost() = default;
 void PlannerHost::reset() {
   if (planner_) planner_->reset();
   memory_->points.clear();
+  memory_->bumps.clear();
+  memory_->odometer_m = 0;
   memory_->lastPose.reset();
   rotateTurned_rad_ = 0;
   rotateLastTheta_.reset();
@@ -172,10 +187,16 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   if (pose) {
     memory_->expire(in.robot.t_s, g.memory_s, *pose);
     const double c = std::cos(pose->theta_rad), s = std::sin(pose->theta_rad);
-    for (const auto& [k, e] : memory_->points) {
-      const double dx = e.x - pose->x_m, dy = e.y - pose->y_m;
-      extra.push_back({c * dx + s * dy, -s * dx + c * dy});
+    if (memory_->lastPose) {
+      const double step = std::hypot(pose->x_m - memory_->lastPose->x_m, pose->y_m - memory_->lastPose->y_m);
+      if (std::isfinite(step) && step < 1.0) memory_->odometer_m += step;  // a jump is a glitch, not travel
     }
+    memory_->expireBumps();
+    for (const auto* store : {&memory_->points, &memory_->bumps})
+      for (const auto& [k, e] : *store) {
+        const double dx = e.x - pose->x_m, dy = e.y - pose->y_m;
+        extra.push_back({c * dx + s * dy, -s * dx + c * dy});
+      }
   }
   // An obstacle whose floor contact is at the bottom edge of the image starts
   // at or before the nearest floor the camera sees: it may reach into the blind
@@ -233,8 +254,10 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
     // The robot touched something it did not see: remember a short arc across
     // its front (or its back when it was reversing).
     const double dir = in.robot.measured && in.robot.measured->v_mps < -0.01 ? -1.0 : 1.0;
-    for (double a = -0.6; a <= 0.61; a += 0.15)
-      remember(dir * (g.robotRadius_m + 0.03) * std::cos(a), (g.robotRadius_m + 0.03) * std::sin(a));
+    for (double a = -0.6; a <= 0.61; a += 0.15) {
+      const double x = dir * (g.robotRadius_m + 0.03) * std::cos(a), y = (g.robotRadius_m + 0.03) * std::sin(a);
+      memory_->addBump(pose->x_m + c * x - s * y, pose->y_m + s * x + c * y);
+    }
   }
 }
 

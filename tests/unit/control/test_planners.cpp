@@ -292,6 +292,40 @@ TEST(Planners, bumpFlag_remembersAnObstacleAtTheFront) {
   EXPECT_LE(o.command.v_mps, 0.0) << o.state;
 }
 
+// What the robot touched without seeing it (a thin grey chair leg on carpet)
+// the camera will not see on the next approach either: the bump is kept by
+// distance driven, long after the near-obstacle memory (planner.memory_s) has
+// let go, and forgotten only once odometry has drifted too far to place it.
+TEST(Planners, bump_isStillAvoidedLongAfterTheMemory_untilFarDriven) {
+  Scene s;
+  s.pose = Pose2D{0, 0, 0};
+  PlannerInput in = s.input();
+  in.robot.bumped = true;
+  PlannerHost host;
+  host.step(in, s.p);
+  in.robot.bumped = false;
+  // Back off 0.3 m and wait there well beyond memory_s (5 s), facing the bump.
+  in.robot.odomPose = Pose2D{-0.3, 0, 0};
+  for (double t = 0.1; t < 30.0; t += 0.5) {
+    in.robot.t_s = t;
+    host.step(in, s.p);
+  }
+  in.robot.t_s = 30.0;
+  PlannerOutput o = host.step(in, s.p);
+  EXPECT_LT(o.clearAhead_m, 0.4) << o.state;  // the bump, 0.45 m ahead less the footprint
+  // Drive elsewhere for more than the bump's keeping distance, then come back.
+  double t = 30.0;
+  for (double x = -0.3; x < 12.0; x += 0.05) {
+    in.robot.odomPose = Pose2D{0, 3.0 + x, M_PI / 2};
+    in.robot.t_s = (t += 0.1);
+    host.step(in, s.p);
+  }
+  in.robot.odomPose = Pose2D{-0.3, 0, 0};
+  in.robot.t_s = t + 0.1;
+  o = host.step(in, s.p);
+  EXPECT_GT(o.clearAhead_m, 1.0) << o.state;  // forgotten: the open floor is free again
+}
+
 TEST(Planners, nearObstacle_slowsDown) {
   Scene far, near;
   far.wall(1.6, 1.64, -1.6, 1.6);
