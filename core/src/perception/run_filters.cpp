@@ -1,5 +1,6 @@
 // Filters of the fused obstacle mask that know what an obstacle looks like on
 // the floor: it stands up (flat-run filter) and has width (narrow-run filter).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -81,25 +82,100 @@ std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
   return t;
 }
 
-int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT) {
+std::vector<float> minDepthTable(const GroundModel& ground, double width_m) {
+  const int W = ground.width(), H = ground.height();
+  std::vector<float> t(H, 0.0f);
+  const RobotProjector project(ground.camera());
+  const int u = W / 2;
+  for (int v = 0; v < H; ++v) {
+    if (!ground.seesFloor(u, v)) continue;
+    const FloorPoint f = ground.floorAtPixel(u, v);
+    // Offset the floor point along its bearing (away from the camera) by the width.
+    const double b = f.bearing_rad();
+    const auto a = project({f.x_m, f.y_m, 0.0});
+    const auto c = project({f.x_m + width_m * std::cos(b), f.y_m + width_m * std::sin(b), 0.0});
+    if (a && c) t[v] = static_cast<float>(std::hypot(c->x() - a->x(), c->y() - a->y()));
+  }
+  return t;
+}
+
+namespace {
+// Per pixel of the mask, the length of the vertical run of obstacle pixels
+// through it (0 for free pixels); runs that touch the top or bottom border may
+// continue outside the image and count as "tall". From the transposed mask
+// (row u = image column u), written into `out` (H x W).
+void columnRunLengths(const cv::Mat1b& t, cv::Mat1w& out) {
+  const int W = t.rows, H = t.cols;
+  out.create(H, W);
+  out.setTo(0);
+  constexpr std::uint16_t kTall = 0xFFFF;
+  for (int u = 0; u < W; ++u) {
+    const uchar* col = t.ptr<uchar>(u);
+    for (int v = 0; v < H;) {
+      if (!col[v]) {
+        ++v;
+        continue;
+      }
+      int e = v;
+      while (e < H && col[e]) ++e;
+      const std::uint16_t len =
+          v == 0 || e == H ? kTall : static_cast<std::uint16_t>(std::min(e - v, static_cast<int>(kTall) - 1));
+      for (int k = v; k < e; ++k) out(k, u) = len;
+      v = e;
+    }
+  }
+}
+}  // namespace
+
+int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT,
+                     const std::vector<float>* minDepthPx) {
   if (static_cast<int>(minWidthPx.size()) != mask.rows) return 0;
   if (maskT && (maskT->rows != mask.cols || maskT->cols != mask.rows)) maskT = nullptr;
+  if (minDepthPx && static_cast<int>(minDepthPx->size()) != mask.rows) minDepthPx = nullptr;
   const int W = mask.cols;
   thread_local std::vector<std::uint64_t> bits;
   bits.resize(static_cast<size_t>(detail::bitWords(W)));
+  // With the depth table, each run's stroke width on the floor counts (see the
+  // header): its vertical extent is the tallest column run through it, read
+  // before any pixel is cleared so that the order of the rows does not matter.
+  thread_local cv::Mat1w colRun;
+  thread_local cv::Mat1b scratchT;
+  if (minDepthPx) {
+    const cv::Mat1b* t = maskT;
+    if (!t) {
+      transposeMask(mask, scratchT);
+      t = &scratchT;
+    }
+    columnRunLengths(*t, colRun);
+  }
   int cleared = 0;
   for (int v = 0; v < mask.rows; ++v) {
     const float need = minWidthPx[v];
+    const float needDepth = minDepthPx ? (*minDepthPx)[v] : 0.0f;
     if (need <= 1.0f) continue;  // a one-pixel obstacle is still an obstacle
     uchar* row = mask.ptr<uchar>(v);
     detail::nonzeroBits(row, W, bits.data());
+    const std::uint16_t* cr = minDepthPx ? colRun.ptr<std::uint16_t>(v) : nullptr;
     // Each run of obstacle pixels, its ends found a word at a time.
     for (int u = 0;;) {
       const int start = detail::nextBit(bits.data(), W, u, true);
       if (start >= W) break;
       u = detail::nextBit(bits.data(), W, start, false);  // one past the run's end
       // Runs touching the image border may continue outside it: keep them.
-      if (start > 0 && u < W && static_cast<float>(u - start) < need) {
+      if (start == 0 || u >= W) continue;
+      const float across = static_cast<float>(u - start);
+      bool narrow = across < need;
+      if (cr && !narrow && needDepth > 0.0f) {
+        // A floor line of width w crossing the view at any angle: its row run r
+        // and column run c satisfy (w_h / r)^2 + (w_v / c)^2 = 1 in units of
+        // the floor's horizontal and vertical pixel scales, so w / min_width is
+        // 1 / sqrt((need / r)^2 + (needDepth / c)^2).
+        std::uint16_t tall = 0;
+        for (int k = start; k < u; ++k) tall = std::max(tall, cr[k]);
+        const float a = need / across, b = needDepth / static_cast<float>(tall);
+        narrow = a * a + b * b > 1.0f;
+      }
+      if (narrow) {
         std::memset(row + start, 0, static_cast<size_t>(u - start));
         if (maskT)
           for (int k = start; k < u; ++k) (*maskT)(k, v) = 0;

@@ -72,7 +72,7 @@ struct ObstacleSegmenter::Impl {
   cv::Mat1b notFloor, notFloorT, columnDet;
   cv::Mat1b maskT;  // the cleaned mask transposed: shared by the run filters and the contact scan
   // Per ground model and height / width: the flat- and narrow-run tables.
-  std::vector<float> raisedRow, minWidthPx;
+  std::vector<float> raisedRow, minWidthPx, minDepthPx;
   double raisedHeight = -1, minWidth = -1;
   std::vector<double> weights;
   two_frame::FloorVerifier verifier;  // geometric verification of the fused mask
@@ -299,9 +299,10 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
   if (width > 0) {
     if (minWidth != width) {
       minWidthPx = minWidthTable(ground, width);
+      minDepthPx = minDepthTable(ground, width);
       minWidth = width;
     }
-    removeNarrowRuns(mask, minWidthPx, &maskT);
+    removeNarrowRuns(mask, minWidthPx, &maskT, &minDepthPx);
   }
   cv::bitwise_or(mask, notFloor, mask);
   cv::bitwise_or(maskT, notFloorT, maskT);

@@ -90,6 +90,45 @@ TEST(NarrowRuns, lineTowardHorizonIsCleared_wideObstacleAndBorderRunsKept) {
   EXPECT_LT(need[far], need[v]);
 }
 
+// A floor line crossing the view at a slant (tile grout seen obliquely) is
+// wide along the image row but thin up its column: the row-run test alone keeps
+// it, the stroke width from both runs (with the depth table) clears it, while
+// a thin post standing on the floor (a 2.5 cm chair leg) keeps every pixel.
+TEST(NarrowRuns, slantedFloorLineIsCleared_byItsStrokeWidth_thinPostKept) {
+  AnalyticGroundModel g(cam());
+  const auto need = minWidthTable(g, 0.015), depth = minDepthTable(g, 0.015);
+  auto px = [&](double x, double y, double z) {
+    const auto p = g.camera().projectRobot({x, y, z});
+    return cv::Point(static_cast<int>(std::lround(p->x())), static_cast<int>(std::lround(p->y())));
+  };
+  cv::Mat1b line(g.height(), g.width(), uchar(0)), post = line.clone();
+  // A 6 mm wide line on the floor from (0.3, -0.15) to (0.36, 0.15), 79 deg off
+  // the heading, near the robot where 1.5 cm of floor depth spans 4-5 rows
+  // (drawn, it is 3-4 rows thick: the rasterised edges add about a pixel).
+  const double len = std::hypot(0.06, 0.3), nx = -0.3 / len * 0.003, ny = 0.06 / len * 0.003;
+  const std::vector<cv::Point> strip{px(0.3 + nx, -0.15 + ny, 0), px(0.36 + nx, 0.15 + ny, 0),
+                                     px(0.36 - nx, 0.15 - ny, 0), px(0.3 - nx, -0.15 - ny, 0)};
+  cv::fillConvexPoly(line, strip, 255);
+  // A 2.5 cm wide post 0.35 m ahead, 30 cm tall.
+  const std::vector<cv::Point> leg{px(0.35, -0.0125, 0), px(0.35, 0.0125, 0), px(0.35, 0.0125, 0.3),
+                                   px(0.35, -0.0125, 0.3)};
+  cv::fillConvexPoly(post, leg, 255);
+  const int linePx = cv::countNonZero(line), postPx = cv::countNonZero(post);
+  ASSERT_GT(linePx, 100);
+  cv::Mat1b rowOnly = line.clone();
+  removeNarrowRuns(rowOnly, need);
+  EXPECT_GT(cv::countNonZero(rowOnly), linePx / 2);  // the row-run test keeps most of the line
+  cv::Mat1b lineT;
+  transposeMask(line, lineT);
+  removeNarrowRuns(line, need, &lineT, &depth);
+  EXPECT_LT(cv::countNonZero(line), linePx / 10);
+  cv::Mat1b back;
+  cv::transpose(lineT, back);
+  EXPECT_EQ(cv::countNonZero(back != line), 0);  // the transposed copy kept in step
+  removeNarrowRuns(post, need, nullptr, &depth);
+  EXPECT_EQ(cv::countNonZero(post), postPx);
+}
+
 // The segmenter keeps one transposed mask for the flat- and narrow-run filters
 // and the contact scan: each filter must give the same pixels as on the plain
 // mask, and the narrow-run filter must keep the transposed copy in step.

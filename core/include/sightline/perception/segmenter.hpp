@@ -87,10 +87,20 @@ int removeFlatRunsTransposed(cv::Mat1b& maskT, const std::vector<int>& horizonRo
 // toward the horizon is tall in its column but a few pixels wide. Returns the
 // number of pixels cleared.
 // When `maskT` is given (the transposed mask) it is cleared in step.
-int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT = nullptr);
+// With `minDepthPx` (per row, the vertical pixels that the same width spans
+// along the floor away from the camera; minDepthTable) the test is on the
+// run's stroke width on the floor: a floor line crossing the view at a slant
+// has a long row run but a short column run, and its width w follows from both
+// ((need / row run)^2 + (needDepth / column run)^2 = (min width / w)^2); a
+// standing object's column run is tall, so for it the test is the row run's.
+int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT = nullptr,
+                     const std::vector<float>* minDepthPx = nullptr);
 // Per row, the horizontal pixel width of `width_m` at the floor distance of the
 // row's centre pixel; 0 where the row does not see the floor.
 std::vector<float> minWidthTable(const GroundModel& ground, double width_m);
+// Per row, the vertical pixel extent of `width_m` of floor along the bearing of
+// the row's centre pixel; 0 where the row does not see the floor.
+std::vector<float> minDepthTable(const GroundModel& ground, double width_m);
 // Per pixel, the image row of the point `height_m` above the pixel's floor
 // point; NaN where the pixel does not see the floor. Column-major (index
 // u * height + v): the flat-run filter reads it down each column.
