@@ -65,9 +65,12 @@ struct PlannerHost::Memory {
   };
   std::map<long long, Entry> points;
   // Bumps: odometry points where the robot touched something. Kept by distance
-  // driven (entry t = odometer at the bump), not by time: the camera did not
-  // see what was touched, so it will not see it on the next approach either.
-  std::map<long long, Entry> bumps;
+  // driven, not by time: the camera did not see what was touched, so it will
+  // not see it on the next approach either.
+  struct Bump {
+    double x, y, odometer_m, t;
+  };
+  std::map<long long, Bump> bumps;
   double odometer_m = 0;            // path length of the odometry poses seen
   std::optional<Pose2D> lastPose;  // the previous frame's odometry, for the turn rate
   double lastT = 0;
@@ -76,10 +79,17 @@ struct PlannerHost::Memory {
     return i * 1000003LL + j;
   }
   void add(double x, double y, double t) { points[key(x, y)] = {x, y, t}; }
-  void addBump(double x, double y) { bumps[key(x, y)] = {x, y, odometer_m}; }
+  void addBump(double x, double y, double t) { bumps[key(x, y)] = {x, y, odometer_m, t}; }
   void expireBumps() {
     for (auto it = bumps.begin(); it != bumps.end();)
-      it = odometer_m - it->second.t > kBumpMemory_m ? bumps.erase(it) : std::next(it);
+      it = odometer_m - it->second.odometer_m > kBumpMemory_m ? bumps.erase(it) : std::next(it);
+  }
+  // A bump's arc is wider than what was touched (a leg): among several (under
+  // a chair) the arcs can close every way out. After a fruitless full turn the
+  // bumps older than the near-obstacle memory are let go.
+  void releaseOldBumps(double t, double maxAge_s) {
+    for (auto it = bumps.begin(); it != bumps.end();)
+      it = t - it->second.t > maxAge_s || t < it->second.t - 1.0 ? bumps.erase(it) : std::next(it);
   }
   void expire(double t, double maxAge_s, const Pose2D& at) {
     for (auto it = points.begin(); it != points.end();) {
@@ -192,11 +202,12 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
       if (std::isfinite(step) && step < 1.0) memory_->odometer_m += step;  // a jump is a glitch, not travel
     }
     memory_->expireBumps();
-    for (const auto* store : {&memory_->points, &memory_->bumps})
-      for (const auto& [k, e] : *store) {
-        const double dx = e.x - pose->x_m, dy = e.y - pose->y_m;
-        extra.push_back({c * dx + s * dy, -s * dx + c * dy});
-      }
+    const auto add = [&](double x, double y) {
+      const double dx = x - pose->x_m, dy = y - pose->y_m;
+      extra.push_back({c * dx + s * dy, -s * dx + c * dy});
+    };
+    for (const auto& [k, e] : memory_->points) add(e.x, e.y);
+    for (const auto& [k, b] : memory_->bumps) add(b.x, b.y);
   }
   // An obstacle whose floor contact is at the bottom edge of the image starts
   // at or before the nearest floor the camera sees: it may reach into the blind
@@ -256,7 +267,7 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
     const double dir = in.robot.measured && in.robot.measured->v_mps < -0.01 ? -1.0 : 1.0;
     for (double a = -0.6; a <= 0.61; a += 0.15) {
       const double x = dir * (g.robotRadius_m + 0.03) * std::cos(a), y = (g.robotRadius_m + 0.03) * std::sin(a);
-      memory_->addBump(pose->x_m + c * x - s * y, pose->y_m + s * x + c * y);
+      memory_->addBump(pose->x_m + c * x - s * y, pose->y_m + s * x + c * y, in.robot.t_s);
     }
   }
 }
@@ -337,6 +348,7 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
   // spinning on will not change it. Explore instead: take the first heading the
   // footprint can move along at all, slowly (the slow-down law still holds).
   const bool exhausted = rotateTurned_rad_ > 2 * M_PI;
+  if (exhausted) memory_->releaseOldBumps(t, g.memory_s);
   const double resume = exhausted ? g.stopClearance_m + kExploreMargin_m : g.resumeClearance_m;
   if (rotateDir_ != 0) {
     // Committed: keep turning the same way until the way ahead is clear with margin.

@@ -326,6 +326,33 @@ TEST(Planners, bump_isStillAvoidedLongAfterTheMemory_untilFarDriven) {
   EXPECT_GT(o.clearAhead_m, 1.0) << o.state;  // forgotten: the open floor is free again
 }
 
+// Bumped on every side (the robot got under a chair whose legs it cannot see):
+// the kept bumps close every way out. After a fruitless full turn the bumps
+// older than the near-obstacle memory are let go and the robot drives on.
+TEST(Planners, bumpsOnEverySide_doNotTrapTheRobot_afterAFullTurnTheOldOnesGo) {
+  Scene s;
+  PlannerInput in = s.input();
+  PlannerHost host;
+  double t = 0;
+  for (double th : {0.0, M_PI / 2, M_PI, 3 * M_PI / 2}) {
+    in.robot.odomPose = Pose2D{0, 0, th};
+    in.robot.bumped = true;
+    in.robot.t_s = (t += 0.1);
+    host.step(in, s.p);
+  }
+  in.robot.bumped = false;
+  double th = 0, drove = -1;
+  for (int k = 0; k < 1200 && drove < 0; ++k) {  // a minute, turning as commanded
+    in.robot.odomPose = Pose2D{0, 0, th};
+    in.robot.t_s = (t += 0.05);
+    const PlannerOutput o = host.step(in, s.p);
+    th += o.command.w_radps * 0.05;
+    if (o.command.v_mps > 0.01) drove = t;
+  }
+  ASSERT_GT(drove, 0) << "still turning on the spot after a minute";
+  EXPECT_GT(drove - 0.1, s.p.get(DoubleParam{"planner.memory_s"}));  // not before the first bump's memory has passed
+}
+
 TEST(Planners, nearObstacle_slowsDown) {
   Scene far, near;
   far.wall(1.6, 1.64, -1.6, 1.6);
