@@ -32,6 +32,9 @@ constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothi
 constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
 constexpr double kCrawl_mps = 0.05;  // the unverified-floor limit never goes below this (the known-ahead test gates motion)
 constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
+// A bump is kept until the robot has driven this far since (odometry drifts
+// with distance, about 2 % of it: a few centimetres to 0.2 m by then).
+constexpr double kBumpMemory_m = 10.0;
 }  // namespace
 
 GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
@@ -61,6 +64,14 @@ struct PlannerHost::Memory {
     double x, y, t;
   };
   std::map<long long, Entry> points;
+  // Bumps: odometry points where the robot touched something. Kept by distance
+  // driven, not by time: the camera did not see what was touched, so it will
+  // not see it on the next approach either.
+  struct Bump {
+    double x, y, odometer_m, t;
+  };
+  std::map<long long, Bump> bumps;
+  double odometer_m = 0;            // path length of the odometry poses seen
   std::optional<Pose2D> lastPose;  // the previous frame's odometry, for the turn rate
   double lastT = 0;
   static long long key(double x, double y) {
@@ -68,6 +79,18 @@ struct PlannerHost::Memory {
     return i * 1000003LL + j;
   }
   void add(double x, double y, double t) { points[key(x, y)] = {x, y, t}; }
+  void addBump(double x, double y, double t) { bumps[key(x, y)] = {x, y, odometer_m, t}; }
+  void expireBumps() {
+    for (auto it = bumps.begin(); it != bumps.end();)
+      it = odometer_m - it->second.odometer_m > kBumpMemory_m ? bumps.erase(it) : std::next(it);
+  }
+  // A bump's arc is wider than what was touched (a leg): among several (under
+  // a chair) the arcs can close every way out. After a fruitless full turn the
+  // bumps older than the near-obstacle memory are let go.
+  void releaseOldBumps(double t, double maxAge_s) {
+    for (auto it = bumps.begin(); it != bumps.end();)
+      it = t - it->second.t > maxAge_s || t < it->second.t - 1.0 ? bumps.erase(it) : std::next(it);
+  }
   void expire(double t, double maxAge_s, const Pose2D& at) {
     for (auto it = points.begin(); it != points.end();) {
       const bool old = t - it->second.t > maxAge_s || t < it->second.t - 1.0;  // also a clock jump back
@@ -101,6 +124,8 @@ PlannerHost::~PlannerHost() = default;
 void PlannerHost::reset() {
   if (planner_) planner_->reset();
   memory_->points.clear();
+  memory_->bumps.clear();
+  memory_->odometer_m = 0;
   memory_->lastPose.reset();
   rotateTurned_rad_ = 0;
   rotateLastTheta_.reset();
@@ -172,10 +197,17 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   if (pose) {
     memory_->expire(in.robot.t_s, g.memory_s, *pose);
     const double c = std::cos(pose->theta_rad), s = std::sin(pose->theta_rad);
-    for (const auto& [k, e] : memory_->points) {
-      const double dx = e.x - pose->x_m, dy = e.y - pose->y_m;
-      extra.push_back({c * dx + s * dy, -s * dx + c * dy});
+    if (memory_->lastPose) {
+      const double step = std::hypot(pose->x_m - memory_->lastPose->x_m, pose->y_m - memory_->lastPose->y_m);
+      if (std::isfinite(step) && step < 1.0) memory_->odometer_m += step;  // a jump is a glitch, not travel
     }
+    memory_->expireBumps();
+    const auto add = [&](double x, double y) {
+      const double dx = x - pose->x_m, dy = y - pose->y_m;
+      extra.push_back({c * dx + s * dy, -s * dx + c * dy});
+    };
+    for (const auto& [k, e] : memory_->points) add(e.x, e.y);
+    for (const auto& [k, b] : memory_->bumps) add(b.x, b.y);
   }
   // An obstacle whose floor contact is at the bottom edge of the image starts
   // at or before the nearest floor the camera sees: it may reach into the blind
@@ -233,8 +265,10 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
     // The robot touched something it did not see: remember a short arc across
     // its front (or its back when it was reversing).
     const double dir = in.robot.measured && in.robot.measured->v_mps < -0.01 ? -1.0 : 1.0;
-    for (double a = -0.6; a <= 0.61; a += 0.15)
-      remember(dir * (g.robotRadius_m + 0.03) * std::cos(a), (g.robotRadius_m + 0.03) * std::sin(a));
+    for (double a = -0.6; a <= 0.61; a += 0.15) {
+      const double x = dir * (g.robotRadius_m + 0.03) * std::cos(a), y = (g.robotRadius_m + 0.03) * std::sin(a);
+      memory_->addBump(pose->x_m + c * x - s * y, pose->y_m + s * x + c * y, in.robot.t_s);
+    }
   }
 }
 
@@ -314,6 +348,7 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
   // spinning on will not change it. Explore instead: take the first heading the
   // footprint can move along at all, slowly (the slow-down law still holds).
   const bool exhausted = rotateTurned_rad_ > 2 * M_PI;
+  if (exhausted) memory_->releaseOldBumps(t, g.memory_s);
   const double resume = exhausted ? g.stopClearance_m + kExploreMargin_m : g.resumeClearance_m;
   if (rotateDir_ != 0) {
     // Committed: keep turning the same way until the way ahead is clear with margin.

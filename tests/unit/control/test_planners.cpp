@@ -292,6 +292,67 @@ TEST(Planners, bumpFlag_remembersAnObstacleAtTheFront) {
   EXPECT_LE(o.command.v_mps, 0.0) << o.state;
 }
 
+// What the robot touched without seeing it (a thin grey chair leg on carpet)
+// the camera will not see on the next approach either: the bump is kept by
+// distance driven, long after the near-obstacle memory (planner.memory_s) has
+// let go, and forgotten only once odometry has drifted too far to place it.
+TEST(Planners, bump_isStillAvoidedLongAfterTheMemory_untilFarDriven) {
+  Scene s;
+  s.pose = Pose2D{0, 0, 0};
+  PlannerInput in = s.input();
+  in.robot.bumped = true;
+  PlannerHost host;
+  host.step(in, s.p);
+  in.robot.bumped = false;
+  // Back off 0.3 m and wait there well beyond memory_s (5 s), facing the bump.
+  in.robot.odomPose = Pose2D{-0.3, 0, 0};
+  for (double t = 0.1; t < 30.0; t += 0.5) {
+    in.robot.t_s = t;
+    host.step(in, s.p);
+  }
+  in.robot.t_s = 30.0;
+  PlannerOutput o = host.step(in, s.p);
+  EXPECT_LT(o.clearAhead_m, 0.4) << o.state;  // the bump, 0.45 m ahead less the footprint
+  // Drive elsewhere for more than the bump's keeping distance, then come back.
+  double t = 30.0;
+  for (double x = -0.3; x < 12.0; x += 0.05) {
+    in.robot.odomPose = Pose2D{0, 3.0 + x, M_PI / 2};
+    in.robot.t_s = (t += 0.1);
+    host.step(in, s.p);
+  }
+  in.robot.odomPose = Pose2D{-0.3, 0, 0};
+  in.robot.t_s = t + 0.1;
+  o = host.step(in, s.p);
+  EXPECT_GT(o.clearAhead_m, 1.0) << o.state;  // forgotten: the open floor is free again
+}
+
+// Bumped on every side (the robot got under a chair whose legs it cannot see):
+// the kept bumps close every way out. After a fruitless full turn the bumps
+// older than the near-obstacle memory are let go and the robot drives on.
+TEST(Planners, bumpsOnEverySide_doNotTrapTheRobot_afterAFullTurnTheOldOnesGo) {
+  Scene s;
+  PlannerInput in = s.input();
+  PlannerHost host;
+  double t = 0;
+  for (double th : {0.0, M_PI / 2, M_PI, 3 * M_PI / 2}) {
+    in.robot.odomPose = Pose2D{0, 0, th};
+    in.robot.bumped = true;
+    in.robot.t_s = (t += 0.1);
+    host.step(in, s.p);
+  }
+  in.robot.bumped = false;
+  double th = 0, drove = -1;
+  for (int k = 0; k < 1200 && drove < 0; ++k) {  // a minute, turning as commanded
+    in.robot.odomPose = Pose2D{0, 0, th};
+    in.robot.t_s = (t += 0.05);
+    const PlannerOutput o = host.step(in, s.p);
+    th += o.command.w_radps * 0.05;
+    if (o.command.v_mps > 0.01) drove = t;
+  }
+  ASSERT_GT(drove, 0) << "still turning on the spot after a minute";
+  EXPECT_GT(drove - 0.1, s.p.get(DoubleParam{"planner.memory_s"}));  // not before the first bump's memory has passed
+}
+
 TEST(Planners, nearObstacle_slowsDown) {
   Scene far, near;
   far.wall(1.6, 1.64, -1.6, 1.6);
