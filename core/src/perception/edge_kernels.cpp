@@ -1,0 +1,280 @@
+// The edge method's kernels (edge_kernels.hpp): Canny, pyrDown and the 3x3
+// Gaussian blur of 8-bit images, the pixels of OpenCV's calls to the bit.
+#include "edge_kernels.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace sightline {
+namespace {
+
+void pyrRowSums(const uchar* s, int W, PyrScratch& ps, ushort* out) {
+  uchar* p = ps.padded.data() + 2;
+  std::memcpy(p, s, static_cast<size_t>(W));
+  p[-2] = s[2], p[-1] = s[1], p[W] = s[W - 2], p[W + 1] = s[W - 3];
+  const int W2 = W / 2;
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_uint16x8 low = cv::v_setall_u16(0x00FF);
+  for (; x + 8 <= W2; x += 8) {  // 8 outputs: the even and odd pixels are the low and high bytes of 16-bit lanes
+    const cv::v_uint16x8 l = cv::v_reinterpret_as_u16(cv::v_load(p + 2 * x - 2));
+    const cv::v_uint16x8 c = cv::v_reinterpret_as_u16(cv::v_load(p + 2 * x));
+    const cv::v_uint16x8 r = cv::v_reinterpret_as_u16(cv::v_load(p + 2 * x + 2));
+    const cv::v_uint16x8 e0 = c & low, o0 = c >> 8, o1 = l >> 8;
+    cv::v_store(out + x, (l & low) + (r & low) + ((o1 + o0) << 2) + (e0 << 2) + (e0 << 1));
+  }
+#endif
+  for (; x < W2; ++x)
+    out[x] = static_cast<ushort>(p[2 * x - 2] + p[2 * x + 2] + 4 * (p[2 * x - 1] + p[2 * x + 1]) + 6 * p[2 * x]);
+}
+
+}  // namespace
+
+void pyrDownEven(const cv::Mat& src, cv::Mat& dst, PyrScratch& ps) {
+  const int W = src.cols, H = src.rows;
+  if (src.type() != CV_8UC1 || W % 2 || H % 2 || W < 4 || H < 4) {
+    cv::pyrDown(src, dst);
+    return;
+  }
+  const int W2 = W / 2, H2 = H / 2;
+  dst.create(H2, W2, CV_8UC1);
+  ps.padded.resize(static_cast<size_t>(W) + 32);
+  for (auto& r : ps.sums) r.resize(static_cast<size_t>(W2));
+  const auto reflect = [H](int v) { return v < 0 ? -v : v >= H ? 2 * H - 2 - v : v; };
+  int have = -3;  // highest source row whose sums are in the ring (row v in sums[(v + 2) % 5])
+  for (int y = 0; y < H2; ++y) {
+    for (int v = std::max(have + 1, 2 * y - 2); v <= 2 * y + 2; ++v)
+      pyrRowSums(src.ptr<uchar>(reflect(v)), W, ps, ps.sums[(v + 2) % 5].data());
+    have = 2 * y + 2;
+    const ushort* r[5];
+    for (int k = 0; k < 5; ++k) r[k] = ps.sums[(2 * y + k) % 5].data();  // source rows 2y - 2 .. 2y + 2
+    uchar* d = dst.ptr<uchar>(y);
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 half = cv::v_setall_u16(128);
+    for (; x + 16 <= W2; x += 16) {
+      const auto col = [&](int at) {
+        const cv::v_uint16x8 c = cv::v_load(r[2] + at);
+        return (cv::v_load(r[0] + at) + cv::v_load(r[4] + at) + ((cv::v_load(r[1] + at) + cv::v_load(r[3] + at)) << 2) +
+                (c << 2) + (c << 1) + half) >> 8;
+      };
+      cv::v_store(d + x, cv::v_pack(col(x), col(x + 8)));
+    }
+#endif
+    for (; x < W2; ++x) d[x] = static_cast<uchar>((r[0][x] + r[4][x] + 4 * (r[1][x] + r[3][x]) + 6 * r[2][x] + 128) >> 8);
+  }
+}
+
+// cv::GaussianBlur(src, dst, {3, 3}, 0, 0, BORDER_REPLICATE) of an 8-bit
+// image to the bit: OpenCV's fixed-point [1 2 1] / 4 both ways rounds once,
+// (S + 8) >> 4 of the integer sum S; here in 16-bit lanes (S <= 16 * 255),
+// with its row buffer kept.
+void blur3(const cv::Mat& src, cv::Mat& dst, std::vector<ushort>& vbuf) {
+  const int W = src.cols, H = src.rows;
+  dst.create(H, W, CV_8UC1);
+  vbuf.resize(static_cast<size_t>(W) + 2);
+  ushort* vs = vbuf.data() + 1;
+  for (int i = 0; i < H; ++i) {
+    const uchar* a = src.ptr<uchar>(std::max(i - 1, 0));
+    const uchar* b = src.ptr<uchar>(i);
+    const uchar* c = src.ptr<uchar>(std::min(i + 1, H - 1));
+    int j = 0;
+#if CV_SIMD128
+    for (; j + 16 <= W; j += 16) {
+      cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
+      cv::v_expand(cv::v_load(a + j), a0, a1);
+      cv::v_expand(cv::v_load(b + j), b0, b1);
+      cv::v_expand(cv::v_load(c + j), c0, c1);
+      cv::v_store(vs + j, a0 + b0 + b0 + c0);
+      cv::v_store(vs + j + 8, a1 + b1 + b1 + c1);
+    }
+#endif
+    for (; j < W; ++j) vs[j] = static_cast<ushort>(a[j] + 2 * b[j] + c[j]);
+    vs[-1] = vs[0], vs[W] = vs[W - 1];
+    uchar* d = dst.ptr<uchar>(i);
+    j = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 eight = cv::v_setall_u16(8);
+    for (; j + 16 <= W; j += 16) {
+      const auto px = [&](int at) {
+        const cv::v_uint16x8 m = cv::v_load(vs + at);
+        return (cv::v_load(vs + at - 1) + m + m + cv::v_load(vs + at + 1) + eight) >> 4;
+      };
+      cv::v_store(d + j, cv::v_pack(px(j), px(j + 8)));
+    }
+#endif
+    for (; j < W; ++j) d[j] = static_cast<uchar>((vs[j - 1] + 2 * vs[j] + vs[j + 1] + 8) >> 4);
+  }
+}
+
+namespace {
+
+constexpr int kTg22 = 13573;  // tan(22.5 deg) * 2^15, rounded
+
+// dx, dy (columns 0..W-1) and m (columns -1..W, offset 1) of row i.
+void sobelRow(const cv::Mat1b& src, int i, CannyScratch& s, short* dx, short* dy, short* mag) {
+  const int W = src.cols, H = src.rows;
+  const uchar* a = src.ptr<uchar>(std::max(i - 1, 0));
+  const uchar* b = src.ptr<uchar>(i);
+  const uchar* c = src.ptr<uchar>(std::min(i + 1, H - 1));
+  short* v = s.v.data() + 1;
+  short* d = s.d.data() + 1;
+  int j = 0;
+#if CV_SIMD128
+  for (; j + 16 <= W; j += 16) {
+    cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
+    cv::v_expand(cv::v_load(a + j), a0, a1);
+    cv::v_expand(cv::v_load(b + j), b0, b1);
+    cv::v_expand(cv::v_load(c + j), c0, c1);
+    cv::v_store(v + j, cv::v_reinterpret_as_s16(a0 + b0 + b0 + c0));
+    cv::v_store(v + j + 8, cv::v_reinterpret_as_s16(a1 + b1 + b1 + c1));
+    cv::v_store(d + j, cv::v_reinterpret_as_s16(c0) - cv::v_reinterpret_as_s16(a0));
+    cv::v_store(d + j + 8, cv::v_reinterpret_as_s16(c1) - cv::v_reinterpret_as_s16(a1));
+  }
+#endif
+  for (; j < W; ++j) {
+    v[j] = static_cast<short>(a[j] + 2 * b[j] + c[j]);
+    d[j] = static_cast<short>(c[j] - a[j]);
+  }
+  v[-1] = v[0], v[W] = v[W - 1];  // replicated columns
+  d[-1] = d[0], d[W] = d[W - 1];
+  mag[0] = mag[W + 1] = 0;
+  j = 0;
+#if CV_SIMD128
+  for (; j + 8 <= W; j += 8) {
+    const cv::v_int16x8 gx = cv::v_load(v + j + 1) - cv::v_load(v + j - 1);
+    const cv::v_int16x8 dc = cv::v_load(d + j);
+    const cv::v_int16x8 gy = cv::v_load(d + j - 1) + dc + dc + cv::v_load(d + j + 1);
+    cv::v_store(dx + j, gx);
+    cv::v_store(dy + j, gy);
+    cv::v_store(mag + 1 + j, cv::v_reinterpret_as_s16(cv::v_abs(gx) + cv::v_abs(gy)));  // <= 2040
+  }
+#endif
+  for (; j < W; ++j) {
+    dx[j] = static_cast<short>(v[j + 1] - v[j - 1]);
+    dy[j] = static_cast<short>(d[j - 1] + 2 * d[j] + d[j + 1]);
+    mag[1 + j] = static_cast<short>(std::abs(dx[j]) + std::abs(dy[j]));
+  }
+}
+
+// Non-maximum suppression of pixel k of a row (m its magnitude above low; p,
+// a, n the m rows above, at and below, offset 1): whether it is a local maximum.
+inline bool localMax(int m, int xs, int ys, const short* p, const short* a, const short* n, int k) {
+  const int x = std::abs(xs), y = std::abs(ys) << 15, tg22x = x * kTg22;
+  if (y < tg22x) return m > a[k - 1] && m >= a[k + 1];
+  if (y > tg22x + (x << 16)) return m > p[k] && m >= n[k];
+  const int sgn = (xs ^ ys) < 0 ? -1 : 1;
+  return m > p[k - sgn] && m > n[k + sgn];
+}
+
+#if CV_SIMD128
+// localMax and the thresholds for 8 pixels from column j: the map entries (1,
+// 0 or 2) and the strong pixels pushed.
+inline void suppress8(int j, const cv::v_int16x8& lowv, const cv::v_int16x8& highv, const short* dx, const short* dy,
+                      const short* p, const short* a, const short* n, uchar* map, std::vector<uchar*>& stack) {
+  const cv::v_int16x8 m = cv::v_load(a + j);
+  const cv::v_int16x8 one = cv::v_setall_s16(1);
+  const cv::v_int16x8 above = m > lowv;
+  if (cv::v_signmask(above) == 0) {
+    cv::v_pack_u_store(map + j, one);
+    return;
+  }
+  const cv::v_int16x8 gx = cv::v_load(dx + j), gy = cv::v_load(dy + j);
+  const cv::v_uint16x8 ax = cv::v_abs(gx);
+  cv::v_uint32x4 x0, x1, y0, y1, t0, t1;
+  cv::v_expand(ax, x0, x1);
+  cv::v_expand(cv::v_abs(gy), y0, y1);
+  cv::v_mul_expand(ax, cv::v_setall_u16(static_cast<ushort>(kTg22)), t0, t1);  // tg22x
+  const auto s32 = [](const cv::v_uint32x4& v) { return cv::v_reinterpret_as_s32(v); };  // all below 2^31
+  const cv::v_int32x4 ys0 = s32(y0 << 15), ys1 = s32(y1 << 15);
+  const cv::v_int16x8 horizontal = cv::v_pack(ys0 < s32(t0), ys1 < s32(t1));
+  const cv::v_int16x8 vertical = cv::v_pack(ys0 > s32(t0 + (x0 << 16)), ys1 > s32(t1 + (x1 << 16)));
+  const cv::v_int16x8 negative = (gx ^ gy) < cv::v_setzero_s16();  // s = -1
+  const cv::v_int16x8 alongH = (m > cv::v_load(a + j - 1)) & ~(cv::v_load(a + j + 1) > m);
+  const cv::v_int16x8 alongV = (m > cv::v_load(p + j)) & ~(cv::v_load(n + j) > m);
+  const cv::v_int16x8 diagPos = (m > cv::v_load(p + j - 1)) & (m > cv::v_load(n + j + 1));
+  const cv::v_int16x8 diagNeg = (m > cv::v_load(p + j + 1)) & (m > cv::v_load(n + j - 1));
+  const cv::v_int16x8 peak =
+      cv::v_select(horizontal, alongH, cv::v_select(vertical, alongV, cv::v_select(negative, diagNeg, diagPos)));
+  const cv::v_int16x8 cand = above & peak, strong = cand & (m > highv);
+  cv::v_pack_u_store(map + j, (~cand & one) | (strong & cv::v_setall_s16(2)));
+  for (unsigned bits = static_cast<unsigned>(cv::v_signmask(strong)); bits; bits &= bits - 1)
+    stack.push_back(map + j + std::countr_zero(bits));
+}
+#endif
+
+// Row r's map entries from its gradient (dx, dy) and the three m rows
+// (offset 1: p[-1], a[-1], n[-1] are the zero border).
+void suppressRow(int W, int low, int high, const short* dx, const short* dy, const short* p, const short* a,
+                 const short* n, uchar* map, std::vector<uchar*>& stack) {
+  int j = 0;
+#if CV_SIMD128
+  const cv::v_int16x8 lowv = cv::v_setall_s16(static_cast<short>(std::clamp(low, -32768, 32767)));
+  const cv::v_int16x8 highv = cv::v_setall_s16(static_cast<short>(std::clamp(high, -32768, 32767)));
+  for (; j + 8 <= W; j += 8) suppress8(j, lowv, highv, dx, dy, p, a, n, map, stack);
+#endif
+  for (; j < W; ++j) {
+    const int m = a[j];
+    map[j] = 1;
+    if (m <= low || !localMax(m, dx[j], dy[j], p, a, n, j)) continue;
+    map[j] = m > high ? 2 : 0;
+    if (m > high) stack.push_back(map + j);
+  }
+}
+
+}  // namespace
+
+void cannyL1(const cv::Mat1b& src, double lo, double hi, cv::Mat1b& edges, CannyScratch& s) {
+  if (lo > hi) std::swap(lo, hi);
+  const int low = cvFloor(lo), high = cvFloor(hi);
+  const int W = src.cols, H = src.rows;
+  edges.create(H, W);
+  if (W == 0 || H == 0) return;
+  const size_t step = static_cast<size_t>(W) + 2;
+  s.v.resize(step);
+  s.d.resize(step);
+  for (auto& r : s.rows) r.resize(4 * step);  // dx, dy (W each), m (W + 2)
+  s.zeros.assign(step, 0);
+  s.map.resize(step * (H + 2));
+  std::memset(s.map.data(), 1, step);
+  std::memset(s.map.data() + step * (H + 1), 1, step);
+  s.stack.clear();
+  const auto dxOf = [&](int r) { return s.rows[r % 3].data(); };
+  const auto dyOf = [&](int r) { return s.rows[r % 3].data() + step; };
+  const auto magOf = [&](int r) { return r < 0 || r >= H ? s.zeros.data() : s.rows[r % 3].data() + 2 * step; };
+  for (int i = 0; i <= H; ++i) {
+    if (i < H) sobelRow(src, i, s, dxOf(i), dyOf(i), magOf(i));
+    if (i == 0) continue;
+    const int r = i - 1;  // all three m rows of r are known
+    uchar* row = s.map.data() + step * (r + 1);
+    row[0] = row[W + 1] = 1;
+    suppressRow(W, low, high, dxOf(r), dyOf(r), magOf(r - 1) + 1, magOf(r) + 1, magOf(r + 1) + 1, row + 1, s.stack);
+  }
+  // Hysteresis: candidates reached from a strong pixel become edges.
+  const std::ptrdiff_t ms = static_cast<std::ptrdiff_t>(step);
+  const std::ptrdiff_t around[8] = {-ms - 1, -ms, -ms + 1, -1, 1, ms - 1, ms, ms + 1};
+  while (!s.stack.empty()) {
+    uchar* m = s.stack.back();
+    s.stack.pop_back();
+    for (const std::ptrdiff_t o : around)
+      if (!m[o]) m[o] = 2, s.stack.push_back(m + o);
+  }
+  for (int r = 0; r < H; ++r) {
+    const uchar* m = s.map.data() + step * (r + 1) + 1;
+    uchar* e = edges.ptr<uchar>(r);
+    int j = 0;
+#if CV_SIMD128
+    for (; j + 16 <= W; j += 16) cv::v_store(e + j, cv::v_load(m + j) == cv::v_setall_u8(2));
+#endif
+    for (; j < W; ++j) e[j] = m[j] == 2 ? 255 : 0;
+  }
+}
+
+
+}  // namespace sightline
