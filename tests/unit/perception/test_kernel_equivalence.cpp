@@ -1,7 +1,8 @@
 // The perception kernels that replace OpenCV calls give OpenCV's pixels to the
 // bit (edge_kernels.hpp, safe_region_check.hpp), and maxPoolAtLeast2x2 its
 // scalar definition: a few hundred random images each, fixed seeds, odd and
-// tiny sizes, a view with a stride. Each reference is the OpenCV call itself,
+// tiny sizes, a view with a stride. Each reference is the OpenCV call itself
+// (for maxPoolAtLeast2x2, the definition written out here),
 // so a kernel that drifts fails here; the first differing case is reported.
 #include <gtest/gtest.h>
 
@@ -26,8 +27,9 @@ namespace {
 const cv::Size kTiny[] = {{1, 1}, {2, 1}, {1, 2}, {2, 2}, {3, 3}, {4, 4}, {5, 2}, {1, 9},
                           {15, 3}, {16, 4}, {17, 5}, {31, 2}, {32, 6}, {33, 7}, {64, 4}, {65, 3}};
 
-// "" when a and b are equal (size, type and every pixel), else where they differ first.
-std::string firstDifference(const cv::Mat& want, const cv::Mat& got) {
+// "" when want (the reference, 8-bit) and got are equal (size, type and every
+// pixel), else where they differ first.
+std::string firstDifference(const cv::Mat& want, const cv::Mat& got, const char* reference = "OpenCV") {
   std::ostringstream o;
   if (want.size() != got.size() || want.type() != got.type()) {
     o << "size/type " << want.size() << "/" << want.type() << " vs " << got.size() << "/" << got.type();
@@ -36,7 +38,7 @@ std::string firstDifference(const cv::Mat& want, const cv::Mat& got) {
   for (int v = 0; v < want.rows; ++v)
     for (int u = 0; u < want.cols; ++u)
       if (want.at<uchar>(v, u) != got.at<uchar>(v, u)) {
-        o << "pixel (u " << u << ", v " << v << "): OpenCV " << int(want.at<uchar>(v, u)) << ", ours "
+        o << "pixel (u " << u << ", v " << v << "): " << reference << " " << int(want.at<uchar>(v, u)) << ", ours "
           << int(got.at<uchar>(v, u)) << "; " << cv::countNonZero(want != got) << " pixels differ";
         return o.str();
       }
@@ -239,6 +241,6 @@ TEST(KernelEquivalence, maxPoolAtLeast2x2_equalsItsScalarDefinition_withNanAndSi
     }
     const float thr = it % 3 ? 0.5f : it % 9 == 0 ? 0.0f : rng.uniform(0.0f, 1.0f);
     maxPoolAtLeast2x2(m, thr, got);
-    ASSERT_EQ(firstDifference(maxPoolByDefinition(m, thr), got), "") << describe(it, s) << ", thr " << thr;
+    ASSERT_EQ(firstDifference(maxPoolByDefinition(m, thr), got, "definition"), "") << describe(it, s) << ", thr " << thr;
   }
 }
