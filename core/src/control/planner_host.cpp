@@ -419,6 +419,13 @@ PlannerOutput PlannerHost::step(const PlannerInput& in, const ParamValues& p) {
   const GovernorSettings g = GovernorSettings::fromParams(p);
   buildWorld(in, g);
   out.force = ForceField::resultant(*in.intensity, *in.ground, p);  // every planner shows Clarke's force
+  // "Nearest" as the user sees it: the nearest floor contact of the filtered
+  // mask, not a speck of raw intensity (a grout pixel at the image bottom made
+  // it read 0.25 m with every obstacle beyond 1 m).
+  double nearest = 0;
+  for (const FloorContact& c : *in.contacts)
+    if (c.hit && std::isfinite(c.range_m()) && (nearest == 0 || c.range_m() < nearest)) nearest = c.range_m();
+  out.force.nearestObstacle_m = nearest;
   planner_->plan(in, world_, p, out);
   govern(in, g, out);
   return out;

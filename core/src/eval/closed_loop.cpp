@@ -99,14 +99,22 @@ void ClosedLoopRecorder::floodReachable(const Pose2D& start) {
   }
 }
 
+std::uint8_t ClosedLoopRecorder::nameIndex(const std::string& name) {
+  for (std::size_t i = 0; i < names_.size(); ++i)
+    if (names_[i] == name) return static_cast<std::uint8_t>(i);
+  if (names_.size() == 255) return 254;  // cannot happen (3 modes, a few planners): the last name stands in
+  names_.push_back(name);
+  return static_cast<std::uint8_t>(names_.size() - 1);
+}
+
 void ClosedLoopRecorder::record(double t_s, const Pose2D& pose, const Twist& commanded, bool simCollision,
                                 const std::string& mode, const std::string& planner) {
   TrajectorySample s;
   s.t_s = t_s;
   s.pose = pose;
   s.commanded = commanded;
-  s.mode = mode;
-  s.planner = planner;
+  s.mode = nameIndex(mode);
+  s.planner = nameIndex(planner);
   const double clearance = std::max(0.0, clearanceAt(pose.x_m, pose.y_m));
   minClearance_m_ = std::min(minClearance_m_, clearance);
   s.contact = simCollision || clearance <= cfg_.contact_m;

@@ -42,7 +42,7 @@ std::string ClosedLoopRecorder::writeTrajectoryCsv(const std::string& path) cons
   std::fprintf(f, "t_s,x_m,y_m,theta_rad,v_mps,w_radps,mode,planner\n");
   for (const auto& s : samples_)
     std::fprintf(f, "%.3f,%.5f,%.5f,%.5f,%.4f,%.4f,%s,%s\n", s.t_s, s.pose.x_m, s.pose.y_m, s.pose.theta_rad,
-                 s.velocity.v_mps, s.velocity.w_radps, s.mode.c_str(), s.planner.c_str());
+                 s.velocity.v_mps, s.velocity.w_radps, name(s.mode).c_str(), name(s.planner).c_str());
   const bool ok = std::fclose(f) == 0;
   return ok ? std::string() : "cannot write '" + path + "'";
 }

@@ -362,3 +362,24 @@ TEST(Planners, nearObstacle_slowsDown) {
   EXPECT_GT(vFar, vNear + 0.1);
   EXPECT_GT(vNear, 0.0);
 }
+
+TEST(Planners, nearestShown_isTheNearestFloorContact_notASpeckOfIntensity) {
+  Scene s;
+  // A speck of raw intensity at the image bottom (a grout pixel the mask's
+  // filters removed) and one obstacle contact 1.2 m ahead.
+  s.intensity(119, 80) = 1.0f;
+  FloorContact c;
+  c.column = 80;
+  c.point.x_m = 1.2;
+  c.hit = true;
+  s.contacts.push_back(c);
+  FloorContact free;  // a column free to its end: no obstacle
+  free.column = 40;
+  free.point.x_m = 3.0;
+  s.contacts.push_back(free);
+  PlannerHost host;
+  const PlannerOutput o = host.step(s.input(), s.p);
+  EXPECT_NEAR(o.force.nearestObstacle_m, 1.2, 1e-9);
+  s.contacts.clear();
+  EXPECT_EQ(host.step(s.input(), s.p).force.nearestObstacle_m, 0.0) << "no contact: none";
+}

@@ -12,7 +12,8 @@ namespace sightline {
 struct ForceResult {
   double fx = 0, fy = 0;        // resultant repulsive force in the robot frame (points away from obstacles)
   double magnitude() const;
-  double nearestObstacle_m = 0; // smallest range with intensity above the stop threshold (0 = none)
+  double nearestObstacle_m = 0; // smallest range with intensity above the stop threshold (0 = none);
+                                // the planner host replaces it by the nearest floor contact
 };
 
 class ForceField {

@@ -33,6 +33,8 @@
 //                     cause: "planner" (the map held it and the robot still drove
 //                     into it), "perception miss" (in view, not in the map), "out of
 //                     view" (never in view in the window, not in the map)
+#include <cstdint>
+#include <deque>
 #include <functional>
 #include <optional>
 #include <string>
@@ -55,7 +57,10 @@ struct TrajectorySample {
   Twist velocity;           // true velocity over the last sample period
   Twist commanded;          // what the control loop sent
   bool contact = false;
-  std::string mode, planner;
+  // Drive mode and planner as indices into the recorder's name table
+  // (ClosedLoopRecorder::name): a 60-minute run holds 72 000 samples, and two
+  // strings each made them 136 bytes instead of 80.
+  std::uint8_t mode = 0, planner = 0;
 };
 
 // Why one collision happened (ground truth only, for the evaluation).
@@ -99,7 +104,8 @@ class ClosedLoopRecorder {
   void setMoverDistance(std::function<double(double x_m, double y_m)> f) { moverDistance_ = std::move(f); }
   // Classifies every collision event not classified yet (call after each record()).
   void classifyCollisions(const CollisionProbe& probe);
-  const std::vector<TrajectorySample>& samples() const { return samples_; }
+  const std::deque<TrajectorySample>& samples() const { return samples_; }
+  const std::string& name(std::uint8_t index) const { return names_.at(index); }  // a sample's mode / planner
   const std::vector<Eigen::Vector2d>& collisionPoints() const { return collisionAt_; }
   int reachableCells() const { return reachable_; }
 
@@ -120,7 +126,9 @@ class ClosedLoopRecorder {
   double minX_ = 0, minY_ = 0;
   int cols_ = 0, rows_ = 0, reachable_ = 0;
   std::vector<std::uint8_t> cellReachable_, cellVisited_;
-  std::vector<TrajectorySample> samples_;
+  std::uint8_t nameIndex(const std::string& name);
+  std::deque<TrajectorySample> samples_;  // grows in blocks: no reallocation copies over a long run
+  std::vector<std::string> names_;  // modes and planners seen, in order of first use
   std::vector<Eigen::Vector2d> collisionAt_;
   std::vector<double> collisionTimes_;
   std::vector<CollisionCause> causes_;
