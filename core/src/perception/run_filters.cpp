@@ -170,9 +170,15 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
         // and column run c satisfy (w_h / r)^2 + (w_v / c)^2 = 1 in units of
         // the floor's horizontal and vertical pixel scales, so w / min_width is
         // 1 / sqrt((need / r)^2 + (needDepth / c)^2).
+        // The run is kept as soon as one column through it is clearly tall
+        // enough (b well below sqrt(1 - a^2); the 0.2 % margin keeps float
+        // rounding from deciding): a wall's first pixel settles it without
+        // scanning the whole run, and the decision is the full scan's.
+        const float a = need / across;
+        const float enough = 1.002f * needDepth / std::sqrt(std::max(1e-12f, 1.0f - a * a));
         std::uint16_t tall = 0;
-        for (int k = start; k < u; ++k) tall = std::max(tall, cr[k]);
-        const float a = need / across, b = needDepth / static_cast<float>(tall);
+        for (int k = start; k < u && static_cast<float>(tall) < enough; ++k) tall = std::max(tall, cr[k]);
+        const float b = needDepth / static_cast<float>(tall);
         narrow = a * a + b * b > 1.0f;
       }
       if (narrow) {
