@@ -45,7 +45,7 @@ sample() {
 # "first last growth" of column col in a CSV (first = last row with t <= warm-up s, 300 by default).
 summarise() {
   awk -F, -v col="$2" -v warm="${3:-300}" 'NR > 1 && $1 <= warm { first = $col } NR > 1 { last = $col }
-       END { printf "%.1f %.1f %.1f", first, last, last - first }' "$1"
+       END { printf "%.1f %.1f %.1f\n", first, last, last - first }' "$1"
 }
 
 if [ "$ONLY" != run ]; then
