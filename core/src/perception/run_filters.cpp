@@ -65,7 +65,10 @@ void transposeMask(const cv::Mat1b& src, cv::Mat1b& dst) {
   }
 }
 
-std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
+namespace {
+// Per row (at the image centre): the pixel length of width_m on the floor,
+// laid sideways (perpendicular to the bearing) or along the bearing.
+std::vector<float> floorLengthTable(const GroundModel& ground, double width_m, bool alongBearing) {
   const int W = ground.width(), H = ground.height();
   std::vector<float> t(H, 0.0f);
   const RobotProjector project(ground.camera());
@@ -73,30 +76,22 @@ std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
   for (int v = 0; v < H; ++v) {
     if (!ground.seesFloor(u, v)) continue;
     const FloorPoint f = ground.floorAtPixel(u, v);
-    // Offset the floor point sideways (perpendicular to its bearing) by the width.
     const double b = f.bearing_rad();
+    const double dx = alongBearing ? std::cos(b) : -std::sin(b), dy = alongBearing ? std::sin(b) : std::cos(b);
     const auto a = project({f.x_m, f.y_m, 0.0});
-    const auto c = project({f.x_m - width_m * std::sin(b), f.y_m + width_m * std::cos(b), 0.0});
+    const auto c = project({f.x_m + width_m * dx, f.y_m + width_m * dy, 0.0});
     if (a && c) t[v] = static_cast<float>(std::hypot(c->x() - a->x(), c->y() - a->y()));
   }
   return t;
 }
+}  // namespace
+
+std::vector<float> minWidthTable(const GroundModel& ground, double width_m) {
+  return floorLengthTable(ground, width_m, false);
+}
 
 std::vector<float> minDepthTable(const GroundModel& ground, double width_m) {
-  const int W = ground.width(), H = ground.height();
-  std::vector<float> t(H, 0.0f);
-  const RobotProjector project(ground.camera());
-  const int u = W / 2;
-  for (int v = 0; v < H; ++v) {
-    if (!ground.seesFloor(u, v)) continue;
-    const FloorPoint f = ground.floorAtPixel(u, v);
-    // Offset the floor point along its bearing (away from the camera) by the width.
-    const double b = f.bearing_rad();
-    const auto a = project({f.x_m, f.y_m, 0.0});
-    const auto c = project({f.x_m + width_m * std::cos(b), f.y_m + width_m * std::sin(b), 0.0});
-    if (a && c) t[v] = static_cast<float>(std::hypot(c->x() - a->x(), c->y() - a->y()));
-  }
-  return t;
+  return floorLengthTable(ground, width_m, true);
 }
 
 namespace {
