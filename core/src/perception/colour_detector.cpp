@@ -35,6 +35,9 @@ const DoubleParam kColourBrightnessWeight{"colour.brightness_weight"};
 const DoubleParam kColourTrapBottomWidth{"colour.trap_bottom_width"};
 const DoubleParam kColourTrapTopWidth{"colour.trap_top_width"};
 const BoolParam kColourRobustLearning{"colour.robust_learning"};
+const BoolParam kColourAdaptFloorOnly{"colour.adapt_floor_only"};
+const DoubleParam kColourGuardReleaseDeg{"colour.guard_release_deg"};
+const DoubleParam kColourGuardReleaseM{"colour.guard_release_m"};
 const BoolParam kColourConnected{"colour.connected"};
 const BoolParam kColourRegionCheck{"colour.region_check"};
 const BoolParam kColourWallLines{"colour.wall_lines"};
@@ -144,6 +147,23 @@ std::vector<ParamSpec> ColourDetector::params() {
                "If more than this fraction of the safe region is called obstacle, an obstacle fills it: the old "
                "model is kept (1 = never keep).",
                g, {}});
+  s.push_back({"colour.guard_release_deg", "Release the kept model after a turn of", "deg", ParamType::Double,
+               90, 0, 720, 5,
+               "While the model is kept (colour.guard_fraction) the robot's odometry is followed: an obstacle "
+               "that fills the safe region does not stay in it through a turn this large (or a drive of "
+               "colour.guard_release_m); a region that still looks like obstacle then means the model is stale "
+               "(the light changed, or it took in an obstacle), and it is learned afresh. 0 = keep for ever "
+               "(Clarke); without odometry the model is kept.",
+               g, {}});
+  s.push_back({"colour.guard_release_m", "Release the kept model after a drive of", "m", ParamType::Double, 0.5,
+               0, 10, 0.05, "See colour.guard_release_deg. 0 = no release by distance.", g, {}});
+  s.push_back({"colour.adapt_floor_only", "Adapt toward floor-like pixels", "", ParamType::Bool, 0, 0, 1, 1,
+               "Run-time adaptation blends the model toward the safe-region pixels it calls floor, so an "
+               "obstacle covering less than colour.guard_fraction of the region (a box beside the robot as it "
+               "turns) is not taken into the floor colour. Off = Clarke: toward the whole region (the default: "
+               "on, the model loses the grout and pattern pixels of a tiled floor and calls more of the far "
+               "floor obstacle; the guard's release after a turn undoes what a box beside the robot teaches).",
+               g, {}});
   s.push_back({"colour.modes", "Colour modes", "", ParamType::Int, 1, 1, 4, 1,
                "Number of floor colours (k-means modes of the safe region, e.g. 2 for tiles and grout); D is "
                "the smallest eq. 5.1 over the modes. 1 = Clarke's single mean/variance. Single model only.",
@@ -195,7 +215,31 @@ cv::Mat1b ColourDetector::safeRegion(const cv::Size& size, const ParamValues& p,
   return r;
 }
 
-void ColourDetector::reset() { model_ = prior_; }
+void ColourDetector::reset() {
+  model_ = prior_;
+  hold_ = {};
+}
+
+bool ColourDetector::releaseHeldModel(bool kept, const std::optional<Pose2D>& pose, const ParamValues& p,
+                                      Evidence& out) {
+  const double maxTurn = p.get(kColourGuardReleaseDeg) * M_PI / 180, maxDrive = p.get(kColourGuardReleaseM);
+  if (!kept || !pose || !std::isfinite(pose->theta_rad) || (!(maxTurn > 0) && !(maxDrive > 0))) {
+    hold_ = {};
+    return false;
+  }
+  if (hold_.last) {
+    const double step = std::hypot(pose->x_m - hold_.last->x_m, pose->y_m - hold_.last->y_m);
+    if (std::isfinite(step) && step < 1.0) hold_.driven_m += step;  // a jump is a glitch, not travel
+    hold_.turned_rad += std::abs(std::remainder(pose->theta_rad - hold_.last->theta_rad, 2 * M_PI));
+  }
+  hold_.last = *pose;
+  out.diagnostics["hold_turned_deg"] = hold_.turned_rad * 180 / M_PI;
+  if ((maxTurn > 0 && hold_.turned_rad > maxTurn) || (maxDrive > 0 && hold_.driven_m > maxDrive)) {
+    hold_ = {};
+    return true;
+  }
+  return false;
+}
 
 namespace {
 
@@ -462,7 +506,7 @@ bool ColourDetector::adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool 
   const bool keep = regionObstacle > p.get(kColourGuardFraction);
   if (rate <= 0 || rs.count == 0 || keep) return keep;
   RegionStats floorLike = rs;
-  if (p.get(kColourRobustLearning) && !perPixel && obstacleInRegion > 0) {
+  if ((p.get(kColourRobustLearning) || p.get(kColourAdaptFloorOnly)) && !perPixel && obstacleInRegion > 0) {
     // Adapt toward the region pixels the model calls floor, not toward what covers part of it.
     cv::compare(out.map, 0.5, inliers_, cv::CMP_LT);
     cv::bitwise_and(inliers_, region_, inliers_);
@@ -572,8 +616,15 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
   else perPixelEvidence(space_, model_, s, ramp, out.map);
 
-  const bool keep =
+  bool keep =
       blocked || adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);
+  // Held through a large turn (not for a blocked band: the check saw the object): the
+  // next frame learns afresh. A model learned offline and never adapted stays.
+  if (rate > 0 && releaseHeldModel(keep && !blocked, in.odomPose, p, out)) {
+    model_.valid = false;
+    out.diagnostics["model_released"] = 1;
+    keep = false;
+  }
   if (blocked) markBlockedBand(in, out);
   markWallBases(in, out);
   if (p.get(kColourConnected)) keepConnectedFloor(in, out);

@@ -82,6 +82,7 @@ TEST(ColourRobustLearning, wallCoveringAThirdOfTheSafeRegion_doesNotShiftTheMode
   EXPECT_NEAR(robust.diagnostics.at("mean1"), kFloor[1] / 255.0, 0.02);
   // Clarke's mean over the whole band lies between wall and floor.
   t.p.set("colour.robust_learning", 0);
+  t.p.set("colour.adapt_floor_only", 0);  // nor adapted toward the floor-like part in the same frame
   const Evidence plain = t.detect(img);
   EXPECT_GT(std::abs(plain.diagnostics.at("mean1") - kFloor[1] / 255.0), 0.1);
 }

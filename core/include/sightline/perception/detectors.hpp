@@ -105,6 +105,9 @@ class ColourDetector final : public Detector {
                      double minModeWeight, const RegionStats& rs);
   bool adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool perPixel, int wantModes, double minModeWeight,
              const RegionStats& rs, double rate, float maxD, const ParamValues& p, Evidence& out);
+  // The guard's hold (colour.guard_release_deg / _m): how far the robot has
+  // turned and driven while the model was kept; true when it is released.
+  bool releaseHeldModel(bool kept, const std::optional<Pose2D>& pose, const ParamValues& p, Evidence& out);
   void keepConnectedFloor(const DetectorInput& in, Evidence& out);
   // The safe-region check: true when a straight step edge near the band says
   // an object fills it and the surface beyond the edge is floor (it ends below
@@ -125,6 +128,10 @@ class ColourDetector final : public Detector {
   std::uint64_t tablesFor_ = 0;
   double tableHeight_ = -1, tableWidth_ = -1;
   ColourFloorModel model_, prior_;
+  struct Hold {
+    std::optional<Pose2D> last;  // the odometry of the previous held frame
+    double turned_rad = 0, driven_m = 0;
+  } hold_;
   cv::Mat space_, region_, work_, samples_, labels_;
   std::vector<float> thresholdScratch_;  // regionThreshold's D values
   std::vector<int> checkSums_;

@@ -1,0 +1,126 @@
+// The colour model over a sequence: what it adapts toward while an obstacle
+// covers part of the safe region (colour.adapt_floor_only), and how a model
+// kept by the guard is let go after a large turn (colour.guard_release_deg).
+// Found in closed loop: spinning beside a box, the model took in the box, then
+// called the tiles obstacle and kept itself for minutes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "scene.hpp"
+#include "sightline/perception/detectors.hpp"
+
+using namespace sightline;
+using namespace sightline::test;
+
+namespace {
+
+const cv::Scalar kFloor{150, 160, 170}, kBox{40, 70, 110};
+
+// Runs a detector frame by frame with an odometry pose per frame.
+struct Sequence : DetectorHarness {
+  ColourDetector d;
+  Evidence step(const cv::Mat& img, std::optional<Pose2D> pose) {
+    frame.image = img;
+    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
+    DetectorInput in;
+    in.frame = &frame;
+    in.gray = &gray;
+    in.ground = &ground;
+    in.floorVisible = &floorVisible;
+    in.params = &p.values;
+    in.odomPose = pose;
+    Evidence e;
+    d.detect(in, e);
+    return e;
+  }
+  cv::Rect regionBox() { return cv::boundingRect(ColourDetector::safeRegion({320, 240}, p.values, &floorVisible)); }
+};
+
+Pose2D turnedBy(double deg) { return {0.0, 0.0, deg * M_PI / 180.0}; }
+
+// The floor with a box over the left `share` of the safe region's columns.
+cv::Mat boxOverRegion(const cv::Rect& region, double share, int seed) {
+  cv::Mat img = floorImage(320, 240, kFloor, 2.0, seed);
+  const int w = std::min(320 - region.x, static_cast<int>(region.width * share));
+  img(cv::Rect(0, region.y - 30, region.x + w, 240 - region.y + 30)).setTo(kBox);
+  return img;
+}
+
+}  // namespace
+
+TEST(ColourAdaptation, boxCoveringAThirdOfTheRegion_isNotBlendedIntoTheFloorModel) {
+  for (const int floorOnly : {1, 0}) {
+    Sequence s;
+    s.p.set("colour.adapt_floor_only", floorOnly);
+    s.p.set("colour.robust_learning", 0);
+    const cv::Rect region = s.regionBox();
+    s.step(floorImage(320, 240, kFloor, 2.0, 1), turnedBy(0));
+    Evidence e;
+    for (int i = 0; i < 30; ++i) e = s.step(boxOverRegion(region, 0.35, 2 + i), turnedBy(i));
+    ASSERT_LT(e.diagnostics.at("region_obstacle_fraction"), 0.5);  // below the guard: the model adapts
+    const double red = e.diagnostics.at("mean2") * 255;           // the floor's R is 170, the box's 110
+    const Evidence after = s.step(floorImage(320, 240, kFloor, 2.0, 40), turnedBy(30));
+    const double floorCalledObstacle = obstacleFraction(after.map, cv::Rect(0, 150, 320, 80));
+    if (floorOnly) {
+      EXPECT_NEAR(red, 170, 3);
+      EXPECT_LT(floorCalledObstacle, 0.02);
+    } else {  // Clarke's mean over the whole region moves toward the box
+      EXPECT_LT(red, 160);
+    }
+  }
+}
+
+TEST(ColourGuard, modelKeptThroughAQuarterTurn_isLearnedAfresh) {
+  // The model learned on a dark floor; then every frame shows a floor 70 levels
+  // brighter (the lights came on): the whole region looks like obstacle, so the
+  // guard keeps the old model frame after frame.
+  const cv::Scalar dark{80, 90, 100}, lit{150, 160, 170};
+  for (const double release : {90.0, 0.0}) {
+    Sequence s;
+    s.p.set("colour.guard_release_deg", release);
+    s.step(floorImage(320, 240, dark, 2.0, 1), turnedBy(0));
+    int keptFrames = 0, releasedAt = -1;
+    Evidence e;
+    for (int i = 1; i <= 40; ++i) {
+      e = s.step(floorImage(320, 240, lit, 2.0, 1 + i), turnedBy(5.0 * i));  // turning 5 deg per frame
+      if (e.diagnostics.at("model_kept") > 0) ++keptFrames;
+      if (releasedAt < 0 && e.diagnostics.count("model_released")) releasedAt = i;
+    }
+    if (release > 0) {
+      // Released once the turn while kept passed 90 deg (frame 19: 18 steps of 5 deg after the first kept frame).
+      EXPECT_GE(releasedAt, 18);
+      EXPECT_LE(releasedAt, 20);
+      EXPECT_LT(obstacleFraction(e.map, cv::Rect(0, 150, 320, 80)), 0.02);  // the lit floor is floor
+      EXPECT_NEAR(e.diagnostics.at("mean2") * 255, 170, 3);
+    } else {  // Clarke: kept for as long as the region looks like obstacle
+      EXPECT_EQ(releasedAt, -1);
+      EXPECT_EQ(keptFrames, 40);
+      EXPECT_GT(obstacleFraction(e.map, cv::Rect(0, 150, 320, 80)), 0.9);
+    }
+  }
+}
+
+TEST(ColourGuard, withoutOdometry_theKeptModelStays) {
+  Sequence s;
+  s.step(floorImage(320, 240, {80, 90, 100}, 2.0, 1), std::nullopt);
+  Evidence e;
+  for (int i = 1; i <= 40; ++i) e = s.step(floorImage(320, 240, {150, 160, 170}, 2.0, 1 + i), std::nullopt);
+  EXPECT_EQ(e.diagnostics.count("model_released"), 0u);
+  EXPECT_GT(e.diagnostics.at("model_kept"), 0);
+}
+
+TEST(ColourGuard, anObstacleAheadWhileTheRobotStandsStill_keepsTheModel) {
+  // A box filling the region in front of a robot that does not move: the guard holds (Clarke).
+  Sequence s;
+  const cv::Rect region = s.regionBox();
+  s.step(floorImage(320, 240, kFloor, 2.0, 1), turnedBy(0));
+  Evidence e;
+  for (int i = 0; i < 60; ++i) e = s.step(boxOverRegion(region, 1.2, 2 + i), turnedBy(0.2 * i));  // 12 deg of jitter
+  EXPECT_EQ(e.diagnostics.count("model_released"), 0u);
+  EXPECT_GT(e.diagnostics.at("model_kept"), 0);
+  EXPECT_NEAR(e.diagnostics.at("mean2") * 255, 170, 3);
+}
