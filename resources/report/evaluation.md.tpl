@@ -95,7 +95,7 @@ Source: `PROVENANCE.md` of the real-data folder (Open3D test data, MIT; TUM CC B
 {{figure}}
 @@ real_figure
 
-![{{name}}: input, depth, each detector's mask, the fusions, the depth-derived labels]({{path}})
+![{{name}}: input, depth, each detector's mask, the fusions, the depth-derived labels, the default fusion's errors (yellow: obstacle called floor, blue: floor called obstacle)]({{path}})
 @@ real_gmrpd
 ### gmrpd-corridor — a real robot corridor frame, hand-labelled
 

@@ -258,7 +258,7 @@ void evaluateRealFrame(Run& run, const std::string& dir, const RealFrameSpec& rf
   Frame f;
   f.image = colour;
   f.name = rf.name;
-  cv::Mat1b unscored;
+  cv::Mat1b unscored, fusedMask;
   std::vector<std::pair<std::string, cv::Mat>> tiles{{"input (" + rf.name + ")", colour},
                                                      {"depth (0-6 m)", depthTile(depth, labels.valid)}};
   for (const auto& c : run.data.configs) {
@@ -280,8 +280,13 @@ void evaluateRealFrame(Run& run, const std::string& dir, const RealFrameSpec& rf
     row.medianTotal_ms = r->timing("total");
     run.res.real.push_back(row);
     tiles.emplace_back(c.name, maskOverlay(colour, r->seg.obstacleMask, unscored));
+    if (c.name == kFusedDefaultConfig) fusedMask = r->seg.obstacleMask.clone();
   }
   tiles.emplace_back("depth-derived labels", maskOverlay(colour, labels.label, unscored));
+  // Where the default fusion loses its floor IoU (yellow: obstacle called floor, blue: floor called obstacle).
+  if (!fusedMask.empty())
+    tiles.emplace_back(std::string(kFusedDefaultConfig) + ": errors",
+                       report_detail::errorOverlay(colour, fusedMask, labels.label, unscored));
   entry.figure = run.writeFigure("real_" + rf.name + ".jpg", tileFigure(tiles, 4));
   run.data.real.push_back(std::move(entry));
 }

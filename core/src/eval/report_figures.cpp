@@ -67,6 +67,27 @@ cv::Mat3b maskOverlay(const cv::Mat& bgr, const cv::Mat& mask, const cv::Mat& un
   return out;
 }
 
+cv::Mat3b report_detail::errorOverlay(const cv::Mat& bgr, const cv::Mat& pred, const cv::Mat& label,
+                                      const cv::Mat& unscored) {
+  cv::Mat3b out = maskOverlay(bgr, cv::Mat(), unscored);
+  if (pred.size() != out.size() || label.size() != out.size() || pred.type() != CV_8UC1 || label.type() != CV_8UC1)
+    return out;  // nothing to compare: the input alone
+  for (int v = 0; v < out.rows; ++v) {
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(v);
+    const uchar* p = pred.ptr<uchar>(v);
+    const uchar* l = label.ptr<uchar>(v);
+    const uchar* u = unscored.empty() ? nullptr : unscored.ptr<uchar>(v);
+    for (int x = 0; x < out.cols; ++x) {
+      if (u && u[x]) continue;
+      const bool predObstacle = p[x] >= 128, labelObstacle = l[x] >= 128;
+      if (predObstacle == labelObstacle) o[x] = {static_cast<uchar>(o[x][0] / 2), static_cast<uchar>(o[x][1] / 2),
+                                                 static_cast<uchar>(o[x][2] / 2)};
+      else o[x] = labelObstacle ? cv::Vec3b(0, 230, 255) : cv::Vec3b(255, 90, 0);
+    }
+  }
+  return out;
+}
+
 cv::Mat3b tileFigure(const std::vector<std::pair<std::string, cv::Mat>>& tiles, int columns, cv::Size tileSize) {
   columns = std::max(1, std::min<int>(columns, static_cast<int>(std::max<size_t>(1, tiles.size()))));
   const int rows = static_cast<int>((tiles.size() + columns - 1) / columns);

@@ -52,6 +52,11 @@ struct ReportData {
 // Pixel scores are unaffected: those pixels are not scored.
 cv::Mat1b contactLabel(const cv::Mat1b& label, const cv::Mat1b& valid);
 
+// Where a mask loses its score against a label (both 8U, >= 128 obstacle): the
+// input dimmed, obstacle called floor (the dangerous error) yellow, floor called
+// obstacle blue, agreement kept; `unscored` pixels (non-zero) grey as in maskOverlay.
+cv::Mat3b errorOverlay(const cv::Mat& bgr, const cv::Mat& pred, const cv::Mat& label, const cv::Mat& unscored);
+
 // "–" for NaN, else printf of `f`.
 std::string fmt(const char* f, double v);
 

@@ -261,3 +261,28 @@ TEST(ReportRealLabels, noDepthInTheBottomRows_isNoTrueContact_theObstacleAboveIs
   EXPECT_EQ(fixed.floorInter, raw.floorInter);  // the pixel scores do not change
   EXPECT_EQ(fixed.obstacleCalledFloor, raw.obstacleCalledFloor);
 }
+
+// The real frames' error tile: each kind of disagreement has its own colour,
+// agreement and unscored pixels do not look like either, and masks of the
+// wrong size give the input alone instead of a crash.
+TEST(ReportFigures, errorOverlay_colorsEachKindOfErrorAndRefusesMismatchedMasks) {
+  const cv::Mat3b bgr(4, 4, cv::Vec3b(100, 100, 100));
+  cv::Mat1b pred(4, 4, uchar(0)), label(4, 4, uchar(0)), unscored(4, 4, uchar(0));
+  pred(0, 0) = 255;   // floor called obstacle
+  label(0, 1) = 255;  // obstacle called floor
+  pred(0, 2) = label(0, 2) = 255;  // agreed obstacle
+  pred(0, 3) = 255;
+  unscored(0, 3) = 255;  // a disagreement that is not scored
+  const cv::Mat3b e = report_detail::errorOverlay(bgr, pred, label, unscored);
+  ASSERT_EQ(e.size(), bgr.size());
+  const cv::Vec3b fco = e(0, 0), ocf = e(0, 1), agreeObstacle = e(0, 2), grey = e(0, 3), agreeFloor = e(1, 1);
+  EXPECT_NE(fco, ocf);
+  EXPECT_GT(fco[0], fco[2]);  // blue
+  EXPECT_GT(ocf[2], ocf[0]);  // yellow: red and green over blue
+  EXPECT_GT(ocf[1], ocf[0]);
+  EXPECT_EQ(agreeObstacle, agreeFloor);  // agreement is the dimmed input whichever the class
+  EXPECT_LT(agreeFloor[0], 100);
+  EXPECT_EQ(grey, report_detail::errorOverlay(bgr, cv::Mat1b(4, 4, uchar(0)), label, unscored)(0, 3));
+  const cv::Mat3b bad = report_detail::errorOverlay(bgr, cv::Mat1b(2, 2, uchar(255)), label, cv::Mat());
+  EXPECT_EQ(bad(0, 0), bgr(0, 0));
+}
