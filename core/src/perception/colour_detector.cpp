@@ -374,13 +374,23 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
   }
   if (filters && w > 0) removeNarrowRuns(floorHalf_, minWidthHalf_);
   // Close the small gaps of a skirting board or a wall base (corners, far away)
-  // before the connectivity: 3 x 3 here is 6 x 6 pixels of the image.
-  cv::dilate(floorHalf_, floorHalf_, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  // for the connectivity: 3 x 3 here is 6 x 6 pixels of the image. Only the
+  // fill's passable mask is grown: floor-coloured specks in an obstacle (a
+  // door's grain, a box's shaded face) that the growth swallows are still
+  // floor that does not reach the safe region.
+  thread_local cv::Mat1b passable;  // scratch of this call only
+  cv::dilate(floorHalf_, passable, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  cv::bitwise_not(passable, passable);
   cv::bitwise_not(floorHalf_, floorHalf_);
-  if (filters) cv::bitwise_and(floorHalf_, visibleHalf_, floorHalf_);
-  const int reached = floodFill4(floorHalf_, regionHalf_, regionHalfBox_, reachedHalf_, fillStack_);
-  // No floor in the safe region: nothing to anchor on, left as it is. All floor reached: nothing to do.
-  if (reached == 0 || reached == cv::countNonZero(floorHalf_)) return;
+  if (filters) {
+    cv::bitwise_and(passable, visibleHalf_, passable);
+    cv::bitwise_and(floorHalf_, visibleHalf_, floorHalf_);
+  }
+  // No floor in the safe region: nothing to anchor on, left as it is.
+  if (floodFill4(passable, regionHalf_, regionHalfBox_, reachedHalf_, fillStack_) == 0) return;
+  // The floor beside reached floor that the growth took (the rim along every
+  // obstacle) is reached too.
+  cv::dilate(reachedHalf_, reachedHalf_, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   const int cleared = raiseUnreachedFloor(floorHalf_, reachedHalf_, 0.5f, out.map);
   out.diagnostics["unconnected_floor_px"] = cleared;
 }

@@ -66,6 +66,29 @@ TEST(ColourConnectedFloor, floorAroundAnObstacle_staysFloor) {
   EXPECT_GT(obstacleFraction(e.map, cv::Rect(110, 70, 100, 60)), 0.98);
 }
 
+// The gap-closing growth of the obstacles is for the fill only: floor-coloured
+// specks inside an obstacle (a door's grain, the lit spots of a box's shaded
+// face) do not reach the safe region and are obstacle, while the floor along
+// the obstacle's edges, reached, stays floor.
+TEST(ColourConnectedFloor, floorColouredSpecksInsideAnObstacle_areObstacle_theFloorAlongItsEdgeIsNot) {
+  ColourCase t;
+  cv::Mat img = floorImage(320, 240, kFloor, 2.0, 7);
+  const cv::Rect box(80, 40, 160, 100);
+  img(box).setTo(cv::Scalar(50, 50, 55));
+  const int m = 24;  // the specks' margin: wider than a narrow obstacle run (which would not cut)
+  for (int v = box.y + m; v + 2 <= box.br().y - m; v += 6)
+    for (int u = box.x + m; u + 2 <= box.br().x - m; u += 6) img(cv::Rect(u, v, 2, 2)).setTo(kFloor);
+  const cv::Rect inside(box.x + m, box.y + m, box.width - 2 * m, box.height - 2 * m);
+  t.p.set("colour.connected", 0);
+  EXPECT_LT(obstacleFraction(t.detect(img).map, inside), 0.95);  // the colour alone: the specks are floor
+  t.p.set("colour.connected", 1);
+  const Evidence e = t.detect(img);
+  EXPECT_GT(obstacleFraction(e.map, inside), 0.99);
+  for (const cv::Rect& rim : {cv::Rect(box.x, box.br().y, box.width, 3), cv::Rect(box.x - 3, box.y, 3, box.height),
+                              cv::Rect(box.br().x, box.y, 3, box.height), cv::Rect(box.x, box.y - 3, box.width, 3)})
+    EXPECT_LT(obstacleFraction(e.map, rim), 0.02) << rim;
+}
+
 TEST(ColourRobustLearning, wallCoveringAThirdOfTheSafeRegion_doesNotShiftTheModel) {
   // A saturated wall fills the left third of the view (and of the safe band);
   // the floor is the band's majority.
