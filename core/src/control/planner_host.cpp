@@ -118,6 +118,30 @@ struct PlannerHost::Heights {
   }
 };
 
+namespace {
+// The share of the rows from v0 (an obstacle pixel at column u0) up to vt that
+// hold an obstacle pixel on the image of the vertical through that point: the
+// segment from (u0, v0) to (ut, vt), the projection of a point the test height
+// above it (one column either side, for rounding). Off the image centre a
+// vertical is not an image column, and a floor line (grout, a tile edge)
+// slanting across a column fills the column but leaves the vertical.
+double verticalFill(const cv::Mat1b& mask, int u0, int v0, double ut, int vt) {
+  if (vt >= v0) return mask(v0, u0) ? 1.0 : 0.0;
+  int hits = 0;
+  for (int v = vt; v <= v0; ++v) {
+    const double f = static_cast<double>(v0 - v) / (v0 - vt);
+    const int u = static_cast<int>(std::lround(u0 + f * (ut - u0)));
+    bool hit = false;
+    for (int du = -1; du <= 1 && !hit; ++du) {
+      const int uu = u + du;
+      hit = uu >= 0 && uu < mask.cols && mask(v, uu);
+    }
+    hits += hit;
+  }
+  return static_cast<double>(hits) / (v0 - vt + 1);
+}
+}  // namespace
+
 PlannerHost::PlannerHost() : memory_(std::make_unique<Memory>()), heights_(std::make_unique<Heights>()) {}
 PlannerHost::~PlannerHost() = default;
 
@@ -184,9 +208,8 @@ bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g
   if (v0 < 0) return remembered();  // seen as floor now: not trusted to clear it
   const auto top = project({x, y, g.minHeight_m});
   const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
-  int hits = 0;
-  for (int vv = vt; vv <= v0; ++vv) hits += mask(vv, u) != 0;
-  const bool flat = hits < 0.7 * (v0 - vt + 1);
+  const double ut = top ? top->x() + (u - base->x()) : u;
+  const bool flat = verticalFill(mask, u, v0, ut, vt) < 0.7;
   if (key) heights_->cells[*key] = {flat, in.robot.t_s};
   return flat;
 }
@@ -218,16 +241,16 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   const bool maskOk = mask && mask->rows == H && mask->cols == in.ground->width();
   for (const FloorContact& c : *in.contacts) {
     if (!c.hit || c.row < H - 3 || !maskOk || c.column < 0 || c.column >= mask->cols) continue;
-    // Tall enough? (the test of flatObstacle, on the contact's own column, but
+    // Tall enough? (the test of flatObstacle, along the vertical through the contact, but
     // for kBlindExtendHeight_m: extending into the unseen zone is a strong
     // assumption, and a dark grout line slanting off the bottom edge fills a
     // column for a couple of centimetres' worth of rows, not for five)
     const auto top = project({c.point.x_m, c.point.y_m, kBlindExtendHeight_m});
     const int v0 = std::clamp(c.row, 0, H - 1);
     const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
-    int hits = 0;
-    for (int v = vt; v <= v0; ++v) hits += (*mask)(v, c.column) != 0;
-    if (hits < 0.7 * (v0 - vt + 1)) continue;
+    const auto base = project({c.point.x_m, c.point.y_m, 0.0});
+    const double ut = top && base ? top->x() + (c.column - base->x()) : c.column;
+    if (verticalFill(*mask, c.column, v0, ut, vt) < 0.7) continue;
     const double b = c.point.bearing_rad();
     for (double r = g.robotRadius_m + g.margin_m + 0.01; r < c.point.range_m(); r += 0.02)
       extra.push_back({r * std::cos(b), r * std::sin(b)});

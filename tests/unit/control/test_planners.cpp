@@ -383,3 +383,44 @@ TEST(Planners, nearestShown_isTheNearestFloorContact_notASpeckOfIntensity) {
   s.contacts.clear();
   EXPECT_EQ(host.step(s.input(), s.p).force.nearestObstacle_m, 0.0) << "no contact: none";
 }
+
+TEST(Planners, stripeAlongAnImageColumn_isFlat_aPoleThereIsNot) {
+  // Off the image centre a vertical is not an image column: at the left of this
+  // 160-px view it leans outward going up (toward the nadir below the image,
+  // downward). A floor stripe whose image runs straight up a column (grout
+  // running away to the left) fills that column over any height; a pole
+  // standing at its near end fills its own leaning image instead.
+  for (const bool pole : {false, true}) {
+    Scene s;
+    EXPECT_EQ(s.p.setFromString("planner.min_obstacle_height_m", "0.06"), "");
+    const RobotProjector project(s.ground.camera());
+    // The map cell the contact put there, and its centre's pixel.
+    const FloorPoint near = s.ground.floorAtPixel(16, 100);
+    int r, c;
+    ASSERT_TRUE(s.grid.cellOf(near.x_m, near.y_m, r, c));
+    double x, y;
+    s.grid.cellCentre(r, c, x, y);
+    s.grid.cells()(r, c) = OccupancyGrid::Occupied;
+    const auto px = project({x, y, 0.0});
+    ASSERT_TRUE(px);
+    const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+    ASSERT_TRUE(u >= 8 && u <= 24 && v >= 92 && v <= 108) << u << ", " << v << " for " << x << ", " << y;
+    cv::Mat1b mask(120, 160, uchar(0));
+    if (pole) {
+      for (double z = 0; z <= 0.3; z += 0.002)
+        if (const auto q = project({x, y, z})) {
+          const int qu = static_cast<int>(std::lround(q->x())), qv = static_cast<int>(std::lround(q->y()));
+          if (qu >= 1 && qu <= 158 && qv >= 0 && qv < 120) mask.row(qv).colRange(qu - 1, qu + 2).setTo(255);  // 3 px wide
+        }
+    } else {
+      mask.colRange(u - 1, u + 2).rowRange(v - 50, v + 3).setTo(255);  // 3 px wide, straight up the column
+    }
+    PlannerHost host;
+    PlannerInput in = s.input();
+    in.obstacleMask = &mask;
+    host.step(in, s.p);
+    bool held = false;
+    for (const FloorPoint& q : host.world().obstaclePoints()) held |= std::hypot(q.x_m - x, q.y_m - y) < 0.015;
+    EXPECT_EQ(held, pole) << (pole ? "pole" : "stripe") << " at pixel " << u << ", " << v;
+  }
+}
