@@ -29,6 +29,7 @@ int run(int argc, char** argv) {
   double minutes = 0;
   int threads = 1;
   std::string planner, modeName = "autonomous", out, groundLutFile;
+  std::vector<double> hold;
   app.add_option("--scenario", opt.scenario, "built-in scenario name or JSON scenario file")->required();
   app.add_option("--minutes", minutes, "simulated minutes to run")->required()->check(CLI::Range(0.001, 1440.0));
   app.add_option("--planner", planner, "planner (sets planner.kind)");
@@ -38,6 +39,8 @@ int run(int argc, char** argv) {
   app.add_option("--link", opt.simLink, "direct (in-process, deterministic) | arcos (loopback ARCOS, not bit-exact)")
       ->check(CLI::IsMember({"direct", "arcos"}));
   app.add_option("--mode", modeName, "manual | assisted | autonomous")->check(CLI::IsMember({"manual", "assisted", "autonomous"}));
+  app.add_option("--hold", hold, "the operator holds V [W] (m/s, rad/s) for the whole run (manual, assisted)")
+      ->expected(1, 2)->check(CLI::Range(-2.0, 2.0));
   app.add_option("--width", opt.width, "camera width, pixels (with --height)")->check(CLI::Range(32, 4096));
   app.add_option("--height", opt.height, "camera height, pixels (with --width)")->check(CLI::Range(24, 4096));
   app.add_option("--fps", opt.fps, "camera frames per simulated second")->check(CLI::Range(1.0, 240.0));
@@ -75,6 +78,10 @@ int run(int argc, char** argv) {
   spec.session = opt;
   spec.minutes = minutes;
   spec.mode = *parseMode(modeName);
+  if (!hold.empty()) {
+    const Twist held{hold[0], hold.size() > 1 ? hold[1] : 0.0};
+    spec.operatorInput = [held](double) { return held; };
+  }
   std::optional<Progress> progress;
   spec.progress = [&](long long done, long long total) {
     if (!progress) progress.emplace("run " + opt.scenario, total);
