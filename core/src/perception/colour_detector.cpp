@@ -38,6 +38,7 @@ const BoolParam kColourRobustLearning{"colour.robust_learning"};
 const BoolParam kColourAdaptFloorOnly{"colour.adapt_floor_only"};
 const DoubleParam kColourGuardReleaseDeg{"colour.guard_release_deg"};
 const DoubleParam kColourGuardReleaseM{"colour.guard_release_m"};
+const DoubleParam kColourDimReference{"colour.dim_reference"};
 const BoolParam kColourConnected{"colour.connected"};
 const BoolParam kColourRegionCheck{"colour.region_check"};
 const BoolParam kColourWallLines{"colour.wall_lines"};
@@ -154,6 +155,13 @@ std::vector<ParamSpec> ColourDetector::params() {
                "colour.guard_release_m); a region that still looks like obstacle then means the model is stale "
                "(the light changed, or it took in an obstacle), and it is learned afresh. 0 = keep for ever "
                "(Clarke); without odometry the model is kept.",
+               g, {}});
+  s.push_back({"colour.dim_reference", "Dim floor below", "brightness", ParamType::Double, 0.35, 0.0, 1.0, 0.01,
+               "RGB: on a floor darker than this (mean of the model's components, 0..1) the thresholds (colour."
+               "threshold, spread_max, threshold_max) shrink with the square of brightness / this, so that "
+               "colours compare as they would in normal light: dimming scales every colour difference with the "
+               "light, and eq. 5.1's fixed threshold then takes a dark magenta box's face for dark grey floor. "
+               "The shrink stops at 1/16 (a floor a quarter as bright). 0 = off (Clarke's fixed threshold).",
                g, {}});
   s.push_back({"colour.guard_release_m", "Release the kept model after a drive of", "m", ParamType::Double, 0.5,
                0, 10, 0.05, "See colour.guard_release_deg. 0 = no release by distance.", g, {}});
@@ -586,6 +594,15 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   }
   if (perPixel) toModelSpace(bgr, s, space_);
 
+  // Thresholds for the light: in a dim scene every colour difference shrinks with the light.
+  const double dimRef = p.get(kColourDimReference);
+  double dimScale = 1;
+  if (s == ColourFloorModel::Space::RGB && model_.valid && dimRef > 0) {
+    const double b = (model_.mean[0] + model_.mean[1] + model_.mean[2]) / 3;
+    const double k = std::clamp(dimRef / std::max(b, 1e-3), 1.0, 4.0);
+    dimScale = 1 / (k * k);
+    t *= dimScale;
+  }
   const double rate = p.get(kColourAdaptRate);
   RegionStats rs = safeRegionStats(src8, s, perPixel, static_cast<float>(t * (1 + r)), p);
   const int wantModes = perPixel ? 1 : p.get(kColourModes);
@@ -599,11 +616,12 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
 
   out.map.create(bgr.size());
   out.diagnostics.clear();
+  out.diagnostics["dim_scale"] = dimScale;
   out.diagnostics["region_blocked"] = blocked ? 1 : 0;
   if (model_.valid && !blocked && !perPixel && wantModes == 1 &&
       (p.get(kColourAutoQuantile) > 0 || p.get(kColourSpreadFactor) > 0)) {
-    const SpreadRule rule{p.get(kColourAutoQuantile), p.get(kColourThresholdMax), p.get(kColourSpreadFactor),
-                          p.get(kColourSpreadMax), tolerant ? bw : 1.0f};
+    const SpreadRule rule{p.get(kColourAutoQuantile), p.get(kColourThresholdMax) * dimScale, p.get(kColourSpreadFactor),
+                          p.get(kColourSpreadMax) * dimScale, tolerant ? bw : 1.0f};
     t = regionThreshold(src8, region_, regionBox_, model_, s, shadowRatio, rule, t, thresholdScratch_);
     out.diagnostics["threshold"] = t;
   }

@@ -124,3 +124,29 @@ TEST(ColourGuard, anObstacleAheadWhileTheRobotStandsStill_keepsTheModel) {
   EXPECT_GT(e.diagnostics.at("model_kept"), 0);
   EXPECT_NEAR(e.diagnostics.at("mean2") * 255, 170, 3);
 }
+
+TEST(ColourDim, darkMagentaBoxOnADarkGreyFloor_isObstacle_andTheFloorStaysFloor) {
+  // The same scene in normal light and at a third of it: every colour difference
+  // shrinks with the light, eq. 5.1's fixed threshold does not.
+  const cv::Scalar floorLit{120, 126, 132}, boxLit{150, 60, 170};
+  for (const double light : {1.0, 1.0 / 3}) {
+    for (const double dimRef : {0.35, 0.0}) {
+      Sequence s;
+      s.p.set("colour.dim_reference", dimRef);
+      const cv::Scalar floor = floorLit * light, box = boxLit * light;
+      cv::Mat img = floorImage(320, 240, floor, 1.5, 3);
+      const cv::Rect boxRect(120, 60, 80, 60);
+      img(boxRect).setTo(box);
+      s.step(floorImage(320, 240, floor, 1.5, 2), std::nullopt);  // the model, learned on the floor
+      const Evidence e = s.step(img, std::nullopt);
+      const double boxObstacle = obstacleFraction(e.map, boxRect);
+      const double floorObstacle = obstacleFraction(e.map, cv::Rect(0, 150, 320, 80));
+      EXPECT_LT(floorObstacle, 0.02) << "light " << light << ", dim_reference " << dimRef;
+      if (light == 1.0 || dimRef > 0) {
+        EXPECT_GT(boxObstacle, 0.95) << "light " << light << ", dim_reference " << dimRef;
+      } else {  // Clarke's fixed threshold in the dark: the box is floor
+        EXPECT_LT(boxObstacle, 0.5);
+      }
+    }
+  }
+}
