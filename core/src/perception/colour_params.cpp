@@ -1,0 +1,162 @@
+// The colour detector's parameters (Clarke (seed 003) ch. 5 and the
+// single-frame robustness of issue 8): names, ranges, defaults and help.
+#include "sightline/perception/detectors.hpp"
+
+namespace sightline {
+namespace {
+// Single-frame robustness (issue 8): a threshold from the floor's own spread,
+// the check of the safe region itself, and wall bases from line structure.
+std::vector<ParamSpec> robustnessParams(const std::string& g) {
+  std::vector<ParamSpec> s;
+  s.push_back({"colour.auto_quantile", "Threshold from the safe region", "quantile", ParamType::Double, 0.0, 0.0,
+               0.999, 0.005,
+               "When above 0: the likeness threshold is at least this quantile of D over the safe region against "
+               "its own model (0.99: 1 % of the region's own pixels lie above it), so a textured or unevenly lit "
+               "real floor (stains, carpet, a light gradient) stays floor where a plain floor keeps "
+               "colour.threshold. 0 = the fixed threshold (Clarke).",
+               g, {}});
+  s.push_back({"colour.spread_factor", "Threshold from the floor's spread", "x median D", ParamType::Double, 4.8,
+               0.0, 20.0, 0.1,
+               "When above 0: the likeness threshold is at least this multiple of the median D of the safe region "
+               "against its own model, up to colour.spread_max. A floor whose components scatter with sigma "
+               "(grain, stains, a real camera's noise) gives D ~ sigma^2 chi^2(3), median 2.37 sigma^2, 99th "
+               "percentile 11.3 sigma^2: 4.8 keeps 99 % of such a floor floor. The median ignores what covers up "
+               "to half of the region (a wall corner, a chair leg), which a quantile follows. A plain floor "
+               "keeps colour.threshold. 0 = the fixed threshold (Clarke).",
+               g, {}});
+  s.push_back({"colour.spread_max", "Largest spread threshold", "", ParamType::Double, 0.1, 0.0005, 1.5, 0.0005,
+               "Upper bound of the threshold from colour.spread_factor: beyond it the floor's spread would also "
+               "take in obstacles of a nearby colour (a wall close ahead).",
+               g, {}});
+  s.push_back({"colour.brightness_weight", "Weight of brightness steps", "", ParamType::Double, 1.0, 0.0, 1.0, 0.05,
+               "RGB, single model: D counts a step along the line from black through the floor colour (the same "
+               "floor in a shadow, farther from the lamp, at the image's dim edge) this much, a step off it (another "
+               "material) fully. 1 = Clarke's RGB distance; 0.25 counts a brightness step half as far.",
+               g, {}});
+  s.push_back({"colour.threshold_max", "Largest threshold", "", ParamType::Double, 0.12, 0.0005, 1.5, 0.0005,
+               "Upper bound of the threshold taken from the safe region (colour.auto_quantile).", g, {}});
+  s.push_back({"colour.region_check", "Check the safe region", "", ParamType::Bool, 1, 0, 1, 1,
+               "A straight step edge across most of the image near the safe region (the top of a wall or box "
+               "that fills it, against what lies beyond) means the region is not floor: it is reported as an "
+               "obstacle ahead and not learned; the model is learned from the floor beyond the edge when that "
+               "surface ends below the horizon. Grout and tape lines are ridges, not steps.",
+               g, {}});
+  s.push_back({"colour.region_check_step", "Blocking edge step", "grey levels", ParamType::Double, 20, 4, 120, 1,
+               "Smallest brightness difference between the four rows above and the four rows below the edge.", g,
+               {}});
+  s.push_back({"colour.region_check_coverage", "Blocking edge width", "of image", ParamType::Double, 0.7, 0.3, 1.0,
+               0.05, "Fraction of the columns that must lie on the one straight edge.", g, {}});
+  s.push_back({"colour.wall_lines", "Wall bases from lines", "", ParamType::Bool, 1, 0, 1, 1,
+               "A long straight step edge below the horizon (a wall meeting the floor: the wall gets other light, "
+               "Li et al.'s wall lines) makes what lies above it obstacle, even when the wall has the floor's "
+               "colour. Grout, tape and carpet lines are ridges and are removed first.",
+               g, {}});
+  s.push_back({"colour.wall_line_step", "Wall base step", "grey levels", ParamType::Double, 4, 2, 100, 1,
+               "Smallest median brightness difference across a wall base.", g, {}});
+  s.push_back({"colour.wall_line_length", "Wall base length", "of image width", ParamType::Double, 0.1, 0.05, 1.0,
+               0.01, "Shortest straight segment taken for a wall base.", g, {}});
+  return s;
+}
+}  // namespace
+
+std::vector<ParamSpec> ColourDetector::params() {
+  const std::string g = "Colour floor model (Clarke ch. 5)";
+  std::vector<ParamSpec> s;
+  s.push_back({"colour.enabled", "Colour detector", "", ParamType::Bool, 1, 0, 1, 1,
+               "Use the floor colour model (seed 003 ch. 5) in the fusion.", g, {}});
+  s.push_back({"colour.space", "Colour space", "", ParamType::Choice, 0, 0, 2, 1,
+               "RGB; hue-saturation (ignores brightness; Clarke found it blind to grey/black obstacles); or "
+               "chroma: chromaticity with a brightness term that tolerates shadows down to colour.shadow_ratio "
+               "of the floor's brightness (illumination-tolerant, issue 8; blind to an obstacle of the floor's "
+               "chromaticity within that brightness range).",
+               g, {"rgb", "hs", "chroma"}});
+  s.push_back({"colour.shadow_ratio", "Darkest shadow (chroma)", "of floor brightness", ParamType::Double, 0.3, 0.05,
+               1.0, 0.01,
+               "Chroma space: a pixel of the floor's chromaticity is floor while its brightness is at least this "
+               "fraction of the floor's (a cast shadow keeps the ambient light: about ambient / (ambient + direct)) "
+               "and at most 1.5 times it.",
+               g, {}});
+  s.push_back({"colour.model", "Model", "", ParamType::Choice, 0, 0, 1, 1,
+               "One mean/variance per component, or one per pixel (Clarke's 2-D model, ch. 5.1).", g,
+               {"single", "per_pixel"}});
+  s.push_back({"colour.region", "Safe region", "", ParamType::Choice, 1, 0, 1, 1,
+               "Region assumed to be floor for run-time learning: a band at the bottom of the image or a "
+               "trapezoid in front of the robot (Lorigo; Ulrich & Nourbakhsh). The trapezoid leaves out the band's "
+               "lower corners, where a wall, a door or furniture beside the robot stands in real rooms.",
+               g, {"bottom_band", "trapezoid"}});
+  s.push_back({"colour.band_fraction", "Safe region height", "of image", ParamType::Double, 0.15, 0.02, 0.6, 0.01,
+               "Height of the safe region as a fraction of the image height.", g, {}});
+  s.push_back({"colour.trap_top_width", "Trapezoid top width", "of image", ParamType::Double, 0.4, 0.05, 1.0, 0.01,
+               "Width of the trapezoid's top edge as a fraction of the image width.", g, {}});
+  s.push_back({"colour.trap_bottom_width", "Trapezoid bottom width", "of image", ParamType::Double, 0.8, 0.05, 1.0,
+               0.01, "Width of the trapezoid's bottom edge as a fraction of the image width.", g, {}});
+  s.push_back({"colour.threshold", "Likeness threshold D", "", ParamType::Double, 0.03, 0.0005, 1.5, 0.0005,
+               "Threshold on D = sum (p-m)^2/(2v^2+1) (eq. 5.1, components in [0,1]); above it a pixel is "
+               "not floor. 0.03 is about 0.1 per RGB component.",
+               g, {}});
+  s.push_back({"colour.ramp", "Soft ramp", "of threshold", ParamType::Double, 0.5, 0.0, 0.95, 0.05,
+               "Evidence rises linearly from 0 at D = t(1-r) to 1 at D = t(1+r); 0 = hard threshold.", g, {}});
+  s.push_back({"colour.adapt_rate", "Adaptation rate", "per frame", ParamType::Double, 0.1, 0.0, 1.0, 0.01,
+               "How fast the model follows the safe region (1 = relearn every frame, 0 = never change).", g, {}});
+  s.push_back({"colour.guard_fraction", "Keep model if region is obstacle", "of region", ParamType::Double, 0.5,
+               0.0, 1.0, 0.05,
+               "If more than this fraction of the safe region is called obstacle, an obstacle fills it: the old "
+               "model is kept (1 = never keep).",
+               g, {}});
+  s.push_back({"colour.guard_release_deg", "Release the kept model after a turn of", "deg", ParamType::Double,
+               90, 0, 720, 5,
+               "While the model is kept (colour.guard_fraction) the robot's odometry is followed: an obstacle "
+               "that fills the safe region does not stay in it through a turn this large (or a drive of "
+               "colour.guard_release_m); a region that still looks like obstacle then means the model is stale "
+               "(the light changed, or it took in an obstacle), and it is learned afresh. 0 = keep for ever "
+               "(Clarke); without odometry the model is kept.",
+               g, {}});
+  s.push_back({"colour.dim_reference", "Dim floor below", "brightness", ParamType::Double, 0.35, 0.0, 1.0, 0.01,
+               "RGB: on a floor darker than this (mean of the model's components, 0..1) the thresholds (colour."
+               "threshold, spread_max, threshold_max) shrink with the square of brightness / this, so that "
+               "colours compare as they would in normal light: dimming scales every colour difference with the "
+               "light, and eq. 5.1's fixed threshold then takes a dark magenta box's face for dark grey floor. "
+               "The shrink stops at 1/16 (a floor a quarter as bright). 0 = off (Clarke's fixed threshold).",
+               g, {}});
+  s.push_back({"colour.guard_release_m", "Release the kept model after a drive of", "m", ParamType::Double, 0.5,
+               0, 10, 0.05, "See colour.guard_release_deg. 0 = no release by distance.", g, {}});
+  s.push_back({"colour.adapt_floor_only", "Adapt toward floor-like pixels", "", ParamType::Bool, 0, 0, 1, 1,
+               "Run-time adaptation blends the model toward the safe-region pixels it calls floor, so an "
+               "obstacle covering less than colour.guard_fraction of the region (a box beside the robot as it "
+               "turns) is not taken into the floor colour. Off = Clarke: toward the whole region (the default: "
+               "on, the model loses the grout and pattern pixels of a tiled floor and calls more of the far "
+               "floor obstacle; the guard's release after a turn undoes what a box beside the robot teaches).",
+               g, {}});
+  s.push_back({"colour.modes", "Colour modes", "", ParamType::Int, 1, 1, 4, 1,
+               "Number of floor colours (k-means modes of the safe region, e.g. 2 for tiles and grout); D is "
+               "the smallest eq. 5.1 over the modes. 1 = Clarke's single mean/variance. Single model only.",
+               g, {}});
+  s.push_back({"colour.mode_min_weight", "Minimum mode share", "of region", ParamType::Double, 0.05, 0.0, 0.5, 0.01,
+               "Modes holding less than this share of the safe region's pixels are dropped (noise, specks).", g,
+               {}});
+  s.push_back({"colour.shadow_evidence", "Shadow evidence cap (chroma)", "", ParamType::Double, 0.5, 0.0, 1.0, 0.05,
+               "Chroma space, single model: a pixel of the floor's chromaticity that is darker (or brighter) than "
+               "the RGB model allows gets at most this evidence: a shadow and a floor-coloured obstacle face look "
+               "alike, so with 0.5 the fusion's other detectors decide. 0 = chromaticity alone; 1 = RGB alone.",
+               g, {}});
+  s.push_back({"colour.connected_min_height_m", "Lowest cut of the floor", "m", ParamType::Double, 0.015, 0.0, 0.5,
+               0.005,
+               "For colour.connected: obstacle runs lower than an object of this height standing at their base "
+               "(grout, a cable, a rug's edge) do not cut the floor off; a skirting board or a wall base does.",
+               g, {}});
+  s.push_back({"colour.robust_learning", "Learn from the floor-like part", "", ParamType::Bool, 0, 0, 1, 1,
+               "Learn and adapt the model from the safe-region pixels that look like its majority (the band's "
+               "statistics re-estimated from the pixels within the threshold of them, twice), so a wall corner, "
+               "a grout line or an obstacle covering part of the region does not shift the model. Off = "
+               "Clarke's mean over the whole region.",
+               g, {}});
+  s.push_back({"colour.connected", "Floor must reach the safe region", "", ParamType::Bool, 1, 0, 1, 1,
+               "The floor is one surface that reaches the robot: floor-coloured pixels with no path of floor "
+               "pixels to the safe region (a white wall beyond a dark skirting board, a wall framed by door "
+               "edges) are obstacle.",
+               g, {}});
+  for (ParamSpec& spec : robustnessParams(g)) s.push_back(std::move(spec));
+  return s;
+}
+
+}  // namespace sightline
