@@ -4,8 +4,10 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "sightline/common/types.hpp"
+#include "sightline/eval/closed_loop_report.hpp"
 #include "sightline/geometry/four_spot_file.hpp"
 #include "sightline/geometry/ground_model.hpp"
 #include "sightline/pipeline/frame_source.hpp"
@@ -109,6 +111,25 @@ std::string useFourSpotFile(const std::string& file, const CameraModel& camera, 
 
 void addScenarioOption(CLI::App& app, std::string& scenario) {
   app.add_option("--scenario", scenario, "built-in scenario name or JSON scenario file")->required();
+}
+
+std::string materialiseAssisted(std::string& scenario, std::string& tempFile) {
+  const std::string prefix = "assisted:";
+  if (scenario.rfind(prefix, 0) != 0) return "";
+  const std::string digits = scenario.substr(prefix.size());
+  if (digits.empty() || digits.size() > 12 || digits.find_first_not_of("0123456789") != std::string::npos)
+    return "'" + scenario + "': assisted:SEED needs a whole number seed (the report's run i is " +
+           std::to_string(eval::kAssistedFirstSeed) + " + i)";
+  std::string err;
+  const auto sc = eval::assistedScenario(std::stoull(digits), err);
+  if (!sc) return err;
+  tempFile = (std::filesystem::temp_directory_path() /
+              ("sightline_" + std::to_string(::getpid()) + "_assisted_" + digits + ".json")).string();
+  std::ofstream f(tempFile);
+  f << sim::scenarioToJson(*sc);
+  if (!f.flush()) return "cannot write the scenario file '" + tempFile + "'";
+  scenario = tempFile;
+  return "";
 }
 
 std::optional<sim::Scenario> loadScenario(const std::string& nameOrFile, std::string& error) {

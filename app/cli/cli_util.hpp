@@ -65,6 +65,10 @@ std::string useFourSpotFile(const std::string& file, const CameraModel& camera, 
 // --scenario NAME|FILE (required) and its loading.
 void addScenarioOption(CLI::App& app, std::string& scenario);
 std::optional<sim::Scenario> loadScenario(const std::string& nameOrFile, std::string& error);
+// `assisted:SEED` (the closed-loop report's assisted rooms, eval::assistedScenario)
+// written to a temporary scenario file: `scenario` becomes its path, `tempFile`
+// holds it for the caller to remove. Other names are left alone. "" or the error.
+std::string materialiseAssisted(std::string& scenario, std::string& tempFile);
 
 // An image folder (sorted by name) or a video file; nullptr and the message on error.
 std::unique_ptr<FrameSource> openInput(const std::string& input, std::string& error);

@@ -30,7 +30,8 @@ int run(int argc, char** argv) {
   int threads = 1;
   std::string planner, modeName = "autonomous", out, groundLutFile;
   std::vector<double> hold;
-  app.add_option("--scenario", opt.scenario, "built-in scenario name or JSON scenario file")->required();
+  app.add_option("--scenario", opt.scenario, "built-in scenario name, JSON scenario file or assisted:SEED (a room of "
+                                             "run-report's assisted sweep)")->required();
   app.add_option("--minutes", minutes, "simulated minutes to run")->required()->check(CLI::Range(0.001, 1440.0));
   app.add_option("--planner", planner, "planner (sets planner.kind)");
   app.add_option("--seed", opt.seed, "simulator noise seed (same seed, same run)");
@@ -74,6 +75,8 @@ int run(int argc, char** argv) {
     const int w = opt.width ? opt.width : scenario->camera.width, h = opt.height ? opt.height : scenario->camera.height;
     if (err = useGroundLut(groundLutFile, w, h, opt.assignments); !err.empty()) return fail("run", err), 2;
   }
+  std::string tempScenario;
+  if (const std::string err = materialiseAssisted(opt.scenario, tempScenario); !err.empty()) return fail("run", err), 2;
   eval::ClosedLoopRunSpec spec;
   spec.session = opt;
   spec.minutes = minutes;
@@ -88,6 +91,7 @@ int run(int argc, char** argv) {
     progress->update(done);
   };
   const eval::ClosedLoopRun r = eval::runClosedLoop(spec);
+  if (!tempScenario.empty()) std::remove(tempScenario.c_str());
   if (!r.error.empty()) return fail("run", r.error), 2;
   if (progress) progress->finish();
   if (const std::string err = makeDirs(out); !err.empty()) return fail("run", err);

@@ -139,6 +139,9 @@ TEST(RunCommand, badArguments_areRefusedWithOneLine) {
       {"--scenario corridor --minutes 1 --width 320 --out " + out, "--height"},
       {"--scenario corridor --minutes 1 --set no.such.key=1 --out " + out, "no.such.key"},
       {"--scenario corridor --minutes 1 --mode sideways --out " + out, "--mode"},
+      {"--scenario corridor --minutes 1 --hold 0.3 0 1 --out " + out, "--hold"},
+      {"--scenario corridor --minutes 1 --hold fast --out " + out, "--hold"},
+      {"--scenario assisted:twelve --minutes 1 --out " + out, "assisted:twelve"},
   };
   for (const auto& [args, expect] : cases) {
     int rc = 0;
@@ -149,6 +152,27 @@ TEST(RunCommand, badArguments_areRefusedWithOneLine) {
     EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << args << " -> " << msg;
   }
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RunCommand, assistedRoomWithHeldForward_reproducesTheReportsSetUp) {
+  // assisted:SEED is run-report's assisted room i = SEED - 1000: the robot faces an
+  // obstacle 0.7-1.8 m away; --hold 0.3 is the operator holding forward.
+  const fs::path d = workDir("assisted");
+  int rc = 0;
+  const std::string out = runCli("--scenario assisted:1002 --mode assisted --hold 0.3 --minutes 0.05" + kSmall +
+                                     "--out " + d.string(), rc);
+  ASSERT_EQ(rc, 0) << out;
+  const auto j = nlohmann::json::parse(slurp(d / "summary.json"));
+  EXPECT_GT(j["distance_m"].get<double>(), 0.05) << j.dump();  // it moved: the operator's forward reached the robot
+  EXPECT_LE(j["max_speed_mps"].get<double>(), 0.31);          // never faster than held
+  std::ifstream csv(d / "trajectory.csv");
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  EXPECT_NE(first.find("assisted"), std::string::npos) << first;
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))  // the temporary scenario file is gone
+    EXPECT_EQ(e.path().filename().string().find("_assisted_1002.json"), std::string::npos) << e.path();
+  fs::remove_all(d);
 }
 
 TEST(RunCommand, planner_setsPlannerKind_orIsRefusedWhenTheKeyIsAbsent) {

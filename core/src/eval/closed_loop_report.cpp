@@ -70,6 +70,8 @@ std::string runOne(const ClosedLoopReportSpec& spec, ClosedLoopRunSpec r, const 
   return "";
 }
 
+}  // namespace
+
 // A start pose 0.7..1.8 m from a random obstacle, facing it, the footprint clear.
 std::optional<sim::Scenario> assistedScenario(std::uint64_t seed, std::string& err) {
   auto sc = sim::loadScenario("random:" + std::to_string(seed), err);
@@ -106,6 +108,8 @@ std::optional<sim::Scenario> assistedScenario(std::uint64_t seed, std::string& e
   }
   return sc;  // no obstacle to face: the generator's own start
 }
+
+namespace {
 
 std::string tableRows(const std::vector<Row>& rows) {
   std::string t = "| planner | scenario | sim min | collisions | first collision (s) | mean speed (m/s) | coverage | "
@@ -208,7 +212,7 @@ std::string writeClosedLoopReport(const ClosedLoopReportSpec& specIn, const std:
   }
   for (int i = 0; i < spec.assistedRuns; ++i) {
     std::string err;
-    const auto sc = assistedScenario(1000 + static_cast<std::uint64_t>(i), err);
+    const auto sc = assistedScenario(kAssistedFirstSeed + static_cast<std::uint64_t>(i), err);
     if (!sc) return err;
     const fs::path file = fs::temp_directory_path() / ("sightline_assisted_" + std::to_string(i) + ".json");
     std::ofstream(file) << sim::scenarioToJson(*sc);

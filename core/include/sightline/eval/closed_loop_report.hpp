@@ -4,8 +4,11 @@
 // trajectory figure per run, beside the seeds' closed-loop figures.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "sightline/sim/world.hpp"
 
 namespace sightline::eval {
 
@@ -25,5 +28,11 @@ struct ClosedLoopReportSpec {
 
 // Writes OUT/closed_loop.md and OUT/figures/closed_loop/*.png; "" or an error.
 std::string writeClosedLoopReport(const ClosedLoopReportSpec& spec, const std::string& outDir);
+
+// The assisted sweep's rooms: random:SEED with the robot 0.7..1.8 m from one of
+// its obstacles, facing it (the report's assisted run i is seed kAssistedFirstSeed + i;
+// `run --scenario assisted:SEED` reruns one).
+constexpr std::uint64_t kAssistedFirstSeed = 1000;
+std::optional<sim::Scenario> assistedScenario(std::uint64_t seed, std::string& err);
 
 }  // namespace sightline::eval
