@@ -21,6 +21,14 @@ inline void nonzeroBits(const uchar* p, int n, std::uint64_t* bits) {
   const auto zeros16 = [&](int at) { return static_cast<std::uint64_t>(cv::v_signmask(cv::v_load(p + at) == zero)); };
   for (; i + 64 <= n; i += 64)  // a word from four 16-byte compares
     bits[i >> 6] = ~(zeros16(i) | zeros16(i + 16) << 16 | zeros16(i + 32) << 32 | zeros16(i + 48) << 48);
+  if (i + 16 <= n) {  // the last, partial word: its whole 16-byte groups, then the bytes left
+    std::uint64_t word = 0;
+    int k = i;
+    for (; k + 16 <= n; k += 16) word |= (~zeros16(k) & 0xFFFFu) << (k - i);
+    for (; k < n; ++k) word |= static_cast<std::uint64_t>(p[k] != 0) << (k - i);
+    bits[i >> 6] = word;
+    i += 64;
+  }
 #endif
   for (; i < n; i += 64) {  // the last, partial word (every word without SIMD)
     std::uint64_t word = 0;
