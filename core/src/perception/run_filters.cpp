@@ -95,31 +95,37 @@ std::vector<float> minDepthTable(const GroundModel& ground, double width_m) {
 }
 
 namespace {
-// Per pixel of the mask, the length of the vertical run of obstacle pixels
-// through it (0 for free pixels); runs that touch the top or bottom border may
-// continue outside the image and count as "tall". From the transposed mask
-// (row u = image column u), written into `out` (H x W).
-void columnRunLengths(const cv::Mat1b& t, cv::Mat1w& out) {
-  const int W = t.rows, H = t.cols;
-  out.create(H, W);
-  out.setTo(0);
-  constexpr std::uint16_t kTall = 0xFFFF;
-  for (int u = 0; u < W; ++u) {
-    const uchar* col = t.ptr<uchar>(u);
-    for (int v = 0; v < H;) {
-      if (!col[v]) {
-        ++v;
-        continue;
-      }
-      int e = v;
-      while (e < H && col[e]) ++e;
-      const std::uint16_t len =
-          v == 0 || e == H ? kTall : static_cast<std::uint16_t>(std::min(e - v, static_cast<int>(kTall) - 1));
-      for (int k = v; k < e; ++k) out(k, u) = len;
-      v = e;
-    }
+// The vertical runs of obstacle pixels of a mask, from its transposed mask
+// (row u = image column u): each column's pixels as bits, so that the run
+// through one pixel is found a word at a time when it is asked for (the
+// narrow-run filter asks for few pixels; a per-pixel table of run lengths cost
+// more than the whole filter).
+class ColumnRuns {
+ public:
+  static constexpr std::uint16_t kTall = 0xFFFF;
+  void build(const cv::Mat1b& t) {
+    cols_ = t.rows;
+    h_ = t.cols;
+    words_ = detail::bitWords(h_);
+    bits_.resize(static_cast<size_t>(cols_) * words_);
+    for (int u = 0; u < cols_; ++u) detail::nonzeroBits(t.ptr<uchar>(u), h_, column(u));
   }
-}
+  // The length of the vertical run through pixel (v, u), 0 for a free pixel;
+  // a run that touches the top or bottom border may continue outside the
+  // image and counts as tall (kTall).
+  std::uint16_t at(int v, int u) const {
+    const std::uint64_t* b = column(u);
+    if (!((b[v >> 6] >> (v & 63)) & 1)) return 0;
+    const int top = detail::prevBit(b, v, false) + 1, end = detail::nextBit(b, h_, v, false);
+    return top == 0 || end == h_ ? kTall : static_cast<std::uint16_t>(std::min(end - top, static_cast<int>(kTall) - 1));
+  }
+
+ private:
+  std::uint64_t* column(int u) { return bits_.data() + static_cast<size_t>(u) * words_; }
+  const std::uint64_t* column(int u) const { return bits_.data() + static_cast<size_t>(u) * words_; }
+  int cols_ = 0, h_ = 0, words_ = 0;
+  std::vector<std::uint64_t> bits_;
+};
 }  // namespace
 
 int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT,
@@ -133,7 +139,7 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
   // With the depth table, each run's stroke width on the floor counts (see the
   // header): its vertical extent is the tallest column run through it, read
   // before any pixel is cleared so that the order of the rows does not matter.
-  thread_local cv::Mat1w colRun;
+  thread_local ColumnRuns colRun;
   thread_local cv::Mat1b scratchT;
   if (minDepthPx) {
     const cv::Mat1b* t = maskT;
@@ -141,7 +147,7 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
       transposeMask(mask, scratchT);
       t = &scratchT;
     }
-    columnRunLengths(*t, colRun);
+    colRun.build(*t);
   }
   int cleared = 0;
   for (int v = 0; v < mask.rows; ++v) {
@@ -150,7 +156,6 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
     if (need <= 1.0f) continue;  // a one-pixel obstacle is still an obstacle
     uchar* row = mask.ptr<uchar>(v);
     detail::nonzeroBits(row, W, bits.data());
-    const std::uint16_t* cr = minDepthPx ? colRun.ptr<std::uint16_t>(v) : nullptr;
     // Each run of obstacle pixels, its ends found a word at a time.
     for (int u = 0;;) {
       const int start = detail::nextBit(bits.data(), W, u, true);
@@ -160,7 +165,7 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
       if (start == 0 || u >= W) continue;
       const float across = static_cast<float>(u - start);
       bool narrow = across < need;
-      if (cr && !narrow && needDepth > 0.0f) {
+      if (minDepthPx && !narrow && needDepth > 0.0f) {
         // A floor line of width w crossing the view at any angle: its row run r
         // and column run c satisfy (w_h / r)^2 + (w_v / c)^2 = 1 in units of
         // the floor's horizontal and vertical pixel scales, so w / min_width is
@@ -172,7 +177,7 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
         const float a = need / across;
         const float enough = 1.002f * needDepth / std::sqrt(std::max(1e-12f, 1.0f - a * a));
         std::uint16_t tall = 0;
-        for (int k = start; k < u && static_cast<float>(tall) < enough; ++k) tall = std::max(tall, cr[k]);
+        for (int k = start; k < u && static_cast<float>(tall) < enough; ++k) tall = std::max(tall, colRun.at(v, k));
         const float b = needDepth / static_cast<float>(tall);
         narrow = a * a + b * b > 1.0f;
       }

@@ -1,14 +1,20 @@
 // The mask kernels of the run filters and the fusion hold to their plain
 // definitions, written out here: nonzeroBits (row_bits.hpp) bit by bit, for
-// every length and alignment its 64- and 16-byte loops and tail meet.
+// every length and alignment its 64- and 16-byte loops and tail meet; the
+// narrow-run filter's stroke-width test (segmenter.hpp) against a per-pixel
+// table of column runs and a full scan of each run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "../../../core/src/perception/row_bits.hpp"
+#include "sightline/perception/segmenter.hpp"
 
 using namespace sightline;
 
@@ -29,4 +35,90 @@ TEST(KernelBits, nonzeroBits_equalsItsByteDefinition_forEveryLengthAndOffset) {
       // Only its own words are written.
       ASSERT_EQ(bits.back(), 0xA5A5A5A5A5A5A5A5ull) << "n " << n;
     }
+}
+
+namespace {
+
+// removeNarrowRuns with the depth table as the header defines it: per pixel
+// the length of its column run (runs touching the top or bottom border are
+// tall), read before anything is cleared; per row, each run not touching the
+// left or right border is cleared when narrower than need, or when
+// (need / row run)^2 + (needDepth / tallest column run through it)^2 > 1.
+int narrowRunsByDefinition(cv::Mat1b& m, const std::vector<float>& need, const std::vector<float>& depth) {
+  const int H = m.rows, W = m.cols;
+  cv::Mat1w run(H, W, std::uint16_t(0));
+  for (int u = 0; u < W; ++u)
+    for (int v = 0; v < H;) {
+      if (!m(v, u)) {
+        ++v;
+        continue;
+      }
+      int e = v;
+      while (e < H && m(e, u)) ++e;
+      const int len = v == 0 || e == H ? 0xFFFF : std::min(e - v, 0xFFFE);
+      for (int k = v; k < e; ++k) run(k, u) = static_cast<std::uint16_t>(len);
+      v = e;
+    }
+  int cleared = 0;
+  for (int v = 0; v < H; ++v) {
+    if (need[v] <= 1.0f) continue;
+    for (int u = 0; u < W;) {
+      if (!m(v, u)) {
+        ++u;
+        continue;
+      }
+      int e = u;
+      while (e < W && m(v, e)) ++e;
+      const int start = u;
+      u = e;
+      if (start == 0 || e == W) continue;
+      const float across = static_cast<float>(e - start);
+      bool narrow = across < need[v];
+      if (!narrow && depth[v] > 0.0f) {
+        std::uint16_t tall = 0;
+        for (int k = start; k < e; ++k) tall = std::max(tall, run(v, k));
+        const float a = need[v] / across, b = depth[v] / static_cast<float>(tall);
+        narrow = a * a + b * b > 1.0f;
+      }
+      if (narrow) {
+        for (int k = start; k < e; ++k) m(v, k) = 0;
+        cleared += e - start;
+      }
+    }
+  }
+  return cleared;
+}
+
+}  // namespace
+
+// Random masks of blocks, lines and specks at several sizes (the column bits'
+// partial last word included), with and without the transposed copy.
+TEST(KernelBits, narrowRunsWithDepth_equalItsDefinition) {
+  cv::RNG rng(23);
+  const cv::Size sizes[] = {{7, 5}, {40, 63}, {33, 64}, {70, 65}, {129, 100}, {200, 130}, {64, 200}};
+  for (int it = 0; it < 140; ++it) {
+    const cv::Size s = sizes[it % std::size(sizes)];
+    cv::Mat1b mask(s, uchar(0));
+    for (int k = 0; k < 12; ++k)
+      cv::rectangle(mask, {rng.uniform(0, s.width), rng.uniform(0, s.height)},
+                    {rng.uniform(0, s.width), rng.uniform(0, s.height)}, 255, k % 3 == 0 ? -1 : rng.uniform(1, 4));
+    for (int k = 0; k < s.area() / 20; ++k) mask(rng.uniform(0, s.height), rng.uniform(0, s.width)) = 255;
+    std::vector<float> need(s.height), depth(s.height);
+    for (int v = 0; v < s.height; ++v) {
+      need[v] = rng.uniform(0, 5) == 0 ? 0.0f : rng.uniform(0.5f, 14.0f);
+      depth[v] = rng.uniform(0, 5) == 0 ? 0.0f : rng.uniform(0.5f, 30.0f);
+    }
+    cv::Mat1b want = mask.clone(), got = mask.clone(), gotT;
+    const int wantCleared = narrowRunsByDefinition(want, need, depth);
+    const bool withT = it % 2 == 0;
+    if (withT) transposeMask(got, gotT);
+    const int cleared = removeNarrowRuns(got, need, withT ? &gotT : nullptr, &depth);
+    ASSERT_EQ(cleared, wantCleared) << "case " << it;
+    ASSERT_EQ(cv::countNonZero(want != got), 0) << "case " << it;
+    if (withT) {
+      cv::Mat1b back;
+      cv::transpose(gotT, back);
+      ASSERT_EQ(cv::countNonZero(back != got), 0) << "case " << it;
+    }
+  }
 }
