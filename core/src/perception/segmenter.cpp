@@ -8,13 +8,13 @@
 #include <limits>
 #include <stdexcept>
 
-#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/perception/detector_registry.hpp"
 #include "sightline/perception/detectors.hpp"
 #include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/two_frame/floor_verifier.hpp"
+#include "fuse_kernels.hpp"
 
 namespace sightline {
 namespace {
@@ -208,7 +208,7 @@ void ObstacleSegmenter::Impl::fuseWeighted(SegmentationResult& out, size_t n, co
     return;
   }
   // One pass: the weighted sum (clamped to 1 when not normalised) and the
-  // threshold, sixteen pixels at a time.
+  // threshold, sixteen pixels at a time (fuse_kernels.hpp), then the row's rest.
   const cv::Size size = out.evidence[0].second.map.size();
   out.intensity.create(size);
   out.obstacleMask.create(size);
@@ -216,27 +216,12 @@ void ObstacleSegmenter::Impl::fuseWeighted(SegmentationResult& out, size_t n, co
   std::vector<float> w(n);
   std::vector<const float*> src(n);
   for (size_t k = 0; k < n; ++k) w[k] = static_cast<float>(weights[k] * norm);
-  const cv::v_float32x4 one = cv::v_setall_f32(clampToOne ? 1.0f : std::numeric_limits<float>::infinity());
-  const cv::v_float32x4 thr = cv::v_setall_f32(threshold);
-  auto fused4 = [&](int u) {
-    cv::v_float32x4 acc = cv::v_load(src[0] + u) * cv::v_setall_f32(w[0]);
-    for (size_t k = 1; k < n; ++k) acc = cv::v_muladd(cv::v_load(src[k] + u), cv::v_setall_f32(w[k]), acc);
-    return cv::v_min(acc, one);
-  };
+  const float clampTo = clampToOne ? 1.0f : std::numeric_limits<float>::infinity();
   for (int v = 0; v < size.height; ++v) {
     for (size_t k = 0; k < n; ++k) src[k] = out.evidence[k].second.map.ptr<float>(v);
     float* dst = out.intensity.ptr<float>(v);
     uchar* mask = out.obstacleMask.ptr<uchar>(v);
-    int u = 0;
-    for (; u + 16 <= size.width; u += 16) {
-      cv::v_float32x4 f[4];
-      for (int j = 0; j < 4; ++j) {
-        f[j] = fused4(u + 4 * j);
-        cv::v_store(dst + u + 4 * j, f[j]);
-      }
-      cv::v_store(mask + u, cv::v_pack_b(cv::v_reinterpret_as_u32(f[0] >= thr), cv::v_reinterpret_as_u32(f[1] >= thr),
-                                         cv::v_reinterpret_as_u32(f[2] >= thr), cv::v_reinterpret_as_u32(f[3] >= thr)));
-    }
+    int u = fuseWeightedRow16(src.data(), w.data(), n, clampTo, threshold, size.width, dst, mask);
     for (; u < size.width; ++u) {
       float acc = src[0][u] * w[0];
       for (size_t k = 1; k < n; ++k) acc += src[k][u] * w[k];

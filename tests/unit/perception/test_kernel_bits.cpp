@@ -2,17 +2,22 @@
 // definitions, written out here: nonzeroBits (row_bits.hpp) bit by bit, for
 // every length and alignment its 64- and 16-byte loops and tail meet; the
 // narrow-run filter's stroke-width test (segmenter.hpp) against a per-pixel
-// table of column runs and a full scan of each run.
+// table of column runs and a full scan of each run; the weighted fusion's row
+// kernel (fuse_kernels.hpp) on both of its vector paths, NaN, infinities and
+// signed zeros included.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../../../core/src/perception/fuse_kernels.hpp"
 #include "../../../core/src/perception/row_bits.hpp"
 #include "sightline/perception/segmenter.hpp"
 
@@ -119,6 +124,50 @@ TEST(KernelBits, narrowRunsWithDepth_equalItsDefinition) {
       cv::Mat1b back;
       cv::transpose(gotT, back);
       ASSERT_EQ(cv::countNonZero(back != got), 0) << "case " << it;
+    }
+  }
+}
+
+// The definition: products rounded one by one and summed in order, the
+// minimum as (acc < c ? acc : c), the threshold as f >= thr, over whole groups of 16.
+TEST(KernelBits, fuseWeightedRow16_equalsItsDefinition_onBothVectorPaths) {
+  cv::RNG rng(29);
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int it = 0; it < 300; ++it) {
+    const size_t n = 1 + static_cast<size_t>(it % 10);
+    const int width = it < 40 ? it : rng.uniform(0, 150);
+    std::vector<std::vector<float>> maps(n, std::vector<float>(static_cast<size_t>(width) + 1));
+    std::vector<const float*> src(n);
+    std::vector<float> w(n);
+    for (size_t k = 0; k < n; ++k) {
+      for (float& x : maps[k]) {
+        const int c = rng.uniform(0, 24);
+        x = c == 0 ? NAN : c == 1 ? -0.0f : c == 2 ? inf : c == 3 ? 0.5f : rng.uniform(0.0f, 1.0f);
+      }
+      src[k] = maps[k].data();
+      w[k] = it % 7 == 0 ? -0.0f : rng.uniform(0.0f, 1.5f);
+    }
+    const float clampTo = it % 2 ? 1.0f : inf, thr = it % 5 == 0 ? 0.0f : rng.uniform(0.0f, 1.0f);
+    const int end = width / 16 * 16;
+    std::vector<float> want(static_cast<size_t>(width), 7.0f);
+    std::vector<uchar> wantMask(static_cast<size_t>(width), 7);
+    for (int u = 0; u < end; ++u) {
+      float acc = src[0][u] * w[0];
+      for (size_t k = 1; k < n; ++k) {
+        const float p = src[k][u] * w[k];
+        acc = p + acc;
+      }
+      const float f = acc < clampTo ? acc : clampTo;
+      want[static_cast<size_t>(u)] = f;
+      wantMask[static_cast<size_t>(u)] = f >= thr ? 255 : 0;
+    }
+    for (const bool avx2 : {true, false}) {
+      std::vector<float> got(static_cast<size_t>(width), 7.0f);
+      std::vector<uchar> gotMask(static_cast<size_t>(width), 7);
+      const int done = fuseWeightedRow16(src.data(), w.data(), n, clampTo, thr, width, got.data(), gotMask.data(), avx2);
+      ASSERT_EQ(done, end) << "case " << it;
+      ASSERT_EQ(std::memcmp(want.data(), got.data(), want.size() * sizeof(float)), 0) << "case " << it << ", avx2 " << avx2;
+      ASSERT_EQ(wantMask, gotMask) << "case " << it << ", avx2 " << avx2;
     }
   }
 }
