@@ -14,6 +14,7 @@
 #include "sightline/perception/detectors.hpp"
 #include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/two_frame/floor_verifier.hpp"
+#include "bgr_grey.hpp"
 #include "fuse_kernels.hpp"
 
 namespace sightline {
@@ -161,8 +162,8 @@ const Frame* ObstacleSegmenter::Impl::prepare(const Frame& frame, const GroundMo
     converted.image = bgr;
     cur = &converted;
   }
-  // Grey as in Li et al. eq. 1 (0.299 R + 0.587 G + 0.114 B), which is OpenCV's.
-  cv::cvtColor(cur->image, gray, cv::COLOR_BGR2GRAY);
+  // Grey as in Li et al. eq. 1 (0.299 R + 0.587 G + 0.114 B), OpenCV's to the bit (bgr_grey.hpp).
+  bgrToGrey(cur->image, gray);
   updateFloorMasks(ground);
   return cur;
 }

@@ -4,7 +4,8 @@
 // narrow-run filter's stroke-width test (segmenter.hpp) against a per-pixel
 // table of column runs and a full scan of each run; the weighted fusion's row
 // kernel (fuse_kernels.hpp) on both of its vector paths, NaN, infinities and
-// signed zeros included.
+// signed zeros included; BGR to grey (bgr_grey.hpp) against cv::cvtColor for
+// every colour and on views with a stride.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../../../core/src/perception/bgr_grey.hpp"
 #include "../../../core/src/perception/fuse_kernels.hpp"
 #include "../../../core/src/perception/row_bits.hpp"
 #include "sightline/perception/segmenter.hpp"
@@ -168,6 +170,37 @@ TEST(KernelBits, fuseWeightedRow16_equalsItsDefinition_onBothVectorPaths) {
       ASSERT_EQ(done, end) << "case " << it;
       ASSERT_EQ(std::memcmp(want.data(), got.data(), want.size() * sizeof(float)), 0) << "case " << it << ", avx2 " << avx2;
       ASSERT_EQ(wantMask, gotMask) << "case " << it << ", avx2 " << avx2;
+    }
+  }
+}
+
+// All 2^24 colours (one continuous 4096 x 4096 image), then random images of
+// tiny, odd and frame sizes, some as views of a larger image (rows with a stride).
+TEST(KernelBits, bgrToGrey_equalsCvCvtColor_forEveryColourAndOnViews) {
+  cv::Mat all(4096, 4096, CV_8UC3);
+  for (int v = 0; v < all.rows; ++v)
+    for (int u = 0; u < all.cols; ++u) {
+      const int c = v * 4096 + u;
+      all.at<cv::Vec3b>(v, u) = {static_cast<uchar>(c & 255), static_cast<uchar>(c >> 8 & 255), static_cast<uchar>(c >> 16)};
+    }
+  cv::Mat want;
+  cv::Mat1b got;
+  cv::cvtColor(all, want, cv::COLOR_BGR2GRAY);
+  bgrToGrey(all, got);
+  ASSERT_EQ(cv::countNonZero(want != got), 0);
+  cv::RNG rng(31);
+  for (int it = 0; it < 200; ++it) {
+    const cv::Size s = it < 40 ? cv::Size(1 + it, 1 + it % 3) : it % 10 == 0 ? cv::Size(640, 480)
+                                                                           : cv::Size(rng.uniform(1, 300), rng.uniform(1, 40));
+    cv::Mat big(s.height + 2, s.width + 5, CV_8UC3);
+    rng.fill(big, cv::RNG::UNIFORM, 0, 256);
+    const cv::Mat img = it % 2 ? big(cv::Rect(3, 1, s.width, s.height)) : big(cv::Rect(0, 0, s.width, s.height)).clone();
+    cv::cvtColor(img, want, cv::COLOR_BGR2GRAY);
+    for (const bool avx2 : {true, false}) {
+      cv::Mat1b out;
+      bgrToGrey(img, out, avx2);
+      ASSERT_EQ(out.size(), img.size()) << "case " << it;
+      ASSERT_EQ(cv::countNonZero(want != out), 0) << "case " << it << ", avx2 " << avx2;
     }
   }
 }
