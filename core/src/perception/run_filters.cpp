@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/intrin.hpp>
 
+#include "flat_runs.hpp"
 #include "row_bits.hpp"
 #include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/segmenter.hpp"
@@ -225,16 +226,27 @@ int removeFlatRunsTransposed(cv::Mat1b& t, const std::vector<int>& horizon, cons
   return removeFlatRunsMirrored(t, horizon, raisedRow, nullptr);
 }
 
-int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<float>& raisedRow,
-                           cv::Mat1b* mask) {
+namespace {
+
+// The flat-run filter over the columns of the transposed mask; keep(i, top)
+// says whether the run from top whose bottom has table index i stands up.
+// The next column's table entries below its horizon are fetched ahead (the
+// reads of one column are scattered over its stretch of the table).
+template <class T, class Keep>
+int flatRuns(cv::Mat1b& t, const std::vector<int>& horizon, const T* table, cv::Mat1b* mask, Keep keep) {
   const int W = t.rows, H = t.cols;
-  if (horizon.size() != static_cast<size_t>(W) || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
   if (mask && (mask->rows != H || mask->cols != W)) mask = nullptr;
   thread_local std::vector<std::uint64_t> bits;
   bits.resize(static_cast<size_t>(detail::bitWords(H)));
   int cleared = 0;
   for (int u = 0; u < W; ++u) {
     const int stop = horizon[u];
+    if (u + 1 < W && horizon[u + 1] < H) {
+      const char* from =
+          reinterpret_cast<const char*>(table + static_cast<size_t>(u + 1) * H + std::max(0, horizon[u + 1]));
+      const char* to = reinterpret_cast<const char*>(table + static_cast<size_t>(u + 2) * H);
+      for (; from < to; from += 64) __builtin_prefetch(from);
+    }
     if (stop >= H) continue;
     uchar* col = t.ptr<uchar>(u);
     detail::nonzeroBits(col, H, bits.data());
@@ -245,9 +257,8 @@ int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const 
       v = detail::prevBit(bits.data(), bottom, false);  // the free pixel above the run
       if (v < stop) break;  // the run reaches the horizon: it continues into what is not floor
       const int top = v + 1;
-      const float need = raisedRow[static_cast<size_t>(u) * H + bottom];
       // The run must rise at least to where the raised point appears.
-      if (std::isnan(need) || static_cast<float>(top) > need + 0.5f) {
+      if (!keep(static_cast<size_t>(u) * H + bottom, top)) {
         std::memset(col + top, 0, static_cast<size_t>(bottom - top + 1));
         if (mask)
           for (int k = top; k <= bottom; ++k) (*mask)(k, u) = 0;
@@ -256,6 +267,36 @@ int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const 
     }
   }
   return cleared;
+}
+
+}  // namespace
+
+int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<float>& raisedRow,
+                           cv::Mat1b* mask) {
+  const int W = t.rows, H = t.cols;
+  if (horizon.size() != static_cast<size_t>(W) || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
+  return flatRuns(t, horizon, raisedRow.data(), mask, [&](size_t i, int top) {
+    const float need = raisedRow[i];
+    return !(std::isnan(need) || static_cast<float>(top) > need + 0.5f);
+  });
+}
+
+std::vector<std::int16_t> flatRunKeepTable(const std::vector<float>& raisedRow) {
+  std::vector<std::int16_t> keep(raisedRow.size());
+  for (size_t i = 0; i < raisedRow.size(); ++i) {
+    const float s = raisedRow[i] + 0.5f;
+    keep[i] = std::isnan(s) || s < -32768.0f ? std::int16_t{-32768}
+              : s >= 32767.0f               ? std::int16_t{32767}
+                                            : static_cast<std::int16_t>(std::floor(s));
+  }
+  return keep;
+}
+
+int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<std::int16_t>& keepTop,
+                           cv::Mat1b* mask) {
+  const int W = t.rows, H = t.cols;
+  if (H >= 32767 || horizon.size() != static_cast<size_t>(W) || keepTop.size() != static_cast<size_t>(W) * H) return 0;
+  return flatRuns(t, horizon, keepTop.data(), mask, [&](size_t i, int top) { return top <= keepTop[i]; });
 }
 
 }  // namespace sightline

@@ -15,6 +15,7 @@
 #include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/two_frame/floor_verifier.hpp"
 #include "bgr_grey.hpp"
+#include "flat_runs.hpp"
 #include "fuse_kernels.hpp"
 
 namespace sightline {
@@ -74,6 +75,7 @@ struct ObstacleSegmenter::Impl {
   cv::Mat1b maskT;  // the cleaned mask transposed: shared by the run filters and the contact scan
   // Per ground model and height / width: the flat- and narrow-run tables.
   std::vector<float> raisedRow, minWidthPx, minDepthPx;
+  std::vector<std::int16_t> raisedKeep;  // raisedRow as the flat-run filter's 16-bit table
   double raisedHeight = -1, minWidth = -1;
   std::vector<double> weights;
   two_frame::FloorVerifier verifier;  // geometric verification of the fused mask
@@ -275,11 +277,19 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
   transposeMask(mask, maskT);
   const double minHeight = params.get(kFusionMinHeightM);
   if (minHeight > 0 && mask.cols == ground.width() && mask.rows == ground.height()) {
+    // The filter's table in 16 bits where that is exact (flat_runs.hpp).
+    const bool compact = mask.rows < 32767;
     if (raisedHeight != minHeight) {
       raisedRow = raisedRowTable(ground, minHeight);
+      raisedKeep.clear();
+      if (compact) {
+        raisedKeep = flatRunKeepTable(raisedRow);
+        raisedRow.clear();
+      }
       raisedHeight = minHeight;
     }
-    removeFlatRunsMirrored(maskT, ground.horizonRow(), raisedRow, &mask);
+    if (compact) removeFlatRunsMirrored(maskT, ground.horizonRow(), raisedKeep, &mask);
+    else removeFlatRunsMirrored(maskT, ground.horizonRow(), raisedRow, &mask);
   }
   const double width = params.get(kFusionMinWidthM);
   if (width > 0) {

@@ -5,7 +5,8 @@
 // table of column runs and a full scan of each run; the weighted fusion's row
 // kernel (fuse_kernels.hpp) on both of its vector paths, NaN, infinities and
 // signed zeros included; BGR to grey (bgr_grey.hpp) against cv::cvtColor for
-// every colour and on views with a stride.
+// every colour and on views with a stride; the flat-run filter's 16-bit table
+// (flat_runs.hpp) against its float table.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,8 +20,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../../../core/src/perception/bgr_grey.hpp"
+#include "../../../core/src/perception/flat_runs.hpp"
 #include "../../../core/src/perception/fuse_kernels.hpp"
 #include "../../../core/src/perception/row_bits.hpp"
+#include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/segmenter.hpp"
 
 using namespace sightline;
@@ -202,5 +205,36 @@ TEST(KernelBits, bgrToGrey_equalsCvCvtColor_forEveryColourAndOnViews) {
       ASSERT_EQ(out.size(), img.size()) << "case " << it;
       ASSERT_EQ(cv::countNonZero(want != out), 0) << "case " << it << ", avx2 " << avx2;
     }
+  }
+}
+
+// Tables with NaN, both infinities, values far outside the rows, and values at
+// and next to the rounding boundary (need + 0.5 a whole row); random masks.
+TEST(KernelBits, flatRunsWithTheCompactTable_clearWhatTheFloatTableClears) {
+  cv::RNG rng(37);
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int it = 0; it < 120; ++it) {
+    const int W = 1 + rng.uniform(0, 90), H = 1 + rng.uniform(0, 150);
+    cv::Mat1b t(W, H);  // transposed: row u is image column u
+    rng.fill(t, cv::RNG::UNIFORM, 0, 2);
+    t *= 255;
+    for (int k = 0; k < 6; ++k) t.row(rng.uniform(0, W)).colRange(0, rng.uniform(0, H + 1)).setTo(255);
+    std::vector<int> horizon(static_cast<size_t>(W));
+    for (int& h : horizon) h = rng.uniform(0, 5) == 0 ? H + rng.uniform(0, 3) : rng.uniform(0, H);
+    std::vector<float> raised(static_cast<size_t>(W) * H);
+    for (float& x : raised) {
+      const int c = rng.uniform(0, 12);
+      const float row = static_cast<float>(rng.uniform(-3, H + 3));
+      x = c == 0 ? NAN : c == 1 ? -inf : c == 2 ? inf : c == 3 ? 1e9f : c == 4 ? -1e9f
+          : c == 5 ? row - 0.5f : c == 6 ? std::nextafter(row - 0.5f, -inf) : c == 7 ? std::nextafter(row - 0.5f, inf)
+                   : rng.uniform(-5.0f, static_cast<float>(H) + 5.0f);
+    }
+    cv::Mat1b wantT = t.clone(), gotT = t.clone(), want, got;
+    cv::transpose(t, want);
+    got = want.clone();
+    const int n = removeFlatRunsMirrored(wantT, horizon, raised, &want);
+    ASSERT_EQ(removeFlatRunsMirrored(gotT, horizon, flatRunKeepTable(raised), &got), n) << "case " << it;
+    ASSERT_EQ(cv::countNonZero(wantT != gotT), 0) << "case " << it;
+    ASSERT_EQ(cv::countNonZero(want != got), 0) << "case " << it;
   }
 }
