@@ -150,6 +150,8 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
     }
     colRun.build(*t);
   }
+  uchar* const tData = maskT ? maskT->data : nullptr;
+  const size_t tStep = maskT ? maskT->step[0] : 0;
   int cleared = 0;
   for (int v = 0; v < mask.rows; ++v) {
     const float need = minWidthPx[v];
@@ -184,8 +186,8 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
       }
       if (narrow) {
         std::memset(row + start, 0, static_cast<size_t>(u - start));
-        if (maskT)
-          for (int k = start; k < u; ++k) (*maskT)(k, v) = 0;
+        if (tData)  // (data and step in locals: a byte store may alias the Mat's members)
+          for (int k = start; k < u; ++k) tData[static_cast<size_t>(k) * tStep + v] = 0;
         cleared += u - start;
       }
     }
@@ -236,11 +238,13 @@ template <class T, class Keep>
 int flatRuns(cv::Mat1b& t, const std::vector<int>& horizon, const T* table, cv::Mat1b* mask, Keep keep) {
   const int W = t.rows, H = t.cols;
   if (mask && (mask->rows != H || mask->cols != W)) mask = nullptr;
+  const size_t mirrorStep = mask ? mask->step[0] : 0;
   thread_local std::vector<std::uint64_t> bits;
   bits.resize(static_cast<size_t>(detail::bitWords(H)));
   int cleared = 0;
   for (int u = 0; u < W; ++u) {
     const int stop = horizon[u];
+    uchar* const mirror = mask ? mask->data + u : nullptr;  // column u of the mask
     if (u + 1 < W && horizon[u + 1] < H) {
       const char* from =
           reinterpret_cast<const char*>(table + static_cast<size_t>(u + 1) * H + std::max(0, horizon[u + 1]));
@@ -260,8 +264,8 @@ int flatRuns(cv::Mat1b& t, const std::vector<int>& horizon, const T* table, cv::
       // The run must rise at least to where the raised point appears.
       if (!keep(static_cast<size_t>(u) * H + bottom, top)) {
         std::memset(col + top, 0, static_cast<size_t>(bottom - top + 1));
-        if (mask)
-          for (int k = top; k <= bottom; ++k) (*mask)(k, u) = 0;
+        if (mirror)  // (the Mat's data and step in locals: a byte store may alias them, so they would be reloaded)
+          for (int k = top; k <= bottom; ++k) mirror[static_cast<size_t>(k) * mirrorStep] = 0;
         cleared += bottom - top + 1;
       }
     }
