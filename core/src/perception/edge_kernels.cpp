@@ -177,7 +177,7 @@ inline bool localMax(int m, int xs, int ys, const short* p, const short* a, cons
 // localMax and the thresholds for 8 pixels from column j: the map entries (1,
 // 0 or 2) and the strong pixels pushed.
 inline void suppress8(int j, const cv::v_int16x8& lowv, const cv::v_int16x8& highv, const short* dx, const short* dy,
-                      const short* p, const short* a, const short* n, uchar* map, std::vector<uchar*>& stack) {
+                      const short* p, const short* a, const short* n, uchar* map, uchar**& stack) {
   const cv::v_int16x8 m = cv::v_load(a + j);
   const cv::v_int16x8 one = cv::v_setall_s16(1);
   const cv::v_int16x8 above = m > lowv;
@@ -205,14 +205,14 @@ inline void suppress8(int j, const cv::v_int16x8& lowv, const cv::v_int16x8& hig
   const cv::v_int16x8 cand = above & peak, strong = cand & (m > highv);
   cv::v_pack_u_store(map + j, (~cand & one) | (strong & cv::v_setall_s16(2)));
   for (unsigned bits = static_cast<unsigned>(cv::v_signmask(strong)); bits; bits &= bits - 1)
-    stack.push_back(map + j + std::countr_zero(bits));
+    *stack++ = map + j + std::countr_zero(bits);
 }
 #endif
 
 // Row r's map entries from its gradient (dx, dy) and the three m rows
 // (offset 1: p[-1], a[-1], n[-1] are the zero border).
 void suppressRow(int W, int low, int high, const short* dx, const short* dy, const short* p, const short* a,
-                 const short* n, uchar* map, std::vector<uchar*>& stack) {
+                 const short* n, uchar* map, uchar**& stack) {
   int j = 0;
 #if CV_SIMD128
   const cv::v_int16x8 lowv = cv::v_setall_s16(static_cast<short>(std::clamp(low, -32768, 32767)));
@@ -224,7 +224,7 @@ void suppressRow(int W, int low, int high, const short* dx, const short* dy, con
     map[j] = 1;
     if (m <= low || !localMax(m, dx[j], dy[j], p, a, n, j)) continue;
     map[j] = m > high ? 2 : 0;
-    if (m > high) stack.push_back(map + j);
+    if (m > high) *stack++ = map + j;
   }
 }
 
@@ -244,7 +244,10 @@ void cannyL1(const cv::Mat1b& src, double lo, double hi, cv::Mat1b& edges, Canny
   s.map.resize(step * (H + 2));
   std::memset(s.map.data(), 1, step);
   std::memset(s.map.data() + step * (H + 1), 1, step);
-  s.stack.clear();
+  // Every pixel is pushed at most once (strong, or a candidate when first
+  // reached), so a stack of W x H entries never overflows; sized once.
+  s.stack.resize(static_cast<size_t>(W) * H);
+  uchar** top = s.stack.data();
   const auto dxOf = [&](int r) { return s.rows[r % 3].data(); };
   const auto dyOf = [&](int r) { return s.rows[r % 3].data() + step; };
   const auto magOf = [&](int r) { return r < 0 || r >= H ? s.zeros.data() : s.rows[r % 3].data() + 2 * step; };
@@ -254,16 +257,24 @@ void cannyL1(const cv::Mat1b& src, double lo, double hi, cv::Mat1b& edges, Canny
     const int r = i - 1;  // all three m rows of r are known
     uchar* row = s.map.data() + step * (r + 1);
     row[0] = row[W + 1] = 1;
-    suppressRow(W, low, high, dxOf(r), dyOf(r), magOf(r - 1) + 1, magOf(r) + 1, magOf(r + 1) + 1, row + 1, s.stack);
+    suppressRow(W, low, high, dxOf(r), dyOf(r), magOf(r - 1) + 1, magOf(r) + 1, magOf(r + 1) + 1, row + 1, top);
   }
   // Hysteresis: candidates reached from a strong pixel become edges.
   const std::ptrdiff_t ms = static_cast<std::ptrdiff_t>(step);
-  const std::ptrdiff_t around[8] = {-ms - 1, -ms, -ms + 1, -1, 1, ms - 1, ms, ms + 1};
-  while (!s.stack.empty()) {
-    uchar* m = s.stack.back();
-    s.stack.pop_back();
-    for (const std::ptrdiff_t o : around)
-      if (!m[o]) m[o] = 2, s.stack.push_back(m + o);
+  // The eight neighbours written out (a loop over an offset table cost a third of the work).
+  const auto reach = [&top](uchar* q) {
+    if (!*q) *q = 2, *top++ = q;
+  };
+  for (uchar** const bottom = s.stack.data(); top != bottom;) {
+    uchar* m = *--top;
+    reach(m - ms - 1);
+    reach(m - ms);
+    reach(m - ms + 1);
+    reach(m - 1);
+    reach(m + 1);
+    reach(m + ms - 1);
+    reach(m + ms);
+    reach(m + ms + 1);
   }
   for (int r = 0; r < H; ++r) {
     const uchar* m = s.map.data() + step * (r + 1) + 1;

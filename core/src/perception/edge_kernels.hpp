@@ -23,7 +23,7 @@ struct CannyScratch {
   std::vector<short> rows[3];    // ring of dx, dy, m rows (m with a zero column each side)
   std::vector<short> zeros;      // the m row above the first and below the last
   std::vector<uchar> map;        // 1 no edge, 0 candidate, 2 edge; a border of 1s
-  std::vector<uchar*> stack;
+  std::vector<uchar*> stack;    // W x H entries: a pixel is pushed at most once
 };
 
 // cv::pyrDown of an 8-bit image of even width and height to the bit
