@@ -11,6 +11,10 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
+
 namespace sightline {
 namespace {
 
@@ -209,11 +213,78 @@ inline void suppress8(int j, const cv::v_int16x8& lowv, const cv::v_int16x8& hig
 }
 #endif
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SIGHTLINE_CANNY_AVX2 1
+bool cpuHasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+
+#define SIGHTLINE_AVX2_FN __attribute__((target("avx2"))) inline
+SIGHTLINE_AVX2_FN __m256i ld16(const short* x) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x)); }
+SIGHTLINE_AVX2_FN __m256i gt16(__m256i x, __m256i y) { return _mm256_cmpgt_epi16(x, y); }
+// 16-bit lanes of 0, 1 or 2 stored as 16 bytes.
+SIGHTLINE_AVX2_FN void storeBytes16(uchar* d, __m256i v) {
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(d),
+                   _mm_packus_epi16(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1)));
+}
+// localMax's direction tests on eight pixels in 32-bit lanes (x = |dx|,
+// y = |dy|, t = x * kTg22; all below 2^31, so signed compares).
+SIGHTLINE_AVX2_FN void directionTests(__m256i x, __m256i y, __m256i t, __m256i& horizontal, __m256i& vertical) {
+  const __m256i ys = _mm256_slli_epi32(y, 15);
+  horizontal = _mm256_cmpgt_epi32(t, ys);
+  vertical = _mm256_cmpgt_epi32(ys, _mm256_add_epi32(t, _mm256_slli_epi32(x, 16)));
+}
+
+// suppress8 for 16 pixels from column j with AVX2: the same tests lane for
+// lane. The 32-bit products and shifts are unpacked per 128-bit lane (pixels
+// 0-3 and 8-11, then 4-7 and 12-15), which the signed pack puts back in order.
+SIGHTLINE_AVX2_FN void suppress16Avx2(int j, short low, short high, const short* dx, const short* dy, const short* p,
+                                      const short* a, const short* n, uchar* map, uchar**& stack) {
+  const __m256i m = ld16(a + j), one = _mm256_set1_epi16(1);
+  const __m256i above = gt16(m, _mm256_set1_epi16(low));
+  if (_mm256_movemask_epi8(above) == 0) {
+    storeBytes16(map + j, one);
+    return;
+  }
+  const __m256i gx = ld16(dx + j), gy = ld16(dy + j), zero = _mm256_setzero_si256();
+  const __m256i ax = _mm256_abs_epi16(gx), ay = _mm256_abs_epi16(gy), k = _mm256_set1_epi16(kTg22);
+  const __m256i pl = _mm256_mullo_epi16(ax, k), ph = _mm256_mulhi_epu16(ax, k);
+  __m256i h0, v0, h1, v1;
+  directionTests(_mm256_unpacklo_epi16(ax, zero), _mm256_unpacklo_epi16(ay, zero), _mm256_unpacklo_epi16(pl, ph), h0,
+                 v0);
+  directionTests(_mm256_unpackhi_epi16(ax, zero), _mm256_unpackhi_epi16(ay, zero), _mm256_unpackhi_epi16(pl, ph), h1,
+                 v1);
+  const __m256i horizontal = _mm256_packs_epi32(h0, h1), vertical = _mm256_packs_epi32(v0, v1);
+  const __m256i negative = gt16(zero, _mm256_xor_si256(gx, gy));
+  const __m256i alongH = _mm256_andnot_si256(gt16(ld16(a + j + 1), m), gt16(m, ld16(a + j - 1)));
+  const __m256i alongV = _mm256_andnot_si256(gt16(ld16(n + j), m), gt16(m, ld16(p + j)));
+  const __m256i diagPos = _mm256_and_si256(gt16(m, ld16(p + j - 1)), gt16(m, ld16(n + j + 1)));
+  const __m256i diagNeg = _mm256_and_si256(gt16(m, ld16(p + j + 1)), gt16(m, ld16(n + j - 1)));
+  // blendv(b, a, mask) = mask ? a : b, as v_select(mask, a, b).
+  const __m256i peak = _mm256_blendv_epi8(
+      _mm256_blendv_epi8(_mm256_blendv_epi8(diagPos, diagNeg, negative), alongV, vertical), alongH, horizontal);
+  const __m256i cand = _mm256_and_si256(above, peak);
+  const __m256i strong = _mm256_and_si256(cand, gt16(m, _mm256_set1_epi16(high)));
+  storeBytes16(map + j, _mm256_or_si256(_mm256_andnot_si256(cand, one), _mm256_and_si256(strong, _mm256_set1_epi16(2))));
+  const __m128i strongBytes = _mm_packs_epi16(_mm256_castsi256_si128(strong), _mm256_extracti128_si256(strong, 1));
+  for (unsigned bits = static_cast<unsigned>(_mm_movemask_epi8(strongBytes)); bits; bits &= bits - 1)
+    *stack++ = map + j + std::countr_zero(bits);
+}
+#undef SIGHTLINE_AVX2_FN
+#endif
+
 // Row r's map entries from its gradient (dx, dy) and the three m rows
 // (offset 1: p[-1], a[-1], n[-1] are the zero border).
 void suppressRow(int W, int low, int high, const short* dx, const short* dy, const short* p, const short* a,
                  const short* n, uchar* map, uchar**& stack) {
   int j = 0;
+#ifdef SIGHTLINE_CANNY_AVX2
+  if (cpuHasAvx2())
+    for (; j + 16 <= W; j += 16)
+      suppress16Avx2(j, static_cast<short>(std::clamp(low, -32768, 32767)),
+                     static_cast<short>(std::clamp(high, -32768, 32767)), dx, dy, p, a, n, map, stack);
+#endif
 #if CV_SIMD128
   const cv::v_int16x8 lowv = cv::v_setall_s16(static_cast<short>(std::clamp(low, -32768, 32767)));
   const cv::v_int16x8 highv = cv::v_setall_s16(static_cast<short>(std::clamp(high, -32768, 32767)));
