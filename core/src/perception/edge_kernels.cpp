@@ -18,12 +18,85 @@
 namespace sightline {
 namespace {
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SIGHTLINE_EDGE_KERNELS_AVX2 1
+bool cpuHasAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+}
+#define SIGHTLINE_AVX2_FN __attribute__((target("avx2"))) inline
+SIGHTLINE_AVX2_FN __m256i load32(const void* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+// 16-bit lanes (at most 255) of a and b as 32 bytes in order.
+SIGHTLINE_AVX2_FN void storePacked32(uchar* d, __m256i a, __m256i b) {
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(d), _mm256_permute4x64_epi64(_mm256_packus_epi16(a, b), 0xD8));
+}
+// pyrRowSums' vector loop, 16 outputs a step; returns the first output left.
+SIGHTLINE_AVX2_FN int pyrRowSumsAvx2(const uchar* p, int W2, ushort* out) {
+  const __m256i low = _mm256_set1_epi16(0x00FF);
+  int x = 0;
+  for (; x + 16 <= W2; x += 16) {
+    const __m256i l = load32(p + 2 * x - 2), c = load32(p + 2 * x), r = load32(p + 2 * x + 2);
+    const __m256i e0 = _mm256_and_si256(c, low), o0 = _mm256_srli_epi16(c, 8), o1 = _mm256_srli_epi16(l, 8);
+    const __m256i sum = _mm256_add_epi16(
+        _mm256_add_epi16(_mm256_add_epi16(_mm256_and_si256(l, low), _mm256_and_si256(r, low)),
+                         _mm256_slli_epi16(_mm256_add_epi16(o1, o0), 2)),
+        _mm256_add_epi16(_mm256_slli_epi16(e0, 2), _mm256_slli_epi16(e0, 1)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + x), sum);
+  }
+  return x;
+}
+// pyrDownEven's vertical [1 4 6 4 1] of the five row sums at 16 outputs from `at`, rounded.
+SIGHTLINE_AVX2_FN __m256i pyrColumn16(const ushort* const* r, int at) {
+  const __m256i c = load32(r[2] + at);
+  const __m256i s = _mm256_add_epi16(_mm256_add_epi16(load32(r[0] + at), load32(r[4] + at)),
+                                     _mm256_slli_epi16(_mm256_add_epi16(load32(r[1] + at), load32(r[3] + at)), 2));
+  return _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(s, _mm256_slli_epi16(c, 2)),
+                                            _mm256_add_epi16(_mm256_slli_epi16(c, 1), _mm256_set1_epi16(128))),
+                           8);
+}
+// 32 outputs a step; returns the first left.
+SIGHTLINE_AVX2_FN int pyrColumnsAvx2(const ushort* const* r, int W2, uchar* d) {
+  int x = 0;
+  for (; x + 32 <= W2; x += 32) storePacked32(d + x, pyrColumn16(r, x), pyrColumn16(r, x + 16));
+  return x;
+}
+// 16 bytes as 16-bit lanes.
+SIGHTLINE_AVX2_FN __m256i widen16(const uchar* x) {
+  return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(x)));
+}
+// blur3's vertical [1 2 1] sums (a + 2b + c) of 16 columns a step; returns the first left.
+SIGHTLINE_AVX2_FN int blurColumnsAvx2(const uchar* a, const uchar* b, const uchar* c, int W, ushort* vs) {
+  int j = 0;
+  for (; j + 16 <= W; j += 16) {
+    const __m256i m = widen16(b + j);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(vs + j),
+                        _mm256_add_epi16(_mm256_add_epi16(widen16(a + j), widen16(c + j)), _mm256_add_epi16(m, m)));
+  }
+  return j;
+}
+// blur3's horizontal [1 2 1] of the sums, (S + 8) >> 4, 32 pixels a step (vs[-1] and vs[W] set).
+SIGHTLINE_AVX2_FN __m256i blurRow16(const ushort* vs, int at) {
+  const __m256i m = load32(vs + at);
+  return _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(load32(vs + at - 1), load32(vs + at + 1)),
+                                            _mm256_add_epi16(_mm256_add_epi16(m, m), _mm256_set1_epi16(8))),
+                           4);
+}
+SIGHTLINE_AVX2_FN int blurRowAvx2(const ushort* vs, int W, uchar* d) {
+  int j = 0;
+  for (; j + 32 <= W; j += 32) storePacked32(d + j, blurRow16(vs, j), blurRow16(vs, j + 16));
+  return j;
+}
+#endif
+
 void pyrRowSums(const uchar* s, int W, PyrScratch& ps, ushort* out) {
   uchar* p = ps.padded.data() + 2;
   std::memcpy(p, s, static_cast<size_t>(W));
   p[-2] = s[2], p[-1] = s[1], p[W] = s[W - 2], p[W + 1] = s[W - 3];
   const int W2 = W / 2;
   int x = 0;
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
+  if (cpuHasAvx2()) x = pyrRowSumsAvx2(p, W2, out);
+#endif
 #if CV_SIMD128
   const cv::v_uint16x8 low = cv::v_setall_u16(0x00FF);
   for (; x + 8 <= W2; x += 8) {  // 8 outputs: the even and odd pixels are the low and high bytes of 16-bit lanes
@@ -60,6 +133,9 @@ void pyrDownEven(const cv::Mat& src, cv::Mat& dst, PyrScratch& ps) {
     for (int k = 0; k < 5; ++k) r[k] = ps.sums[(2 * y + k) % 5].data();  // source rows 2y - 2 .. 2y + 2
     uchar* d = dst.ptr<uchar>(y);
     int x = 0;
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
+    if (cpuHasAvx2()) x = pyrColumnsAvx2(r, W2, d);
+#endif
 #if CV_SIMD128
     const cv::v_uint16x8 half = cv::v_setall_u16(128);
     for (; x + 16 <= W2; x += 16) {
@@ -89,6 +165,10 @@ void blur3(const cv::Mat& src, cv::Mat& dst, std::vector<ushort>& vbuf) {
     const uchar* b = src.ptr<uchar>(i);
     const uchar* c = src.ptr<uchar>(std::min(i + 1, H - 1));
     int j = 0;
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
+    const bool avx2 = cpuHasAvx2();
+    if (avx2) j = blurColumnsAvx2(a, b, c, W, vs);
+#endif
 #if CV_SIMD128
     for (; j + 16 <= W; j += 16) {
       cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
@@ -103,6 +183,9 @@ void blur3(const cv::Mat& src, cv::Mat& dst, std::vector<ushort>& vbuf) {
     vs[-1] = vs[0], vs[W] = vs[W - 1];
     uchar* d = dst.ptr<uchar>(i);
     j = 0;
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
+    if (avx2) j = blurRowAvx2(vs, W, d);
+#endif
 #if CV_SIMD128
     const cv::v_uint16x8 eight = cv::v_setall_u16(8);
     for (; j + 16 <= W; j += 16) {
@@ -213,14 +296,7 @@ inline void suppress8(int j, const cv::v_int16x8& lowv, const cv::v_int16x8& hig
 }
 #endif
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SIGHTLINE_CANNY_AVX2 1
-bool cpuHasAvx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
-}
-
-#define SIGHTLINE_AVX2_FN __attribute__((target("avx2"))) inline
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
 SIGHTLINE_AVX2_FN __m256i ld16(const short* x) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x)); }
 SIGHTLINE_AVX2_FN __m256i gt16(__m256i x, __m256i y) { return _mm256_cmpgt_epi16(x, y); }
 // 16-bit lanes of 0, 1 or 2 stored as 16 bytes.
@@ -271,7 +347,6 @@ SIGHTLINE_AVX2_FN void suppress16Avx2(int j, short low, short high, const short*
   for (unsigned bits = static_cast<unsigned>(_mm_movemask_epi8(strongBytes)); bits; bits &= bits - 1)
     *stack++ = map + j + std::countr_zero(bits);
 }
-#undef SIGHTLINE_AVX2_FN
 #endif
 
 // Row r's map entries from its gradient (dx, dy) and the three m rows
@@ -279,7 +354,7 @@ SIGHTLINE_AVX2_FN void suppress16Avx2(int j, short low, short high, const short*
 void suppressRow(int W, int low, int high, const short* dx, const short* dy, const short* p, const short* a,
                  const short* n, uchar* map, uchar**& stack) {
   int j = 0;
-#ifdef SIGHTLINE_CANNY_AVX2
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
   if (cpuHasAvx2())
     for (; j + 16 <= W; j += 16)
       suppress16Avx2(j, static_cast<short>(std::clamp(low, -32768, 32767)),
