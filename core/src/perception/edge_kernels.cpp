@@ -86,6 +86,32 @@ SIGHTLINE_AVX2_FN int blurRowAvx2(const ushort* vs, int W, uchar* d) {
   for (; j + 32 <= W; j += 32) storePacked32(d + j, blurRow16(vs, j), blurRow16(vs, j + 16));
   return j;
 }
+// sobelRow's vertical passes, 16 columns a step: v = a + 2b + c, d = c - a
+// (OpenCV's 16-bit + and - saturate; these values never reach the limits).
+SIGHTLINE_AVX2_FN int sobelColumnsAvx2(const uchar* a, const uchar* b, const uchar* c, int W, short* v, short* d) {
+  int j = 0;
+  for (; j + 16 <= W; j += 16) {
+    const __m256i a16 = widen16(a + j), b16 = widen16(b + j), c16 = widen16(c + j);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(v + j),
+                        _mm256_adds_epu16(_mm256_adds_epu16(_mm256_adds_epu16(a16, b16), b16), c16));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + j), _mm256_subs_epi16(c16, a16));
+  }
+  return j;
+}
+// sobelRow's horizontal passes, 16 columns a step: dx, dy and m = |dx| + |dy| (at mag + 1).
+SIGHTLINE_AVX2_FN int sobelRowsAvx2(const short* v, const short* d, int W, short* dx, short* dy, short* mag) {
+  int j = 0;
+  for (; j + 16 <= W; j += 16) {
+    const __m256i gx = _mm256_subs_epi16(load32(v + j + 1), load32(v + j - 1));
+    const __m256i dc = load32(d + j);
+    const __m256i gy = _mm256_adds_epi16(_mm256_adds_epi16(_mm256_adds_epi16(load32(d + j - 1), dc), dc), load32(d + j + 1));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dx + j), gx);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dy + j), gy);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(mag + 1 + j),
+                        _mm256_adds_epu16(_mm256_abs_epi16(gx), _mm256_abs_epi16(gy)));
+  }
+  return j;
+}
 #endif
 
 void pyrRowSums(const uchar* s, int W, PyrScratch& ps, ushort* out) {
@@ -213,6 +239,10 @@ void sobelRow(const cv::Mat1b& src, int i, CannyScratch& s, short* dx, short* dy
   short* v = s.v.data() + 1;
   short* d = s.d.data() + 1;
   int j = 0;
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
+  const bool avx2 = cpuHasAvx2();
+  if (avx2) j = sobelColumnsAvx2(a, b, c, W, v, d);
+#endif
 #if CV_SIMD128
   for (; j + 16 <= W; j += 16) {
     cv::v_uint16x8 a0, a1, b0, b1, c0, c1;
@@ -233,6 +263,9 @@ void sobelRow(const cv::Mat1b& src, int i, CannyScratch& s, short* dx, short* dy
   d[-1] = d[0], d[W] = d[W - 1];
   mag[0] = mag[W + 1] = 0;
   j = 0;
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
+  if (avx2) j = sobelRowsAvx2(v, d, W, dx, dy, mag);
+#endif
 #if CV_SIMD128
   for (; j + 8 <= W; j += 8) {
     const cv::v_int16x8 gx = cv::v_load(v + j + 1) - cv::v_load(v + j - 1);
