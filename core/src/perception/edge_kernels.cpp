@@ -1,5 +1,7 @@
 // The edge method's kernels (edge_kernels.hpp): Canny, pyrDown and the 3x3
-// Gaussian blur of 8-bit images, the pixels of OpenCV's calls to the bit.
+// Gaussian blur of 8-bit images, the pixels of OpenCV's calls to the bit;
+// AVX2 where the CPU has it (checked at run time), OpenCV's 4-lane intrinsics
+// for the rest of a row and otherwise.
 #include "edge_kernels.hpp"
 
 #include <algorithm>
@@ -20,9 +22,10 @@ namespace {
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define SIGHTLINE_EDGE_KERNELS_AVX2 1
+bool avx2Allowed = true;  // allowEdgeKernelsAvx2 (tests)
 bool cpuHasAvx2() {
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
+  return avx2 && avx2Allowed;
 }
 #define SIGHTLINE_AVX2_FN __attribute__((target("avx2"))) inline
 SIGHTLINE_AVX2_FN __m256i load32(const void* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
@@ -466,5 +469,13 @@ void cannyL1(const cv::Mat1b& src, double lo, double hi, cv::Mat1b& edges, Canny
   }
 }
 
+
+void allowEdgeKernelsAvx2(bool on) {
+#ifdef SIGHTLINE_EDGE_KERNELS_AVX2
+  avx2Allowed = on;
+#else
+  (void)on;
+#endif
+}
 
 }  // namespace sightline

@@ -47,4 +47,9 @@ void blur3(const cv::Mat& src, cv::Mat& dst, std::vector<ushort>& vbuf);
 // lo and hi are swapped when lo > hi.
 void cannyL1(const cv::Mat1b& src, double lo, double hi, cv::Mat1b& edges, CannyScratch& s);
 
+// Whether the kernels may take their AVX2 loops (default true; they do only
+// where the CPU has AVX2): false holds them to their 4-lane loops, for tests.
+// Not synchronised: set it while no kernel runs.
+void allowEdgeKernelsAvx2(bool on);
+
 }  // namespace sightline

@@ -6,7 +6,8 @@
 // kernel (fuse_kernels.hpp) on both of its vector paths, NaN, infinities and
 // signed zeros included; BGR to grey (bgr_grey.hpp) against cv::cvtColor for
 // every colour and on views with a stride; the flat-run filter's 16-bit table
-// (flat_runs.hpp) against its float table.
+// (flat_runs.hpp) against its float table; the edge kernels' 4-lane loops
+// (edge_kernels.hpp, AVX2 turned off) against OpenCV.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../../../core/src/perception/bgr_grey.hpp"
+#include "../../../core/src/perception/edge_kernels.hpp"
 #include "../../../core/src/perception/flat_runs.hpp"
 #include "../../../core/src/perception/fuse_kernels.hpp"
 #include "../../../core/src/perception/row_bits.hpp"
@@ -237,4 +239,33 @@ TEST(KernelBits, flatRunsWithTheCompactTable_clearWhatTheFloatTableClears) {
     ASSERT_EQ(cv::countNonZero(wantT != gotT), 0) << "case " << it;
     ASSERT_EQ(cv::countNonZero(want != got), 0) << "case " << it;
   }
+}
+
+// test_kernel_equivalence.cpp holds the kernels to OpenCV with whatever vector
+// loops the CPU runs; here the same on the 4-lane loops alone (which an AVX2
+// CPU otherwise runs only at the ends of rows).
+TEST(KernelBits, edgeKernelsWithoutAvx2_equalOpenCv) {
+  allowEdgeKernelsAvx2(false);
+  cv::RNG rng(41);
+  CannyScratch canny;
+  PyrScratch pyr;
+  std::vector<ushort> rowSums;
+  for (int it = 0; it < 60; ++it) {
+    const cv::Size s = it % 6 == 0 ? cv::Size(320, 240) : cv::Size(2 * rng.uniform(2, 90), 2 * rng.uniform(2, 40));
+    cv::Mat1b g(s);
+    rng.fill(g, cv::RNG::UNIFORM, 0, 256);
+    if (it % 2) cv::GaussianBlur(g, g, {5, 5}, 0);
+    cv::Mat want, got;
+    cv::Mat1b edges;
+    cv::Canny(g, want, 20.0 + it, 50.0 + 2 * it, 3, false);
+    cannyL1(g, 20.0 + it, 50.0 + 2 * it, edges, canny);
+    EXPECT_EQ(cv::countNonZero(want != edges), 0) << "Canny, case " << it;
+    cv::pyrDown(g, want);
+    pyrDownEven(g, got, pyr);
+    EXPECT_EQ(cv::countNonZero(want != got), 0) << "pyrDown, case " << it;
+    cv::GaussianBlur(g, want, {3, 3}, 0, 0, cv::BORDER_REPLICATE);
+    blur3(g, got, rowSums);
+    EXPECT_EQ(cv::countNonZero(want != got), 0) << "blur, case " << it;
+  }
+  allowEdgeKernelsAvx2(true);
 }
