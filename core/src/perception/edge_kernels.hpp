@@ -23,7 +23,7 @@ struct CannyScratch {
   std::vector<short> rows[3];    // ring of dx, dy, m rows (m with a zero column each side)
   std::vector<short> zeros;      // the m row above the first and below the last
   std::vector<uchar> map;        // 1 no edge, 0 candidate, 2 edge; a border of 1s
-  std::vector<uchar*> stack;
+  std::vector<uchar*> stack;    // W x H entries: a pixel is pushed at most once
 };
 
 // cv::pyrDown of an 8-bit image of even width and height to the bit
@@ -46,5 +46,10 @@ void blur3(const cv::Mat& src, cv::Mat& dst, std::vector<ushort>& vbuf);
 // The edges (0 / 255, src's size) of cv::Canny(src, edges, lo, hi, 3, false);
 // lo and hi are swapped when lo > hi.
 void cannyL1(const cv::Mat1b& src, double lo, double hi, cv::Mat1b& edges, CannyScratch& s);
+
+// Whether the kernels may take their AVX2 loops (default true; they do only
+// where the CPU has AVX2): false holds them to their 4-lane loops, for tests.
+// Not synchronised: set it while no kernel runs.
+void allowEdgeKernelsAvx2(bool on);
 
 }  // namespace sightline

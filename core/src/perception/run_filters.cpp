@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/intrin.hpp>
 
+#include "flat_runs.hpp"
 #include "row_bits.hpp"
 #include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/segmenter.hpp"
@@ -95,31 +96,37 @@ std::vector<float> minDepthTable(const GroundModel& ground, double width_m) {
 }
 
 namespace {
-// Per pixel of the mask, the length of the vertical run of obstacle pixels
-// through it (0 for free pixels); runs that touch the top or bottom border may
-// continue outside the image and count as "tall". From the transposed mask
-// (row u = image column u), written into `out` (H x W).
-void columnRunLengths(const cv::Mat1b& t, cv::Mat1w& out) {
-  const int W = t.rows, H = t.cols;
-  out.create(H, W);
-  out.setTo(0);
-  constexpr std::uint16_t kTall = 0xFFFF;
-  for (int u = 0; u < W; ++u) {
-    const uchar* col = t.ptr<uchar>(u);
-    for (int v = 0; v < H;) {
-      if (!col[v]) {
-        ++v;
-        continue;
-      }
-      int e = v;
-      while (e < H && col[e]) ++e;
-      const std::uint16_t len =
-          v == 0 || e == H ? kTall : static_cast<std::uint16_t>(std::min(e - v, static_cast<int>(kTall) - 1));
-      for (int k = v; k < e; ++k) out(k, u) = len;
-      v = e;
-    }
+// The vertical runs of obstacle pixels of a mask, from its transposed mask
+// (row u = image column u): each column's pixels as bits, so that the run
+// through one pixel is found a word at a time when it is asked for (the
+// narrow-run filter asks for few pixels; a per-pixel table of run lengths cost
+// more than the whole filter).
+class ColumnRuns {
+ public:
+  static constexpr std::uint16_t kTall = 0xFFFF;
+  void build(const cv::Mat1b& t) {
+    cols_ = t.rows;
+    h_ = t.cols;
+    words_ = detail::bitWords(h_);
+    bits_.resize(static_cast<size_t>(cols_) * words_);
+    for (int u = 0; u < cols_; ++u) detail::nonzeroBits(t.ptr<uchar>(u), h_, column(u));
   }
-}
+  // The length of the vertical run through pixel (v, u), 0 for a free pixel;
+  // a run that touches the top or bottom border may continue outside the
+  // image and counts as tall (kTall).
+  std::uint16_t at(int v, int u) const {
+    const std::uint64_t* b = column(u);
+    if (!((b[v >> 6] >> (v & 63)) & 1)) return 0;
+    const int top = detail::prevBit(b, v, false) + 1, end = detail::nextBit(b, h_, v, false);
+    return top == 0 || end == h_ ? kTall : static_cast<std::uint16_t>(std::min(end - top, static_cast<int>(kTall) - 1));
+  }
+
+ private:
+  std::uint64_t* column(int u) { return bits_.data() + static_cast<size_t>(u) * words_; }
+  const std::uint64_t* column(int u) const { return bits_.data() + static_cast<size_t>(u) * words_; }
+  int cols_ = 0, h_ = 0, words_ = 0;
+  std::vector<std::uint64_t> bits_;
+};
 }  // namespace
 
 int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::Mat1b* maskT,
@@ -133,7 +140,7 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
   // With the depth table, each run's stroke width on the floor counts (see the
   // header): its vertical extent is the tallest column run through it, read
   // before any pixel is cleared so that the order of the rows does not matter.
-  thread_local cv::Mat1w colRun;
+  thread_local ColumnRuns colRun;
   thread_local cv::Mat1b scratchT;
   if (minDepthPx) {
     const cv::Mat1b* t = maskT;
@@ -141,8 +148,10 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
       transposeMask(mask, scratchT);
       t = &scratchT;
     }
-    columnRunLengths(*t, colRun);
+    colRun.build(*t);
   }
+  uchar* const tData = maskT ? maskT->data : nullptr;
+  const size_t tStep = maskT ? maskT->step[0] : 0;
   int cleared = 0;
   for (int v = 0; v < mask.rows; ++v) {
     const float need = minWidthPx[v];
@@ -150,7 +159,6 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
     if (need <= 1.0f) continue;  // a one-pixel obstacle is still an obstacle
     uchar* row = mask.ptr<uchar>(v);
     detail::nonzeroBits(row, W, bits.data());
-    const std::uint16_t* cr = minDepthPx ? colRun.ptr<std::uint16_t>(v) : nullptr;
     // Each run of obstacle pixels, its ends found a word at a time.
     for (int u = 0;;) {
       const int start = detail::nextBit(bits.data(), W, u, true);
@@ -160,7 +168,7 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
       if (start == 0 || u >= W) continue;
       const float across = static_cast<float>(u - start);
       bool narrow = across < need;
-      if (cr && !narrow && needDepth > 0.0f) {
+      if (minDepthPx && !narrow && needDepth > 0.0f) {
         // A floor line of width w crossing the view at any angle: its row run r
         // and column run c satisfy (w_h / r)^2 + (w_v / c)^2 = 1 in units of
         // the floor's horizontal and vertical pixel scales, so w / min_width is
@@ -172,14 +180,14 @@ int removeNarrowRuns(cv::Mat1b& mask, const std::vector<float>& minWidthPx, cv::
         const float a = need / across;
         const float enough = 1.002f * needDepth / std::sqrt(std::max(1e-12f, 1.0f - a * a));
         std::uint16_t tall = 0;
-        for (int k = start; k < u && static_cast<float>(tall) < enough; ++k) tall = std::max(tall, cr[k]);
+        for (int k = start; k < u && static_cast<float>(tall) < enough; ++k) tall = std::max(tall, colRun.at(v, k));
         const float b = needDepth / static_cast<float>(tall);
         narrow = a * a + b * b > 1.0f;
       }
       if (narrow) {
         std::memset(row + start, 0, static_cast<size_t>(u - start));
-        if (maskT)
-          for (int k = start; k < u; ++k) (*maskT)(k, v) = 0;
+        if (tData)  // (data and step in locals: a byte store may alias the Mat's members)
+          for (int k = start; k < u; ++k) tData[static_cast<size_t>(k) * tStep + v] = 0;
         cleared += u - start;
       }
     }
@@ -220,16 +228,29 @@ int removeFlatRunsTransposed(cv::Mat1b& t, const std::vector<int>& horizon, cons
   return removeFlatRunsMirrored(t, horizon, raisedRow, nullptr);
 }
 
-int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<float>& raisedRow,
-                           cv::Mat1b* mask) {
+namespace {
+
+// The flat-run filter over the columns of the transposed mask; keep(i, top)
+// says whether the run from top whose bottom has table index i stands up.
+// The next column's table entries below its horizon are fetched ahead (the
+// reads of one column are scattered over its stretch of the table).
+template <class T, class Keep>
+int flatRuns(cv::Mat1b& t, const std::vector<int>& horizon, const T* table, cv::Mat1b* mask, Keep keep) {
   const int W = t.rows, H = t.cols;
-  if (horizon.size() != static_cast<size_t>(W) || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
   if (mask && (mask->rows != H || mask->cols != W)) mask = nullptr;
+  const size_t mirrorStep = mask ? mask->step[0] : 0;
   thread_local std::vector<std::uint64_t> bits;
   bits.resize(static_cast<size_t>(detail::bitWords(H)));
   int cleared = 0;
   for (int u = 0; u < W; ++u) {
     const int stop = horizon[u];
+    uchar* const mirror = mask ? mask->data + u : nullptr;  // column u of the mask
+    if (u + 1 < W && horizon[u + 1] < H) {
+      const char* from =
+          reinterpret_cast<const char*>(table + static_cast<size_t>(u + 1) * H + std::max(0, horizon[u + 1]));
+      const char* to = reinterpret_cast<const char*>(table + static_cast<size_t>(u + 2) * H);
+      for (; from < to; from += 64) __builtin_prefetch(from);
+    }
     if (stop >= H) continue;
     uchar* col = t.ptr<uchar>(u);
     detail::nonzeroBits(col, H, bits.data());
@@ -240,17 +261,46 @@ int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const 
       v = detail::prevBit(bits.data(), bottom, false);  // the free pixel above the run
       if (v < stop) break;  // the run reaches the horizon: it continues into what is not floor
       const int top = v + 1;
-      const float need = raisedRow[static_cast<size_t>(u) * H + bottom];
       // The run must rise at least to where the raised point appears.
-      if (std::isnan(need) || static_cast<float>(top) > need + 0.5f) {
+      if (!keep(static_cast<size_t>(u) * H + bottom, top)) {
         std::memset(col + top, 0, static_cast<size_t>(bottom - top + 1));
-        if (mask)
-          for (int k = top; k <= bottom; ++k) (*mask)(k, u) = 0;
+        if (mirror)  // (the Mat's data and step in locals: a byte store may alias them, so they would be reloaded)
+          for (int k = top; k <= bottom; ++k) mirror[static_cast<size_t>(k) * mirrorStep] = 0;
         cleared += bottom - top + 1;
       }
     }
   }
   return cleared;
+}
+
+}  // namespace
+
+int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<float>& raisedRow,
+                           cv::Mat1b* mask) {
+  const int W = t.rows, H = t.cols;
+  if (horizon.size() != static_cast<size_t>(W) || raisedRow.size() != static_cast<size_t>(W) * H) return 0;
+  return flatRuns(t, horizon, raisedRow.data(), mask, [&](size_t i, int top) {
+    const float need = raisedRow[i];
+    return !(std::isnan(need) || static_cast<float>(top) > need + 0.5f);
+  });
+}
+
+std::vector<std::int16_t> flatRunKeepTable(const std::vector<float>& raisedRow) {
+  std::vector<std::int16_t> keep(raisedRow.size());
+  for (size_t i = 0; i < raisedRow.size(); ++i) {
+    const float s = raisedRow[i] + 0.5f;
+    keep[i] = std::isnan(s) || s < -32768.0f ? std::int16_t{-32768}
+              : s >= 32767.0f               ? std::int16_t{32767}
+                                            : static_cast<std::int16_t>(std::floor(s));
+  }
+  return keep;
+}
+
+int removeFlatRunsMirrored(cv::Mat1b& t, const std::vector<int>& horizon, const std::vector<std::int16_t>& keepTop,
+                           cv::Mat1b* mask) {
+  const int W = t.rows, H = t.cols;
+  if (H >= 32767 || horizon.size() != static_cast<size_t>(W) || keepTop.size() != static_cast<size_t>(W) * H) return 0;
+  return flatRuns(t, horizon, keepTop.data(), mask, [&](size_t i, int top) { return top <= keepTop[i]; });
 }
 
 }  // namespace sightline

@@ -8,13 +8,15 @@
 #include <limits>
 #include <stdexcept>
 
-#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sightline/perception/detector_registry.hpp"
 #include "sightline/perception/detectors.hpp"
 #include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/two_frame/floor_verifier.hpp"
+#include "bgr_grey.hpp"
+#include "flat_runs.hpp"
+#include "fuse_kernels.hpp"
 
 namespace sightline {
 namespace {
@@ -73,6 +75,7 @@ struct ObstacleSegmenter::Impl {
   cv::Mat1b maskT;  // the cleaned mask transposed: shared by the run filters and the contact scan
   // Per ground model and height / width: the flat- and narrow-run tables.
   std::vector<float> raisedRow, minWidthPx, minDepthPx;
+  std::vector<std::int16_t> raisedKeep;  // raisedRow as the flat-run filter's 16-bit table
   double raisedHeight = -1, minWidth = -1;
   std::vector<double> weights;
   two_frame::FloorVerifier verifier;  // geometric verification of the fused mask
@@ -161,8 +164,8 @@ const Frame* ObstacleSegmenter::Impl::prepare(const Frame& frame, const GroundMo
     converted.image = bgr;
     cur = &converted;
   }
-  // Grey as in Li et al. eq. 1 (0.299 R + 0.587 G + 0.114 B), which is OpenCV's.
-  cv::cvtColor(cur->image, gray, cv::COLOR_BGR2GRAY);
+  // Grey as in Li et al. eq. 1 (0.299 R + 0.587 G + 0.114 B), OpenCV's to the bit (bgr_grey.hpp).
+  bgrToGrey(cur->image, gray);
   updateFloorMasks(ground);
   return cur;
 }
@@ -208,7 +211,7 @@ void ObstacleSegmenter::Impl::fuseWeighted(SegmentationResult& out, size_t n, co
     return;
   }
   // One pass: the weighted sum (clamped to 1 when not normalised) and the
-  // threshold, sixteen pixels at a time.
+  // threshold, sixteen pixels at a time (fuse_kernels.hpp), then the row's rest.
   const cv::Size size = out.evidence[0].second.map.size();
   out.intensity.create(size);
   out.obstacleMask.create(size);
@@ -216,27 +219,12 @@ void ObstacleSegmenter::Impl::fuseWeighted(SegmentationResult& out, size_t n, co
   std::vector<float> w(n);
   std::vector<const float*> src(n);
   for (size_t k = 0; k < n; ++k) w[k] = static_cast<float>(weights[k] * norm);
-  const cv::v_float32x4 one = cv::v_setall_f32(clampToOne ? 1.0f : std::numeric_limits<float>::infinity());
-  const cv::v_float32x4 thr = cv::v_setall_f32(threshold);
-  auto fused4 = [&](int u) {
-    cv::v_float32x4 acc = cv::v_load(src[0] + u) * cv::v_setall_f32(w[0]);
-    for (size_t k = 1; k < n; ++k) acc = cv::v_muladd(cv::v_load(src[k] + u), cv::v_setall_f32(w[k]), acc);
-    return cv::v_min(acc, one);
-  };
+  const float clampTo = clampToOne ? 1.0f : std::numeric_limits<float>::infinity();
   for (int v = 0; v < size.height; ++v) {
     for (size_t k = 0; k < n; ++k) src[k] = out.evidence[k].second.map.ptr<float>(v);
     float* dst = out.intensity.ptr<float>(v);
     uchar* mask = out.obstacleMask.ptr<uchar>(v);
-    int u = 0;
-    for (; u + 16 <= size.width; u += 16) {
-      cv::v_float32x4 f[4];
-      for (int j = 0; j < 4; ++j) {
-        f[j] = fused4(u + 4 * j);
-        cv::v_store(dst + u + 4 * j, f[j]);
-      }
-      cv::v_store(mask + u, cv::v_pack_b(cv::v_reinterpret_as_u32(f[0] >= thr), cv::v_reinterpret_as_u32(f[1] >= thr),
-                                         cv::v_reinterpret_as_u32(f[2] >= thr), cv::v_reinterpret_as_u32(f[3] >= thr)));
-    }
+    int u = fuseWeightedRow16(src.data(), w.data(), n, clampTo, threshold, size.width, dst, mask);
     for (; u < size.width; ++u) {
       float acc = src[0][u] * w[0];
       for (size_t k = 1; k < n; ++k) acc += src[k][u] * w[k];
@@ -289,11 +277,19 @@ void ObstacleSegmenter::Impl::cleanMask(cv::Mat1b& mask, const GroundModel& grou
   transposeMask(mask, maskT);
   const double minHeight = params.get(kFusionMinHeightM);
   if (minHeight > 0 && mask.cols == ground.width() && mask.rows == ground.height()) {
+    // The filter's table in 16 bits where that is exact (flat_runs.hpp).
+    const bool compact = mask.rows < 32767;
     if (raisedHeight != minHeight) {
       raisedRow = raisedRowTable(ground, minHeight);
+      raisedKeep.clear();
+      if (compact) {
+        raisedKeep = flatRunKeepTable(raisedRow);
+        raisedRow.clear();
+      }
       raisedHeight = minHeight;
     }
-    removeFlatRunsMirrored(maskT, ground.horizonRow(), raisedRow, &mask);
+    if (compact) removeFlatRunsMirrored(maskT, ground.horizonRow(), raisedKeep, &mask);
+    else removeFlatRunsMirrored(maskT, ground.horizonRow(), raisedRow, &mask);
   }
   const double width = params.get(kFusionMinWidthM);
   if (width > 0) {
