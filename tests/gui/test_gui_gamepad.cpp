@@ -155,6 +155,21 @@ class GamepadTest : public QObject {
     disconnect(conn);
   }
 
+  // The display tick is the GUI thread's own (a timer), not an event the poll
+  // thread posts 20 times a second: even a direct connection runs here.
+  void polled_isEmittedOnTheGuiThread() {
+    VirtualPad pad;
+    QTRY_VERIFY_WITH_TIMEOUT(input()->connected(), 2000);
+    std::atomic<int> onGui{0}, elsewhere{0};
+    QThread* const gui = QThread::currentThread();
+    auto conn = connect(
+        input(), &GamepadInput::polled, this,
+        [&, gui] { ++(QThread::currentThread() == gui ? onGui : elsewhere); }, Qt::DirectConnection);
+    QTRY_VERIFY_WITH_TIMEOUT(onGui.load() >= 3, 2000);
+    disconnect(conn);
+    QCOMPARE(elsewhere.load(), 0);
+  }
+
   void stickWithoutDeadman_doesNotDrive() {
     VirtualPad pad;
     QTRY_VERIFY_WITH_TIMEOUT(input()->connected(), 2000);

@@ -2,6 +2,7 @@
 
 #include <SDL.h>
 
+#include <QTimer>
 #include <algorithm>
 #include <chrono>
 
@@ -29,6 +30,12 @@ GamepadInput::GamepadInput(QObject *parent, int pollPeriod_ms)
   SDL_GameControllerEventState(SDL_ENABLE);
   SDL_JoystickEventState(SDL_ENABLE);
   thread_ = std::thread([this] { run(); });
+  // The display tick comes from this (the GUI) thread: the poll thread posts
+  // nothing to Qt's event queue unless something happened on the pad.
+  auto *tick = new QTimer(this);
+  tick->setInterval(std::max(period_ms_, 50));
+  connect(tick, &QTimer::timeout, this, &GamepadInput::polled);
+  tick->start();
 }
 
 GamepadInput::~GamepadInput() {
@@ -156,7 +163,6 @@ void GamepadInput::pollOnce() {
 void GamepadInput::run() {
   const auto period = std::chrono::milliseconds(period_ms_);
   auto next = std::chrono::steady_clock::now();
-  int n = 0;
   while (!stop_) {
     std::vector<GamepadTeleop::Output> outs;
     std::vector<QString> devices;
@@ -171,7 +177,6 @@ void GamepadInput::run() {
       if (o.estop) emit estopRequested();
     }
     for (const QString &d : devices) emit deviceChanged(d);
-    if (++n % std::max(1, 50 / period_ms_) == 0) emit polled();
     next += period;
     const auto now = std::chrono::steady_clock::now();
     if (next < now) next = now;  // fell behind (machine busy): don't burst to catch up

@@ -5,7 +5,8 @@
 // emitted ON THAT THREAD: connect it with Qt::DirectConnection to something
 // thread-safe (ControlLoop::operatorCommand), so that a release or an unplug
 // stops the robot even while the GUI thread is busy painting. The other
-// signals are for the GUI (connect them normally; they arrive queued).
+// signals are for the GUI (connect them normally; estopRequested and
+// deviceChanged arrive queued, polled comes from a GUI-thread timer).
 // Hot-plug: the first device that appears is used; when it is unplugged a
 // zero command goes out at once and the next connected device takes over.
 //
@@ -58,7 +59,8 @@ class GamepadInput : public QObject {
   void estopRequested();                            // the pad's e-stop button was pressed (poll thread;
                                                     // connect queued)
   void deviceChanged(const QString &name);          // "" = the device went away
-  void polled();                                    // about 20 times a second, for displays
+  void polled();                                    // about 20 times a second, for displays (GUI thread,
+                                                    // from a timer: not a cross-thread event)
 
  private:
   void run();
