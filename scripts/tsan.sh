@@ -10,8 +10,8 @@
 #
 #   scripts/tsan.sh [--minutes M] [--run-minutes S] [--only gui|run]
 #   M: the GUI's wall minutes (default 10; env TSAN_MINUTES); S: run's simulated
-#   minutes (default M; under TSan one simulated minute of the ARCOS loop takes
-#   about 10 wall minutes on the 2-core machine). --only gui / --only run may be
+#   minutes (default M; under TSan one simulated minute of the ARCOS loop took
+#   10-15 wall minutes on the shared 2-core machine). --only gui / --only run may be
 #   started side by side (separate log folders).
 #   TSAN_BUILD_DIR (default build-tsan), TSAN_JOBS (build jobs, default 2).
 set -euo pipefail
