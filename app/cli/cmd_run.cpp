@@ -21,6 +21,13 @@ std::optional<DriveMode> parseMode(const std::string& s) {
   return std::nullopt;
 }
 
+// --hold V [W]: the operator's command for the whole run.
+void holdOperator(const std::vector<double>& hold, eval::ClosedLoopRunSpec& spec) {
+  if (hold.empty()) return;
+  const Twist held{hold[0], hold.size() > 1 ? hold[1] : 0.0};
+  spec.operatorInput = [held](double) { return held; };
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Run the closed loop headless in simulated time and score it", "run"};
   session::SessionOptions opt;
@@ -81,10 +88,7 @@ int run(int argc, char** argv) {
   spec.session = opt;
   spec.minutes = minutes;
   spec.mode = *parseMode(modeName);
-  if (!hold.empty()) {
-    const Twist held{hold[0], hold.size() > 1 ? hold[1] : 0.0};
-    spec.operatorInput = [held](double) { return held; };
-  }
+  holdOperator(hold, spec);
   std::optional<Progress> progress;
   spec.progress = [&](long long done, long long total) {
     if (!progress) progress.emplace("run " + opt.scenario, total);
