@@ -98,10 +98,12 @@ std::vector<ParamSpec> ColourDetector::params() {
                "Evidence rises linearly from 0 at D = t(1-r) to 1 at D = t(1+r); 0 = hard threshold.", g, {}});
   s.push_back({"colour.adapt_rate", "Adaptation rate", "per frame", ParamType::Double, 0.1, 0.0, 1.0, 0.01,
                "How fast the model follows the safe region (1 = relearn every frame, 0 = never change).", g, {}});
-  s.push_back({"colour.guard_fraction", "Keep model if region is obstacle", "of region", ParamType::Double, 0.5,
+  s.push_back({"colour.guard_fraction", "Keep model if region is obstacle", "of region", ParamType::Double, 0.25,
                0.0, 1.0, 0.05,
-               "If more than this fraction of the safe region is called obstacle, an obstacle fills it: the old "
-               "model is kept (1 = never keep).",
+               "If more than this fraction of the safe region is called obstacle, an obstacle is in it: the old "
+               "model is kept (1 = never keep). Clarke's half lets an obstacle the robot approaches blend into "
+               "the model while it covers less than half of the region, until the model takes it for floor; a "
+               "quarter stops that, and colour.guard_release_deg lets a kept model go after a turn.",
                g, {}});
   s.push_back({"colour.guard_release_deg", "Release the kept model after a turn of", "deg", ParamType::Double,
                90, 0, 720, 5,

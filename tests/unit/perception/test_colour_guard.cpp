@@ -53,22 +53,33 @@ cv::Mat boxOverRegion(const cv::Rect& region, double share, int seed) {
 }  // namespace
 
 TEST(ColourAdaptation, boxCoveringAThirdOfTheRegion_isNotBlendedIntoTheFloorModel) {
-  for (const int floorOnly : {1, 0}) {
+  // {adapt toward floor-like pixels only, guard fraction}: below Clarke's guard of a
+  // half, his mean over the whole region moves toward the box; the floor-only
+  // adaptation or the default guard of a quarter (the model kept) do not.
+  struct Case {
+    int floorOnly;
+    double guard;
+    bool blended;
+  };
+  for (const Case c : {Case{1, 0.5, false}, Case{0, 0.5, true}, Case{0, -1, false}}) {
     Sequence s;
-    s.p.set("colour.adapt_floor_only", floorOnly);
+    s.p.set("colour.adapt_floor_only", c.floorOnly);
     s.p.set("colour.robust_learning", 0);
+    if (c.guard > 0) s.p.set("colour.guard_fraction", c.guard);
     const cv::Rect region = s.regionBox();
     s.step(floorImage(320, 240, kFloor, 2.0, 1), turnedBy(0));
     Evidence e;
     for (int i = 0; i < 30; ++i) e = s.step(boxOverRegion(region, 0.35, 2 + i), turnedBy(i));
-    ASSERT_LT(e.diagnostics.at("region_obstacle_fraction"), 0.5);  // below the guard: the model adapts
-    const double red = e.diagnostics.at("mean2") * 255;           // the floor's R is 170, the box's 110
+    const double covered = e.diagnostics.at("region_obstacle_fraction");
+    ASSERT_GT(covered, 0.25);
+    ASSERT_LT(covered, 0.5);
+    const double red = e.diagnostics.at("mean2") * 255;  // the floor's R is 170, the box's 110
     const Evidence after = s.step(floorImage(320, 240, kFloor, 2.0, 40), turnedBy(30));
     const double floorCalledObstacle = obstacleFraction(after.map, cv::Rect(0, 150, 320, 80));
-    if (floorOnly) {
-      EXPECT_NEAR(red, 170, 3);
-      EXPECT_LT(floorCalledObstacle, 0.02);
-    } else {  // Clarke's mean over the whole region moves toward the box
+    if (!c.blended) {
+      EXPECT_NEAR(red, 170, 3) << c.floorOnly << " " << c.guard;
+      EXPECT_LT(floorCalledObstacle, 0.02) << c.floorOnly << " " << c.guard;
+    } else {
       EXPECT_LT(red, 160);
     }
   }
