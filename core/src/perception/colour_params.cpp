@@ -96,6 +96,13 @@ std::vector<ParamSpec> ColourDetector::params() {
                g, {}});
   s.push_back({"colour.ramp", "Soft ramp", "of threshold", ParamType::Double, 0.5, 0.0, 0.95, 0.05,
                "Evidence rises linearly from 0 at D = t(1-r) to 1 at D = t(1+r); 0 = hard threshold.", g, {}});
+  s.push_back({"colour.dim_reference", "Dim floor below", "brightness", ParamType::Double, 0.35, 0.0, 1.0, 0.01,
+               "RGB: on a floor darker than this (mean of the model's components, 0..1) the thresholds (colour."
+               "threshold, spread_max, threshold_max) shrink with the square of brightness / this, so that "
+               "colours compare as they would in normal light: dimming scales every colour difference with the "
+               "light, and eq. 5.1's fixed threshold then takes a dark magenta box's face for dark grey floor. "
+               "The shrink stops at 1/16 (a floor a quarter as bright). 0 = off (Clarke's fixed threshold).",
+               g, {}});
   s.push_back({"colour.adapt_rate", "Adaptation rate", "per frame", ParamType::Double, 0.1, 0.0, 1.0, 0.01,
                "How fast the model follows the safe region (1 = relearn every frame, 0 = never change).", g, {}});
   s.push_back({"colour.guard_fraction", "Keep model if region is obstacle", "of region", ParamType::Double, 0.25,
@@ -112,13 +119,6 @@ std::vector<ParamSpec> ColourDetector::params() {
                "colour.guard_release_m); a region that still looks like obstacle then means the model is stale "
                "(the light changed, or it took in an obstacle), and it is learned afresh. 0 = keep for ever "
                "(Clarke); without odometry the model is kept.",
-               g, {}});
-  s.push_back({"colour.dim_reference", "Dim floor below", "brightness", ParamType::Double, 0.35, 0.0, 1.0, 0.01,
-               "RGB: on a floor darker than this (mean of the model's components, 0..1) the thresholds (colour."
-               "threshold, spread_max, threshold_max) shrink with the square of brightness / this, so that "
-               "colours compare as they would in normal light: dimming scales every colour difference with the "
-               "light, and eq. 5.1's fixed threshold then takes a dark magenta box's face for dark grey floor. "
-               "The shrink stops at 1/16 (a floor a quarter as bright). 0 = off (Clarke's fixed threshold).",
                g, {}});
   s.push_back({"colour.guard_release_m", "Release the kept model after a drive of", "m", ParamType::Double, 0.5,
                0, 10, 0.05, "See colour.guard_release_deg. 0 = no release by distance.", g, {}});
