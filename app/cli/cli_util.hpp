@@ -1,4 +1,5 @@
 #pragma once
+#include <cstdio>
 // Helpers shared by the CLI subcommands: progress, errors, and the steps every
 // batch command repeats (parameters from preset + --set, camera file, scenario,
 // input source, the frame loop).
@@ -69,6 +70,11 @@ std::optional<sim::Scenario> loadScenario(const std::string& nameOrFile, std::st
 // written to a temporary scenario file: `scenario` becomes its path, `tempFile`
 // holds it for the caller to remove. Other names are left alone. "" or the error.
 std::string materialiseAssisted(std::string& scenario, std::string& tempFile);
+// A temporary file removed whichever way its scope is left.
+struct RemoveOnExit {
+  std::string path;
+  ~RemoveOnExit() { if (!path.empty()) std::remove(path.c_str()); }
+};
 
 // An image folder (sorted by name) or a video file; nullptr and the message on error.
 std::unique_ptr<FrameSource> openInput(const std::string& input, std::string& error);

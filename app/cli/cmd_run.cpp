@@ -75,6 +75,9 @@ int run(int argc, char** argv) {
                          "(its only planner is the force field)"), 2;
     opt.assignments.push_back("planner.kind=" + planner);
   }
+  const std::string scenarioName = opt.scenario;
+  RemoveOnExit tempScenario;  // assisted:SEED's scenario file
+  if (const std::string err = materialiseAssisted(opt.scenario, tempScenario.path); !err.empty()) return fail("run", err), 2;
   if (!groundLutFile.empty()) {
     std::string err;
     const auto scenario = loadScenario(opt.scenario, err);
@@ -82,8 +85,6 @@ int run(int argc, char** argv) {
     const int w = opt.width ? opt.width : scenario->camera.width, h = opt.height ? opt.height : scenario->camera.height;
     if (err = useGroundLut(groundLutFile, w, h, opt.assignments); !err.empty()) return fail("run", err), 2;
   }
-  std::string tempScenario;
-  if (const std::string err = materialiseAssisted(opt.scenario, tempScenario); !err.empty()) return fail("run", err), 2;
   eval::ClosedLoopRunSpec spec;
   spec.session = opt;
   spec.minutes = minutes;
@@ -91,11 +92,10 @@ int run(int argc, char** argv) {
   holdOperator(hold, spec);
   std::optional<Progress> progress;
   spec.progress = [&](long long done, long long total) {
-    if (!progress) progress.emplace("run " + opt.scenario, total);
+    if (!progress) progress.emplace("run " + scenarioName, total);
     progress->update(done);
   };
   const eval::ClosedLoopRun r = eval::runClosedLoop(spec);
-  if (!tempScenario.empty()) std::remove(tempScenario.c_str());
   if (!r.error.empty()) return fail("run", r.error), 2;
   if (progress) progress->finish();
   if (const std::string err = makeDirs(out); !err.empty()) return fail("run", err);
