@@ -19,7 +19,7 @@ struct Scene {
     m.pitch_deg = 25;
     return CameraModel::withFov(160, 120, 70.0, m);
   }()};
-  cv::Mat1f intensity{120, 160, 0.0f};
+  cv::Mat1f intensity = cv::Mat1f(120, 160, 0.0f);  // not braces: those pick the initializer_list (a 3x1 matrix)
   std::vector<FloorContact> contacts;
   OccupancyGrid grid{4.0, 0.02};
   std::optional<Pose2D> pose;
