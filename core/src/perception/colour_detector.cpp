@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "colour_driven.hpp"
 #include "colour_stats.hpp"
 #include "perception_util.hpp"
 #include "safe_region_check.hpp"
@@ -70,6 +71,7 @@ cv::Mat1b ColourDetector::safeRegion(const cv::Size& size, const ParamValues& p,
 void ColourDetector::reset() {
   model_ = prior_;
   hold_ = {};
+  driven_->reset();
 }
 
 bool ColourDetector::releaseHeldModel(bool kept, const std::optional<Pose2D>& pose, const ParamValues& p,
@@ -487,6 +489,8 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   else if (!perPixel)
     out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
   else perPixelEvidence(space_, model_, s, ramp, out.map);
+  if (!perPixel && s == ColourFloorModel::Space::RGB && wantModes == 1 && !tolerant)
+    applyDrivenOver(in, src8, !blocked, ramp.lo, ramp.inv, static_cast<float>(t * (1 + r)), out);
 
   bool keep =
       blocked || adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);

@@ -133,6 +133,13 @@ std::vector<ParamSpec> ColourDetector::params() {
                "Number of floor colours (k-means modes of the safe region, e.g. 2 for tiles and grout); D is "
                "the smallest eq. 5.1 over the modes. 1 = Clarke's single mean/variance. Single model only.",
                g, {}});
+  s.push_back({"colour.driven_over_m", "Learn colours driven over after", "m", ParamType::Double, 0.5, 0.0, 5.0,
+               0.05,
+               "A second floor colour (tile grout, a rug's pattern) that the safe region keeps holding while the "
+               "robot drives forward this far is floor: the region lies in the robot's path, so it drove over "
+               "it. Up to two such colours join the model (single model, RGB) and are dropped after 20 m of "
+               "travel without them. Needs odometry. 0 = off (Clarke: one colour).",
+               g, {}});
   s.push_back({"colour.mode_min_weight", "Minimum mode share", "of region", ParamType::Double, 0.05, 0.0, 0.5, 0.01,
                "Modes holding less than this share of the safe region's pixels are dropped (noise, specks).", g,
                {}});

@@ -4,6 +4,7 @@
 // slider change applies to the next frame; each keeps its buffers between
 // frames so that steady-state processing does not allocate.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -77,8 +78,14 @@ std::vector<ColourFloorModel::Mode> learnColourModes(const cv::Mat& samples32f3,
 // centred on the threshold t of half-width r*t — 0 for D <= t(1-r), 1 for
 // D >= t(1+r), 0.5 at D = t — so that thresholding the evidence at 0.5
 // reproduces Clarke's hard threshold, and r = 0 is exactly that threshold.
+namespace detail {
+class DrivenOverColours;
+}
+
 class ColourDetector final : public Detector {
  public:
+  ColourDetector();
+  ~ColourDetector() override;
   std::string name() const override { return "colour"; }
   void detect(const DetectorInput& in, Evidence& out) override;
   void reset() override;
@@ -115,6 +122,9 @@ class ColourDetector final : public Detector {
   bool checkRegion(const DetectorInput& in, const cv::Mat& src8, ColourFloorModel::Space s, float maxD,
                    RegionStats& beyond);
   void markBlockedBand(const DetectorInput& in, Evidence& out) const;
+  // colour.driven_over_m: follows the colours driven over and lowers the evidence of those confirmed.
+  void applyDrivenOver(const DetectorInput& in, const cv::Mat& src8, bool learn, float lo, float inv, float maxD,
+                       Evidence& out);
   // Long straight step edges (wall bases, colour.wall_lines): what lies above them is obstacle.
   void markWallBases(const DetectorInput& in, Evidence& out);
   // Chroma space: capped (shadow-like) runs that reach up to the horizon are upright faces: obstacle.
@@ -132,6 +142,7 @@ class ColourDetector final : public Detector {
     std::optional<Pose2D> last;  // the odometry of the previous held frame
     double turned_rad = 0, driven_m = 0;
   } hold_;
+  std::unique_ptr<detail::DrivenOverColours> driven_;
   cv::Mat space_, region_, work_, samples_, labels_;
   std::vector<float> thresholdScratch_;  // regionThreshold's D values
   std::vector<int> checkSums_;
