@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "colour_shadow.hpp"
 #include "colour_stats.hpp"
 #include "perception_util.hpp"
 #include "safe_region_check.hpp"
@@ -44,6 +45,12 @@ const BoolParam kColourRegionCheck{"colour.region_check"};
 const BoolParam kColourWallLines{"colour.wall_lines"};
 const DoubleParam kColourCutHeightM{"colour.connected_min_height_m"};
 const DoubleParam kFusionMinWidthM{"fusion.min_width_m"};
+const BoolParam kColourShadowTest{"colour.shadow_test"};
+const DoubleParam kColourShadowChroma{"colour.shadow_chroma"};
+const DoubleParam kColourShadowBlue{"colour.shadow_blue"};
+const DoubleParam kColourShadowTexture{"colour.shadow_texture"};
+const DoubleParam kColourShadowStep{"colour.shadow_step"};
+const DoubleParam kColourShadowSharpness{"colour.shadow_sharpness"};
 }  // namespace
 
 using namespace detail;
@@ -211,6 +218,27 @@ void adaptPerPixel(ColourFloorModel& model, const cv::Mat& space, const cv::Mat1
   cv::bitwise_not(model.learned, notLearned);
   model.meanMap.setTo(cv::Scalar(model.mean[0], model.mean[1], model.mean[2]), notLearned);
   model.varianceMap.setTo(cv::Scalar(model.variance[0], model.variance[1], model.variance[2]), notLearned);
+}
+
+// The shadow test (colour_shadow.cpp) with the parameters of the table; after
+// the guard and the adaptation, which see shadows as the RGB model does (a
+// shadow over the safe region keeps the lit floor's model instead of teaching
+// it the shadow's colour).
+int shadowTest(const DetectorInput& in, const cv::Mat1b& region, const cv::Vec3f& mean, const cv::Vec3f& var,
+               cv::Mat1f& map) {
+  const ParamValues& p = *in.params;
+  ShadowRule rule;
+  rule.minRatio = static_cast<float>(p.get(kColourShadowRatio));
+  rule.chroma = static_cast<float>(p.get(kColourShadowChroma));
+  rule.blue = static_cast<float>(p.get(kColourShadowBlue));
+  rule.texture = static_cast<float>(p.get(kColourShadowTexture));
+  rule.step = static_cast<float>(p.get(kColourShadowStep));
+  rule.sharpness = static_cast<float>(p.get(kColourShadowSharpness));
+  static const std::vector<int> kNoHorizon;
+  const bool g = in.ground && in.ground->width() == map.cols && in.ground->height() == map.rows;
+  thread_local ShadowScratch scratch;  // work buffers of this call only
+  return shadowsToFloor(in.frame->image, mean, var, region, g ? in.ground->horizonRow() : kNoHorizon, rule, map,
+                        scratch);
 }
 
 }  // namespace
@@ -488,6 +516,8 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     out.diagnostics["modes"] = singleModelEvidence(src8, model_, s, wantModes, minModeWeight, ramp, out.map);
   else perPixelEvidence(space_, model_, s, ramp, out.map);
 
+  // The shadow test sees the model the evidence was computed with (adapt moves it).
+  const cv::Vec3f shadowMean = model_.mean, shadowVar = model_.variance;
   bool keep =
       blocked || adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);
   // Held through a large turn (not for a blocked band: the check saw the object): the
@@ -497,6 +527,8 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
     out.diagnostics["model_released"] = 1;
     keep = false;
   }
+  if (!perPixel && s == ColourFloorModel::Space::RGB && p.get(kColourShadowTest))
+    out.diagnostics["shadow_px"] = shadowTest(in, region_, shadowMean, shadowVar, out.map);
   if (blocked) markBlockedBand(in, out);
   markWallBases(in, out);
   if (p.get(kColourConnected)) keepConnectedFloor(in, out);

@@ -4,6 +4,51 @@
 
 namespace sightline {
 namespace {
+// The shadow test (issue 8, colour_shadow.cpp): the floor in shadow or shade is the
+// lit floor's colour times one factor of the light, with the floor's texture.
+std::vector<ParamSpec> shadowParams(const std::string& g) {
+  std::vector<ParamSpec> s;
+  s.push_back({"colour.shadow_test", "Shadows are floor", "", ParamType::Bool, 1, 0, 1, 1,
+               "RGB: a region the floor model calls obstacle is floor in a shadow or shade when it is the floor's "
+               "colour scaled by one factor of the light (between colour.shadow_ratio and 1, the chromaticity "
+               "within colour.shadow_chroma), is not much smoother than the floor, and does not rise to the "
+               "horizon (an upright face of the floor's colour does; a shadow lying on the floor never does). "
+               "Blind to a low obstacle of the floor's colour and texture, darker than the floor; the two-frame "
+               "verification (geometry.verify) tells those apart.",
+               g, {}});
+  s.push_back({"colour.shadow_chroma", "Shadow chromaticity tolerance", "", ParamType::Double, 0.03, 0.002, 0.2,
+               0.002,
+               "Largest difference of a component's share of R+G+B (about 0.33 each on grey) between a shadow "
+               "pixel and the floor colour, widened by the floor's own spread at the pixel's darkness. A change "
+               "of light keeps the shares; another material usually moves them by more than 0.03.",
+               g, {}});
+  s.push_back({"colour.shadow_blue", "Bluish shade allowance", "", ParamType::Double, 0.03, 0.0, 0.2, 0.005,
+               "How much more blue share a shadow may have than the lit floor: shade is lit by the ambient light "
+               "(sky through a window, light off the walls), often bluer than the direct light, so the blue "
+               "channel drops less.",
+               g, {}});
+  s.push_back({"colour.shadow_texture", "Shadow keeps the floor's texture", "of floor's", ParamType::Double, 0.5,
+               0.0, 1.0, 0.05,
+               "A shadow region's texture (mean local deviation relative to its brightness: a shadow scales both) "
+               "must be at least this fraction of the safe region's; a smooth dark object of the floor's hue "
+               "(a plastic base, a painted panel) on a textured floor is not a shadow. 0 = no texture check.",
+               g, {}});
+  s.push_back({"colour.shadow_step", "Surface step", "of brightness", ParamType::Double, 0.08, 0.01, 0.5, 0.01,
+               "Neighbouring candidate pixels (half resolution, smoothed) belong to one surface unless their "
+               "brightness differs by more than this fraction: a shadow's interior and its penumbra are one "
+               "region, a face and the floor shadow beside it two.",
+               g, {}});
+  s.push_back({"colour.shadow_sharpness", "Sharpest shadow edge", "", ParamType::Double, 0.5, 0.05, 1.0, 0.01,
+               "A shadow's edge toward the lit floor is a penumbra (as wide as the light source seen from the "
+               "floor: centimetres to decimetres indoors); an object's outline is sharp. Sharpness (half "
+               "resolution): the steepest one-pixel step at the edge over the whole step across five pixels, "
+               "about 1 (1/2 with a mixed pixel) for a sharp outline, 1/w for a penumbra w pixels wide. A region "
+               "whose median edge toward the lit floor is sharper than this, or that has no such edge, is not "
+               "a shadow.",
+               g, {}});
+  return s;
+}
+
 // Single-frame robustness (issue 8): a threshold from the floor's own spread,
 // the check of the safe region itself, and wall bases from line structure.
 std::vector<ParamSpec> robustnessParams(const std::string& g) {
@@ -55,6 +100,7 @@ std::vector<ParamSpec> robustnessParams(const std::string& g) {
                "Smallest median brightness difference across a wall base.", g, {}});
   s.push_back({"colour.wall_line_length", "Wall base length", "of image width", ParamType::Double, 0.1, 0.05, 1.0,
                0.01, "Shortest straight segment taken for a wall base.", g, {}});
+  for (ParamSpec& spec : shadowParams(g)) s.push_back(std::move(spec));
   return s;
 }
 }  // namespace
@@ -70,11 +116,12 @@ std::vector<ParamSpec> ColourDetector::params() {
                "of the floor's brightness (illumination-tolerant, issue 8; blind to an obstacle of the floor's "
                "chromaticity within that brightness range).",
                g, {"rgb", "hs", "chroma"}});
-  s.push_back({"colour.shadow_ratio", "Darkest shadow (chroma)", "of floor brightness", ParamType::Double, 0.3, 0.05,
+  s.push_back({"colour.shadow_ratio", "Darkest shadow", "of floor brightness", ParamType::Double, 0.3, 0.05,
                1.0, 0.01,
-               "Chroma space: a pixel of the floor's chromaticity is floor while its brightness is at least this "
-               "fraction of the floor's (a cast shadow keeps the ambient light: about ambient / (ambient + direct)) "
-               "and at most 1.5 times it.",
+               "The darkest shadow tolerated, as a fraction of the lit floor's brightness (a cast shadow keeps the "
+               "ambient light: about ambient / (ambient + direct)). Chroma space: a pixel of the floor's "
+               "chromaticity is floor while its brightness is between this and 1.5 times the floor's; RGB: the "
+               "shadow test (colour.shadow_test) takes pixels down to this fraction.",
                g, {}});
   s.push_back({"colour.model", "Model", "", ParamType::Choice, 0, 0, 1, 1,
                "One mean/variance per component, or one per pixel (Clarke's 2-D model, ch. 5.1).", g,

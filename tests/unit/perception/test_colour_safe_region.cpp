@@ -159,8 +159,18 @@ TEST(ColourChroma, renderedCastShadow_isFloor_whereRgbCallsItObstacle) {
   ColourCase t(sim::builtinScenario("shadows")->camera);
   t.p.set("colour.connected", 0);
   t.p.values.setFromString("colour.space", "rgb");
+  t.p.set("colour.shadow_test", 0);
   const Evidence rgb = t.detect(s.r.image);
   EXPECT_GT(shareAtLeast(rgb.map, s.shadow, 0.5f), 0.9);  // Clarke fig. 9.5a: the shadow is obstacle
+  // RGB with the shadow test (the default): the shadow is floor, the coloured obstacles are not.
+  t.p.set("colour.shadow_test", 1);
+  const Evidence tested = t.detect(s.r.image);
+  // (What stays obstacle is mostly the thin shadows that join the room's grey
+  // walls, which rise to the horizon, and their sharp ends at the boxes.)
+  EXPECT_LT(shareAtLeast(tested.map, s.shadow, 0.5f), 0.5);
+  EXPECT_LT(shareAtLeast(tested.map, s.lit, 0.5f), 0.02);
+  EXPECT_GT(shareAtLeast(tested.map, s.colouredObstacle, 0.5f), 0.9);
+  t.p.set("colour.shadow_test", 0);
   t.p.values.setFromString("colour.space", "chroma");
   t.p.set("colour.shadow_evidence", 0.0);  // chromaticity alone
   const Evidence chroma = t.detect(s.r.image);
