@@ -266,15 +266,20 @@ int shadowsToFloor(const cv::Mat& bgr, const cv::Vec3f& floorBgr, const cv::Vec3
   // spread unsmoothed), so the mixed pixels along a dark object's outline,
   // which the smoothing took for a shade of the floor, stay obstacle.
   int cleared = 0;
-  for (int v = 0; v < H; ++v) {
-    const int* l = s.label.ptr<int>(v / 2);
-    const cv::Vec3b* q = bgr.ptr<cv::Vec3b>(v);
-    float* e = map.ptr<float>(v);
-    for (int u = 0; u < W; ++u) {
-      if (!isShadow[static_cast<size_t>(l[u / 2])] || !(e[u] > 0)) continue;
-      const cv::Vec3f p(q[u][0] / 255.0f, q[u][1] / 255.0f, q[u][2] / 255.0f);
-      const float b = (p[0] + p[1] + p[2]) / 3.0f;
-      if (b > 1e-3f && shadowColour(p, floorBgr, spread / b, rule)) e[u] = 0.0f, ++cleared;
+  for (int v2 = 0; v2 < H2; ++v2) {
+    const int* l = s.label.ptr<int>(v2);
+    for (int u2 = 0; u2 < W2; ++u2) {
+      if (!isShadow[static_cast<size_t>(l[u2])]) continue;
+      for (int v = 2 * v2; v < std::min(2 * v2 + 2, H); ++v) {
+        const cv::Vec3b* q = bgr.ptr<cv::Vec3b>(v);
+        float* e = map.ptr<float>(v);
+        for (int u = 2 * u2; u < std::min(2 * u2 + 2, W); ++u) {
+          if (!(e[u] > 0)) continue;
+          const cv::Vec3f p(q[u][0] / 255.0f, q[u][1] / 255.0f, q[u][2] / 255.0f);
+          const float b = (p[0] + p[1] + p[2]) / 3.0f;
+          if (b > 1e-3f && shadowColour(p, floorBgr, spread / b, rule)) e[u] = 0.0f, ++cleared;
+        }
+      }
     }
   }
   return cleared;
