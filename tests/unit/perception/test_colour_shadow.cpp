@@ -117,3 +117,21 @@ TEST(ColourShadow, floorColouredFaceRisingToTheHorizon_staysObstacle_whileALowSh
   EXPECT_GT(obstacleFraction(e.map, faceBelowHorizon), 0.95);
   EXPECT_LT(obstacleFraction(e.map, cv::Rect(205, 145, 70, 30)), 0.03);
 }
+
+TEST(ColourShadow, badInput_changesNothing) {
+  detail::ShadowScratch scratch;
+  const std::vector<int> noHorizon;
+  const cv::Vec3f floor(0.43f, 0.47f, 0.51f), var(1e-4f, 1e-4f, 1e-4f);
+  cv::Mat1f map(40, 60, 1.0f);
+  // An empty image, a grey (one-channel) image, a map of another size: nothing is cleared.
+  EXPECT_EQ(detail::shadowsToFloor(cv::Mat(), floor, var, {}, noHorizon, {}, map, scratch), 0);
+  EXPECT_EQ(detail::shadowsToFloor(cv::Mat1b(40, 60, uchar(50)), floor, var, {}, noHorizon, {}, map, scratch), 0);
+  const cv::Mat shaded(40, 60, CV_8UC3, cv::Scalar(55, 60, 65));
+  cv::Mat1f small(20, 30, 1.0f);
+  EXPECT_EQ(detail::shadowsToFloor(shaded, floor, var, {}, noHorizon, {}, small, scratch), 0);
+  // A black floor model, or no safe region and a horizon of the wrong length: no crash, and
+  // without an edge toward the lit floor the uniform patch is not taken for a shadow.
+  EXPECT_EQ(detail::shadowsToFloor(shaded, cv::Vec3f(0, 0, 0), var, {}, noHorizon, {}, map, scratch), 0);
+  EXPECT_EQ(detail::shadowsToFloor(shaded, floor, var, {}, std::vector<int>(3, 10), {}, map, scratch), 0);
+  EXPECT_EQ(cv::countNonZero(map < 1.0f), 0);
+}
