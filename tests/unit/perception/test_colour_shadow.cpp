@@ -135,3 +135,17 @@ TEST(ColourShadow, badInput_changesNothing) {
   EXPECT_EQ(detail::shadowsToFloor(shaded, floor, var, {}, std::vector<int>(3, 10), {}, map, scratch), 0);
   EXPECT_EQ(cv::countNonZero(map < 1.0f), 0);
 }
+
+TEST(ColourShadow, thinBlackLegStandingInAShadow_staysObstacle) {
+  // A chair leg one pixel wide inside a table's shadow: at half resolution,
+  // smoothed, it blends into the shade; each of its own pixels is far darker
+  // than the darkest shadow and stays obstacle, while the shade around it is floor.
+  cv::Mat img = shade(floorImage(320, 240, {110, 120, 130}, 2.0, 36), kPatch, {0.5f, 0.5f, 0.5f});
+  const cv::Rect leg(131, 104, 1, 62);
+  img(leg).setTo(cv::Scalar(12, 12, 14));
+  DetectorHarness h;
+  h.p.set("colour.connected", 0);  // the leg alone, not what the connectivity makes of it
+  const Evidence e = runColour(h, img);
+  EXPECT_GT(obstacleFraction(e.map, leg), 0.98);
+  EXPECT_LT(obstacleFraction(e.map, cv::Rect(kPatchCore.x, kPatchCore.y, 50, kPatchCore.height)), 0.03);
+}
