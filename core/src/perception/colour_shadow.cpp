@@ -254,9 +254,15 @@ int shadowsToFloor(const cv::Mat& bgr, const cv::Vec3f& floorBgr, const cv::Vec3
   const std::vector<int> blob = blobsOf(s.label, static_cast<int>(regions.size()) - 1);
   const std::vector<uchar> soft = softBlobs(blob, rule, s);
   std::vector<uchar> isShadow(regions.size(), 0);
+  // Upright: a blob that reaches the horizon anywhere. A face of the floor's
+  // colour may join a floor shadow at the same brightness along its base (no
+  // step to split them); the shadow's blob is then taken for the face's lower
+  // part, obstacle, rather than the face for a shadow's far part.
+  std::vector<int> blobAtHorizon(regions.size(), 0);
+  for (size_t i = 1; i < regions.size(); ++i) blobAtHorizon[static_cast<size_t>(blob[i])] += regions[i].atHorizon;
   for (size_t i = 1; i < regions.size(); ++i) {
     const RegionSummary& r = regions[i];
-    const bool upright = r.atHorizon >= 2;
+    const bool upright = blobAtHorizon[static_cast<size_t>(blob[i])] >= 2;
     // The median pixel is smoother than the floor (the rim, whose window takes
     // in the step to the floor around, is textured; the median ignores it).
     const bool smooth = floorT > 0 && 2 * r.textured < r.count;

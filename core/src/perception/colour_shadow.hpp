@@ -35,9 +35,9 @@ struct ShadowScratch {
 // in [0,1], spread `floorVar`) scaled by k in [minRatio, maxRatio] form
 // regions of one surface (no brightness step above rule.step between
 // neighbours), and touching regions form blobs (a shadow's core and the rings
-// of its penumbra). A region is a shadow on the floor unless it reaches the
-// horizon (an upright face rises to it; a shadow lying on the floor never
-// does), is smoother than the floor (`region` is the safe region, the floor's
+// of its penumbra). A region is a shadow on the floor unless its blob reaches
+// the horizon (an upright face rises to it; a shadow lying on the floor never
+// does), it is smoother than the floor (`region` is the safe region, the floor's
 // texture and grain reference), or its blob's edge toward the lit floor is
 // sharp (an object's outline, not a penumbra). Each shadow pixel that passes
 // the colour test itself gets evidence 0. `horizon` (per column, the first
