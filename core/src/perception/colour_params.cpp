@@ -11,8 +11,9 @@ std::vector<ParamSpec> shadowParams(const std::string& g) {
   s.push_back({"colour.shadow_test", "Shadows are floor", "", ParamType::Bool, 1, 0, 1, 1,
                "RGB: a region the floor model calls obstacle is floor in a shadow or shade when it is the floor's "
                "colour scaled by one factor of the light (between colour.shadow_ratio and 1, the chromaticity "
-               "within colour.shadow_chroma), is not much smoother than the floor, and does not rise to the "
-               "horizon (an upright face of the floor's colour does; a shadow lying on the floor never does). "
+               "within colour.shadow_chroma), is not much smoother than the floor, has a soft edge toward the lit "
+               "floor (colour.shadow_sharpness), and neither rises to the horizon nor joins a surface that does "
+               "(an upright face of the floor's colour does; a shadow lying on the floor never does). "
                "Blind to a low obstacle of the floor's colour and texture, darker than the floor; the two-frame "
                "verification (geometry.verify) tells those apart.",
                g, {}});
