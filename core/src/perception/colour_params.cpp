@@ -23,10 +23,11 @@ std::vector<ParamSpec> shadowParams(const std::string& g) {
                "pixel and the floor colour, widened by the floor's own spread at the pixel's darkness. A change "
                "of light keeps the shares; another material usually moves them by more than 0.03.",
                g, {}});
-  s.push_back({"colour.shadow_blue", "Bluish shade allowance", "", ParamType::Double, 0.03, 0.0, 0.2, 0.005,
-               "How much more blue share a shadow may have than the lit floor: shade is lit by the ambient light "
-               "(sky through a window, light off the walls), often bluer than the direct light, so the blue "
-               "channel drops less.",
+  s.push_back({"colour.shadow_blue", "Bluish shade allowance", "", ParamType::Double, 0.0, 0.0, 0.2, 0.005,
+               "How much more blue share a shadow may have than the lit floor: shade lit by the sky through a "
+               "window while lamps light the floor is bluer, so the blue channel drops less (0.02-0.04). 0 (the "
+               "default): indoor shade is mostly the same lamps' light off walls and ceiling, and a tolerance "
+               "toward blue lets a grey wall pass for the shade of a brown floor.",
                g, {}});
   s.push_back({"colour.shadow_texture", "Shadow keeps the floor's texture", "of floor's", ParamType::Double, 0.5,
                0.0, 1.0, 0.05,

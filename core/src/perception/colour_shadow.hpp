@@ -14,7 +14,7 @@ struct ShadowRule {
   float minRatio = 0.3f;   // darkest shadow: brightness / the floor's (colour.shadow_ratio)
   float maxRatio = 1.0f;   // a shadow is never brighter than the lit floor
   float chroma = 0.03f;    // chromaticity tolerance (colour.shadow_chroma)
-  float blue = 0.03f;      // extra blue chromaticity of bluish ambient light (colour.shadow_blue)
+  float blue = 0.0f;       // extra blue chromaticity of bluish ambient light (colour.shadow_blue)
   float texture = 0.5f;    // least relative texture against the floor's; 0 = no texture check (colour.shadow_texture)
   float step = 0.08f;      // relative brightness step between two surfaces (colour.shadow_step)
   float sharpness = 0.5f;  // largest median edge sharpness toward the lit floor (colour.shadow_sharpness)

@@ -38,6 +38,7 @@ Evidence runColour(DetectorHarness& h, const cv::Mat& img) {
 TEST(ColourShadow, shadowColour_acceptsTheFloorScaled_andRejectsOtherShares) {
   const cv::Vec3f floor(0.43f, 0.47f, 0.51f);  // B G R
   detail::ShadowRule rule;
+  rule.blue = 0.03f;  // shade under a blue sky
   EXPECT_TRUE(detail::shadowColour(floor * 0.5f, floor, 0, rule));
   EXPECT_TRUE(detail::shadowColour(floor * 0.31f, floor, 0, rule));
   EXPECT_FALSE(detail::shadowColour(floor * 0.2f, floor, 0, rule));   // darker than the darkest shadow
@@ -148,4 +149,19 @@ TEST(ColourShadow, thinBlackLegStandingInAShadow_staysObstacle) {
   const Evidence e = runColour(h, img);
   EXPECT_GT(obstacleFraction(e.map, leg), 0.98);
   EXPECT_LT(obstacleFraction(e.map, cv::Rect(kPatchCore.x, kPatchCore.y, 50, kPatchCore.height)), 0.03);
+}
+
+TEST(ColourShadow, greyWallBesideABrownFloor_staysObstacle) {
+  // A closed-loop collision's frame (camouflage, issue 8): a grey wall (0.80, 0.80, 0.78)
+  // darker than a brown floor (0.56, 0.50, 0.42), shaded softly. Its blue share is 0.04
+  // above the floor's: another material, unless shade may be that much bluer.
+  const cv::Scalar floorBgr(0.42 * 200, 0.50 * 200, 0.56 * 200);
+  cv::Mat img = floorImage(320, 240, floorBgr, 2.0, 37);
+  cv::Mat wall(kPatch.size(), CV_8UC3, cv::Scalar(0.78 * 80, 0.80 * 80, 0.80 * 80));
+  wall.copyTo(img(kPatch));
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 3.0);  // a soft edge: only the colour tells
+  DetectorHarness h;
+  EXPECT_GT(obstacleFraction(runColour(h, img).map, kPatchCore), 0.98);
+  h.p.set("colour.shadow_blue", 0.03);
+  EXPECT_LT(obstacleFraction(runColour(h, img).map, kPatchCore), 0.05);  // the allowance lets it pass
 }
