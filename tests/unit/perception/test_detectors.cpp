@@ -127,6 +127,7 @@ TEST(ColourDetector, perPixelModel_learnsVignettingThatSingleModelCannot) {
   EXPECT_LT(meanIn(t.run(perPixel, img).map, {0, 0, 320, 240}), 1e-6);
   t.p.set("colour.model", 0);
   t.p.set("colour.spread_factor", 0);  // Clarke's fixed threshold (the spread would take the vignetting in)
+  t.p.set("colour.shadow_test", 0);     // darkening toward the edges is a brightness scale: the shadow test's case
   ColourDetector single;
   single.setModel(m);
   const Evidence e = t.run(single, img);

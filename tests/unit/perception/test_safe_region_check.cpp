@@ -220,12 +220,17 @@ TEST(WallBases, seamBetweenTilesOfTwoShades_withTheFarWallAboveIt_isNotAWallBase
 TEST(WallBases, dimCorridorsGreyWalls_becomeObstacle) {
   // Three views down the dim corridor, as `render --scenario dim` drives it
   // (frames 7, 10 and 15): wall pixels called floor, summed.
-  double missedOff = 0, missedOn = 0, floorHit = 0;
+  // The wall lines alone (the shadow test off), then with the shadow test as well
+  // (the default): it must not give back what the wall lines found.
+  double missedOff = 0, missedOn = 0, missedDefault = 0, floorHit = 0;
   int found = 0;
   for (const auto& [fwd, turn] : {std::pair{0.094, 0.034}, std::pair{0.139, 0.068}, std::pair{0.21, 0.15}}) {
     Rendered s("dim", fwd, turn);
     DetectorHarness h(s.sc.camera);
     const cv::Mat1b wall = (s.r.label != 0) & h.floorVisible;
+    ColourDetector byDefault;
+    missedDefault += 1.0 - fractionAtLeast(h.run(byDefault, s.r.image).map, wall, 0.5f);
+    h.p.set("colour.shadow_test", 0);
     h.p.set("colour.wall_lines", 0);
     ColourDetector off;
     missedOff += 1.0 - fractionAtLeast(h.run(off, s.r.image).map, wall, 0.5f);
@@ -238,6 +243,7 @@ TEST(WallBases, dimCorridorsGreyWalls_becomeObstacle) {
   }
   EXPECT_GE(found, 2);
   EXPECT_LT(missedOn, 0.6 * missedOff) << "wall called floor, wall lines on " << missedOn << " off " << missedOff;
+  EXPECT_LT(missedDefault, missedOn + 0.01) << "with the shadow test " << missedDefault << ", without " << missedOn;
   EXPECT_LT(floorHit, 0.03);
 }
 
