@@ -8,14 +8,16 @@ namespace {
 // lit floor's colour times one factor of the light, with the floor's texture.
 std::vector<ParamSpec> shadowParams(const std::string& g) {
   std::vector<ParamSpec> s;
-  s.push_back({"colour.shadow_test", "Shadows are floor", "", ParamType::Bool, 1, 0, 1, 1,
+  s.push_back({"colour.shadow_test", "Shadows are floor", "", ParamType::Bool, 0, 0, 1, 1,
                "RGB: a region the floor model calls obstacle is floor in a shadow or shade when it is the floor's "
                "colour scaled by one factor of the light (between colour.shadow_ratio and 1, the chromaticity "
                "within colour.shadow_chroma), is not much smoother than the floor, has a soft edge toward the lit "
                "floor (colour.shadow_sharpness), and neither rises to the horizon nor joins a surface that does "
                "(an upright face of the floor's colour does; a shadow lying on the floor never does). "
                "Blind to a low obstacle of the floor's colour and texture, darker than the floor; the two-frame "
-               "verification (geometry.verify) tells those apart.",
+               "verification (geometry.verify) tells those apart. Off by default until it is cheaper: it "
+               "costs 1.7-2.5 ms per 640x480 frame (the carpet's and the grout's darker floor colour are "
+               "candidates too), against 0.7 ms for the colour model.",
                g, {}});
   s.push_back({"colour.shadow_chroma", "Shadow chromaticity tolerance", "", ParamType::Double, 0.03, 0.002, 0.2,
                0.002,

@@ -65,8 +65,11 @@ float floorTexture(const cv::Mat1f& texture, const cv::Mat1b& region) {
 
 // Half pixels whose full-resolution evidence is above 0 somewhere and whose
 // smoothed colour passes shadowColour.
+// Rows more than two half rows above the horizon (`horizonHalf`, per half
+// column; empty: none known) hold no candidates: a shadow lies on the floor,
+// and the rows at the horizon are enough to see that a blob reaches it.
 void markCandidates(const cv::Mat1f& map, const cv::Vec3f& floorBgr, float spread, const ShadowRule& rule,
-                    ShadowScratch& s) {
+                    const std::vector<int>& horizonHalf, ShadowScratch& s) {
   const int W2 = s.smooth.cols, H2 = s.smooth.rows;
   s.candidate.create(H2, W2);
   for (int v2 = 0; v2 < H2; ++v2) {
@@ -77,6 +80,7 @@ void markCandidates(const cv::Mat1f& map, const cv::Vec3f& floorBgr, float sprea
     for (int u2 = 0; u2 < W2; ++u2) {
       const int u = 2 * u2, un = std::min(u + 1, map.cols - 1);
       c[u2] = 0;
+      if (!horizonHalf.empty() && v2 < horizonHalf[static_cast<size_t>(u2)] - 2) continue;
       if (!(e0[u] > 0 || e0[un] > 0 || e1[u] > 0 || e1[un] > 0)) continue;
       const cv::Vec3f p(q[u2][0] / 255.0f, q[u2][1] / 255.0f, q[u2][2] / 255.0f);
       const float b = (p[0] + p[1] + p[2]) / 3.0f;
@@ -224,14 +228,6 @@ int shadowsToFloor(const cv::Mat& bgr, const cv::Vec3f& floorBgr, const cv::Vec3
   cv::blur(s.small, s.smooth, {3, 3});
   cv::cvtColor(s.small, s.gray, cv::COLOR_BGR2GRAY);
   const float spread = std::sqrt(std::max(0.0f, (floorVar[0] + floorVar[1] + floorVar[2]) / 3.0f));
-  markCandidates(map, floorBgr, spread, rule, s);
-  if (cv::countNonZero(s.candidate) == 0) return 0;
-  relativeTexture(s.gray, s);
-  // Lit floor beside a region: a non-candidate of at least 80 % of the floor's brightness.
-  const float litFloor = 0.8f * 255.0f * (floorBgr[0] + floorBgr[1] + floorBgr[2]) / 3.0f;
-  const bool haveRegion = region.size() == bgr.size();
-  const float floorT = rule.texture > 0 && haveRegion ? floorTexture(s.texture, region) : 0.0f;
-  const float grain = haveRegion ? floorGrain(s.gray, region) : 0.0f;
   // The horizon at half resolution: a half row sees the floor when both of its full rows do.
   std::vector<int> horizonHalf;
   if (static_cast<int>(horizon.size()) == W) {
@@ -242,6 +238,14 @@ int shadowsToFloor(const cv::Mat& bgr, const cv::Vec3f& floorBgr, const cv::Vec3
       horizonHalf[static_cast<size_t>(u2)] = h >= H ? H2 : (h + 1) / 2;
     }
   }
+  markCandidates(map, floorBgr, spread, rule, horizonHalf, s);
+  if (cv::countNonZero(s.candidate) == 0) return 0;
+  relativeTexture(s.gray, s);
+  // Lit floor beside a region: a non-candidate of at least 80 % of the floor's brightness.
+  const float litFloor = 0.8f * 255.0f * (floorBgr[0] + floorBgr[1] + floorBgr[2]) / 3.0f;
+  const bool haveRegion = region.size() == bgr.size();
+  const float floorT = rule.texture > 0 && haveRegion ? floorTexture(s.texture, region) : 0.0f;
+  const float grain = haveRegion ? floorGrain(s.gray, region) : 0.0f;
   s.label.create(H2, W2);
   s.label.setTo(0);
   s.edge.clear();

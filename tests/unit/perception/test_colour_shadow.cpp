@@ -57,6 +57,7 @@ TEST(ColourShadow, shadowColour_acceptsTheFloorScaled_andRejectsOtherShares) {
 TEST(ColourShadow, castShadowOnThePlainFloor_isFloor_whereClarkesRgbModelCallsItObstacle) {
   const cv::Mat img = shade(floorImage(320, 240, {110, 120, 130}, 2.0, 31), kPatch, {0.5f, 0.5f, 0.5f});
   DetectorHarness h;
+  h.p.set("colour.shadow_test", 1);  // off by default (its cost)
   const Evidence on = runColour(h, img);
   EXPECT_LT(obstacleFraction(on.map, kPatch), 0.03);
   EXPECT_GT(on.diagnostics.at("shadow_px"), 0.9 * kPatchCore.area());
@@ -70,6 +71,7 @@ TEST(ColourShadow, otherChromaticityAtTheSameDarkness_staysObstacle) {
   // Brightness 60 like the floor at half light (55, 60, 65), but brownish.
   img(kPatch).setTo(cv::Scalar(40, 60, 80));
   DetectorHarness h;
+  h.p.set("colour.shadow_test", 1);  // off by default (its cost)
   const Evidence e = runColour(h, img);
   EXPECT_GT(obstacleFraction(e.map, kPatch), 0.98);
 }
@@ -79,6 +81,7 @@ TEST(ColourShadow, smoothFloorHuedBoxOnATexturedFloor_staysObstacle_whileTheText
   // scaled; a box of the floor's hue at the same darkness is smooth.
   const cv::Mat floor = floorImage(320, 240, {110, 120, 130}, 14.0, 33);
   DetectorHarness h;
+  h.p.set("colour.shadow_test", 1);  // off by default (its cost)
   const Evidence shadow = runColour(h, shade(floor, kPatch, {0.5f, 0.5f, 0.5f}));
   EXPECT_LT(obstacleFraction(shadow.map, kPatchCore), 0.05);
   cv::Mat boxed = floor.clone();
@@ -96,6 +99,7 @@ TEST(ColourShadow, smoothFloorHuedBoxOnATexturedFloor_staysObstacle_whileTheText
 TEST(ColourShadow, blackObject_staysObstacle) {
   const cv::Mat img = shade(floorImage(320, 240, {110, 120, 130}, 2.0, 34), kPatch, {0.15f, 0.15f, 0.15f}, 0);
   DetectorHarness h;
+  h.p.set("colour.shadow_test", 1);  // off by default (its cost)
   const Evidence e = runColour(h, img);
   EXPECT_GT(obstacleFraction(e.map, kPatchCore), 0.98);
 }
@@ -103,6 +107,7 @@ TEST(ColourShadow, blackObject_staysObstacle) {
 TEST(ColourShadow, floorColouredFaceRisingToTheHorizon_staysObstacle_whileALowShadowIsFloor) {
   // A camera pitched 10 degrees down: the horizon crosses the image (row ~70).
   DetectorHarness h(testCamera(320, 240, 10.0));
+  h.p.set("colour.shadow_test", 1);  // off by default (its cost)
   int top = 240;
   for (int u = 0; u < 320; ++u) top = std::min(top, h.ground.horizonRow()[static_cast<size_t>(u)]);
   ASSERT_GT(top, 10);
@@ -145,6 +150,7 @@ TEST(ColourShadow, thinBlackLegStandingInAShadow_staysObstacle) {
   const cv::Rect leg(131, 104, 1, 62);
   img(leg).setTo(cv::Scalar(12, 12, 14));
   DetectorHarness h;
+  h.p.set("colour.shadow_test", 1);  // off by default (its cost)
   h.p.set("colour.connected", 0);  // the leg alone, not what the connectivity makes of it
   const Evidence e = runColour(h, img);
   EXPECT_GT(obstacleFraction(e.map, leg), 0.98);
@@ -161,6 +167,7 @@ TEST(ColourShadow, greyWallBesideABrownFloor_staysObstacle) {
   wall.copyTo(img(kPatch));
   cv::GaussianBlur(img, img, cv::Size(0, 0), 3.0);  // a soft edge: only the colour tells
   DetectorHarness h;
+  h.p.set("colour.shadow_test", 1);  // off by default (its cost)
   EXPECT_GT(obstacleFraction(runColour(h, img).map, kPatchCore), 0.98);
   h.p.set("colour.shadow_blue", 0.03);
   EXPECT_LT(obstacleFraction(runColour(h, img).map, kPatchCore), 0.05);  // the allowance lets it pass
