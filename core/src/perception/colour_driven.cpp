@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "colour_stats.hpp"
 #include "sightline/perception/detectors.hpp"
@@ -107,67 +109,84 @@ void DrivenOverColours::apply(const cv::Mat& bgr, const GroundModel* ground, flo
                               cv::Mat1f& evidence) {
   if (confirmed_.empty() || !ground || ground->width() != bgr.cols || ground->height() != bgr.rows) return;
   prepareScale(*ground);
-  // The evidence a confirmed colour gives each pixel (the least over the colours).
+  const int W = bgr.cols, H = bgr.rows, nc = static_cast<int>(confirmed_.size());
+  float lut[kMaxColours][3][256];
+  for (int k = 0; k < nc; ++k) fillLut(lut[k], confirmed_[k].mean, confirmed_[k].var, ColourFloorModel::Space::RGB);
+  // The obstacle pixels of a confirmed colour, on the rows that see the floor
+  // (`lowered_` holds the evidence that colour gives them). Only thin runs of
+  // them (at most kLineWidth_m across the floor, along the row or down the
+  // column) are floor pattern; a box or a wall of that colour stays obstacle.
   lowered_.create(bgr.size());
-  lowered_.setTo(1.0f);
-  for (const Colour& c : confirmed_) {
-    float lut[3][256];
-    fillLut(lut, c.mean, c.var, ColourFloorModel::Space::RGB);
-    for (int v = 0; v < bgr.rows; ++v) {
-      const uchar* q = bgr.ptr<uchar>(v);
-      float* l = lowered_.ptr<float>(v);
-      for (int u = 0; u < bgr.cols; ++u, q += 3) {
-        const float D = lut[0][q[0]] + lut[1][q[1]] + lut[2][q[2]];
-        l[u] = std::min(l[u], inv == 0.0f ? (D > lo ? 1.0f : 0.0f) : std::clamp((D - lo) * inv, 0.0f, 1.0f));
+  cand_.create(H + 1, W);  // a last row of zeros closes the columns' runs
+  cand_.row(H).setTo(0);
+  thin_.create(bgr.size());
+  thin_.setTo(0);
+  for (int v = 0; v < H; ++v) {
+    uchar* c = cand_.ptr<uchar>(v);
+    if (!(across_[static_cast<size_t>(v)] > 0)) {
+      std::fill(c, c + W, uchar(0));
+      continue;
+    }
+    const uchar* q = bgr.ptr<uchar>(v);
+    const float* e = evidence.ptr<float>(v);
+    float* l = lowered_.ptr<float>(v);
+    for (int u = 0; u < W; ++u) {
+      c[u] = 0;
+      if (e[u] < 0.5f) continue;
+      const uchar* px = q + 3 * u;
+      float D = lut[0][0][px[0]] + lut[0][1][px[1]] + lut[0][2][px[2]];
+      for (int k = 1; k < nc; ++k) D = std::min(D, lut[k][0][px[0]] + lut[k][1][px[1]] + lut[k][2][px[2]]);
+      l[u] = inv == 0.0f ? (D > lo ? 1.0f : 0.0f) : std::clamp((D - lo) * inv, 0.0f, 1.0f);
+      c[u] = l[u] < 0.5f ? 255 : 0;
+    }
+    // Runs along the row.
+    const float across = across_[static_cast<size_t>(v)];
+    uchar* t = thin_.ptr<uchar>(v);
+    for (int u = 0; u < W;) {
+      if (!c[u]) {
+        ++u;
+        continue;
+      }
+      int e2 = u;
+      while (e2 < W && c[e2]) ++e2;
+      if ((e2 - u) * across <= kLineWidth_m) std::fill(t + u, t + e2, uchar(255));
+      u = e2;
+    }
+  }
+  // Runs down the columns: a run opens and closes only where a row differs
+  // from the one above, so rows are compared eight bytes at a time.
+  colStart_.assign(static_cast<size_t>(W), -1);
+  colMetres_.assign(static_cast<size_t>(W), 0.0);
+  for (int v = 0; v <= H; ++v) {
+    const uchar* c = cand_.ptr<uchar>(v);
+    const uchar* above = v > 0 ? cand_.ptr<uchar>(v - 1) : nullptr;
+    const double down = v < H && down_[static_cast<size_t>(v)] > 0 ? down_[static_cast<size_t>(v)] : 1e9;
+    for (int u0 = 0; u0 < W; u0 += 8) {
+      const int n = std::min(8, W - u0);
+      std::uint64_t a = 0, b = 0, d;
+      std::memcpy(&a, c + u0, static_cast<size_t>(n));
+      if (above) std::memcpy(&b, above + u0, static_cast<size_t>(n));
+      d = a | b;
+      if (!d) continue;  // no run here, none open
+      for (int u = u0; u < u0 + n; ++u) {
+        int& start = colStart_[static_cast<size_t>(u)];
+        if (c[u]) {
+          if (start < 0) start = v, colMetres_[static_cast<size_t>(u)] = 0;
+          colMetres_[static_cast<size_t>(u)] += down;
+        } else if (start >= 0) {
+          if (colMetres_[static_cast<size_t>(u)] <= kLineWidth_m)
+            for (int r = start; r < v; ++r) thin_(r, u) = 255;
+          start = -1;
+        }
       }
     }
   }
-  // Only thin lines of it are floor (grout, a pattern's stripes, dots): a run of
-  // obstacle pixels of that colour at most kLineWidth_m across the floor, along
-  // the row or down the column. A box or a wall of that colour stays obstacle.
-  thin_.create(bgr.size());
-  thin_.setTo(0);
-  auto runs = [&](bool alongRows) {
-    const int outer = alongRows ? bgr.rows : bgr.cols, inner = alongRows ? bgr.cols : bgr.rows;
-    for (int a = 0; a < outer; ++a) {
-      if (alongRows && !(across_[a] > 0)) continue;
-      int b = 0;
-      while (b < inner) {
-        auto at = [&](int k) -> std::pair<int, int> { return alongRows ? std::pair{a, k} : std::pair{k, a}; };
-        auto candidate = [&](int k) {
-          const auto [v, u] = at(k);
-          return evidence(v, u) >= 0.5f && lowered_(v, u) < 0.5f;
-        };
-        if (!candidate(b)) {
-          ++b;
-          continue;
-        }
-        int e = b;
-        double metres = 0;
-        bool floorAll = true;
-        while (e < inner && candidate(e)) {
-          const int v = at(e).first;
-          const float m = alongRows ? across_[v] : down_[v];
-          floorAll &= m > 0;
-          metres += m;
-          ++e;
-        }
-        if (floorAll && metres <= kLineWidth_m)
-          for (int k = b; k < e; ++k) {
-            const auto [v, u] = at(k);
-            thin_(v, u) = 255;
-          }
-        b = e;
-      }
-    }
-  };
-  runs(true);
-  runs(false);
-  for (int v = 0; v < bgr.rows; ++v) {
+  for (int v = 0; v < H; ++v) {
+    if (!(across_[static_cast<size_t>(v)] > 0)) continue;
     const uchar* t = thin_.ptr<uchar>(v);
     const float* l = lowered_.ptr<float>(v);
     float* e = evidence.ptr<float>(v);
-    for (int u = 0; u < bgr.cols; ++u)
+    for (int u = 0; u < W; ++u)
       if (t[u]) e[u] = std::min(e[u], l[u]);
   }
 }

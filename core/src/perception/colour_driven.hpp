@@ -53,10 +53,12 @@ class DrivenOverColours {
   std::optional<Colour> candidate_;
   double travel_m_ = 0, missing_m_ = 0, odometer_m_ = 0;
   std::optional<Pose2D> last_;
-  cv::Mat1b outliers_, thin_;
+  cv::Mat1b outliers_, thin_, cand_;
   cv::Mat1f lowered_;
   cv::Size scaleFor_;
   std::vector<float> across_, down_;  // metres per pixel along / down each row
+  std::vector<int> colStart_;          // apply(): the open run's first row per column, -1 none
+  std::vector<double> colMetres_;      // and its length across the floor
   void prepareScale(const GroundModel& g);
 };
 
