@@ -89,19 +89,6 @@ namespace render {
 
 // ---- four pixels at once: the formulas above, operation for operation ----
 
-SL_HOT_INLINE I4 hash3x4(I4 x, I4 y, std::uint32_t s) {
-  I4 h = x * I4::splat(static_cast<std::int32_t>(0x8da6b343u)) ^ y * I4::splat(static_cast<std::int32_t>(0xd8163841u)) ^
-         I4::splat(static_cast<std::int32_t>(s * 0xcb1ab31fu));
-  h = h ^ h.shr<16>();
-  h = h * I4::splat(0x7feb352d);
-  h = h ^ h.shr<15>();
-  h = h * I4::splat(static_cast<std::int32_t>(0x846ca68bu));
-  return h ^ h.shr<16>();
-}
-SL_HOT_INLINE F4 hash01x4(I4 x, I4 y, std::uint32_t s) {
-  return toFloat(hash3x4(x, y, s).shr<8>()) * (1.0f / 16777216.0f);
-}
-
 SL_HOT_INLINE F4 valueNoise4(F4 x, F4 y, std::uint32_t seed) {
   const I4 jx = ifloor4(x), jy = ifloor4(y);
   const F4 fx = toFloat(jx), fy = toFloat(jy);
@@ -216,73 +203,16 @@ SL_HOT_INLINE void storePixels4(const float* col, const float* vig, const std::i
 #endif
 }
 
-SL_HOT_INLINE F4 fade4(F4 w, float scale) { return vclamp(1.5f - 2.0f * w / scale, 0.0f, 1.0f); }
-
-SL_HOT_INLINE F4 pulseIntegral4(F4 x, float g) {
-  const F4 f = toFloat(ifloor4(x));
-  return f * g + vmin(x - f, F4::splat(g));
-}
-SL_HOT_INLINE F4 filteredPulse4(F4 u, float g, F4 w) {
-  const F4 wide = (pulseIntegral4(u + 0.5f * w, g) - pulseIntegral4(u - 0.5f * w, g)) / w;
-  const M4 narrow = w < F4::splat(1e-4f);
-  if (narrow.none()) return wide;
-  const F4 f = u - toFloat(ifloor4(u));
-  return select(narrow, select(f < F4::splat(g), F4::splat(1.0f), F4::splat(0.0f)), wide);
-}
-
-// `fade * 0.xx * (noise - 0.5)` of an octave, computed only when some lane has it.
-template <typename Noise>
-SL_HOT_INLINE F4 octave4(F4 fadeW, float amp, Noise noise) {
-  const M4 on = fadeW > 0.0f;
-  if (on.none()) return F4::splat(0.0f);
-  return select(on, amp * (noise() - 0.5f) * fadeW, F4::splat(0.0f));
-}
-
-template <FloorTexture T>
-SL_HOT_INLINE C4 floorTexture4(const Floor& f, float isc, F4 x, F4 y, F4 w) {
-  const float sc = static_cast<float>(f.scale_m);
-  switch (T) {
-    case FloorTexture::Plain: {
-      const F4 m = valueNoise4(x * 2.0f, y * 2.0f, 11) - 0.5f;
-      return f.colour * (1.0f + 0.06f * m);
-    }
-    case FloorTexture::Tiles: {
-      const F4 u = x * isc, v = y * isc, wu = w * isc;
-      const float g = 0.035f;
-      const F4 gx = filteredPulse4(u + 0.5f * g, g, wu), gy = filteredPulse4(v + 0.5f * g, g, wu);
-      const F4 grout = 1.0f - (1.0f - gx) * (1.0f - gy);
-      const F4 var = 1.0f + 0.08f * (hash01x4(ifloor4(u), ifloor4(v), 7) - 0.5f);
-      const F4 speck = octave4(fade4(w, 1.f / 120.f), 0.08f, [&] { return valueNoise4(x * 120.f, y * 120.f, 3); });
-      return mix4(f.colour * (var + speck), f.colour2, grout);
-    }
-    case FloorTexture::Checker: {
-      const F4 u = x * isc, v = y * isc, wu = w * isc;
-      const F4 a = filteredPulse4(u, 0.5f, wu), b = filteredPulse4(v, 0.5f, wu);
-      return mix4(f.colour, f.colour2, a * (1.0f - b) + (1.0f - a) * b);
-    }
-    case FloorTexture::Carpet:
-    case FloorTexture::Pattern: {
-      const float csc = T == FloorTexture::Carpet ? sc : 0.06f;
-      const float icsc = T == FloorTexture::Carpet ? isc : 1.0f / 0.06f;
-      F4 n = F4::splat(0.0f);
-      n = n + octave4(fade4(w, csc), 0.45f, [&] { return valueNoise4(x * icsc, y * icsc, 1); });
-      n = n + octave4(fade4(w, csc * 0.25f), 0.30f, [&] { return valueNoise4(x * 4.0f * icsc, y * 4.0f * icsc, 2); });
-      n = n + octave4(fade4(w, 1.f / 600.f), 0.55f, [&] { return valueNoise4(x * 600.f, y * 600.f, 5); });
-      if (T == FloorTexture::Carpet) return mix4(f.colour, f.colour2, vclamp(0.5f + 1.6f * n, 0.f, 1.f));
-      const C4 base = f.colour * (1.0f + 0.5f * n);
-      const F4 a = (x + y) * isc, b = (x - y) * isc, wu = w * isc;
-      const float g = 0.06f;
-      const F4 la = filteredPulse4(a + 0.5f * g, g, wu), lb = filteredPulse4(b + 0.5f * g, g, wu);
-      const F4 fa = a - toFloat(ifloor4(a)) - 0.5f, fb = b - toFloat(ifloor4(b)) - 0.5f;
-      const F4 r = vsqrt(fa * fa + fb * fb);
-      const F4 dot = vclamp((0.14f - r) / vmax(wu, 0.01f) + 0.5f, 0.f, 1.f);
-      const F4 dotFaded = dot + (0.06f - dot) * vclamp(wu * 3.f - 0.3f, 0.f, 1.f);
-      const F4 motif = vclamp(1.0f - (1.0f - la) * (1.0f - lb) + dotFaded, 0.f, 1.f);
-      return mix4(base, f.colour2 * (1.0f + 0.3f * n), motif);
-    }
-  }
-  return {{F4::splat(f.colour[0]), F4::splat(f.colour[1]), F4::splat(f.colour[2])}};
-}
+// The texture formulas on four lanes (render_lanes_body.hpp; render_avx2.cpp
+// includes the same body for eight).
+namespace lanes4 {
+using V = F4;
+using VI = I4;
+using VM = M4;
+SL_HOT_INLINE VI ifloorV(V x) { return ifloor4(x); }
+SL_HOT_INLINE V valueNoiseV(V x, V y, std::uint32_t seed) { return valueNoise4(x, y, seed); }
+#include "sim/render_lanes_body.hpp"
+}  // namespace lanes4
 
 }  // namespace render
 }  // namespace sightline::sim

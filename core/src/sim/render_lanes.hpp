@@ -154,23 +154,4 @@ inline F4 vclamp(F4 x, float lo, float hi) { return vmin(vmax(x, F4::splat(lo)),
 inline F4 vmin(F4 a, float b) { return vmin(a, F4::splat(b)); }
 inline F4 vmax(F4 a, float b) { return vmax(a, F4::splat(b)); }
 
-// Three colour channels of four pixels.
-struct C4 {
-  F4 c[3];
-};
-inline C4 operator*(const cv::Vec3f& a, F4 t) { return {{F4::splat(a[0]) * t, F4::splat(a[1]) * t, F4::splat(a[2]) * t}}; }
-inline C4 operator*(const C4& a, F4 t) { return {{a.c[0] * t, a.c[1] * t, a.c[2] * t}}; }
-// mix() of render_internal.hpp: a + (b - a) * t per channel.
-inline C4 mix4(const C4& a, const C4& b, F4 t) {
-  return {{a.c[0] + (b.c[0] - a.c[0]) * t, a.c[1] + (b.c[1] - a.c[1]) * t, a.c[2] + (b.c[2] - a.c[2]) * t}};
-}
-inline C4 mix4(const C4& a, const cv::Vec3f& b, F4 t) {
-  return {{a.c[0] + (F4::splat(b[0]) - a.c[0]) * t, a.c[1] + (F4::splat(b[1]) - a.c[1]) * t,
-           a.c[2] + (F4::splat(b[2]) - a.c[2]) * t}};
-}
-inline C4 mix4(const cv::Vec3f& a, const cv::Vec3f& b, F4 t) {
-  return {{F4::splat(a[0]) + F4::splat(b[0] - a[0]) * t, F4::splat(a[1]) + F4::splat(b[1] - a[1]) * t,
-           F4::splat(a[2]) + F4::splat(b[2] - a[2]) * t}};
-}
-
 }  // namespace sightline::sim::render

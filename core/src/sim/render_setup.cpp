@@ -8,10 +8,12 @@ namespace sightline::sim {
 namespace render {
 
 // Lattice of random bytes for value noise (a table read is cheaper than a
-// hash per lattice corner); 512 x 512, generated once from a fixed seed.
+// hash per lattice corner); 512 x 512, generated once from a fixed seed. Three
+// bytes of padding follow, so that a 32-bit read at any lattice byte stays in
+// the block (render_avx2.cpp's gathers).
 const std::uint8_t* noiseLattice() {
   static const std::vector<std::uint8_t> table = [] {
-    std::vector<std::uint8_t> t(kLattice * kLattice);
+    std::vector<std::uint8_t> t(kLattice * kLattice + 3, 0);
     for (int y = 0; y < kLattice; ++y)
       for (int x = 0; x < kLattice; ++x) t[static_cast<size_t>(y) * kLattice + x] = static_cast<std::uint8_t>(hash3(x, y, 99) >> 24);
     return t;

@@ -17,6 +17,7 @@
 // Set-up (rays, primitives, light maps, noise tables) is in render_setup.cpp.
 #include "sightline/sim/renderer.hpp"
 
+#include "sim/render_avx2.hpp"
 #include "sim/render_floor.hpp"
 
 #include <stdexcept>
@@ -61,6 +62,7 @@ struct FrameCtx {
   std::vector<float> nearH;         // their horizontal distances (trace())
   cv::Mat3f* radiance = nullptr;    // renderRadiance(): colour x vignetting x 255 instead of bytes
   std::vector<ShadePatch> shade;  // moving obstacles' shadows
+  bool avx2 = false;              // the floor eight pixels at a time (render_avx2.cpp)
 
   void toLocal(double x, double y, float& lx, float& ly) const {
     const double dx = x - camX, dy = y - camY;
@@ -353,7 +355,7 @@ struct PixelShader {
           for (const ShadePatch* p = shadeBegin; p != shadeEnd; ++p) light[k] *= p->at(ax[k], ay[k]);
         light4 = F4::load(light);
       }
-      const C4 c = floorTexture4<T>(m.world.floor, m.invScale, wx, wy, w) * light4;
+      const lanes4::CV c = lanes4::floorTextureV<T>(m.world.floor, m.invScale, wx, wy, w) * light4;
       float c0[4], c1[4], c2[4];
       c.c[0].store(c0), c.c[1].store(c1), c.c[2].store(c2);
       if (run) {
@@ -397,6 +399,8 @@ FrameCtx frameContext(const Renderer::Impl& m, const Pose2D& pose, std::uint64_t
   f.seedMix = splitmix64(noiseSeed * 0x9e3779b97f4a7c15ull + 12345);
   f.fct = static_cast<float>(f.ct), f.fst = static_cast<float>(f.st);
   f.fcamX = static_cast<float>(f.camX), f.fcamY = static_cast<float>(f.camY);
+  // The AVX2 path's gathers index the light map with 32-bit offsets.
+  f.avx2 = !m.scalarReference && rendererAvx2() && m.light.total() < (std::size_t{1} << 30);
   return f;
 }
 
@@ -414,6 +418,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
   const float* nearH = f.nearH.data();
   const float noiseScale = f.noiseScale;
   const bool lanes = !m.scalarReference;
+  const FloorScalars floorS{f.fcamX, f.fcamY, f.fct, f.fst, f.shade.data(), f.shade.data() + f.shade.size()};
   for (int v = ty * kTile; v < v1; ++v) {
     // Sensor noise: Gaussian samples from the table, read from a hashed offset per row and frame.
     const std::int8_t* rowNoise =
@@ -451,13 +456,17 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
         col[3 * j] = c[0], col[3 * j + 1] = c[1], col[3 * j + 2] = c[2];
       }
     }
-    if (nFloor > 0) shader.floor4<T>(floorIdx, floorSlot, nFloor, col);
+    if (nFloor > 0) {
+      if (f.avx2) floorRowAvx2(m, floorS, floorIdx, floorSlot, nFloor, col);
+      else shader.floor4<T>(floorIdx, floorSlot, nFloor, col);
+    }
     if (f.radiance) {  // the noise-free values the bytes are made from (expose())
       float* rad = &(*f.radiance)(v, u0)[0];
       for (int j = 0; j < 3 * (u1 - u0); ++j) rad[j] = col[j] * (m.vig[static_cast<size_t>(v) * W + u0 + j / 3] * 255.f);
       continue;
     }
     int u = u0;
+    if (f.avx2) u += storeRowAvx2(col, &m.vig[static_cast<size_t>(v) * W + u0], rowNoise + 3 * u0, noiseScale, u1 - u0, img + u0);
     if (lanes)
       for (; u + 4 <= u1; u += 4)
         storePixels4(col + 3 * (u - u0), &m.vig[static_cast<size_t>(v) * W + u], rowNoise + 3 * u, noiseScale, img + u);

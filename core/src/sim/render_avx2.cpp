@@ -1,0 +1,226 @@
+// The renderer's floor eight pixels at a time (AVX2, chosen at run time;
+// render_avx2.hpp). The texture formulas are render_lanes_body.hpp's, the
+// same as the four-pixel path's; the gathers (noise lattice, light map) are the
+// hardware's. Everything after the target pragma is compiled for AVX2 and is
+// reached only where the CPU has it; the headers before it are compiled for the
+// default target, as everywhere else, so that no inline function shared with
+// other files is built with AVX2 here.
+#include "sim/render_avx2.hpp"
+
+#include <atomic>
+
+#include "sim/render_floor.hpp"
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define SL_RENDER_AVX2 1
+#endif
+
+namespace sightline::sim::render {
+
+namespace {
+std::atomic<bool> avx2Allowed{true};  // allowRendererAvx2 (tests)
+}
+
+void allowRendererAvx2(bool on) { avx2Allowed.store(on, std::memory_order_relaxed); }
+
+#if SL_RENDER_AVX2
+bool rendererAvx2() {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2 && avx2Allowed.load(std::memory_order_relaxed);
+}
+#else
+bool rendererAvx2() { return false; }
+void floorRowAvx2(const Renderer::Impl&, const FloorScalars&, const int*, const int*, int, float*) {}
+int storeRowAvx2(const float*, const float*, const std::int8_t*, float, int, cv::Vec3b*) { return 0; }
+bool floorColoursAvx2(const Renderer::Impl&, const float*, const float*, const float*, int, float*, float*, float*) {
+  return false;
+}
+#endif
+
+}  // namespace sightline::sim::render
+
+#if SL_RENDER_AVX2
+#pragma GCC push_options
+#pragma GCC target("avx2")
+
+#include "sim/render_lanes8.hpp"
+
+namespace sightline::sim::render {
+namespace lanes8 {
+
+using V = F8;
+using VI = I8;
+using VM = M8;
+SL_AVX2_INLINE VI ifloorV(V x) { return ifloor8(x); }
+
+SL_AVX2_INLINE __m256i bytesAt(const std::uint8_t* base, __m256i off) {
+  return _mm256_i32gather_epi32(reinterpret_cast<const int*>(base), off, 1);  // the lattice has 3 bytes of padding
+}
+
+// valueNoise() per lane; a lattice corner pair (x, x + 1) is one 32-bit gather
+// except where x + 1 wraps round the lattice.
+SL_AVX2_INLINE V valueNoiseV(V x, V y, std::uint32_t seed) {
+  const VI jx = ifloor8(x), jy = ifloor8(y);
+  const V fx = toFloat(jx), fy = toFloat(jy);
+  const VI ix = jx + VI::splat(static_cast<std::int32_t>(seed * 131u));
+  const VI iy = jy + VI::splat(static_cast<std::int32_t>(seed * 71u));
+  V tx = x - fx, ty = y - fy;
+  tx = tx * tx * (3.0f - 2.0f * tx);
+  ty = ty * ty * (3.0f - 2.0f * ty);
+  const __m256i mask = _mm256_set1_epi32(kLattice - 1), low = _mm256_set1_epi32(0xff);
+  const __m256i c0 = _mm256_and_si256(ix.v, mask);
+  const __m256i r0 = _mm256_slli_epi32(_mm256_and_si256(iy.v, mask), 9);
+  const __m256i r1 = _mm256_slli_epi32(_mm256_and_si256(_mm256_add_epi32(iy.v, _mm256_set1_epi32(1)), mask), 9);
+  static_assert(kLattice == 512, "rows are 1 << 9 bytes");
+  const __m256i g0 = bytesAt(kLat, _mm256_add_epi32(r0, c0)), g1 = bytesAt(kLat, _mm256_add_epi32(r1, c0));
+  __m256i a = _mm256_and_si256(g0, low), b = _mm256_and_si256(_mm256_srli_epi32(g0, 8), low);
+  __m256i c = _mm256_and_si256(g1, low), d = _mm256_and_si256(_mm256_srli_epi32(g1, 8), low);
+  const __m256i wrap = _mm256_cmpeq_epi32(c0, mask);
+  if (!_mm256_testz_si256(wrap, wrap)) {  // x + 1 is column 0
+    b = _mm256_blendv_epi8(b, _mm256_and_si256(bytesAt(kLat, r0), low), wrap);
+    d = _mm256_blendv_epi8(d, _mm256_and_si256(bytesAt(kLat, r1), low), wrap);
+  }
+  const V A{_mm256_cvtepi32_ps(a)}, B{_mm256_cvtepi32_ps(b)}, C{_mm256_cvtepi32_ps(c)}, D{_mm256_cvtepi32_ps(d)};
+  const V top = A + (B - A) * tx, bot = C + (D - C) * tx;
+  return (top + (bot - top) * ty) * (1.0f / 255.0f);
+}
+
+#include "sim/render_lanes_body.hpp"
+
+// floorLight() per lane (floorLight4's formulas).
+SL_AVX2_INLINE V floorLight8(const Renderer::Impl& m, V x, V y) {
+  if (!m.lightData) return V::splat(m.lightDefault);
+  const V gx = (x - m.flx0) * m.invCell, gy = (y - m.fly0) * m.invCell;
+  const VM out = gx < V::splat(0.0f) || gy < V::splat(0.0f) || !(gx < V::splat(m.lightMaxGx)) ||
+                 !(gy < V::splat(m.lightMaxGy));
+  const V gxi = select(out, V::splat(0.0f), gx), gyi = select(out, V::splat(0.0f), gy);
+  const I8 i = truncate8(gxi), j = truncate8(gyi);
+  const V tx = gxi - toFloat(i), ty = gyi - toFloat(j);
+  const auto stride = static_cast<std::int32_t>(m.lightStride);
+  const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(j.v, _mm256_set1_epi32(stride)), i.v);
+  const float* p = m.lightData;
+  const V A{_mm256_i32gather_ps(p, at, 4)}, B{_mm256_i32gather_ps(p + 1, at, 4)};
+  const V C{_mm256_i32gather_ps(p + stride, at, 4)}, D{_mm256_i32gather_ps(p + stride + 1, at, 4)};
+  const V top = A + (B - A) * tx, bot = C + (D - C) * tx;
+  return select(out, V::splat(m.lightDefault), top + (bot - top) * ty);
+}
+
+// Colour of eight floor points (light included), as PixelShader::shade().
+template <FloorTexture T>
+SL_AVX2_INLINE CV shade8(const Renderer::Impl& m, const FloorScalars& f, V lx, V ly, V w) {
+  const V wx = V::splat(f.fcamX) + V::splat(f.fct) * lx - V::splat(f.fst) * ly;
+  const V wy = V::splat(f.fcamY) + V::splat(f.fst) * lx + V::splat(f.fct) * ly;
+  V light = floorLight8(m, wx, wy);
+  if (f.shadeBegin != f.shadeEnd) {  // moving obstacles' shadows: per lane
+    alignas(32) float ax[8], ay[8], l[8];
+    wx.store(ax), wy.store(ay), light.store(l);
+    for (int k = 0; k < 8; ++k)
+      for (const ShadePatch* p = f.shadeBegin; p != f.shadeEnd; ++p) l[k] *= p->at(ax[k], ay[k]);
+    light = V::load(l);
+  }
+  return floorTextureV<T>(m.world.floor, m.invScale, wx, wy, w) * light;
+}
+
+template <FloorTexture T>
+void floorRow(const Renderer::Impl& m, const FloorScalars& f, const int* idx, const int* slot, int n, float* col) {
+  for (int k0 = 0; k0 < n; k0 += 8) {
+    // Eight neighbours load at once; otherwise gather (the last chunk repeats its last pixel).
+    const bool run = k0 + 7 < n && idx[k0 + 7] == idx[k0] + 7 && slot[k0 + 7] == slot[k0] + 7;
+    V lx, ly, w;
+    if (run) {
+      lx = V::load(&m.fpx[idx[k0]]), ly = V::load(&m.fpy[idx[k0]]), w = V::load(&m.fw[idx[k0]]);
+    } else {
+      alignas(32) int ii[8];
+      for (int k = 0; k < 8; ++k) ii[k] = idx[std::min(k0 + k, n - 1)];
+      const __m256i at = _mm256_load_si256(reinterpret_cast<const __m256i*>(ii));
+      lx = {_mm256_i32gather_ps(m.fpx.data(), at, 4)}, ly = {_mm256_i32gather_ps(m.fpy.data(), at, 4)};
+      w = {_mm256_i32gather_ps(m.fw.data(), at, 4)};
+    }
+    const CV c = shade8<T>(m, f, lx, ly, w);
+    alignas(32) float c0[8], c1[8], c2[8];
+    c.c[0].store(c0), c.c[1].store(c1), c.c[2].store(c2);
+    if (run) {
+      float* out = col + 3 * slot[k0];
+      for (int k = 0; k < 8; ++k) out[3 * k] = c0[k], out[3 * k + 1] = c1[k], out[3 * k + 2] = c2[k];
+    } else {
+      for (int k = 0; k < 8 && k0 + k < n; ++k) {
+        float* out = col + 3 * slot[k0 + k];
+        out[0] = c0[k], out[1] = c1[k], out[2] = c2[k];
+      }
+    }
+  }
+}
+
+// One value per channel of eight pixels: clamp(c * vg + nz * scale + 0.5) truncated.
+SL_AVX2_INLINE __m256i channels8(__m256 c, __m256 vg, const std::int8_t* nz, __m256 ns) {
+  const __m256 n = _mm256_cvtepi32_ps(_mm256_cvtepi8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(nz))));
+  const __m256 x = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(c, vg), _mm256_mul_ps(n, ns)), _mm256_set1_ps(0.5f));
+  return _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(255.f)));
+}
+
+}  // namespace lanes8
+
+void floorRowAvx2(const Renderer::Impl& m, const FloorScalars& f, const int* idx, const int* slot, int n, float* col) {
+  switch (m.world.floor.texture) {
+    case FloorTexture::Plain: lanes8::floorRow<FloorTexture::Plain>(m, f, idx, slot, n, col); break;
+    case FloorTexture::Tiles: lanes8::floorRow<FloorTexture::Tiles>(m, f, idx, slot, n, col); break;
+    case FloorTexture::Checker: lanes8::floorRow<FloorTexture::Checker>(m, f, idx, slot, n, col); break;
+    case FloorTexture::Carpet: lanes8::floorRow<FloorTexture::Carpet>(m, f, idx, slot, n, col); break;
+    case FloorTexture::Pattern: lanes8::floorRow<FloorTexture::Pattern>(m, f, idx, slot, n, col); break;
+  }
+}
+
+int storeRowAvx2(const float* col, const float* vig, const std::int8_t* nz, float noiseScale, int n, cv::Vec3b* px) {
+  // Per channel value, the pixel whose vignetting it takes: 0 0 0 1 1 1 2 2 | 2 3 3 3 4 4 4 5 | 5 5 6 6 6 7 7 7.
+  const __m256i p0 = _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2), p1 = _mm256_setr_epi32(2, 3, 3, 3, 4, 4, 4, 5),
+                p2 = _mm256_setr_epi32(5, 5, 6, 6, 6, 7, 7, 7);
+  const __m256 ns = _mm256_set1_ps(noiseScale);
+  int k = 0;
+  for (; k + 8 <= n; k += 8) {
+    const __m256 vg = _mm256_mul_ps(_mm256_loadu_ps(vig + k), _mm256_set1_ps(255.f));
+    const float* c = col + 3 * k;
+    const std::int8_t* z = nz + 3 * k;
+    const __m256i q0 = lanes8::channels8(_mm256_loadu_ps(c), _mm256_permutevar8x32_ps(vg, p0), z, ns);
+    const __m256i q1 = lanes8::channels8(_mm256_loadu_ps(c + 8), _mm256_permutevar8x32_ps(vg, p1), z + 8, ns);
+    const __m256i q2 = lanes8::channels8(_mm256_loadu_ps(c + 16), _mm256_permutevar8x32_ps(vg, p2), z + 16, ns);
+    // Values are 0..255: packing never saturates. packs/packus work per 128-bit
+    // half; the permutes put the 64-bit groups back in order.
+    const __m256i w01 = _mm256_permute4x64_epi64(_mm256_packs_epi32(q0, q1), 0xD8);  // q0 (8 x 16), q1 (8 x 16)
+    const __m256i w22 = _mm256_permute4x64_epi64(_mm256_packs_epi32(q2, q2), 0xD8);  // q2, q2
+    const __m256i bytes = _mm256_permute4x64_epi64(_mm256_packus_epi16(w01, w22), 0xD8);  // q0 q1 q2 q2
+    auto* out = reinterpret_cast<std::uint8_t*>(px + k);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm256_castsi256_si128(bytes));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + 16), _mm256_extracti128_si256(bytes, 1));
+  }
+  return k;
+}
+
+bool floorColoursAvx2(const Renderer::Impl& m, const float* x, const float* y, const float* w, int n, float* r, float* g,
+                      float* b) {
+  if (!rendererAvx2()) return false;
+  const FloorScalars f{0.f, 0.f, 1.f, 0.f, nullptr, nullptr};  // world = robot frame
+  for (int k0 = 0; k0 < n; k0 += 8) {
+    alignas(32) float px[8], py[8], pw[8], c0[8], c1[8], c2[8];
+    for (int k = 0; k < 8; ++k) {
+      const int at = std::min(k0 + k, n - 1);
+      px[k] = x[at], py[k] = y[at], pw[k] = w[at];
+    }
+    const lanes8::V lx = lanes8::V::load(px), ly = lanes8::V::load(py), lw = lanes8::V::load(pw);
+    lanes8::CV c{};
+    switch (m.world.floor.texture) {
+      case FloorTexture::Plain: c = lanes8::shade8<FloorTexture::Plain>(m, f, lx, ly, lw); break;
+      case FloorTexture::Tiles: c = lanes8::shade8<FloorTexture::Tiles>(m, f, lx, ly, lw); break;
+      case FloorTexture::Checker: c = lanes8::shade8<FloorTexture::Checker>(m, f, lx, ly, lw); break;
+      case FloorTexture::Carpet: c = lanes8::shade8<FloorTexture::Carpet>(m, f, lx, ly, lw); break;
+      case FloorTexture::Pattern: c = lanes8::shade8<FloorTexture::Pattern>(m, f, lx, ly, lw); break;
+    }
+    c.c[0].store(c0), c.c[1].store(c1), c.c[2].store(c2);
+    for (int k = 0; k < 8 && k0 + k < n; ++k) r[k0 + k] = c0[k], g[k0 + k] = c1[k], b[k0 + k] = c2[k];
+  }
+  return true;
+}
+
+}  // namespace sightline::sim::render
+
+#pragma GCC pop_options
+#endif
