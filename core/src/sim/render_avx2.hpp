@@ -7,7 +7,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "sim/render_internal.hpp"
+#include "render_internal.hpp"
 
 namespace sightline::sim::render {
 

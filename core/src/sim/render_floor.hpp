@@ -1,9 +1,11 @@
 #pragma once
+// (Headers of the renderer include each other by file name, so that tests can
+// include them by path.)
 // The renderer's floor shading: the light map lookup and the textures, per pixel
 // (the reference) and for four pixels at once (the same formulas on F4 lanes,
 // bit-identical lane by lane; render_lanes.hpp). Included by renderer.cpp only.
-#include "sim/render_internal.hpp"
-#include "sim/render_lanes.hpp"
+#include "render_internal.hpp"
+#include "render_lanes.hpp"
 
 #include <cstring>
 
@@ -211,7 +213,7 @@ using VI = I4;
 using VM = M4;
 SL_HOT_INLINE VI ifloorV(V x) { return ifloor4(x); }
 SL_HOT_INLINE V valueNoiseV(V x, V y, std::uint32_t seed) { return valueNoise4(x, y, seed); }
-#include "sim/render_lanes_body.hpp"
+#include "render_lanes_body.hpp"
 }  // namespace lanes4
 
 }  // namespace render
