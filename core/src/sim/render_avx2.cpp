@@ -32,6 +32,7 @@ bool rendererAvx2() {
 bool rendererAvx2() { return false; }
 void floorRowAvx2(const Renderer::Impl&, const FloorScalars&, const int*, const int*, int, float*) {}
 int storeRowAvx2(const float*, const float*, const std::int8_t*, float, int, cv::Vec3b*) { return 0; }
+void traceAvx2(const Renderer::Impl&, std::size_t, const std::uint16_t*, std::size_t, const LocalPrim*, const float*, Hit*) {}
 bool floorColoursAvx2(const Renderer::Impl&, const float*, const float*, const float*, int, float*, float*, float*) {
   return false;
 }
@@ -158,7 +159,148 @@ SL_AVX2_INLINE __m256i channels8(__m256 c, __m256 vg, const std::int8_t* nz, __m
   return _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(255.f)));
 }
 
+// hitWall() on eight rays: where the wall is hit nearer, best and prim become its.
+SL_AVX2_INLINE void wall8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 rs, __m256 live, __m256& best,
+                          __m256i& prim) {
+  const __m256 p0 = _mm256_set1_ps(l.p0), p1 = _mm256_set1_ps(l.p1), p2 = _mm256_set1_ps(l.p2), p3 = _mm256_set1_ps(l.p3);
+  const __m256 den = _mm256_sub_ps(_mm256_mul_ps(rx, p3), _mm256_mul_ps(ry, p2));
+  const __m256 absDen = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), den);
+  const __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), den);
+  const __m256 t = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(p0, p3), _mm256_mul_ps(p1, p2)), inv);
+  const __m256 f = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(p0, ry), _mm256_mul_ps(p1, rx)), inv);
+  const __m256 z = _mm256_mul_ps(rs, t);
+  // nearer(): t < best, or a tie with a higher index.
+  const __m256 tie = _mm256_and_ps(_mm256_cmp_ps(t, best, _CMP_EQ_OQ),
+                                   _mm256_castsi256_ps(_mm256_cmpgt_epi32(prim, _mm256_set1_epi32(k))));
+  const __m256 nearer = _mm256_or_ps(_mm256_cmp_ps(t, best, _CMP_LT_OS), tie);
+  __m256 miss = _mm256_cmp_ps(absDen, _mm256_set1_ps(1e-9f), _CMP_LT_OS);
+  miss = _mm256_or_ps(miss, _mm256_cmp_ps(f, _mm256_setzero_ps(), _CMP_LT_OS));
+  miss = _mm256_or_ps(miss, _mm256_cmp_ps(f, _mm256_set1_ps(1.0f), _CMP_GT_OS));
+  miss = _mm256_or_ps(miss, _mm256_cmp_ps(t, _mm256_set1_ps(1e-4f), _CMP_LE_OS));
+  miss = _mm256_or_ps(miss, _mm256_cmp_ps(z, _mm256_set1_ps(l.z0), _CMP_LT_OS));
+  miss = _mm256_or_ps(miss, _mm256_cmp_ps(z, _mm256_set1_ps(l.z1), _CMP_GT_OS));
+  const __m256 hit = _mm256_andnot_ps(miss, _mm256_and_ps(nearer, live));
+  best = _mm256_blendv_ps(best, t, hit);
+  prim = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(prim), _mm256_castsi256_ps(_mm256_set1_epi32(k)), hit));
+}
+
+// std::max / std::min exactly ((a < b) ? b : a and (b < a) ? b : a: which of
+// two equal values, 0 and -0 included).
+SL_AVX2_INLINE __m256 max8(__m256 a, __m256 b) { return _mm256_blendv_ps(a, b, _mm256_cmp_ps(a, b, _CMP_LT_OS)); }
+SL_AVX2_INLINE __m256 min8(__m256 a, __m256 b) { return _mm256_blendv_ps(a, b, _mm256_cmp_ps(b, a, _CMP_LT_OS)); }
+
+// hitPrism() on eight rays entering a prism's footprint over [tin, tout] where
+// `live` (a miss elsewhere).
+SL_AVX2_INLINE void prism8(const LocalPrim& l, int k, __m256 ris, __m256 tin, __m256 tout, __m256 live, __m256& best,
+                           __m256i& prim) {
+  __m256 hz0 = _mm256_mul_ps(_mm256_set1_ps(l.z0), ris), hz1 = _mm256_mul_ps(_mm256_set1_ps(l.z1), ris);
+  const __m256 sw = _mm256_cmp_ps(hz0, hz1, _CMP_GT_OS);
+  const __m256 lo = _mm256_blendv_ps(hz0, hz1, sw), hi = _mm256_blendv_ps(hz1, hz0, sw);
+  hz0 = lo, hz1 = hi;
+  const __m256 enter = max8(tin, hz0), exit = min8(tout, hz1);
+  const __m256 tie = _mm256_and_ps(_mm256_cmp_ps(enter, best, _CMP_EQ_OQ),
+                                   _mm256_castsi256_ps(_mm256_cmpgt_epi32(prim, _mm256_set1_epi32(k))));
+  const __m256 nearer = _mm256_or_ps(_mm256_cmp_ps(enter, best, _CMP_LT_OS), tie);
+  __m256 miss = _mm256_cmp_ps(enter, exit, _CMP_GT_OS);
+  miss = _mm256_or_ps(miss, _mm256_cmp_ps(enter, _mm256_set1_ps(1e-4f), _CMP_LE_OS));
+  const __m256 hit = _mm256_andnot_ps(miss, _mm256_and_ps(nearer, live));
+  best = _mm256_blendv_ps(best, enter, hit);
+  prim = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(prim), _mm256_castsi256_ps(_mm256_set1_epi32(k)), hit));
+}
+
+// One axis of boxInterval(): the slab [t0, t1] of the ray (origin o, direction
+// d, half size h); `miss` where the ray runs parallel outside it.
+SL_AVX2_INLINE void slab8(__m256 d, float o, float h, __m256& t0, __m256& t1, __m256& miss) {
+  const __m256 absD = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), d);
+  const __m256 small = _mm256_cmp_ps(absD, _mm256_set1_ps(1e-9f), _CMP_LT_OS);
+  if (std::abs(o) > h) miss = _mm256_or_ps(miss, small);
+  const __m256 id = _mm256_div_ps(_mm256_set1_ps(1.0f), d);
+  const __m256 a = _mm256_mul_ps(_mm256_set1_ps(-h - o), id), b = _mm256_mul_ps(_mm256_set1_ps(h - o), id);
+  const __m256 sw = _mm256_cmp_ps(a, b, _CMP_GT_OS);
+  t0 = _mm256_blendv_ps(_mm256_blendv_ps(a, b, sw), _mm256_set1_ps(-kInf), small);
+  t1 = _mm256_blendv_ps(_mm256_blendv_ps(b, a, sw), _mm256_set1_ps(kInf), small);
+}
+
+// boxInterval() then hitPrism() on eight rays.
+SL_AVX2_INLINE void box8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 ris, __m256 live, __m256& best,
+                         __m256i& prim) {
+  const __m256 p2 = _mm256_set1_ps(l.p2), p3 = _mm256_set1_ps(l.p3);
+  const __m256 dx = _mm256_add_ps(_mm256_mul_ps(p2, rx), _mm256_mul_ps(p3, ry));
+  const __m256 dy = _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(-l.p3), rx), _mm256_mul_ps(p2, ry));
+  __m256 tx0, tx1, ty0, ty1, miss = _mm256_setzero_ps();
+  slab8(dx, l.p0, l.p4, tx0, tx1, miss);
+  slab8(dy, l.p1, l.p5, ty0, ty1, miss);
+  const __m256 tin = max8(tx0, ty0), tout = min8(tx1, ty1);
+  miss = _mm256_or_ps(miss, _mm256_cmp_ps(tin, tout, _CMP_GT_OS));
+  prism8(l, k, ris, tin, tout, _mm256_andnot_ps(miss, live), best, prim);
+}
+
+// The cylinder's footprint interval then hitPrism() on eight rays.
+SL_AVX2_INLINE void cyl8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 ris, __m256 live, __m256& best,
+                         __m256i& prim) {
+  const __m256 b = _mm256_add_ps(_mm256_mul_ps(rx, _mm256_set1_ps(l.p0)), _mm256_mul_ps(ry, _mm256_set1_ps(l.p1)));
+  const __m256 disc = _mm256_sub_ps(_mm256_mul_ps(b, b), _mm256_set1_ps(l.p2));
+  const __m256 miss = _mm256_cmp_ps(disc, _mm256_setzero_ps(), _CMP_LT_OS);
+  const __m256 sq = _mm256_sqrt_ps(disc);
+  prism8(l, k, ris, _mm256_sub_ps(b, sq), _mm256_add_ps(b, sq), _mm256_andnot_ps(miss, live), best, prim);
+}
+
+Ray rayAt(const Renderer::Impl& m, std::size_t i) { return Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]}; }
+
 }  // namespace lanes8
+
+void traceAvx2(const Renderer::Impl& m, std::size_t i0, const std::uint16_t* list, std::size_t n, const LocalPrim* lp,
+               const float* nearH, Hit* hits) {
+  const __m256 rx = _mm256_loadu_ps(&m.ux[i0]), ry = _mm256_loadu_ps(&m.uy[i0]), rs = _mm256_loadu_ps(&m.s[i0]);
+  const __m256 ris = _mm256_loadu_ps(&m.invS[i0]);
+  __m256 best = _mm256_loadu_ps(&m.hF[i0]), done = _mm256_setzero_ps();
+  __m256i prim = _mm256_set1_epi32(-1);
+  alignas(32) float bs[8];
+  alignas(32) std::int32_t pr[8];
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint16_t k = list[j];
+    // trace()'s end of the list, per lane: once beyond, a lane stays done.
+    const __m256 reach = _mm256_add_ps(_mm256_mul_ps(best, _mm256_set1_ps(1.001f)), _mm256_set1_ps(1e-3f));
+    done = _mm256_or_ps(done, _mm256_cmp_ps(_mm256_set1_ps(nearH[k]), reach, _CMP_GT_OS));
+    const int doneBits = _mm256_movemask_ps(done);
+    if (doneBits == 0xff) break;
+    const LocalPrim& l = lp[k];
+    const __m256 live = _mm256_xor_ps(done, _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
+    if (l.kind == Prim::WallK) {
+      lanes8::wall8(l, k, rx, ry, rs, live, best, prim);
+      continue;
+    }
+    if (l.kind == Prim::BoxK) {
+      lanes8::box8(l, k, rx, ry, ris, live, best, prim);
+      continue;
+    }
+    if (l.kind == Prim::CylK) {
+      lanes8::cyl8(l, k, rx, ry, ris, live, best, prim);
+      continue;
+    }
+    _mm256_store_ps(bs, best), _mm256_store_si256(reinterpret_cast<__m256i*>(pr), prim);
+    for (int q = 0; q < 8; ++q) {
+      if (doneBits & (1 << q)) continue;
+      Hit h;
+      h.best = bs[q], h.prim = pr[q];
+      hitPrim(l, lanes8::rayAt(m, i0 + q), k, h);
+      bs[q] = h.best, pr[q] = h.prim;
+    }
+    best = _mm256_load_ps(bs), prim = _mm256_load_si256(reinterpret_cast<const __m256i*>(pr));
+  }
+  _mm256_store_ps(bs, best), _mm256_store_si256(reinterpret_cast<__m256i*>(pr), prim);
+  for (int q = 0; q < 8; ++q) {
+    Hit& h = hits[q];
+    h = Hit{};
+    h.best = bs[q], h.prim = pr[q];
+    if (h.prim < 0) continue;
+    // The winner's face and normal: its hit again (deterministic), alone.
+    Hit w;
+    w.best = kInf;
+    hitPrim(lp[h.prim], lanes8::rayAt(m, i0 + q), h.prim, w);
+    h.face = w.face, h.nx = w.nx, h.ny = w.ny;
+  }
+}
 
 void floorRowAvx2(const Renderer::Impl& m, const FloorScalars& f, const int* idx, const int* slot, int n, float* col) {
   switch (m.world.floor.texture) {

@@ -7,7 +7,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "render_internal.hpp"
+#include "render_trace.hpp"
 
 namespace sightline::sim::render {
 
@@ -32,6 +32,12 @@ void floorRowAvx2(const Renderer::Impl& m, const FloorScalars& f, const int* idx
 // loop's clamp(c * vig * 255 + nz * scale + 0.5). Returns how many pixels it
 // wrote (a multiple of 8, at most n); the caller does the rest.
 int storeRowAvx2(const float* col, const float* vig, const std::int8_t* nz, float noiseScale, int n, cv::Vec3b* px);
+
+// Eight rays (pixels i0 .. i0 + 7 of the per-pixel tables) against `list` (as
+// trace() takes it), into hits[0..7]: each the Hit trace() gives, normals
+// included. Walls, boxes and cylinders on eight lanes at once, balls per lane.
+void traceAvx2(const Renderer::Impl& m, std::size_t i0, const std::uint16_t* list, std::size_t n, const LocalPrim* lp,
+               const float* nearH, Hit* hits);
 
 // Lanes of the floor texture and light map for tests (render_avx2.cpp vs the
 // per-pixel formulas): n points, colours planar into r, g, b; false without AVX2.

@@ -60,7 +60,7 @@ void withAvx2(bool on, Body body) {
 }  // namespace
 
 TEST(RendererLanes, everyBuiltinTextureAndMovers_fourPixelFloorEqualsPerPixelReference) {
-  for (const char* name : {"corridor", "office", "carpet", "shadows", "walker", "ball-crossing", "dim"}) {
+  for (const char* name : {"corridor", "office", "carpet", "shadows", "walker", "ball-crossing", "dim", "table-legs"}) {
     const auto s = builtinScenario(name);
     ASSERT_TRUE(s.has_value()) << name;
     EXPECT_GT(expectSameBothWays(s->world, smallCamera(s->camera), s->start, name), 10000) << name;
