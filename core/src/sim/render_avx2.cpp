@@ -159,9 +159,29 @@ SL_AVX2_INLINE __m256i channels8(__m256 c, __m256 vg, const std::int8_t* nz, __m
   return _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(255.f)));
 }
 
-// hitWall() on eight rays: where the wall is hit nearer, best and prim become its.
-SL_AVX2_INLINE void wall8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 rs, __m256 live, __m256& best,
-                          __m256i& prim) {
+// Eight rays' Hits (trace()'s fields, lane by lane).
+struct Hits8 {
+  __m256 best;
+  __m256i prim, face;
+  __m256 nx, ny;
+  static SL_AVX2_INLINE __m256i blendi(__m256i a, __m256i b, __m256 m) {
+    return _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(a), _mm256_castsi256_ps(b), m));
+  }
+  SL_AVX2_INLINE void take(__m256 hit, __m256 t, int k, __m256i faceK) {
+    best = _mm256_blendv_ps(best, t, hit);
+    prim = blendi(prim, _mm256_set1_epi32(k), hit), face = blendi(face, faceK, hit);
+  }
+};
+
+// nearer() on eight lanes: t < best, or a tie with a higher index.
+SL_AVX2_INLINE __m256 nearer8(__m256 t, int k, const Hits8& h) {
+  const __m256 tie = _mm256_and_ps(_mm256_cmp_ps(t, h.best, _CMP_EQ_OQ),
+                                   _mm256_castsi256_ps(_mm256_cmpgt_epi32(h.prim, _mm256_set1_epi32(k))));
+  return _mm256_or_ps(_mm256_cmp_ps(t, h.best, _CMP_LT_OS), tie);
+}
+
+// hitWall() on eight rays.
+SL_AVX2_INLINE void wall8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 rs, __m256 live, Hits8& h) {
   const __m256 p0 = _mm256_set1_ps(l.p0), p1 = _mm256_set1_ps(l.p1), p2 = _mm256_set1_ps(l.p2), p3 = _mm256_set1_ps(l.p3);
   const __m256 den = _mm256_sub_ps(_mm256_mul_ps(rx, p3), _mm256_mul_ps(ry, p2));
   const __m256 absDen = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), den);
@@ -169,10 +189,7 @@ SL_AVX2_INLINE void wall8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m25
   const __m256 t = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(p0, p3), _mm256_mul_ps(p1, p2)), inv);
   const __m256 f = _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(p0, ry), _mm256_mul_ps(p1, rx)), inv);
   const __m256 z = _mm256_mul_ps(rs, t);
-  // nearer(): t < best, or a tie with a higher index.
-  const __m256 tie = _mm256_and_ps(_mm256_cmp_ps(t, best, _CMP_EQ_OQ),
-                                   _mm256_castsi256_ps(_mm256_cmpgt_epi32(prim, _mm256_set1_epi32(k))));
-  const __m256 nearer = _mm256_or_ps(_mm256_cmp_ps(t, best, _CMP_LT_OS), tie);
+  const __m256 nearer = nearer8(t, k, h);
   __m256 miss = _mm256_cmp_ps(absDen, _mm256_set1_ps(1e-9f), _CMP_LT_OS);
   miss = _mm256_or_ps(miss, _mm256_cmp_ps(f, _mm256_setzero_ps(), _CMP_LT_OS));
   miss = _mm256_or_ps(miss, _mm256_cmp_ps(f, _mm256_set1_ps(1.0f), _CMP_GT_OS));
@@ -180,8 +197,15 @@ SL_AVX2_INLINE void wall8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m25
   miss = _mm256_or_ps(miss, _mm256_cmp_ps(z, _mm256_set1_ps(l.z0), _CMP_LT_OS));
   miss = _mm256_or_ps(miss, _mm256_cmp_ps(z, _mm256_set1_ps(l.z1), _CMP_GT_OS));
   const __m256 hit = _mm256_andnot_ps(miss, _mm256_and_ps(nearer, live));
-  best = _mm256_blendv_ps(best, t, hit);
-  prim = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(prim), _mm256_castsi256_ps(_mm256_set1_epi32(k)), hit));
+  if (_mm256_testz_ps(hit, hit)) return;
+  h.take(hit, t, k, _mm256_setzero_si256());
+  // The wall's normal facing the camera.
+  const float len = std::sqrt(l.p2 * l.p2 + l.p3 * l.p3);
+  const float nx = -l.p3 / len, ny = l.p2 / len;
+  const __m256 dot = _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(nx), rx), _mm256_mul_ps(_mm256_set1_ps(ny), ry));
+  const __m256 flip = _mm256_cmp_ps(dot, _mm256_setzero_ps(), _CMP_GT_OS);
+  h.nx = _mm256_blendv_ps(h.nx, _mm256_blendv_ps(_mm256_set1_ps(nx), _mm256_set1_ps(-nx), flip), hit);
+  h.ny = _mm256_blendv_ps(h.ny, _mm256_blendv_ps(_mm256_set1_ps(ny), _mm256_set1_ps(-ny), flip), hit);
 }
 
 // std::max / std::min exactly ((a < b) ? b : a and (b < a) ? b : a: which of
@@ -190,22 +214,27 @@ SL_AVX2_INLINE __m256 max8(__m256 a, __m256 b) { return _mm256_blendv_ps(a, b, _
 SL_AVX2_INLINE __m256 min8(__m256 a, __m256 b) { return _mm256_blendv_ps(a, b, _mm256_cmp_ps(b, a, _CMP_LT_OS)); }
 
 // hitPrism() on eight rays entering a prism's footprint over [tin, tout] where
-// `live` (a miss elsewhere).
-SL_AVX2_INLINE void prism8(const LocalPrim& l, int k, __m256 ris, __m256 tin, __m256 tout, __m256 live, __m256& best,
-                           __m256i& prim) {
+// `live` (a miss elsewhere), (fnx, fny) the entry face's normal (boxes).
+SL_AVX2_INLINE void prism8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 ris, __m256 tin, __m256 tout,
+                           __m256 fnx, __m256 fny, __m256 live, Hits8& h) {
   __m256 hz0 = _mm256_mul_ps(_mm256_set1_ps(l.z0), ris), hz1 = _mm256_mul_ps(_mm256_set1_ps(l.z1), ris);
   const __m256 sw = _mm256_cmp_ps(hz0, hz1, _CMP_GT_OS);
   const __m256 lo = _mm256_blendv_ps(hz0, hz1, sw), hi = _mm256_blendv_ps(hz1, hz0, sw);
   hz0 = lo, hz1 = hi;
   const __m256 enter = max8(tin, hz0), exit = min8(tout, hz1);
-  const __m256 tie = _mm256_and_ps(_mm256_cmp_ps(enter, best, _CMP_EQ_OQ),
-                                   _mm256_castsi256_ps(_mm256_cmpgt_epi32(prim, _mm256_set1_epi32(k))));
-  const __m256 nearer = _mm256_or_ps(_mm256_cmp_ps(enter, best, _CMP_LT_OS), tie);
   __m256 miss = _mm256_cmp_ps(enter, exit, _CMP_GT_OS);
   miss = _mm256_or_ps(miss, _mm256_cmp_ps(enter, _mm256_set1_ps(1e-4f), _CMP_LE_OS));
-  const __m256 hit = _mm256_andnot_ps(miss, _mm256_and_ps(nearer, live));
-  best = _mm256_blendv_ps(best, enter, hit);
-  prim = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(prim), _mm256_castsi256_ps(_mm256_set1_epi32(k)), hit));
+  const __m256 hit = _mm256_andnot_ps(miss, _mm256_and_ps(nearer8(enter, k, h), live));
+  if (_mm256_testz_ps(hit, hit)) return;
+  const __m256 top = _mm256_cmp_ps(hz0, tin, _CMP_GT_OS);  // entered through the top face
+  h.take(hit, enter, k, Hits8::blendi(_mm256_setzero_si256(), _mm256_set1_epi32(1), top));
+  if (l.kind == Prim::CylK) {
+    const __m256 p5 = _mm256_set1_ps(l.p5);
+    fnx = _mm256_div_ps(_mm256_sub_ps(_mm256_mul_ps(rx, enter), _mm256_set1_ps(l.p0)), p5);
+    fny = _mm256_div_ps(_mm256_sub_ps(_mm256_mul_ps(ry, enter), _mm256_set1_ps(l.p1)), p5);
+  }
+  const __m256 side = _mm256_andnot_ps(top, hit);  // a top hit keeps the normal it had
+  h.nx = _mm256_blendv_ps(h.nx, fnx, side), h.ny = _mm256_blendv_ps(h.ny, fny, side);
 }
 
 // One axis of boxInterval(): the slab [t0, t1] of the ray (origin o, direction
@@ -222,8 +251,7 @@ SL_AVX2_INLINE void slab8(__m256 d, float o, float h, __m256& t0, __m256& t1, __
 }
 
 // boxInterval() then hitPrism() on eight rays.
-SL_AVX2_INLINE void box8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 ris, __m256 live, __m256& best,
-                         __m256i& prim) {
+SL_AVX2_INLINE void box8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 ris, __m256 live, Hits8& h) {
   const __m256 p2 = _mm256_set1_ps(l.p2), p3 = _mm256_set1_ps(l.p3);
   const __m256 dx = _mm256_add_ps(_mm256_mul_ps(p2, rx), _mm256_mul_ps(p3, ry));
   const __m256 dy = _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(-l.p3), rx), _mm256_mul_ps(p2, ry));
@@ -232,17 +260,27 @@ SL_AVX2_INLINE void box8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256
   slab8(dy, l.p1, l.p5, ty0, ty1, miss);
   const __m256 tin = max8(tx0, ty0), tout = min8(tx1, ty1);
   miss = _mm256_or_ps(miss, _mm256_cmp_ps(tin, tout, _CMP_GT_OS));
-  prism8(l, k, ris, tin, tout, _mm256_andnot_ps(miss, live), best, prim);
+  live = _mm256_andnot_ps(miss, live);
+  if (_mm256_testz_ps(live, live)) return;
+  // The entry face's normal in the box frame (the x face where tx0 > ty0), rotated back.
+  const __m256 xFace = _mm256_cmp_ps(tx0, ty0, _CMP_GT_OS), zero = _mm256_setzero_ps();
+  const __m256 one = _mm256_set1_ps(1.f), minus = _mm256_set1_ps(-1.f);
+  const __m256 sx = _mm256_blendv_ps(one, minus, _mm256_cmp_ps(dx, zero, _CMP_GT_OS));
+  const __m256 sy = _mm256_blendv_ps(one, minus, _mm256_cmp_ps(dy, zero, _CMP_GT_OS));
+  const __m256 bnx = _mm256_blendv_ps(zero, sx, xFace), bny = _mm256_blendv_ps(sy, zero, xFace);
+  const __m256 fnx = _mm256_sub_ps(_mm256_mul_ps(p2, bnx), _mm256_mul_ps(p3, bny));
+  const __m256 fny = _mm256_add_ps(_mm256_mul_ps(p3, bnx), _mm256_mul_ps(p2, bny));
+  prism8(l, k, rx, ry, ris, tin, tout, fnx, fny, live, h);
 }
 
 // The cylinder's footprint interval then hitPrism() on eight rays.
-SL_AVX2_INLINE void cyl8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 ris, __m256 live, __m256& best,
-                         __m256i& prim) {
+SL_AVX2_INLINE void cyl8(const LocalPrim& l, int k, __m256 rx, __m256 ry, __m256 ris, __m256 live, Hits8& h) {
   const __m256 b = _mm256_add_ps(_mm256_mul_ps(rx, _mm256_set1_ps(l.p0)), _mm256_mul_ps(ry, _mm256_set1_ps(l.p1)));
   const __m256 disc = _mm256_sub_ps(_mm256_mul_ps(b, b), _mm256_set1_ps(l.p2));
   const __m256 miss = _mm256_cmp_ps(disc, _mm256_setzero_ps(), _CMP_LT_OS);
   const __m256 sq = _mm256_sqrt_ps(disc);
-  prism8(l, k, ris, _mm256_sub_ps(b, sq), _mm256_add_ps(b, sq), _mm256_andnot_ps(miss, live), best, prim);
+  const __m256 zero = _mm256_setzero_ps();
+  prism8(l, k, rx, ry, ris, _mm256_sub_ps(b, sq), _mm256_add_ps(b, sq), zero, zero, _mm256_andnot_ps(miss, live), h);
 }
 
 Ray rayAt(const Renderer::Impl& m, std::size_t i) { return Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]}; }
@@ -253,52 +291,49 @@ void traceAvx2(const Renderer::Impl& m, std::size_t i0, const std::uint16_t* lis
                const float* nearH, Hit* hits) {
   const __m256 rx = _mm256_loadu_ps(&m.ux[i0]), ry = _mm256_loadu_ps(&m.uy[i0]), rs = _mm256_loadu_ps(&m.s[i0]);
   const __m256 ris = _mm256_loadu_ps(&m.invS[i0]);
-  __m256 best = _mm256_loadu_ps(&m.hF[i0]), done = _mm256_setzero_ps();
-  __m256i prim = _mm256_set1_epi32(-1);
-  alignas(32) float bs[8];
-  alignas(32) std::int32_t pr[8];
+  lanes8::Hits8 h{_mm256_loadu_ps(&m.hF[i0]), _mm256_set1_epi32(-1), _mm256_setzero_si256(), _mm256_setzero_ps(),
+                  _mm256_setzero_ps()};
+  __m256 done = _mm256_setzero_ps();
+  alignas(32) float bs[8], nx[8], ny[8];
+  alignas(32) std::int32_t pr[8], fc[8];
+  auto spill = [&] {
+    _mm256_store_ps(bs, h.best), _mm256_store_ps(nx, h.nx), _mm256_store_ps(ny, h.ny);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(pr), h.prim);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(fc), h.face);
+  };
   for (std::size_t j = 0; j < n; ++j) {
     const std::uint16_t k = list[j];
     // trace()'s end of the list, per lane: once beyond, a lane stays done.
-    const __m256 reach = _mm256_add_ps(_mm256_mul_ps(best, _mm256_set1_ps(1.001f)), _mm256_set1_ps(1e-3f));
+    const __m256 reach = _mm256_add_ps(_mm256_mul_ps(h.best, _mm256_set1_ps(1.001f)), _mm256_set1_ps(1e-3f));
     done = _mm256_or_ps(done, _mm256_cmp_ps(_mm256_set1_ps(nearH[k]), reach, _CMP_GT_OS));
     const int doneBits = _mm256_movemask_ps(done);
     if (doneBits == 0xff) break;
     const LocalPrim& l = lp[k];
     const __m256 live = _mm256_xor_ps(done, _mm256_castsi256_ps(_mm256_set1_epi32(-1)));
     if (l.kind == Prim::WallK) {
-      lanes8::wall8(l, k, rx, ry, rs, live, best, prim);
-      continue;
+      lanes8::wall8(l, k, rx, ry, rs, live, h);
+    } else if (l.kind == Prim::BoxK) {
+      lanes8::box8(l, k, rx, ry, ris, live, h);
+    } else if (l.kind == Prim::CylK) {
+      lanes8::cyl8(l, k, rx, ry, ris, live, h);
+    } else {  // a ball: per lane
+      spill();
+      for (int q = 0; q < 8; ++q) {
+        if (doneBits & (1 << q)) continue;
+        Hit one;
+        one.best = bs[q], one.prim = pr[q], one.face = fc[q], one.nx = nx[q], one.ny = ny[q];
+        hitPrim(l, lanes8::rayAt(m, i0 + q), k, one);
+        bs[q] = one.best, pr[q] = one.prim, fc[q] = one.face, nx[q] = one.nx, ny[q] = one.ny;
+      }
+      h.best = _mm256_load_ps(bs), h.nx = _mm256_load_ps(nx), h.ny = _mm256_load_ps(ny);
+      h.prim = _mm256_load_si256(reinterpret_cast<const __m256i*>(pr));
+      h.face = _mm256_load_si256(reinterpret_cast<const __m256i*>(fc));
     }
-    if (l.kind == Prim::BoxK) {
-      lanes8::box8(l, k, rx, ry, ris, live, best, prim);
-      continue;
-    }
-    if (l.kind == Prim::CylK) {
-      lanes8::cyl8(l, k, rx, ry, ris, live, best, prim);
-      continue;
-    }
-    _mm256_store_ps(bs, best), _mm256_store_si256(reinterpret_cast<__m256i*>(pr), prim);
-    for (int q = 0; q < 8; ++q) {
-      if (doneBits & (1 << q)) continue;
-      Hit h;
-      h.best = bs[q], h.prim = pr[q];
-      hitPrim(l, lanes8::rayAt(m, i0 + q), k, h);
-      bs[q] = h.best, pr[q] = h.prim;
-    }
-    best = _mm256_load_ps(bs), prim = _mm256_load_si256(reinterpret_cast<const __m256i*>(pr));
   }
-  _mm256_store_ps(bs, best), _mm256_store_si256(reinterpret_cast<__m256i*>(pr), prim);
+  spill();
   for (int q = 0; q < 8; ++q) {
-    Hit& h = hits[q];
-    h = Hit{};
-    h.best = bs[q], h.prim = pr[q];
-    if (h.prim < 0) continue;
-    // The winner's face and normal: its hit again (deterministic), alone.
-    Hit w;
-    w.best = kInf;
-    hitPrim(lp[h.prim], lanes8::rayAt(m, i0 + q), h.prim, w);
-    h.face = w.face, h.nx = w.nx, h.ny = w.ny;
+    hits[q].best = bs[q], hits[q].prim = pr[q], hits[q].face = fc[q];
+    hits[q].nx = nx[q], hits[q].ny = ny[q];
   }
 }
 
