@@ -324,18 +324,18 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
     for (int u = u0; u < u1; ++u) {
       const size_t i = static_cast<size_t>(v) * W + u;
       const int j = u - u0;
-      Ray r{};
       Hit h;
       if constexpr (kObjects) {
-        r = Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]};
-        h = j < nTraced ? rowHits[j] : trace(r, m.hF[i], ids, nIds, lp, nearH);
+        h = j < nTraced ? rowHits[j] : trace(Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]}, m.hF[i], ids, nIds, lp, nearH);
       } else {
         h.best = m.hF[i];
       }
       if (lanes && h.prim < 0 && h.best < kInf) {
         floorIdx[nFloor] = static_cast<int>(i), floorSlot[nFloor++] = j;
-        lab[j] = 0, dep[j] = h.best * m.kd[i], oid[j] = 0;
+        if constexpr (kTruth) lab[j] = 0, dep[j] = h.best * m.kd[i], oid[j] = 0;  // without: nobody reads them
       } else {
+        // The ray is read only for an object's hit.
+        const Ray r = kObjects ? Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]} : Ray{};
         const cv::Vec3f c = shader.shade<T>(r, h, i, v, lab[j], dep[j], oid[j]);
         col[3 * j] = c[0], col[3 * j + 1] = c[1], col[3 * j + 2] = c[2];
       }
