@@ -39,6 +39,17 @@ int storeRowAvx2(const float* col, const float* vig, const std::int8_t* nz, floa
 void traceAvx2(const Renderer::Impl& m, std::size_t i0, const std::uint16_t* list, std::size_t n, const LocalPrim* lp,
                const float* nearH, Hit* hits);
 
+// The frame's values an object's shading needs (PixelShader::Scalars).
+struct ObjectScalars {
+  float fcamX, fcamY, fct, fst, camH, toLx, toLy, toLz, amb, dif, gain;
+};
+
+// Colours of n object pixels (idx: indices into the per-pixel tables, hits:
+// their Hits, prim >= 0) eight at a time, each exactly as PixelShader::shade()
+// colours it, into col[3 slot[k] ..] (interleaved). Ground truth is the caller's.
+void objectsAvx2(const Renderer::Impl& m, const ObjectScalars& f, const LocalPrim* lp, const Hit* hits, const int* idx,
+                 const int* slot, int n, float* col);
+
 // Lanes of the floor texture and light map for tests (render_avx2.cpp vs the
 // per-pixel formulas): n points, colours planar into r, g, b; false without AVX2.
 bool floorColoursAvx2(const Renderer::Impl& m, const float* x, const float* y, const float* w, int n, float* r, float* g,

@@ -297,6 +297,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
   const float noiseScale = f.noiseScale;
   const bool lanes = !m.scalarReference;
   const FloorScalars floorS{f.fcamX, f.fcamY, f.fct, f.fst, f.shade.data(), f.shade.data() + f.shade.size()};
+  const ObjectScalars objS{f.fcamX, f.fcamY, f.fct, f.fst, f.camH, f.toLx, f.toLy, f.toLz, f.amb, f.dif, f.gain};
   for (int v = ty * kTile; v < v1; ++v) {
     // Sensor noise: Gaussian samples from the table, read from a hashed offset per row and frame.
     const std::int8_t* rowNoise =
@@ -315,8 +316,8 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
     // (most of the image) four pixels at a time unless the reference is asked for.
     alignas(16) float col[3 * kTile];  // the row's colours, interleaved; each pixel is written below
     int floorIdx[kTile], floorSlot[kTile], nFloor = 0;
-    Hit rowHits[kTile];  // rays traced eight at a time
-    int nTraced = 0;
+    Hit rowHits[kTile], objHits[kTile];  // rays traced eight at a time; the objects' hits
+    int nTraced = 0, objIdx[kTile], objSlot[kTile], nObj = 0;
     if constexpr (kObjects)
       if (f.avx2)
         for (; u0 + nTraced + 8 <= u1; nTraced += 8)
@@ -333,6 +334,9 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
       if (lanes && h.prim < 0 && h.best < kInf) {
         floorIdx[nFloor] = static_cast<int>(i), floorSlot[nFloor++] = j;
         if constexpr (kTruth) lab[j] = 0, dep[j] = h.best * m.kd[i], oid[j] = 0;  // without: nobody reads them
+      } else if (kObjects && f.avx2 && h.prim >= 0) {  // shaded eight at a time below
+        objIdx[nObj] = static_cast<int>(i), objSlot[nObj] = j, objHits[nObj++] = h;
+        if constexpr (kTruth) lab[j] = 255, dep[j] = h.best * m.kd[i], oid[j] = lp[h.prim].id;
       } else {
         // The ray is read only for an object's hit.
         const Ray r = kObjects ? Ray{m.ux[i], m.uy[i], m.s[i], m.invS[i], &m.q[i]} : Ray{};
@@ -340,6 +344,7 @@ void renderTile(const Renderer::Impl& m, const FrameCtx& f, int tx, int ty, cons
         col[3 * j] = c[0], col[3 * j + 1] = c[1], col[3 * j + 2] = c[2];
       }
     }
+    if (nObj > 0) objectsAvx2(m, objS, lp, objHits, objIdx, objSlot, nObj, col);
     if (nFloor > 0) {
       if (f.avx2) floorRowAvx2(m, floorS, floorIdx, floorSlot, nFloor, col);
       else shader.floor4<T>(floorIdx, floorSlot, nFloor, col);
