@@ -124,6 +124,25 @@ SL_AVX2_INLINE CV shade8(const Renderer::Impl& m, const FloorScalars& f, V lx, V
   return floorTextureV<T>(m.world.floor, m.invScale, wx, wy, w) * light;
 }
 
+// Three channels of eight pixels stored interleaved (r0 g0 b0 r1 ...): out[0..23].
+SL_AVX2_INLINE void interleave3(__m256 r, __m256 g, __m256 b, float* out) {
+  // out0 = r0 g0 b0 r1 g1 b1 r2 g2 | out1 = b2 r3 g3 b3 r4 g4 b4 r5 | out2 = g5 b5 r6 g6 b6 r7 g7 b7:
+  // each channel's lanes moved to its places (others don't care), then blended.
+  const __m256i at0 = _mm256_setr_epi32(0, 0, 0, 1, 1, 1, 2, 2);
+  const __m256 r0 = _mm256_permutevar8x32_ps(r, at0), g0 = _mm256_permutevar8x32_ps(g, at0);
+  const __m256 b0 = _mm256_permutevar8x32_ps(b, at0);
+  const __m256 o0 = _mm256_blend_ps(_mm256_blend_ps(r0, g0, 0x92), b0, 0x24);
+  const __m256 r1 = _mm256_permutevar8x32_ps(r, _mm256_setr_epi32(3, 3, 3, 3, 4, 4, 4, 5));
+  const __m256 g1 = _mm256_permutevar8x32_ps(g, _mm256_setr_epi32(3, 3, 3, 3, 4, 4, 4, 4));
+  const __m256 b1 = _mm256_permutevar8x32_ps(b, _mm256_setr_epi32(2, 2, 2, 3, 3, 3, 4, 4));
+  const __m256 o1 = _mm256_blend_ps(_mm256_blend_ps(b1, r1, 0x92), g1, 0x24);
+  const __m256 r2 = _mm256_permutevar8x32_ps(r, _mm256_setr_epi32(6, 6, 6, 6, 6, 7, 7, 7));
+  const __m256 g2 = _mm256_permutevar8x32_ps(g, _mm256_setr_epi32(5, 5, 5, 6, 6, 6, 7, 7));
+  const __m256 b2 = _mm256_permutevar8x32_ps(b, _mm256_setr_epi32(5, 5, 5, 5, 6, 6, 6, 7));
+  const __m256 o2 = _mm256_blend_ps(_mm256_blend_ps(g2, b2, 0x92), r2, 0x24);
+  _mm256_storeu_ps(out, o0), _mm256_storeu_ps(out + 8, o1), _mm256_storeu_ps(out + 16, o2);
+}
+
 template <FloorTexture T>
 void floorRow(const Renderer::Impl& m, const FloorScalars& f, const int* idx, const int* slot, int n, float* col) {
   for (int k0 = 0; k0 < n; k0 += 8) {
@@ -140,16 +159,15 @@ void floorRow(const Renderer::Impl& m, const FloorScalars& f, const int* idx, co
       w = {_mm256_i32gather_ps(m.fw.data(), at, 4)};
     }
     const CV c = shade8<T>(m, f, lx, ly, w);
+    if (run) {  // interleaved in registers: whole-vector stores, which storeRowAvx2's loads read back at once
+      interleave3(c.c[0].v, c.c[1].v, c.c[2].v, col + 3 * slot[k0]);
+      continue;
+    }
     alignas(32) float c0[8], c1[8], c2[8];
     c.c[0].store(c0), c.c[1].store(c1), c.c[2].store(c2);
-    if (run) {
-      float* out = col + 3 * slot[k0];
-      for (int k = 0; k < 8; ++k) out[3 * k] = c0[k], out[3 * k + 1] = c1[k], out[3 * k + 2] = c2[k];
-    } else {
-      for (int k = 0; k < 8 && k0 + k < n; ++k) {
-        float* out = col + 3 * slot[k0 + k];
-        out[0] = c0[k], out[1] = c1[k], out[2] = c2[k];
-      }
+    for (int k = 0; k < 8 && k0 + k < n; ++k) {
+      float* out = col + 3 * slot[k0 + k];
+      out[0] = c0[k], out[1] = c1[k], out[2] = c2[k];
     }
   }
 }
