@@ -8,6 +8,7 @@
 #include "sim/render_avx2.hpp"
 
 #include <atomic>
+#include <cstddef>
 
 #include "sim/render_floor.hpp"
 
@@ -360,44 +361,55 @@ void traceAvx2(const Renderer::Impl& m, std::size_t i0, const std::uint16_t* lis
 void objectsAvx2(const Renderer::Impl& m, const ObjectScalars& f, const LocalPrim* lp, const Hit* hits, const int* idx,
                  const int* slot, int n, float* col) {
   using lanes8::V;
+  static_assert(sizeof(Hit) == 20 && offsetof(Hit, prim) == 4 && offsetof(Hit, face) == 8 && offsetof(Hit, nx) == 12 &&
+                offsetof(Hit, ny) == 16, "Hit read as five 32-bit fields");
+  static_assert(sizeof(LocalPrim) % 4 == 0, "LocalPrim read by 32-bit gathers");
+  constexpr int kPrimWords = sizeof(LocalPrim) / 4;
+  const auto* hw = reinterpret_cast<const float*>(hits);
+  const auto* hi = reinterpret_cast<const int*>(hits);
   for (int k0 = 0; k0 < n; k0 += 8) {
-    // Per lane: the ray, the hit and its primitive (the last chunk repeats its last pixel).
-    alignas(32) float rx[8], ry[8], rs[8], best[8], hnx[8], hny[8], p0[8], p1[8], p4[8], p5[8], c0[8], c1[8], c2[8];
+    // Per lane (gathered: no scalar stores read back as vectors): the ray, the
+    // hit and its primitive; the last chunk repeats its last pixel.
+    const __m256i at = _mm256_min_epi32(_mm256_add_epi32(_mm256_set1_epi32(k0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)),
+                                        _mm256_set1_epi32(n - 1));
+    const __m256i pix = _mm256_i32gather_epi32(idx, at, 4), h5 = _mm256_mullo_epi32(at, _mm256_set1_epi32(5));
+    const __m256i primV = _mm256_i32gather_epi32(hi + 1, h5, 4), fc = _mm256_i32gather_epi32(hi + 2, h5, 4);
+    const __m256i pw = _mm256_mullo_epi32(primV, _mm256_set1_epi32(kPrimWords));
+    const auto* pf = reinterpret_cast<const float*>(lp);
+    auto primField = [&](const float& field) {
+      return V{_mm256_i32gather_ps(pf + (&field - pf), pw, 4)};
+    };
+    const V Rx{_mm256_i32gather_ps(m.ux.data(), pix, 4)}, Ry{_mm256_i32gather_ps(m.uy.data(), pix, 4)};
+    const V Rs{_mm256_i32gather_ps(m.s.data(), pix, 4)}, B{_mm256_i32gather_ps(hw, h5, 4)};
+    const __m256 hnxV = _mm256_i32gather_ps(hw + 3, h5, 4), hnyV = _mm256_i32gather_ps(hw + 4, h5, 4);
     alignas(32) std::int32_t face[8];
-    for (int k = 0; k < 8; ++k) {
-      const int at = std::min(k0 + k, n - 1);
-      const auto i = static_cast<std::size_t>(idx[at]);
-      const Hit& h = hits[at];
-      const LocalPrim& l = lp[h.prim];
-      rx[k] = m.ux[i], ry[k] = m.uy[i], rs[k] = m.s[i];
-      best[k] = h.best, hnx[k] = h.nx, hny[k] = h.ny, face[k] = h.face;
-      p0[k] = l.p0, p1[k] = l.p1, p4[k] = l.p4, p5[k] = l.p5;
-      c0[k] = l.colour[0], c1[k] = l.colour[1], c2[k] = l.colour[2];
-    }
-    const V Rx = V::load(rx), Ry = V::load(ry), Rs = V::load(rs), B = V::load(best);
-    const __m256i fc = _mm256_load_si256(reinterpret_cast<const __m256i*>(face));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(face), fc);
     const __m256 top = _mm256_castsi256_ps(_mm256_cmpeq_epi32(fc, _mm256_set1_epi32(1)));
     const __m256 ball = _mm256_castsi256_ps(_mm256_cmpeq_epi32(fc, _mm256_set1_epi32(2)));
     const V z = f.camH + Rs * B;  // height of the hit above the floor
     // The normal: the hit's (side), up (top) or from the ball's centre.
-    const V P5 = V::load(p5);
-    const V bx = (Rx * B - V::load(p0)) / P5, by = (Ry * B - V::load(p1)) / P5, bz = (Rs * B - V::load(p4)) / P5;
+    const V P5 = primField(lp[0].p5);
+    const V bx = (Rx * B - primField(lp[0].p0)) / P5, by = (Ry * B - primField(lp[0].p1)) / P5;
+    const V bz = (Rs * B - primField(lp[0].p4)) / P5;
     const __m256 zero = _mm256_setzero_ps();
-    const V nx{_mm256_blendv_ps(_mm256_blendv_ps(_mm256_load_ps(hnx), zero, top), bx.v, ball)};
-    const V ny{_mm256_blendv_ps(_mm256_blendv_ps(_mm256_load_ps(hny), zero, top), by.v, ball)};
+    const V nx{_mm256_blendv_ps(_mm256_blendv_ps(hnxV, zero, top), bx.v, ball)};
+    const V ny{_mm256_blendv_ps(_mm256_blendv_ps(hnyV, zero, top), by.v, ball)};
     const V nz{_mm256_blendv_ps(_mm256_blendv_ps(zero, _mm256_set1_ps(1.f), top), bz.v, ball)};
     const V dotL = nx * f.toLx + ny * f.toLy + nz * f.toLz;
     const V lam{_mm256_blendv_ps(zero, dotL.v, _mm256_cmp_ps(zero, dotL.v, _CMP_LT_OS))};  // std::max(0, dot)
     // Contact darkening (std::exp per lane, as the per-pixel path calls it).
-    alignas(32) float zz[8], ao[8];
+    alignas(32) float zz[8];
     z.store(zz);
-    for (int k = 0; k < 8; ++k) ao[k] = face[k] == 2 ? 1.f : 1.f - 0.35f * std::exp(-zz[k] * 30.f);
+    const auto aoAt = [&](int k) { return face[k] == 2 ? 1.f : 1.f - 0.35f * std::exp(-zz[k] * 30.f); };
+    const V ao{_mm256_setr_ps(aoAt(0), aoAt(1), aoAt(2), aoAt(3), aoAt(4), aoAt(5), aoAt(6), aoAt(7))};
     const V hx = Rx * B, hy = Ry * B;
     const V wx = V::splat(f.fcamX) + V::splat(f.fct) * hx - V::splat(f.fst) * hy;
     const V wy = V::splat(f.fcamY) + V::splat(f.fst) * hx + V::splat(f.fct) * hy;
     const V grain = 1.0f + 0.06f * (lanes8::valueNoiseV(wx * 25.f + wy * 13.f, z * 25.f + (wy - wx) * 8.f, 9) - 0.5f);
-    const V s = f.gain * (f.amb * V::load(ao) + f.dif * lam) * grain;
-    (V::load(c0) * s).store(c0), (V::load(c1) * s).store(c1), (V::load(c2) * s).store(c2);
+    const V s = f.gain * (f.amb * ao + f.dif * lam) * grain;
+    alignas(32) float c0[8], c1[8], c2[8];
+    (primField(lp[0].colour[0]) * s).store(c0), (primField(lp[0].colour[1]) * s).store(c1);
+    (primField(lp[0].colour[2]) * s).store(c2);
     for (int k = 0; k < 8 && k0 + k < n; ++k) {
       float* out = col + 3 * slot[k0 + k];
       out[0] = c0[k], out[1] = c1[k], out[2] = c2[k];
