@@ -1,5 +1,6 @@
 #include "sightline/robot/rosbridge.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -82,8 +83,16 @@ std::optional<OdomMessage> parseOdometry(const std::string& text, const std::str
   OdomMessage m;
   m.pose.x_m = *x;
   m.pose.y_m = *y;
-  // Yaw of a unit quaternion (normalisation cancels in atan2).
-  m.pose.theta_rad = std::atan2(2.0 * (*qw * *qz + *qx * *qy), 1.0 - 2.0 * (*qy * *qy + *qz * *qz));
+  // Yaw of the quaternion in the form that does not assume |q| = 1 (for a unit
+  // one, w² + x² - y² - z² = 1 - 2(y² + z²)): a scale cancels in atan2. The
+  // components are divided by the largest first, so finite ones like 1e200 no
+  // longer overflow to inf - inf = NaN (found by fuzz_rosbridge). The zero
+  // quaternion, which some drivers send for "no orientation", reads as yaw 0.
+  const double big = std::max({std::fabs(*qx), std::fabs(*qy), std::fabs(*qz), std::fabs(*qw)});
+  if (big > 0) {
+    const double sx = *qx / big, sy = *qy / big, sz = *qz / big, sw = *qw / big;
+    m.pose.theta_rad = std::atan2(2.0 * (sw * sz + sx * sy), sw * sw + sx * sx - sy * sy - sz * sz);
+  }
   if (const json* tw1 = obj(*msg, "twist"))
     if (const json* tw = obj(*tw1, "twist")) {
       const json* lin = obj(*tw, "linear");

@@ -177,6 +177,33 @@ TEST(Rosbridge, odometry_escapedSlashesAndOtherTopicsAndNulls) {
   EXPECT_FALSE(rosbridge::parseOdometry("42", "/odom"));
 }
 
+namespace {
+std::string odomWithOrientation(double qx, double qy, double qz, double qw) {
+  const nlohmann::json msg = {
+      {"pose",
+       {{"pose", {{"position", {{"x", 0}, {"y", 0}}}, {"orientation", {{"x", qx}, {"y", qy}, {"z", qz}, {"w", qw}}}}}}}};
+  return nlohmann::json{{"op", "publish"}, {"topic", "/odom"}, {"msg", msg}}.dump();
+}
+}  // namespace
+
+// fuzz_rosbridge: finite but huge components overflowed 1 - 2(y² + z²) to
+// inf - inf = NaN, and a NaN yaw was taken as odometry. The yaw of a quaternion
+// does not depend on its scale (nor does it now for one that is not unit).
+TEST(Rosbridge, odometry_yawIsFiniteAndScaleFree_forHugeTinyOrUnnormalisedQuaternions) {
+  const double yaw = 0.5, z = std::sin(yaw / 2), w = std::cos(yaw / 2);
+  for (double scale : {1.0, 2.0, 1e200, 1e-200, 1e308}) {
+    const auto m = rosbridge::parseOdometry(odomWithOrientation(0, 0, z * scale, w * scale), "/odom");
+    ASSERT_TRUE(m) << scale;
+    EXPECT_NEAR(m->pose.theta_rad, yaw, 1e-12) << scale;
+  }
+  const auto huge = rosbridge::parseOdometry(odomWithOrientation(1e200, -1e200, 1e200, 1e200), "/odom");
+  ASSERT_TRUE(huge);
+  EXPECT_TRUE(std::isfinite(huge->pose.theta_rad));
+  const auto zero = rosbridge::parseOdometry(odomWithOrientation(0, 0, 0, 0), "/odom");
+  ASSERT_TRUE(zero);  // some drivers send the zero quaternion for "no orientation"
+  EXPECT_EQ(zero->pose.theta_rad, 0.0);
+}
+
 TEST(Rosbridge, session_readyOnlyAfterOdometry_andRepublishesWhileMoving) {
   RosbridgeSession s;
   s.start(0);
