@@ -38,7 +38,12 @@ const fs::path& folder() {
   }();
   return dir;
 }
+// Makes images/ hold exactly `count` files. The folder is the harness's own, so
+// the count on disk is remembered and nothing is touched while it stays the same
+// (checking or removing four files on every input: ~7% of its CPU time).
 void setImages(int count) {
+  static int onDisk = -1;  // unknown at first: check every file once
+  if (count == onDisk) return;
   for (int i = 0; i < 4; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "%06d.png", i);
@@ -49,6 +54,7 @@ void setImages(int count) {
     else if (i >= count)
       fs::remove(p, ec);
   }
+  onDisk = count;
 }
 }  // namespace
 
@@ -57,9 +63,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int images = data[0] % 5;
   const std::string poses(reinterpret_cast<const char*>(data + 1), size - 1);
   setImages(images);
-  std::ofstream(folder() / "poses.csv", std::ios::binary | std::ios::trunc) << poses;
+  static const std::string dir = folder().string(), posesPath = (folder() / "poses.csv").string();
+  std::ofstream(posesPath, std::ios::binary | std::ios::trunc) << poses;
   std::string error;
-  const auto rec = sightline::session::readRecording(folder().string(), error);
+  const auto rec = sightline::session::readRecording(dir, error);
   if (!rec) {
     if (error.find("recording '") == std::string::npos && error.find("poses file '") == std::string::npos)
       std::abort();  // the message must name what it read
