@@ -173,7 +173,9 @@ TEST(KernelBits, fuseWeightedRow16_equalsItsDefinition_onBothVectorPaths) {
       std::vector<uchar> gotMask(static_cast<size_t>(width), 7);
       const int done = fuseWeightedRow16(src.data(), w.data(), n, clampTo, thr, width, got.data(), gotMask.data(), avx2);
       ASSERT_EQ(done, end) << "case " << it;
-      ASSERT_EQ(std::memcmp(want.data(), got.data(), want.size() * sizeof(float)), 0) << "case " << it << ", avx2 " << avx2;
+      // Bit for bit; a width of 0 leaves want empty, and memcmp of its null data is undefined (UBSan).
+      ASSERT_EQ(want.empty() ? 0 : std::memcmp(want.data(), got.data(), want.size() * sizeof(float)), 0)
+          << "case " << it << ", avx2 " << avx2;
       ASSERT_EQ(wantMask, gotMask) << "case " << it << ", avx2 " << avx2;
     }
   }
