@@ -86,7 +86,7 @@ std::optional<OdomMessage> parseOdometry(const std::string& text, const std::str
   // Yaw of the quaternion in the form that does not assume |q| = 1 (for a unit
   // one, w² + x² - y² - z² = 1 - 2(y² + z²)): a scale cancels in atan2. The
   // components are divided by the largest first, so finite ones like 1e200 no
-  // longer overflow to inf - inf = NaN (found by fuzz_rosbridge). The zero
+  // longer overflow to inf - inf = NaN (seen writing fuzz_rosbridge's check). The zero
   // quaternion, which some drivers send for "no orientation", reads as yaw 0.
   const double big = std::max({std::fabs(*qx), std::fabs(*qy), std::fabs(*qz), std::fabs(*qw)});
   if (big > 0) {

@@ -181,14 +181,16 @@ namespace {
 std::string odomWithOrientation(double qx, double qy, double qz, double qw) {
   const nlohmann::json msg = {
       {"pose",
-       {{"pose", {{"position", {{"x", 0}, {"y", 0}}}, {"orientation", {{"x", qx}, {"y", qy}, {"z", qz}, {"w", qw}}}}}}}};
+       {{"pose",
+         {{"position", {{"x", 0}, {"y", 0}}}, {"orientation", {{"x", qx}, {"y", qy}, {"z", qz}, {"w", qw}}}}}}}};
   return nlohmann::json{{"op", "publish"}, {"topic", "/odom"}, {"msg", msg}}.dump();
 }
 }  // namespace
 
-// fuzz_rosbridge: finite but huge components overflowed 1 - 2(y² + z²) to
-// inf - inf = NaN, and a NaN yaw was taken as odometry. The yaw of a quaternion
-// does not depend on its scale (nor does it now for one that is not unit).
+// Seen writing fuzz_rosbridge's finiteness check: finite but huge components
+// overflowed 1 - 2(y² + z²) to inf - inf = NaN, and a NaN yaw was taken as
+// odometry. The yaw of a quaternion does not depend on its scale (nor does it
+// now for one that is not unit).
 TEST(Rosbridge, odometry_yawIsFiniteAndScaleFree_forHugeTinyOrUnnormalisedQuaternions) {
   const double yaw = 0.5, z = std::sin(yaw / 2), w = std::cos(yaw / 2);
   for (double scale : {1.0, 2.0, 1e200, 1e-200, 1e308}) {
