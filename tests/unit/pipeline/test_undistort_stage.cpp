@@ -23,7 +23,10 @@ CameraModel barrelCamera() {
 // camera would see are kept: beyond them the distortion polynomial folds back.
 std::vector<cv::Point> floorLinePixels(const CameraModel& cam, double x0, double x1, double y0, double y1) {
   std::vector<cv::Point> px;
-  const RobotProjector distorted(cam), pinhole(undistortedCamera(cam));
+  // RobotProjector keeps a pointer to its camera: the undistorted one must
+  // outlive it (built from the temporary, it dangled: ASan stack-use-after-scope).
+  const CameraModel pinholeCam = undistortedCamera(cam);
+  const RobotProjector distorted(cam), pinhole(pinholeCam);
   for (int i = 0; i <= 4000; ++i) {
     const double t = i / 4000.0;
     const Eigen::Vector3d floor(x0 + t * (x1 - x0), y0 + t * (y1 - y0), 0.0);
