@@ -7,8 +7,9 @@
 # (halt_on_error=1), LeakSanitizer reports leaks at exit. Suppressions (third-party
 # code only, each explained) are in tests/asan/.
 #
-#   scripts/asan.sh [--e2e] [--build-only] [-R REGEX]
+#   scripts/asan.sh [--e2e | --e2e-only] [--build-only] [-R REGEX]
 #     --e2e         also build sightline-cli and the e2e programs and run label e2e
+#     --e2e-only    the same, but run label e2e alone
 #     --build-only  configure and build, run nothing
 #     -R REGEX      run only the tests whose names match (ctest -R)
 #   ASAN_BUILD_DIR (default build-asan), ASAN_JOBS (build jobs, default 2),
@@ -20,15 +21,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${ASAN_BUILD_DIR:-build-asan}
 E2E=0
+UNIT=1
 BUILD_ONLY=0
 REGEX=
 while [ $# -gt 0 ]; do
   case "$1" in
     --e2e) E2E=1; shift ;;
+    --e2e-only) E2E=1; UNIT=0; shift ;;
     --build-only) BUILD_ONLY=1; shift ;;
     -R) [ $# -ge 2 ] || { echo "asan: -R needs a regular expression" >&2; exit 2; }
         REGEX=$2; shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "asan: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -64,6 +67,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsa
 export LSAN_OPTIONS="suppressions=$supp/lsan_suppressions.txt:print_suppressions=1"
 labels=unit
 [ "$E2E" = 1 ] && labels='unit|e2e'
+[ "$UNIT" = 0 ] && labels=e2e
 ctestArgs=(--test-dir "$BUILD_DIR" -L "^($labels)\$" --output-on-failure -j"${ASAN_CTEST_JOBS:-1}")
 # The GUI's e2e scripts need the GUI, which this build leaves out.
 [ "$E2E" = 1 ] && ctestArgs+=(-E 'gui')
