@@ -44,8 +44,12 @@ bool floorColoursAvx2(const Renderer::Impl&, const float*, const float*, const f
 }  // namespace sightline::sim::render
 
 #if SL_RENDER_AVX2
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#endif
 
 #include "sim/render_lanes8.hpp"
 
@@ -479,5 +483,9 @@ bool floorColoursAvx2(const Renderer::Impl& m, const float* x, const float* y, c
 
 }  // namespace sightline::sim::render
 
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 #endif
