@@ -1,6 +1,8 @@
 #pragma once
 // Synthetic frames whose answer is known: a uniform (slightly noisy) floor and
 // coloured blocks drawn with cv::rectangle.
+#include <optional>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -54,7 +56,8 @@ struct DetectorHarness {
     for (int v = 0; v < ground.height(); ++v)
       for (int u = 0; u < ground.width(); ++u) floorVisible(v, u) = ground.seesFloor(u, v) ? 255 : 0;
   }
-  Evidence run(Detector& d, const cv::Mat& img, bool withPrevious = false) {
+  // `pose`: the frame's odometry (detectors that follow the robot's motion).
+  Evidence run(Detector& d, const cv::Mat& img, bool withPrevious = false, std::optional<Pose2D> pose = std::nullopt) {
     frame.image = img;
     cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
     DetectorInput in;
@@ -65,6 +68,7 @@ struct DetectorHarness {
     in.ground = &ground;
     in.floorVisible = &floorVisible;
     in.params = &p.values;
+    in.odomPose = pose;
     Evidence e;
     d.detect(in, e);
     prev.image = img;

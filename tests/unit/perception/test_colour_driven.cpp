@@ -28,20 +28,7 @@ cv::Mat tiledFloor(int seed, bool box) {
 
 struct Drive : DetectorHarness {
   ColourDetector d;
-  Evidence step(const cv::Mat& img, std::optional<Pose2D> pose) {
-    frame.image = img;
-    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-    DetectorInput in;
-    in.frame = &frame;
-    in.gray = &gray;
-    in.ground = &ground;
-    in.floorVisible = &floorVisible;
-    in.params = &p.values;
-    in.odomPose = pose;
-    Evidence e;
-    d.detect(in, e);
-    return e;
-  }
+  Evidence step(const cv::Mat& img, std::optional<Pose2D> pose) { return DetectorHarness::run(d, img, false, pose); }
   // Frames while the odometry advances `step_m` per frame.
   Evidence run(int frames, double step_m, bool box) {
     Evidence e;

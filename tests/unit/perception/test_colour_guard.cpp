@@ -23,20 +23,7 @@ const cv::Scalar kFloor{150, 160, 170}, kBox{40, 70, 110};
 // Runs a detector frame by frame with an odometry pose per frame.
 struct Sequence : DetectorHarness {
   ColourDetector d;
-  Evidence step(const cv::Mat& img, std::optional<Pose2D> pose) {
-    frame.image = img;
-    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-    DetectorInput in;
-    in.frame = &frame;
-    in.gray = &gray;
-    in.ground = &ground;
-    in.floorVisible = &floorVisible;
-    in.params = &p.values;
-    in.odomPose = pose;
-    Evidence e;
-    d.detect(in, e);
-    return e;
-  }
+  Evidence step(const cv::Mat& img, std::optional<Pose2D> pose) { return DetectorHarness::run(d, img, false, pose); }
   cv::Rect regionBox() { return cv::boundingRect(ColourDetector::safeRegion({320, 240}, p.values, &floorVisible)); }
 };
 
