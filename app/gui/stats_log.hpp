@@ -2,7 +2,9 @@
 // --stats-log FILE: one CSV line every 10 s of wall time for soak runs
 // (scripts/soak.sh): how long the GUI has run, frames per second over the
 // interval, the median pipeline total of the results shown, resident memory,
-// the simulator's collision count and time.
+// the simulator's collision count and time, then the median of each
+// pipeline stage (kStages) so a slow total can be traced to its stage.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -25,6 +27,8 @@ class StatsLog {
     if (session_) session_ = &session, lastFrames_ = 0;
   }
 
+ static constexpr std::array<const char*, 6> kStages{"colour", "edge", "fusion", "contacts", "map", "control"};
+
  private:
   void writeLine();
 
@@ -35,6 +39,7 @@ class StatsLog {
   std::uint64_t lastFrames_ = 0;
   double lastT_s_ = 0;
   std::vector<double> totals_ms_;
+  std::array<std::vector<double>, kStages.size()> stages_ms_;
 };
 
 }  // namespace sightline::gui

@@ -8,6 +8,7 @@
 // has driven over it — something standing there would have been hit, or
 // stopped the robot first. Such colours are added to the floor model; one not
 // seen in the safe region for kForget_m of travel is dropped again.
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -53,12 +54,14 @@ class DrivenOverColours {
   std::optional<Colour> candidate_;
   double travel_m_ = 0, missing_m_ = 0, odometer_m_ = 0;
   std::optional<Pose2D> last_;
-  cv::Mat1b outliers_, thin_, cand_;
+  cv::Mat1b outliers_;
   cv::Mat1f lowered_;
   cv::Size scaleFor_;
-  std::vector<float> across_, down_;  // metres per pixel along / down each row
-  std::vector<int> colStart_;          // apply(): the open run's first row per column, -1 none
-  std::vector<double> colMetres_;      // and its length across the floor
+  std::vector<float> across_;     // metres per pixel along each row
+  std::vector<double> downSum_;   // metres down the rows above each row
+  std::vector<float> rowBuf_;     // apply(): a second colour's row
+  std::vector<std::uint64_t> bits_;  // apply(): candidate bits of this row and the one above
+  std::vector<int> colStart_;     // apply(): the open run's first row per column
   void prepareScale(const GroundModel& g);
 };
 

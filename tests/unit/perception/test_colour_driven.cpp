@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "../../../core/src/perception/colour_driven.hpp"
 #include "scene.hpp"
 #include "sightline/perception/detectors.hpp"
 
@@ -84,4 +85,92 @@ TEST(ColourDrivenOver, resetForgetsTheColoursDrivenOver) {
   const Evidence e = s.step(tiledFloor(50, false), Pose2D{1.0, 0, 0});
   EXPECT_EQ(e.diagnostics.at("driven_over_colours"), 0.0);
   EXPECT_GT(obstacleFraction(e.map, kGroutLine), 0.9);
+}
+
+// DrivenOverColours::apply against its definition, pixel by pixel: a pixel
+// the main model calls obstacle (>= 0.5) whose driven-over colour lowers it
+// below 0.5 takes the lowered evidence if its run of such pixels is at most
+// kLineWidth_m long along the row or down the column (metres from the ground
+// model at the image centre); every other pixel keeps its evidence.
+TEST(ColourDrivenOver, applyLowersExactlyTheThinRunsOfTheColour) {
+  using detail::DrivenOverColours;
+  DetectorHarness h;
+  const int W = h.ground.width(), H = h.ground.height();
+  const cv::Vec3b tile{165, 170, 175}, grout{85, 90, 95};
+  cv::RNG rng(7);
+  auto noisy = [&](cv::Vec3b c) {
+    for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<uchar>(c[k] + rng.uniform(-1, 2));
+    return c;
+  };
+  // Learn the grout: a tenth of the safe region while driving 0.6 m.
+  DrivenOverColours d;
+  cv::Mat3b learn(H, W, tile);
+  for (int u = 0; u < W; u += 10) learn.colRange(u, u + 1).setTo(grout);
+  cv::Mat1f learnEvidence(H, W, 0.0f);
+  learnEvidence.setTo(1.0f, [&] {
+    cv::Mat1b m;
+    cv::inRange(learn, grout, grout, m);
+    return m;
+  }());
+  const cv::Mat1b region(H, W, uchar(255));
+  for (int i = 0; i < 13; ++i)
+    d.update(learn, region, cv::Rect(0, H / 2, W, H / 2), learnEvidence, Pose2D{0.05 * i, 0, 0}, 0.5, 0.05f);
+  ASSERT_EQ(d.confirmed().size(), 1u);
+
+  const float lo = 0.02f, inv = 50.0f;  // D in units of the 0..1 components
+  const int uc = W / 2;
+  std::vector<double> across(H, 0.0), down(H, 0.0);
+  for (int v = 1; v < H; ++v)
+    if (h.ground.seesFloor(uc, v) && h.ground.seesFloor(uc + 1, v) && h.ground.seesFloor(uc, v - 1)) {
+      const FloorPoint a = h.ground.floorAtPixel(uc, v), b = h.ground.floorAtPixel(uc + 1, v),
+                       c = h.ground.floorAtPixel(uc, v - 1);
+      across[v] = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
+      down[v] = std::hypot(c.x_m - a.x_m, c.y_m - a.y_m);
+    }
+  for (int trial = 0; trial < 4; ++trial) {
+    // Grout rectangles from 1 px to 40 px on a side, anywhere; evidence at random.
+    cv::Mat3b img(H, W);
+    for (auto& p : img) p = noisy(tile);
+    for (int k = 0; k < 60; ++k) {
+      const cv::Rect r(rng.uniform(0, W), rng.uniform(0, H), rng.uniform(1, 41), rng.uniform(1, 41));
+      for (int v = r.y; v < std::min(H, r.y + r.height); ++v)
+        for (int u = r.x; u < std::min(W, r.x + r.width); ++u) img(v, u) = noisy(grout);
+    }
+    cv::Mat1f ev(H, W);
+    for (auto& e : ev) e = rng.uniform(0.0f, 1.0f) < 0.8f ? rng.uniform(0.5f, 1.0f) : rng.uniform(0.0f, 0.5f);
+    cv::Mat1f got = ev.clone();
+    d.apply(img, &h.ground, lo, inv, got);
+
+    cv::Mat1b cand(H, W, uchar(0));
+    cv::Mat1f lowered(H, W, 1.0f);
+    cv::Mat1b isGrout;
+    cv::inRange(img, cv::Scalar(84, 89, 94), cv::Scalar(86, 91, 96), isGrout);
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u) {
+        lowered(v, u) = isGrout(v, u) ? 0.0f : 1.0f;  // D well below lo, or far above lo + 1 / inv
+        cand(v, u) = across[v] > 0 && ev(v, u) >= 0.5f && isGrout(v, u);
+      }
+    int lowered_px = 0;
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u) {
+        bool thin = false;
+        if (cand(v, u)) {
+          int a = u, b = u;
+          while (a > 0 && cand(v, a - 1)) --a;
+          while (b + 1 < W && cand(v, b + 1)) ++b;
+          thin = (b - a + 1) * across[v] <= DrivenOverColours::kLineWidth_m;
+          a = v, b = v;
+          while (a > 0 && cand(a - 1, u)) --a;
+          while (b + 1 < H && cand(b + 1, u)) ++b;
+          double m = 0;
+          for (int r = a; r <= b; ++r) m += down[r] > 0 ? down[r] : 1.0;
+          thin = thin || m <= DrivenOverColours::kLineWidth_m;
+        }
+        const float want = thin ? std::min(ev(v, u), lowered(v, u)) : ev(v, u);
+        lowered_px += thin;
+        ASSERT_EQ(got(v, u), want) << "pixel (" << u << ", " << v << ") trial " << trial;
+      }
+    EXPECT_GT(lowered_px, 200) << "the trial should hold thin runs";
+    EXPECT_LT(lowered_px, cv::countNonZero(cand)) << "and runs too wide to be grout";
+  }
 }
