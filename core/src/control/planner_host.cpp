@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <unordered_map>
 
 #include "sightline/control/planner.hpp"
 
@@ -108,13 +109,34 @@ struct PlannerHost::Heights {
     bool flat;
     double t;
   };
-  std::map<long long, Verdict> cells;
+  // Looked up several times per map cell per frame: hashed, not a tree. A
+  // verdict older than 30 s (or written after a clock jump back) is gone for
+  // find(); the memory is swept once a second, not every frame.
+  std::unordered_map<long long, Verdict> cells;
+  double newest = -1e300, swept = -1e300;
   static long long key(double x, double y) {
     const long long i = static_cast<long long>(std::floor(x / 0.04)), j = static_cast<long long>(std::floor(y / 0.04));
     return i * 1000003LL + j;
   }
+  static bool live(const Verdict& v, double t) { return !(t - v.t > 30.0 || t < v.t - 1.0); }
+  const Verdict* find(long long k, double t) const {
+    const auto it = cells.find(k);
+    return it != cells.end() && live(it->second, t) ? &it->second : nullptr;
+  }
+  void set(long long k, bool flat, double t) {
+    cells[k] = {flat, t};
+    newest = std::max(newest, t);
+  }
+  void clear() { cells.clear(), newest = swept = -1e300; }
+  // A verdict once dead stays dead as the clock runs on, unless the clock
+  // jumps back past it: then the sweep is at once.
   void expire(double t) {
-    for (auto it = cells.begin(); it != cells.end();) it = t - it->second.t > 30.0 || t < it->second.t - 1.0 ? cells.erase(it) : std::next(it);
+    if (!(t < newest - 1.0) && t - swept < 1.0 && t >= swept) return;
+    newest = -1e300;
+    for (auto it = cells.begin(); it != cells.end();)
+      if (live(it->second, t)) newest = std::max(newest, it->second.t), ++it;
+      else it = cells.erase(it);
+    swept = t;
   }
 };
 
@@ -153,7 +175,7 @@ void PlannerHost::reset() {
   memory_->lastPose.reset();
   rotateTurned_rad_ = 0;
   rotateLastTheta_.reset();
-  heights_->cells.clear();
+  heights_->clear();
   rotateDir_ = lastRotateDir_ = 0;
   lastRotateEnd_s_ = -1e9;
 }
@@ -183,10 +205,10 @@ bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g
     bool flat = false;
     for (double dx : {-0.04, 0.0, 0.04})
       for (double dy : {-0.04, 0.0, 0.04}) {
-        const auto it = heights_->cells.find(Heights::key(ox + dx, oy + dy));
-        if (it == heights_->cells.end()) continue;
-        if (!it->second.flat && dx == 0 && dy == 0) return false;
-        flat |= it->second.flat;
+        const Heights::Verdict* h = heights_->find(Heights::key(ox + dx, oy + dy), in.robot.t_s);
+        if (!h) continue;
+        if (!h->flat && dx == 0 && dy == 0) return false;
+        flat |= h->flat;
       }
     return flat;
   };
@@ -210,7 +232,7 @@ bool PlannerHost::flatObstacle(const PlannerInput& in, const GovernorSettings& g
   const int vt = top ? std::clamp(static_cast<int>(std::lround(top->y())), 0, v0) : 0;
   const double ut = top ? top->x() + (u - base->x()) : u;
   const bool flat = verticalFill(mask, u, v0, ut, vt) < 0.7;
-  if (key) heights_->cells[*key] = {flat, in.robot.t_s};
+  if (key) heights_->set(*key, flat, in.robot.t_s);
   return flat;
 }
 
@@ -279,8 +301,8 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
     // Only what a frame has seen standing up is kept against later frames (see Heights).
     if (g.minHeight_m > 0 && in.obstacleMask) {
       const double ox = pose->x_m + c * pts[i].x_m - s * pts[i].y_m, oy = pose->y_m + s * pts[i].x_m + c * pts[i].y_m;
-      const auto it = heights_->cells.find(Heights::key(ox, oy));
-      if (it == heights_->cells.end() || it->second.flat) continue;
+      const Heights::Verdict* h = heights_->find(Heights::key(ox, oy), in.robot.t_s);
+      if (!h || h->flat) continue;
     }
     remember(pts[i].x_m, pts[i].y_m);
   }
