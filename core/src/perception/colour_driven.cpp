@@ -26,6 +26,7 @@ void DrivenOverColours::reset() {
   candidate_.reset();
   travel_m_ = missing_m_ = odometer_m_ = 0;
   last_.reset();
+  scaleFor_ = {};  // a new camera or ground model may have the same size
 }
 
 void DrivenOverColours::update(const cv::Mat& bgr, const cv::Mat1b& region, const cv::Rect& box,

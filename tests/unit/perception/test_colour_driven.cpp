@@ -41,6 +41,21 @@ struct Drive : DetectorHarness {
 const cv::Rect kGroutLine{221, 180, 1, 30};  // inside the column of grout at u = 220..222, between the row lines
 const cv::Rect kBoxInside{120, 140, 70, 15};
 
+// The grout learned by DrivenOverColours alone: a tenth of the safe region
+// (the lower half) while driving 0.6 m.
+const cv::Vec3b kTileB{165, 170, 175}, kGroutB{85, 90, 95};
+void learnGrout(detail::DrivenOverColours& d, int W, int H) {
+  cv::Mat3b learn(H, W, kTileB);
+  for (int u = 0; u < W; u += 10) learn.colRange(u, u + 1).setTo(kGroutB);
+  cv::Mat1b isGrout;
+  cv::inRange(learn, kGroutB, kGroutB, isGrout);
+  cv::Mat1f evidence(H, W, 0.0f);
+  evidence.setTo(1.0f, isGrout);
+  const cv::Mat1b region(H, W, uchar(255));
+  for (int i = 0; i < 13; ++i)
+    d.update(learn, region, cv::Rect(0, H / 2, W, H / 2), evidence, Pose2D{0.05 * i, 0, 0}, 0.5, 0.05f);
+}
+
 }  // namespace
 
 TEST(ColourDrivenOver, groutDrivenOverForHalfAMetre_isFloor_aWideBoxOfItsColourIsNot) {
@@ -96,25 +111,14 @@ TEST(ColourDrivenOver, applyLowersExactlyTheThinRunsOfTheColour) {
   using detail::DrivenOverColours;
   DetectorHarness h;
   const int W = h.ground.width(), H = h.ground.height();
-  const cv::Vec3b tile{165, 170, 175}, grout{85, 90, 95};
+  const cv::Vec3b tile = kTileB, grout = kGroutB;
   cv::RNG rng(7);
   auto noisy = [&](cv::Vec3b c) {
     for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<uchar>(c[k] + rng.uniform(-1, 2));
     return c;
   };
-  // Learn the grout: a tenth of the safe region while driving 0.6 m.
   DrivenOverColours d;
-  cv::Mat3b learn(H, W, tile);
-  for (int u = 0; u < W; u += 10) learn.colRange(u, u + 1).setTo(grout);
-  cv::Mat1f learnEvidence(H, W, 0.0f);
-  learnEvidence.setTo(1.0f, [&] {
-    cv::Mat1b m;
-    cv::inRange(learn, grout, grout, m);
-    return m;
-  }());
-  const cv::Mat1b region(H, W, uchar(255));
-  for (int i = 0; i < 13; ++i)
-    d.update(learn, region, cv::Rect(0, H / 2, W, H / 2), learnEvidence, Pose2D{0.05 * i, 0, 0}, 0.5, 0.05f);
+  learnGrout(d, W, H);
   ASSERT_EQ(d.confirmed().size(), 1u);
 
   const float lo = 0.02f, inv = 50.0f;  // D in units of the 0..1 components
@@ -173,4 +177,25 @@ TEST(ColourDrivenOver, applyLowersExactlyTheThinRunsOfTheColour) {
     EXPECT_GT(lowered_px, 200) << "the trial should hold thin runs";
     EXPECT_LT(lowered_px, cv::countNonZero(cand)) << "and runs too wide to be grout";
   }
+}
+
+// The run lengths come from the ground model; reset() (a new camera, a new
+// ground model) must not keep the old one's metres per pixel.
+TEST(ColourDrivenOver, afterResetTheNewGroundModelsScaleIsUsed) {
+  const AnalyticGroundModel steep(testCamera(320, 240, 60.0)), shallow(testCamera(320, 240, 20.0));
+  cv::Mat3b img(240, 320, kTileB);
+  for (int w = 1; w <= 40; w += 3) img(cv::Rect(8 * w % 300, 100 + 3 * w % 130, w, w) & cv::Rect(0, 0, 320, 240)).setTo(kGroutB);
+  const cv::Mat1f ev(240, 320, 1.0f);
+  detail::DrivenOverColours reused, fresh;
+  learnGrout(reused, 320, 240);
+  cv::Mat1f first = ev.clone();
+  reused.apply(img, &steep, 0.02f, 50.0f, first);
+  reused.reset();
+  learnGrout(reused, 320, 240);
+  learnGrout(fresh, 320, 240);
+  cv::Mat1f a = ev.clone(), b = ev.clone();
+  reused.apply(img, &shallow, 0.02f, 50.0f, a);
+  fresh.apply(img, &shallow, 0.02f, 50.0f, b);
+  ASSERT_GT(cv::norm(first, b, cv::NORM_L1), 0.0) << "the two ground models should lower different runs";
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_L1), 0.0);
 }
