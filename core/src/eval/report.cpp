@@ -197,13 +197,14 @@ struct RealFrameSpec {
   std::string name, colour, depth;
   DepthEncoding enc;
   std::string origin;
+  bool nyuRaw = false;  // raw Kinect depth, not registered to the colour camera (NYU Depth v2 raw)
 };
 
 const std::vector<RealFrameSpec>& realFrameSpecs() {
   static const std::vector<RealFrameSpec> specs{
       {"TUM", "TUM_color.png", "TUM_depth.png", DepthEncoding::TumPng, "TUM RGB-D, office, grey floor"},
       {"SUN", "SUN_color.jpg", "SUN_depth.png", DepthEncoding::SunRotated, "SUN RGB-D, corridor, patterned carpet"},
-      {"NYU", "NYU_color.ppm", "NYU_depth.pgm", DepthEncoding::NyuDisparity, "NYU Depth v2 raw, basement, concrete"}};
+      {"NYU", "NYU_color.ppm", "NYU_depth.pgm", DepthEncoding::NyuDisparity, "NYU Depth v2 raw, basement, concrete", true}};
   return specs;
 }
 
@@ -216,7 +217,25 @@ std::string readRealFrame(const std::string& dir, const RealFrameSpec& rf, cv::M
     return "cannot read " + (colour.empty() ? rf.colour : rf.depth + (err.empty() ? " as 16-bit" : ": " + err));
   if (colour.size() != raw.size()) return "colour and depth differ in size";
   depth = decodeDepth(raw, rf.enc);
+  if (rf.nyuRaw) {  // seen from the colour camera (NYU toolbox calibration), as TUM's and SUN's are
+    cv::Matx33d R;
+    cv::Vec3d t;
+    report_detail::nyuDepthToColour(R, t);
+    depth = report_detail::registerDepthToColour(depth, report_detail::nyuDepthK(), report_detail::nyuColourK(), R, t,
+                                                 colour.size());
+  }
   return {};
+}
+
+// The labels' and the pipeline's intrinsics: the colour camera's (NYU's own
+// calibration for its registered raw depth; PrimeSense defaults otherwise).
+DepthLabelOptions labelOptions(const RealFrameSpec& rf) {
+  DepthLabelOptions o;
+  if (rf.nyuRaw) {
+    const report_detail::PinholeK k = report_detail::nyuColourK();
+    o.fx = k.fx, o.fy = k.fy, o.cx = k.cx, o.cy = k.cy;
+  }
+  return o;
 }
 
 std::string planeRow(const RealFrameSpec& rf, const DepthLabels& labels) {
@@ -248,7 +267,7 @@ void evaluateRealFrame(Run& run, const std::string& dir, const RealFrameSpec& rf
     run.res.warnings.push_back("real frame " + rf.name + ": " + rerr);
     return;
   }
-  const DepthLabels labels = deriveFloorLabels(depth, DepthLabelOptions{});
+  const DepthLabels labels = deriveFloorLabels(depth, labelOptions(rf));
   if (!labels.ok) {
     run.res.warnings.push_back("real frame " + rf.name + ": " + labels.error);
     return;

@@ -52,6 +52,25 @@ struct ReportData {
 // Pixel scores are unaffected: those pixels are not scored.
 cv::Mat1b contactLabel(const cv::Mat1b& label, const cv::Mat1b& valid);
 
+// A depth image taken by a depth camera beside the colour camera, seen from the
+// colour camera: each depth pixel back-projected with `depthK` (fx, fy, cx, cy),
+// moved by the rigid transform p_colour = R p_depth + t, projected with
+// `colourK` onto the nearest colour pixel; the nearest point wins where several
+// land on one pixel, 0 (missing) where none does. NYU Depth v2's raw frames
+// are not registered: the Kinect's depth camera has another focal length
+// (583 px against the colour camera's 519 px) and sits 2.5 cm beside it, so a
+// pole near the image edge is ~25 px off in the raw depth. Empty on bad input.
+struct PinholeK {
+  double fx, fy, cx, cy;
+};
+cv::Mat1f registerDepthToColour(const cv::Mat1f& depth, const PinholeK& depthK, const PinholeK& colourK,
+                                const cv::Matx33d& R, const cv::Vec3d& t, const cv::Size& colourSize);
+// The Kinect calibration of the NYU Depth v2 toolbox (camera_params.m): the
+// colour camera's intrinsics, the depth camera's, and the depth-to-colour transform.
+PinholeK nyuColourK();
+PinholeK nyuDepthK();
+void nyuDepthToColour(cv::Matx33d& R, cv::Vec3d& t);
+
 // Where a mask loses its score against a label (both 8U, >= 128 obstacle): the
 // input dimmed, obstacle called floor (the dangerous error) yellow, floor called
 // obstacle blue, agreement kept; `unscored` pixels (non-zero) grey as in maskOverlay.
