@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace sightline {
 namespace {
@@ -28,6 +29,42 @@ Plane planeThrough(const std::vector<Eigen::Vector3d>& pts) {
   pl.n = es.eigenvectors().col(0).normalized();
   pl.d = -pl.n.dot(c);
   return pl;
+}
+
+// The floor's own height above the fitted plane near each pixel. A structured-
+// light depth camera's error is not only noise: its depth is distorted by a
+// slowly varying few centimetres toward the image corners at 2-3 m (Kinect v1:
+// the "depth distortion" of Herrera et al. 2012, Smisek et al. 2011), and real
+// floors are not flat to a centimetre over metres, so the far floor of one
+// corner can lie 3-7 cm off one plane that fits the rest (TUM: a smooth rise to
+// the right, no step). The floor is measured against its neighbourhood instead:
+// the mean distance of the pixels within `band` of the current offset, over a
+// window about a fifth of the image wide, iterated so that the offset follows
+// the floor from the plane's inliers outward. Obstacles stand out of it: a
+// chair leg or a box's side leaves the floor by more than `band` within a few
+// pixels, so it never joins the mean, and the offset is capped at kMaxOffset_m.
+cv::Mat1f localFloorOffset(const cv::Mat1f& dist, const cv::Mat1b& valid, double band) {
+  constexpr double kMaxOffset_m = 0.10;
+  constexpr int kIterations = 6;
+  const int win = std::max(3, (dist.cols / 5) | 1);
+  cv::Mat1f offset(dist.size(), 0.0f), in, sum, count;
+  for (int it = 0; it < kIterations; ++it) {
+    in.create(dist.size());
+    cv::Mat1f w(dist.size(), 0.0f);
+    for (int v = 0; v < dist.rows; ++v)
+      for (int u = 0; u < dist.cols; ++u) {
+        const bool floor = valid(v, u) && std::abs(dist(v, u) - offset(v, u)) < band;
+        w(v, u) = floor ? 1.0f : 0.0f;
+        in(v, u) = floor ? dist(v, u) : 0.0f;
+      }
+    cv::boxFilter(in, sum, CV_32F, {win, win}, {-1, -1}, false, cv::BORDER_CONSTANT);
+    cv::boxFilter(w, count, CV_32F, {win, win}, {-1, -1}, false, cv::BORDER_CONSTANT);
+    for (int v = 0; v < dist.rows; ++v)
+      for (int u = 0; u < dist.cols; ++u)
+        if (count(v, u) >= 1.0f)
+          offset(v, u) = static_cast<float>(std::clamp<double>(sum(v, u) / count(v, u), -kMaxOffset_m, kMaxOffset_m));
+  }
+  return offset;
 }
 
 void orientTowardOrigin(Plane& p) {
@@ -201,13 +238,17 @@ DepthLabels deriveFloorLabels(const cv::Mat1f& depth, const DepthLabelOptions& o
   out.rms_m = fit.rms_m;
   out.label.create(H, W);
   out.valid.create(H, W);
+  cv::Mat1f dist(H, W, 0.0f);
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
       const float z = depth(v, u);
-      const bool ok = z > 0;
-      out.valid(v, u) = ok ? 255 : 0;
-      out.label(v, u) = (ok && std::abs(fit.plane.distance(backProject(u, v, z))) < opt.floorBand_m) ? 0 : 255;
+      out.valid(v, u) = z > 0 ? 255 : 0;
+      if (z > 0) dist(v, u) = static_cast<float>(fit.plane.distance(backProject(u, v, z)));
     }
+  const cv::Mat1f offset = localFloorOffset(dist, out.valid, opt.floorBand_m);
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u)
+      out.label(v, u) = (out.valid(v, u) && std::abs(dist(v, u) - offset(v, u)) < opt.floorBand_m) ? 0 : 255;
   out.camera.name = "depth_derived";
   out.camera.width = W;
   out.camera.height = H;

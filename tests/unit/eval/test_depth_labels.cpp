@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -235,4 +236,78 @@ TEST(DepthLabels, noDepth_isRefusedWithMessage) {
   const DepthLabels l = deriveFloorLabels(cv::Mat1f(120, 160, 0.0f), DepthLabelOptions{});
   EXPECT_FALSE(l.ok);
   EXPECT_NE(l.error.find("too few"), std::string::npos);
+}
+
+// A floor that rises smoothly by up to 6 cm toward the right of the view (a
+// depth camera's distortion at the image corner, an uneven floor) is still
+// floor; a flat box 5 cm high standing on the floor is not, nor is a tall one.
+TEST(DepthLabels, smoothlyRisingFloorIsFloor_lowAndTallBoxesAreNot) {
+  CameraModel cam;
+  cam.width = 160;
+  cam.height = 120;
+  cam.fx = cam.fy = 131.25;
+  cam.cx = 79.5;
+  cam.cy = 59.5;
+  cam.mount = Mount{1.2, 25.0, 0.0, 0, 0, 0};
+  const Eigen::Matrix3d R = cam.robotFromCamera();
+  const Eigen::Vector3d c = cam.positionInRobot();
+  // Height of the floor at (x forward, y left): flat on the left, rising 6 cm over the last metre to the right.
+  const auto floorHeight = [](double, double y) { return 0.06 * std::clamp((-0.4 - y) / 1.0, 0.0, 1.0); };
+  const auto inLowBox = [](double x, double y) { return x > 2.0 && x < 2.5 && y > 0.1 && y < 0.6; };
+  cv::Mat1f depth(cam.height, cam.width, 0.0f);
+  cv::Mat1b truth(cam.height, cam.width, uchar(255));
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      const Eigen::Vector3d rc((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
+      const Eigen::Vector3d rr = R * rc;
+      if (u > 20 && u < 40 && v > 50 && v < 90) {
+        depth(v, u) = 1.0f;  // a tall box face 1 m ahead
+        continue;
+      }
+      if (rr.z() >= -1e-6) continue;
+      const Eigen::Vector3d top = c + (-(c.z() - 0.05) / rr.z()) * rr;  // the ray at the low box's top
+      if (inLowBox(top.x(), top.y())) {
+        depth(v, u) = static_cast<float>(-(c.z() - 0.05) / rr.z());
+        continue;  // truth stays obstacle
+      }
+      double t = -c.z() / rr.z();
+      for (int k = 0; k < 8; ++k) {  // the ray meets the rising floor
+        const Eigen::Vector3d p = c + t * rr;
+        t = (floorHeight(p.x(), p.y()) - c.z()) / rr.z();
+      }
+      if (t > 8.0) continue;
+      depth(v, u) = static_cast<float>(t);
+      truth(v, u) = 0;
+    }
+  DepthLabelOptions opt;
+  opt.fx = opt.fy = cam.fx;
+  opt.cx = cam.cx;
+  opt.cy = cam.cy;
+  opt.sampleStep_px = 2;
+  const DepthLabels l = deriveFloorLabels(depth, opt);
+  ASSERT_TRUE(l.ok) << l.error;
+  int floorPx = 0, floorWrong = 0, risenPx = 0, risenWrong = 0, lowBoxPx = 0, lowBoxWrong = 0;
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      if (!l.valid(v, u)) continue;
+      const Eigen::Vector3d rr = R * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
+      const Eigen::Vector3d p = c + static_cast<double>(depth(v, u)) * rr;
+      if (truth(v, u) == 0) {
+        ++floorPx;
+        floorWrong += l.label(v, u) != 0;
+        if (floorHeight(p.x(), p.y()) > 0.04) {  // beyond one plane's 2.5 cm band
+          ++risenPx;
+          risenWrong += l.label(v, u) != 0;
+        }
+      } else if (p.z() > 0.04 && p.z() < 0.06) {
+        ++lowBoxPx;
+        lowBoxWrong += l.label(v, u) == 0;
+      }
+    }
+  ASSERT_GT(risenPx, 100);  // the scene has floor that one plane would call obstacle
+  ASSERT_GT(lowBoxPx, 50);
+  EXPECT_LT(risenWrong, risenPx / 20);
+  EXPECT_LT(floorWrong, floorPx / 50);
+  EXPECT_LT(lowBoxWrong, lowBoxPx / 10);
+  EXPECT_EQ(l.label(70, 30), 255);  // the tall box
 }
