@@ -71,7 +71,7 @@ Mount mountFromFloorPlane(const Plane& floor);
 struct DepthLabelOptions {
   double fx = 525, fy = 525, cx = 319.5, cy = 239.5;  // PrimeSense defaults (PROVENANCE.md)
   double lowerFraction = 0.45;  // fit the plane on the lower part of the image
-  double floorBand_m = 0.025;   // a point this close to the plane is floor
+  double floorBand_m = 0.025;   // a point this close to the floor's local height above the plane is floor (depth_labels.cpp)
   int sampleStep_px = 4;        // subsampling of the fitting points
   PlaneFitOptions fit;
 };
