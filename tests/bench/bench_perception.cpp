@@ -12,6 +12,7 @@
 
 #include "sightline/control/force_field.hpp"
 #include "sightline/eval/scripted_drive.hpp"
+#include "sightline/geometry/ground_model.hpp"
 #include "sightline/pipeline/pipeline.hpp"
 #include "sightline/sim/simulation.hpp"
 #include "sightline/perception/detectors.hpp"
@@ -197,9 +198,67 @@ void BM_ProductPath(benchmark::State& state) {
   state.SetLabel(name);
 }
 
+// The colour detector's shadow test (colour.shadow_test, issue 8): the colour
+// detector alone on the rendered 640x480 frames of `shadows` and `carpet`
+// (renderedSequence), with the input the product path gives it (grey image,
+// previous frame, odometry pose, the scenario's ground model), with the test
+// off (arg 0) and on (arg 1); the difference is the test's cost. The detector
+// starts again (untimed) after the sequence's last frame.
+const char* const kShadowScenarios[] = {"shadows", "carpet"};
+
+void BM_ShadowTest(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const std::string name = kShadowScenarios[state.range(0)];
+  std::string err;
+  auto sc = sim::loadScenario(name, err);
+  if (!sc) {
+    state.SkipWithError(err.c_str());
+    return;
+  }
+  const std::vector<Frame> frames = renderedSequence(*sc);
+  std::vector<cv::Mat1b> grays(frames.size());
+  for (size_t k = 0; k < frames.size(); ++k) cv::cvtColor(frames[k].image, grays[k], cv::COLOR_BGR2GRAY);
+  ParamValues params(&builtinParamTable());
+  if (const std::string m = params.set("colour.shadow_test", state.range(1) ? 1.0 : 0.0); !m.empty()) {
+    state.SkipWithError(m.c_str());
+    return;
+  }
+  const auto ground = makeGroundModel(sc->camera);
+  auto det = std::make_unique<ColourDetector>();
+  Evidence e;
+  double shadowPx = 0;
+  size_t i = 0;
+  for (auto _ : state) {
+    if (i == frames.size()) {
+      state.PauseTiming();
+      det = std::make_unique<ColourDetector>();
+      i = 0;
+      state.ResumeTiming();
+    }
+    DetectorInput in;
+    in.frame = &frames[i];
+    in.gray = &grays[i];
+    in.previous = i > 0 ? &frames[i - 1] : nullptr;
+    in.previousGray = i > 0 ? &grays[i - 1] : nullptr;
+    in.ground = ground.get();
+    in.camera = &ground->camera();
+    in.floorVisible = &ground->floorVisible();
+    in.odomPose = frames[i].odomPose;
+    if (i > 0) in.previousOdomPose = frames[i - 1].odomPose;
+    in.params = &params;
+    det->detect(in, e);
+    benchmark::DoNotOptimize(e.map.data);
+    if (auto it = e.diagnostics.find("shadow_px"); it != e.diagnostics.end()) shadowPx += it->second;
+    ++i;
+  }
+  state.counters["shadow_px"] = benchmark::Counter(shadowPx, benchmark::Counter::kAvgIterations);
+  state.SetLabel(name + (state.range(1) ? " shadow_test=1" : " shadow_test=0"));
+}
+
 }  // namespace
 
 BENCHMARK(BM_ProductPath)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShadowTest)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Colour)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Edge)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Temporal)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
