@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 #include <opencv2/imgproc.hpp>
 
@@ -37,65 +39,160 @@ bool shadowColour(const cv::Vec3f& p, const cv::Vec3f& floorBgr, float noise, co
 
 namespace {
 
-// Relative texture at half resolution: the mean absolute deviation from the
-// 3 x 3 mean over a 7 x 7 window, divided by the local brightness (a shadow
-// scales the texture and the brightness together).
-void relativeTexture(const cv::Mat1b& gray, ShadowScratch& s) {
-  gray.convertTo(s.bright, CV_32F);
-  cv::blur(s.bright, s.tmp, {3, 3});
-  cv::absdiff(s.bright, s.tmp, s.tmp);
-  cv::blur(s.tmp, s.texture, {7, 7});
-  cv::blur(s.bright, s.tmp, {7, 7});
-  cv::max(s.tmp, 2.0f, s.tmp);
-  cv::divide(s.texture, s.tmp, s.texture);
+// Reflect-101 index, as OpenCV's default border (cv::blur).
+inline int reflect(int i, int n) { return cv::borderInterpolate(i, n, cv::BORDER_REFLECT_101); }
+
+// Half rows [r0, r1) that hold any pixel of the full-resolution `mask`'s first
+// nonzero and last nonzero rows; empty (0, 0) when the mask is all zero.
+std::pair<int, int> halfRowsOf(const cv::Mat1b& mask) {
+  int a = 0, b = mask.rows;
+  auto any = [&](int v) { return cv::countNonZero(mask.row(v)) > 0; };
+  while (a < b && !any(a)) ++a;
+  if (a == b) return {0, 0};
+  while (!any(b - 1)) --b;
+  return {a / 2, (b + 1) / 2};
+}
+
+// Half pixels (rows [v0, H2)) with full-resolution evidence above 0 and not
+// more than two half rows above the horizon: 1 in s.candidate, else 0.
+// Returns the half rows [first, last + 1) holding any; (0, 0) when none.
+std::pair<int, int> markEvidence(const cv::Mat1f& map, const std::vector<int>& horizonHalf, int v0, ShadowScratch& s) {
+  const int W2 = s.candidate.cols, H2 = s.candidate.rows, W = map.cols, H = map.rows;
+  int first = H2, last = -1;
+  for (int v2 = v0; v2 < H2; ++v2) {
+    const float *e0 = map.ptr<float>(2 * v2), *e1 = map.ptr<float>(std::min(2 * v2 + 1, H - 1));
+    uchar* c = s.candidate.ptr<uchar>(v2);
+    const int pairs = W / 2;
+    int any = evidenceRow(e0, e1, pairs, c, s.simd);
+    if (pairs < W2) {  // odd width: the last half column has one full column
+      const int ev = (e0[W - 1] > 0) | (e1[W - 1] > 0);
+      c[W2 - 1] = static_cast<uchar>(ev);
+      any |= ev;
+    }
+    if (!horizonHalf.empty() && any)
+      for (int u2 = 0; u2 < W2; ++u2)
+        if (v2 < horizonHalf[static_cast<size_t>(u2)] - 2) c[u2] = 0;
+    if (any) first = std::min(first, v2), last = v2;
+  }
+  return last < 0 ? std::pair{0, 0} : std::pair{first, last + 1};
+}
+
+// The half-resolution image (cv::resize INTER_AREA) rows [r0, r1) and its grey
+// version. With even sizes a half pixel is the rounded mean of its 2 x 2 block,
+// so a band of rows is the band of the whole image; with odd sizes the whole image.
+void halfImage(const cv::Mat& bgr, int r0, int r1, ShadowScratch& s) {
+  const int W2 = s.small.cols, H2 = s.small.rows;
+  if (bgr.cols % 2 || bgr.rows % 2) r0 = 0, r1 = H2;
+  if (r0 >= r1) return;
+  cv::Mat dst = s.small.rowRange(r0, r1), grey = s.gray.rowRange(r0, r1);
+  cv::resize(bgr.rowRange(2 * r0, std::min(2 * r1, bgr.rows)), dst, {W2, r1 - r0}, 0, 0, cv::INTER_AREA);
+  cv::cvtColor(dst, grey, cv::COLOR_BGR2GRAY);
+}
+
+// `noisePerB` is the tolerance's spread term times the pixel's brightness b
+// (the mean of B G R in [0, 1]): noise = noisePerB / b.
+ColourTest colourTest(const cv::Vec3f& floorBgr, const ShadowRule& rule, float noisePerB) {
+  ColourTest t;
+  const float sumF = floorBgr[0] + floorBgr[1] + floorBgr[2];
+  t.lo = rule.minRatio * 255.0f * sumF;
+  t.hi = rule.maxRatio * 255.0f * sumF;
+  for (int c = 0; c < 3; ++c) t.share[c] = sumF > 0 ? floorBgr[c] / sumF : 0.0f;
+  t.chroma = rule.chroma;
+  t.blue = std::max(0.0f, rule.blue);
+  t.noise = 765.0f * noisePerB;  // b = S / 765
+  return t;
+}
+
+// The 3 x 3 smoothing of the half image (cv::blur: rounded mean, reflected
+// border) for rows [r0, r1) and its B + G + R (s.sum); the evidence half
+// pixels of rows [c0, c1) stay candidates when their smoothed colour passes
+// the test. Reads small rows r0 - 1 .. r1. Returns the candidates' half rows
+// [first, last + 1); (0, 0) when none.
+std::pair<int, int> smoothAndTest(int r0, int r1, int c0, int c1, const ColourTest& t, ShadowScratch& s) {
+  const int W2 = s.small.cols, H2 = s.small.rows, n = 3 * W2;
+  std::vector<ushort>& h = s.hrows;
+  h.resize(static_cast<size_t>(3 * n));
+  s.pad8.resize(static_cast<size_t>(n + 6) + 32);  // the kernels may read past the row
+  auto hsum = [&](int v, ushort* out) {
+    const uchar* q = s.small.ptr<uchar>(reflect(v, H2));
+    std::memcpy(s.pad8.data() + 3, q, static_cast<size_t>(n));
+    for (int c = 0; c < 3; ++c) {
+      s.pad8[static_cast<size_t>(c)] = q[3 * reflect(-1, W2) + c];
+      s.pad8[static_cast<size_t>(n + 3 + c)] = q[3 * reflect(W2, W2) + c];
+    }
+    hsum3Row(s.pad8.data(), n, out, s.simd);
+  };
+  ushort* rows[3] = {h.data(), h.data() + n, h.data() + 2 * n};
+  hsum(r0 - 1, rows[0]);
+  hsum(r0, rows[1]);
+  int first = -1, last = -1;
+  for (int v = r0; v < r1; ++v) {
+    hsum(v + 1, rows[2]);
+    uchar* d = s.smooth.ptr<uchar>(v);
+    mean9Row(rows[0], rows[1], rows[2], n, d, s.simd);
+    uchar* cand = v >= c0 && v < c1 ? s.candidate.ptr<uchar>(v) : nullptr;
+    if (candidateRow(d, W2, t, cand, s.sum.ptr<ushort>(v), s.simd)) last = v, first = first < 0 ? v : first;
+    std::rotate(rows, rows + 1, rows + 3);
+  }
+  return first < 0 ? std::pair{0, 0} : std::pair{first, last + 1};
+}
+
+// Relative texture at half resolution for rows [r0, r1): the mean absolute
+// deviation from the 3 x 3 mean over a 7 x 7 window, divided by the local
+// brightness (a shadow scales the texture and the brightness together), both
+// windows with reflected borders as cv::blur. In integers: 9 times the
+// deviation, summed. Reads grey rows r0 - 4 .. r1 + 3.
+void relativeTexture(int r0, int r1, ShadowScratch& s) {
+  const cv::Mat1b& g = s.gray;
+  const int W2 = g.cols, H2 = g.rows;
+  int a0 = std::max(0, r0 - 3), a1 = std::min(H2, r1 + 3);
+  if (a0 <= 3) a0 = 0;  // the reflected rows above the image are rows 1 .. 3
+  if (a1 >= H2 - 4) a1 = H2;
+  s.hsum.create(H2, W2);
+  s.gsum.create(H2, W2);
+  std::vector<ushort>& h = s.hrows;
+  h.resize(static_cast<size_t>(W2) + 8);
+  s.pad16.resize(static_cast<size_t>(W2) + 40);
+  ushort* p = s.pad16.data();
+  auto pad = [&](int k) {  // reflect k pixels on each side of p[k .. k + W2)
+    for (int i = 1; i <= k; ++i) p[k - i] = p[k + reflect(-i, W2)], p[k + W2 - 1 + i] = p[k + reflect(W2 - 1 + i, W2)];
+  };
+  for (int v = a0; v < a1; ++v) {
+    const uchar *gu = g.ptr<uchar>(reflect(v - 1, H2)), *gc = g.ptr<uchar>(v), *gd = g.ptr<uchar>(reflect(v + 1, H2));
+    for (int u = 0; u < W2; ++u) p[u + 1] = static_cast<ushort>(gu[u] + gc[u] + gd[u]);
+    pad(1);
+    for (int u = 0; u < W2; ++u) h[static_cast<size_t>(u)] = static_cast<ushort>(std::abs(9 * gc[u] - (p[u] + p[u + 1] + p[u + 2])));
+    // Horizontal 7-sums: of the deviation in s.hsum, of the grey level in s.gsum.
+    std::copy(h.begin(), h.begin() + W2, p + 3);
+    pad(3);
+    sum7Row(p, W2, s.hsum.ptr<ushort>(v), s.simd);
+    for (int u = 0; u < W2; ++u) p[u + 3] = gc[u];
+    pad(3);
+    sum7Row(p, W2, s.gsum.ptr<ushort>(v), s.simd);
+  }
+  s.texture.create(H2, W2);
+  for (int v = r0; v < r1; ++v) {
+    const ushort* rd[7];
+    const ushort* rg[7];
+    for (int i = 0; i < 7; ++i) rd[i] = s.hsum.ptr<ushort>(reflect(v + i - 3, H2)), rg[i] = s.gsum.ptr<ushort>(reflect(v + i - 3, H2));
+    textureRow(rd, rg, W2, s.texture.ptr<float>(v), s.simd);
+  }
 }
 
 // The floor's relative texture: the median over the safe region (half resolution).
-float floorTexture(const cv::Mat1f& texture, const cv::Mat1b& region) {
-  std::vector<float> t;
-  for (int v = 0; v < region.rows; v += 2) {
+float floorTexture(const cv::Mat1f& texture, const cv::Mat1b& region, std::pair<int, int> rows, ShadowScratch& s) {
+  std::vector<float>& t = s.values;
+  t.clear();
+  for (int v = 2 * rows.first; v < std::min(region.rows, 2 * rows.second); v += 2) {
     const uchar* r = region.ptr<uchar>(v);
+    const float* x = texture.ptr<float>(std::min(v / 2, texture.rows - 1));
     for (int u = 0; u < region.cols; u += 2)
-      if (r[u]) t.push_back(texture(std::min(v / 2, texture.rows - 1), std::min(u / 2, texture.cols - 1)));
+      if (r[u]) t.push_back(x[std::min(u / 2, texture.cols - 1)]);
   }
   if (t.empty()) return 0.0f;
   std::nth_element(t.begin(), t.begin() + static_cast<long>(t.size() / 2), t.end());
   return t[t.size() / 2];
 }
-
-// Half pixels whose full-resolution evidence is above 0 somewhere and whose
-// smoothed colour passes shadowColour.
-// Rows more than two half rows above the horizon (`horizonHalf`, per half
-// column; empty: none known) hold no candidates: a shadow lies on the floor,
-// and the rows at the horizon are enough to see that a blob reaches it.
-void markCandidates(const cv::Mat1f& map, const cv::Vec3f& floorBgr, float spread, const ShadowRule& rule,
-                    const std::vector<int>& horizonHalf, ShadowScratch& s) {
-  const int W2 = s.smooth.cols, H2 = s.smooth.rows;
-  s.candidate.create(H2, W2);
-  for (int v2 = 0; v2 < H2; ++v2) {
-    const cv::Vec3b* q = s.smooth.ptr<cv::Vec3b>(v2);
-    const int v = 2 * v2, vn = std::min(v + 1, map.rows - 1);
-    const float *e0 = map.ptr<float>(v), *e1 = map.ptr<float>(vn);
-    uchar* c = s.candidate.ptr<uchar>(v2);
-    for (int u2 = 0; u2 < W2; ++u2) {
-      const int u = 2 * u2, un = std::min(u + 1, map.cols - 1);
-      c[u2] = 0;
-      if (!horizonHalf.empty() && v2 < horizonHalf[static_cast<size_t>(u2)] - 2) continue;
-      if (!(e0[u] > 0 || e0[un] > 0 || e1[u] > 0 || e1[un] > 0)) continue;
-      const cv::Vec3f p(q[u2][0] / 255.0f, q[u2][1] / 255.0f, q[u2][2] / 255.0f);
-      const float b = (p[0] + p[1] + p[2]) / 3.0f;
-      // The floor's spread after the smoothing (36 pixels), as chromaticity at this brightness.
-      const float noise = b > 1e-3f ? spread / (6.0f * b) : 1.0f;
-      c[u2] = shadowColour(p, floorBgr, noise, rule) ? 255 : 0;
-    }
-  }
-}
-
-struct RegionSummary {
-  int count = 0, atHorizon = 0;  // pixels, those at or above the horizon
-  int textured = 0;              // and those with the floor's texture (at least textureMin)
-  double brightness = 0;         // summed (grey levels)
-};
 
 // Sharpness of the edge from region pixel (u, v) toward its neighbour at
 // (u + du, v + dv), on the half-resolution grey image: the steepest one-pixel
@@ -116,61 +213,23 @@ float edgeSharpness(const cv::Mat1b& g, int u, int v, int du, int dv, float grai
 
 // The floor's step noise: twice the median one-pixel grey step over the safe
 // region (half resolution), the largest step its grain gives a few pixels.
-float floorGrain(const cv::Mat1b& gray, const cv::Mat1b& region) {
-  std::vector<float> d;
-  for (int v = 0; v + 1 < region.rows; v += 2) {
+// The steps are whole grey levels: the median from their histogram.
+float floorGrain(const cv::Mat1b& gray, const cv::Mat1b& region, std::pair<int, int> rows) {
+  int hist[256] = {};
+  int n = 0;
+  for (int v = 2 * rows.first; v + 1 < std::min(region.rows, 2 * rows.second + 1); v += 2) {
     const uchar* r = region.ptr<uchar>(v);
+    const uchar* g = gray.ptr<uchar>(std::min(v / 2, gray.rows - 1));
     for (int u = 0; u + 3 < region.cols; u += 2) {
-      const int v2 = std::min(v / 2, gray.rows - 1), u2 = std::min(u / 2, gray.cols - 2);
-      if (r[u]) d.push_back(std::fabs(static_cast<float>(gray(v2, u2 + 1)) - gray(v2, u2)));
+      if (!r[u]) continue;
+      const int u2 = std::min(u / 2, gray.cols - 2);
+      ++hist[std::abs(g[u2 + 1] - g[u2])];
+      ++n;
     }
   }
-  if (d.empty()) return 0.0f;
-  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-  return 2.0f * d[d.size() / 2];
-}
-
-// One region of candidates from (u0, v0): 4-neighbours of one surface (a
-// brightness step of at most rule.step) are joined. Labels it `id`; its pixels
-// beside the lit floor (a non-candidate at least `litFloor` bright) add the
-// sharpness of that edge to s.edge as (id, sharpness).
-RegionSummary growRegion(int u0, int v0, int id, const std::vector<int>& horizonHalf, const ShadowRule& rule,
-                         float textureMin, float litFloor, float grain, ShadowScratch& s) {
-  RegionSummary r;
-  const int W2 = s.candidate.cols, H2 = s.candidate.rows;
-  auto brightness = [&](int u, int v) {
-    const cv::Vec3b& q = s.smooth.at<cv::Vec3b>(v, u);
-    return (q[0] + q[1] + q[2]) / 3.0f;
-  };
-  s.stack.clear();
-  s.stack.push_back(v0 * W2 + u0);
-  s.label(v0, u0) = id;
-  while (!s.stack.empty()) {
-    const int i = s.stack.back();
-    s.stack.pop_back();
-    const int u = i % W2, v = i / W2;
-    ++r.count;
-    r.textured += s.texture(v, u) >= textureMin;
-    const int hh = horizonHalf.empty() ? -1 : horizonHalf[static_cast<size_t>(u)];
-    if (hh > 0 && hh < H2 && v <= hh + 1) ++r.atHorizon;
-    const float b = brightness(u, v);
-    r.brightness += b;
-    const int nu[4] = {u - 1, u + 1, u, u}, nv[4] = {v, v, v - 1, v + 1};
-    for (int k = 0; k < 4; ++k) {
-      if (nu[k] < 0 || nu[k] >= W2 || nv[k] < 0 || nv[k] >= H2) continue;
-      const float bn = brightness(nu[k], nv[k]);
-      if (!s.candidate(nv[k], nu[k])) {
-        if (bn < litFloor) continue;
-        const float e = edgeSharpness(s.gray, u, v, nu[k] - u, nv[k] - v, grain);
-        if (e >= 0) s.edge.emplace_back(static_cast<float>(id), e);
-        continue;
-      }
-      if (s.label(nv[k], nu[k]) != 0 || std::fabs(b - bn) > rule.step * std::max(b, bn) + 1.0f) continue;
-      s.label(nv[k], nu[k]) = id;
-      s.stack.push_back(nv[k] * W2 + nu[k]);
-    }
-  }
-  return r;
+  if (n == 0) return 0.0f;
+  for (int x = 0, below = 0;; below += hist[x++])
+    if (below + hist[x] > n / 2) return 2.0f * static_cast<float>(x);
 }
 
 int findRoot(std::vector<int>& parent, int a) {
@@ -178,121 +237,213 @@ int findRoot(std::vector<int>& parent, int a) {
   return a;
 }
 
-// Blobs: the regions that touch (a shadow's core and the rings of its
-// penumbra, each ring one brightness). Returns each region's blob root.
-std::vector<int> blobsOf(const cv::Mat1i& label, int regions) {
-  std::vector<int> parent(static_cast<size_t>(regions) + 1);
-  for (int i = 0; i <= regions; ++i) parent[static_cast<size_t>(i)] = i;
-  auto join = [&](int a, int b) {
-    if (a == 0 || b == 0 || a == b) return;
-    a = findRoot(parent, a);
-    b = findRoot(parent, b);
-    if (a != b) parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
-  };
-  for (int v = 0; v < label.rows; ++v) {
-    const int* l = label.ptr<int>(v);
-    const int* below = v + 1 < label.rows ? label.ptr<int>(v + 1) : nullptr;
-    for (int u = 0; u < label.cols; ++u) {
-      if (u + 1 < label.cols) join(l[u], l[u + 1]);
-      if (below) join(l[u], below[u]);
+void join(std::vector<int>& parent, int a, int b) {
+  a = findRoot(parent, a);
+  b = findRoot(parent, b);
+  if (a != b) parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
+}
+
+// Two neighbouring candidates of one surface: a brightness step of at most rule.step.
+inline bool oneSurface(int S, int Sn, float step) {
+  const float b = static_cast<float>(S) / 3.0f, bn = static_cast<float>(Sn) / 3.0f;
+  return !(std::fabs(b - bn) > step * std::max(b, bn) + 1.0f);
+}
+
+// Regions and blobs of the candidates in rows [r0, r1) in one raster pass with
+// union-find: a region joins 4-neighbour candidates of one surface; a blob
+// joins all 4-neighbour candidates (touching regions: a shadow's core and the
+// rings of its penumbra). s.label gets the provisional labels; s.region and
+// s.blob map them to regions 1.. and blobs 1..; returns the number of regions.
+int labelRegions(int r0, int r1, float step, ShadowScratch& s) {
+  const int W2 = s.candidate.cols;
+  s.parentR.assign(1, 0);
+  s.parentB.assign(1, 0);
+  for (int v = r0; v < r1; ++v) {
+    const uchar* c = s.candidate.ptr<uchar>(v);
+    const uchar* cu = v > r0 ? s.candidate.ptr<uchar>(v - 1) : nullptr;
+    const ushort* S = s.sum.ptr<ushort>(v);
+    const ushort* Su = v > r0 ? s.sum.ptr<ushort>(v - 1) : nullptr;
+    int* l = s.label.ptr<int>(v);
+    const int* lu = v > r0 ? s.label.ptr<int>(v - 1) : nullptr;
+    for (int u = 0; u < W2; ++u) {
+      l[u] = 0;
+      if (!c[u]) continue;
+      const bool left = u > 0 && c[u - 1], up = cu && cu[u];
+      const bool leftSame = left && oneSurface(S[u], S[u - 1], step), upSame = up && oneSurface(S[u], Su[u], step);
+      int lab = leftSame ? l[u - 1] : upSame ? lu[u] : 0;
+      if (lab == 0) {
+        lab = static_cast<int>(s.parentR.size());
+        s.parentR.push_back(lab);
+        s.parentB.push_back(lab);
+      }
+      l[u] = lab;
+      if (left) join(s.parentB, lab, l[u - 1]);
+      if (up) join(s.parentB, lab, lu[u]);
+      if (upSame) join(s.parentR, lab, lu[u]);
     }
   }
-  for (int i = 0; i <= regions; ++i) parent[static_cast<size_t>(i)] = findRoot(parent, i);
-  return parent;
+  // Compact ids: region (and blob) 1.. in the order of their first pixel.
+  const size_t n = s.parentR.size();
+  s.region.assign(n, 0);
+  s.blob.assign(n, 0);
+  int regions = 0, blobs = 0;
+  for (size_t i = 1; i < n; ++i) {
+    const int r = findRoot(s.parentR, static_cast<int>(i)), b = findRoot(s.parentB, static_cast<int>(i));
+    s.region[i] = r == static_cast<int>(i) ? ++regions : s.region[static_cast<size_t>(r)];
+    s.blob[i] = b == static_cast<int>(i) ? ++blobs : s.blob[static_cast<size_t>(b)];
+  }
+  s.blobs = blobs;
+  return regions;
+}
+
+// Per region (its pixels, textured ones) and per blob (pixels at the horizon,
+// the sharpness of the edge toward the lit floor into s.edgeSorted, grouped by
+// blob from s.edgeStart) over the labelled rows [r0, r1).
+void summarise(int r0, int r1, const std::vector<int>& horizonHalf, float textureMin, bool textured, float litFloor,
+               float grain, ShadowScratch& s) {
+  const int W2 = s.candidate.cols, H2 = s.candidate.rows;
+  s.edge.clear();
+  for (int v = r0; v < r1; ++v) {
+    const int* l = s.label.ptr<int>(v);
+    for (int u = 0; u < W2; ++u) {
+      if (!l[u]) continue;
+      const int r = s.region[static_cast<size_t>(l[u])], b = s.blob[static_cast<size_t>(l[u])];
+      RegionSummary& sum = s.summary[static_cast<size_t>(r)];
+      s.regionBlob[static_cast<size_t>(r)] = b;
+      ++sum.count;
+      if (textured) sum.textured += s.texture(v, u) >= textureMin;
+      const int hh = horizonHalf.empty() ? -1 : horizonHalf[static_cast<size_t>(u)];
+      if (hh > 0 && hh < H2 && v <= hh + 1) ++s.atHorizon[static_cast<size_t>(b)];
+      const int nu[4] = {u - 1, u + 1, u, u}, nv[4] = {v, v, v - 1, v + 1};
+      for (int k = 0; k < 4; ++k) {
+        if (nu[k] < 0 || nu[k] >= W2 || nv[k] < 0 || nv[k] >= H2) continue;
+        if (nv[k] >= r0 && nv[k] < r1 && s.candidate(nv[k], nu[k])) continue;
+        // Beside a non-candidate: lit floor when at least `litFloor` bright.
+        if (static_cast<float>(s.sum(nv[k], nu[k])) / 3.0f < litFloor) continue;
+        const float e = edgeSharpness(s.gray, u, v, nu[k] - u, nv[k] - v, grain);
+        if (e >= 0) s.edge.emplace_back(b, e);
+      }
+    }
+  }
+  // Grouped by blob (a counting sort).
+  s.edgeStart.assign(static_cast<size_t>(s.blobs) + 2, 0);
+  for (const auto& [b, e] : s.edge) ++s.edgeStart[static_cast<size_t>(b) + 1];
+  for (size_t b = 1; b < s.edgeStart.size(); ++b) s.edgeStart[b] += s.edgeStart[b - 1];
+  s.edgeSorted.resize(s.edge.size());
+  s.cursor.assign(s.edgeStart.begin(), s.edgeStart.end() - 1);
+  for (const auto& [b, e] : s.edge) s.edgeSorted[static_cast<size_t>(s.cursor[static_cast<size_t>(b)]++)] = e;
 }
 
 // Per blob, whether its edge toward the lit floor is soft: the median
 // sharpness of that edge at most rule.sharpness. A blob with no such edge is not soft.
-std::vector<uchar> softBlobs(const std::vector<int>& blob, const ShadowRule& rule, ShadowScratch& s) {
-  const size_t n = blob.size();
-  std::vector<std::vector<float>> sharpness(n);
-  for (const auto& [id, e] : s.edge) sharpness[static_cast<size_t>(blob[static_cast<size_t>(id)])].push_back(e);
-  std::vector<uchar> soft(n, 0);
-  for (size_t b = 1; b < n; ++b) {
-    std::vector<float>& e = sharpness[b];
-    if (e.empty()) continue;
-    auto mid = e.begin() + static_cast<long>(e.size() / 2);
-    std::nth_element(e.begin(), mid, e.end());
-    soft[b] = *mid <= rule.sharpness ? 1 : 0;
-  }
-  return soft;
+bool softBlob(int b, const ShadowRule& rule, ShadowScratch& s) {
+  const auto first = s.edgeSorted.begin() + s.edgeStart[static_cast<size_t>(b)];
+  const auto last = s.edgeSorted.begin() + s.edgeStart[static_cast<size_t>(b) + 1];
+  if (first == last) return false;
+  const auto mid = first + (last - first) / 2;
+  std::nth_element(first, mid, last);
+  return *mid <= rule.sharpness;
 }
 
-}  // namespace
+// The half-resolution horizon: a half row sees the floor when both of its full rows do.
+void halfHorizon(const std::vector<int>& horizon, int W, int H, std::vector<int>& half) {
+  half.clear();
+  if (static_cast<int>(horizon.size()) != W) return;
+  const int W2 = (W + 1) / 2, H2 = (H + 1) / 2;
+  half.resize(static_cast<size_t>(W2));
+  for (int u2 = 0; u2 < W2; ++u2) {
+    const int u = 2 * u2, un = std::min(u + 1, W - 1);
+    const int h = std::max(horizon[static_cast<size_t>(u)], horizon[static_cast<size_t>(un)]);
+    half[static_cast<size_t>(u2)] = h >= H ? H2 : (h + 1) / 2;
+  }
+}
 
-int shadowsToFloor(const cv::Mat& bgr, const cv::Vec3f& floorBgr, const cv::Vec3f& floorVar, const cv::Mat1b& region,
-                   const std::vector<int>& horizon, const ShadowRule& rule, cv::Mat1f& map, ShadowScratch& s) {
-  if (bgr.empty() || bgr.type() != CV_8UC3 || map.size() != bgr.size()) return 0;
-  const int W = bgr.cols, H = bgr.rows, W2 = (W + 1) / 2, H2 = (H + 1) / 2;
-  cv::resize(bgr, s.small, {W2, H2}, 0, 0, cv::INTER_AREA);
-  cv::blur(s.small, s.smooth, {3, 3});
-  cv::cvtColor(s.small, s.gray, cv::COLOR_BGR2GRAY);
-  const float spread = std::sqrt(std::max(0.0f, (floorVar[0] + floorVar[1] + floorVar[2]) / 3.0f));
-  // The horizon at half resolution: a half row sees the floor when both of its full rows do.
-  std::vector<int> horizonHalf;
-  if (static_cast<int>(horizon.size()) == W) {
-    horizonHalf.resize(static_cast<size_t>(W2));
-    for (int u2 = 0; u2 < W2; ++u2) {
-      const int u = 2 * u2, un = std::min(u + 1, W - 1);
-      const int h = std::max(horizon[static_cast<size_t>(u)], horizon[static_cast<size_t>(un)]);
-      horizonHalf[static_cast<size_t>(u2)] = h >= H ? H2 : (h + 1) / 2;
-    }
-  }
-  markCandidates(map, floorBgr, spread, rule, horizonHalf, s);
-  if (cv::countNonZero(s.candidate) == 0) return 0;
-  relativeTexture(s.gray, s);
-  // Lit floor beside a region: a non-candidate of at least 80 % of the floor's brightness.
-  const float litFloor = 0.8f * 255.0f * (floorBgr[0] + floorBgr[1] + floorBgr[2]) / 3.0f;
-  const bool haveRegion = region.size() == bgr.size();
-  const float floorT = rule.texture > 0 && haveRegion ? floorTexture(s.texture, region) : 0.0f;
-  const float grain = haveRegion ? floorGrain(s.gray, region) : 0.0f;
-  s.label.create(H2, W2);
-  s.label.setTo(0);
-  s.edge.clear();
-  std::vector<RegionSummary> regions(1);
-  for (int v2 = 0; v2 < H2; ++v2)
-    for (int u2 = 0; u2 < W2; ++u2)
-      if (s.candidate(v2, u2) && s.label(v2, u2) == 0)
-        regions.push_back(growRegion(u2, v2, static_cast<int>(regions.size()), horizonHalf, rule,
-                                     rule.texture * floorT, litFloor, grain, s));
-  const std::vector<int> blob = blobsOf(s.label, static_cast<int>(regions.size()) - 1);
-  const std::vector<uchar> soft = softBlobs(blob, rule, s);
-  std::vector<uchar> isShadow(regions.size(), 0);
-  // Upright: a blob that reaches the horizon anywhere. A face of the floor's
-  // colour may join a floor shadow at the same brightness along its base (no
-  // step to split them); the shadow's blob is then taken for the face's lower
-  // part, obstacle, rather than the face for a shadow's far part.
-  std::vector<int> blobAtHorizon(regions.size(), 0);
-  for (size_t i = 1; i < regions.size(); ++i) blobAtHorizon[static_cast<size_t>(blob[i])] += regions[i].atHorizon;
-  for (size_t i = 1; i < regions.size(); ++i) {
-    const RegionSummary& r = regions[i];
-    const bool upright = blobAtHorizon[static_cast<size_t>(blob[i])] >= 2;
-    // The median pixel is smoother than the floor (the rim, whose window takes
-    // in the step to the floor around, is textured; the median ignores it).
-    const bool smooth = floorT > 0 && 2 * r.textured < r.count;
-    isShadow[i] = !upright && !smooth && soft[static_cast<size_t>(blob[i])];
-  }
-  // Each pixel of a shadow region passes the colour test itself (the floor's
-  // spread unsmoothed), so the mixed pixels along a dark object's outline,
-  // which the smoothing took for a shade of the floor, stay obstacle.
+// Each pixel of a shadow region (rows [r0, r1)) passes the colour test itself
+// (the floor's spread unsmoothed), so the mixed pixels along a dark object's
+// outline, which the smoothing took for a shade of the floor, stay obstacle.
+int clearShadows(const cv::Mat& bgr, int r0, int r1, const ColourTest& t, const ShadowScratch& s, cv::Mat1f& map) {
+  const int W = bgr.cols, H = bgr.rows;
   int cleared = 0;
-  for (int v2 = 0; v2 < H2; ++v2) {
+  for (int v2 = r0; v2 < r1; ++v2) {
     const int* l = s.label.ptr<int>(v2);
-    for (int u2 = 0; u2 < W2; ++u2) {
-      if (!isShadow[static_cast<size_t>(l[u2])]) continue;
+    for (int u2 = 0; u2 < s.label.cols; ++u2) {
+      if (!l[u2] || !s.shadow[static_cast<size_t>(s.region[static_cast<size_t>(l[u2])])]) continue;
       for (int v = 2 * v2; v < std::min(2 * v2 + 2, H); ++v) {
         const cv::Vec3b* q = bgr.ptr<cv::Vec3b>(v);
         float* e = map.ptr<float>(v);
-        for (int u = 2 * u2; u < std::min(2 * u2 + 2, W); ++u) {
-          if (!(e[u] > 0)) continue;
-          const cv::Vec3f p(q[u][0] / 255.0f, q[u][1] / 255.0f, q[u][2] / 255.0f);
-          const float b = (p[0] + p[1] + p[2]) / 3.0f;
-          if (b > 1e-3f && shadowColour(p, floorBgr, spread / b, rule)) e[u] = 0.0f, ++cleared;
-        }
+        for (int u = 2 * u2; u < std::min(2 * u2 + 2, W); ++u)
+          if (e[u] > 0 && t.pass(q[u][0], q[u][1], q[u][2])) e[u] = 0.0f, ++cleared;
       }
     }
   }
   return cleared;
 }
+
+}  // namespace
+
+// Only the rows that can hold candidates (from two half rows above the
+// highest horizon point) and the safe region's rows are worked on, each image
+// once; a frame with no evidence or no candidate stops early.
+int shadowsToFloor(const cv::Mat& bgr, const cv::Vec3f& floorBgr, const cv::Vec3f& floorVar, const cv::Mat1b& region,
+                   const std::vector<int>& horizon, const ShadowRule& rule, cv::Mat1f& map, ShadowScratch& s) {
+  if (bgr.empty() || bgr.type() != CV_8UC3 || map.size() != bgr.size()) return 0;
+  const int W = bgr.cols, H = bgr.rows, W2 = (W + 1) / 2, H2 = (H + 1) / 2;
+  const float sumF = floorBgr[0] + floorBgr[1] + floorBgr[2];
+  if (!(sumF / 3.0f > 1e-3f)) return 0;  // no colour is a shade of black
+  halfHorizon(horizon, W, H, s.horizonHalf);
+  const std::vector<int>& horizonHalf = s.horizonHalf;
+  const int v0 = horizonHalf.empty() ? 0 : std::max(0, *std::min_element(horizonHalf.begin(), horizonHalf.end()) - 2);
+  s.candidate.create(H2, W2);
+  const auto [e0, e1] = markEvidence(map, horizonHalf, v0, s);
+  if (e0 >= e1) return 0;
+  const bool haveRegion = region.size() == bgr.size();
+  const std::pair<int, int> reg = haveRegion ? halfRowsOf(region) : std::pair{0, 0};
+  const bool someRegion = reg.first < reg.second;
+  // Half image rows: the evidence's and the region's with margins for the windows.
+  const int w0 = std::max(0, (someRegion ? std::min(e0, reg.first) : e0) - 8);
+  const int w1 = std::min(H2, (someRegion ? std::max(e1, reg.second) : e1) + 8);
+  s.small.create(H2, W2, CV_8UC3);
+  s.gray.create(H2, W2);
+  s.smooth.create(H2, W2, CV_8UC3);
+  s.sum.create(H2, W2);
+  halfImage(bgr, w0, w1, s);
+  const float spread = std::sqrt(std::max(0.0f, (floorVar[0] + floorVar[1] + floorVar[2]) / 3.0f));
+  // The floor's spread after the smoothing (36 pixels), as chromaticity at the pixel's brightness.
+  const auto [c0, c1] =
+      smoothAndTest(std::max(0, e0 - 1), std::min(H2, e1 + 1), e0, e1, colourTest(floorBgr, rule, spread / 6.0f), s);
+  if (c0 >= c1) return 0;
+  // Lit floor beside a region: a non-candidate of at least 80 % of the floor's brightness.
+  const float litFloor = 0.8f * 255.0f * sumF / 3.0f;
+  float floorT = 0.0f;
+  if (rule.texture > 0 && someRegion) {
+    relativeTexture(std::min(c0, reg.first), std::max(c1, reg.second), s);
+    floorT = floorTexture(s.texture, region, reg, s);
+  }
+  const float grain = someRegion ? floorGrain(s.gray, region, reg) : 0.0f;
+  s.label.create(H2, W2);
+  const int regions = labelRegions(c0, c1, rule.step, s);
+  s.summary.assign(static_cast<size_t>(regions) + 1, RegionSummary{});
+  s.regionBlob.assign(static_cast<size_t>(regions) + 1, 0);
+  s.atHorizon.assign(static_cast<size_t>(s.blobs) + 1, 0);
+  summarise(c0, c1, horizonHalf, rule.texture * floorT, floorT > 0, litFloor, grain, s);
+  s.soft.assign(static_cast<size_t>(s.blobs) + 1, 0);
+  for (int b = 1; b <= s.blobs; ++b) s.soft[static_cast<size_t>(b)] = softBlob(b, rule, s) ? 1 : 0;
+  s.shadow.assign(static_cast<size_t>(regions) + 1, 0);
+  for (int i = 1; i <= regions; ++i) {
+    const RegionSummary& r = s.summary[static_cast<size_t>(i)];
+    const size_t b = static_cast<size_t>(s.regionBlob[static_cast<size_t>(i)]);
+    // Upright: a blob that reaches the horizon anywhere. A face of the floor's
+    // colour may join a floor shadow at the same brightness along its base (no
+    // step to split them); the shadow's blob is then taken for the face's lower
+    // part, obstacle, rather than the face for a shadow's far part.
+    const bool upright = s.atHorizon[b] >= 2;
+    // The median pixel is smoother than the floor (the rim, whose window takes
+    // in the step to the floor around, is textured; the median ignores it).
+    const bool smooth = floorT > 0 && 2 * r.textured < r.count;
+    s.shadow[static_cast<size_t>(i)] = !upright && !smooth && s.soft[b];
+  }
+  return clearShadows(bgr, c0, c1, colourTest(floorBgr, rule, spread), s, map);
+}
+
 
 }  // namespace sightline::detail

@@ -3,6 +3,8 @@
 // cast shadow or in shade is the lit floor's colour scaled by one factor k of
 // the light, so it keeps the floor's chromaticity and its texture; what the RGB
 // model calls obstacle but passes the test is floor.
+#include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -20,14 +22,70 @@ struct ShadowRule {
   float sharpness = 0.5f;  // largest median edge sharpness toward the lit floor (colour.shadow_sharpness)
 };
 
-// Work images kept by the caller from frame to frame (not reallocated for each frame).
+// A region of one surface among the candidates.
+struct RegionSummary {
+  int count = 0;     // pixels
+  int textured = 0;  // those with the floor's texture (at least the floor's times rule.texture)
+};
+
+// shadowColour without divisions (the test of the smoothed half pixels and of
+// the pixels of a shadow),, on integer B G R (0..255) summing to S: the same conditions multiplied by S (equal up to float rounding at the limits).
+struct ColourTest {
+  float lo = 0, hi = 0;  // the range of S (k in [minRatio, maxRatio])
+  float share[3] = {};   // the floor's chromaticity
+  float chroma = 0, blue = 0;
+  float noise = 0;       // the spread term of the tolerance, times S
+  bool pass(int q0, int q1, int q2) const {
+    const float S = static_cast<float>(q0 + q1 + q2);
+    if (!(S >= 1.0f) || S < lo || S > hi) return false;
+    float d0 = q0 - share[0] * S, d1 = q1 - share[1] * S, d2 = q2 - share[2] * S;
+    const float tint = std::clamp(d0, 0.0f, blue * S);
+    d0 -= tint;
+    d1 += 0.5f * tint;
+    d2 += 0.5f * tint;
+    const float tol = chroma * S + noise;
+    return std::fabs(d0) <= tol && std::fabs(d1) <= tol && std::fabs(d2) <= tol;
+  }
+};
+
+
+// Row kernels (colour_shadow_rows.cpp): with `simd` and a CPU with AVX2 eight
+// or sixteen pixels at a time, bit for bit the plain loops' results.
+bool shadowRowsUseAvx2();
+// c[i] = 1 when any of e0[2i], e0[2i + 1], e1[2i], e1[2i + 1] is above 0, else
+// 0, for i < pairs; returns whether any is 1.
+int evidenceRow(const float* e0, const float* e1, int pairs, uchar* c, bool simd);
+// h[i] = p[i] + p[i + 3] + p[i + 6] for i < n (three-channel neighbours).
+void hsum3Row(const uchar* p, int n, ushort* h, bool simd);
+// d[i] = (a[i] + b[i] + c[i] + 4) / 9, the rounded mean of nine (sums up to 9 * 255).
+void mean9Row(const ushort* a, const ushort* b, const ushort* c, int n, uchar* d, bool simd);
+// For the n BGR pixels q: S[u] = B + G + R; cand[u] (unless cand is null)
+// stays 255 when it was nonzero and t.pass holds, else 0. Returns whether any stays.
+int candidateRow(const uchar* q, int n, const ColourTest& t, uchar* cand, ushort* S, bool simd);
+// h[i] = p[i] + ... + p[i + 6] for i < n (the sums must fit 16 bits).
+void sum7Row(const ushort* p, int n, ushort* h, bool simd);
+// t[u] = (sum of hd[0..6][u] / 441) / max(sum of hg[0..6][u] / 49, 2).
+void textureRow(const ushort* const* hd, const ushort* const* hg, int n, float* t, bool simd);
+
+// Work images and lists kept by the caller from frame to frame (not
+// reallocated for each frame); only the rows a frame needs are written.
 struct ShadowScratch {
-  cv::Mat small, smooth;
-  cv::Mat1b gray, candidate;
-  cv::Mat1f texture, tmp, bright;
-  std::vector<std::pair<float, float>> edge;  // (region, edge sharpness) beside the lit floor
-  cv::Mat1i label;
-  std::vector<int> stack;
+  cv::Mat small, smooth;             // half image, its 3 x 3 smoothing (BGR)
+  cv::Mat1b gray, candidate;         // half grey image; candidates (evidence, then colour)
+  cv::Mat1w sum;                     // B + G + R of the smoothed half image
+  cv::Mat1w hsum, gsum;              // the texture's horizontal sums
+  cv::Mat1i label;                   // provisional region labels
+  cv::Mat1f texture;
+  std::vector<int> horizonHalf, parentR, parentB, region, blob, regionBlob, atHorizon;
+  std::vector<int> edgeStart, cursor;
+  std::vector<ushort> hrows, pad16;
+  std::vector<uchar> pad8;
+  std::vector<std::pair<int, float>> edge;  // (blob, edge sharpness) beside the lit floor
+  std::vector<float> edgeSorted, values;
+  std::vector<RegionSummary> summary;
+  std::vector<unsigned char> soft, shadow;
+  int blobs = 0;
+  bool simd = true;  // the AVX2 row kernels when the CPU has them (false: the plain loops)
 };
 
 // The test on `map` (the RGB evidence, frame size): at half resolution, the
