@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
@@ -39,6 +40,13 @@ bool shadowColour(const cv::Vec3f& p, const cv::Vec3f& floorBgr, float noise, co
 
 namespace {
 
+// Whether any of the 8 bytes at p is nonzero.
+inline bool any8(const uchar* p) {
+  uint64_t w;
+  std::memcpy(&w, p, 8);
+  return w != 0;
+}
+
 // Reflect-101 index, as OpenCV's default border (cv::blur).
 inline int reflect(int i, int n) { return cv::borderInterpolate(i, n, cv::BORDER_REFLECT_101); }
 
@@ -46,7 +54,14 @@ inline int reflect(int i, int n) { return cv::borderInterpolate(i, n, cv::BORDER
 // nonzero and last nonzero rows; empty (0, 0) when the mask is all zero.
 std::pair<int, int> halfRowsOf(const cv::Mat1b& mask) {
   int a = 0, b = mask.rows;
-  auto any = [&](int v) { return cv::countNonZero(mask.row(v)) > 0; };
+  auto any = [&](int v) {
+    const uchar* r = mask.ptr<uchar>(v);
+    uint64_t acc = 0;
+    int u = 0;
+    for (uint64_t w; u + 8 <= mask.cols; u += 8) std::memcpy(&w, r + u, 8), acc |= w;
+    for (; u < mask.cols; ++u) acc |= r[u];
+    return acc != 0;
+  };
   while (a < b && !any(a)) ++a;
   if (a == b) return {0, 0};
   while (!any(b - 1)) --b;
@@ -59,6 +74,8 @@ std::pair<int, int> halfRowsOf(const cv::Mat1b& mask) {
 std::pair<int, int> markEvidence(const cv::Mat1f& map, const std::vector<int>& horizonHalf, int v0, ShadowScratch& s) {
   const int W2 = s.candidate.cols, H2 = s.candidate.rows, W = map.cols, H = map.rows;
   int first = H2, last = -1;
+  // Rows from this one down lie below the horizon (minus two) in every column.
+  const int below = horizonHalf.empty() ? 0 : *std::max_element(horizonHalf.begin(), horizonHalf.end()) - 2;
   for (int v2 = v0; v2 < H2; ++v2) {
     const float *e0 = map.ptr<float>(2 * v2), *e1 = map.ptr<float>(std::min(2 * v2 + 1, H - 1));
     uchar* c = s.candidate.ptr<uchar>(v2);
@@ -69,9 +86,13 @@ std::pair<int, int> markEvidence(const cv::Mat1f& map, const std::vector<int>& h
       c[W2 - 1] = static_cast<uchar>(ev);
       any |= ev;
     }
-    if (!horizonHalf.empty() && any)
-      for (int u2 = 0; u2 < W2; ++u2)
+    if (v2 < below && any) {
+      any = 0;
+      for (int u2 = 0; u2 < W2; ++u2) {
         if (v2 < horizonHalf[static_cast<size_t>(u2)] - 2) c[u2] = 0;
+        any |= c[u2];
+      }
+    }
     if (any) first = std::min(first, v2), last = v2;
   }
   return last < 0 ? std::pair{0, 0} : std::pair{first, last + 1};
@@ -150,20 +171,18 @@ void relativeTexture(int r0, int r1, ShadowScratch& s) {
   if (a1 >= H2 - 4) a1 = H2;
   s.hsum.create(H2, W2);
   s.gsum.create(H2, W2);
-  std::vector<ushort>& h = s.hrows;
-  h.resize(static_cast<size_t>(W2) + 8);
-  s.pad16.resize(static_cast<size_t>(W2) + 40);
+  s.pad16.resize(2 * static_cast<size_t>(W2) + 80);
   ushort* p = s.pad16.data();
   auto pad = [&](int k) {  // reflect k pixels on each side of p[k .. k + W2)
     for (int i = 1; i <= k; ++i) p[k - i] = p[k + reflect(-i, W2)], p[k + W2 - 1 + i] = p[k + reflect(W2 - 1 + i, W2)];
   };
   for (int v = a0; v < a1; ++v) {
     const uchar *gu = g.ptr<uchar>(reflect(v - 1, H2)), *gc = g.ptr<uchar>(v), *gd = g.ptr<uchar>(reflect(v + 1, H2));
-    for (int u = 0; u < W2; ++u) p[u + 1] = static_cast<ushort>(gu[u] + gc[u] + gd[u]);
+    columnSum3Row(gu, gc, gd, W2, p + 1, s.simd);
     pad(1);
-    for (int u = 0; u < W2; ++u) h[static_cast<size_t>(u)] = static_cast<ushort>(std::abs(9 * gc[u] - (p[u] + p[u + 1] + p[u + 2])));
+    deviationRow(p, gc, W2, p + 40 + W2, s.simd);  // beyond what pad(3) below uses
     // Horizontal 7-sums: of the deviation in s.hsum, of the grey level in s.gsum.
-    std::copy(h.begin(), h.begin() + W2, p + 3);
+    std::copy(p + 40 + W2, p + 40 + 2 * W2, p + 3);
     pad(3);
     sum7Row(p, W2, s.hsum.ptr<ushort>(v), s.simd);
     for (int u = 0; u < W2; ++u) p[u + 3] = gc[u];
@@ -179,6 +198,29 @@ void relativeTexture(int r0, int r1, ShadowScratch& s) {
   }
 }
 
+// The element n / 2 of the sorted values (n = t.size(), at least 1; all >= 0, as
+// std::nth_element would give): a histogram of their top bits (ordered as the
+// values for floats >= 0) finds the bin holding it, and only that bin is selected in.
+float medianOf(std::vector<float>& t, ShadowScratch& s) {
+  constexpr int kShift = 20;  // 4096 bins
+  s.bins.assign(size_t{1} << (32 - kShift), 0);
+  auto bin = [](float x) {
+    uint32_t b;
+    std::memcpy(&b, &x, 4);
+    return b >> kShift;
+  };
+  for (float x : t) ++s.bins[bin(x)];
+  const size_t k = t.size() / 2;
+  size_t below = 0, b = 0;
+  while (below + static_cast<size_t>(s.bins[b]) <= k) below += static_cast<size_t>(s.bins[b++]);
+  std::vector<float>& in = s.edgeSorted;  // free until the edges are summarised
+  in.clear();
+  for (float x : t)
+    if (bin(x) == b) in.push_back(x);
+  std::nth_element(in.begin(), in.begin() + static_cast<long>(k - below), in.end());
+  return in[k - below];
+}
+
 // The floor's relative texture: the median over the safe region (half resolution).
 float floorTexture(const cv::Mat1f& texture, const cv::Mat1b& region, std::pair<int, int> rows, ShadowScratch& s) {
   std::vector<float>& t = s.values;
@@ -190,8 +232,7 @@ float floorTexture(const cv::Mat1f& texture, const cv::Mat1b& region, std::pair<
       if (r[u]) t.push_back(x[std::min(u / 2, texture.cols - 1)]);
   }
   if (t.empty()) return 0.0f;
-  std::nth_element(t.begin(), t.begin() + static_cast<long>(t.size() / 2), t.end());
-  return t[t.size() / 2];
+  return medianOf(t, s);
 }
 
 // Sharpness of the edge from region pixel (u, v) toward its neighbour at
@@ -201,14 +242,22 @@ float floorTexture(const cv::Mat1f& texture, const cv::Mat1b& region, std::pair<
 // sharp outline (1/2 when a mixed pixel splits it), 1/w across a penumbra w
 // half pixels wide; -1 where there is no step.
 float edgeSharpness(const cv::Mat1b& g, int u, int v, int du, int dv, float grain) {
-  auto at = [&](int i) {
-    return static_cast<float>(g(std::clamp(v + i * dv, 0, g.rows - 1), std::clamp(u + i * du, 0, g.cols - 1)));
-  };
-  const float wide = std::fabs(at(4) - at(-3));
+  int x[8];  // grey levels at i = -3 .. 4
+  const bool inside = std::min(u - 3 * du, u + 4 * du) >= 0 && std::max(u - 3 * du, u + 4 * du) < g.cols &&
+                      std::min(v - 3 * dv, v + 4 * dv) >= 0 && std::max(v - 3 * dv, v + 4 * dv) < g.rows;
+  if (inside) {
+    const uchar* p = g.ptr<uchar>(v) + u;
+    const long stride = dv * static_cast<long>(g.step[0]) + du;
+    for (int i = 0; i < 8; ++i) x[i] = p[(i - 3) * stride];
+  } else {
+    for (int i = 0; i < 8; ++i)
+      x[i] = g(std::clamp(v + (i - 3) * dv, 0, g.rows - 1), std::clamp(u + (i - 3) * du, 0, g.cols - 1));
+  }
+  const float wide = static_cast<float>(std::abs(x[7] - x[0]));
   if (wide < 4.0f + grain) return -1.0f;
-  float near = 0;
-  for (int i = -3; i < 4; ++i) near = std::max(near, std::fabs(at(i + 1) - at(i)));
-  return std::max(0.0f, near - grain) / wide;
+  int near = 0;
+  for (int i = 0; i < 7; ++i) near = std::max(near, std::abs(x[i + 1] - x[i]));
+  return std::max(0.0f, static_cast<float>(near) - grain) / wide;
 }
 
 // The floor's step noise: twice the median one-pixel grey step over the safe
@@ -266,6 +315,11 @@ int labelRegions(int r0, int r1, float step, ShadowScratch& s) {
     int* l = s.label.ptr<int>(v);
     const int* lu = v > r0 ? s.label.ptr<int>(v - 1) : nullptr;
     for (int u = 0; u < W2; ++u) {
+      if (u % 8 == 0 && u + 8 <= W2 && !any8(c + u)) {  // eight non-candidates
+        std::fill(l + u, l + u + 8, 0);
+        u += 7;
+        continue;
+      }
       l[u] = 0;
       if (!c[u]) continue;
       const bool left = u > 0 && c[u - 1], up = cu && cu[u];
@@ -305,7 +359,12 @@ void summarise(int r0, int r1, const std::vector<int>& horizonHalf, float textur
   s.edge.clear();
   for (int v = r0; v < r1; ++v) {
     const int* l = s.label.ptr<int>(v);
+    const uchar* cand = s.candidate.ptr<uchar>(v);
     for (int u = 0; u < W2; ++u) {
+      if (u % 8 == 0 && u + 8 <= W2 && !any8(cand + u)) {
+        u += 7;
+        continue;
+      }
       if (!l[u]) continue;
       const int r = s.region[static_cast<size_t>(l[u])], b = s.blob[static_cast<size_t>(l[u])];
       RegionSummary& sum = s.summary[static_cast<size_t>(r)];
@@ -366,7 +425,12 @@ int clearShadows(const cv::Mat& bgr, int r0, int r1, const ColourTest& t, const 
   int cleared = 0;
   for (int v2 = r0; v2 < r1; ++v2) {
     const int* l = s.label.ptr<int>(v2);
+    const uchar* cand = s.candidate.ptr<uchar>(v2);
     for (int u2 = 0; u2 < s.label.cols; ++u2) {
+      if (u2 % 8 == 0 && u2 + 8 <= s.label.cols && !any8(cand + u2)) {
+        u2 += 7;
+        continue;
+      }
       if (!l[u2] || !s.shadow[static_cast<size_t>(s.region[static_cast<size_t>(l[u2])])]) continue;
       for (int v = 2 * v2; v < std::min(2 * v2 + 2, H); ++v) {
         const cv::Vec3b* q = bgr.ptr<cv::Vec3b>(v);

@@ -62,6 +62,10 @@ void mean9Row(const ushort* a, const ushort* b, const ushort* c, int n, uchar* d
 // For the n BGR pixels q: S[u] = B + G + R; cand[u] (unless cand is null)
 // stays 255 when it was nonzero and t.pass holds, else 0. Returns whether any stays.
 int candidateRow(const uchar* q, int n, const ColourTest& t, uchar* cand, ushort* S, bool simd);
+// h[i] = a[i] + b[i] + c[i] for i < n.
+void columnSum3Row(const uchar* a, const uchar* b, const uchar* c, int n, ushort* h, bool simd);
+// d[i] = |9 g[i] - (p[i] + p[i + 1] + p[i + 2])| for i < n (sums up to 9 * 255).
+void deviationRow(const ushort* p, const uchar* g, int n, ushort* d, bool simd);
 // h[i] = p[i] + ... + p[i + 6] for i < n (the sums must fit 16 bits).
 void sum7Row(const ushort* p, int n, ushort* h, bool simd);
 // t[u] = (sum of hd[0..6][u] / 441) / max(sum of hg[0..6][u] / 49, 2).
@@ -77,7 +81,7 @@ struct ShadowScratch {
   cv::Mat1i label;                   // provisional region labels
   cv::Mat1f texture;
   std::vector<int> horizonHalf, parentR, parentB, region, blob, regionBlob, atHorizon;
-  std::vector<int> edgeStart, cursor;
+  std::vector<int> edgeStart, cursor, bins;
   std::vector<ushort> hrows, pad16;
   std::vector<uchar> pad8;
   std::vector<std::pair<int, float>> edge;  // (blob, edge sharpness) beside the lit floor

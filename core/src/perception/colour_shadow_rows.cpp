@@ -3,12 +3,14 @@
 // time, bit for bit the same (integer sums; the float test in the plain loop's
 // order of operations, no fused multiply-add).
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "colour_shadow.hpp"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
 #include <immintrin.h>
 #define SIGHTLINE_SHADOW_AVX2 1
 #endif
@@ -17,12 +19,15 @@ namespace sightline::detail {
 namespace {
 
 #ifdef SIGHTLINE_SHADOW_AVX2
-// Pairs of lanes (one half pixel's two columns) or-ed: bit i of the result for lanes 2i, 2i + 1.
-constexpr unsigned pairBits(unsigned m) {
-  unsigned r = 0;
-  for (unsigned i = 0; i < 4; ++i) r |= ((m >> (2 * i)) & 3u) ? 1u << i : 0u;
-  return r;
-}
+// Pairs of lanes (one half pixel's two columns) or-ed: byte i of kPairBytes[m] is 1
+// when bit 2i or 2i + 1 of the mask m is set.
+constexpr std::array<uint32_t, 256> kPairBytes = [] {
+  std::array<uint32_t, 256> t{};
+  for (unsigned m = 0; m < 256; ++m)
+    for (unsigned i = 0; i < 4; ++i)
+      if ((m >> (2 * i)) & 3u) t[m] |= 1u << (8 * i);
+  return t;
+}();
 
 __attribute__((target("avx2"))) int evidenceAvx2(const float* e0, const float* e1, int pairs, uchar* c, int& any) {
   const __m256 zero = _mm256_setzero_ps();
@@ -30,9 +35,9 @@ __attribute__((target("avx2"))) int evidenceAvx2(const float* e0, const float* e
   for (; u2 + 4 <= pairs; u2 += 4) {
     const __m256 a = _mm256_cmp_ps(_mm256_loadu_ps(e0 + 2 * u2), zero, _CMP_GT_OQ);
     const __m256 b = _mm256_cmp_ps(_mm256_loadu_ps(e1 + 2 * u2), zero, _CMP_GT_OQ);
-    const unsigned m = pairBits(static_cast<unsigned>(_mm256_movemask_ps(_mm256_or_ps(a, b))));
-    for (int i = 0; i < 4; ++i) c[u2 + i] = static_cast<uchar>((m >> i) & 1u);
-    any |= static_cast<int>(m);
+    const int m = _mm256_movemask_ps(_mm256_or_ps(a, b));
+    std::memcpy(c + u2, &kPairBytes[static_cast<size_t>(m)], 4);  // little-endian: byte i is half pixel u2 + i
+    any |= m;
   }
   return u2;
 }
@@ -115,6 +120,28 @@ __attribute__((target("avx2"))) int candidatesAvx2(const uchar* q, int n, const 
     }
   }
   return u;
+}
+
+__attribute__((target("avx2"))) inline __m256i ld8(const uchar* p) {
+  return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+
+__attribute__((target("avx2"))) int columnSum3Avx2(const uchar* a, const uchar* b, const uchar* c, int n, ushort* h) {
+  int i = 0;
+  for (; i + 16 <= n; i += 16)
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(h + i), _mm256_add_epi16(_mm256_add_epi16(ld8(a + i), ld8(b + i)), ld8(c + i)));
+  return i;
+}
+
+__attribute__((target("avx2"))) int deviationAvx2(const ushort* p, const uchar* g, int n, ushort* d) {
+  const __m256i nine = _mm256_set1_epi16(9);
+  int i = 0;
+  for (; i + 16 <= n; i += 16) {
+    const __m256i s3 = _mm256_add_epi16(_mm256_add_epi16(ld(p + i), ld(p + i + 1)), ld(p + i + 2));
+    const __m256i x = _mm256_sub_epi16(_mm256_mullo_epi16(ld8(g + i), nine), s3);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + i), _mm256_abs_epi16(x));
+  }
+  return i;
 }
 
 // Sums of seven neighbours: h[i] = p[i] + ... + p[i + 6].
@@ -200,6 +227,22 @@ int candidateRow(const uchar* q, int n, const ColourTest& t, uchar* cand, ushort
     any |= cand[u];
   }
   return any;
+}
+
+void columnSum3Row(const uchar* a, const uchar* b, const uchar* c, int n, ushort* h, bool simd) {
+  int i = 0;
+#ifdef SIGHTLINE_SHADOW_AVX2
+  if (avx2(simd)) i = columnSum3Avx2(a, b, c, n, h);
+#endif
+  for (; i < n; ++i) h[i] = static_cast<ushort>(a[i] + b[i] + c[i]);
+}
+
+void deviationRow(const ushort* p, const uchar* g, int n, ushort* d, bool simd) {
+  int i = 0;
+#ifdef SIGHTLINE_SHADOW_AVX2
+  if (avx2(simd)) i = deviationAvx2(p, g, n, d);
+#endif
+  for (; i < n; ++i) d[i] = static_cast<ushort>(std::abs(9 * g[i] - (p[i] + p[i + 1] + p[i + 2])));
 }
 
 void sum7Row(const ushort* p, int n, ushort* h, bool simd) {

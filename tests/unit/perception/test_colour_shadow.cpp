@@ -172,3 +172,124 @@ TEST(ColourShadow, greyWallBesideABrownFloor_staysObstacle) {
   h.p.set("colour.shadow_blue", 0.03);
   EXPECT_LT(obstacleFraction(runColour(h, img).map, kPatchCore), 0.05);  // the allowance lets it pass
 }
+
+namespace {
+// shadowsToFloor's input on a textured floor with a soft shadow in kPatch:
+// evidence 1 over the patch and a red box, the safe region the bottom rows.
+struct ShadowCase {
+  cv::Mat img;
+  cv::Mat1f map;
+  cv::Mat1b region;
+  std::vector<int> horizon;
+  cv::Vec3f floor{110 / 255.0f, 120 / 255.0f, 130 / 255.0f}, var{4e-5f, 4e-5f, 4e-5f};
+  explicit ShadowCase(int seed, int w = 320, int h = 240) {
+    img = shade(floorImage(w, h, {110, 120, 130}, 2.0, seed), kPatch, {0.5f, 0.5f, 0.5f});
+    const cv::Rect box(230, 120, 40, 30);
+    img(box).setTo(cv::Scalar(40, 40, 190));
+    map.create(img.size());
+    map.setTo(0);
+    map(kPatch).setTo(1.0f);
+    map(box).setTo(1.0f);
+    region.create(img.size());
+    region.setTo(0);
+    region.rowRange(h - 36, h).colRange(w / 10, w - w / 10).setTo(255);
+    horizon.assign(static_cast<size_t>(w), 20);
+  }
+  int run(detail::ShadowScratch& s, cv::Mat1f& out) const {
+    out = map.clone();
+    return detail::shadowsToFloor(img, floor, var, region, horizon, detail::ShadowRule{}, out, s);
+  }
+};
+}  // namespace
+
+TEST(ColourShadow, rowKernels_avx2GivesThePlainLoopsResults) {
+  cv::RNG rng(5);
+  for (int n : {1, 15, 16, 77, 333}) {
+    std::vector<uchar> a(static_cast<size_t>(3 * n + 64)), b(a.size()), c(a.size());
+    for (auto* v : {&a, &b, &c}) rng.fill(*v, cv::RNG::UNIFORM, 0, 256);
+    std::vector<ushort> h1(a.size()), h2(a.size()), p(a.size());
+    // Sums of three rows of three grey levels (the smoothing's and the deviation's sums).
+    for (size_t i = 0; i < p.size(); ++i) p[i] = static_cast<ushort>(rng.uniform(0, 766));
+    std::vector<uchar> d1(a.size()), d2(a.size());
+    detail::hsum3Row(a.data(), 3 * n, h1.data(), true);
+    detail::hsum3Row(a.data(), 3 * n, h2.data(), false);
+    EXPECT_EQ(h1, h2);
+    detail::mean9Row(p.data(), p.data() + 1, p.data() + 2, n, d1.data(), true);
+    detail::mean9Row(p.data(), p.data() + 1, p.data() + 2, n, d2.data(), false);
+    EXPECT_EQ(d1, d2);
+    detail::columnSum3Row(a.data(), b.data(), c.data(), n, h1.data(), true);
+    detail::columnSum3Row(a.data(), b.data(), c.data(), n, h2.data(), false);
+    EXPECT_EQ(h1, h2);
+    detail::deviationRow(p.data(), a.data(), n, h1.data(), true);
+    detail::deviationRow(p.data(), a.data(), n, h2.data(), false);
+    EXPECT_EQ(h1, h2);
+    for (auto& x : p) x = static_cast<ushort>(3 * x);  // deviations up to 9 * 255
+    detail::sum7Row(p.data(), n, h1.data(), true);
+    detail::sum7Row(p.data(), n, h2.data(), false);
+    EXPECT_EQ(h1, h2);
+    // The colour test on pixels around the floor colour's shades; half of them evidence.
+    detail::ShadowRule rule;
+    rule.blue = 0.03f;
+    const cv::Vec3f floor(0.43f, 0.47f, 0.51f);
+    detail::ColourTest t;
+    const float sumF = floor[0] + floor[1] + floor[2];
+    t.lo = rule.minRatio * 255 * sumF, t.hi = 255 * sumF, t.chroma = rule.chroma, t.blue = rule.blue, t.noise = 2;
+    for (int k = 0; k < 3; ++k) t.share[k] = floor[k] / sumF;
+    for (int u = 0; u < n; ++u) {
+      const float k = static_cast<float>(rng.uniform(0.2, 1.1));
+      for (int ch = 0; ch < 3; ++ch)
+        a[static_cast<size_t>(3 * u + ch)] = cv::saturate_cast<uchar>(255 * floor[ch] * k + rng.uniform(-4, 5));
+    }
+    std::vector<uchar> c1(static_cast<size_t>(n) + 8), c2(c1.size());
+    for (size_t i = 0; i < c1.size(); ++i) c1[i] = c2[i] = static_cast<uchar>(i % 2 ? 1 : 0);
+    std::vector<ushort> s1(c1.size()), s2(c1.size());
+    EXPECT_EQ(detail::candidateRow(a.data(), n, t, c1.data(), s1.data(), true),
+              detail::candidateRow(a.data(), n, t, c2.data(), s2.data(), false) ? 255 : 0);
+    EXPECT_EQ(c1, c2);
+    EXPECT_EQ(s1, s2);
+    std::vector<float> e0(static_cast<size_t>(2 * n)), e1(e0.size());
+    for (size_t i = 0; i < e0.size(); ++i) e0[i] = rng.uniform(0, 8) == 0 ? 0.5f : 0.0f, e1[i] = i % 7 == 3 ? 1.0f : -0.0f;
+    EXPECT_EQ(detail::evidenceRow(e0.data(), e1.data(), n, c1.data(), true) != 0,
+              detail::evidenceRow(e0.data(), e1.data(), n, c2.data(), false) != 0);
+    EXPECT_EQ(c1, c2);
+  }
+}
+
+TEST(ColourShadow, avx2AndPlainPaths_clearTheSamePixels) {
+  const ShadowCase c(41);
+  detail::ShadowScratch fast, plain;
+  plain.simd = false;
+  cv::Mat1f a, b;
+  const int n = c.run(fast, a);
+  EXPECT_GT(n, kPatchCore.area() / 2);  // the shadow is floor (else the comparison says little)
+  EXPECT_EQ(c.run(plain, b), n);
+  EXPECT_EQ(cv::countNonZero(a != b), 0);
+  EXPECT_EQ(cv::countNonZero(a(cv::Rect(230, 120, 40, 30)) < 1.0f), 0);  // the red box stays obstacle
+}
+
+TEST(ColourShadow, scratchKeptFromAnotherFrame_givesTheFreshResult) {
+  detail::ShadowScratch kept, fresh;
+  cv::Mat1f a, b;
+  ShadowCase(43, 300, 200).run(kept, a);  // another size, another shadow
+  const ShadowCase c(44);
+  c.run(kept, a);
+  const int n = c.run(fresh, b);
+  EXPECT_GT(n, 0);
+  EXPECT_EQ(cv::countNonZero(a != b), 0);
+}
+
+TEST(ColourShadow, noEvidenceOrNoCandidate_returnsEarly_changingNothing) {
+  ShadowCase c(45);
+  detail::ShadowScratch s;
+  c.map.setTo(0);  // no evidence
+  cv::Mat1f out;
+  EXPECT_EQ(c.run(s, out), 0);
+  EXPECT_EQ(cv::countNonZero(out != c.map), 0);
+  c.map(cv::Rect(230, 120, 40, 30)).setTo(1.0f);  // evidence only on the red box: no candidate
+  EXPECT_EQ(c.run(s, out), 0);
+  EXPECT_EQ(cv::countNonZero(out != c.map), 0);
+  c.map.setTo(0);
+  c.map.rowRange(0, 8).setTo(1.0f);  // evidence only above the horizon
+  EXPECT_EQ(c.run(s, out), 0);
+  EXPECT_EQ(cv::countNonZero(out != c.map), 0);
+}
