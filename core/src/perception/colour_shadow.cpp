@@ -162,8 +162,9 @@ std::pair<int, int> smoothAndTest(int r0, int r1, int c0, int c1, const ColourTe
 // deviation from the 3 x 3 mean over a 7 x 7 window, divided by the local
 // brightness (a shadow scales the texture and the brightness together), both
 // windows with reflected borders as cv::blur. In integers: 9 times the
-// deviation, summed. Reads grey rows r0 - 4 .. r1 + 3.
-void relativeTexture(int r0, int r1, ShadowScratch& s) {
+// deviation, summed. Written in rows `all` whole, elsewhere only at the
+// candidates (eight at a time). Reads grey rows r0 - 4 .. r1 + 3.
+void relativeTexture(int r0, int r1, std::pair<int, int> all, ShadowScratch& s) {
   const cv::Mat1b& g = s.gray;
   const int W2 = g.cols, H2 = g.rows;
   int a0 = std::max(0, r0 - 3), a1 = std::min(H2, r1 + 3);
@@ -194,7 +195,9 @@ void relativeTexture(int r0, int r1, ShadowScratch& s) {
     const ushort* rd[7];
     const ushort* rg[7];
     for (int i = 0; i < 7; ++i) rd[i] = s.hsum.ptr<ushort>(reflect(v + i - 3, H2)), rg[i] = s.gsum.ptr<ushort>(reflect(v + i - 3, H2));
-    textureRow(rd, rg, W2, s.texture.ptr<float>(v), s.simd);
+    // The safe region's rows whole (the floor's texture), the others at the candidates.
+    const uchar* need = v >= all.first && v < all.second ? nullptr : s.candidate.ptr<uchar>(v);
+    textureRow(rd, rg, W2, need, s.texture.ptr<float>(v), s.simd);
   }
 }
 
@@ -287,6 +290,7 @@ int findRoot(std::vector<int>& parent, int a) {
 }
 
 void join(std::vector<int>& parent, int a, int b) {
+  if (a == b) return;
   a = findRoot(parent, a);
   b = findRoot(parent, b);
   if (a != b) parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
@@ -480,7 +484,7 @@ int shadowsToFloor(const cv::Mat& bgr, const cv::Vec3f& floorBgr, const cv::Vec3
   const float litFloor = 0.8f * 255.0f * sumF / 3.0f;
   float floorT = 0.0f;
   if (rule.texture > 0 && someRegion) {
-    relativeTexture(std::min(c0, reg.first), std::max(c1, reg.second), s);
+    relativeTexture(std::min(c0, reg.first), std::max(c1, reg.second), reg, s);
     floorT = floorTexture(s.texture, region, reg, s);
   }
   const float grain = someRegion ? floorGrain(s.gray, region, reg) : 0.0f;

@@ -68,8 +68,9 @@ void columnSum3Row(const uchar* a, const uchar* b, const uchar* c, int n, ushort
 void deviationRow(const ushort* p, const uchar* g, int n, ushort* d, bool simd);
 // h[i] = p[i] + ... + p[i + 6] for i < n (the sums must fit 16 bits).
 void sum7Row(const ushort* p, int n, ushort* h, bool simd);
-// t[u] = (sum of hd[0..6][u] / 441) / max(sum of hg[0..6][u] / 49, 2).
-void textureRow(const ushort* const* hd, const ushort* const* hg, int n, float* t, bool simd);
+// t[u] = (sum of hd[0..6][u] / 441) / max(sum of hg[0..6][u] / 49, 2), for
+// every u or (`need` not null) at least where need[u] is nonzero.
+void textureRow(const ushort* const* hd, const ushort* const* hg, int n, const uchar* need, float* t, bool simd);
 
 // Work images and lists kept by the caller from frame to frame (not
 // reallocated for each frame); only the rows a frame needs are written.

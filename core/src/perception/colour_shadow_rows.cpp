@@ -18,6 +18,12 @@
 namespace sightline::detail {
 namespace {
 
+inline bool any8(const uchar* p) {
+  uint64_t w;
+  std::memcpy(&w, p, 8);
+  return w != 0;
+}
+
 #ifdef SIGHTLINE_SHADOW_AVX2
 // Pairs of lanes (one half pixel's two columns) or-ed: byte i of kPairBytes[m] is 1
 // when bit 2i or 2i + 1 of the mask m is set.
@@ -155,10 +161,12 @@ __attribute__((target("avx2"))) int sum7Avx2(const ushort* p, int n, ushort* h) 
   return i;
 }
 
-__attribute__((target("avx2"))) int textureAvx2(const ushort* const* hd, const ushort* const* hg, int n, float* t) {
+__attribute__((target("avx2"))) int textureAvx2(const ushort* const* hd, const ushort* const* hg, int n,
+                                                const uchar* need, float* t) {
   const __m256 k441 = _mm256_set1_ps(441.0f), k49 = _mm256_set1_ps(49.0f), two = _mm256_set1_ps(2.0f);
   int u = 0;
   for (; u + 8 <= n; u += 8) {
+    if (need && !any8(need + u)) continue;
     __m256i sd = _mm256_setzero_si256(), sg = _mm256_setzero_si256();
     for (int i = 0; i < 7; ++i) {
       sd = _mm256_add_epi32(sd, _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(hd[i] + u))));
@@ -253,12 +261,13 @@ void sum7Row(const ushort* p, int n, ushort* h, bool simd) {
   for (; i < n; ++i) h[i] = static_cast<ushort>(p[i] + p[i + 1] + p[i + 2] + p[i + 3] + p[i + 4] + p[i + 5] + p[i + 6]);
 }
 
-void textureRow(const ushort* const* hd, const ushort* const* hg, int n, float* t, bool simd) {
+void textureRow(const ushort* const* hd, const ushort* const* hg, int n, const uchar* need, float* t, bool simd) {
   int u = 0;
 #ifdef SIGHTLINE_SHADOW_AVX2
-  if (avx2(simd)) u = textureAvx2(hd, hg, n, t);
+  if (avx2(simd)) u = textureAvx2(hd, hg, n, need, t);
 #endif
   for (; u < n; ++u) {
+    if (need && !need[u]) continue;
     int sd = 0, sg = 0;
     for (int i = 0; i < 7; ++i) sd += hd[i][u], sg += hg[i][u];
     t[u] = (static_cast<float>(sd) / 441.0f) / std::max(static_cast<float>(sg) / 49.0f, 2.0f);

@@ -227,6 +227,26 @@ TEST(ColourShadow, rowKernels_avx2GivesThePlainLoopsResults) {
     detail::sum7Row(p.data(), n, h1.data(), true);
     detail::sum7Row(p.data(), n, h2.data(), false);
     EXPECT_EQ(h1, h2);
+    // The texture from seven rows of 7-sums (deviations, grey levels); with a
+    // mask, the values where it is set.
+    std::vector<std::vector<ushort>> hd(7, std::vector<ushort>(static_cast<size_t>(n))), hg = hd;
+    const ushort* pd[7];
+    const ushort* pg[7];
+    for (int i = 0; i < 7; ++i) {
+      for (int u = 0; u < n; ++u)
+        hd[i][static_cast<size_t>(u)] = static_cast<ushort>(rng.uniform(0, 16066)),
+        hg[i][static_cast<size_t>(u)] = static_cast<ushort>(rng.uniform(0, 30));
+      pd[i] = hd[i].data(), pg[i] = hg[i].data();
+    }
+    std::vector<float> t1(static_cast<size_t>(n)), t2(t1.size(), -1.0f);
+    detail::textureRow(pd, pg, n, nullptr, t1.data(), true);
+    detail::textureRow(pd, pg, n, nullptr, t2.data(), false);
+    EXPECT_EQ(t1, t2);
+    std::vector<uchar> need(static_cast<size_t>(n) + 8, 0);
+    need[static_cast<size_t>(n / 2)] = 1;
+    std::vector<float> t3(t1.size(), -1.0f);
+    detail::textureRow(pd, pg, n, need.data(), t3.data(), true);
+    EXPECT_EQ(t3[static_cast<size_t>(n / 2)], t1[static_cast<size_t>(n / 2)]);
     // The colour test on pixels around the floor colour's shades; half of them evidence.
     detail::ShadowRule rule;
     rule.blue = 0.03f;
