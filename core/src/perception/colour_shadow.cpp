@@ -48,7 +48,12 @@ inline bool any8(const uchar* p) {
 }
 
 // Reflect-101 index, as OpenCV's default border (cv::blur).
-inline int reflect(int i, int n) { return cv::borderInterpolate(i, n, cv::BORDER_REFLECT_101); }
+inline int reflect(int i, int n) {
+  if (i >= 0 && i < n) return i;
+  if (n > 1 && i < 0 && -i < n) return -i;
+  if (n > 1 && i >= n && 2 * n - 2 - i >= 0) return 2 * n - 2 - i;
+  return cv::borderInterpolate(i, n, cv::BORDER_REFLECT_101);
+}
 
 // Half rows [r0, r1) that hold any pixel of the full-resolution `mask`'s first
 // nonzero and last nonzero rows; empty (0, 0) when the mask is all zero.
