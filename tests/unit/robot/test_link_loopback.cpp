@@ -12,6 +12,7 @@
 
 #include <asio.hpp>
 #include <poll.h>
+#include <sys/socket.h>
 #include <nlohmann/json.hpp>
 
 #include "support/wait.hpp"
@@ -61,6 +62,10 @@ class FakeRosbridge {
   }
   ~FakeRosbridge() {
     stop_ = true;
+    // A thread blocked in accept() is not woken by close() on Linux, only by
+    // shutdown(): the server thread is there whenever it saw the client leave
+    // before stop_ was set (a test hung on it under load).
+    ::shutdown(acc_.native_handle(), SHUT_RDWR);
     std::error_code e;
     acc_.close(e);
     thread_.join();
