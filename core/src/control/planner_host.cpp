@@ -36,6 +36,8 @@ constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge t
 // A bump is kept until the robot has driven this far since (odometry drifts
 // with distance, about 2 % of it: a few centimetres to 0.2 m by then).
 constexpr double kBumpMemory_m = 10.0;
+// The frames of one contact: its bump arcs this close in time to the newest are the last contact's.
+constexpr double kLastContact_s = 0.25;
 }  // namespace
 
 GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
@@ -87,10 +89,19 @@ struct PlannerHost::Memory {
   }
   // A bump's arc is wider than what was touched (a leg): among several (under
   // a chair) the arcs can close every way out. After a fruitless full turn the
-  // bumps older than the near-obstacle memory are let go.
+  // bumps older than the near-obstacle memory are let go — but never the last
+  // contact's (the frames of its held flag): what was touched last is still
+  // there, and the camera did not see it (a wall whose foot is in the blind
+  // zone). Letting it go sent the robot straight back into it after each turn.
   void releaseOldBumps(double t, double maxAge_s) {
-    for (auto it = bumps.begin(); it != bumps.end();)
-      it = t - it->second.t > maxAge_s || t < it->second.t - 1.0 ? bumps.erase(it) : std::next(it);
+    double newest = -1e300;
+    for (const auto& [k, b] : bumps)
+      if (!(t < b.t - 1.0)) newest = std::max(newest, b.t);
+    for (auto it = bumps.begin(); it != bumps.end();) {
+      const Bump& b = it->second;
+      const bool jumpedBack = t < b.t - 1.0, last = !jumpedBack && b.t >= newest - kLastContact_s;
+      it = !last && (t - b.t > maxAge_s || jumpedBack) ? bumps.erase(it) : std::next(it);
+    }
   }
   void expire(double t, double maxAge_s, const Pose2D& at) {
     for (auto it = points.begin(); it != points.end();) {

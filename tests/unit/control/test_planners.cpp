@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "sightline/control/planner.hpp"
 
@@ -351,6 +352,56 @@ TEST(Planners, bumpsOnEverySide_doNotTrapTheRobot_afterAFullTurnTheOldOnesGo) {
   }
   ASSERT_GT(drove, 0) << "still turning on the spot after a minute";
   EXPECT_GT(drove - 0.1, s.p.get(DoubleParam{"planner.memory_s"}));  // not before the first bump's memory has passed
+}
+
+// The doorways run (issue 10): in a gap between a box and a wall whose foot
+// was in the blind zone, a fruitless full turn let go of the bump on the wall,
+// and the robot, turned round once, drove straight back into it — 21 times in
+// an hour. The last contact's bump is kept: the first heading driven after the
+// turn is not the one that touched.
+TEST(Planners, afterAFruitlessFullTurn_theLastBumpIsKept_notDrivenIntoAgain) {
+  // (polar_histogram is left out: inside this ring every sector of its ROI is
+  // blocked and it turns on the spot back and forth, bump or no bump.)
+  for (const char* kind : {"force_field", "gap_waypoint"}) {
+    Scene s;
+    s.setKind(kind);
+    // A full turn slower than the near-obstacle memory, as with the bump
+    // recovery's back-off and turn before it.
+    ASSERT_EQ(s.p.setFromString("planner.rotate_speed_radps", "0.5"), "");
+    // Closed all round 0.45 m out (a ring turns with the robot-centred map):
+    // every heading has some free travel, none the resume margin.
+    for (double x = -0.55; x <= 0.55; x += 0.01)
+      for (double y = -0.55; y <= 0.55; y += 0.01) {
+        const double r = std::hypot(x, y);
+        int row, col;
+        if (s.grid.cellOf(x, y, row, col))
+          s.grid.cells()(row, col) = r >= 0.45 && r <= 0.5 ? OccupancyGrid::Occupied : OccupancyGrid::Free;
+      }
+    PlannerInput in = s.input();
+    PlannerHost host;
+    in.robot.odomPose = Pose2D{0.1, 0, 0};  // touched the unseen wall ahead ...
+    in.robot.bumped = true;
+    in.robot.t_s = 0.1;
+    host.step(in, s.p);
+    in.robot.bumped = false;
+    double t = 0.1, th = 0;
+    std::optional<double> droveAt;
+    for (int k = 0; k < 1200 && !droveAt; ++k) {  // ... backed off 0.1 m, then a minute turning as commanded
+      in.robot.odomPose = Pose2D{0, 0, th};
+      in.robot.t_s = (t += 0.05);
+      const PlannerOutput o = host.step(in, s.p);
+      if (o.command.v_mps > 0.01) droveAt = th;
+      th += o.command.w_radps * 0.05;
+    }
+    ASSERT_TRUE(droveAt) << kind << ": still turning on the spot after a minute";
+    // Driving straight on at that heading, the footprint stays clear of where the bumper touched.
+    const double r = s.p.get(DoubleParam{"planner.robot_radius_m"}), c = std::cos(*droveAt), sn = std::sin(*droveAt);
+    for (double a = -0.5; a <= 0.51; a += 0.1) {
+      const double px = 0.1 + (r + 0.01) * std::cos(a), py = (r + 0.01) * std::sin(a);  // on the bumper's arc
+      const double along = px * c + py * sn, across = std::abs(-px * sn + py * c);
+      EXPECT_FALSE(along > 0 && across < r) << kind << ": drove back into the bump, heading " << *droveAt;
+    }
+  }
 }
 
 TEST(Planners, nearObstacle_slowsDown) {
