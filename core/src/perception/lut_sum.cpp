@@ -65,6 +65,8 @@ bool lutSumUsesAvx2() {
 #endif
 }
 
+namespace {
+// One row of clampedLutSum3: e[u] for the n pixels of q (three bytes each).
 void clampedLutSum3Row(const uchar* q, int n, const float (&t)[3][256], float* e) {
   int from = 0;
 #ifdef SIGHTLINE_LUT_AVX2
@@ -72,6 +74,7 @@ void clampedLutSum3Row(const uchar* q, int n, const float (&t)[3][256], float* e
 #endif
   rowPlain(q, from, n, t, e);
 }
+}  // namespace
 
 void clampedLutSum3RowWhere(const uchar* q, int n, const float (&t)[3][256], const float* gate, float* e) {
   int from = 0;

@@ -11,9 +11,6 @@ namespace sightline {
 // gathers, bit for bit the same; otherwise the plain loop.
 void clampedLutSum3(const cv::Mat& src, const float (&t)[3][256], cv::Mat1f& map);
 
-// One row of it: e[u] for the n pixels of q (three bytes each).
-void clampedLutSum3Row(const uchar* q, int n, const float (&t)[3][256], float* e);
-
 // The row where gate[u] >= 0.5 (at least; other pixels may be written too).
 void clampedLutSum3RowWhere(const uchar* q, int n, const float (&t)[3][256], const float* gate, float* e);
 
