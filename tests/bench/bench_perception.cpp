@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <optional>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -171,15 +172,19 @@ std::vector<Frame> renderedSequence(const sim::Scenario& sc) {
   return frames;
 }
 
+// The built-in scenario, or none with the benchmark skipped saying why.
+std::optional<sim::Scenario> scenarioOrSkip(benchmark::State& state, const std::string& name) {
+  std::string err;
+  auto sc = sim::loadScenario(name, err);
+  if (!sc) state.SkipWithError(err.c_str());
+  return sc;
+}
+
 void BM_ProductPath(benchmark::State& state) {
   cv::setNumThreads(1);
   const std::string name = kProductScenarios[state.range(0)];
-  std::string err;
-  auto sc = sim::loadScenario(name, err);
-  if (!sc) {
-    state.SkipWithError(err.c_str());
-    return;
-  }
+  const auto sc = scenarioOrSkip(state, name);
+  if (!sc) return;
   const std::vector<Frame> frames = renderedSequence(*sc);
   const ParamValues params(&builtinParamTable());
   Pipeline pipeline(sc->camera);
@@ -209,12 +214,8 @@ const char* const kShadowScenarios[] = {"shadows", "carpet"};
 void BM_ShadowTest(benchmark::State& state) {
   cv::setNumThreads(1);
   const std::string name = kShadowScenarios[state.range(0)];
-  std::string err;
-  auto sc = sim::loadScenario(name, err);
-  if (!sc) {
-    state.SkipWithError(err.c_str());
-    return;
-  }
+  const auto sc = scenarioOrSkip(state, name);
+  if (!sc) return;
   const std::vector<Frame> frames = renderedSequence(*sc);
   std::vector<cv::Mat1b> grays(frames.size());
   for (size_t k = 0; k < frames.size(); ++k) cv::cvtColor(frames[k].image, grays[k], cv::COLOR_BGR2GRAY);

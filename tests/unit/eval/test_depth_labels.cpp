@@ -27,6 +27,16 @@ std::vector<Eigen::Vector3d> planePoints(const Eigen::Vector3d& n, double d, int
   return p;
 }
 
+// Label options for depth rendered with `cam`'s intrinsics (fitting on every other pixel).
+DepthLabelOptions syntheticOptions(const CameraModel& cam) {
+  DepthLabelOptions opt;
+  opt.fx = opt.fy = cam.fx;
+  opt.cx = cam.cx;
+  opt.cy = cam.cy;
+  opt.sampleStep_px = 2;
+  return opt;
+}
+
 }  // namespace
 
 TEST(PlaneFit, knownPlaneWithOutliers_isRecovered) {
@@ -204,11 +214,7 @@ TEST(DepthLabels, syntheticFloorAndBox_mountAndLabelsRecovered) {
       depth(v, u) = static_cast<float>(t);
       truth(v, u) = 0;
     }
-  DepthLabelOptions opt;
-  opt.fx = opt.fy = cam.fx;
-  opt.cx = cam.cx;
-  opt.cy = cam.cy;
-  opt.sampleStep_px = 2;
+  const DepthLabelOptions opt = syntheticOptions(cam);
   const DepthLabels l = deriveFloorLabels(depth, opt);
   ASSERT_TRUE(l.ok) << l.error;
   EXPECT_NEAR(l.camera.mount.height_m, 0.9, 0.005);
@@ -279,11 +285,7 @@ TEST(DepthLabels, smoothlyRisingFloorIsFloor_lowAndTallBoxesAreNot) {
       depth(v, u) = static_cast<float>(t);
       truth(v, u) = 0;
     }
-  DepthLabelOptions opt;
-  opt.fx = opt.fy = cam.fx;
-  opt.cx = cam.cx;
-  opt.cy = cam.cy;
-  opt.sampleStep_px = 2;
+  const DepthLabelOptions opt = syntheticOptions(cam);
   const DepthLabels l = deriveFloorLabels(depth, opt);
   ASSERT_TRUE(l.ok) << l.error;
   int floorPx = 0, floorWrong = 0, risenPx = 0, risenWrong = 0, lowBoxPx = 0, lowBoxWrong = 0;
