@@ -164,12 +164,14 @@ std::vector<ParamSpec> ColourDetector::params() {
                "quarter stops that, and colour.guard_release_deg lets a kept model go after a turn.",
                g, {}});
   s.push_back({"colour.guard_release_deg", "Release the kept model after a turn of", "deg", ParamType::Double,
-               90, 0, 720, 5,
+               360, 0, 720, 5,
                "While the model is kept (colour.guard_fraction) the robot's odometry is followed: an obstacle "
                "that fills the safe region does not stay in it through a turn this large (or a drive of "
                "colour.guard_release_m); a region that still looks like obstacle then means the model is stale "
-               "(the light changed, or it took in an obstacle), and it is learned afresh. 0 = keep for ever "
-               "(Clarke); without odometry the model is kept.",
+               "(the light changed, or it took in an obstacle), and it is learned afresh. A full turn: a robot "
+               "turning on the spot in a corner, or between a box and a wall, has one of them in its safe "
+               "region through half a turn and more, and with 90 it learned the wall as floor and drove into "
+               "it. 0 = keep for ever (Clarke); without odometry the model is kept.",
                g, {}});
   s.push_back({"colour.guard_release_m", "Release the kept model after a drive of", "m", ParamType::Double, 0.5,
                0, 10, 0.05, "See colour.guard_release_deg. 0 = no release by distance.", g, {}});

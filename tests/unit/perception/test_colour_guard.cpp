@@ -102,6 +102,24 @@ TEST(ColourGuard, modelKeptThroughAQuarterTurn_isLearnedAfresh) {
   }
 }
 
+TEST(ColourGuard, byDefault_aWallFillingTheRegionThroughHalfATurn_isNotLearnedAsFloor) {
+  // The doorways run (issue 10): turning on the spot between a box and a wall,
+  // one of them filled the safe region for well over 90 deg of the turn; the
+  // quarter-turn release learned the wall as floor and the robot drove into it.
+  // The default releases only after a full turn kept.
+  Sequence s;
+  const cv::Rect region = s.regionBox();
+  s.step(floorImage(320, 240, kFloor, 2.0, 1), turnedBy(0));
+  Evidence e;
+  for (int i = 1; i <= 36; ++i) {  // 180 deg, 5 deg a frame
+    e = s.step(boxOverRegion(region, 1.2, 1 + i), turnedBy(5.0 * i));
+    ASSERT_EQ(e.diagnostics.count("model_released"), 0u) << "released at " << 5 * i << " deg";
+  }
+  EXPECT_GT(e.diagnostics.at("model_kept"), 0);
+  EXPECT_GT(obstacleFraction(e.map, region), 0.9);  // the wall is still obstacle
+  EXPECT_NEAR(e.diagnostics.at("mean2") * 255, 170, 3);  // the model is the floor's
+}
+
 TEST(ColourGuard, withoutOdometry_theKeptModelStays) {
   Sequence s;
   s.step(floorImage(320, 240, {80, 90, 100}, 2.0, 1), std::nullopt);
