@@ -40,14 +40,20 @@ int floodFill4(const cv::Mat1b& passable, const cv::Mat1b& seeds, const cv::Rect
     stack.push_back({y, a, b});
     return b;
   };
+  // The seeds a word at a time too: per row of the box, the seed pixels that
+  // are open; each fills its run, and the scan goes on past the run's end.
   const cv::Rect box = seedBox & cv::Rect(0, 0, W, H);
+  thread_local std::vector<std::uint64_t> seed;
+  seed.resize(static_cast<size_t>(words));
   for (int y = box.y; y < box.y + box.height; ++y) {
-    const uchar* p = passable.ptr<uchar>(y);
-    const uchar* s = seeds.ptr<uchar>(y);
-    const uchar* r = reached.ptr<uchar>(y);
+    detail::nonzeroBits(seeds.ptr<uchar>(y), W, seed.data());
     openRow(y);
-    for (int x = box.x; x < box.x + box.width; ++x)
-      if (p[x] && s[x] && !r[x]) x = fillRun(y, x);
+    for (int w = 0; w < words; ++w) seed[w] &= open[w];
+    for (int x = box.x;;) {
+      x = detail::nextBit(seed.data(), box.x + box.width, x, true);
+      if (x >= box.x + box.width) break;
+      x = fillRun(y, x) + 1;
+    }
   }
   while (!stack.empty()) {
     const FillSpan sp = stack.back();
