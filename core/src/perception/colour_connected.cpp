@@ -141,6 +141,7 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
   out.diagnostics["floor_at_view_edge_px"] = undecideFloorAtViewEdge(passable, out.map);
   const int cleared = raiseUnreachedFloor(floorHalf_, reachedHalf_, 0.5f, out.map);
   out.diagnostics["unconnected_floor_px"] = cleared;
+  if (filters) out.diagnostics["upright_ambiguous_px"] = raiseUprightAmbiguous(out.map);
 }
 
 // Unreached floor that meets the edge of the view (the image's bottom row or
@@ -178,6 +179,63 @@ int ColourDetector::undecideFloorAtViewEdge(const cv::Mat1b& passable, cv::Mat1f
   cv::bitwise_not(reachedHalf_, open);
   cv::bitwise_and(edgeHalf_, open, edgeHalf_);
   return raiseCells(edgeHalf_, -1.0f, 0.5f, map);
+}
+
+// The colour ramp's upper half (evidence between 0.5 and 1) is the floor's
+// uncertain boundary: the fusion reads it as floor unless another detector
+// objects. On an upright surface (a wall, a door, a cabinet: from the horizon
+// down, its column is unreached all the way) farther than a line's width from
+// the reached floor, it is no boundary but the surface's own colour, near the
+// floor's (a carpet-toned door): those pixels get evidence 1, as the
+// connectivity check already counts them obstacle. A stain or a shadow on the
+// floor has floor between it and the horizon and keeps its evidence. Returns
+// the pixels raised.
+int ColourDetector::raiseUprightAmbiguous(cv::Mat1f& map) {
+  const int W2 = reachedHalf_.cols, H2 = reachedHalf_.rows;
+  if (visibleHalf_.size() != reachedHalf_.size() || nearHalf_.size() != reachedHalf_.size() ||
+      static_cast<int>(horizonHalf_.size()) != W2)
+    return 0;
+  const bool edge = edgeHalf_.size() == reachedHalf_.size();
+  uprightHalf_.create(H2, W2);
+  // Per column (0 / 255): the run down from the horizon goes on. A cell
+  // continues it when it is visible, neither reached floor nor floor reached
+  // from the view's edge, and the cell above continues it or lies above the
+  // horizon.
+  thread_local std::vector<uchar> rising, none;
+  rising.assign(static_cast<size_t>(W2), 0);
+  none.assign(static_cast<size_t>(W2), 0);
+  const int lowestHorizon = *std::max_element(horizonHalf_.begin(), horizonHalf_.end());
+  int h = 0;
+  for (bool any = true; h < H2 && (any || h <= lowestHorizon); ++h) {
+    const uchar* vis = visibleHalf_.ptr<uchar>(h);
+    const uchar* above = h > 0 ? visibleHalf_.ptr<uchar>(h - 1) : none.data();
+    const uchar* r = reachedHalf_.ptr<uchar>(h);
+    const uchar* e = edge ? edgeHalf_.ptr<uchar>(h) : none.data();
+    const uchar* nr = nearHalf_.ptr<uchar>(h);
+    uchar* up = rising.data();
+    uchar* o = uprightHalf_.ptr<uchar>(h);
+    unsigned acc = 0;
+    int u = 0;
+#if CV_SIMD128
+    cv::v_uint8x16 vacc = cv::v_setzero_u8();
+    for (; u + 16 <= W2; u += 16) {
+      const cv::v_uint8x16 keep = cv::v_load(vis + u) & ~(cv::v_load(r + u) | cv::v_load(e + u));
+      const cv::v_uint8x16 x = keep & (cv::v_load(up + u) | ~cv::v_load(above + u));
+      cv::v_store(up + u, x);
+      cv::v_store(o + u, x & ~cv::v_load(nr + u));
+      vacc |= x;
+    }
+    acc = static_cast<unsigned>(cv::v_signmask(vacc));
+#endif
+    for (; u < W2; ++u) {
+      up[u] = vis[u] & ~(r[u] | e[u]) & (up[u] | static_cast<uchar>(~above[u]));
+      o[u] = up[u] & static_cast<uchar>(~nr[u]);
+      acc |= up[u];
+    }
+    any = acc != 0;
+  }
+  if (h < H2) uprightHalf_.rowRange(h, H2).setTo(0);
+  return raiseCells(uprightHalf_, 0.5f, 1.0f, map);
 }
 
 }  // namespace sightline

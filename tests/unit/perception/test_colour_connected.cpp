@@ -1,6 +1,7 @@
 // The connected-floor check's verdicts beyond the reached floor (issue 8, real
 // frames): floor cut off where it meets the edge of the view is undecided, not
-// obstacle, unless a line parts it from the floor.
+// obstacle, unless a line parts it from the floor; the ramp's in-between
+// evidence on an upright surface is obstacle.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -85,4 +86,23 @@ TEST(ColourViewEdge, faceAcrossALineFromTheFloor_staysObstacle) {
   img(cv::Rect(250, 150, 44, 90)).setTo(kDark);
   img(cv::Rect(250, 120, 70, 30)).setTo(kDark);
   EXPECT_GT(shareAt(t.detect(img).map, face, 0.5f), 0.95);
+}
+
+// A door of a colour near the floor's (the ramp's upper half: the fusion
+// would read it as floor) rising to the horizon is obstacle, evidence 1, away
+// from its edge with the floor; a stain of the same colour on the floor keeps
+// its in-between evidence.
+TEST(ColourUpright, floorTonedDoorRisingToTheHorizon_isObstacle_aStainOfItsColourIsNot) {
+  ColourCase t;
+  t.p.set("colour.wall_lines", 0);  // not the door's base line: its colour alone
+  cv::Mat img = floorImage(320, 240, kFloor, 2.0, 14);
+  const cv::Scalar near{kFloor[0] + 28, kFloor[1] + 28, kFloor[2] + 28};  // D ~ 1.2 t: evidence ~ 0.7
+  img(cv::Rect(120, 0, 80, 150)).setTo(near);
+  img(cv::Rect(230, 150, 50, 30)).setTo(near);
+  const cv::Rect door(130, 0, 60, 140), stain(234, 154, 42, 22);
+  const Evidence e = t.detect(img);
+  EXPECT_GT(shareAt(e.map, door, 1.0f), 0.95);
+  EXPECT_GT(e.diagnostics.at("upright_ambiguous_px"), 0.9 * door.area());
+  const cv::Mat1b between = (e.map(stain) > 0.5f) & (e.map(stain) < 0.99f);
+  EXPECT_GT(cv::countNonZero(between), 0.9 * stain.area());
 }
