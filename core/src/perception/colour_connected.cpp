@@ -2,15 +2,11 @@
 // surface that reaches the robot. Floor-coloured pixels without a path of
 // floor to the safe region are obstacle, at half resolution throughout.
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <vector>
 
-#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "row_bits.hpp"
 #include "sightline/perception/detectors.hpp"
 #include "sightline/perception/mask_kernels.hpp"
 #include "sightline/perception/segmenter.hpp"
@@ -20,46 +16,6 @@ namespace {
 // Parameters read here (checked against the table by a test).
 const DoubleParam kColourCutHeightM{"colour.connected_min_height_m"};
 const DoubleParam kFusionMinWidthM{"fusion.min_width_m"};
-
-// The widest line, in half pixels (four pixels of the image), that can part a
-// region from the reached floor with the two counting as surfaces that meet
-// along it rather than floor parted by an object: an edge in the image is a
-// line one to four pixels wide (the optics' blur, the half-resolution pooling)
-// at any range, while what the floor runs round (a chair's foot) is the wider
-// the nearer it stands.
-constexpr int kLineHalfPx = 2;
-
-// map = to where map lies in (above, to), over the full-resolution pixels of
-// the half-resolution cells set in `cells`; returns how many pixels rose.
-int raiseCells(const cv::Mat1b& cells, float above, float to, cv::Mat1f& map) {
-  const int Wh = cells.cols, words = detail::bitWords(Wh);
-  thread_local std::vector<std::uint64_t> bits;
-  bits.resize(static_cast<size_t>(words));
-  int n = 0;
-  for (int h = 0; h < cells.rows; ++h) {
-    detail::nonzeroBits(cells.ptr<uchar>(h), Wh, bits.data());
-    for (int a = detail::nextBit(bits.data(), Wh, 0, true); a < Wh;) {
-      const int b = detail::nextBit(bits.data(), Wh, a, false);  // the run is a .. b-1
-      const int u0 = 2 * a, u1 = std::min(2 * b, map.cols);
-      for (int v = 2 * h; v < std::min(2 * h + 2, map.rows); ++v) {
-        float* m = map.ptr<float>(v);
-        int u = u0;
-#if CV_SIMD128
-        const cv::v_float32x4 lo = cv::v_setall_f32(above), hi = cv::v_setall_f32(to);
-        for (; u + 4 <= u1; u += 4) {
-          const cv::v_float32x4 x = cv::v_load(m + u), rise = (x > lo) & (x < hi);
-          cv::v_store(m + u, cv::v_select(rise, hi, x));
-          n += std::popcount(static_cast<unsigned>(cv::v_signmask(rise)));
-        }
-#endif
-        for (; u < u1; ++u)
-          if (m[u] > above && m[u] < to) m[u] = to, ++n;
-      }
-      a = detail::nextBit(bits.data(), Wh, b, true);
-    }
-  }
-  return n;
-}
 }  // namespace
 
 // The half-resolution tables of the connected-floor check, from the
@@ -134,108 +90,9 @@ void ColourDetector::keepConnectedFloor(const DetectorInput& in, Evidence& out) 
   // The floor beside reached floor that the growth took (the rim along every
   // obstacle) is reached too.
   cv::dilate(reachedHalf_, reachedHalf_, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-  // What lies within a line's width of it (kLineHalfPx, and the one-cell rims
-  // that the growth leaves on both sides of the line).
-  const int nearSide = 2 * (kLineHalfPx + 2) + 1;
-  cv::dilate(reachedHalf_, nearHalf_, cv::getStructuringElement(cv::MORPH_RECT, {nearSide, nearSide}));
-  out.diagnostics["floor_at_view_edge_px"] = undecideFloorAtViewEdge(passable, out.map);
   const int cleared = raiseUnreachedFloor(floorHalf_, reachedHalf_, 0.5f, out.map);
   out.diagnostics["unconnected_floor_px"] = cleared;
-  if (filters) out.diagnostics["upright_ambiguous_px"] = raiseUprightAmbiguous(out.map);
 }
 
-// Unreached floor that meets the edge of the view (the image's bottom row or
-// a side column) may join the robot's floor outside it: beside a chair whose
-// foot stands on the bottom edge the floor runs round the foot, between the
-// robot and the image; between two table legs it runs on beside the view. The
-// connectivity check has no verdict there, so such floor gets the evidence of
-// an undecided pixel, 0.5 (the fusion's other detectors decide, as with the
-// chroma space's shadow cap), instead of an obstacle's. Not when the region
-// lies just across a line from the reached floor (kLineHalfPx): a line is
-// where two surfaces meet (a wall's base, the crease of a panel beside the
-// robot), not an object the floor runs round. Floor enclosed within the view
-// stays cut off. Returns the pixels set to 0.5.
-int ColourDetector::undecideFloorAtViewEdge(const cv::Mat1b& passable, cv::Mat1f& map) {
-  const cv::Size half = passable.size();
-  if (edgeSeeds_.size() != half) {
-    edgeSeeds_ = cv::Mat1b::zeros(half);
-    edgeSeeds_.row(half.height - 1).setTo(255);
-    edgeSeeds_.col(0).setTo(255);
-    edgeSeeds_.col(half.width - 1).setTo(255);
-  }
-  thread_local cv::Mat1b open, near, across;  // scratch of this call only
-  cv::bitwise_not(reachedHalf_, open);
-  cv::bitwise_and(open, passable, open);
-  const cv::Rect all({0, 0}, half);
-  if (floodFill4(open, edgeSeeds_, all, edgeHalf_, fillStack_) == 0) return 0;
-  cv::bitwise_and(nearHalf_, edgeHalf_, near);
-  if (floodFill4(edgeHalf_, near, all, across, fillStack_) > 0) {
-    cv::bitwise_not(across, across);
-    cv::bitwise_and(edgeHalf_, across, edgeHalf_);
-  }
-  // Its rim, as for the reached floor; then its floor pixels only.
-  cv::dilate(edgeHalf_, edgeHalf_, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
-  cv::bitwise_and(edgeHalf_, floorHalf_, edgeHalf_);
-  cv::bitwise_not(reachedHalf_, open);
-  cv::bitwise_and(edgeHalf_, open, edgeHalf_);
-  return raiseCells(edgeHalf_, -1.0f, 0.5f, map);
-}
-
-// The colour ramp's upper half (evidence between 0.5 and 1) is the floor's
-// uncertain boundary: the fusion reads it as floor unless another detector
-// objects. On an upright surface (a wall, a door, a cabinet: from the horizon
-// down, its column is unreached all the way) farther than a line's width from
-// the reached floor, it is no boundary but the surface's own colour, near the
-// floor's (a carpet-toned door): those pixels get evidence 1, as the
-// connectivity check already counts them obstacle. A stain or a shadow on the
-// floor has floor between it and the horizon and keeps its evidence. Returns
-// the pixels raised.
-int ColourDetector::raiseUprightAmbiguous(cv::Mat1f& map) {
-  const int W2 = reachedHalf_.cols, H2 = reachedHalf_.rows;
-  if (visibleHalf_.size() != reachedHalf_.size() || nearHalf_.size() != reachedHalf_.size() ||
-      static_cast<int>(horizonHalf_.size()) != W2)
-    return 0;
-  const bool edge = edgeHalf_.size() == reachedHalf_.size();
-  uprightHalf_.create(H2, W2);
-  // Per column (0 / 255): the run down from the horizon goes on. A cell
-  // continues it when it is visible, neither reached floor nor floor reached
-  // from the view's edge, and the cell above continues it or lies above the
-  // horizon.
-  thread_local std::vector<uchar> rising, none;
-  rising.assign(static_cast<size_t>(W2), 0);
-  none.assign(static_cast<size_t>(W2), 0);
-  const int lowestHorizon = *std::max_element(horizonHalf_.begin(), horizonHalf_.end());
-  int h = 0;
-  for (bool any = true; h < H2 && (any || h <= lowestHorizon); ++h) {
-    const uchar* vis = visibleHalf_.ptr<uchar>(h);
-    const uchar* above = h > 0 ? visibleHalf_.ptr<uchar>(h - 1) : none.data();
-    const uchar* r = reachedHalf_.ptr<uchar>(h);
-    const uchar* e = edge ? edgeHalf_.ptr<uchar>(h) : none.data();
-    const uchar* nr = nearHalf_.ptr<uchar>(h);
-    uchar* up = rising.data();
-    uchar* o = uprightHalf_.ptr<uchar>(h);
-    unsigned acc = 0;
-    int u = 0;
-#if CV_SIMD128
-    cv::v_uint8x16 vacc = cv::v_setzero_u8();
-    for (; u + 16 <= W2; u += 16) {
-      const cv::v_uint8x16 keep = cv::v_load(vis + u) & ~(cv::v_load(r + u) | cv::v_load(e + u));
-      const cv::v_uint8x16 x = keep & (cv::v_load(up + u) | ~cv::v_load(above + u));
-      cv::v_store(up + u, x);
-      cv::v_store(o + u, x & ~cv::v_load(nr + u));
-      vacc |= x;
-    }
-    acc = static_cast<unsigned>(cv::v_signmask(vacc));
-#endif
-    for (; u < W2; ++u) {
-      up[u] = vis[u] & ~(r[u] | e[u]) & (up[u] | static_cast<uchar>(~above[u]));
-      o[u] = up[u] & static_cast<uchar>(~nr[u]);
-      acc |= up[u];
-    }
-    any = acc != 0;
-  }
-  if (h < H2) uprightHalf_.rowRange(h, H2).setTo(0);
-  return raiseCells(uprightHalf_, 0.5f, 1.0f, map);
-}
 
 }  // namespace sightline

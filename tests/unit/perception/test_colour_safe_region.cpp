@@ -40,32 +40,10 @@ TEST(ColourConnectedFloor, floorColouredWallBeyondASkirtingBoard_isObstacle) {
   const Evidence on = t.detect(wallOnSkirting());
   EXPECT_GT(obstacleFraction(on.map, wall), 0.95);
   EXPECT_LT(obstacleFraction(on.map, nearFloor), 0.02);
-  // Across the whole view it meets the view's sides, where floor could run on
-  // beyond them: undecided (0.5), and the other detectors see the skirting
-  // board (ColourConnectedFloor.floorColouredWallBeyondASkirtingBoard_isObstacleInTheFusion).
-  EXPECT_GT(on.diagnostics.at("unconnected_floor_px") + on.diagnostics.at("floor_at_view_edge_px"),
-            0.9 * wall.area());
-  // Framed by the skirting board and door posts within the view, it is cut off.
-  cv::Mat framed = wallOnSkirting();
-  framed(cv::Rect(0, 0, 24, 118)).setTo(cv::Scalar(50, 50, 55));
-  framed(cv::Rect(296, 0, 24, 118)).setTo(cv::Scalar(50, 50, 55));
-  const cv::Rect inner(30, 10, 260, 80);
-  EXPECT_GT(t.detect(framed).diagnostics.at("unconnected_floor_px"), 0.9 * inner.area());
+  EXPECT_GT(on.diagnostics.at("unconnected_floor_px"), 0.9 * wall.area());
   // Clarke's colour model alone calls the wall floor: it has the floor's colour.
   t.p.set("colour.connected", 0);
   EXPECT_LT(obstacleFraction(t.detect(wallOnSkirting()).map, wall), 0.05);
-}
-
-TEST(ColourConnectedFloor, floorColouredWallBeyondASkirtingBoard_isObstacleInTheFusion) {
-  PerceptionParams p;  // the default detectors and fusion
-  ObstacleSegmenter seg;
-  const AnalyticGroundModel ground(testCamera());
-  Frame f;
-  f.image = wallOnSkirting();
-  SegmentationResult r;
-  seg.process(f, ground, p.values, r);
-  EXPECT_GT(cv::countNonZero(r.obstacleMask(cv::Rect(0, 10, 320, 80))), 0.95 * 320 * 80);
-  EXPECT_LT(cv::countNonZero(r.obstacleMask(cv::Rect(0, 140, 320, 60))), 0.02 * 320 * 60);
 }
 
 TEST(ColourConnectedFloor, thinGroutLinesAcrossTheFloor_doNotCutTheFarFloorOff) {

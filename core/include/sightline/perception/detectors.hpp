@@ -116,9 +116,6 @@ class ColourDetector final : public Detector {
   // turned and driven while the model was kept; true when it is released.
   bool releaseHeldModel(bool kept, const std::optional<Pose2D>& pose, const ParamValues& p, Evidence& out);
   void keepConnectedFloor(const DetectorInput& in, Evidence& out);
-  // The connected-floor check's verdicts beyond the reached floor (colour_connected.cpp).
-  int undecideFloorAtViewEdge(const cv::Mat1b& passable, cv::Mat1f& map);
-  int raiseUprightAmbiguous(cv::Mat1f& map);
   // The safe-region check: true when a straight step edge near the band says
   // an object fills it and the surface beyond the edge is floor (it ends below
   // the horizon); `beyond` then holds that strip's statistics.
@@ -154,9 +151,6 @@ class ColourDetector final : public Detector {
   cv::Mat1b strip_;
   double lineA_ = 0, lineB_ = 0;  // the blocking edge: row a + b u
   cv::Mat1b inliers_, floorHalf_, regionHalf_, reachedHalf_;
-  // The view's bottom edge as fill seeds; the floor near the reached floor, the
-  // floor reached from the view's edge, the upright surfaces (colour_connected.cpp).
-  cv::Mat1b edgeSeeds_, nearHalf_, edgeHalf_, uprightHalf_;
   std::vector<FillSpan> fillStack_;
   cv::Size regionSize_;
   std::vector<double> regionKey_;
