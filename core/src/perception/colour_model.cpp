@@ -298,10 +298,23 @@ std::string readPerPixelMaps(const cv::FileStorage& fs, const std::string& path,
 }  // namespace
 
 std::string ColourFloorModel::load(const std::string& path) {
-  ColourFloorModel m;
   std::ifstream in(path, std::ios::binary);
   if (!in.good()) return "cannot read floor model '" + path + "'";
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text;
+  try {
+    // A directory opens, then its read throws (libstdc++'s filebuf), which
+    // ended the program (found while comparing this loader's old and new paths).
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } catch (const std::exception& e) {
+    return "cannot read floor model '" + path + "': " + e.what();
+  }
+  return loadText(text, path);
+}
+
+// The file is read once, here as text: the checks below need the text, and
+// OpenCV parses the same bytes from memory (it used to open the file again).
+std::string ColourFloorModel::loadText(const std::string& text, const std::string& path) {
+  ColourFloorModel m;
   // OpenCV 4.6's YAML reader loops for ever on some inputs with a NUL byte
   // (found by fuzz_floor_model); a model file is text, so refuse them first.
   if (const auto nul = text.find('\0'); nul != std::string::npos)
@@ -313,7 +326,8 @@ std::string ColourFloorModel::load(const std::string& path) {
   if (const int bad = firstKeyIndentedLine(text); bad > 0)
     return "floor model '" + path + "' line " + std::to_string(bad) + ": the first key is indented (top-level keys start the line)";
   try {
-    cv::FileStorage fs(path, cv::FileStorage::READ);
+    // Format from the first bytes ("%YAML", "{"), as when OpenCV reads a file.
+    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     if (!fs.isOpened()) return "cannot read floor model '" + path + "'";
     const double fileBytes = static_cast<double>(text.size());
     for (const char* f : {"mean", "variance", "modes", "mean_map", "variance_map", "learned"})

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <opencv2/core.hpp>
+
 #include "sightline/perception/detectors.hpp"
 
 using namespace sightline;
@@ -90,4 +92,42 @@ TEST(FloorModelBadInput, linesOfFourDashes_areRefusedBeforeOpenCvLoopsOnThem) {
   EXPECT_NE(err.find("line 2: only the document marker"), std::string::npos) << err;
   EXPECT_FALSE(m.valid);
   EXPECT_EQ(load(model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02"), m), "");  // "---" itself is fine
+}
+
+TEST(FloorModelBadInput, loadText_readsTheTextOfAModelFile_asLoadReadsTheFile) {
+  const std::string good = model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02");
+  ColourFloorModel fromFile, fromText;
+  ASSERT_EQ(load(good, fromFile), "");
+  ASSERT_EQ(fromText.loadText(good, "floor.yml"), "");
+  EXPECT_TRUE(fromText.valid);
+  EXPECT_EQ(fromText.mean, fromFile.mean);
+  EXPECT_EQ(fromText.variance, fromFile.variance);
+  // A refusal names what the caller called the text, and keeps the old model.
+  fromText.mean = {0.1f, 0.2f, 0.3f};
+  fromText.valid = false;
+  const std::string err = fromText.loadText(model(".nan, 0.35, 0.3", "0.01, 0.01, 0.02"), "floor.yml");
+  EXPECT_NE(err.find("floor model 'floor.yml'"), std::string::npos) << err;
+  EXPECT_NE(err.find("NaN or Inf"), std::string::npos) << err;
+  EXPECT_FALSE(fromText.valid);
+  EXPECT_FLOAT_EQ(fromText.mean[0], 0.1f);
+  // JSON is told from YAML by its first byte, as OpenCV does for a file.
+  cv::FileStorage fs(".json", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fs << "format" << "sightline-floor-model" << "space" << "rgb";
+  fs << "mean" << cv::Mat(fromFile.mean).reshape(1, 1) << "variance" << cv::Mat(fromFile.variance).reshape(1, 1);
+  const std::string json = fs.releaseAndGetString();
+  ASSERT_EQ(json.substr(0, 1), "{");
+  ColourFloorModel fromJson;
+  ASSERT_EQ(fromJson.loadText(json, "floor.json"), "");
+  EXPECT_EQ(fromJson.mean, fromFile.mean);
+}
+
+TEST(FloorModelBadInput, aFolderInsteadOfAFile_isAnErrorNotACrash) {
+  // The read of a directory threw out of load() and ended the program.
+  const auto dir = tempModelPath("dir");
+  std::filesystem::create_directories(dir);
+  ColourFloorModel m;
+  const std::string err = m.load(dir);
+  std::filesystem::remove_all(dir);
+  EXPECT_NE(err.find("cannot read floor model '" + dir + "'"), std::string::npos) << err;
+  EXPECT_FALSE(m.valid);
 }

@@ -56,6 +56,9 @@ struct ColourFloorModel {
   // cv::FileStorage YAML/JSON; error message or "".
   std::string save(const std::string& path) const;
   std::string load(const std::string& path);
+  // The same from the text of a model file; the messages name it `path`.
+  // load() reads the file and calls this.
+  std::string loadText(const std::string& text, const std::string& path);
 };
 
 // Converts a BGR 8UC3 image to the model's component space as CV_32FC3 in
