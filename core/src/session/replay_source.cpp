@@ -21,8 +21,6 @@ bool isRecordingFolder(const std::string& dir) {
 }
 
 std::optional<Recording> readRecording(const std::string& dir, std::string& error) {
-  Recording rec;
-  rec.dir = dir;
   if (!isRecordingFolder(dir)) {
     error = "'" + dir + "' is not a recording (it needs camera.yaml, images/ and poses.csv)";
     return std::nullopt;
@@ -33,23 +31,29 @@ std::optional<Recording> readRecording(const std::string& dir, std::string& erro
     error = "recording '" + dir + "': camera.yaml: " + cf.error;
     return std::nullopt;
   }
-  rec.camera = *cf.camera;
-  const std::string posesPath = (d / "poses.csv").string();
-  std::ifstream in(posesPath, std::ios::binary);
+  std::ifstream in(d / "poses.csv", std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
-  std::string text = ss.str();
+  return indexRecording(dir, *cf.camera, ss.str(), listImageFiles((d / "images").string()), error);
+}
+
+std::optional<Recording> indexRecording(const std::string& dir, const CameraModel& camera, std::string posesText,
+                                        std::vector<std::string> images, std::string& error) {
+  Recording rec;
+  rec.dir = dir;
+  rec.camera = camera;
   // A recording killed while writing a row leaves a last line with no newline.
-  if (!text.empty() && text.back() != '\n') {
-    const auto cut = text.find_last_of('\n');
-    text.erase(cut == std::string::npos ? 0 : cut + 1);
+  if (!posesText.empty() && posesText.back() != '\n') {
+    const auto cut = posesText.find_last_of('\n');
+    posesText.erase(cut == std::string::npos ? 0 : cut + 1);
     rec.warning = "poses.csv: the last line is incomplete (the recording was cut off) and is left out";
   }
-  if (std::string e = parsePoseFile(text, "poses file '" + posesPath + "'", rec.poses); !e.empty()) {
+  const std::string posesPath = (fs::path(dir) / "poses.csv").string();
+  if (std::string e = parsePoseFile(posesText, "poses file '" + posesPath + "'", rec.poses); !e.empty()) {
     error = e;
     return std::nullopt;
   }
-  rec.images = listImageFiles((d / "images").string());
+  rec.images = std::move(images);
   if (rec.images.empty()) {
     error = "recording '" + dir + "': images/ holds no image";
     return std::nullopt;

@@ -259,3 +259,45 @@ TEST(ReplaySource, aFolderWithoutCamera_givesTheDefaultCameraWarning) {
   EXPECT_EQ(err.find(quoted), err.rfind(quoted)) << err;
   fs::remove_all(d);
 }
+
+TEST(ReplaySource, indexRecording_givesWhatReadRecordingGivesForTheSameFolder) {
+  const fs::path d = makeRecording("index", 3, 0.1);
+  std::string err;
+  const auto read = readRecording(d.string(), err);
+  ASSERT_TRUE(read) << err;
+  std::ifstream in(d / "poses.csv", std::ios::binary);
+  const std::string poses((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto index = indexRecording(d.string(), read->camera, poses, read->images, err);
+  ASSERT_TRUE(index) << err;
+  EXPECT_EQ(index->images, read->images);
+  ASSERT_EQ(index->poses.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(index->poses[i].frame, read->poses[i].frame);
+    EXPECT_EQ(index->poses[i].t_s, read->poses[i].t_s);
+    EXPECT_EQ(index->poses[i].pose.x_m, read->poses[i].pose.x_m);
+  }
+  EXPECT_EQ(index->camera.fx, read->camera.fx);
+  EXPECT_EQ(index->warning, "");
+  fs::remove_all(d);
+}
+
+TEST(ReplaySource, indexRecording_withoutFiles_cutsATornLastLine_andNamesThePosesFileInItsErrors) {
+  const CameraModel cam = CameraModel::withFov(64, 48, 60.0);
+  const std::vector<std::string> images{"rec/images/000000.png", "rec/images/000001.png"};
+  const std::string header = "frame,t_s,x_m,y_m,theta_rad\n";
+  std::string err;
+  // A torn third row: left out with a warning; the extra pose without an image is dropped.
+  auto r = indexRecording("rec", cam, header + "0,1.0,0,0,0\n1,1.1,0,0,0\n2,1.2,0", images, err);
+  ASSERT_TRUE(r) << err;
+  EXPECT_EQ(r->poses.size(), 2u);
+  EXPECT_NE(r->warning.find("incomplete"), std::string::npos) << r->warning;
+  // A damaged row: the error names the poses file and the line.
+  EXPECT_FALSE(indexRecording("rec", cam, header + "0,1.0,0,0,0\nxx,1.1,0,0,0\n", images, err));
+  EXPECT_NE(err.find("poses file '" + (fs::path("rec") / "poses.csv").string() + "'"), std::string::npos) << err;
+  EXPECT_NE(err.find("line 3"), std::string::npos) << err;
+  // More images than poses, and no image at all: errors that name the recording.
+  EXPECT_FALSE(indexRecording("rec", cam, header + "0,1.0,0,0,0\n", images, err));
+  EXPECT_NE(err.find("recording 'rec': 2 images but only 1 poses"), std::string::npos) << err;
+  EXPECT_FALSE(indexRecording("rec", cam, header + "0,1.0,0,0,0\n", {}, err));
+  EXPECT_NE(err.find("recording 'rec': images/ holds no image"), std::string::npos) << err;
+}

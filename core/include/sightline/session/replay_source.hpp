@@ -35,6 +35,12 @@ struct Recording {
 // and poses without an image are left out with a warning, any other defect is
 // an error naming the file and line. images are matched to poses by index.
 std::optional<Recording> readRecording(const std::string& dir, std::string& error);
+// readRecording's checks on what it read from `dir`: the camera, the text of
+// poses.csv and images/ (full paths, frame order); the same result, warning
+// and errors (which name `dir` and its poses.csv). readRecording calls it
+// after reading the folder; fuzz_recording_index calls it without files.
+std::optional<Recording> indexRecording(const std::string& dir, const CameraModel& camera, std::string posesText,
+                                        std::vector<std::string> images, std::string& error);
 
 struct ReplayState {
   long long count = 0;
