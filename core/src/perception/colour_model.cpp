@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iterator>
 #include <fstream>
+#include <string_view>
 
 #include <opencv2/imgproc.hpp>
 
@@ -235,6 +236,29 @@ int firstDashLine(const std::string& text) {
   }
   return 0;
 }
+// The first line (1-based) that is not blank or a comment after a line
+// starting with the document end marker "...", counting the rest of that line;
+// 0 if none. OpenCV 4.6's YAML reader loops for ever on a "-" after "..."
+// (found by fuzz_floor_model on Dec 24); FileStorage writes no "...", so a
+// model file may end with one but hold nothing after it.
+int firstLineAfterDocumentEnd(const std::string& text) {
+  bool ended = false;
+  int line = 1;
+  for (std::size_t b = 0; b < text.size(); ++line) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    std::string_view l(text.data() + b, e - b);
+    b = e + 1;
+    if (!ended && l.substr(0, 3) == "...") {
+      ended = true;
+      l.remove_prefix(3);
+    }
+    if (!ended) continue;
+    const std::size_t first = l.find_first_not_of(" \t\r");
+    if (first != std::string_view::npos && l[first] != '#') return line;
+  }
+  return 0;
+}
 // The line of the first key when it is indented (0 if not): FileStorage writes
 // a YAML file's top-level keys at the start of the line, and OpenCV 4.6's
 // reader loops for ever on indented top-level matrix fields followed by a
@@ -323,6 +347,8 @@ std::string ColourFloorModel::loadText(const std::string& text, const std::strin
   // the only line FileStorage writes that starts with "---" is the marker.
   if (const int bad = firstDashLine(text); bad > 0)
     return "floor model '" + path + "' line " + std::to_string(bad) + ": only the document marker '---' may start with '---'";
+  if (const int bad = firstLineAfterDocumentEnd(text); bad > 0)
+    return "floor model '" + path + "' line " + std::to_string(bad) + ": nothing may follow the document end marker '...'";
   if (const int bad = firstKeyIndentedLine(text); bad > 0)
     return "floor model '" + path + "' line " + std::to_string(bad) + ": the first key is indented (top-level keys start the line)";
   try {

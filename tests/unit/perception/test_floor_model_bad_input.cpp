@@ -94,6 +94,20 @@ TEST(FloorModelBadInput, linesOfFourDashes_areRefusedBeforeOpenCvLoopsOnThem) {
   EXPECT_EQ(load(model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02"), m), "");  // "---" itself is fine
 }
 
+TEST(FloorModelBadInput, contentAfterTheDocumentEnd_isRefusedBeforeOpenCvLoopsOnIt) {
+  // Found by fuzz_floor_model on Dec 24 (a fourth OpenCV 4.6 YAML reader hang):
+  // a "-" after the document end marker "...".
+  ColourFloorModel m;
+  std::string err = load("%YAML:1.0\n---\nm: 1\n...\n-\n", m);
+  EXPECT_NE(err.find("line 5: nothing may follow the document end marker"), std::string::npos) << err;
+  err = load("%YAML:1.0\n---\nm: 1\n...-\ns: 0\n", m);
+  EXPECT_NE(err.find("line 4: nothing may follow the document end marker"), std::string::npos) << err;
+  EXPECT_FALSE(m.valid);
+  // A model that ends with "..." (and comments or blank lines after it) is fine.
+  EXPECT_EQ(load(model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02") + "...\n# end\n\n", m), "");
+  EXPECT_TRUE(m.valid);
+}
+
 TEST(FloorModelBadInput, loadText_readsTheTextOfAModelFile_asLoadReadsTheFile) {
   const std::string good = model("0.4, 0.35, 0.3", "0.01, 0.01, 0.02");
   ColourFloorModel fromFile, fromText;
