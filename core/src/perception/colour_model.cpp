@@ -326,8 +326,8 @@ std::string ColourFloorModel::load(const std::string& path) {
   if (!in.good()) return "cannot read floor model '" + path + "'";
   std::string text;
   try {
-    // A directory opens, then its read throws (libstdc++'s filebuf), which
-    // ended the program (found while comparing this loader's old and new paths).
+    // A directory opens, then its read throws (libstdc++'s filebuf), and that
+    // left the loader (found while comparing this loader's old and new paths).
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   } catch (const std::exception& e) {
     return "cannot read floor model '" + path + "': " + e.what();

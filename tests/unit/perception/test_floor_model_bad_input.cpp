@@ -136,7 +136,7 @@ TEST(FloorModelBadInput, loadText_readsTheTextOfAModelFile_asLoadReadsTheFile) {
 }
 
 TEST(FloorModelBadInput, aFolderInsteadOfAFile_isAnErrorNotACrash) {
-  // The read of a directory threw out of load() and ended the program.
+  // The read of a directory threw out of load() (an error string is its contract).
   const auto dir = tempModelPath("dir");
   std::filesystem::create_directories(dir);
   ColourFloorModel m;
