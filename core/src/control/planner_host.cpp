@@ -33,13 +33,6 @@ constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothi
 constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
 constexpr double kCrawl_mps = 0.05;  // the unverified-floor limit never goes below this (the known-ahead test gates motion)
 constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
-// A near obstacle is remembered for planner.memory_s and until the robot has
-// driven this far since it was seen: a robot turning on the spot (stop and
-// rotate, a fruitless full turn) does not outlive its memory of the wall it is
-// turning in front of, which a frame filled by that wall easily calls floor.
-constexpr double kMemoryTravel_m = 0.3;
-// ... but not for ever: a phantom all around a robot that cannot move is let go.
-constexpr double kMemoryCap_s = 30.0;
 // A bump is kept until the robot has driven this far since (odometry drifts
 // with distance, about 2 % of it: a few centimetres to 0.2 m by then).
 constexpr double kBumpMemory_m = 10.0;
@@ -71,7 +64,7 @@ GovernorSettings GovernorSettings::fromParams(const ParamValues& p) {
 // so an empty view right after a near obstacle is not trusted.
 struct PlannerHost::Memory {
   struct Entry {
-    double x, y, t, odometer_m;
+    double x, y, t;
   };
   std::map<long long, Entry> points;
   // Bumps: odometry points where the robot touched something. Kept by distance
@@ -88,7 +81,7 @@ struct PlannerHost::Memory {
     const long long i = static_cast<long long>(std::floor(x / 0.02)), j = static_cast<long long>(std::floor(y / 0.02));
     return i * 1000003LL + j;
   }
-  void add(double x, double y, double t) { points[key(x, y)] = {x, y, t, odometer_m}; }
+  void add(double x, double y, double t) { points[key(x, y)] = {x, y, t}; }
   void addBump(double x, double y, double t) { bumps[key(x, y)] = {x, y, odometer_m, t}; }
   void expireBumps() {
     for (auto it = bumps.begin(); it != bumps.end();)
@@ -112,11 +105,8 @@ struct PlannerHost::Memory {
   }
   void expire(double t, double maxAge_s, const Pose2D& at) {
     for (auto it = points.begin(); it != points.end();) {
-      const Entry& e = it->second;
-      const double age = t - e.t;
-      const bool old = (age > maxAge_s && odometer_m - e.odometer_m > kMemoryTravel_m) || age > kMemoryCap_s ||
-                       t < e.t - 1.0;  // also a clock jump back
-      const bool far = std::hypot(e.x - at.x_m, e.y - at.y_m) > 2.0;
+      const bool old = t - it->second.t > maxAge_s || t < it->second.t - 1.0;  // also a clock jump back
+      const bool far = std::hypot(it->second.x - at.x_m, it->second.y - at.y_m) > 2.0;
       it = old || far ? points.erase(it) : std::next(it);
     }
   }
@@ -261,12 +251,12 @@ void PlannerHost::buildWorld(const PlannerInput& in, const GovernorSettings& g) 
   std::vector<FloorPoint> extra;
   const auto& pose = in.robot.odomPose;
   if (pose) {
+    memory_->expire(in.robot.t_s, g.memory_s, *pose);
     const double c = std::cos(pose->theta_rad), s = std::sin(pose->theta_rad);
     if (memory_->lastPose) {
       const double step = std::hypot(pose->x_m - memory_->lastPose->x_m, pose->y_m - memory_->lastPose->y_m);
       if (std::isfinite(step) && step < 1.0) memory_->odometer_m += step;  // a jump is a glitch, not travel
     }
-    memory_->expire(in.robot.t_s, g.memory_s, *pose);
     memory_->expireBumps();
     const auto add = [&](double x, double y) {
       const double dx = x - pose->x_m, dy = y - pose->y_m;

@@ -69,10 +69,8 @@ std::vector<ParamSpec> plannerParams() {
        "standing there (tile grout, a light tile) is not braked for; the verdict is kept when it passes "
        "under the camera. 0 = off. Low objects (a 1 cm cable) need this below their height.", g, {}},
       {"planner.memory_s", "Near-obstacle memory", "s", ParamType::Double, 5.0, 0.0, 60.0, 0.5,
-       "Obstacles seen within 0.6 m of the footprint are kept this long, and until the robot has driven "
-       "0.3 m since (at most 30 s), even if later frames see floor there (a wall filling the image is "
-       "easily learned as floor, and turning on the spot in front of it is not driving away from it). "
-       "Bumps are kept for 10 m of travel.", g, {}},
+       "Obstacles seen within 0.6 m of the footprint, and bumps, are kept this long even if later "
+       "frames see floor there (a wall filling the image is easily learned as floor).", g, {}},
       {"planner.commit_s", "Turn commitment", "s", ParamType::Double, 3.0, 0.0, 30.0, 0.5,
        "Blocked again within this time of finishing a turn: keep turning the same way.", g, {}},
   };

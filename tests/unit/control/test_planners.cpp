@@ -254,28 +254,6 @@ TEST(Planners, emptyViewAfterANearWall_isNotTrusted) {
   }
 }
 
-// The doorways run (issue 10): turning on the spot in front of a wall for
-// longer than planner.memory_s while its frames called the wall floor, the
-// robot forgot it and drove into it. Standing still is not driving away: the
-// memory holds until the robot has moved 0.3 m, or for at most 30 s.
-TEST(Planners, nearWallMemory_outlastsTurningOnTheSpot_butNotThirtySeconds) {
-  for (const char* kind : kAll) {
-    Scene s;
-    s.setKind(kind);
-    s.pose = Pose2D{1.0, 2.0, 0.3};
-    s.wall(0.22, 0.26, -1.6, 1.6);
-    PlannerHost host;
-    PlannerOutput o = host.step(s.input(), s.p);
-    EXPECT_LE(o.command.v_mps, 0.0);
-    s.fillFree(-0.4, 2.0, -1.6, 1.6);
-    for (s.t_s = 0.5; s.t_s < 12.0; s.t_s += 0.5) o = host.step(s.input(), s.p);
-    EXPECT_GT(s.t_s, 2 * s.p.get(DoubleParam{"planner.memory_s"}));
-    EXPECT_LE(o.command.v_mps, 0.0) << kind << " " << o.state;
-    for (; s.t_s < 31.0; s.t_s += 0.5) o = host.step(s.input(), s.p);
-    EXPECT_GT(o.command.v_mps, 0.2) << kind << " " << o.state;
-  }
-}
-
 TEST(Planners, stopAndRotate_commitsToOneDirectionUntilClear) {
   // A wall ahead whose evidence flickers from side to side each frame (what made
   // the old law swing +-w on one spot): the turn direction never flips.
