@@ -223,18 +223,28 @@ bool matrixFitsTheFile(const cv::FileNode& n, double fileBytes) {
   elems *= channels;
   return std::isfinite(elems) && elems >= 0 && elems <= fileBytes;
 }
-// 1-based number of the first line that starts with "---" but is not "---", 0 if none.
-int firstDashLine(const std::string& text) {
+// The line checks below walk the text's lines (without their '\n') in order:
+// `look` answers kFound (the line's 1-based number is returned), kStop (0 is
+// returned) or kNext; 0 when no line is found.
+enum class LineVerdict { kNext, kFound, kStop };
+template <typename Look>
+int firstLineWhere(const std::string& text, Look look) {
   int line = 1;
   for (std::size_t b = 0; b < text.size(); ++line) {
     std::size_t e = text.find('\n', b);
     if (e == std::string::npos) e = text.size();
-    std::string l = text.substr(b, e - b);
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    if (l.rfind("---", 0) == 0 && l != "---") return line;
+    const LineVerdict v = look(std::string_view(text.data() + b, e - b));
+    if (v != LineVerdict::kNext) return v == LineVerdict::kFound ? line : 0;
     b = e + 1;
   }
   return 0;
+}
+// 1-based number of the first line that starts with "---" but is not "---", 0 if none.
+int firstDashLine(const std::string& text) {
+  return firstLineWhere(text, [](std::string_view l) {
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    return l.substr(0, 3) == "---" && l != "---" ? LineVerdict::kFound : LineVerdict::kNext;
+  });
 }
 // The first line (1-based) that is not blank or a comment after a line
 // starting with the document end marker "...", counting the rest of that line;
@@ -243,21 +253,15 @@ int firstDashLine(const std::string& text) {
 // model file may end with one but hold nothing after it.
 int firstLineAfterDocumentEnd(const std::string& text) {
   bool ended = false;
-  int line = 1;
-  for (std::size_t b = 0; b < text.size(); ++line) {
-    std::size_t e = text.find('\n', b);
-    if (e == std::string::npos) e = text.size();
-    std::string_view l(text.data() + b, e - b);
-    b = e + 1;
+  return firstLineWhere(text, [&ended](std::string_view l) {
     if (!ended && l.substr(0, 3) == "...") {
       ended = true;
       l.remove_prefix(3);
     }
-    if (!ended) continue;
+    if (!ended) return LineVerdict::kNext;
     const std::size_t first = l.find_first_not_of(" \t\r");
-    if (first != std::string_view::npos && l[first] != '#') return line;
-  }
-  return 0;
+    return first != std::string_view::npos && l[first] != '#' ? LineVerdict::kFound : LineVerdict::kNext;
+  });
 }
 // The line of the first key when it is indented (0 if not): FileStorage writes
 // a YAML file's top-level keys at the start of the line, and OpenCV 4.6's
@@ -265,18 +269,13 @@ int firstLineAfterDocumentEnd(const std::string& text) {
 // dedented line (found by fuzz_floor_model). Directives, comments, "---" and
 // JSON files (which start with '{') are not keys.
 int firstKeyIndentedLine(const std::string& text) {
-  int line = 1;
-  for (std::size_t b = 0; b < text.size(); ++line) {
-    std::size_t e = text.find('\n', b);
-    if (e == std::string::npos) e = text.size();
-    const std::string l = text.substr(b, e - b);
-    b = e + 1;
+  return firstLineWhere(text, [](std::string_view l) {
     const std::size_t first = l.find_first_not_of(" \t\r");
-    if (first == std::string::npos || l[first] == '#' || l[first] == '%' || l.rfind("---", 0) == 0) continue;
-    if (l[first] == '{') return 0;
-    return first > 0 ? line : 0;
-  }
-  return 0;
+    if (first == std::string_view::npos || l[first] == '#' || l[first] == '%' || l.substr(0, 3) == "---")
+      return LineVerdict::kNext;
+    if (l[first] == '{') return LineVerdict::kStop;
+    return first > 0 ? LineVerdict::kFound : LineVerdict::kStop;
+  });
 }
 
 // The optional multi-modal part: rows of (weight, mean x3, variance x3).
