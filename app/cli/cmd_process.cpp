@@ -27,6 +27,18 @@ void writeContacts(std::ofstream& csv, long long n, const Frame& frame, const Fr
   }
 }
 
+// One line of diagnostics.jsonl: every detector's figures for the frame (the
+// colour model's mean and whether it was kept, the region check, pair status...).
+void writeDiagnostics(std::ofstream& out, long long n, const Frame& frame, const FrameResult& r) {
+  nlohmann::json line{{"frame", n}, {"image", frame.name}};
+  if (frame.odomPose) line["pose"] = {frame.odomPose->x_m, frame.odomPose->y_m, frame.odomPose->theta_rad};
+  nlohmann::json det = nlohmann::json::object();
+  for (const auto& [name, ev] : r.seg.evidence) det[name] = ev.diagnostics;
+  line["detectors"] = std::move(det);
+  if (!r.seg.geometry.empty()) line["geometry"] = r.seg.geometry;
+  out << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+}
+
 // The pose of input position `pos` (poses are matched to the input's frames in order).
 std::string attachPose(const std::vector<TimedPose>& poses, const std::string& file, long long pos, Frame& frame) {
   if (poses.empty()) return {};
@@ -42,6 +54,7 @@ int run(int argc, char** argv) {
   std::string cameraFile, input, out, floorModelFile, posesFile, groundLutFile, fourSpotFile;
   ParamArgs paramArgs;
   int threads = 1;
+  bool diagnostics = false;
   app.add_option("--camera", cameraFile, "camera file (ROS camera_info YAML with a mount: map)")->required();
   app.add_option("--input", input, "image folder (sorted by name) or video file")->required();
   app.add_option("--out", out, "output folder")->required();
@@ -55,6 +68,8 @@ int run(int argc, char** argv) {
   app.add_option("--threads", threads,
                  "OpenCV worker threads (1 = one core, the figure the benchmark gives; 0 = OpenCV's default)")
       ->check(CLI::Range(0, 256));
+  app.add_flag("--diagnostics", diagnostics,
+               "also write diagnostics.jsonl: per frame, each detector's figures (colour model mean, kept, region check...)");
   if (const int rc = parseArgs(app, argc, argv); rc >= 0) return rc;
   // One core by default: reproducible timings, comparable with BM_ProductPath (one thread too).
   cv::setNumThreads(threads == 0 ? -1 : threads);
@@ -82,6 +97,11 @@ int run(int argc, char** argv) {
   std::ofstream csv(out + "/contacts.csv");
   if (!csv) return fail("process", "cannot write '" + out + "/contacts.csv'");
   csv << "frame,image,column,row,x_m,y_m,range_m,bearing_rad\n";
+  std::ofstream diag;
+  if (diagnostics) {
+    diag.open(out + "/diagnostics.jsonl");
+    if (!diag) return fail("process", "cannot write '" + out + "/diagnostics.jsonl'");
+  }
 
   Pipeline pipeline(*camera);
   if (floorModel.valid) pipeline.setFloorModel(floorModel);
@@ -97,6 +117,7 @@ int run(int argc, char** argv) {
     if (!cv::imwrite(out + "/masks/" + frame.name + ".png", r->seg.obstacleMask))
       return "cannot write mask for '" + frame.name + "'";
     writeContacts(csv, loop.frames, frame, *r);
+    if (diagnostics) writeDiagnostics(diag, loop.frames, frame, *r);
     stages.add(r->timings_ms);
     return {};
   });

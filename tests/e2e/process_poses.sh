@@ -9,6 +9,14 @@ rm -rf "$WORK"; mkdir -p "$WORK"
 "$CLI" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" --out "$WORK/p" \
   --poses "$WORK/r/poses.csv" >/dev/null || fail "process --poses"
 grep -q '"frames_with_pose": 3' "$WORK/p/summary.json" || fail "expected 3 frames with a pose: $(cat "$WORK/p/summary.json")"
+# --diagnostics: one JSON line per frame with its pose and the colour model's figures.
+[ ! -e "$WORK/p/diagnostics.jsonl" ] || fail "diagnostics.jsonl written without --diagnostics"
+"$CLI" process --camera "$WORK/r/camera.yaml" --input "$WORK/r/images" --out "$WORK/pd" \
+  --poses "$WORK/r/poses.csv" --diagnostics >/dev/null || fail "process --diagnostics"
+[ "$(wc -l < "$WORK/pd/diagnostics.jsonl")" -eq 3 ] || fail "expected 3 lines in diagnostics.jsonl"
+tail -n 1 "$WORK/pd/diagnostics.jsonl" | grep -q '"frame":2' || fail "last line is not frame 2: $(tail -n 1 "$WORK/pd/diagnostics.jsonl")"
+tail -n 1 "$WORK/pd/diagnostics.jsonl" | grep -q '"pose":\[' || fail "no pose in diagnostics.jsonl"
+tail -n 1 "$WORK/pd/diagnostics.jsonl" | grep -q '"colour":{[^}]*"model_valid":1' || fail "no colour model figures in diagnostics.jsonl"
 expect_error() {  # expect_error "<grep pattern>" args...
   local pat=$1; shift
   out=$("$CLI" "$@" 2>&1); rc=$?

@@ -76,6 +76,8 @@ cv::Mat1b ColourDetector::safeRegion(const cv::Size& size, const ParamValues& p,
 void ColourDetector::reset() {
   model_ = prior_;
   hold_ = {};
+  confirmed_ = {};
+  regionObstacle_ = 0;
   driven_->reset();
 }
 
@@ -317,6 +319,7 @@ bool ColourDetector::adapt(const cv::Mat& src8, ColourFloorModel::Space s, bool 
   }
   const double regionObstacle = rs.count > 0 ? static_cast<double>(obstacleInRegion) / rs.count : 0.0;
   out.diagnostics["region_obstacle_fraction"] = regionObstacle;
+  regionObstacle_ = regionObstacle;
   const bool keep = regionObstacle > p.get(kColourGuardFraction);
   if (rate <= 0 || rs.count == 0 || keep) return keep;
   RegionStats floorLike = rs;
@@ -446,6 +449,13 @@ void ColourDetector::detect(const DetectorInput& in, Evidence& out) {
   const cv::Vec3f shadowMean = model_.mean, shadowVar = model_.variance;
   bool keep =
       blocked || adapt(src8, s, perPixel, wantModes, minModeWeight, rs, rate, static_cast<float>(t * (1 + r)), p, out);
+  // The confirmed model (colour.confirm_m): Clarke's single RGB model, adapting.
+  const bool confirmable = !perPixel && s == ColourFloorModel::Space::RGB && wantModes == 1 && !tolerant && rate > 0;
+  if (confirmable && keep && !blocked && restoreConfirmed(src8, regionObstacle_, p, out)) {
+    keep = false;
+    hold_ = {};
+  }
+  followConfirmed(in.odomPose, confirmable && !keep && !blocked, regionObstacle_, static_cast<float>(t), p, out);
   // Held through a large turn (not for a blocked band: the check saw the object): the
   // next frame learns afresh. A model learned offline and never adapted stays.
   if (rate > 0 && releaseHeldModel(keep && !blocked, in.odomPose, p, out)) {

@@ -175,6 +175,15 @@ std::vector<ParamSpec> ColourDetector::params() {
                g, {}});
   s.push_back({"colour.guard_release_m", "Release the kept model after a drive of", "m", ParamType::Double, 0.5,
                0, 10, 0.05, "See colour.guard_release_deg. 0 = no release by distance.", g, {}});
+  s.push_back({"colour.confirm_m", "Confirm the model after driving over its region", "m", ParamType::Double, 0.4,
+               0, 5, 0.05,
+               "The model of a frame whose safe region it called floor is confirmed once the robot has driven this "
+               "far on (within 30 degrees of that heading): it drove over the region, so it was floor. A kept "
+               "model (colour.guard_fraction) that calls the region obstacle while the confirmed one calls it "
+               "floor has drifted (adapting to a dark object's base and shadow a little each frame, until the lit "
+               "floor looked like obstacle all round a robot turning on the spot) and the confirmed model comes "
+               "back. Single RGB model only. 0 = off (Clarke).",
+               g, {}});
   s.push_back({"colour.adapt_floor_only", "Adapt toward floor-like pixels", "", ParamType::Bool, 0, 0, 1, 1,
                "Run-time adaptation blends the model toward the safe-region pixels it calls floor, so an "
                "obstacle covering less than colour.guard_fraction of the region (a box beside the robot as it "

@@ -166,3 +166,75 @@ TEST(ColourDim, darkMagentaBoxOnADarkGreyFloor_isObstacle_andTheFloorStaysFloor)
     }
   }
 }
+
+namespace {
+
+Pose2D drivenTo(double x_m, double deg = 0.0) { return {x_m, 0.0, deg * M_PI / 180.0}; }
+
+// Drives 0.6 m over the plain floor (the model is confirmed), then creeps up to
+// a dark object whose shade spreads over the region a little more every frame,
+// stops there and turns on the spot: the lit floor again.
+struct DriftThenTurn {
+  Evidence drifted, turned;
+};
+DriftThenTurn driftThenTurn(Sequence& s) {
+  for (int i = 0; i <= 20; ++i) s.step(floorImage(320, 240, kFloor, 2.0, 1 + i), drivenTo(0.03 * i));
+  DriftThenTurn r;
+  for (int i = 1; i <= 30; ++i) {  // 2 levels darker a frame, 1 cm a frame, then still
+    const double k = 1.0 - 0.013 * i;
+    const cv::Scalar shade{kFloor[0] * k, kFloor[1] * k, kFloor[2] * k};
+    r.drifted = s.step(floorImage(320, 240, shade, 2.0, 30 + i), drivenTo(0.6 + 0.01 * std::min(i, 10)));
+  }
+  for (int i = 1; i <= 10; ++i) r.turned = s.step(floorImage(320, 240, kFloor, 2.0, 70 + i), drivenTo(0.7, 8.0 * i));
+  return r;
+}
+
+}  // namespace
+
+TEST(ColourConfirmed, aModelThatDriftedIntoShade_givesWayToTheOneConfirmedByDrivingOverTheFloor) {
+  // The walker run (issue 10): creeping up to a dark cylinder, the model adapted
+  // to its shade a little every frame (never a quarter of the region obstacle),
+  // until the lit tiles were obstacle all round; the guard kept that model and
+  // the robot turned on the spot for minutes. The model it had driven over the
+  // floor with comes back; with colour.confirm_m = 0 (Clarke) the drift stays.
+  for (const double confirm : {0.4, 0.0}) {
+    Sequence s;
+    s.p.set("colour.confirm_m", confirm);
+    const DriftThenTurn r = driftThenTurn(s);
+    ASSERT_LT(r.drifted.diagnostics.at("mean2") * 255, 150) << "the model did not drift: no test";
+    const double litCalledObstacle = obstacleFraction(r.turned.map, cv::Rect(0, 150, 320, 80));
+    if (confirm > 0) {
+      EXPECT_LT(litCalledObstacle, 0.02);
+      EXPECT_NEAR(r.turned.diagnostics.at("mean2") * 255, 170, 4);
+    } else {
+      EXPECT_GT(litCalledObstacle, 0.9);
+      EXPECT_GT(r.turned.diagnostics.at("model_kept"), 0);
+    }
+  }
+}
+
+TEST(ColourConfirmed, aBoxFillingTheRegionAfterTheDrive_staysObstacle) {
+  // The confirmed model calls the box obstacle too: nothing to restore.
+  Sequence s;
+  const cv::Rect region = s.regionBox();
+  for (int i = 0; i <= 20; ++i) s.step(floorImage(320, 240, kFloor, 2.0, 1 + i), drivenTo(0.03 * i));
+  Evidence e;
+  for (int i = 1; i <= 36; ++i) {
+    e = s.step(boxOverRegion(region, 1.2, 30 + i), drivenTo(0.6, 5.0 * i));
+    ASSERT_EQ(e.diagnostics.count("model_restored"), 0u) << "frame " << i;
+  }
+  EXPECT_EQ(e.diagnostics.at("confirmed"), 1);
+  EXPECT_GT(obstacleFraction(e.map, region), 0.9);
+}
+
+TEST(ColourConfirmed, turningOnTheSpot_confirmsNothing) {
+  // The region swept by a turn is not driven over: no model is confirmed.
+  Sequence s;
+  Evidence e;
+  for (int i = 0; i <= 40; ++i) e = s.step(floorImage(320, 240, kFloor, 2.0, 1 + i), turnedBy(9.0 * i));
+  EXPECT_EQ(e.diagnostics.at("confirmed"), 0);
+  // ... nor driving 0.6 m backwards.
+  Sequence b;
+  for (int i = 0; i <= 20; ++i) e = b.step(floorImage(320, 240, kFloor, 2.0, 1 + i), drivenTo(-0.03 * i));
+  EXPECT_EQ(e.diagnostics.at("confirmed"), 0);
+}

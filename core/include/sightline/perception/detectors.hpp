@@ -4,6 +4,7 @@
 // slider change applies to the next frame; each keeps its buffers between
 // frames so that steady-state processing does not allocate.
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -145,6 +146,28 @@ class ColourDetector final : public Detector {
     std::optional<Pose2D> last;  // the odometry of the previous held frame
     double turned_rad = 0, driven_m = 0;
   } hold_;
+  // colour.confirm_m: a model is confirmed once the robot has driven over the
+  // safe region it called floor; a kept model that calls the region obstacle
+  // where the confirmed one calls it floor gave way to drift (it adapted to a
+  // shadow or an obstacle's base) and the confirmed model comes back.
+  struct Confirmed {
+    struct Snapshot {
+      double odometer_m = 0, theta_rad = 0;
+      cv::Vec3f mean, var;
+      float t = 0;  // the threshold it was judged with
+    };
+    std::deque<Snapshot> pending;
+    std::optional<Snapshot> model;
+    std::optional<Pose2D> last;
+    double odometer_m = 0;  // forward travel (signed: backing off undoes it)
+  } confirmed_;
+  // Each frame: the forward odometer, snapshots of a model that explains its
+  // region (`candidate`: not kept, not blocked; regionObstacle small), confirmation.
+  void followConfirmed(const std::optional<Pose2D>& pose, bool candidate, double regionObstacle, float t,
+                       const ParamValues& p, Evidence& out);
+  // A kept model: the confirmed one instead when it calls the region floor.
+  bool restoreConfirmed(const cv::Mat& src8, double regionObstacle, const ParamValues& p, Evidence& out);
+  double regionObstacle_ = 0;  // the fraction adapt() found
   std::unique_ptr<detail::DrivenOverColours> driven_;
   cv::Mat space_, region_, work_, samples_, labels_;
   std::vector<float> thresholdScratch_;  // regionThreshold's D values
