@@ -16,7 +16,9 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "sightline/eval/closed_loop_report.hpp"
 #include "sightline/eval/closed_loop_run.hpp"
+#include "sightline/sim/world.hpp"
 
 #include "sightline/pipeline/pipeline.hpp"
 
@@ -282,4 +284,41 @@ TEST(ClosedLoopPlanners, forceField_onTheDeadEnd_noCollisionAndMoves) { plannerP
 TEST(ClosedLoopPlanners, gapWaypoint_onTheDeadEnd_noCollisionAndMoves) { plannerPassesTheDeadEnd("gap_waypoint"); }
 TEST(ClosedLoopPlanners, polarHistogram_onTheDeadEnd_noCollisionAndMoves) {
   plannerPassesTheDeadEnd("polar_histogram");
+}
+
+// Assisted mode's reserve (assist.stop_distance_m) against what overhangs a
+// floor contact: run-report's assisted room 1 puts an 11 cm ball in front of the
+// robot, the operator holding forward. A ball's front is nearer than where its
+// silhouette meets the floor (by ~9 cm from a camera 0.2 m high); with the old
+// 4 cm reserve the robot crept up to it and touched it after 15 s.
+namespace {
+sightline::eval::ClosedLoopSummary heldForwardIntoTheBall(double reserve_m) {
+  std::string err;
+  const auto room = sightline::eval::assistedScenario(1001, err);
+  EXPECT_TRUE(room) << err;
+  if (!room) return {};
+  const fs::path file = workDir("assisted_ball_" + std::to_string(reserve_m)) += ".json";
+  std::ofstream(file) << sightline::sim::scenarioToJson(*room);
+  sightline::eval::ClosedLoopRunSpec spec;
+  spec.session.scenario = file.string();
+  spec.session.simLink = "direct";
+  spec.session.width = 320;
+  spec.session.height = 240;
+  if (reserve_m >= 0) spec.session.assignments = {"assist.stop_distance_m=" + std::to_string(reserve_m)};
+  spec.minutes = 20.0 / 60.0;
+  spec.mode = sightline::DriveMode::Assisted;
+  spec.operatorInput = [](double) { return sightline::Twist{0.3, 0.0}; };
+  const sightline::eval::ClosedLoopRun run = sightline::eval::runClosedLoop(spec);
+  fs::remove(file);
+  EXPECT_EQ(run.error, "");
+  return run.error.empty() ? run.summary() : sightline::eval::ClosedLoopSummary{};
+}
+}  // namespace
+
+TEST(ClosedLoopAssisted, heldForwardTowardABall_stopsShortOfWhatOverhangsItsContact) {
+  const auto byDefault = heldForwardIntoTheBall(-1);
+  EXPECT_EQ(byDefault.collisions, 0);
+  EXPECT_GT(byDefault.distance_m, 0.3);  // it drove toward the ball before stopping
+  const auto oldReserve = heldForwardIntoTheBall(0.04);
+  EXPECT_GE(oldReserve.collisions, 1) << "the 4 cm reserve no longer touches the ball: the scene tests nothing";
 }

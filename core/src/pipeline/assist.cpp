@@ -18,9 +18,14 @@ std::vector<ParamSpec> assistParams() {
   return {
       {"assist.half_width_m", "Footprint radius", "m", ParamType::Double, 0.16, 0.05, 1.0, 0.01,
        "Radius swept along the commanded arc in assisted mode (robot radius plus a margin).", g, {}},
-      {"assist.stop_distance_m", "Reserve", "m", ParamType::Double, 0.04, 0.0, 2.0, 0.01,
+      {"assist.stop_distance_m", "Reserve", "m", ParamType::Double, 0.12, 0.0, 2.0, 0.01,
        "Free travel of the footprint that is never entered: motion along an arc stops this far short of "
-       "the first obstacle the map holds on it.", g, {}},
+       "the first obstacle the map holds on it. A floor contact is where an obstacle's silhouette meets the "
+       "floor; what overhangs it is nearer: a ball's front by about 0.8 of its radius from a camera 0.2 m "
+       "high (9 cm for the 11 cm balls of the simulator). With 0.04, 10 of run-report's 100 assisted runs "
+       "touched a ball or a cylinder, creeping up to it after its base had gone under the image; 0.08: 4; "
+       "0.12: none.",
+       g, {}},
       {"assist.slow_distance_m", "Slow-down distance", "m", ParamType::Double, 1.0, 0.1, 5.0, 0.05,
        "Free travel straight ahead below which the shown brake factor falls below 1.", g, {}},
       {"assist.ttc_s", "Time to contact", "s", ParamType::Double, 0.8, 0.1, 5.0, 0.05,
