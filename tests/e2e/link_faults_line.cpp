@@ -14,8 +14,11 @@
 // (100 B/s), about twice that, as ARCOS's 80 B/s is to its ~45 B/s.
 //
 // Corruption: the line protocol has no checksum. A corrupted reply that still
-// reads as "OK" or two numbers counts as one from the board, and a corrupted
-// "m" is obeyed at whatever speed it now says; the test counts those.
+// reads as "OK" or two numbers would count as one from the board, and a
+// corrupted "m" is obeyed at whatever speed it now says; the test counts those.
+// The link notices the replies that do not parse (LineConfig::garbleWindow_s),
+// stops the board and sends nothing else until the line is clean (before that:
+// it went on driving for the whole fault, 2 corrupted "m"s obeyed).
 //
 // Bound on the stop for the breaking faults: the last reply came at most one
 // poll before the fault; the command is held at zero holdTimeout_s after it,
@@ -319,16 +322,8 @@ TEST_P(LineLinkFaults, robotStopsInTime_andIsDrivenAgainWithin2s) {
     EXPECT_EQ(o.wrongSpeeds, 0) << name(f);
   }
   EXPECT_GE(o.toZero_s, 0.0) << name(f);
-  // KNOWN PRODUCT BUG (issue 12; remove this skip with the fix): corrupted
-  // replies that still parse keep the link from holding, so it goes on
-  // driving a board that obeys corrupted "m"s (seen: "m 36 0", one wheel).
-  if (f == Fault::Corrupt) {
-    char fig[96];
-    std::snprintf(fig, sizeof fig, "stop %.3f s > %.3f s; %d corrupted motor commands obeyed", o.toZero_s, bound,
-                  o.wrongSpeeds);
-    GTEST_SKIP() << "known bug: the line link does not stop the robot under corruption (" << fig
-                 << "): LineProtocolSession takes any line that parses as a reply and never notices the garbled ones";
-  }
+  // Corruption: garbled replies make the link distrust the board (LineConfig::garbleWindow_s),
+  // so it holds zero and stops sending what a corrupted byte could turn into motion.
   EXPECT_LE(o.toZero_s, bound) << name(f);
 }
 

@@ -124,6 +124,7 @@ void LineProtocolSession::start(double now_s) {
   cmd_ = {};
   lastPacket_ = -1;
   baud_ = 0;
+  lastGarbled_ = distrustUntil_ = -1e9;
   lastMotor_ = lastPoll_ = -1e9;
   phase_ = Phase::Waiting;
   phaseStart_ = now_s;
@@ -144,14 +145,32 @@ void LineProtocolSession::onBytes(const std::uint8_t* p, std::size_t n, double n
       continue;
     }
     if (phase_ != Phase::Ready) continue;
-    if (const auto e = line::parseEncoders(l)) {
-      lastPacket_ = now_s;
-      odom_ = integ_.update(e->first, e->second, now_s, cfg_);
-    } else if (l == "OK") {
-      lastPacket_ = now_s;
+    const auto e = line::parseEncoders(l);
+    if (!e && l != "OK") {
+      if (!line::parseSingleInt(l)) onGarbled(now_s);  // one integer: a late answer to a repeated "b"
+      continue;
     }
+    if (distrusted(now_s)) continue;  // it may be a garbled reply that happens to parse
+    lastPacket_ = now_s;
+    if (e) odom_ = integ_.update(e->first, e->second, now_s, cfg_);
   }
 }
+
+void LineProtocolSession::onGarbled(double now_s) {
+  ++garbled_;
+  if (cfg_.garbleWindow_s > 0 && now_s - lastGarbled_ <= cfg_.garbleWindow_s) {
+    // Distrust begins: stop the board now, not at the link's hold timeout. The
+    // command is kept and resumes (keep-alive) once the replies are clean again.
+    if (!distrusted(now_s) && (cmd_.v_mps != 0 || cmd_.w_radps != 0)) {
+      send("m 0 0\r", now_s);
+      lastMotor_ = now_s;
+    }
+    distrustUntil_ = now_s + cfg_.garbleWindow_s;
+  }
+  lastGarbled_ = now_s;
+}
+
+bool LineProtocolSession::distrusted(double now_s) const { return now_s < distrustUntil_; }
 
 void LineProtocolSession::tick(double now_s) {
   switch (phase_) {
@@ -169,6 +188,7 @@ void LineProtocolSession::tick(double now_s) {
       }
       return;
     case Phase::Ready:
+      if (distrusted(now_s)) return;  // nothing a corrupted byte could turn into a motion command
       if (now_s - lastPoll_ >= cfg_.pollPeriod_s) {
         send("e\r", now_s);
         lastPoll_ = now_s;
@@ -187,6 +207,8 @@ void LineProtocolSession::setCommand(const Twist& cmd, double now_s) {
   if (!std::isfinite(cmd.v_mps) || !std::isfinite(cmd.w_radps)) return;
   if (cmd == cmd_ && lastMotor_ > -1e8) return;
   cmd_ = cmd;
+  // Distrusted: a stop is still sent (the board's own stop is 2 s away), motion waits.
+  if (distrusted(now_s) && (cmd.v_mps != 0 || cmd.w_radps != 0)) return;
   send(line::encodeMotor(cmd_, cfg_), now_s);
   lastMotor_ = now_s;
 }
@@ -215,6 +237,7 @@ void LineProtocolSession::fillStatus(RobotStatus& s) const {
   s.motorsEnabled = phase_ == Phase::Ready;
   static const char* names[] = {"idle", "waiting for board reset", "checking (b)", "ready", "closing"};
   s.detail = std::string("line ") + names[static_cast<int>(phase_)];
+  if (garbled_ > 0) s.detail += " (" + std::to_string(garbled_) + " garbled reply lines)";
   if (rx_.droppedLines() > 0)
     s.detail += " (" + std::to_string(rx_.droppedLines()) + " reply lines over " + std::to_string(line::kMaxLineBytes) +
                 " bytes discarded)";

@@ -227,3 +227,60 @@ TEST(Rosbridge, session_readyOnlyAfterOdometry_andRepublishesWhileMoving) {
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(m[0])["msg"]["linear"]["x"].get<double>(), 0.0);
   EXPECT_EQ(nlohmann::json::parse(m[1])["op"], "unadvertise");
 }
+
+namespace {
+// A session in Ready at t = 0 (no start-up wait), its outgoing queue emptied.
+void makeReady(LineProtocolSession& s) {
+  s.start(0);
+  s.tick(0);
+  feed(s, "57600\r\n", 0);
+  sentLines(s);
+}
+}  // namespace
+
+TEST(LineProtocol, garbledReplies_twiceWithinTheWindow_areDistrusted_untilTheLineIsClean) {
+  // The protocol has no checksum: on a line that corrupts bytes, a corrupted
+  // reply that still reads as "OK" would keep the link trusting the board.
+  // Two garbled lines within a second and nothing counts as a packet, nothing
+  // but a stop is sent, until a second has passed without one.
+  LineConfig c;
+  c.startupWait_s = 0;
+  LineProtocolSession s(c);
+  makeReady(s);
+  s.setCommand({0.2, 0}, 0.05);
+  ASSERT_EQ(sentLines(s).size(), 1u);  // driving
+  feed(s, "OK\r\n", 0.10);
+  EXPECT_DOUBLE_EQ(s.lastPacket_s(), 0.10);
+  feed(s, "O+\r\n", 0.20);  // one garbled line: tolerated (noise once)
+  feed(s, "OK\r\n", 0.25);
+  EXPECT_DOUBLE_EQ(s.lastPacket_s(), 0.25);
+  feed(s, "1 2 x\r\n", 0.30);  // the second within 1 s: distrusted until 1.30, the board stopped at once
+  EXPECT_EQ(sentLines(s), (std::vector<std::string>{"m 0 0\r"}));
+  feed(s, "OK\r\n10 10\r\n", 0.35);
+  EXPECT_DOUBLE_EQ(s.lastPacket_s(), 0.25);
+  EXPECT_FALSE(s.odometry());  // a reading that parses is not trusted either
+  EXPECT_EQ(s.garbledLines(), 2u);
+  s.tick(0.40);
+  EXPECT_TRUE(sentLines(s).empty());  // no polling: an "e" corrupted to "m" would move the board
+  s.setCommand({0.3, 0}, 0.45);
+  EXPECT_TRUE(sentLines(s).empty());  // motion waits
+  s.setCommand({0, 0}, 0.50);
+  EXPECT_EQ(sentLines(s), (std::vector<std::string>{"m 0 0\r"}));  // a stop is still sent
+  s.setCommand({0.2, 0}, 0.55);
+  EXPECT_TRUE(sentLines(s).empty());
+  feed(s, "OK\r\n", 1.35);  // a second after the last garbled line: trusted again
+  EXPECT_DOUBLE_EQ(s.lastPacket_s(), 1.35);
+  s.tick(1.40);  // polling, and the held command again
+  EXPECT_EQ(sentLines(s), (std::vector<std::string>{"e\r", line::encodeMotor({0.2, 0}, c)}));
+}
+
+TEST(LineProtocol, garbleWindowZero_trustsEveryReplyThatParses) {
+  LineConfig c;
+  c.startupWait_s = 0;
+  c.garbleWindow_s = 0;
+  LineProtocolSession s(c);
+  makeReady(s);
+  feed(s, "O+\r\nInvalid Command\r\nOK\r\n", 0.2);
+  EXPECT_DOUBLE_EQ(s.lastPacket_s(), 0.2);
+  EXPECT_EQ(s.garbledLines(), 2u);
+}

@@ -20,6 +20,13 @@ struct LineConfig {
   double pollPeriod_s = 0.05;    // "e" polling
   double replyTimeout_s = 0.5;   // "b" unanswered → ask again
   double keepAlive_s = 0.4;      // a non-zero "m" is repeated (the board stops 2 s after the last)
+  // The protocol has no checksum: on a line that corrupts bytes, replies that
+  // still parse cannot be told from true ones. Every reply we can get is "OK",
+  // two integers or (to "b") one; anything else is a garbled line. Two within
+  // garbleWindow_s and no reply counts as a packet until garbleWindow_s after
+  // the last garbled one: the link then holds zero and starts over, and stops
+  // sending commands a corrupted byte could turn into motion. 0 = trust all.
+  double garbleWindow_s = 1.0;
 };
 
 namespace line {
@@ -81,9 +88,13 @@ class LineProtocolSession : public ProtocolSession {
   void fillStatus(RobotStatus& s) const override;
   Phase phase() const { return phase_; }
   long long baudReported() const { return baud_; }
+  std::uint64_t garbledLines() const { return garbled_; }
 
  private:
   void send(const std::string& s, double now_s);
+  // A garbled reply line; whether replies are distrusted at now_s (see garbleWindow_s).
+  void onGarbled(double now_s);
+  bool distrusted(double now_s) const;
   LineConfig cfg_;
   Phase phase_ = Phase::Idle;
   line::LineReceiver rx_;
@@ -93,6 +104,8 @@ class LineProtocolSession : public ProtocolSession {
   Twist cmd_;
   double phaseStart_ = 0, lastPoll_ = -1e9, lastMotor_ = -1e9, lastPacket_ = -1;
   long long baud_ = 0;
+  std::uint64_t garbled_ = 0;
+  double lastGarbled_ = -1e9, distrustUntil_ = -1e9;
 };
 
 }  // namespace sightline::robot
