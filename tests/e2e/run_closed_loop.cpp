@@ -247,7 +247,7 @@ TEST(RunReportCommand, badArguments_areRefusedWithOneLine) {
   rc = pclose(p);
   EXPECT_NE(rc, 0);
   EXPECT_NE(out.find("--minutes"), std::string::npos) << out;
-  p = popen((std::string(SIGHTLINE_CLI) + " run-report --out " + workDir("bad").string() +
+  p = popen((std::string(SIGHTLINE_CLI) + " run-report --out " + workDir("report_bad").string() +
              " --scenario nowhere --planner force_field --random 0 --assisted 0 --minutes 0.01 2>&1").c_str(), "r");
   ASSERT_NE(p, nullptr);
   out.clear();
