@@ -18,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -44,6 +45,21 @@ inline const char* name(Fault f) {
     case Fault::PeerGone: return "peer gone";
   }
   return "?";
+}
+
+// A test-name suffix (gtest: letters and digits only), shared by the TCP proxy suites.
+inline std::string testName(Fault f) {
+  switch (f) {
+    case Fault::Delay: return "delay300ms";
+    case Fault::Duplicate: return "duplicate";
+    case Fault::Burst: return "bursts";
+    case Fault::SlowReader: return "slowReader";
+    case Fault::Drop: return "drop";
+    case Fault::Corrupt: return "corrupt";
+    case Fault::HalfOpen: return "halfOpen";
+    case Fault::PeerGone: return "peerGone";
+    default: return "other";
+  }
 }
 
 // The link still works under these (late, doubled, lumped or slow bytes); the

@@ -120,19 +120,6 @@ Outcome runFault(Fault f) {
   return o;
 }
 
-std::string testName(Fault f) {
-  switch (f) {
-    case Fault::Delay: return "delay300ms";
-    case Fault::Duplicate: return "duplicate";
-    case Fault::Burst: return "bursts";
-    case Fault::SlowReader: return "slowReader";
-    case Fault::Drop: return "drop";
-    case Fault::Corrupt: return "corrupt";
-    case Fault::HalfOpen: return "halfOpen";
-    case Fault::PeerGone: return "peerGone";
-    default: return "other";
-  }
-}
 }  // namespace
 
 class LinkFaults : public ::testing::TestWithParam<Fault> {};
