@@ -51,8 +51,10 @@ void TwoFramePair::reset() {
 
 void TwoFramePair::updateFloorMask(const CameraModel& cam, double maxRange_m) {
   const cv::Size ws = maps_.workingSize();
-  if (floorMask_.size() == ws && maskRange_ == maxRange_m) return;
+  if (floorMask_.size() == ws && maskRange_ == maxRange_m && maskCam_ && *maskCam_ == cam) return;
   maskRange_ = maxRange_m;
+  maskCam_ = cam;
+  alMaskRange_ = -1;  // the alignment region follows
   floorMask_.create(ws);
   const Eigen::Matrix3d r = cam.robotFromCamera();
   const Eigen::Vector3d c = cam.positionInRobot();
@@ -82,6 +84,8 @@ PairResult TwoFramePair::prepare(const DetectorInput& in, const PairParams& pp, 
   const CameraModel& cam = in.ground->camera();
   const cv::Size before = maps_.workingSize();
   const double beforeScale = maps_.scale();
+  // Frames taken with another mount or lens do not pair with this one.
+  if (maskCam_ && !(*maskCam_ == cam)) buffer_.clear();
   maps_.update(cam, scale);
   if (maps_.workingSize() != before || maps_.scale() != beforeScale) buffer_.clear();
   updateFloorMask(cam, rp.maxRange_m);
@@ -142,67 +146,186 @@ PairResult TwoFramePair::prepare(const DetectorInput& in, const PairParams& pp, 
   return r;
 }
 
-double TwoFramePair::alignmentCost(const cv::Matx33d& h, cv::Mat1f& residual) {
-  // Warp the reference onto the current frame by h; residual on the floor mask.
-  cv::warpPerspective(alRef_, alWarp_, cv::Mat(h), alCur_.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  cv::subtract(alWarp_, alCur_, residual);
-  cv::multiply(residual, alMask_, residual);
-  return residual.dot(residual) / std::max(1.0, alCount_);
+namespace {
+
+// Huber threshold of the photometric residual (grey levels of the blurred
+// alignment images): larger residuals (an obstacle inside the floor region, a
+// moving shadow) weigh less, as in robust direct alignment.
+constexpr double kHuber = 8.0;
+
+struct NormalEquations {
+  cv::Matx33d a = cv::Matx33d::zeros();
+  cv::Vec3d b{0, 0, 0};
+  double cost = 0;  // mean robust cost over all points (one outside the reference costs an outlier's)
+};
+
+// Bilinear sample of the packed (grey, d/du, d/dv) image at (x, y), pixel
+// centres at integers; false outside.
+inline bool sample3(const cv::Mat3f& img, double x, double y, cv::Vec3f& out) {
+  if (!(x >= 0 && y >= 0 && x < img.cols - 1 && y < img.rows - 1)) return false;
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
+  const cv::Vec3f* r0 = img.ptr<cv::Vec3f>(y0) + x0;
+  const cv::Vec3f* r1 = img.ptr<cv::Vec3f>(y0 + 1) + x0;
+  out = (r0[0] * (1 - fx) + r0[1] * fx) * (1 - fy) + (r1[0] * (1 - fx) + r1[1] * fx) * fy;
+  return true;
+}
+
+// Robust Gauss-Newton normal equations of the residual ref(hinv p) - cur(p)
+// over the points, with the analytic Jacobian: the reference's gradient at
+// the warped point times the derivative of the warped point along each pose
+// parameter (dh[k] = d hinv / d pose_k).
+NormalEquations normalEquations(const std::vector<cv::Vec3f>& pts, const cv::Mat3f& ref, const cv::Matx33d& hinv,
+                                const cv::Matx33d (&dh)[3]) {
+  NormalEquations e;
+  double a[6] = {0, 0, 0, 0, 0, 0}, b[3] = {0, 0, 0}, cost = 0;
+  // Rows of hinv and of the three derivatives, for one multiply-add each per point.
+  double m[4][9];
+  for (int i = 0; i < 9; ++i) {
+    m[0][i] = hinv.val[i];
+    for (int k = 0; k < 3; ++k) m[k + 1][i] = dh[k].val[i];
+  }
+  for (const cv::Vec3f& p : pts) {
+    const double u = p[0], v = p[1];
+    const double x0 = m[0][0] * u + m[0][1] * v + m[0][2], x1 = m[0][3] * u + m[0][4] * v + m[0][5],
+                 x2 = m[0][6] * u + m[0][7] * v + m[0][8];
+    cv::Vec3f s;
+    if (!(x2 > 1e-9) || !sample3(ref, x0 / x2, x1 / x2, s)) {
+      cost += 0.5 * kHuber * kHuber;
+      continue;
+    }
+    const double iz = 1.0 / x2, qx = x0 * iz, qy = x1 * iz;
+    const double r = s[0] - p[2];
+    double j[3];
+    for (int k = 0; k < 3; ++k) {
+      const double* d = m[k + 1];
+      const double d0 = d[0] * u + d[1] * v + d[2], d1 = d[3] * u + d[4] * v + d[5], d2 = d[6] * u + d[7] * v + d[8];
+      j[k] = (s[1] * (d0 - qx * d2) + s[2] * (d1 - qy * d2)) * iz;
+    }
+    const double ar = std::abs(r);
+    const double w = ar <= kHuber ? 1.0 : kHuber / ar;
+    cost += ar <= kHuber ? 0.5 * r * r : kHuber * (ar - 0.5 * kHuber);
+    const double wj0 = w * j[0], wj1 = w * j[1], wj2 = w * j[2];
+    b[0] += wj0 * r;
+    b[1] += wj1 * r;
+    b[2] += wj2 * r;
+    a[0] += wj0 * j[0];
+    a[1] += wj0 * j[1];
+    a[2] += wj0 * j[2];
+    a[3] += wj1 * j[1];
+    a[4] += wj1 * j[2];
+    a[5] += wj2 * j[2];
+  }
+  e.a = cv::Matx33d(a[0], a[1], a[2], a[1], a[3], a[4], a[2], a[4], a[5]);
+  e.b = cv::Vec3d(b[0], b[1], b[2]);
+  e.cost = cost / std::max<size_t>(1, pts.size());
+  return e;
+}
+
+}  // namespace
+
+void TwoFramePair::alignmentImage(const cv::Mat& gray, cv::Size es, cv::Mat1f& out) {
+  cv::resize(gray, alTmp_, es, 0, 0, cv::INTER_AREA);
+  alTmp_.convertTo(out, CV_32F);
+  cv::GaussianBlur(out, out, cv::Size(5, 5), 1.2);
+}
+
+void TwoFramePair::selectAlignmentPoints(cv::Size es) {
+  // The alignment region at the alignment size (rebuilt only when it changes).
+  if (alMask_.size() != es || alMaskRange_ != maskRange_) {
+    cv::resize(floorMask_, alMask_, es, 0, 0, cv::INTER_NEAREST);
+    alMaskRange_ = maskRange_;
+  }
+  // The strongest grey-level gradient of the current image in each 3x3 block
+  // of the region: the pixels that carry alignment information, a few per
+  // block so that no single edge dominates.
+  cv::Sobel(alCur_, alGx_, CV_32F, 1, 0, 1, 0.5);
+  cv::Sobel(alCur_, alGy_, CV_32F, 0, 1, 1, 0.5);
+  alPoints_.clear();
+  constexpr int kBlock = 3;
+  constexpr float kMinGradient2 = 0.25f;  // (0.5 grey level per pixel)^2
+  for (int by = 1; by + kBlock <= es.height - 1; by += kBlock)
+    for (int bx = 1; bx + kBlock <= es.width - 1; bx += kBlock) {
+      float best = kMinGradient2;
+      int bu = -1, bv = -1;
+      for (int v = by; v < by + kBlock; ++v) {
+        const uchar* m = alMask_.ptr<uchar>(v);
+        const float* gx = alGx_.ptr<float>(v);
+        const float* gy = alGy_.ptr<float>(v);
+        for (int u = bx; u < bx + kBlock; ++u) {
+          const float g2 = gx[u] * gx[u] + gy[u] * gy[u];
+          if (m[u] && g2 > best) {
+            best = g2;
+            bu = u;
+            bv = v;
+          }
+        }
+      }
+      if (bu >= 0) alPoints_.emplace_back(static_cast<float>(bu), static_cast<float>(bv), alCur_(bv, bu));
+    }
 }
 
 bool TwoFramePair::refine(const CameraModel& cam, const PairResult& r, const BufferedFrame& ref,
                           const RefineParams& rp, cv::Matx33d& h, double& corr, Pose2D& pose) {
-  // Gauss-Newton on the reference pose (x, y, theta) at about 160 px width,
-  // blurred to widen the basin; numeric Jacobian of the photometric residual.
+  // Gauss-Newton (Levenberg-damped) on the reference pose (x, y, theta) at
+  // about 160 px width, blurred to widen the basin, over the most textured
+  // pixels of the current floor region; analytic Jacobian from the
+  // reference's gradients (one pass over the points per iteration).
   const double f = std::min(1.0, 160.0 / curGray_.cols);
   const cv::Size es(std::max(8, static_cast<int>(std::lround(curGray_.cols * f))),
                     std::max(8, static_cast<int>(std::lround(curGray_.rows * f))));
-  cv::resize(curGray_, alTmp_, es, 0, 0, cv::INTER_AREA);
-  alTmp_.convertTo(alCur_, CV_32F);
-  cv::GaussianBlur(alCur_, alCur_, cv::Size(5, 5), 1.2);
-  cv::resize(ref.gray, alTmp_, es, 0, 0, cv::INTER_AREA);
-  alTmp_.convertTo(alRef_, CV_32F);
-  cv::GaussianBlur(alRef_, alRef_, cv::Size(5, 5), 1.2);
-  cv::resize(floorMask_, alTmp_, es, 0, 0, cv::INTER_NEAREST);
-  alTmp_.convertTo(alMask_, CV_32F, 1.0 / 255.0);
-  alCount_ = cv::sum(alMask_)[0];
-  if (alCount_ < 100) return false;
+  alignmentImage(curGray_, es, alCur_);
+  selectAlignmentPoints(es);
+  if (alPoints_.size() < 50) return false;
+  alignmentImage(ref.gray, es, alRef_);
+  cv::Sobel(alRef_, alGx_, CV_32F, 1, 0, 1, 0.5);
+  cv::Sobel(alRef_, alGy_, CV_32F, 0, 1, 1, 0.5);
+  const cv::Mat planes[3] = {alRef_, alGx_, alGy_};
+  cv::merge(planes, 3, alRefPack_);
 
   const cv::Matx33d st = scaleMatrix(f) * scaleMatrix(maps_.scale());  // camera pixels -> alignment pixels
   const cv::Matx33d stInv = st.inv();
-  auto homography = [&](const cv::Vec3d& d) {
+  auto inverse = [&](const cv::Vec3d& d) {  // current alignment pixel -> reference alignment pixel
     const Pose2D p{ref.pose.x_m + d[0], ref.pose.y_m + d[1], ref.pose.theta_rad + d[2]};
-    return cv::Matx33d(st * groundHomography(cam, p, curPose_) * stInv);
+    return cv::Matx33d(st * groundHomography(cam, p, curPose_) * stInv).inv();
   };
-  const cv::Vec3d eps(0.002, 0.002, 0.002);  // m, m, rad
-  cv::Vec3d d(0, 0, 0);
-  const double cost0 = alignmentCost(homography(d), alRes_);
-  double cost = cost0;
-  for (int it = 0; it < 6; ++it) {
+  auto evaluate = [&](const cv::Vec3d& d) {
+    constexpr double kEps = 1e-4;  // m, m, rad
+    cv::Matx33d dh[3];
     for (int k = 0; k < 3; ++k) {
-      cv::Vec3d dk = d;
-      dk[k] += eps[k];
-      alignmentCost(homography(dk), alJ_[k]);
-      cv::subtract(alJ_[k], alRes_, alJ_[k]);
-      alJ_[k] *= 1.0 / eps[k];
+      cv::Vec3d lo = d, hi = d;
+      lo[k] -= kEps;
+      hi[k] += kEps;
+      dh[k] = (inverse(hi) - inverse(lo)) * (0.5 / kEps);
     }
-    cv::Matx33d a;
-    cv::Vec3d b;
-    for (int i = 0; i < 3; ++i) {
-      b[i] = -alJ_[i].dot(alRes_);
-      for (int j = i; j < 3; ++j) a(i, j) = a(j, i) = alJ_[i].dot(alJ_[j]);
-    }
-    for (int i = 0; i < 3; ++i) a(i, i) *= 1.0 + 1e-3;  // Levenberg damping
+    return normalEquations(alPoints_, alRefPack_, inverse(d), dh);
+  };
+  cv::Vec3d d(0, 0, 0);
+  NormalEquations e = evaluate(d);
+  const double cost0 = e.cost;
+  double lambda = 1e-3;
+  for (int it = 0; it < 10; ++it) {
+    cv::Matx33d a = e.a;
+    for (int i = 0; i < 3; ++i) a(i, i) *= 1.0 + lambda;
     cv::Vec3d step;
-    if (!cv::solve(a, b, step, cv::DECOMP_CHOLESKY)) break;
-    const cv::Vec3d dn = d + step;
-    const double c = alignmentCost(homography(dn), alJ_[0]);
-    if (!(c < cost)) break;
-    d = dn;
-    cost = c;
-    std::swap(alRes_, alJ_[0]);
-    if (std::abs(step[0]) < 1e-4 && std::abs(step[1]) < 1e-4 && std::abs(step[2]) < 1e-4) break;
+    if (!cv::solve(a, -e.b, step, cv::DECOMP_CHOLESKY)) break;
+    const NormalEquations en = evaluate(d + step);
+      // A step below 0.05 mm and 0.003 deg changes no pixel that matters.
+    const bool tiny = std::abs(step[0]) < 5e-5 && std::abs(step[1]) < 5e-5 && std::abs(step[2]) < 5e-5;
+    if (!(en.cost < e.cost)) {
+      // Refused below 0.2 mm and 0.01 deg (under a tenth of a pixel on the
+      // near floor): the cost is flat there, the alignment has converged.
+      if (std::abs(step[0]) < 2e-4 && std::abs(step[1]) < 2e-4 && std::abs(step[2]) < 2e-4) break;
+      lambda *= 10;  // too long a step: damp and retry
+      continue;
+    }
+    const bool settled = tiny || en.cost > e.cost * (1 - 1e-4);
+    d += step;
+    e = en;
+    lambda = std::max(1e-6, lambda * 0.1);
+    if (settled) break;
   }
+  const double cost = e.cost;
   if (!(cost < cost0)) return false;
   const cv::Matx33d s = scaleMatrix(maps_.scale());
   const Pose2D p{ref.pose.x_m + d[0], ref.pose.y_m + d[1], ref.pose.theta_rad + d[2]};

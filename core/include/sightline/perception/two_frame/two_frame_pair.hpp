@@ -4,13 +4,14 @@
 // ground homography between them from odometry (seed 002 eq. 8) and its
 // optional refinement by aligning the floor region, which absorbs odometry
 // noise. The refinement is a direct (photometric) Gauss-Newton alignment of the
-// floor region over the 3 degrees of freedom of planar robot motion (x, y,
+// floor region's textured pixels over the 3 degrees of freedom of planar robot motion (x, y,
 // theta of the reference pose): with a fixed mount (seed 002 assumption 2) the
 // floor homography has exactly these 3 degrees of freedom, so it cannot lock
 // onto an obstacle's plane the way a free 8-DOF homography (ECC) can.
 // (OpenCV's findTransformECC lives in opencv_video, which the build does not link.)
 //
 // Each detector owns one TwoFramePair (its own buffer and buffers).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,7 +78,8 @@ class TwoFramePair {
  private:
   bool refine(const CameraModel& cam, const PairResult& r, const BufferedFrame& ref, const RefineParams& rp,
               cv::Matx33d& h, double& corr, Pose2D& pose);
-  double alignmentCost(const cv::Matx33d& h, cv::Mat1f& residual);
+  void alignmentImage(const cv::Mat& gray, cv::Size es, cv::Mat1f& out);
+  void selectAlignmentPoints(cv::Size es);
   void updateFloorMask(const CameraModel& cam, double maxRange_m);
 
   UndistortMaps maps_;
@@ -91,9 +93,14 @@ class TwoFramePair {
   bool anyFrame_ = false;
   cv::Mat1b floorMask_, eccMask_;
   double maskRange_ = -1;
-  cv::Mat1f alCur_, alRef_, alWarp_, alMask_, alRes_, alJ_[3];
+  std::optional<CameraModel> maskCam_;  // the camera floorMask_ was built for
+  // Refinement buffers (alignment size, about 160 px wide).
+  cv::Mat1f alCur_, alRef_, alGx_, alGy_;
+  cv::Mat3f alRefPack_;  // reference grey and its gradients, interleaved
+  cv::Mat1b alMask_;     // the floor region at the alignment size
+  double alMaskRange_ = -1;
+  std::vector<cv::Vec3f> alPoints_;  // (u, v, current grey) of the selected pixels
   cv::Mat alTmp_;
-  double alCount_ = 0;
 };
 
 }  // namespace sightline::two_frame
