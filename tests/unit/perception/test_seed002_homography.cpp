@@ -168,3 +168,34 @@ TEST(Seed002FrameBuffer, SaysWhyThereIsNoPair) {
   EXPECT_EQ(buf.select({0.08, 0, 0}, 0.5, pp).status, PairStatus::Ok);
   EXPECT_THROW(buf.setCapacity(0), std::invalid_argument);
 }
+
+// Mapping only the camera pixels that see a working region (the verifier's
+// changes): the same values as the whole map there, and every camera pixel
+// that sees the region inside the returned rectangle.
+TEST(Seed002Homography, UndistortMapsToCameraOfARegionCoversItExactly) {
+  for (const bool distortion : {true, false}) {
+    const CameraModel cam = test2f::camera(640, 480, distortion);
+    UndistortMaps maps;
+    maps.update(cam, 0.5);
+    const cv::Size ws = maps.workingSize();
+    for (const cv::Rect roi : {cv::Rect(40, 100, 160, 130), cv::Rect(0, 0, 12, 9), cv::Rect(300, 200, 40, 60),
+                               cv::Rect(ws.width - 1, ws.height - 1, 1, 1)}) {
+      cv::Mat1b work(ws, uchar(0));
+      cv::Mat1b inside = work(roi & cv::Rect(cv::Point(0, 0), ws));
+      cv::randu(inside, 1, 255);
+      cv::Mat whole, part(cam.height, cam.width, CV_8U, cv::Scalar(0));
+      maps.toCamera(work, whole, cv::INTER_NEAREST);
+      const cv::Rect cr = maps.toCamera(work, part, cv::INTER_NEAREST, roi);
+      ASSERT_FALSE(cr.empty()) << roi;
+      cv::Mat outside = whole.clone();
+      outside(cr).setTo(0);
+      EXPECT_EQ(cv::countNonZero(outside), 0) << "region " << roi << " seen outside " << cr;
+      EXPECT_EQ(cv::countNonZero(whole(cr) != part(cr)), 0) << roi;
+      if (distortion) {
+        EXPECT_LT(cr.area(), 0.5 * cam.width * cam.height) << roi;  // not the whole frame
+      }
+    }
+    cv::Mat out;
+    EXPECT_TRUE(maps.toCamera(cv::Mat1b(ws, uchar(0)), out, cv::INTER_NEAREST, cv::Rect()).empty());
+  }
+}

@@ -364,16 +364,18 @@ std::vector<FloorVerifier::Column> FloorVerifier::raisedColumns(const Settings& 
 
 // The working-pixel promotions and demotions onto the camera-pixel mask.
 void FloorVerifier::applyChanges(cv::Mat1b& mask, VerifyStats& st) {
-  if (cv::countNonZero(promote_) == 0 && cv::countNonZero(demote_) == 0) return;
   tmp_.create(state_.size(), CV_8U);
   tmp_.setTo(0);
   tmp_.setTo(1, demote_);
   tmp_.setTo(2, promote_);
-  pair_.maps().toCamera(tmp_, changeCam_, cv::INTER_NEAREST);
-  for (int v = 0; v < mask.rows; ++v) {
+  const cv::Rect changed = cv::boundingRect(tmp_);
+  if (changed.empty()) return;
+  // Only the camera pixels that see a change are mapped and visited.
+  const cv::Rect cr = pair_.maps().toCamera(tmp_, changeCam_, cv::INTER_NEAREST, changed);
+  for (int v = cr.y; v < cr.y + cr.height; ++v) {
     const uchar* ch = changeCam_.ptr<uchar>(v);
     uchar* m = mask.ptr<uchar>(v);
-    for (int u = 0; u < mask.cols; ++u) {
+    for (int u = cr.x; u < cr.x + cr.width; ++u) {
       if (ch[u] == 2 && !m[u]) {
         m[u] = 255;
         ++st.promotedPx;

@@ -133,4 +133,46 @@ void UndistortMaps::toCamera(const cv::Mat& in, cv::Mat& out, int interpolation)
   }
 }
 
+cv::Rect UndistortMaps::toCamera(const cv::Mat& in, cv::Mat& out, int interpolation, const cv::Rect& roi) const {
+  if (in.size() != working_) throw std::invalid_argument("UndistortMaps::toCamera: image is not of the working size");
+  const cv::Rect all(cv::Point(0, 0), full_);
+  const cv::Rect r = roi & cv::Rect(cv::Point(0, 0), working_);
+  if (r.empty()) return {};
+  if (identity_ || toWorkX_.empty()) {
+    toCamera(in, out, interpolation);
+    return all;
+  }
+  // Camera pixels that see the working region: the fixed-point working ->
+  // camera map on the region's border (a lens map takes a region's border to
+  // the border of its image), widened by the interpolation's reach.
+  int x0 = full_.width, y0 = full_.height, x1 = -1, y1 = -1;
+  auto take = [&](int u, int v) {
+    const cv::Vec2s c = toWorkX_.at<cv::Vec2s>(v, u);
+    x0 = std::min<int>(x0, c[0]);
+    y0 = std::min<int>(y0, c[1]);
+    x1 = std::max<int>(x1, c[0]);
+    y1 = std::max<int>(y1, c[1]);
+  };
+  for (int u = r.x; u < r.x + r.width; ++u) {
+    take(u, r.y);
+    take(u, r.y + r.height - 1);
+  }
+  for (int v = r.y; v < r.y + r.height; ++v) {
+    take(r.x, v);
+    take(r.x + r.width - 1, v);
+  }
+  // Camera pixels beyond the working image's edge replicate its edge pixels.
+  if (r.x == 0) x0 = 0;
+  if (r.y == 0) y0 = 0;
+  if (r.x + r.width == working_.width) x1 = full_.width - 1;
+  if (r.y + r.height == working_.height) y1 = full_.height - 1;
+  const int m = static_cast<int>(std::ceil(1.0 / scale_)) + 2;
+  const cv::Rect cr = cv::Rect(cv::Point(x0 - m, y0 - m), cv::Point(x1 + m + 1, y1 + m + 1)) & all;
+  if (cr.empty()) return {};
+  out.create(full_, in.type());
+  cv::Mat dst = out(cr);
+  cv::remap(in, dst, toCamX_(cr), toCamY_(cr), interpolation, cv::BORDER_REPLICATE);
+  return cr;
+}
+
 }  // namespace sightline::two_frame

@@ -60,6 +60,10 @@ class UndistortMaps {
   cv::Size workingSize() const { return working_; }
   void toWorking(const cv::Mat& in, cv::Mat& out) const;                   // bilinear
   void toCamera(const cv::Mat& in, cv::Mat& out, int interpolation) const;
+  // The same for the camera pixels that see the working region `roi` only:
+  // `out` is made camera-sized, the returned rectangle of it is written (the
+  // rest is left as it was); empty when roi is.
+  cv::Rect toCamera(const cv::Mat& in, cv::Mat& out, int interpolation, const cv::Rect& roi) const;
 
  private:
   std::optional<CameraModel> cam_;
