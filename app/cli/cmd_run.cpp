@@ -59,6 +59,10 @@ int run(int argc, char** argv) {
   app.add_option("--record", opt.recordDir,
                  "also record the run into DIR (images/, camera.yaml, poses.csv, commands.csv, link.jsonl, "
                  "params.json; times in simulated seconds): `sightline --source DIR` replays it");
+  double recordFrom = 0;
+  app.add_option("--record-from", recordFrom,
+                 "with --record: start recording at this simulated second (a late event of a long run without "
+                 "all its frames)")->check(CLI::Range(0.0, 1440.0 * 60));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -67,6 +71,7 @@ int run(int argc, char** argv) {
     return fail("run", e.what()), 2;  // one line, not CLI11's two
   }
   if ((opt.width == 0) != (opt.height == 0)) return fail("run", "--width and --height go together"), 2;
+  if (recordFrom > 0 && opt.recordDir.empty()) return fail("run", "--record-from needs --record DIR"), 2;
   cv::setNumThreads(threads == 0 ? -1 : threads);
   const bool hasPlannerKey = builtinParamTable().find("planner.kind") != nullptr;
   if (!planner.empty()) {
@@ -88,6 +93,7 @@ int run(int argc, char** argv) {
   eval::ClosedLoopRunSpec spec;
   spec.session = opt;
   spec.minutes = minutes;
+  spec.recordFrom_s = recordFrom;
   spec.mode = *parseMode(modeName);
   holdOperator(hold, spec);
   std::optional<Progress> progress;

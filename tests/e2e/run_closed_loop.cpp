@@ -144,6 +144,8 @@ TEST(RunCommand, badArguments_areRefusedWithOneLine) {
       {"--scenario corridor --minutes 1 --hold 0.3 0 1 --out " + out, "--hold"},
       {"--scenario corridor --minutes 1 --hold fast --out " + out, "--hold"},
       {"--scenario assisted:twelve --minutes 1 --out " + out, "assisted:twelve"},
+      {"--scenario corridor --minutes 1 --record-from 10 --out " + out, "--record"},
+      {"--scenario corridor --minutes 1 --record-from soon --record " + out + "_rec --out " + out, "--record-from"},
   };
   for (const auto& [args, expect] : cases) {
     int rc = 0;
@@ -154,6 +156,38 @@ TEST(RunCommand, badArguments_areRefusedWithOneLine) {
     EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << args << " -> " << msg;
   }
   EXPECT_FALSE(fs::exists(out));
+}
+
+// --record-from: a late stretch of a run recorded without the frames before
+// it; the run itself is the same as without recording.
+TEST(RunCommand, recordFrom_recordsOnlyTheLateStretch_andLeavesTheRunUnchanged) {
+  const fs::path plain = workDir("recfrom_plain"), out = workDir("recfrom"), rec = workDir("recfrom_rec");
+  int rc = 0;
+  const std::string base = "--scenario corridor --minutes 0.1 --seed 4" + kSmall;
+  std::string msg = runCli(base + "--out " + plain.string(), rc);
+  ASSERT_EQ(rc, 0) << msg;
+  msg = runCli(base + "--record " + rec.string() + " --record-from 4 --out " + out.string(), rc);
+  ASSERT_EQ(rc, 0) << msg;
+  EXPECT_EQ(slurp(plain / "trajectory.csv"), slurp(out / "trajectory.csv"));
+  // Poses from 4 s to the end (6 s) only.
+  std::ifstream poses(rec / "poses.csv");
+  ASSERT_TRUE(poses) << "no poses.csv in the recording";
+  std::string line;
+  std::getline(poses, line);  // header
+  int frames = 0;
+  double first = -1, last = -1;
+  while (std::getline(poses, line)) {
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    const double t = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
+    if (first < 0) first = t;
+    last = t;
+    ++frames;
+  }
+  EXPECT_GT(frames, 10);
+  EXPECT_GE(first, 3.9);
+  EXPECT_LE(first, 4.3);
+  EXPECT_GT(last, 5.5);
+  EXPECT_EQ(static_cast<long>(std::distance(fs::directory_iterator(rec / "images"), fs::directory_iterator{})), frames);
 }
 
 TEST(RunCommand, assistedRoomWithHeldForward_reproducesTheReportsSetUp) {

@@ -39,6 +39,9 @@ ClosedLoopRun runClosedLoop(const ClosedLoopRunSpec& spec) {
   ClosedLoopRun run;
   session::SessionOptions opt = spec.session;
   opt.stepped = true;
+  const std::string recordDir = opt.recordDir;
+  bool recordLater = !recordDir.empty() && spec.recordFrom_s > 0;
+  if (recordLater) opt.recordDir.clear();
   auto session = session::LiveSession::create(opt, run.error);
   if (!session) return run;
   run.error.clear();
@@ -69,6 +72,13 @@ ClosedLoopRun runClosedLoop(const ClosedLoopRunSpec& spec) {
     if (spec.operatorInput && spec.mode != DriveMode::Autonomous) {
       const double t = static_cast<double>(k) / opt.controlRate_hz;
       session->control().operatorCommand(spec.operatorInput(t), t);
+    }
+    if (recordLater && static_cast<double>(k) / opt.controlRate_hz >= spec.recordFrom_s) {
+      recordLater = false;
+      if (std::string err = session->startRecording(recordDir); !err.empty()) {
+        run.error = err;
+        return run;
+      }
     }
     const session::StepReport rep = session->stepControlPeriod();
     run.recorder->record(rep.t_s, sim->truePose(), rep.output.command, sim->inCollision(), mode, run.planner);

@@ -21,6 +21,9 @@ struct ClosedLoopRunSpec {
   // Manual / assisted: the operator's command at each control tick (simulated seconds).
   std::function<Twist(double t_s)> operatorInput;
   std::function<void(long long done, long long total)> progress;  // per tick (optional)
+  // Record into session.recordDir only from this simulated time on (0: from
+  // the start): a late collision of a long run without its hours of frames.
+  double recordFrom_s = 0;
 };
 
 struct ClosedLoopRun {
