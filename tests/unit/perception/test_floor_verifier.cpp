@@ -50,12 +50,11 @@ struct Outcome {
 // only fill the buffer). `appearance` makes the mask from the image.
 template <class F>
 Outcome drive(FloorVerifier& ver, Rig& rig, const test2f::Scene& scene, int frames, F appearance, bool withPose = true,
-          double step_m = 0.015, double noise_m = 0, double odomScale = 1.0, double turn_rad = 0.001,
-          double turnScale = 1.0) {
+          double step_m = 0.015, double noise_m = 0, double odomScale = 1.0) {
   Outcome r;
   cv::RNG rng(5);
   for (int i = 0; i < frames; ++i) {
-    const Pose2D truth{step_m * i, 0.002 * i, turn_rad * i};
+    const Pose2D truth{step_m * i, 0.002 * i, 0.001 * i};
     cv::Mat3b img;
     test2f::render(scene, rig.cam, truth, img, r.label, 1.5, i + 1);
     Frame f;
@@ -64,7 +63,7 @@ Outcome drive(FloorVerifier& ver, Rig& rig, const test2f::Scene& scene, int fram
     f.t_s = i / 30.0;
     if (withPose)
       f.odomPose = Pose2D{odomScale * truth.x_m + rng.gaussian(noise_m + 1e-12), truth.y_m + rng.gaussian(noise_m + 1e-12),
-                          turnScale * truth.theta_rad};
+                          truth.theta_rad};
     DetectorInput in;
     in.frame = &f;
     in.ground = &rig.ground;
@@ -170,30 +169,6 @@ TEST(FloorVerifier, SmallPoseCorrectionWithLargeNearFieldShiftIsUsed) {
   const double before = fraction(r.before, shadow), after = fraction(r.after, shadow);
   ASSERT_GT(before, 0.9);
   EXPECT_LT(after, 0.25) << "shadow still obstacle: before " << before << " after " << after;
-}
-
-// Turning: odometry that reads the turn 30 % fast (wheel slip) is about 0.9
-// deg off over one pair. The default bounds accept that correction, so the
-// shadow is still demoted.
-TEST(FloorVerifier, HeadingErrorOfATurningPairIsCorrected) {
-  Rig rig;
-  FloorVerifier ver;
-  const auto scene = plainShadowFloor();
-  const Outcome r = drive(ver, rig, scene, 7, darkIsObstacle, true, 0.015, 0.0, 1.0, 0.01, 1.3);
-  ASSERT_TRUE(r.stats.ran);
-  // The reference is buffered frame refIndex (0 = the one before this): frame 7 - 2 - refIndex.
-  const int refFrame = 7 - 2 - r.stats.pair.refIndex;
-  const double odoTheta = 1.3 * 0.01 * refFrame;
-  // The pose the reference must have, given the current frame's odometry: the true turn between them.
-  const double wantTheta = 1.3 * 0.01 * 6 - 0.01 * (6 - refFrame);
-  const double turn_deg = std::abs(r.stats.pair.refPose.theta_rad - odoTheta) * 180 / M_PI;
-  EXPECT_LT(std::abs(r.stats.pair.refPose.theta_rad - wantTheta) * 180 / M_PI, 0.25);  // a plain floor: see TwoFrameRefine
-  std::printf("[verify] turning: refined %d, heading corrected by %.2f deg\n", int(r.stats.pair.refined), turn_deg);
-  EXPECT_TRUE(r.stats.pair.refined);
-  EXPECT_GT(turn_deg, 0.5);
-  const cv::Mat1b shadow = shadowPixels(rig, scene, r.pose);
-  ASSERT_GT(cv::countNonZero(shadow), 500);
-  EXPECT_LT(fraction(r.after, shadow), 0.25);
 }
 
 // The same correction beyond the pose bound: the refinement is not trusted and

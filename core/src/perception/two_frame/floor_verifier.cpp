@@ -92,15 +92,12 @@ std::vector<ParamSpec> FloorVerifier::params() {
     if (p.key == "geometry.refine_max_correction_px") p.def = 30;
     s.push_back(p);
   }
-  // The simulator's odometry (like a real robot's while it turns) errs by up
-  // to 0.5-1 deg and 5-10 mm over one pair (50-100 mm of travel); tighter
-  // bounds threw away correct refinements on most turning frames.
-  s.push_back({"geometry.refine_max_shift_m", "Largest pose correction", "m", ParamType::Double, 0.015, 0, 0.1, 0.001,
+  s.push_back({"geometry.refine_max_shift_m", "Largest pose correction", "m", ParamType::Double, 0.008, 0, 0.1, 0.001,
                "A refinement that moves the reference pose farther than this from its odometry (more than odometry "
                "errs over one pair baseline) has aligned to something else than the floor (a table, a wall): the "
                "odometry homography is used instead.",
                g, {}});
-  s.push_back({"geometry.refine_max_turn_deg", "Largest heading correction", "deg", ParamType::Double, 1.5, 0, 10,
+  s.push_back({"geometry.refine_max_turn_deg", "Largest heading correction", "deg", ParamType::Double, 0.3, 0, 10,
                0.1, "... or turns it by more than this.", g, {}});
   return s;
 }
