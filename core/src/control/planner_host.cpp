@@ -31,6 +31,13 @@ const DoubleParam kPlannerStopClearanceM{"planner.stop_clearance_m"};
 
 constexpr double kMemoryMaxTurn_radps = 0.5;  // frames turning faster add nothing to the near-obstacle memory
 constexpr double kExploreMargin_m = 0.05;  // after a fruitless full turn: resume with this much free travel
+// After two fruitless full turns (every heading shut within the stop
+// clearance: a floor pattern of flat blobs taken for obstacles, say), creep:
+// this slowly, this far, along the first heading with this much free travel
+// for the footprint, then look round again from the new place.
+constexpr double kCreep_mps = 0.08;
+constexpr double kCreepDistance_m = 0.15;
+constexpr double kCreepMinFree_m = 0.06;
 constexpr double kCrawl_mps = 0.05;  // the unverified-floor limit never goes below this (the known-ahead test gates motion)
 constexpr double kBlindExtendHeight_m = 0.05;  // obstacles at the bottom edge this tall are extended into the blind zone
 // A bump is kept until the robot has driven this far since (odometry drifts
@@ -189,6 +196,8 @@ void PlannerHost::reset() {
   heights_->clear();
   rotateDir_ = lastRotateDir_ = 0;
   lastRotateEnd_s_ = -1e9;
+  creepLeft_m_ = 0;
+  creepLast_.reset();
 }
 
 // Obstacles stand up from the floor: a map cell that this frame sees as
@@ -408,13 +417,32 @@ void PlannerHost::govern(const PlannerInput& in, const GovernorSettings& gIn, Pl
   const double resume = exhausted ? g.stopClearance_m + kExploreMargin_m : g.resumeClearance_m;
   if (rotateDir_ != 0) {
     // Committed: keep turning the same way until the way ahead is clear with margin.
-    if (sStraight >= resume && knownStraight) {
+    const bool creep = rotateTurned_rad_ > 4 * M_PI && sStraight >= kCreepMinFree_m && knownStraight;
+    if ((sStraight >= resume && knownStraight) || creep) {
       lastRotateDir_ = rotateDir_;
       rotateDir_ = 0;
       lastRotateEnd_s_ = t;
       rotateTurned_rad_ = 0;
       rotateLastTheta_.reset();
+      if (creep && sStraight < resume) {
+        creepLeft_m_ = kCreepDistance_m;
+        creepLast_.reset();
+      }
     }
+  }
+  if (creepLeft_m_ > 0 && rotateDir_ == 0) {
+    if (in.robot.odomPose) {
+      if (creepLast_)
+        creepLeft_m_ -= std::hypot(in.robot.odomPose->x_m - creepLast_->x_m, in.robot.odomPose->y_m - creepLast_->y_m);
+      creepLast_ = in.robot.odomPose;
+    }
+    if (creepLeft_m_ > 0 && sStraight >= kCreepMinFree_m && !in.robot.bumped) {
+      out.clearAhead_m = sStraight;
+      out.command = {kCreep_mps, 0.0};
+      out.state = "creeping (every heading shut)";
+      return;
+    }
+    creepLeft_m_ = 0;  // crept its distance, or something came within reach: look round again
   }
   if (rotateDir_ == 0 && want.v_mps > 0) {
     const double s = world_.sweep(want, radius, g.lookahead_m);
@@ -466,6 +494,7 @@ PlannerOutput PlannerHost::step(const PlannerInput& in, const ParamValues& p) {
     rotateDir_ = 0;
     rotateTurned_rad_ = 0;
     rotateLastTheta_.reset();
+    creepLeft_m_ = 0;
   }
   out.planner = kind_;
   if (!in.map || !in.contacts || !in.intensity || !in.ground) {

@@ -475,3 +475,68 @@ TEST(Planners, stripeAlongAnImageColumn_isFlat_aPoleThereIsNot) {
     EXPECT_EQ(held, pole) << (pole ? "pole" : "stripe") << " at pixel " << u << ", " << v;
   }
 }
+
+// A floor pattern of flat blobs taken for obstacles all round (issue 10's
+// random rooms on a dotted carpet): every heading has some free travel, none
+// the stop clearance. After two fruitless full turns the robot creeps a short
+// way at a crawl along a heading the footprint can move on, and looks round
+// again from there; where even that room is missing it keeps turning.
+namespace {
+struct CreepOutcome {
+  double turnedBeforeCreep_rad = -1, maxCreep_mps = 0, crept_m = 0;
+  std::string firstState;  // the governor's state when the robot first moved
+};
+CreepOutcome creepInARing(const char* kind, double freeTravel_m) {
+  Scene s;
+  s.setKind(kind);
+  const double inner = s.p.get(DoubleParam{"planner.robot_radius_m"}) + s.p.get(DoubleParam{"planner.margin_m"}) +
+                       freeTravel_m;
+  for (double x = -0.8; x <= 0.8; x += 0.01)
+    for (double y = -0.8; y <= 0.8; y += 0.01) {
+      const double r = std::hypot(x, y);
+      int row, col;
+      if (s.grid.cellOf(x, y, row, col))
+        s.grid.cells()(row, col) = r >= inner && r <= inner + 0.05 ? OccupancyGrid::Occupied : OccupancyGrid::Free;
+    }
+  PlannerInput in = s.input();
+  PlannerHost host;
+  CreepOutcome out;
+  double t = 0, th = 0, x = 0, turned = 0;
+  for (int k = 0; k < 2400; ++k) {  // two minutes, moving as commanded (the ring stays round the robot)
+    in.robot.odomPose = Pose2D{x, 0, th};
+    in.robot.t_s = (t += 0.05);
+    const PlannerOutput o = host.step(in, s.p);
+    if (o.command.v_mps > 0.001 && out.turnedBeforeCreep_rad < 0) {
+      out.turnedBeforeCreep_rad = turned;
+      out.firstState = o.state;
+    }
+    if (o.state.rfind("creeping", 0) == 0) {
+      out.maxCreep_mps = std::max(out.maxCreep_mps, o.command.v_mps);
+      out.crept_m += o.command.v_mps * 0.05;
+    }
+    th += o.command.w_radps * 0.05;
+    turned += std::abs(o.command.w_radps) * 0.05;
+    x += o.command.v_mps * 0.05;
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Planners, everyHeadingShutWithinTheStopClearance_creepsAfterTwoFullTurns) {
+  for (const char* kind : {"force_field", "gap_waypoint"}) {
+    const CreepOutcome o = creepInARing(kind, 0.07);  // the stop clearance is 0.08
+    ASSERT_GT(o.turnedBeforeCreep_rad, 0) << kind << ": never moved off the spot";
+    EXPECT_GT(o.turnedBeforeCreep_rad, 4 * M_PI - 0.3) << kind << ": crept before two full turns";
+    EXPECT_EQ(o.firstState.rfind("creeping", 0), 0u) << kind << ": first moved " << o.firstState;
+    EXPECT_LE(o.maxCreep_mps, 0.08 + 1e-9) << kind;
+    // It creeps its 0.15 m (then, nearer one side of the ring, the far side is clear).
+    EXPECT_GT(o.crept_m, 0.14) << kind;
+  }
+}
+
+TEST(Planners, noRoomEvenToCreep_keepsTurning) {
+  for (const char* kind : {"force_field", "gap_waypoint"}) {
+    const CreepOutcome o = creepInARing(kind, 0.03);
+    EXPECT_LT(o.turnedBeforeCreep_rad, 0) << kind << ": moved toward a ring 3 cm from the footprint";
+  }
+}

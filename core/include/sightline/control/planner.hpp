@@ -145,6 +145,8 @@ class PlannerHost {
   double lastRotateEnd_s_ = -1e9;
   double rotateTurned_rad_ = 0;           // heading turned in the current stop-and-rotate
   std::optional<double> rotateLastTheta_;  // odometry heading at the previous frame while rotating
+  double creepLeft_m_ = 0;                 // > 0: creeping after two fruitless full turns
+  std::optional<Pose2D> creepLast_;
 };
 
 }  // namespace sightline
