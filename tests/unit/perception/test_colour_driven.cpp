@@ -44,7 +44,7 @@ const cv::Rect kBoxInside{120, 140, 70, 15};
 // The grout learned by DrivenOverColours alone: a tenth of the safe region
 // (the lower half) while driving 0.6 m.
 const cv::Vec3b kTileB{165, 170, 175}, kGroutB{85, 90, 95};
-void learnGrout(detail::DrivenOverColours& d, int W, int H) {
+void learnGrout(detail::DrivenOverColours& d, int W, int H, const GroundModel* ground = nullptr) {
   cv::Mat3b learn(H, W, kTileB);
   for (int u = 0; u < W; u += 10) learn.colRange(u, u + 1).setTo(kGroutB);
   cv::Mat1b isGrout;
@@ -53,7 +53,7 @@ void learnGrout(detail::DrivenOverColours& d, int W, int H) {
   evidence.setTo(1.0f, isGrout);
   const cv::Mat1b region(H, W, uchar(255));
   for (int i = 0; i < 13; ++i)
-    d.update(learn, region, cv::Rect(0, H / 2, W, H / 2), evidence, Pose2D{0.05 * i, 0, 0}, 0.5, 0.05f);
+    d.update(learn, region, cv::Rect(0, H / 2, W, H / 2), evidence, Pose2D{0.05 * i, 0, 0}, 0.5, 0.05f, ground);
 }
 
 }  // namespace
@@ -102,12 +102,19 @@ TEST(ColourDrivenOver, resetForgetsTheColoursDrivenOver) {
   EXPECT_GT(obstacleFraction(e.map, kGroutLine), 0.9);
 }
 
+namespace {
+
 // DrivenOverColours::apply against its definition, pixel by pixel: a pixel
 // the main model calls obstacle (>= 0.5) whose driven-over colour lowers it
-// below 0.5 takes the lowered evidence if its run of such pixels is at most
-// kLineWidth_m long along the row or down the column (metres from the ground
-// model at the image centre); every other pixel keeps its evidence.
-TEST(ColourDrivenOver, applyLowersExactlyTheThinRunsOfTheColour) {
+// below 0.5 (a candidate) takes the lowered evidence if its stroke on the
+// floor, 1 / sqrt(1 / r^2 + 1 / c^2) of its runs of candidates along the row
+// (r) and down the column (c) in metres from the ground model at the image
+// centre, is at most the row's limit — kWidthFactor times the colour's
+// measured width plus the row's pixel, at most kLineWidth_m (kLineWidth_m
+// when it was not measured) — unless its column run is at most kLineWidth_m
+// long and the pixel right above it is an obstacle pixel that is no
+// candidate; every other pixel keeps its evidence.
+void checkApplyAgainstDefinition(bool measureWidth) {
   using detail::DrivenOverColours;
   DetectorHarness h;
   const int W = h.ground.width(), H = h.ground.height();
@@ -118,19 +125,27 @@ TEST(ColourDrivenOver, applyLowersExactlyTheThinRunsOfTheColour) {
     return c;
   };
   DrivenOverColours d;
-  learnGrout(d, W, H);
+  learnGrout(d, W, H, measureWidth ? &h.ground : nullptr);
   ASSERT_EQ(d.confirmed().size(), 1u);
+  const double width = d.confirmed()[0].width_m;
+  if (measureWidth) ASSERT_GT(width, 0.0);
+  else ASSERT_EQ(width, 0.0);
 
   const float lo = 0.02f, inv = 50.0f;  // D in units of the 0..1 components
   const int uc = W / 2;
-  std::vector<double> across(H, 0.0), down(H, 0.0);
+  std::vector<float> across(H, 0.0f);
+  std::vector<double> down(H, 0.0), limit(H, DrivenOverColours::kLineWidth_m);
   for (int v = 1; v < H; ++v)
     if (h.ground.seesFloor(uc, v) && h.ground.seesFloor(uc + 1, v) && h.ground.seesFloor(uc, v - 1)) {
       const FloorPoint a = h.ground.floorAtPixel(uc, v), b = h.ground.floorAtPixel(uc + 1, v),
                        c = h.ground.floorAtPixel(uc, v - 1);
-      across[v] = std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
+      across[v] = static_cast<float>(std::hypot(b.x_m - a.x_m, b.y_m - a.y_m));
       down[v] = std::hypot(c.x_m - a.x_m, c.y_m - a.y_m);
+      if (!(down[v] > 0)) down[v] = 1.0;
     }
+  if (width > 0)
+    for (int v = 0; v < H; ++v)
+      limit[v] = std::min(DrivenOverColours::kLineWidth_m, DrivenOverColours::kWidthFactor * width + down[v]);
   for (int trial = 0; trial < 4; ++trial) {
     // Grout rectangles from 1 px to 40 px on a side, anywhere; evidence at random.
     cv::Mat3b img(H, W);
@@ -154,7 +169,7 @@ TEST(ColourDrivenOver, applyLowersExactlyTheThinRunsOfTheColour) {
         lowered(v, u) = isGrout(v, u) ? 0.0f : 1.0f;  // D well below lo, or far above lo + 1 / inv
         cand(v, u) = across[v] > 0 && ev(v, u) >= 0.5f && isGrout(v, u);
       }
-    int lowered_px = 0;
+    int lowered_px = 0, capped_px = 0;
     for (int v = 0; v < H; ++v)
       for (int u = 0; u < W; ++u) {
         bool thin = false;
@@ -162,21 +177,35 @@ TEST(ColourDrivenOver, applyLowersExactlyTheThinRunsOfTheColour) {
           int a = u, b = u;
           while (a > 0 && cand(v, a - 1)) --a;
           while (b + 1 < W && cand(v, b + 1)) ++b;
-          thin = (b - a + 1) * across[v] <= DrivenOverColours::kLineWidth_m;
+          const float r = static_cast<float>(b - a + 1) * across[v];
           a = v, b = v;
           while (a > 0 && cand(a - 1, u)) --a;
           while (b + 1 < H && cand(b + 1, u)) ++b;
-          double m = 0;
-          for (int r = a; r <= b; ++r) m += down[r] > 0 ? down[r] : 1.0;
-          thin = thin || m <= DrivenOverColours::kLineWidth_m;
+          double c = 0;
+          for (int k = a; k <= b; ++k) c += down[k];
+          // (stroke <= limit, as the implementation evaluates it: 1 / r^2 + 1 / c^2 >= 1 / limit^2)
+          thin = static_cast<double>(1.0f / (r * r)) + 1.0 / (c * c) >= 1.0 / (limit[v] * limit[v]);
+          if (c <= DrivenOverColours::kLineWidth_m && a > 0 && ev(a - 1, u) >= 0.5f) {
+            capped_px += thin;
+            thin = false;
+          }
         }
         const float want = thin ? std::min(ev(v, u), lowered(v, u)) : ev(v, u);
         lowered_px += thin;
         ASSERT_EQ(got(v, u), want) << "pixel (" << u << ", " << v << ") trial " << trial;
       }
     EXPECT_GT(lowered_px, 200) << "the trial should hold thin runs";
+    EXPECT_GT(capped_px, 50) << "and thin runs under an obstacle pixel";
     EXPECT_LT(lowered_px, cv::countNonZero(cand)) << "and runs too wide to be grout";
   }
+}
+
+}  // namespace
+
+TEST(ColourDrivenOver, applyLowersExactlyTheThinStrokesOfTheColour) { checkApplyAgainstDefinition(false); }
+
+TEST(ColourDrivenOver, applyLowersExactlyTheThinStrokesOfTheColour_asWideAsMeasured) {
+  checkApplyAgainstDefinition(true);
 }
 
 // The run lengths come from the ground model; reset() (a new camera, a new
