@@ -80,7 +80,7 @@ class DrivenOverColours {
   std::optional<Pose2D> last_;
   cv::Mat1b outliers_;
   cv::Mat1f lowered_;
-  cv::Mat1f rowLen_;              // apply(): 1 / (a candidate's row run on the floor)^2, 1/m^2; update(): column runs, m
+  cv::Mat1f rowLen_;  // apply(): 1 / (a candidate's row run on the floor)^2 in 1/m^2; update(): column runs, m
   std::vector<float> strokes_;    // update(): stroke widths of the safe region's pattern pixels
   cv::Size scaleFor_;
   std::vector<float> across_;     // metres per pixel along each row

@@ -121,7 +121,8 @@ Approach approach(const sim::Box& cable) {
   }
   if (foundCols > 0) a.rangeError_m = errSum / foundCols;
   for (const auto& [name, e] : r.evidence)
-    if (name == "colour" && e.diagnostics.count("driven_over_width_m")) a.groutWidth_m = e.diagnostics.at("driven_over_width_m");
+    if (name == "colour" && e.diagnostics.count("driven_over_width_m"))
+      a.groutWidth_m = e.diagnostics.at("driven_over_width_m");
   return a;
 }
 
