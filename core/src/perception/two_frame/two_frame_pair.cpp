@@ -237,7 +237,7 @@ void TwoFramePair::selectAlignmentPoints(cv::Size es) {
     alMaskRange_ = maskRange_;
   }
   // The strongest grey-level gradient of the current image in each 3x3 block
-  // of the region: the pixels that carry alignment information, a few per
+  // of the region: the pixels that carry alignment information, one per
   // block so that no single edge dominates.
   cv::Sobel(alCur_, alGx_, CV_32F, 1, 0, 1, 0.5);
   cv::Sobel(alCur_, alGy_, CV_32F, 0, 1, 1, 0.5);
