@@ -259,7 +259,9 @@ TEST(RunReportCommand, tinyReport_writesTableRowsAndFigures) {
   }
   const std::string md = slurp(d / "closed_loop.md");
   for (const char* want : {"| gap_waypoint | doorways |", "| gap_waypoint | walker |", "| random:1 |",
-                           "assisted:1000", "7 min 13 s", "--minutes 60"})
+                           "assisted:1000", "7 min 13 s", "--minutes 60",
+                           // random:1's dotted carpet: no travel in its first seconds, and the summary says so
+                           "averaged under 0.05 m/s in 1 of 1"})
     EXPECT_NE(md.find(want), std::string::npos) << want << "\n" << md;
   int figures = 0;
   for (size_t at = md.find("](figures/"); at != std::string::npos; at = md.find("](figures/", at + 1)) {

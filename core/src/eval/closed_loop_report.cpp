@@ -123,17 +123,26 @@ std::string tableRows(const std::vector<Row>& rows) {
 }
 
 
-std::string summaryLine(const std::vector<Row>& rows, const char* what) {
-  int clean = 0, collisions = 0;
+// `flagSlow`: also count the runs that hardly moved (no collision because no
+// travel: turning on the spot, creeping), which the collision count hides.
+std::string summaryLine(const std::vector<Row>& rows, const char* what, bool flagSlow = false) {
+  constexpr double kSlow_mps = 0.05;
+  int clean = 0, collisions = 0, slow = 0;
   double speed = 0;
   for (const Row& r : rows) {
     clean += r.s.collisions == 0;
     collisions += r.s.collisions;
     speed += r.s.mean_speed_mps;
+    slow += r.s.mean_speed_mps < kSlow_mps;
   }
-  return std::to_string(clean) + " of " + std::to_string(rows.size()) + " " + what + " without a collision (" +
-         std::to_string(collisions) + " collisions in all), mean speed " +
-         fixed(rows.empty() ? 0.0 : speed / rows.size(), 3) + " m/s.\n";
+  std::string line = std::to_string(clean) + " of " + std::to_string(rows.size()) + " " + what +
+                     " without a collision (" + std::to_string(collisions) + " collisions in all), mean speed " +
+                     fixed(rows.empty() ? 0.0 : speed / rows.size(), 3) + " m/s.";
+  if (flagSlow && slow > 0)
+    line += " The robot averaged under " + fixed(kSlow_mps, 2) + " m/s in " + std::to_string(slow) + " of " +
+            std::to_string(rows.size()) + " (it turned on the spot or crept: floors of two colours in large "
+            "patches, one taken for obstacle all round).";
+  return line + "\n";
 }
 
 std::string writeClosedLoopMarkdown(const ClosedLoopReportSpec& spec, const std::vector<Row>& matrix,
@@ -169,7 +178,7 @@ std::string writeClosedLoopMarkdown(const ClosedLoopReportSpec& spec, const std:
      << "0.05 + 0.16 = 0.21 m to stop, so a static obstacle must be in the map 0.37 m from the centre, 0.12 m "
      << "inside the view (floor contacts reach 3 m).\n\n"
      << "## Planner x scenario\n\n" << summaryLine(matrix, "runs") << "\n" << tableRows(matrix)
-     << "\n## Random clutter (default planner)\n\n" << summaryLine(random, "random scenarios") << "\n"
+     << "\n## Random clutter (default planner)\n\n" << summaryLine(random, "random scenarios", true) << "\n"
      << tableRows(random)
      << "\n## Assisted mode: an operator holding forward\n\n"
      << "Each run starts 0.7-1.8 m from a random obstacle of a random:SEED room, facing it; the operator "
