@@ -76,6 +76,21 @@ struct FaultSettings {
   unsigned corruptOneIn = 8;    // Corrupt: about one byte in this many has a bit flipped
 };
 
+// How long after a fault's start (after the stick's release for the faults
+// the link survives) the robot may still be moving: late or lumped bytes hold
+// a stop back by the fault's own hold-up, doubled bytes not at all (0.1 s of
+// slack each for a loaded machine); `breaking` is what the faults that break
+// the link may take (the link's hold timeout and its peer's period). Suites
+// add their own cases (a slow reader's backlog, a lost stop sent again).
+inline double stopBound(Fault f, const FaultSettings& fs, double breaking) {
+  switch (f) {
+    case Fault::Delay: return fs.delay_s + 0.1;
+    case Fault::Burst: return fs.burstHold_s + 0.1;
+    case Fault::Duplicate: return 0.1;
+    default: return breaking;
+  }
+}
+
 struct MotionEvent {
   double t_s = 0;
   bool motion = false;     // a motion command (velocity, stop)

@@ -131,10 +131,8 @@ TEST_P(LinkFaults, robotStopsInTime_andIsDrivenAgainWithin2s) {
   const sim::ArcosServerConfig s;
   const test::FaultSettings fs;
   // What each fault may add to the stop, on top of a 0.1 s slack for a loaded machine.
-  double bound = d.holdTimeout_s + s.sipPeriod_s + 2 * d.tick_s;  // breaking faults: held at zero by the hold timeout
-  if (f == Fault::Delay) bound = fs.delay_s + 0.1;
-  if (f == Fault::Burst) bound = fs.burstHold_s + 0.1;
-  if (f == Fault::Duplicate) bound = 0.1;
+  // Breaking faults: held at zero by the hold timeout.
+  double bound = test::stopBound(f, fs, d.holdTimeout_s + s.sipPeriod_s + 2 * d.tick_s);
   // Two packets (VEL 0, RVEL 0: 18 bytes) at 80 B/s, behind at most one packet in the reader.
   if (f == Fault::SlowReader) bound = 27.0 / fs.slowBytes * fs.slowPeriod_s + 0.1;
   EXPECT_GE(o.toZero_s, 0.0) << name(f);

@@ -294,10 +294,8 @@ TEST_P(LineLinkFaults, robotStopsInTime_andIsDrivenAgainWithin2s) {
   const robot::LineConfig lc;
   const FaultSettings fs = lineFaultSettings();
   // What each fault may add to the stop, on top of a 0.1 s slack for a loaded machine.
-  double bound = d.holdTimeout_s + lc.pollPeriod_s + 2 * d.tick_s;  // breaking faults: held at zero by the hold timeout
-  if (f == Fault::Delay) bound = fs.delay_s + 0.1;
-  if (f == Fault::Burst) bound = fs.burstHold_s + 0.1;
-  if (f == Fault::Duplicate) bound = 0.1;
+  // Breaking faults: held at zero by the hold timeout.
+  double bound = stopBound(f, fs, d.holdTimeout_s + lc.pollPeriod_s + 2 * d.tick_s);
   // "m 0 0\r" (6 bytes) behind at most one "m 36 36\r" and one "e\r" not read yet, and the proxy
   // forwards a read only after its pause (one read's worth more): 26 bytes at 100 B/s.
   if (f == Fault::SlowReader) bound = (6.0 + 10.0 + static_cast<double>(fs.slowBytes)) /

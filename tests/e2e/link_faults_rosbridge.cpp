@@ -321,10 +321,7 @@ TEST_P(RosbridgeFaults, robotStopsInTime_andIsDrivenAgainWithin2s) {
   const robot::LinkOptions o;
   // Breaking faults: the command is held at zero by the hold timeout after the last odometry (20 Hz), plus two
   // ticks.
-  double bound = o.holdTimeout_s + 0.05 + 2 * o.tick_s;
-  if (f == Fault::Delay) bound = fs.delay_s + 0.1;
-  if (f == Fault::Burst) bound = fs.burstHold_s + 0.1;
-  if (f == Fault::Duplicate) bound = 0.1;
+  double bound = stopBound(f, fs, o.holdTimeout_s + 0.05 + 2 * o.tick_s);
   if (f == Fault::SlowReader) bound = 2.0 * 150 / (fs.slowBytes / fs.slowPeriod_s) + fs.slowPeriod_s + 0.1;
   EXPECT_GE(toZero_s, 0.0);
   EXPECT_LE(toZero_s, bound) << name(f);

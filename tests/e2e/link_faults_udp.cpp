@@ -260,10 +260,7 @@ TEST_P(UdpLinkFaults, robotStopsInTime_andIsDrivenAgainWithin2s) {
   std::printf("udp fault %-15s: robot stopped or silent %.3f s after the %s, driven again %.3f s after it cleared\n",
               name(f), toZero_s, degradesUdp(f) ? "stick release" : "fault", back_s);
   const robot::LinkOptions d;
-  double bound = d.holdTimeout_s + cfg.sipPeriod_s + 2 * d.tick_s;
-  if (f == Fault::Delay) bound = FaultSettings{}.delay_s + 0.1;
-  if (f == Fault::Burst) bound = FaultSettings{}.burstHold_s + 0.1;
-  if (f == Fault::Duplicate) bound = 0.1;
+  double bound = stopBound(f, FaultSettings{}, d.holdTimeout_s + cfg.sipPeriod_s + 2 * d.tick_s);
   // A lost stop is sent again every 0.1 s: two in a row lost (1 in 64) still stop it within 0.3 s.
   if (f == Fault::Corrupt) bound = 0.3 + 0.1;
   EXPECT_GE(toZero_s, 0.0);
