@@ -79,8 +79,8 @@ cv::Matx33d scaleMatrix(double scale) {
   return {scale, 0, o, 0, scale, o, 0, 0, 1};
 }
 
-void UndistortMaps::update(const CameraModel& cam, double scale) {
-  if (cam_ && *cam_ == cam && scale == scale_) return;
+bool UndistortMaps::update(const CameraModel& cam, double scale) {
+  if (cam_ && *cam_ == cam && scale == scale_) return false;
   cam_ = cam;
   scale_ = scale;
   identity_ = !cam.hasDistortion();
@@ -91,7 +91,7 @@ void UndistortMaps::update(const CameraModel& cam, double scale) {
   toWorkY_.release();
   toCamX_.release();
   toCamY_.release();
-  if (identity_) return;
+  if (identity_) return true;
   // Working undistorted pixel -> distorted camera pixel, and distorted camera
   // pixel -> working undistorted pixel (the camera model's own distortion).
   cv::Mat2f tw(working_), tc(full_);
@@ -109,6 +109,7 @@ void UndistortMaps::update(const CameraModel& cam, double scale) {
     }
   cv::convertMaps(tw, cv::noArray(), toWorkX_, toWorkY_, CV_16SC2);
   cv::convertMaps(tc, cv::noArray(), toCamX_, toCamY_, CV_16SC2);
+  return true;
 }
 
 void UndistortMaps::toWorking(const cv::Mat& in, cv::Mat& out) const {

@@ -49,11 +49,10 @@ void TwoFramePair::reset() {
   anyFrame_ = false;
 }
 
-void TwoFramePair::updateFloorMask(const CameraModel& cam, double maxRange_m) {
+void TwoFramePair::updateFloorMask(const CameraModel& cam, double maxRange_m, bool cameraChanged) {
   const cv::Size ws = maps_.workingSize();
-  if (floorMask_.size() == ws && maskRange_ == maxRange_m && maskCam_ && *maskCam_ == cam) return;
+  if (!cameraChanged && floorMask_.size() == ws && maskRange_ == maxRange_m) return;
   maskRange_ = maxRange_m;
-  maskCam_ = cam;
   alMaskRange_ = -1;  // the alignment region follows
   floorMask_.create(ws);
   const Eigen::Matrix3d r = cam.robotFromCamera();
@@ -82,13 +81,10 @@ PairResult TwoFramePair::prepare(const DetectorInput& in, const PairParams& pp, 
     return r;
   }
   const CameraModel& cam = in.ground->camera();
-  const cv::Size before = maps_.workingSize();
-  const double beforeScale = maps_.scale();
-  // Frames taken with another mount or lens do not pair with this one.
-  if (maskCam_ && !(*maskCam_ == cam)) buffer_.clear();
-  maps_.update(cam, scale);
-  if (maps_.workingSize() != before || maps_.scale() != beforeScale) buffer_.clear();
-  updateFloorMask(cam, rp.maxRange_m);
+  // Frames taken with another mount, lens or working scale do not pair with this one.
+  const bool cameraChanged = maps_.update(cam, scale);
+  if (cameraChanged) buffer_.clear();
+  updateFloorMask(cam, rp.maxRange_m, cameraChanged);
   const cv::Mat& img = in.frame->image;
   if (colour && img.channels() == 3) {
     maps_.toWorking(img, curImage_);

@@ -54,7 +54,8 @@ cv::Matx33d scaleMatrix(double scale);
 // pixels back onto the camera's own (distorted, full-size) pixel grid.
 class UndistortMaps {
  public:
-  void update(const CameraModel& cam, double scale);
+  // True when the maps were rebuilt (another camera or scale than before).
+  bool update(const CameraModel& cam, double scale);
   bool identity() const { return identity_; }
   double scale() const { return scale_; }
   cv::Size workingSize() const { return working_; }

@@ -11,7 +11,6 @@
 // (OpenCV's findTransformECC lives in opencv_video, which the build does not link.)
 //
 // Each detector owns one TwoFramePair (its own buffer and buffers).
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,7 +79,7 @@ class TwoFramePair {
               cv::Matx33d& h, double& corr, Pose2D& pose);
   void alignmentImage(const cv::Mat& gray, cv::Size es, cv::Mat1f& out);
   void selectAlignmentPoints(cv::Size es);
-  void updateFloorMask(const CameraModel& cam, double maxRange_m);
+  void updateFloorMask(const CameraModel& cam, double maxRange_m, bool cameraChanged);
 
   UndistortMaps maps_;
   FrameBuffer buffer_;
@@ -93,7 +92,6 @@ class TwoFramePair {
   bool anyFrame_ = false;
   cv::Mat1b floorMask_, eccMask_;
   double maskRange_ = -1;
-  std::optional<CameraModel> maskCam_;  // the camera floorMask_ was built for
   // Refinement buffers (alignment size, about 160 px wide).
   cv::Mat1f alCur_, alRef_, alGx_, alGy_;
   cv::Mat3f alRefPack_;  // reference grey and its gradients, interleaved
